@@ -1,0 +1,335 @@
+#include "model/model.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+namespace gs {
+namespace {
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw std::invalid_argument(source + ": " + what);
+}
+
+std::string fmtDouble(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Collects urdfdom's error and warning lines while it parses, so that they end up in our
+/// message instead of on stderr. console_bridge's handler is process-wide by its design, so
+/// the capture is serialised by a mutex; nothing else in the engine touches it.
+class UrdfdomLogCapture : public console_bridge::OutputHandler {
+ public:
+  UrdfdomLogCapture() : lock_(mutex()) { console_bridge::useOutputHandler(this); }
+  ~UrdfdomLogCapture() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfdomLogCapture(const UrdfdomLogCapture&) = delete;
+  UrdfdomLogCapture& operator=(const UrdfdomLogCapture&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!text_.empty()) text_ += "; ";
+      text_ += text;
+    }
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::string text_;
+};
+
+/// Structural checks on the raw XML, before urdfdom sees it, so that every refusal names
+/// the element at fault (urdfdom itself reports some of these only as "not a valid tree").
+void precheckXml(const std::string& xml, const std::string& source) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    fail(source, std::string("malformed XML at line ") + std::to_string(doc.ErrorLineNum()) +
+                     ": " + doc.ErrorStr());
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) fail(source, "no <robot> root element");
+
+  std::set<std::string> links;
+  for (auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+    const char* n = e->Attribute("name");
+    if (n == nullptr || *n == '\0') {
+      fail(source, "a <link> at line " + std::to_string(e->GetLineNum()) + " has no name");
+    }
+    if (!links.insert(n).second) fail(source, std::string("duplicate link name '") + n + "'");
+  }
+  if (links.empty()) fail(source, "the robot has no <link>");
+
+  std::set<std::string> joints;
+  std::map<std::string, std::string> parent_joint_of;  // child link -> joint
+  std::map<std::string, std::string> parent_link_of;   // child link -> parent link
+  for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const char* n = e->Attribute("name");
+    const std::string line = std::to_string(e->GetLineNum());
+    if (n == nullptr || *n == '\0') fail(source, "a <joint> at line " + line + " has no name");
+    const std::string jn = n;
+    if (!joints.insert(jn).second) fail(source, "duplicate joint name '" + jn + "'");
+    auto linkAttr = [&](const char* tag) -> std::string {
+      const tinyxml2::XMLElement* t = e->FirstChildElement(tag);
+      const char* l = t ? t->Attribute("link") : nullptr;
+      if (l == nullptr) fail(source, "joint '" + jn + "' has no <" + tag + " link=…>");
+      if (links.count(l) == 0) {
+        fail(source, "joint '" + jn + "' names " + tag + " link '" + l + "', which does not exist");
+      }
+      return l;
+    };
+    const std::string parent = linkAttr("parent");
+    const std::string child = linkAttr("child");
+    if (parent == child) fail(source, "joint '" + jn + "' connects link '" + parent + "' to itself");
+    auto [it, fresh] = parent_joint_of.emplace(child, jn);
+    if (!fresh) {
+      fail(source, "link '" + child + "' is the child of two joints, '" + it->second + "' and '" +
+                       jn + "' (a kinematic loop; a URDF must be a tree)");
+    }
+    parent_link_of[child] = parent;
+  }
+
+  std::vector<std::string> roots;
+  for (const auto& l : links) {
+    if (parent_link_of.count(l) == 0) roots.push_back(l);
+  }
+  // Every link must reach a root by walking up; a cycle never does.
+  for (const auto& l : links) {
+    std::set<std::string> seen;
+    std::string cur = l;
+    while (parent_link_of.count(cur)) {
+      if (!seen.insert(cur).second) {
+        fail(source, "the joints form a loop through link '" + cur + "' (joint '" +
+                         parent_joint_of[cur] + "'); a URDF must be a tree");
+      }
+      cur = parent_link_of[cur];
+    }
+  }
+  if (roots.size() != 1) {
+    std::string names;
+    for (const auto& r : roots) names += (names.empty() ? "" : ", ") + r;
+    fail(source, std::to_string(roots.size()) + " root links (" + names +
+                     "); a URDF needs exactly one link that is no joint's child");
+  }
+}
+
+bool finite3(double a, double b, double c) {
+  return std::isfinite(a) && std::isfinite(b) && std::isfinite(c);
+}
+
+Pose toPose(const urdf::Pose& p, const std::string& source, const std::string& where) {
+  double qx, qy, qz, qw;
+  p.rotation.getQuaternion(qx, qy, qz, qw);
+  if (!finite3(p.position.x, p.position.y, p.position.z) || !finite3(qx, qy, qz) ||
+      !std::isfinite(qw)) {
+    fail(source, where + ": <origin> has a non-finite number");
+  }
+  Pose X;
+  X.p_AB = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  X.R_AB = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+  return X;
+}
+
+JointType toJointType(int t) {
+  switch (t) {
+    case urdf::Joint::REVOLUTE: return JointType::Revolute;
+    case urdf::Joint::CONTINUOUS: return JointType::Continuous;
+    case urdf::Joint::PRISMATIC: return JointType::Prismatic;
+    case urdf::Joint::FLOATING: return JointType::Floating;
+    case urdf::Joint::PLANAR: return JointType::Planar;
+    default: return JointType::Fixed;
+  }
+}
+
+Inertial checkedInertial(const urdf::Inertial& in, const std::string& source,
+                         const std::string& link) {
+  const std::string where = "link '" + link + "'";
+  if (!std::isfinite(in.mass) || in.mass <= 0.0) {
+    fail(source, where + ": mass " + fmtDouble(in.mass) + " kg; a body's mass must be positive");
+  }
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!I.allFinite()) fail(source, where + ": <inertia> has a non-finite entry");
+  const Pose X_L_inertial = toPose(in.origin, source, where + " <inertial>");
+  Inertial out;
+  out.mass_kg = in.mass;
+  out.p_L_com_m = X_L_inertial.p_AB;
+  out.I_com_L_kgm2 = X_L_inertial.R_AB * I * X_L_inertial.R_AB.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.I_com_L_kgm2);
+  const Eigen::Vector3d ev = eig.eigenvalues();
+  if (ev.minCoeff() <= 0.0) {
+    fail(source, where + ": inertia tensor is not positive definite (principal moments " +
+                     fmtDouble(ev(0)) + ", " + fmtDouble(ev(1)) + ", " + fmtDouble(ev(2)) +
+                     " kg m^2)");
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* toString(JointType type) {
+  switch (type) {
+    case JointType::Fixed: return "fixed";
+    case JointType::Revolute: return "revolute";
+    case JointType::Continuous: return "continuous";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Floating: return "floating";
+    case JointType::Planar: return "planar";
+  }
+  return "unknown";
+}
+
+Model Model::loadUrdfFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the URDF file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::invalid_argument(path + ": cannot read the URDF file");
+  const std::filesystem::path abs = std::filesystem::absolute(path).lexically_normal();
+  return loadUrdfString(text.str(), abs.string(), abs.parent_path().string());
+}
+
+Model Model::loadUrdfString(const std::string& xml, const std::string& source,
+                            const std::string& base_dir) {
+  precheckXml(xml, source);
+  urdf::ModelInterfaceSharedPtr urdf;
+  std::string urdfdom_log;
+  {
+    UrdfdomLogCapture capture;
+    urdf = urdf::parseURDF(xml);
+    urdfdom_log = capture.text();
+  }
+  if (!urdf) {
+    fail(source, "urdfdom refused the robot" +
+                     (urdfdom_log.empty() ? std::string() : ": " + urdfdom_log));
+  }
+
+  Model m;
+  m.name_ = urdf->getName();
+  m.source_ = source;
+  std::map<std::string, int> link_index;
+  for (const auto& [name, l] : urdf->links_) {
+    Link link;
+    link.name = name;
+    if (l->inertial) link.inertial = checkedInertial(*l->inertial, source, name);
+    for (const auto& v : l->visual_array) {
+      if (!v || !v->geometry || v->geometry->type != urdf::Geometry::MESH) continue;
+      const auto& mesh = static_cast<const urdf::Mesh&>(*v->geometry);
+      VisualMesh vm;
+      vm.uri = mesh.filename;
+      std::string file = mesh.filename;
+      if (file.rfind("file://", 0) == 0) file = file.substr(7);
+      std::filesystem::path p(file);
+      if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+      vm.mesh_path = p.lexically_normal().string();
+      vm.scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      if (!vm.scale.allFinite()) fail(source, "link '" + name + "': mesh scale is not finite");
+      vm.X_L_visual = toPose(v->origin, source, "link '" + name + "' <visual>");
+      if (v->material) {
+        vm.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g,
+                                  v->material->color.b, v->material->color.a);
+      }
+      link.meshes.push_back(std::move(vm));
+    }
+    link_index[name] = static_cast<int>(m.links_.size());
+    m.links_.push_back(std::move(link));
+  }
+  for (const auto& [name, j] : urdf->joints_) {
+    Joint joint;
+    joint.name = name;
+    joint.type = toJointType(j->type);
+    joint.parent_link = link_index.at(j->parent_link_name);
+    joint.child_link = link_index.at(j->child_link_name);
+    joint.X_parent_joint = toPose(j->parent_to_joint_origin_transform, source,
+                                  "joint '" + name + "'");
+    if (joint.type != JointType::Fixed && joint.type != JointType::Floating) {
+      const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-9) {
+        fail(source, "joint '" + name + "': axis (" + fmtDouble(axis.x()) + ", " +
+                         fmtDouble(axis.y()) + ", " + fmtDouble(axis.z()) +
+                         ") has no direction");
+      }
+      joint.axis_J = axis.normalized();
+    }
+    if (j->limits) {
+      const auto& l = *j->limits;
+      if (!std::isfinite(l.lower) || !std::isfinite(l.upper) || !std::isfinite(l.velocity) ||
+          !std::isfinite(l.effort)) {
+        fail(source, "joint '" + name + "': <limit> has a non-finite value");
+      }
+      if (l.velocity < 0.0 || l.effort < 0.0) {
+        fail(source, "joint '" + name + "': <limit> velocity and effort must not be negative");
+      }
+      if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) {
+        if (l.lower > l.upper) {
+          fail(source, "joint '" + name + "': <limit> lower " + fmtDouble(l.lower) +
+                           " is above upper " + fmtDouble(l.upper));
+        }
+        joint.limits.lower_rad = l.lower;
+        joint.limits.upper_rad = l.upper;
+      }
+      joint.limits.velocity_radps = l.velocity;
+      joint.limits.effort_Nm = l.effort;
+    }
+    const int ji = static_cast<int>(m.joints_.size());
+    m.links_[joint.child_link].parent_joint = ji;
+    m.links_[joint.parent_link].child_joints.push_back(ji);
+    m.joints_.push_back(std::move(joint));
+  }
+  m.root_ = link_index.at(urdf->getRoot()->name);
+  return m;
+}
+
+int Model::linkIndex(const std::string& name) const {
+  for (size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Model::jointIndex(const std::string& name) const {
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    if (joints_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+double Model::totalMass_kg() const {
+  double m = 0.0;
+  for (const auto& l : links_) {
+    if (l.inertial) m += l.inertial->mass_kg;
+  }
+  return m;
+}
+
+std::vector<Pose> Model::zeroPosePoses() const {
+  std::vector<Pose> X_root(links_.size());
+  std::vector<int> stack{root_};
+  while (!stack.empty()) {
+    const int l = stack.back();
+    stack.pop_back();
+    for (int ji : links_[l].child_joints) {
+      const Joint& j = joints_[ji];
+      X_root[j.child_link] = X_root[l] * j.X_parent_joint;
+      stack.push_back(j.child_link);
+    }
+  }
+  return X_root;
+}
+
+}  // namespace gs

@@ -1,0 +1,90 @@
+#pragma once
+// An immutable robot description loaded from URDF (urdfdom), checked where it enters.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/types.hpp"
+
+namespace gs {
+
+/// Mass properties of one URDF link, in that link's frame L.
+struct Inertial {
+  double mass_kg = 0.0;
+  Eigen::Vector3d p_L_com_m = Eigen::Vector3d::Zero();              ///< COM position in L
+  Eigen::Matrix3d I_com_L_kgm2 = Eigen::Matrix3d::Zero();           ///< about the COM, axes of L
+};
+
+/// One <visual> element that draws a mesh file.
+struct VisualMesh {
+  std::string mesh_path;       ///< absolute path (resolved against the URDF's folder)
+  std::string uri;             ///< as written in the URDF
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Pose X_L_visual;             ///< visual origin in the link frame L
+  Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);
+};
+
+struct Link {
+  std::string name;
+  std::optional<Inertial> inertial;  ///< absent: a massless frame (e.g. a sole frame)
+  std::vector<VisualMesh> meshes;
+  int parent_joint = -1;             ///< index into Model::joints(), -1 for the root
+  std::vector<int> child_joints;
+};
+
+enum class JointType { Fixed, Revolute, Continuous, Prismatic, Floating, Planar };
+const char* toString(JointType type);
+
+struct JointLimits {
+  double lower_rad = -1e300;  ///< position range (rad); ±1e300 when the joint has none
+  double upper_rad = 1e300;
+  double velocity_radps = 0.0;  ///< 0 when the URDF gives none
+  double effort_Nm = 0.0;       ///< 0 when the URDF gives none
+};
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  int parent_link = -1;
+  int child_link = -1;
+  Pose X_parent_joint;  ///< joint frame in the parent link frame (URDF <origin>)
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();  ///< unit axis in the joint frame
+  JointLimits limits;
+};
+
+/// A URDF robot as loaded; never changed after loading, safe to share between threads.
+class Model {
+ public:
+  /// Loads and checks a URDF file. Throws std::invalid_argument naming the file, and the
+  /// link or joint at fault, on malformed XML, dangling references, loops, several
+  /// roots, bad masses or inertias, non-finite numbers or zero-length axes.
+  static Model loadUrdfFile(const std::string& path);
+  /// Same, from text; `source` names it in messages, `base_dir` resolves relative meshes.
+  static Model loadUrdfString(const std::string& xml, const std::string& source,
+                              const std::string& base_dir);
+
+  const std::string& name() const { return name_; }
+  const std::string& source() const { return source_; }  ///< path or label it came from
+  const std::vector<Link>& links() const { return links_; }
+  const std::vector<Joint>& joints() const { return joints_; }
+  int rootLink() const { return root_; }
+  /// -1 if absent
+  int linkIndex(const std::string& name) const;
+  int jointIndex(const std::string& name) const;
+  /// Sum of link masses (kg).
+  double totalMass_kg() const;
+  /// Pose of every link in the root frame with every joint at zero.
+  std::vector<Pose> zeroPosePoses() const;
+
+ private:
+  std::string name_;
+  std::string source_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  int root_ = -1;
+};
+
+}  // namespace gs
