@@ -32,7 +32,7 @@ add_subdirectory(app)
 
 if(GAITSTUDIO_BUILD_TESTS)
   enable_testing()
-  # add_subdirectory(tests)
+  add_subdirectory(tests)
 endif()
 if(GAITSTUDIO_BUILD_BENCH)
   # add_subdirectory(bench)

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(PkgConfig REQUIRED)
+# kdl_parser's pkg-config file pulls in ROS packages it does not need; link it by hand.
+find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_library(TINYXML_LIBRARY tinyxml REQUIRED)
+find_package(tinyxml2 REQUIRED)
+pkg_check_modules(URDFDOM_T REQUIRED IMPORTED_TARGET urdfdom)
+include(GoogleTest)
+
+# The independent oracle (KDL from urdfdom directly), shared by the tests and the benchmark.
+add_library(gaitstudio_kdl_oracle STATIC kdl_oracle.cpp)
+target_include_directories(gaitstudio_kdl_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gaitstudio_kdl_oracle PUBLIC ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${TINYXML_LIBRARY} tinyxml2::tinyxml2 PkgConfig::URDFDOM_T Eigen3::Eigen)
+target_include_directories(gaitstudio_kdl_oracle SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS})
+set_property(TARGET gaitstudio_kdl_oracle PROPERTY POSITION_INDEPENDENT_CODE ON)
+
+set(GAITSTUDIO_TEST_DEFS
+  GAITSTUDIO_SPEJBL_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"
+  GAITSTUDIO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GAITSTUDIO_CLI="$<TARGET_FILE:gaitstudio-cli>")
+
+# gaitstudio_test(<name> sources...): one GoogleTest program, its cases registered in CTest.
+function(gaitstudio_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE gaitstudio_engine GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ${GAITSTUDIO_TEST_DEFS})
+  gaitstudio_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+gaitstudio_test(test_dynamics_kdl test_dynamics_kdl.cpp)
+target_link_libraries(test_dynamics_kdl PRIVATE gaitstudio_kdl_oracle)

@@ -1,0 +1,154 @@
+// The engine against KDL on the same URDF: kinematics, inverse dynamics with the ground
+// wrench, the 18x18 inertia matrix and the swing-sole Jacobian, over random states.
+
+#include <gtest/gtest.h>
+
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/treefksolverpos_recursive.hpp>
+
+#include <map>
+
+#include "dynamics/dynamics.hpp"
+#include "kdl_oracle.hpp"
+#include "model/model.hpp"
+#include "test_support.hpp"
+
+namespace gs::test {
+namespace {
+
+constexpr int kStates = 1000;
+
+Pose fromKdl(const KDL::Frame& f) {
+  Pose X;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X.R_AB(r, c) = f.M(r, c);
+    X.p_AB[r] = f.p[r];
+  }
+  return X;
+}
+
+KDL::JntArray chainQ(const Vector12d& q) {
+  KDL::JntArray a(18);
+  for (int i = 0; i < 12; ++i) a(6 + i) = q[i];
+  return a;
+}
+
+class KdlOracleTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model_ = std::make_unique<Model>(Model::loadUrdfFile(spejblUrdf()));
+    chain_ = std::make_unique<StanceChain>(StanceChain::build(*model_, GetParam()));
+    oracle_ = buildKdlOracle(spejblUrdf(), GetParam());
+    ASSERT_EQ(oracle_.chain.getNrOfJoints(), 18u);
+    for (int i = 0; i < 12; ++i) ASSERT_EQ(oracle_.joint_names[i], chain_->joints()[i].name);
+  }
+  std::unique_ptr<Model> model_;
+  std::unique_ptr<StanceChain> chain_;
+  KdlOracle oracle_;
+  ChainData data_;
+};
+
+TEST_P(KdlOracleTest, ChainForwardKinematicsMatchesPlainTreeWalk) {
+  KDL::ChainFkSolverPos_recursive chain_fk(oracle_.chain);
+  KDL::TreeFkSolverPos_recursive tree_fk(oracle_.tree);
+  std::map<std::string, unsigned> tree_index;
+  for (const auto& [name, el] : oracle_.tree.getSegments()) {
+    const KDL::Segment& seg = GetTreeElementSegment(el);
+    if (seg.getJoint().getType() != KDL::Joint::Fixed) tree_index[seg.getJoint().getName()] = GetTreeElementQNr(el);
+  }
+  const std::string stance = GetParam(), swing = chain_->swingSole();
+  std::mt19937_64 rng(1);
+  for (int s = 0; s < 200; ++s) {
+    const RandomState st = randomState(*chain_, rng);
+    KDL::JntArray qt(oracle_.tree.getNrOfJoints());
+    for (int i = 0; i < 12; ++i) qt(tree_index.at(chain_->joints()[i].name)) = st.q[i];
+    KDL::Frame T_base_stance, T_base_swing, T_base_torso, T_chain;
+    ASSERT_GE(tree_fk.JntToCart(qt, T_base_stance, stance), 0);
+    ASSERT_GE(tree_fk.JntToCart(qt, T_base_swing, swing), 0);
+    ASSERT_GE(tree_fk.JntToCart(qt, T_base_torso, "torso"), 0);
+    ASSERT_GE(chain_fk.JntToCart(chainQ(st.q), T_chain), 0);
+    const Pose tree_swing = fromKdl(T_base_stance.Inverse() * T_base_swing);
+    const Pose kdl_chain_swing = fromKdl(T_chain);
+    forwardKinematics(*chain_, data_, st.q);
+    const Pose ours_swing = data_.X_S_body[13];
+    const Pose ours_torso = framePose_S(*chain_, data_, chain_->frameIndex("torso"));
+    const Pose tree_torso = fromKdl(T_base_stance.Inverse() * T_base_torso);
+    // The oracle's chain against the tree walk, then ours against both.
+    EXPECT_LT((kdl_chain_swing.p_AB - tree_swing.p_AB).norm(), 1e-12);
+    EXPECT_LT((kdl_chain_swing.R_AB - tree_swing.R_AB).norm(), 1e-12);
+    EXPECT_LT((ours_swing.p_AB - tree_swing.p_AB).norm(), 1e-12);
+    EXPECT_LT((ours_swing.R_AB - tree_swing.R_AB).norm(), 1e-12);
+    EXPECT_LT((ours_torso.p_AB - tree_torso.p_AB).norm(), 1e-12);
+    EXPECT_LT((ours_torso.R_AB - tree_torso.R_AB).norm(), 1e-12);
+  }
+}
+
+TEST_P(KdlOracleTest, InverseDynamicsAndGroundWrenchMatchKdlRne) {
+  KDL::ChainIdSolver_RNE rne(oracle_.chain, KDL::Vector(0, 0, -9.81));
+  std::mt19937_64 rng(2);
+  double worst_torque = 0, worst_wrench = 0;
+  for (int s = 0; s < kStates; ++s) {
+    const RandomState st = randomState(*chain_, rng);
+    KDL::JntArray qd(18), qdd(18), tau(18);
+    for (int i = 0; i < 12; ++i) {
+      qd(6 + i) = st.qd[i];
+      qdd(6 + i) = st.qdd[i];
+    }
+    KDL::Wrenches fext(oracle_.chain.getNrOfSegments(), KDL::Wrench::Zero());
+    ASSERT_GE(rne.CartToJnt(chainQ(st.q), qd, qdd, fext, tau), 0);
+    data_.torque_Nm.setConstant(std::nan(""));
+    inverseDynamics(*chain_, data_, st.q, st.qd, st.qdd);
+    for (int i = 0; i < 12; ++i) worst_torque = std::max(worst_torque, std::abs(data_.torque_Nm[i] - tau(6 + i)));
+    for (int i = 0; i < 3; ++i) {
+      worst_wrench = std::max(worst_wrench, std::abs(data_.ground.force_S_N[i] - tau(i)));
+      worst_wrench = std::max(worst_wrench, std::abs(data_.ground.moment_S_Nm[i] - tau(3 + i)));
+    }
+  }
+  EXPECT_LT(worst_torque, 1e-9) << "worst joint torque difference (N m)";
+  EXPECT_LT(worst_wrench, 1e-9) << "worst ground wrench difference (N, N m)";
+  RecordProperty("worst_torque_diff_Nm", std::to_string(worst_torque));
+  RecordProperty("worst_wrench_diff", std::to_string(worst_wrench));
+}
+
+TEST_P(KdlOracleTest, InertiaMatrixByBothMethodsMatchesKdlJntToMass) {
+  KDL::ChainDynParam dyn(oracle_.chain, KDL::Vector(0, 0, -9.81));
+  std::mt19937_64 rng(3);
+  double worst_crba = 0, worst_wo = 0, worst_between = 0;
+  Matrix18d D_crba, D_wo;
+  for (int s = 0; s < kStates; ++s) {
+    const RandomState st = randomState(*chain_, rng);
+    KDL::JntSpaceInertiaMatrix H(18);
+    ASSERT_GE(dyn.JntToMass(chainQ(st.q), H), 0);
+    D_crba.setConstant(std::nan(""));
+    D_wo.setConstant(std::nan(""));
+    inertiaMatrix(*chain_, data_, st.q, D_crba);
+    inertiaMatrixWalkerOrin(*chain_, data_, st.q, D_wo);
+    worst_crba = std::max(worst_crba, (D_crba - H.data).cwiseAbs().maxCoeff());
+    worst_wo = std::max(worst_wo, (D_wo - H.data).cwiseAbs().maxCoeff());
+    worst_between = std::max(worst_between, (D_crba - D_wo).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst_crba, 1e-12);
+  EXPECT_LT(worst_wo, 1e-12);
+  EXPECT_LT(worst_between, 1e-12);
+}
+
+TEST_P(KdlOracleTest, SwingSoleJacobianMatchesKdl) {
+  KDL::ChainJntToJacSolver jac(oracle_.chain);
+  std::mt19937_64 rng(4);
+  for (int s = 0; s < 200; ++s) {
+    const RandomState st = randomState(*chain_, rng);
+    KDL::Jacobian J(18);
+    ASSERT_GE(jac.JntToJac(chainQ(st.q), J), 0);
+    forwardKinematics(*chain_, data_, st.q);
+    const Matrix6x12d ours = swingSoleJacobian_S(*chain_, data_);
+    EXPECT_LT((ours - J.data.rightCols<12>()).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothStanceSoles, KdlOracleTest, ::testing::Values("r_sole", "l_sole"));
+
+}  // namespace
+}  // namespace gs::test

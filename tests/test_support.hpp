@@ -1,0 +1,35 @@
+#pragma once
+// Shared helpers for the engine tests: the bundled model's path and random states.
+
+#include <random>
+#include <string>
+
+#include "core/types.hpp"
+#include "model/chain.hpp"
+
+namespace gs::test {
+
+inline std::string spejblUrdf() { return GAITSTUDIO_SPEJBL_URDF; }
+
+/// Random joint positions uniformly inside each joint's range, rates inside the velocity
+/// limits, accelerations in ±qdd_max.
+struct RandomState {
+  Vector12d q, qd, qdd;
+};
+
+inline RandomState randomState(const StanceChain& chain, std::mt19937_64& rng, double qdd_max = 30.0) {
+  RandomState s;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < kChainJoints; ++i) {
+    const JointLimits& l = chain.joints()[i].limits;
+    const double lo = l.lower_rad > -1e299 ? l.lower_rad : -3.14159;
+    const double hi = l.upper_rad < 1e299 ? l.upper_rad : 3.14159;
+    const double v = l.velocity_radps > 0 ? l.velocity_radps : 5.0;
+    s.q[i] = lo + (hi - lo) * u(rng);
+    s.qd[i] = -v + 2 * v * u(rng);
+    s.qdd[i] = -qdd_max + 2 * qdd_max * u(rng);
+  }
+  return s;
+}
+
+}  // namespace gs::test
