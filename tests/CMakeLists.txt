@@ -31,3 +31,10 @@ endfunction()
 
 gaitstudio_test(test_dynamics_kdl test_dynamics_kdl.cpp)
 target_link_libraries(test_dynamics_kdl PRIVATE gaitstudio_kdl_oracle)
+
+gaitstudio_test(test_model_loading test_model_loading.cpp)
+gaitstudio_test(test_dynamics_physics test_dynamics_physics.cpp)
+gaitstudio_test(test_cli test_cli.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_cli gaitstudio-cli)

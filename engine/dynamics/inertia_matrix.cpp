@@ -40,7 +40,7 @@ const Matrix18d& inertiaMatrix(const StanceChain& chain, ChainData& d, const Vec
   D.block<3, 3>(0, 0) = d.comp_mass_kg[0] * I3;
   D.block<3, 3>(0, 3) = -H;
   D.block<3, 3>(3, 0) = H;
-  D.block<3, 3>(3, 3) = d.comp_I_S_kgm2[0];
+  D.block<3, 3>(3, 3) = 0.5 * (d.comp_I_S_kgm2[0] + d.comp_I_S_kgm2[0].transpose());  // exact symmetry
   for (int k = 1; k <= kChainJoints; ++k) {
     const Eigen::Vector3d a = d.X_S_body[k].R_AB * chain.joints()[k - 1].axis;
     d.motion_S[k] << d.X_S_body[k].p_AB.cross(a), a;  // s_k = [p × a; a]

@@ -196,12 +196,12 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
     ChainBody& body = c.bodies_[b];
     body.name = m.links()[body_root[b]].name;
     if (!(body.mass_kg > 0.0)) {
-      const std::string by = b == 0 ? std::string("the stance sole") :
-                                      "joint '" + c.joints_[b - 1].name + "'";
+      const int pj = m.links()[body_root[b]].parent_joint;
+      const std::string by = pj >= 0 ? "child of joint '" + m.joints()[pj].name + "'" : "the root";
       std::string links;
       for (const auto& n : body.links) links += (links.empty() ? "" : ", ") + n;
-      fail(m, "link '" + body.name + "' (moved by " + by + "; rigid links: " + links +
-              ") has no mass: a body on the chain needs an <inertial>");
+      fail(m, "link '" + body.name + "' (" + by + "; with its fixed links: " + links +
+              ") has no mass: every body between two joints needs an <inertial>");
     }
     body.p_B_com_m = body.ms_B_kgm / body.mass_kg;
     const Eigen::Vector3d& p = body.p_B_com_m;

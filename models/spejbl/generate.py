@@ -130,7 +130,7 @@ JOINTS_PER_SIDE = [
 
 
 def fmt(v):
-    return " ".join(f"{x:.9g}" for x in v)
+    return " ".join(f"{x + 0.0:.9g}" for x in v)  # + 0.0 turns -0.0 into 0
 
 
 def inertial_xml(mass, com, shape):

@@ -135,35 +135,35 @@
   <joint name="r_hip_roll" type="revolute">
     <parent link="r_hip_yaw_link"/>
     <child link="r_hip_roll_link"/>
-    <origin xyz="0 -0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
     <limit lower="-0.524" upper="0.524" velocity="5.24" effort="2.5"/>
   </joint>
   <joint name="r_hip_pitch" type="revolute">
     <parent link="r_hip_roll_link"/>
     <child link="r_thigh"/>
-    <origin xyz="0 -0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-1.571" upper="1.571" velocity="5.24" effort="2.5"/>
   </joint>
   <joint name="r_knee" type="revolute">
     <parent link="r_thigh"/>
     <child link="r_shin"/>
-    <origin xyz="0 -0 -0.12" rpy="0 0 0"/>
+    <origin xyz="0 0 -0.12" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="2.094" velocity="5.24" effort="2.5"/>
   </joint>
   <joint name="r_ankle_pitch" type="revolute">
     <parent link="r_shin"/>
     <child link="r_ankle_link"/>
-    <origin xyz="0 -0 -0.12" rpy="0 0 0"/>
+    <origin xyz="0 0 -0.12" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.785" upper="0.785" velocity="5.24" effort="2.5"/>
   </joint>
   <joint name="r_ankle_roll" type="revolute">
     <parent link="r_ankle_link"/>
     <child link="r_foot"/>
-    <origin xyz="0 -0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
     <limit lower="-0.524" upper="0.524" velocity="5.24" effort="2.5"/>
   </joint>
