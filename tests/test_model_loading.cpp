@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <sstream>
 
 #include "dynamics/dynamics.hpp"
@@ -49,6 +48,15 @@ std::string editInertial(std::string text, const std::string& link,
   const std::string edited = edit(block);
   EXPECT_NE(edited, block) << "test edit did not apply to " << link;
   return text.replace(b, e - b, edited);
+}
+
+/// Sets attribute `name` (its first occurrence) to `value` in an XML fragment.
+std::string setAttribute(std::string xml, const std::string& name, const std::string& value) {
+  const auto b = xml.find(name + "=\"");
+  EXPECT_NE(b, std::string::npos) << name;
+  if (b == std::string::npos) return xml;
+  const auto v = b + name.size() + 2;
+  return xml.replace(v, xml.find('"', v) - v, value);
 }
 
 /// Loads text as a URDF and builds the r_sole chain; returns the error message ("" if none).
@@ -148,10 +156,10 @@ TEST(ModelLoading, ZeroOrNegativeMassNamesTheLink) {
 
 TEST(ModelLoading, NonPositiveDefiniteInertiaNamesTheLink) {
   const std::string t = spejblText();
-  expectRefused(editInertial(t, "l_shin", [](const std::string& b) { return std::regex_replace(b, std::regex("ixx=\"[^\"]*\""), "ixx=\"-1e-5\""); }),
+  expectRefused(editInertial(t, "l_shin", [](const std::string& b) { return setAttribute(b, "ixx", "-1e-5"); }),
                 {"link 'l_shin'", "not positive definite"});
   // Off-diagonal terms can break definiteness with positive diagonals.
-  expectRefused(editInertial(t, "l_shin", [](const std::string& b) { return std::regex_replace(b, std::regex("ixy=\"0\""), "ixy=\"0.01\""); }),
+  expectRefused(editInertial(t, "l_shin", [](const std::string& b) { return setAttribute(b, "ixy", "0.01"); }),
                 {"link 'l_shin'", "not positive definite"});
 }
 
