@@ -13,6 +13,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   dynamics/kinematics.cpp
   dynamics/rnea.cpp
   dynamics/inertia_matrix.cpp
+  dynamics/coriolis.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with

@@ -134,6 +134,30 @@ TEST_P(Physics, InverseDynamicsIsDTimesAccelerationPlusGravity) {
   }
 }
 
+// With a free stance foot, power balance for the Coriolis vector: Vᵀ C = ½ Vᵀ (dD/dt) V,
+// dD/dt by central differences along q + qd t (D depends on q only, not on the foot's pose).
+TEST_P(Physics, CoriolisVectorSatisfiesThePowerBalance) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix18d Dp, Dm;
+  for (int s = 0; s < 200; ++s) {
+    const RandomState st = randomState(*chain_, rng);
+    Vector18d V;
+    for (int i = 0; i < 6; ++i) V[i] = u(rng);
+    V.tail<12>() = st.qd;
+    const Vector18d C = coriolisVector(*chain_, data_, st.q, V);
+    const double h = 1e-6;
+    inertiaMatrix(*chain_, data_, st.q + h * st.qd, Dp);
+    inertiaMatrix(*chain_, data_, st.q - h * st.qd, Dm);
+    const double half_VDdotV = 0.5 * V.dot((Dp - Dm) / (2 * h) * V);
+    EXPECT_NEAR(V.dot(C), half_VDdotV, 1e-7 * std::max(1.0, std::abs(half_VDdotV)));
+  }
+  // A foot that only translates, with the joints still, feels no Coriolis force.
+  Vector18d V = Vector18d::Zero();
+  V.head<3>() << 0.3, -0.2, 0.1;
+  EXPECT_LT(coriolisVector(*chain_, data_, Vector12d::Constant(0.1), V).norm(), 1e-15);
+}
+
 TEST_P(Physics, InertiaMatrixIsSymmetricPositiveDefinite) {
   std::mt19937_64 rng(14);
   Matrix18d D;

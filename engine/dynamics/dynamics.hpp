@@ -68,6 +68,11 @@ const Matrix18d& inertiaMatrixWalkerOrin(const StanceChain& chain, ChainData& da
 /// stance foot (6); joint torques (12)] with V = 0, dV/dt = 0.
 Vector18d gravityVector(const StanceChain& chain, ChainData& data, const Vector12d& q);
 
+/// Coriolis and centrifugal vector C(V, q) of eq. 13 in the V ordering above (V in S, its
+/// derivative taken in the moving frame S, g = 0), so that D dV/dt + C + G = generalized force.
+Vector18d coriolisVector(const StanceChain& chain, ChainData& data, const Vector12d& q,
+                         const Vector18d& V);
+
 /// Kinetic energy (J) of the chain with the stance foot fixed, from D's joint block.
 double kineticEnergy_J(const StanceChain& chain, ChainData& data, const Vector12d& q,
                        const Vector12d& qd);
