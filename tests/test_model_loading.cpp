@@ -256,6 +256,34 @@ TEST_F(MeshLoading, MissingMeshNamesLinkAndFile) {
   EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
 }
 
+TEST_F(MeshLoading, PackageUrisResolveAgainstParentFoldersAndRosPackagePath) {
+  // A ROS-style layout: <dir>/spejbl_description/urdf/robot.urdf, meshes in …/meshes.
+  const fs::path pkg = dir_ / "spejbl_description";
+  fs::create_directories(pkg / "urdf");
+  fs::rename(dir_ / "meshes", pkg / "meshes");
+  std::string text = spejblText();
+  for (size_t at; (at = text.find("filename=\"meshes/")) != std::string::npos;) {
+    text.replace(at, 17, "filename=\"package://spejbl_description/meshes/");
+  }
+  const Model m = Model::loadUrdfString(text, "ros.urdf", (pkg / "urdf").string());
+  EXPECT_EQ(loadModelMeshes(m).size(), 13u);
+  EXPECT_EQ(m.links()[m.linkIndex("torso")].meshes[0].mesh_path, (pkg / "meshes" / "torso.stl").string());
+  // Elsewhere, only through ROS_PACKAGE_PATH.
+  const fs::path other = dir_ / "elsewhere";
+  fs::create_directories(other);
+  const Model lost = Model::loadUrdfString(text, "ros.urdf", other.string());
+  try {
+    (void)loadModelMeshes(lost);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("package 'spejbl_description' not found"), std::string::npos) << e.what();
+  }
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + dir_.string()).c_str(), 1);
+  const Model found = Model::loadUrdfString(text, "ros.urdf", other.string());
+  ::unsetenv("ROS_PACKAGE_PATH");
+  EXPECT_EQ(loadModelMeshes(found).size(), 13u);
+}
+
 TEST_F(MeshLoading, CorruptMeshIsBadInput) {
   std::ofstream(dir_ / "meshes" / "r_foot.stl", std::ios::trunc) << "this is not a mesh";
   const std::string msg = meshError(spejblText());

@@ -72,6 +72,7 @@ std::vector<LinkVisual> loadModelMeshes(const Model& model) {
   for (size_t l = 0; l < model.links().size(); ++l) {
     for (const VisualMesh& v : model.links()[l].meshes) {
       try {
+        if (v.mesh_path.empty()) throw std::invalid_argument(v.resolve_error);
         out.push_back({static_cast<int>(l), v.X_L_visual, v.rgba, loadMesh(v.mesh_path, v.scale)});
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(model.source() + ": link '" + model.links()[l].name +

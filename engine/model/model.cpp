@@ -1,6 +1,7 @@
 #include "model/model.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -180,6 +181,43 @@ Inertial checkedInertial(const urdf::Inertial& in, const std::string& source,
   return out;
 }
 
+/// Resolves a mesh URI: a plain or file:// path (relative to the URDF's folder), or
+/// package://NAME/rest, where NAME is looked for among the URDF's parent folders and in the
+/// folders of ROS_PACKAGE_PATH. Returns "" and says why in `error` when it cannot.
+std::string resolveMeshUri(const std::string& uri, const std::string& base_dir, std::string& error) {
+  namespace fs = std::filesystem;
+  std::string file = uri;
+  if (file.rfind("file://", 0) == 0) file = file.substr(7);
+  if (file.rfind("package://", 0) != 0) {
+    fs::path p(file);
+    if (p.is_relative()) p = fs::path(base_dir) / p;
+    return p.lexically_normal().string();
+  }
+  const std::string rest = file.substr(10);
+  const auto slash = rest.find('/');
+  const std::string pkg = rest.substr(0, slash);
+  const std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
+  std::vector<fs::path> candidates;
+  for (fs::path d = fs::path(base_dir).lexically_normal(); !d.empty(); d = d.parent_path()) {
+    if (d.filename() == pkg) candidates.push_back(d);
+    if (d == d.parent_path()) break;
+  }
+  if (const char* rpp = std::getenv("ROS_PACKAGE_PATH")) {
+    std::stringstream ss(rpp);
+    for (std::string dir; std::getline(ss, dir, ':');) {
+      if (dir.empty()) continue;
+      if (fs::path(dir).filename() == pkg) candidates.push_back(dir);
+      candidates.push_back(fs::path(dir) / pkg);
+    }
+  }
+  std::error_code ec;
+  for (const fs::path& c : candidates) {
+    if (fs::is_directory(c, ec)) return (c / inside).lexically_normal().string();
+  }
+  error = "package '" + pkg + "' not found (looked for a folder of that name above the URDF and in ROS_PACKAGE_PATH)";
+  return "";
+}
+
 }  // namespace
 
 const char* toString(JointType type) {
@@ -232,11 +270,7 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
       const auto& mesh = static_cast<const urdf::Mesh&>(*v->geometry);
       VisualMesh vm;
       vm.uri = mesh.filename;
-      std::string file = mesh.filename;
-      if (file.rfind("file://", 0) == 0) file = file.substr(7);
-      std::filesystem::path p(file);
-      if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-      vm.mesh_path = p.lexically_normal().string();
+      vm.mesh_path = resolveMeshUri(mesh.filename, base_dir, vm.resolve_error);
       vm.scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
       if (!vm.scale.allFinite()) fail(source, "link '" + name + "': mesh scale is not finite");
       vm.X_L_visual = toPose(v->origin, source, "link '" + name + "' <visual>");

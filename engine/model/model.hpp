@@ -20,8 +20,9 @@ struct Inertial {
 
 /// One <visual> element that draws a mesh file.
 struct VisualMesh {
-  std::string mesh_path;       ///< absolute path (resolved against the URDF's folder)
+  std::string mesh_path;       ///< absolute path; empty when the URI could not be resolved
   std::string uri;             ///< as written in the URDF
+  std::string resolve_error;   ///< why mesh_path is empty (unknown package:// name)
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
   Pose X_L_visual;             ///< visual origin in the link frame L
   Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);

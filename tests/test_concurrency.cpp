@@ -1,0 +1,92 @@
+// One Model and one StanceChain shared by many threads, each with its own ChainData: the
+// results equal the single-threaded ones bit for bit. Also loads URDFs from several threads
+// at once (urdfdom's log capture is process-wide). Run under TSan by the tsan preset.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+#include <vector>
+
+#include "dynamics/dynamics.hpp"
+#include "model/model.hpp"
+#include "test_support.hpp"
+
+namespace gs::test {
+namespace {
+
+TEST(Concurrency, SharedChainSeparateDataGivesIdenticalResults) {
+  const Model model = Model::loadUrdfFile(spejblUrdf());
+  const StanceChain chain = StanceChain::build(model);
+  constexpr int kThreads = 4, kStates = 300;
+  std::mt19937_64 rng(21);
+  std::vector<RandomState> states;
+  for (int i = 0; i < kStates; ++i) states.push_back(randomState(chain, rng));
+
+  struct Out {
+    Vector12d torque;
+    Eigen::Vector3d force, moment;
+    Matrix18d D;
+  };
+  auto compute = [&](ChainData& d, const RandomState& s) {
+    Out o;
+    inverseDynamics(chain, d, s.q, s.qd, s.qdd);
+    o.torque = d.torque_Nm;
+    o.force = d.ground.force_S_N;
+    o.moment = d.ground.moment_S_Nm;
+    inertiaMatrix(chain, d, s.q, o.D);
+    return o;
+  };
+  std::vector<Out> reference;
+  {
+    ChainData d;
+    for (const auto& s : states) reference.push_back(compute(d, s));
+  }
+  std::vector<std::vector<Out>> results(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      ChainData d;  // each thread owns its workspace
+      for (int i = 0; i < kStates; ++i) results[t].push_back(compute(d, states[(i + 37 * t) % kStates]));
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) {
+    for (int i = 0; i < kStates; ++i) {
+      const Out& a = results[t][i];
+      const Out& b = reference[(i + 37 * t) % kStates];
+      EXPECT_EQ(a.torque, b.torque);
+      EXPECT_EQ(a.force, b.force);
+      EXPECT_EQ(a.moment, b.moment);
+      EXPECT_EQ(a.D, b.D);
+    }
+  }
+}
+
+TEST(Concurrency, ModelsLoadFromSeveralThreadsAtOnce) {
+  constexpr int kThreads = 4;
+  std::vector<std::string> errors(kThreads);
+  std::vector<double> masses(kThreads, 0.0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 10; ++i) {
+        masses[t] = StanceChain::build(Model::loadUrdfFile(spejblUrdf())).totalMass_kg();
+        try {  // a refused model in between must not disturb the others' messages
+          (void)Model::loadUrdfString("<robot name='x'><link name='a'/><joint name='j' type='revolute'>"
+                                      "<parent link='a'/><child link='b'/></joint><link name='b'/></robot>",
+                                      "thread.urdf", ".");
+        } catch (const std::invalid_argument& e) {
+          errors[t] = e.what();
+        }
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) {
+    EXPECT_NEAR(masses[t], 2.11, 1e-12);
+    EXPECT_NE(errors[t].find("thread.urdf: urdfdom refused the robot"), std::string::npos) << errors[t];
+  }
+}
+
+}  // namespace
+}  // namespace gs::test
