@@ -34,7 +34,10 @@ std::string defaultUrdf() {
 const char* kUsage =
     "usage: gaitstudio-cli inspect [--urdf PATH] [--stance r_sole|l_sole] [--json]";
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+/// Adding 0.0 turns -0.0 (from reversed axes) into 0, which reads better.
+double clean(double x) { return x + 0.0; }
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {clean(v.x()), clean(v.y()), clean(v.z())}; }
 
 nlohmann::json toJson(const gs::ModelSummary& s) {
   nlohmann::json j;
@@ -93,8 +96,8 @@ void printText(const gs::ModelSummary& s) {
   for (size_t i = 0; i < s.chain.size(); ++i) {
     const auto& c = s.chain[i];
     std::cout << "  " << std::setw(2) << i + 1 << "  " << std::left << std::setw(18) << c.name
-              << std::right << "  (" << std::setw(7) << c.axis_S.x() << "," << std::setw(7)
-              << c.axis_S.y() << "," << std::setw(7) << c.axis_S.z() << ")  ";
+              << std::right << "  (" << std::setw(7) << clean(c.axis_S.x()) << "," << std::setw(7)
+              << clean(c.axis_S.y()) << "," << std::setw(7) << clean(c.axis_S.z()) << ")  ";
     if (c.limits.upper_rad < 1e299) {
       std::cout << "[" << std::setw(7) << c.limits.lower_rad << "," << std::setw(7)
                 << c.limits.upper_rad << "]";
@@ -110,8 +113,8 @@ void printText(const gs::ModelSummary& s) {
   std::cout << "  swing leg length    " << s.swing_leg_length_m << "\n";
   std::cout << "  hip height          " << s.hip_height_m << "   (above the stance sole)\n";
   std::cout << "  hip width           " << s.hip_width_m << "   (between the hip centres)\n";
-  std::cout << "  swing sole in S     (" << s.p_S_swingsole_m.x() << ", " << s.p_S_swingsole_m.y()
-            << ", " << s.p_S_swingsole_m.z() << ")\n";
+  std::cout << "  swing sole in S     (" << clean(s.p_S_swingsole_m.x()) << ", "
+            << clean(s.p_S_swingsole_m.y()) << ", " << clean(s.p_S_swingsole_m.z()) << ")\n";
   if (s.sole_length_m) {
     std::cout << "  sole                " << *s.sole_length_m << " x " << *s.sole_width_m
               << "   (length x width, from the stance foot's meshes)\n";
