@@ -14,6 +14,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   dynamics/rnea.cpp
   dynamics/inertia_matrix.cpp
   dynamics/coriolis.cpp
+  gait/spline.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with
