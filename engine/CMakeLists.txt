@@ -14,6 +14,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   dynamics/rnea.cpp
   dynamics/inertia_matrix.cpp
   dynamics/coriolis.cpp
+  dynamics/impact.cpp
   gait/spline.cpp
 )
 
