@@ -16,6 +16,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   dynamics/coriolis.cpp
   dynamics/impact.cpp
   gait/spline.cpp
+  gait/leg_exchange.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with
