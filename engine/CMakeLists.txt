@@ -17,6 +17,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   dynamics/impact.cpp
   gait/spline.cpp
   gait/leg_exchange.cpp
+  gait/double_support.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with
