@@ -18,6 +18,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   gait/spline.cpp
   gait/leg_exchange.cpp
   gait/double_support.cpp
+  gait/gait_trajectory.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with
