@@ -31,7 +31,21 @@ function(gaitstudio_add_engine target)
   gaitstudio_warnings(${target})
   if(ARGN STREQUAL "NATIVE")
     target_compile_options(${target} PUBLIC -march=native)
+    gaitstudio_native_warning_workaround(${target})
+  endif()
+endfunction()
+
+# GCC 12.0-12.2 with AVX-512 enabled warns "'__Y' may be used uninitialized" inside its own
+# avx512fintrin.h when Eigen's AVX-512 kernels are inlined (a false positive: the
+# _mm*_undefined_* intrinsics; https://gcc.gnu.org/bugzilla/show_bug.cgi?id=105593, fixed in
+# 12.3). Only the -march=native builds enable AVX-512; every other target keeps -Werror whole.
+function(gaitstudio_native_warning_workaround target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
   endif()
 endfunction()
 
 gaitstudio_add_engine(gaitstudio_engine)
+if(GAITSTUDIO_BUILD_BENCH AND GAITSTUDIO_BENCH_NATIVE)
+  gaitstudio_add_engine(gaitstudio_engine_native NATIVE)  # for bench/ only
+endif()

@@ -1,0 +1,31 @@
+# Side-by-side Google Benchmark of the engine's dynamics against KDL on the same chain.
+# The KDL library is the distribution's build in both programs; only our code (the engine
+# and the benchmark's own inline code) changes between bench_dynamics and
+# bench_dynamics_native.
+find_package(benchmark REQUIRED)
+if(NOT TARGET gaitstudio_kdl_oracle)
+  message(WARNING "bench/ needs the KDL oracle from tests/ (GAITSTUDIO_BUILD_TESTS=ON); no benchmarks built")
+  return()
+endif()
+
+set(GAITSTUDIO_BENCH_DEFS GAITSTUDIO_SPEJBL_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf")
+
+# gaitstudio_bench(<name> <engine target> <flags>): bench_dynamics.cpp against one engine
+# build; <flags> is only reported in the benchmark header.
+function(gaitstudio_bench name engine flags)
+  add_executable(${name} bench_dynamics.cpp)
+  target_link_libraries(${name} PRIVATE ${engine} gaitstudio_kdl_oracle benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE ${GAITSTUDIO_BENCH_DEFS} GAITSTUDIO_BENCH_FLAGS="${flags}")
+  gaitstudio_warnings(${name})
+endfunction()
+
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}" _bench_flags)
+gaitstudio_bench(bench_dynamics gaitstudio_engine "${_bench_flags}")
+
+if(GAITSTUDIO_BENCH_NATIVE)
+  # gaitstudio_engine_native is the same engine built with -march=native (engine/CMakeLists.txt).
+  gaitstudio_bench(bench_dynamics_native gaitstudio_engine_native "${_bench_flags} -march=native")
+  gaitstudio_native_warning_workaround(bench_dynamics_native)
+endif()
