@@ -19,6 +19,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   gait/leg_exchange.cpp
   gait/double_support.cpp
   gait/gait_trajectory.cpp
+  optim/gait_problem.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with

@@ -1,0 +1,92 @@
+#pragma once
+// The optimal-gait problem's plain evaluation (paper sections 3.2 and 4.3): the cost
+// J = (1/d) ∫ ΓᵀΓ dt and every constraint (25)–(37) of a half step, each with a name, a value,
+// its bound and the margin. Gradients and the solver build on this (issue #3).
+
+#include <string>
+#include <vector>
+
+#include "gait/gait_trajectory.hpp"
+
+namespace gs {
+
+struct ContactSettings {
+  double friction_coefficient = 0.7;  ///< μ of the friction cones (32), (33)
+  double sole_length_m = 0.18;        ///< L_p: the CoP rectangle −L_p ≤ x ≤ 0 in S (37)
+  double sole_width_m = 0.11;         ///< l_p: |y| ≤ l_p/2 in S (36)
+};
+
+struct GeometricLimits {
+  double max_hip_ankle_distance_m = 0.235;  ///< l_hip of (28), each leg, in double support
+  /// Gap between the soles' inner edges: every swing-sole corner keeps y ≥ l_p/2 + gap in S,
+  /// the paper's (31) with a = l_p/2 + gap, applied all along the swing (no self-collision).
+  double min_lateral_gap_m = 0.01;
+  double swing_clearance_m = 0.01;          ///< peak of the corners' clearance profile (see below)
+  double min_normal_force_N = 0.0;          ///< no take-off (34): F_z ≥ this
+};
+
+/// Per-joint limits in chain order (defaults from the URDF).
+struct JointLimitSet {
+  Vector12d lower_rad, upper_rad, velocity_radps, effort_Nm;
+  static JointLimitSet fromChain(const StanceChain& chain);
+};
+
+enum class Sense { AtMost, AtLeast, Equal };
+
+/// One scalar constraint: value ≤ bound, value ≥ bound, or value = bound.
+struct Constraint {
+  std::string family;  ///< "torque", "joint_velocity", "joint_range", "hip_ankle_distance", …
+  std::string name;    ///< e.g. "torque r_knee t=0.116s"
+  double value = 0.0;
+  double bound = 0.0;
+  Sense sense = Sense::AtMost;
+  /// Distance to the bound on the feasible side (negative: violated).
+  double margin() const {
+    switch (sense) {
+      case Sense::AtMost: return bound - value;
+      case Sense::AtLeast: return value - bound;
+      default: return -std::abs(value - bound);
+    }
+  }
+};
+
+struct GaitEvaluation {
+  HalfStep step;
+  double cost_J = 0.0;                     ///< (1/d) ∫ ΓᵀΓ dt, N² m² s / m
+  double torque_integral_N2m2s = 0.0;      ///< ∫ ΓᵀΓ dt (trapezoid rule over the samples)
+  std::vector<Vector12d> torque_Nm;        ///< per sample
+  std::vector<GroundWrench> ground;        ///< per sample, on the stance foot, in S
+  std::vector<Eigen::Vector2d> cop_S_m;    ///< per sample (NaN where F_z ≤ 0)
+  std::vector<Constraint> constraints;
+  double maxViolation() const;
+};
+
+struct GaitProblemSettings {
+  GaitTiming timing;
+  ContactSettings contact;
+  GeometricLimits geometry;
+  /// If > 0, the imposed speed d / T_s = v (m/s), an equality constraint (the Fig. 8 study).
+  double imposed_speed_mps = 0.0;
+};
+
+class GaitProblem {
+ public:
+  /// Throws std::invalid_argument naming the setting at fault (μ ≤ 0, sole size ≤ 0, NaN, …).
+  GaitProblem(const Model& model, const StanceChain& chain, const GaitProblemSettings& settings,
+              const JointLimitSet& limits);
+
+  const GaitParametrization& parametrization() const { return param_; }
+  const GaitProblemSettings& settings() const { return settings_; }
+
+  /// Evaluates cost and constraints at P. The swing-sole corners' clearance profile is
+  /// z ≥ c · 4 s (1 − s), s = t / T_s (zero at touchdown and lift-off, c at mid-step).
+  GaitEvaluation evaluate(const Eigen::VectorXd& P, ChainData& data, const Vector12d* warm_ik = nullptr) const;
+
+ private:
+  const StanceChain& chain_;
+  GaitProblemSettings settings_;
+  JointLimitSet limits_;
+  GaitParametrization param_;
+};
+
+}  // namespace gs

@@ -1,0 +1,140 @@
+// The gait problem's plain evaluation: the cost is the trapezoid rule of ΓᵀΓ over the samples
+// divided by the half-step length, every constraint family is present with the documented
+// count and sense, values agree with the dynamics computed directly, and bad settings are
+// refused by name.
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "model/model.hpp"
+#include "optim/gait_problem.hpp"
+#include "test_support.hpp"
+
+namespace gs::test {
+namespace {
+
+class GaitProblemTest : public ::testing::Test {
+ protected:
+  Eigen::VectorXd plausibleParameters(const GaitParametrization& g) {
+    DoubleSupportPose p;
+    p.swing_sole_x_m = -0.10;
+    p.swing_sole_y_m = 0.13;
+    p.pelvis_x_m = -0.14;
+    p.pelvis_y_m = 0.065;
+    p.pelvis_z_m = 0.25;
+    const Vector12d q0 = solveDoubleSupport(chain_, d_, p).q;
+    const Vector12d qT = g.legExchange().apply(q0);
+    const int n = g.timing().segments;
+    Eigen::VectorXd P(g.parameterCount());
+    for (int m = 0; m < n - 1; ++m) P.segment<12>(12 * m) = q0 + (m + 1.0) / n * (qT - q0);
+    P.segment<12>(12 * (n - 1)) = (qT - q0) / g.timing().step_duration_s;
+    P.tail<7>() << p.swing_sole_x_m, p.swing_sole_y_m, 0, p.pelvis_x_m, p.pelvis_y_m, p.pelvis_z_m, 0;
+    return P;
+  }
+  Model model_ = Model::loadUrdfFile(spejblUrdf());
+  StanceChain chain_ = StanceChain::build(model_);
+  ChainData d_;
+};
+
+TEST_F(GaitProblemTest, CostIsTheTrapezoidRuleOverTheHalfStepLength) {
+  GaitProblemSettings s;
+  s.timing.samples = 21;
+  const GaitProblem problem(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const GaitEvaluation ev = problem.evaluate(plausibleParameters(problem.parametrization()), d_);
+  double integral = 0;
+  for (int k = 0; k + 1 < 21; ++k) {
+    inverseDynamics(chain_, d_, ev.step.q_rad[k], ev.step.qd_radps[k], ev.step.qdd_radps2[k]);
+    const double a = d_.torque_Nm.squaredNorm();
+    inverseDynamics(chain_, d_, ev.step.q_rad[k + 1], ev.step.qd_radps[k + 1], ev.step.qdd_radps2[k + 1]);
+    integral += 0.5 * (a + d_.torque_Nm.squaredNorm()) * 0.58 / 20;
+  }
+  EXPECT_NEAR(ev.torque_integral_N2m2s, integral, 1e-12 * integral);
+  EXPECT_NEAR(ev.cost_J, integral / 0.10, 1e-12 * ev.cost_J);
+  EXPECT_GT(ev.cost_J, 0.0);
+}
+
+TEST_F(GaitProblemTest, EveryFamilyIsThereWithValuesFromTheDynamics) {
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 0.3;
+  const GaitProblem problem(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const GaitEvaluation ev = problem.evaluate(plausibleParameters(problem.parametrization()), d_);
+  const int N = 50;
+  std::map<std::string, int> count;
+  for (const Constraint& c : ev.constraints) {
+    ++count[c.family];
+    EXPECT_TRUE(std::isfinite(c.value)) << c.name;
+  }
+  EXPECT_EQ(count["torque"], 12 * N);
+  EXPECT_EQ(count["joint_velocity"], 12 * N);
+  EXPECT_EQ(count["joint_range"], 24 * N);
+  EXPECT_EQ(count["normal_force"], N);
+  EXPECT_EQ(count["friction_cone"], N);
+  EXPECT_EQ(count["cop"], 3 * N);
+  EXPECT_EQ(count["lateral_separation"], 4 * N);
+  EXPECT_EQ(count["swing_clearance"], 4 * (N - 2));
+  EXPECT_EQ(count["hip_ankle_distance"], 2);
+  EXPECT_EQ(count["impulse_normal"], 1);
+  EXPECT_EQ(count["impulse_friction"], 1);
+  EXPECT_EQ(count["rear_foot_takeoff"], 4);
+  EXPECT_EQ(count["imposed_speed"], 1);
+  EXPECT_EQ(count["half_step_length"], 1);
+  // Spot values against the dynamics computed here.
+  const int k = 17;
+  inverseDynamics(chain_, d_, ev.step.q_rad[k], ev.step.qd_radps[k], ev.step.qdd_radps2[k]);
+  const auto cop = centerOfPressure_S(d_.ground);
+  char name[64];
+  std::snprintf(name, sizeof name, "torque r_knee t=%.3fs", 0.58 * k / 49);
+  int found = 0;
+  for (const Constraint& c : ev.constraints) {
+    if (c.name != name) continue;
+    ++found;
+    EXPECT_EQ(c.value, std::abs(d_.torque_Nm[2]));
+    EXPECT_EQ(c.bound, 2.5);
+    EXPECT_EQ(c.margin(), 2.5 - std::abs(d_.torque_Nm[2]));
+  }
+  EXPECT_EQ(found, 1) << name;
+  ASSERT_TRUE(cop.has_value());
+  EXPECT_NEAR(ev.cop_S_m[k].x(), cop->x(), 1e-15);
+  EXPECT_NEAR(ev.cop_S_m[k].y(), cop->y(), 1e-15);
+  EXPECT_GE(ev.maxViolation(), 0.0);
+  // The speed equality's margin is minus its distance from the bound.
+  for (const Constraint& c : ev.constraints) {
+    if (c.family == "imposed_speed") {
+      EXPECT_NEAR(c.margin(), -std::abs(0.10 / 0.58 - 0.3), 1e-12);
+    }
+  }
+}
+
+TEST_F(GaitProblemTest, BadSettingsAreRefusedByName) {
+  const JointLimitSet limits = JointLimitSet::fromChain(chain_);
+  auto message = [&](GaitProblemSettings s, JointLimitSet l) {
+    try {
+      GaitProblem(model_, chain_, s, l);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  GaitProblemSettings s;
+  s.contact.friction_coefficient = -0.1;
+  EXPECT_NE(message(s, limits).find("contact.friction_coefficient"), std::string::npos);
+  s = {};
+  s.contact.sole_width_m = 0;
+  EXPECT_NE(message(s, limits).find("contact.sole_width_m"), std::string::npos);
+  s = {};
+  s.contact.sole_length_m = std::nan("");
+  EXPECT_NE(message(s, limits).find("contact.sole_length_m"), std::string::npos);
+  s = {};
+  s.timing.step_duration_s = 0;
+  EXPECT_NE(message(s, limits).find("T_s"), std::string::npos);
+  JointLimitSet l = limits;
+  l.lower_rad[2] = 3.0;
+  EXPECT_NE(message({}, l).find("joint 'r_knee'"), std::string::npos);
+  l = limits;
+  l.effort_Nm[7] = 0;
+  EXPECT_NE(message({}, l).find("joint 'l_hip_roll' effort limit"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gs::test
