@@ -16,16 +16,24 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix18d = Eigen::Matrix<double, kFloatingDofs, kFloatingDofs>;
 using Matrix6x12d = Eigen::Matrix<double, 6, kChainJoints>;
 
+template <class S>
+using Vector3T = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Matrix3T = Eigen::Matrix<S, 3, 3>;
+
 /// A rigid transform X_AB: pose of frame B in frame A (p_AB = origin of B from A, in A).
-struct Pose {
-  Eigen::Matrix3d R_AB = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p_AB = Eigen::Vector3d::Zero();
+/// S is double, or a forward-mode dual number for derivatives.
+template <class S>
+struct PoseT {
+  Matrix3T<S> R_AB = Matrix3T<S>::Identity();
+  Vector3T<S> p_AB = Vector3T<S>::Zero();
 
   /// X_AC = X_AB * X_BC
-  Pose operator*(const Pose& X_BC) const { return {R_AB * X_BC.R_AB, p_AB + R_AB * X_BC.p_AB}; }
-  Pose inverse() const { return {R_AB.transpose(), -(R_AB.transpose() * p_AB)}; }
+  PoseT operator*(const PoseT& X_BC) const { return {R_AB * X_BC.R_AB, p_AB + R_AB * X_BC.p_AB}; }
+  PoseT inverse() const { return {R_AB.transpose(), -(R_AB.transpose() * p_AB)}; }
   /// p_A = X_AB * p_B
-  Eigen::Vector3d operator*(const Eigen::Vector3d& p_B) const { return p_AB + R_AB * p_B; }
+  Vector3T<S> operator*(const Vector3T<S>& p_B) const { return p_AB + R_AB * p_B; }
 };
+using Pose = PoseT<double>;
 
 }  // namespace gs

@@ -3,6 +3,7 @@
 // one StanceChain is shared, every thread owns its ChainData, no algorithm allocates.
 
 #include <array>
+#include <limits>
 
 #include "core/types.hpp"
 
@@ -10,36 +11,44 @@ namespace gs {
 
 /// Ground wrench on the stance foot: exerted by the ground on the foot, force and moment
 /// about the stance sole origin S, both expressed in S (REP 103: x forward, y left, z up).
-struct GroundWrench {
-  Eigen::Vector3d force_S_N = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  Eigen::Vector3d moment_S_Nm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+template <class S>
+struct GroundWrenchT {
+  Vector3T<S> force_S_N = Vector3T<S>::Constant(S(std::numeric_limits<double>::quiet_NaN()));
+  Vector3T<S> moment_S_Nm = Vector3T<S>::Constant(S(std::numeric_limits<double>::quiet_NaN()));
 };
+using GroundWrench = GroundWrenchT<double>;
 
-struct ChainData {
+/// S is double for the engine's functions, or a forward-mode dual number (derivatives).
+template <class S>
+struct ChainDataT {
+  using Vec3 = Vector3T<S>;
+  using Mat3 = Matrix3T<S>;
   // --- jointRotations(q): R_{k-1,k}(q_k) for k = 1…12 (index 0 unused), and sin/cos once.
-  std::array<Eigen::Matrix3d, 13> R_prev;
-  std::array<double, 13> cos_q{};
-  std::array<double, 13> sin_q{};  ///< sin of the signed angle (negative axes flip it)
+  std::array<Mat3, 13> R_prev;
+  std::array<S, 13> cos_q{};
+  std::array<S, 13> sin_q{};  ///< sin of the signed angle (negative axes flip it)
 
   // --- Newton–Euler workspace, body k quantities in body k's frame (Khalil–Dombre).
-  std::array<Eigen::Vector3d, 13> w;    ///< angular velocity (rad/s)
-  std::array<Eigen::Vector3d, 13> wd;   ///< angular acceleration (rad/s^2)
-  std::array<Eigen::Vector3d, 13> vd;   ///< linear acceleration of the frame origin, minus g (m/s^2)
-  std::array<Eigen::Vector3d, 13> f;    ///< force of body k-1 on body k (N)
-  std::array<Eigen::Vector3d, 13> n;    ///< moment of body k-1 on body k about k's origin (N m)
+  std::array<Vec3, 13> w;    ///< angular velocity (rad/s)
+  std::array<Vec3, 13> wd;   ///< angular acceleration (rad/s^2)
+  std::array<Vec3, 13> vd;   ///< linear acceleration of the frame origin, minus g (m/s^2)
+  std::array<Vec3, 13> f;    ///< force of body k-1 on body k (N)
+  std::array<Vec3, 13> n;    ///< moment of body k-1 on body k about k's origin (N m)
 
   // --- inverseDynamics outputs.
-  Vector12d torque_Nm = Vector12d::Constant(std::numeric_limits<double>::quiet_NaN());
-  GroundWrench ground;
+  Eigen::Matrix<S, kChainJoints, 1> torque_Nm =
+      Eigen::Matrix<S, kChainJoints, 1>::Constant(S(std::numeric_limits<double>::quiet_NaN()));
+  GroundWrenchT<S> ground;
 
   // --- forwardKinematics(q) outputs: X_S_body[k] for bodies 0…12, [13] = swing sole.
-  std::array<Pose, 14> X_S_body;
+  std::array<PoseT<S>, 14> X_S_body;
 
   // --- scratch for the inertia matrix (composite bodies, in S).
-  std::array<double, 13> comp_mass_kg{};
-  std::array<Eigen::Vector3d, 13> comp_h_S_kgm;     ///< composite first moment about S origin
-  std::array<Eigen::Matrix3d, 13> comp_I_S_kgm2;    ///< composite inertia about S origin
-  std::array<Vector6d, 13> motion_S;                ///< joint motion vector [p×a; a] in S
+  std::array<S, 13> comp_mass_kg{};
+  std::array<Vec3, 13> comp_h_S_kgm;                      ///< composite first moment about S origin
+  std::array<Mat3, 13> comp_I_S_kgm2;                     ///< composite inertia about S origin
+  std::array<Eigen::Matrix<S, 6, 1>, 13> motion_S;        ///< joint motion vector [p×a; a] in S
 };
+using ChainData = ChainDataT<double>;
 
 }  // namespace gs

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "dynamics/dynamics.hpp"
-#include "dynamics/joint_rotation.hpp"
+#include "dynamics/kernels.hpp"
 
 namespace gs {
 
@@ -21,40 +21,12 @@ void requireFinite(const StanceChain& chain, const Vector12d& v, const char* wha
 
 void jointRotations(const StanceChain& chain, ChainData& d, const Vector12d& q) {
   detail::requireFinite(chain, q, "q");
-  for (int k = 1; k <= kChainJoints; ++k) {
-    const ChainJoint& j = chain.joints()[k - 1];
-    const double c = std::cos(q[k - 1]);
-    double s = std::sin(q[k - 1]);
-    if (j.axis_kind == AxisKind::NegX || j.axis_kind == AxisKind::NegY ||
-        j.axis_kind == AxisKind::NegZ) {
-      s = -s;  // Rot(-e, q) = Rot(e, -q)
-    }
-    d.cos_q[k] = c;
-    d.sin_q[k] = s;
-    Eigen::Matrix3d Rj;
-    switch (j.axis_kind) {
-      case AxisKind::PosX:
-      case AxisKind::NegX: Rj << 1, 0, 0, 0, c, -s, 0, s, c; break;
-      case AxisKind::PosY:
-      case AxisKind::NegY: Rj << c, 0, s, 0, 1, 0, -s, 0, c; break;
-      case AxisKind::PosZ:
-      case AxisKind::NegZ: Rj << c, -s, 0, s, c, 0, 0, 0, 1; break;
-      case AxisKind::General:
-        Rj = Eigen::AngleAxisd(q[k - 1], j.axis).toRotationMatrix();
-        break;
-    }
-    d.R_prev[k] = j.fixed_rotation_is_identity ? Rj : Eigen::Matrix3d(j.X_prev_zero.R_AB * Rj);
-  }
+  detail::jointRotationsT(chain, d, q);
 }
 
 void forwardKinematics(const StanceChain& chain, ChainData& d, const Vector12d& q) {
   jointRotations(chain, d, q);
-  d.X_S_body[0] = Pose{};
-  for (int k = 1; k <= kChainJoints; ++k) {
-    const Pose X_prev_k{d.R_prev[k], chain.joints()[k - 1].X_prev_zero.p_AB};
-    d.X_S_body[k] = d.X_S_body[k - 1] * X_prev_k;
-  }
-  d.X_S_body[13] = d.X_S_body[12] * chain.X_swingfoot_swingsole();
+  detail::forwardKinematicsPassT(chain, d);
 }
 
 Pose framePose_S(const StanceChain& chain, const ChainData& d, int frame) {
@@ -67,13 +39,7 @@ Pose framePose_S(const StanceChain& chain, const ChainData& d, int frame) {
 }
 
 Matrix6x12d swingSoleJacobian_S(const StanceChain& chain, const ChainData& d) {
-  Matrix6x12d J;
-  const Eigen::Vector3d& p_sole = d.X_S_body[13].p_AB;
-  for (int k = 1; k <= kChainJoints; ++k) {
-    const Eigen::Vector3d a_S = d.X_S_body[k].R_AB * chain.joints()[k - 1].axis;
-    J.col(k - 1) << a_S.cross(p_sole - d.X_S_body[k].p_AB), a_S;
-  }
-  return J;
+  return detail::swingSoleJacobianT(chain, d);
 }
 
 Eigen::Vector3d centerOfMass_S(const StanceChain& chain, const ChainData& d) {
