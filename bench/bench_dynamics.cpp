@@ -95,11 +95,13 @@ void checkAgreement() {
     inverseDynamics(f.chain, d, f.ours[s].q, f.ours[s].qd, f.ours[s].qdd);
     Vector18d id;
     id << d.ground.force_S_N, d.ground.moment_S_Nm, d.torque_Nm;
-    const double id_diff = (id - tau.data).cwiseAbs().maxCoeff();
+    const double id_diff = id.allFinite() ? (id - tau.data).cwiseAbs().maxCoeff() : NAN;
     if (!(id_diff < 1e-9)) disagree("inverseDynamics", id_diff);
-    const double crba_diff = (inertiaMatrix(f.chain, d, f.ours[s].q, D_crba) - H.data).cwiseAbs().maxCoeff();
+    inertiaMatrix(f.chain, d, f.ours[s].q, D_crba);
+    const double crba_diff = D_crba.allFinite() ? (D_crba - H.data).cwiseAbs().maxCoeff() : NAN;
     if (!(crba_diff < 1e-12)) disagree("inertiaMatrix", crba_diff);
-    const double wo_diff = (inertiaMatrixWalkerOrin(f.chain, d, f.ours[s].q, D_wo) - H.data).cwiseAbs().maxCoeff();
+    inertiaMatrixWalkerOrin(f.chain, d, f.ours[s].q, D_wo);
+    const double wo_diff = D_wo.allFinite() ? (D_wo - H.data).cwiseAbs().maxCoeff() : NAN;
     if (!(wo_diff < 1e-12)) disagree("inertiaMatrixWalkerOrin", wo_diff);
   }
 }

@@ -14,6 +14,7 @@ target_include_directories(gaitstudio_kdl_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(gaitstudio_kdl_oracle PUBLIC ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${TINYXML_LIBRARY} tinyxml2::tinyxml2 PkgConfig::URDFDOM_T Eigen3::Eigen)
 target_include_directories(gaitstudio_kdl_oracle SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS})
 set_property(TARGET gaitstudio_kdl_oracle PROPERTY POSITION_INDEPENDENT_CODE ON)
+gaitstudio_warnings(gaitstudio_kdl_oracle)
 
 set(GAITSTUDIO_TEST_DEFS
   GAITSTUDIO_SPEJBL_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"

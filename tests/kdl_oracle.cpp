@@ -1,5 +1,6 @@
 #include "kdl_oracle.hpp"
 
+#include <set>
 #include <stdexcept>
 
 #include <kdl/frames.hpp>
@@ -28,29 +29,18 @@ KDL::RigidBodyInertia toKdl(const urdf::InertialSharedPtr& i) {
   return KDL::RigidBodyInertia(i->mass, origin.p, rotated.getRotationalInertia());
 }
 
-/// The link's own inertia plus every link hanging off it through fixed joints, in its frame.
-KDL::RigidBodyInertia mergedInertia(const urdf::LinkConstSharedPtr& link) {
+/// The link's own inertia plus every link hanging off it through fixed joints, in its frame,
+/// leaving out the links on the sole-to-sole path (they get segments of their own).
+KDL::RigidBodyInertia mergedInertia(const urdf::LinkConstSharedPtr& link, const std::set<std::string>& path) {
   KDL::RigidBodyInertia I = toKdl(link->inertial);
   for (const auto& child : link->child_links) {
-    if (child->parent_joint->type != urdf::Joint::FIXED) continue;
-    I = I + toKdl(child->parent_joint->parent_to_joint_origin_transform) * mergedInertia(child);
+    if (child->parent_joint->type != urdf::Joint::FIXED || path.count(child->name)) continue;
+    I = I + toKdl(child->parent_joint->parent_to_joint_origin_transform) * mergedInertia(child, path);
   }
   return I;
 }
 
 bool movable(const urdf::JointConstSharedPtr& j) { return j->type != urdf::Joint::FIXED; }
-
-/// Pose of `descendant` in `ancestor` through fixed joints only.
-KDL::Frame fixedPose(urdf::LinkConstSharedPtr ancestor, urdf::LinkConstSharedPtr descendant) {
-  KDL::Frame X = KDL::Frame::Identity();
-  while (descendant != ancestor) {
-    const auto j = descendant->parent_joint;
-    if (!j || movable(j)) throw std::runtime_error("oracle: no fixed path to " + descendant->name);
-    X = toKdl(j->parent_to_joint_origin_transform) * X;
-    descendant = descendant->getParent();
-  }
-  return X;
-}
 
 }  // namespace
 
@@ -61,53 +51,51 @@ KdlOracle buildKdlOracle(const std::string& urdf_path, const std::string& stance
   KdlOracle o;
   if (!kdl_parser::treeFromUrdfModel(*model, o.tree)) throw std::runtime_error("oracle: kdl_parser failed");
 
-  // Movable joints from each sole up to the root, nearest the sole first.
-  auto movableUp = [&](const std::string& sole) {
+  // Every joint from each sole up to where the legs meet, nearest the sole first; fixed
+  // joints on the way get fixed segments, so transforms and inertias compose across them.
+  auto jointsUp = [&](const std::string& sole) {
     std::vector<urdf::JointConstSharedPtr> out;
-    for (auto l = model->getLink(sole); l->parent_joint; l = l->getParent()) {
-      if (movable(l->parent_joint)) out.push_back(l->parent_joint);
-    }
+    for (auto l = model->getLink(sole); l->parent_joint; l = l->getParent()) out.push_back(l->parent_joint);
     return out;
   };
-  const auto up_stance = movableUp(stance_sole);
-  auto up_swing = movableUp(swing_sole);
-  if (up_stance.size() != 6 || up_swing.size() != 6) throw std::runtime_error("oracle: not a 6+6 biped");
+  auto up_stance = jointsUp(stance_sole);
+  auto up_swing = jointsUp(swing_sole);
+  // Drop the common part above the pelvis (the links both paths share).
+  while (!up_stance.empty() && !up_swing.empty() && up_stance.back() == up_swing.back()) {
+    up_stance.pop_back();
+    up_swing.pop_back();
+  }
+  std::set<std::string> path{stance_sole, swing_sole};
+  for (const auto& j : up_stance) path.insert(j->parent_link_name);
+  for (const auto& j : up_swing) path.insert(j->parent_link_name);
 
   using KDL::Joint;
   using KDL::Segment;
   const Joint::JointType virtuals[6] = {Joint::TransX, Joint::TransY, Joint::TransZ,
                                         Joint::RotX,   Joint::RotY,   Joint::RotZ};
   for (auto t : virtuals) o.chain.addSegment(Segment(Joint(t)));
-
-  // Stance foot: fixed to the sole; the tip is the foot link's frame.
-  const auto stance_foot = model->getLink(up_stance[0]->child_link_name);
-  o.chain.addSegment(Segment("stance_foot", Joint(Joint::Fixed),
-                             fixedPose(stance_foot, model->getLink(stance_sole)).Inverse(),
-                             mergedInertia(stance_foot)));
+  o.chain.addSegment(Segment("stance_sole", Joint(Joint::Fixed), KDL::Frame::Identity(),
+                             mergedInertia(model->getLink(stance_sole), path)));
   // Stance leg, reversed: T_CP(q) = Rot(a, -q) * T_PJ^-1 — a rotation about -a through the
   // child's origin, then the inverse joint origin; the tip is the parent link's frame.
   for (const auto& j : up_stance) {
     const auto parent = model->getLink(j->parent_link_name);
-    o.chain.addSegment(Segment(j->name, Joint(j->name, KDL::Vector::Zero(), -toKdl(j->axis), Joint::RotAxis),
-                               toKdl(j->parent_to_joint_origin_transform).Inverse(),
-                               mergedInertia(parent)));
-    o.joint_names.push_back(j->name);
+    const Joint kj = movable(j) ? Joint(j->name, KDL::Vector::Zero(), -toKdl(j->axis), Joint::RotAxis)
+                                : Joint(j->name, Joint::Fixed);
+    o.chain.addSegment(Segment(j->name, kj, toKdl(j->parent_to_joint_origin_transform).Inverse(),
+                               mergedInertia(parent, path)));
+    if (movable(j)) o.joint_names.push_back(j->name);
   }
-  // From the stance hip's parent (the pelvis) to the swing hip's parent: fixed joints only.
-  const auto pelvis_from = model->getLink(up_stance.back()->parent_link_name);
-  const auto pelvis_to = model->getLink(up_swing.back()->parent_link_name);
-  if (pelvis_from != pelvis_to) throw std::runtime_error("oracle: hips on different links");
   // Swing leg, forward, exactly as kdl_parser builds a segment.
   for (auto it = up_swing.rbegin(); it != up_swing.rend(); ++it) {
     const auto& j = *it;
     const KDL::Frame X_PJ = toKdl(j->parent_to_joint_origin_transform);
-    o.chain.addSegment(Segment(j->name, Joint(j->name, X_PJ.p, X_PJ.M * toKdl(j->axis), Joint::RotAxis),
-                               X_PJ, mergedInertia(model->getLink(j->child_link_name))));
-    o.joint_names.push_back(j->name);
+    const Joint kj = movable(j) ? Joint(j->name, X_PJ.p, X_PJ.M * toKdl(j->axis), Joint::RotAxis)
+                                : Joint(j->name, Joint::Fixed);
+    o.chain.addSegment(Segment(j->name, kj, X_PJ, mergedInertia(model->getLink(j->child_link_name), path)));
+    if (movable(j)) o.joint_names.push_back(j->name);
   }
-  const auto swing_foot = model->getLink(up_swing[0]->child_link_name);
-  o.chain.addSegment(Segment("swing_sole", Joint(Joint::Fixed),
-                             fixedPose(swing_foot, model->getLink(swing_sole))));
+  if (o.joint_names.size() != 12) throw std::runtime_error("oracle: not a 6+6 biped");
   return o;
 }
 

@@ -10,6 +10,7 @@
 #include <kdl/treefksolverpos_recursive.hpp>
 
 #include <map>
+#include <tuple>
 
 #include "dynamics/dynamics.hpp"
 #include "kdl_oracle.hpp"
@@ -30,18 +31,41 @@ Pose fromKdl(const KDL::Frame& f) {
   return X;
 }
 
+/// |a − b| folded into `worst` so that a NaN on either side makes `worst` NaN (std::max
+/// would drop it), and the final EXPECT_LT then fails.
+void fold(double& worst, double a, double b) {
+  const double e = std::abs(a - b);
+  if (!(e <= worst)) worst = e;
+}
+
+template <class A, class B>
+double worstDifference(const A& a, const B& b) {
+  double worst = 0;
+  for (int i = 0; i < a.rows(); ++i) {
+    for (int j = 0; j < a.cols(); ++j) fold(worst, a(i, j), b(i, j));
+  }
+  return worst;
+}
+
 KDL::JntArray chainQ(const Vector12d& q) {
   KDL::JntArray a(18);
   for (int i = 0; i < 12; ++i) a(6 + i) = q[i];
   return a;
 }
 
-class KdlOracleTest : public ::testing::TestWithParam<std::string> {
+/// (URDF, stance sole): SPEJBL, and a general biped with rotated joint origins, off-axis
+/// joint axes and a massive link fixed mid-leg (tests/data/make_general_biped.py).
+using Case = std::tuple<std::string, std::string>;
+
+std::string generalBiped() { return std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"; }
+
+class KdlOracleTest : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
-    model_ = std::make_unique<Model>(Model::loadUrdfFile(spejblUrdf()));
-    chain_ = std::make_unique<StanceChain>(StanceChain::build(*model_, GetParam()));
-    oracle_ = buildKdlOracle(spejblUrdf(), GetParam());
+    const auto& [urdf, sole] = GetParam();
+    model_ = std::make_unique<Model>(Model::loadUrdfFile(urdf));
+    chain_ = std::make_unique<StanceChain>(StanceChain::build(*model_, sole));
+    oracle_ = buildKdlOracle(urdf, sole);
     ASSERT_EQ(oracle_.chain.getNrOfJoints(), 18u);
     for (int i = 0; i < 12; ++i) ASSERT_EQ(oracle_.joint_names[i], chain_->joints()[i].name);
   }
@@ -59,7 +83,7 @@ TEST_P(KdlOracleTest, ChainForwardKinematicsMatchesPlainTreeWalk) {
     const KDL::Segment& seg = GetTreeElementSegment(el);
     if (seg.getJoint().getType() != KDL::Joint::Fixed) tree_index[seg.getJoint().getName()] = GetTreeElementQNr(el);
   }
-  const std::string stance = GetParam(), swing = chain_->swingSole();
+  const std::string stance = std::get<1>(GetParam()), swing = chain_->swingSole();
   std::mt19937_64 rng(1);
   for (int s = 0; s < 200; ++s) {
     const RandomState st = randomState(*chain_, rng);
@@ -77,12 +101,12 @@ TEST_P(KdlOracleTest, ChainForwardKinematicsMatchesPlainTreeWalk) {
     const Pose ours_torso = framePose_S(*chain_, data_, chain_->frameIndex("torso"));
     const Pose tree_torso = fromKdl(T_base_stance.Inverse() * T_base_torso);
     // The oracle's chain against the tree walk, then ours against both.
-    EXPECT_LT((kdl_chain_swing.p_AB - tree_swing.p_AB).norm(), 1e-12);
-    EXPECT_LT((kdl_chain_swing.R_AB - tree_swing.R_AB).norm(), 1e-12);
-    EXPECT_LT((ours_swing.p_AB - tree_swing.p_AB).norm(), 1e-12);
-    EXPECT_LT((ours_swing.R_AB - tree_swing.R_AB).norm(), 1e-12);
-    EXPECT_LT((ours_torso.p_AB - tree_torso.p_AB).norm(), 1e-12);
-    EXPECT_LT((ours_torso.R_AB - tree_torso.R_AB).norm(), 1e-12);
+    EXPECT_LT(worstDifference(kdl_chain_swing.p_AB, tree_swing.p_AB), 1e-12);
+    EXPECT_LT(worstDifference(kdl_chain_swing.R_AB, tree_swing.R_AB), 1e-12);
+    EXPECT_LT(worstDifference(ours_swing.p_AB, tree_swing.p_AB), 1e-12);
+    EXPECT_LT(worstDifference(ours_swing.R_AB, tree_swing.R_AB), 1e-12);
+    EXPECT_LT(worstDifference(ours_torso.p_AB, tree_torso.p_AB), 1e-12);
+    EXPECT_LT(worstDifference(ours_torso.R_AB, tree_torso.R_AB), 1e-12);
   }
 }
 
@@ -99,12 +123,12 @@ TEST_P(KdlOracleTest, InverseDynamicsAndGroundWrenchMatchKdlRne) {
     }
     KDL::Wrenches fext(oracle_.chain.getNrOfSegments(), KDL::Wrench::Zero());
     ASSERT_GE(rne.CartToJnt(chainQ(st.q), qd, qdd, fext, tau), 0);
-    data_.torque_Nm.setConstant(std::nan(""));
+    data_ = ChainData{};  // every output NaN: an unwritten one fails below
     inverseDynamics(*chain_, data_, st.q, st.qd, st.qdd);
-    for (int i = 0; i < 12; ++i) worst_torque = std::max(worst_torque, std::abs(data_.torque_Nm[i] - tau(6 + i)));
+    for (int i = 0; i < 12; ++i) fold(worst_torque, data_.torque_Nm[i], tau(6 + i));
     for (int i = 0; i < 3; ++i) {
-      worst_wrench = std::max(worst_wrench, std::abs(data_.ground.force_S_N[i] - tau(i)));
-      worst_wrench = std::max(worst_wrench, std::abs(data_.ground.moment_S_Nm[i] - tau(3 + i)));
+      fold(worst_wrench, data_.ground.force_S_N[i], tau(i));
+      fold(worst_wrench, data_.ground.moment_S_Nm[i], tau(3 + i));
     }
   }
   EXPECT_LT(worst_torque, 1e-9) << "worst joint torque difference (N m)";
@@ -126,9 +150,9 @@ TEST_P(KdlOracleTest, InertiaMatrixByBothMethodsMatchesKdlJntToMass) {
     D_wo.setConstant(std::nan(""));
     inertiaMatrix(*chain_, data_, st.q, D_crba);
     inertiaMatrixWalkerOrin(*chain_, data_, st.q, D_wo);
-    worst_crba = std::max(worst_crba, (D_crba - H.data).cwiseAbs().maxCoeff());
-    worst_wo = std::max(worst_wo, (D_wo - H.data).cwiseAbs().maxCoeff());
-    worst_between = std::max(worst_between, (D_crba - D_wo).cwiseAbs().maxCoeff());
+    fold(worst_crba, worstDifference(D_crba, H.data), 0.0);
+    fold(worst_wo, worstDifference(D_wo, H.data), 0.0);
+    fold(worst_between, worstDifference(D_crba, D_wo), 0.0);
   }
   EXPECT_LT(worst_crba, 1e-12);
   EXPECT_LT(worst_wo, 1e-12);
@@ -144,11 +168,31 @@ TEST_P(KdlOracleTest, SwingSoleJacobianMatchesKdl) {
     ASSERT_GE(jac.JntToJac(chainQ(st.q), J), 0);
     forwardKinematics(*chain_, data_, st.q);
     const Matrix6x12d ours = swingSoleJacobian_S(*chain_, data_);
-    EXPECT_LT((ours - J.data.rightCols<12>()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT(worstDifference(ours, J.data.rightCols<12>()), 1e-12);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothStanceSoles, KdlOracleTest, ::testing::Values("r_sole", "l_sole"));
+INSTANTIATE_TEST_SUITE_P(BothStanceSoles, KdlOracleTest,
+                         ::testing::Combine(::testing::Values(spejblUrdf(), generalBiped()),
+                                            ::testing::Values("r_sole", "l_sole")));
+
+TEST(GeneralBiped, TakesTheGeneralCodePaths) {
+  const Model m = Model::loadUrdfFile(generalBiped());
+  const StanceChain c = StanceChain::build(m);
+  int general = 0, rotated = 0;
+  for (const ChainJoint& j : c.joints()) {
+    general += j.axis_kind == AxisKind::General;
+    rotated += !j.fixed_rotation_is_identity;
+  }
+  EXPECT_EQ(general, 2);
+  EXPECT_GE(rotated, 3);
+  // The mid-leg fixed link is merged into the shin's body.
+  bool merged = false;
+  for (const ChainBody& b : c.bodies()) {
+    for (const auto& l : b.links) merged |= l == "r_shin_mid" && b.name == "r_shin";
+  }
+  EXPECT_TRUE(merged);
+}
 
 }  // namespace
 }  // namespace gs::test

@@ -162,9 +162,17 @@ TEST_P(Physics, InertiaMatrixIsSymmetricPositiveDefinite) {
   std::mt19937_64 rng(14);
   Matrix18d D;
   double min_eig = 1e300;
+  Matrix18d D_wo;
   for (int s = 0; s < 1000; ++s) {
     const RandomState st = randomState(*chain_, rng);
     inertiaMatrix(*chain_, data_, st.q, D);
+    // CRBA writes both triangles from one value; Walker–Orin builds D column by column, so
+    // its symmetry is a real check of the Newton–Euler recursion.
+    inertiaMatrixWalkerOrin(*chain_, data_, st.q, D_wo);
+    ASSERT_TRUE(D_wo.allFinite());
+    EXPECT_LT((D_wo - D_wo.transpose()).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_EQ(Eigen::LLT<Matrix18d>(D_wo).info(), Eigen::Success);
+    ASSERT_TRUE(D.allFinite());
     EXPECT_EQ((D - D.transpose()).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_EQ(Eigen::LLT<Matrix18d>(D).info(), Eigen::Success);
     min_eig = std::min(min_eig, Eigen::SelfAdjointEigenSolver<Matrix18d>(D).eigenvalues().minCoeff());
