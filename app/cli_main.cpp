@@ -143,8 +143,14 @@ int inspect(const std::vector<std::string>& args) {
   const gs::StanceChain chain = gs::StanceChain::build(model, stance);
   const auto meshes = gs::loadModelMeshes(model);
   const gs::ModelSummary s = gs::summarize(model, chain, meshes);
-  if (json) std::cout << toJson(s).dump(2) << "\n";
-  else printText(s);
+  if (json) {
+    // Names come from the file: replace invalid UTF-8 rather than fail on it.
+    std::cout << toJson(s).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  } else {
+    printText(s);
+  }
+  std::cout.flush();
+  if (!std::cout) throw std::runtime_error("cannot write the summary to standard output");
   return 0;
 }
 
@@ -161,9 +167,13 @@ std::string oneLine(std::string s) {
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    if (args.empty()) {
+      std::cerr << kUsage << "\n";
+      return kExitBadInput;
+    }
+    if (args[0] == "--help" || args[0] == "-h") {
       std::cout << kUsage << "\n";
-      return args.empty() ? kExitBadInput : 0;
+      return 0;
     }
     if (args[0] == "inspect") return inspect({args.begin() + 1, args.end()});
     throw UsageError("unknown command '" + args[0] + "'");

@@ -116,8 +116,15 @@ TEST_F(Cli, UsageErrorsExitTwo) {
                            "inspect --urdf /nonexistent.urdf"}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.status, 2) << args;
-    EXPECT_FALSE(r.err.empty() && std::string(args) != "") << args;
+    EXPECT_FALSE(r.err.empty()) << args;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
   }
+}
+
+TEST_F(Cli, AFailedWriteIsAnError) {
+  const std::string cmd = std::string("'") + GAITSTUDIO_CLI + "' inspect --json > /dev/full 2>/dev/null";
+  const int raw = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2);
 }
 
 }  // namespace

@@ -118,7 +118,7 @@ TEST(ModelLoading, MissingFileIsNamed) {
     (void)Model::loadUrdfFile("/nonexistent/robot.urdf");
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf: cannot open"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf: no such file"), std::string::npos) << e.what();
   }
 }
 
@@ -168,7 +168,7 @@ TEST(ModelLoading, LoopsAreRefused) {
   // r_hip_yaw_link hung from r_foot: the right leg becomes a cycle with no root.
   expectRefused(replaceOnce(t, "<parent link=\"base_link\"/>\n    <child link=\"r_hip_yaw_link\"/>",
                             "<parent link=\"r_foot\"/>\n    <child link=\"r_hip_yaw_link\"/>"),
-                {"loop", "r_"});
+                {"the joints form a loop through link 'r_", "a URDF must be a tree"});
   // A second joint onto the same child.
   expectRefused(replaceOnce(t, "</robot>",
                             "  <joint name=\"extra\" type=\"fixed\"><parent link=\"torso\"/><child link=\"r_shin\"/></joint>\n</robot>"),
@@ -188,6 +188,65 @@ TEST(ModelLoading, WrongJointCountNamesTheLegAndItsJoints) {
                 {"joint 'neck'", "off the sole-to-sole chain"});
   expectRefused(replaceOnce(t, "<joint name=\"l_knee\" type=\"revolute\">", "<joint name=\"l_knee\" type=\"prismatic\">"),
                 {"joint 'l_knee' is prismatic"});
+}
+
+TEST(ModelLoading, SevenJointLegNamesItsJoints) {
+  // Split the right shin with a twist joint: that leg now has 7 movable joints.
+  std::string t = replaceOnce(spejblText(), "<parent link=\"r_shin\"/>", "<parent link=\"r_shin_lower\"/>");
+  t = replaceOnce(t, "</robot>",
+                  "  <link name=\"r_shin_lower\"><inertial><mass value=\"0.01\"/><inertia ixx=\"1e-6\" ixy=\"0\" "
+                  "ixz=\"0\" iyy=\"1e-6\" iyz=\"0\" izz=\"1e-6\"/></inertial></link>\n"
+                  "  <joint name=\"r_shin_twist\" type=\"revolute\"><parent link=\"r_shin\"/><child link=\"r_shin_lower\"/>"
+                  "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>");
+  expectRefused(t, {"the leg from 'base_link' to 'r_sole' has 7 movable joints", "r_shin_twist", "r_hip_yaw"});
+}
+
+TEST(ModelLoading, LegsMustMeetAtBaseLink) {
+  std::string t = spejblText();
+  for (size_t at; (at = t.find("\"base_link\"")) != std::string::npos;) t.replace(at, 11, "\"pelvis\"");
+  expectRefused(t, {"the legs meet at link 'pelvis' and there is no link 'base_link'"});
+}
+
+TEST(ModelLoading, SoleFramesMustBeZUp) {
+  const std::string t = spejblText();
+  const auto at = t.find("<joint name=\"l_sole_joint\"");
+  std::string flipped = t;
+  flipped.replace(flipped.find("rpy=\"0 0 0\"", at), 11, "rpy=\"3.14159265 0 0\"");
+  expectRefused(flipped, {"sole frame 'l_sole' is not z-up"});
+}
+
+TEST(ModelLoading, UnreadableMassesAndImpossibleInertiasNameTheLink) {
+  const std::string t = spejblText();
+  for (const char* bad : {"nan", "abc", "inf"}) {
+    expectRefused(editInertial(t, "r_thigh", [&](const std::string& b) { return setAttribute(b, "value", bad); }),
+                  {"urdfdom refused the robot", "mass"});
+  }
+  // Positive definite, but no rigid body has Izz > Ixx + Iyy.
+  expectRefused(editInertial(t, "l_thigh", [](const std::string& b) { return setAttribute(b, "izz", "1"); }),
+                {"link 'l_thigh'", "triangle inequality"});
+  // A finite but absurd origin that overflows on composition.
+  const auto knee = t.find("<joint name=\"l_knee\"");
+  std::string huge = t;
+  huge.replace(huge.find("<origin xyz=\"0 0 -0.12\"", knee), 23, "<origin xyz=\"0 0 -1e308\"");
+  expectRefused(huge, {"link 'l_shin' lies", "m from the root"});
+}
+
+TEST(ModelLoading, OnlyRegularFilesAreRead) {
+  const fs::path dir = fs::temp_directory_path() / ("gaitstudio-files-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto error = [](const std::string& path) {
+    try {
+      (void)Model::loadUrdfFile(path);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error(dir.string()).find("is a directory"), std::string::npos);
+  std::ofstream(dir / "empty.urdf").close();
+  EXPECT_NE(error((dir / "empty.urdf").string()).find("the URDF file is empty"), std::string::npos);
+  EXPECT_NE(error("/dev/zero").find("is not a regular file"), std::string::npos);  // would never end
+  fs::remove_all(dir);
 }
 
 TEST(ModelLoading, StructuralErrorsNameTheElement) {

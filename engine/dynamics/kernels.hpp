@@ -4,6 +4,7 @@
 // number for exact derivatives (derivatives.hpp). Internal; no input checks here.
 
 #include <cmath>
+#include <type_traits>
 
 #include "dynamics/joint_rotation.hpp"
 
@@ -11,6 +12,17 @@ namespace gs::detail {
 
 template <class S>
 using JointVector = Eigen::Matrix<S, kChainJoints, 1>;
+
+/// Model constants (double) in the scalar S: a reference for double, so the double
+/// instantiation copies nothing; a converted copy for dual numbers.
+template <class S, class M>
+decltype(auto) as(const M& m) {
+  if constexpr (std::is_same_v<S, double>) {
+    return (m);
+  } else {
+    return m.template cast<S>().eval();
+  }
+}
 
 /// R_{k-1,k}(q_k) for every joint, sin/cos computed once.
 template <class S>
@@ -74,8 +86,8 @@ void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q
   // Total inertial force and moment of body k about its origin (eqs. 6 and 8), kept in f, n.
   auto inertial = [&](int k) {
     const ChainBody& b = bodies[k];
-    const Vec3 ms = b.ms_B_kgm.cast<S>();
-    const Matrix3T<S> J = b.J_B_kgm2.cast<S>();
+    const auto& ms = as<S>(b.ms_B_kgm);
+    const auto& J = as<S>(b.J_B_kgm2);
     const Vec3& w = d.w[k];
     const Vec3& wd = d.wd[k];
     const Vec3& vd = d.vd[k];
@@ -87,8 +99,8 @@ void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q
   inertial(0);
   for (int k = 1; k <= kChainJoints; ++k) {
     const ChainJoint& j = joints[k - 1];
-    const Vec3 p = j.X_prev_zero.p_AB.cast<S>();  // origin of k in k-1
-    const Vec3 a = j.axis.cast<S>();
+    const auto& p = as<S>(j.X_prev_zero.p_AB);  // origin of k in k-1
+    const auto& a = as<S>(j.axis);
     const Vec3 qa = qd[k - 1] * a;
     const Vec3 w_in = rotT(j, d, k, d.w[k - 1]);
     // ω_k = R^T ω_{k-1} + qd a                                          (eq. 2)
@@ -103,10 +115,10 @@ void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q
   // Backward: f_k += R_{k+1} f_{k+1};  n_k += R_{k+1} n_{k+1} + P_{k+1} × R_{k+1} f_{k+1}  (eqs. 7–9)
   for (int k = kChainJoints; k >= 1; --k) {
     const ChainJoint& j = joints[k - 1];
-    d.torque_Nm[k - 1] = d.n[k].dot(j.axis.cast<S>());  // Γ_k = n_k · a_k   (eq. 10)
+    d.torque_Nm[k - 1] = d.n[k].dot(as<S>(j.axis));  // Γ_k = n_k · a_k   (eq. 10)
     const Vec3 f_prev = rot(j, d, k, d.f[k]);
     d.f[k - 1] += f_prev;
-    d.n[k - 1] += rot(j, d, k, d.n[k]) + j.X_prev_zero.p_AB.cast<S>().cross(f_prev);
+    d.n[k - 1] += rot(j, d, k, d.n[k]) + as<S>(j.X_prev_zero.p_AB).cross(f_prev);
   }
   d.ground.force_S_N = d.f[0];
   d.ground.moment_S_Nm = d.n[0];

@@ -1,6 +1,7 @@
 #include "model/chain.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 
 namespace gs {
@@ -81,6 +82,25 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
         break;
       }
       cur = linkAbove(up_swing[i]);
+    }
+  }
+  // The legs must meet at the pelvis, base_link (or a link rigidly fixed to it).
+  {
+    int pelvis_root = lca;
+    while (m.links()[pelvis_root].parent_joint >= 0 &&
+           !isMovable(m.joints()[m.links()[pelvis_root].parent_joint].type)) {
+      pelvis_root = linkAbove(m.links()[pelvis_root].parent_joint);
+    }
+    const int base = m.linkIndex("base_link");
+    int base_root = base;
+    while (base_root >= 0 && m.links()[base_root].parent_joint >= 0 &&
+           !isMovable(m.joints()[m.links()[base_root].parent_joint].type)) {
+      base_root = linkAbove(m.links()[base_root].parent_joint);
+    }
+    if (base < 0 || base_root != pelvis_root) {
+      fail(m, "the legs meet at link '" + m.links()[lca].name + "'" +
+              (base < 0 ? std::string(" and there is no link 'base_link'") : std::string(", not at 'base_link'")) +
+              "; a biped's two legs must hang from base_link, the pelvis (REP 103/120)");
     }
   }
   const size_t stance_depth =
@@ -208,6 +228,41 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
     body.I_com_B_kgm2 = body.J_B_kgm2 - body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() -
                                                         p * p.transpose());
     c.total_mass_kg_ += body.mass_kg;
+  }
+  // Finite, sane geometry everywhere (an origin of 1e308 parses, then overflows in products).
+  auto tooFar = [&](int l) { return !W[l].p_AB.allFinite() || W[l].p_AB.norm() > kMaxModelExtent_m; };
+  for (size_t l = 0; l < nl; ++l) {
+    const int pj = m.links()[l].parent_joint;
+    if (tooFar(static_cast<int>(l)) && (pj < 0 || !tooFar(linkAbove(pj)))) {  // name the first one out
+      std::ostringstream msg;
+      msg << "link '" << m.links()[l].name << "' lies " << W[l].p_AB.norm() << " m from the root at the zero posture"
+          << (pj >= 0 ? " (joint '" + m.joints()[pj].name + "')" : std::string()) << ", more than the "
+          << kMaxModelExtent_m << " m we accept for a robot";
+      fail(m, msg.str());
+    }
+  }
+  for (const ChainJoint& j : c.joints_) {
+    if (!j.X_prev_zero.p_AB.allFinite() || !j.X_prev_zero.R_AB.allFinite()) {
+      fail(m, "joint '" + j.name + "': its origin puts the chain at a non-finite pose");
+    }
+  }
+  for (const ChainBody& b : c.bodies_) {
+    if (!b.J_B_kgm2.allFinite() || !b.p_B_com_m.allFinite()) {
+      fail(m, "link '" + b.name + "': its mass properties are not finite in the chain frame");
+    }
+  }
+  // Both soles flat and z up like the root at the zero posture, below the pelvis: gravity in
+  // S is taken as −z, so a sole frame turned over would turn gravity over too.
+  for (const int sole : {stance, swing}) {
+    const Eigen::Vector3d z = W[sole].R_AB.col(2);
+    if (z.z() < 1.0 - 1e-9) {
+      fail(m, "sole frame '" + m.links()[sole].name + "' is not z-up at the zero posture (its z axis is (" +
+              std::to_string(z.x()) + ", " + std::to_string(z.y()) + ", " + std::to_string(z.z()) +
+              ") in the root frame); a sole frame lies on the sole plane with z out of the ground");
+    }
+    if (W[sole].p_AB.z() >= W[lca].p_AB.z()) {
+      fail(m, "sole frame '" + m.links()[sole].name + "' is not below the pelvis at the zero posture");
+    }
   }
   c.X_B12_swing_sole_ = c.frames_[swing].X_body_link;
   if (c.frames_[swing].body != kChainBodies - 1 || c.frames_[stance].body != 0) {

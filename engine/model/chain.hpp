@@ -13,6 +13,9 @@
 
 namespace gs {
 
+/// Largest distance of any link from the root at the zero posture that a model may have (m).
+inline constexpr double kMaxModelExtent_m = 1000.0;
+
 /// How a joint axis lies in its body frame; the principal cases get specialised rotations.
 enum class AxisKind : unsigned char { PosX, NegX, PosY, NegY, PosZ, NegZ, General };
 

@@ -39,12 +39,16 @@ class UrdfdomLogCapture : public console_bridge::OutputHandler {
   UrdfdomLogCapture& operator=(const UrdfdomLogCapture&) = delete;
 
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    std::string& into = level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR ? errors_ : text_;
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      if (!text_.empty()) text_ += "; ";
-      text_ += text;
+      if (!into.empty()) into += "; ";
+      into += text;
     }
   }
   const std::string& text() const { return text_; }
+  /// Error-level lines: urdfdom sometimes logs an error (e.g. "mass [nan] is not a float") and
+  /// still returns a model with zeros in place of what it could not read.
+  const std::string& errors() const { return errors_; }
 
  private:
   static std::mutex& mutex() {
@@ -52,7 +56,7 @@ class UrdfdomLogCapture : public console_bridge::OutputHandler {
     return m;
   }
   std::lock_guard<std::mutex> lock_;
-  std::string text_;
+  std::string text_, errors_;
 };
 
 /// Structural checks on the raw XML, before urdfdom sees it, so that every refusal names
@@ -173,10 +177,14 @@ Inertial checkedInertial(const urdf::Inertial& in, const std::string& source,
   out.I_com_L_kgm2 = X_L_inertial.R_AB * I * X_L_inertial.R_AB.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.I_com_L_kgm2);
   const Eigen::Vector3d ev = eig.eigenvalues();
-  if (ev.minCoeff() <= 0.0) {
-    fail(source, where + ": inertia tensor is not positive definite (principal moments " +
-                     fmtDouble(ev(0)) + ", " + fmtDouble(ev(1)) + ", " + fmtDouble(ev(2)) +
-                     " kg m^2)");
+  const std::string moments = " (principal moments " + fmtDouble(ev(0)) + ", " + fmtDouble(ev(1)) + ", " +
+                              fmtDouble(ev(2)) + " kg m^2)";
+  if (ev.minCoeff() <= 0.0) fail(source, where + ": inertia tensor is not positive definite" + moments);
+  // Every rigid body has I1 + I2 >= I3 for its principal moments (sorted ascending here);
+  // a small relative slack admits tensors rounded when exported.
+  if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-6)) {
+    fail(source, where + ": inertia tensor breaks the triangle inequality I1 + I2 >= I3, so no rigid body has it" +
+                     moments);
   }
   return out;
 }
@@ -233,6 +241,18 @@ const char* toString(JointType type) {
 }
 
 Model Model::loadUrdfFile(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw std::invalid_argument(path + ": no such file");
+  if (std::filesystem::is_directory(status)) throw std::invalid_argument(path + ": is a directory, not a URDF file");
+  if (!std::filesystem::is_regular_file(status)) throw std::invalid_argument(path + ": is not a regular file");
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw std::invalid_argument(path + ": cannot read the URDF file: " + ec.message());
+  if (bytes == 0) throw std::invalid_argument(path + ": the URDF file is empty");
+  if (bytes > kMaxUrdfFileBytes) {
+    throw std::invalid_argument(path + ": the URDF file is " + std::to_string(bytes) + " bytes, more than the " +
+                                std::to_string(kMaxUrdfFileBytes) + " we accept");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open the URDF file");
   std::ostringstream text;
@@ -246,15 +266,17 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
                             const std::string& base_dir) {
   precheckXml(xml, source);
   urdf::ModelInterfaceSharedPtr urdf;
-  std::string urdfdom_log;
+  std::string urdfdom_log, urdfdom_errors;
   {
     UrdfdomLogCapture capture;
     urdf = urdf::parseURDF(xml);
     urdfdom_log = capture.text();
+    urdfdom_errors = capture.errors();
   }
-  if (!urdf) {
-    fail(source, "urdfdom refused the robot" +
-                     (urdfdom_log.empty() ? std::string() : ": " + urdfdom_log));
+  if (!urdf || !urdfdom_errors.empty()) {
+    std::string why = urdfdom_errors;
+    if (!urdfdom_log.empty()) why += (why.empty() ? "" : "; ") + urdfdom_log;
+    fail(source, "urdfdom refused the robot" + (why.empty() ? std::string() : ": " + why));
   }
 
   Model m;

@@ -1,6 +1,7 @@
 #pragma once
 // An immutable robot description loaded from URDF (urdfdom), checked where it enters.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,9 @@ struct Joint {
   Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();  ///< unit axis in the joint frame
   JointLimits limits;
 };
+
+/// Largest URDF file we read (bytes).
+inline constexpr std::uintmax_t kMaxUrdfFileBytes = 16u << 20;
 
 /// A URDF robot as loaded; never changed after loading, safe to share between threads.
 class Model {

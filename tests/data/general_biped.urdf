@@ -149,14 +149,14 @@
   <joint name="r_knee" type="revolute">
     <parent link="r_thigh"/>
     <child link="r_shin"/>
-    <origin xyz="0 0 -0.12" rpy="0.1 -0.2 0.3"/>
+    <origin xyz="0 0 -0.12" rpy="0 0 0.3"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="2.094" velocity="5.24" effort="2.5"/>
   </joint>
   <joint name="r_ankle_pitch" type="revolute">
     <parent link="r_shin_mid"/>
     <child link="r_ankle_link"/>
-    <origin xyz="0 0 -0.12" rpy="0 0 0"/>
+    <origin xyz="0 0 -0.12" rpy="0 0 -0.55"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.785" upper="0.785" velocity="5.24" effort="2.5"/>
   </joint>
@@ -286,14 +286,14 @@
   <joint name="l_hip_pitch" type="revolute">
     <parent link="l_hip_roll_link"/>
     <child link="l_thigh"/>
-    <origin xyz="0 0 0" rpy="-0.15 0.05 0.2"/>
+    <origin xyz="0 0 0" rpy="0.2 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-1.571" upper="1.571" velocity="5.24" effort="2.5"/>
   </joint>
   <joint name="l_knee" type="revolute">
     <parent link="l_thigh"/>
     <child link="l_shin"/>
-    <origin xyz="0 0 -0.12" rpy="0 0 0"/>
+    <origin xyz="0 0 -0.12" rpy="-0.2 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="2.094" velocity="5.24" effort="2.5"/>
   </joint>
@@ -327,6 +327,6 @@
   <joint name="r_shin_mid_joint" type="fixed">
     <parent link="r_shin"/>
     <child link="r_shin_mid"/>
-    <origin xyz="0 0.005 -0.02" rpy="0.2 0 0.1"/>
+    <origin xyz="0 0.005 -0.02" rpy="0 0 0.25"/>
   </joint>
 </robot>

@@ -13,8 +13,12 @@ def edit_joint(text, name, fn):
     m = re.search(r'<joint name="%s".*?</joint>' % name, text, re.S)
     return text[:m.start()] + fn(m.group(0)) + text[m.end():]
 
-src = edit_joint(src, "r_knee", lambda j: j.replace('rpy="0 0 0"', 'rpy="0.1 -0.2 0.3"'))
-src = edit_joint(src, "l_hip_pitch", lambda j: j.replace('rpy="0 0 0"', 'rpy="-0.15 0.05 0.2"'))
+# Rotated origins that cancel along each leg, so the soles stay z-up at the zero posture
+# (rotations about one axis commute): right leg about z, left leg about x.
+src = edit_joint(src, "r_knee", lambda j: j.replace('rpy="0 0 0"', 'rpy="0 0 0.3"'))
+src = edit_joint(src, "r_ankle_pitch", lambda j: j.replace('rpy="0 0 0"', 'rpy="0 0 -0.55"'))
+src = edit_joint(src, "l_hip_pitch", lambda j: j.replace('rpy="0 0 0"', 'rpy="0.2 0 0"'))
+src = edit_joint(src, "l_knee", lambda j: j.replace('rpy="0 0 0"', 'rpy="-0.2 0 0"'))
 src = edit_joint(src, "l_hip_roll", lambda j: j.replace('<axis xyz="1 0 0"/>', '<axis xyz="1 0.3 -0.2"/>'))
 src = edit_joint(src, "r_ankle_roll", lambda j: j.replace('<axis xyz="1 0 0"/>', '<axis xyz="0.9 0 0.1"/>'))
 # A massive link between r_shin and r_ankle_pitch, fixed, with a rotated origin.
@@ -29,7 +33,7 @@ src = src.replace("</robot>", """  <link name="r_shin_mid">
   <joint name="r_shin_mid_joint" type="fixed">
     <parent link="r_shin"/>
     <child link="r_shin_mid"/>
-    <origin xyz="0 0.005 -0.02" rpy="0.2 0 0.1"/>
+    <origin xyz="0 0.005 -0.02" rpy="0 0 0.25"/>
   </joint>
 </robot>""")
 open("general_biped.urdf", "w").write(src)
