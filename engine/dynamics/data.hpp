@@ -28,12 +28,12 @@ struct ChainDataT {
   std::array<S, 13> cos_q{};
   std::array<S, 13> sin_q{};  ///< sin of the signed angle (negative axes flip it)
 
-  // --- Newton–Euler workspace, body k quantities in body k's frame (Khalil–Dombre).
-  std::array<Vec3, 13> w;    ///< angular velocity (rad/s)
-  std::array<Vec3, 13> wd;   ///< angular acceleration (rad/s^2)
-  std::array<Vec3, 13> vd;   ///< linear acceleration of the frame origin, minus g (m/s^2)
-  std::array<Vec3, 13> f;    ///< force of body k-1 on body k (N)
-  std::array<Vec3, 13> n;    ///< moment of body k-1 on body k about k's origin (N m)
+  // --- Newton–Euler workspace, body k quantities in body k's frame B (Khalil–Dombre).
+  std::array<Vec3, 13> w_B_radps;    ///< angular velocity (rad/s)
+  std::array<Vec3, 13> wd_B_radps2;   ///< angular acceleration (rad/s^2)
+  std::array<Vec3, 13> vd_B_mps2;   ///< linear acceleration of the frame origin, minus g (m/s^2)
+  std::array<Vec3, 13> f_B_N;    ///< force of body k-1 on body k (N)
+  std::array<Vec3, 13> n_B_Nm;    ///< moment of body k-1 on body k about k's origin (N m)
 
   // --- inverseDynamics outputs.
   Eigen::Matrix<S, kChainJoints, 1> torque_Nm =

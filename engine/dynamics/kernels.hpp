@@ -80,21 +80,21 @@ void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q
   using Vec3 = Vector3T<S>;
   const auto& bodies = chain.bodies();
   const auto& joints = chain.joints();
-  d.w[0] = w0;
-  d.wd[0] = wd0;
-  d.vd[0] = vd0;
+  d.w_B_radps[0] = w0;
+  d.wd_B_radps2[0] = wd0;
+  d.vd_B_mps2[0] = vd0;
   // Total inertial force and moment of body k about its origin (eqs. 6 and 8), kept in f, n.
   auto inertial = [&](int k) {
     const ChainBody& b = bodies[k];
     const auto& ms = as<S>(b.ms_B_kgm);
     const auto& J = as<S>(b.J_B_kgm2);
-    const Vec3& w = d.w[k];
-    const Vec3& wd = d.wd[k];
-    const Vec3& vd = d.vd[k];
+    const Vec3& w = d.w_B_radps[k];
+    const Vec3& wd = d.wd_B_radps2[k];
+    const Vec3& vd = d.vd_B_mps2[k];
     // F = M vd + wd × MS + w × (w × MS)
-    d.f[k] = S(b.mass_kg) * vd + wd.cross(ms) + w.cross(Vec3(w.cross(ms)));
+    d.f_B_N[k] = S(b.mass_kg) * vd + wd.cross(ms) + w.cross(Vec3(w.cross(ms)));
     // M = J wd + w × (J w) + MS × vd
-    d.n[k] = J * wd + w.cross(Vec3(J * w)) + ms.cross(vd);
+    d.n_B_Nm[k] = J * wd + w.cross(Vec3(J * w)) + ms.cross(vd);
   };
   inertial(0);
   for (int k = 1; k <= kChainJoints; ++k) {
@@ -102,26 +102,26 @@ void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q
     const auto& p = as<S>(j.X_prev_zero.p_AB);  // origin of k in k-1
     const auto& a = as<S>(j.axis);
     const Vec3 qa = qd[k - 1] * a;
-    const Vec3 w_in = rotT(j, d, k, d.w[k - 1]);
+    const Vec3 w_in = rotT(j, d, k, d.w_B_radps[k - 1]);
     // ω_k = R^T ω_{k-1} + qd a                                          (eq. 2)
-    d.w[k] = w_in + qa;
+    d.w_B_radps[k] = w_in + qa;
     // ω̇_k = R^T ω̇_{k-1} + qdd a + (R^T ω_{k-1}) × qd a                  (eq. 4)
-    d.wd[k] = rotT(j, d, k, d.wd[k - 1]) + qdd[k - 1] * a + w_in.cross(qa);
+    d.wd_B_radps2[k] = rotT(j, d, k, d.wd_B_radps2[k - 1]) + qdd[k - 1] * a + w_in.cross(qa);
     // V̇_k = R^T (V̇_{k-1} + ω̇_{k-1} × P + ω_{k-1} × (ω_{k-1} × P))        (eq. 5, U P)
-    const Vec3& wp = d.w[k - 1];
-    d.vd[k] = rotT(j, d, k, Vec3(d.vd[k - 1] + d.wd[k - 1].cross(p) + wp.cross(Vec3(wp.cross(p)))));
+    const Vec3& wp = d.w_B_radps[k - 1];
+    d.vd_B_mps2[k] = rotT(j, d, k, Vec3(d.vd_B_mps2[k - 1] + d.wd_B_radps2[k - 1].cross(p) + wp.cross(Vec3(wp.cross(p)))));
     inertial(k);
   }
   // Backward: f_k += R_{k+1} f_{k+1};  n_k += R_{k+1} n_{k+1} + P_{k+1} × R_{k+1} f_{k+1}  (eqs. 7–9)
   for (int k = kChainJoints; k >= 1; --k) {
     const ChainJoint& j = joints[k - 1];
-    d.torque_Nm[k - 1] = d.n[k].dot(as<S>(j.axis));  // Γ_k = n_k · a_k   (eq. 10)
-    const Vec3 f_prev = rot(j, d, k, d.f[k]);
-    d.f[k - 1] += f_prev;
-    d.n[k - 1] += rot(j, d, k, d.n[k]) + as<S>(j.X_prev_zero.p_AB).cross(f_prev);
+    d.torque_Nm[k - 1] = d.n_B_Nm[k].dot(as<S>(j.axis));  // Γ_k = n_k · a_k   (eq. 10)
+    const Vec3 f_prev = rot(j, d, k, d.f_B_N[k]);
+    d.f_B_N[k - 1] += f_prev;
+    d.n_B_Nm[k - 1] += rot(j, d, k, d.n_B_Nm[k]) + as<S>(j.X_prev_zero.p_AB).cross(f_prev);
   }
-  d.ground.force_S_N = d.f[0];
-  d.ground.moment_S_Nm = d.n[0];
+  d.ground.force_S_N = d.f_B_N[0];
+  d.ground.moment_S_Nm = d.n_B_Nm[0];
 }
 
 template <class S>
