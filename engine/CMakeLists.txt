@@ -15,6 +15,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   dynamics/inertia_matrix.cpp
   dynamics/coriolis.cpp
   dynamics/impact.cpp
+  dynamics/derivatives.cpp
   gait/spline.cpp
   gait/leg_exchange.cpp
   gait/double_support.cpp

@@ -9,6 +9,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/treefksolverpos_recursive.hpp>
 
+#include <cstdio>
 #include <map>
 #include <tuple>
 
@@ -133,8 +134,11 @@ TEST_P(KdlOracleTest, InverseDynamicsAndGroundWrenchMatchKdlRne) {
   }
   EXPECT_LT(worst_torque, 1e-9) << "worst joint torque difference (N m)";
   EXPECT_LT(worst_wrench, 1e-9) << "worst ground wrench difference (N, N m)";
-  RecordProperty("worst_torque_diff_Nm", std::to_string(worst_torque));
-  RecordProperty("worst_wrench_diff", std::to_string(worst_wrench));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", worst_torque);
+  RecordProperty("worst_torque_diff_Nm", buf);
+  std::snprintf(buf, sizeof buf, "%.3g", worst_wrench);
+  RecordProperty("worst_wrench_diff", buf);
 }
 
 TEST_P(KdlOracleTest, InertiaMatrixByBothMethodsMatchesKdlJntToMass) {
@@ -157,6 +161,9 @@ TEST_P(KdlOracleTest, InertiaMatrixByBothMethodsMatchesKdlJntToMass) {
   EXPECT_LT(worst_crba, 1e-12);
   EXPECT_LT(worst_wo, 1e-12);
   EXPECT_LT(worst_between, 1e-12);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g / %.3g / %.3g", worst_crba, worst_wo, worst_between);
+  RecordProperty("worst_D_diff_crba_wo_between", buf);
 }
 
 TEST_P(KdlOracleTest, SwingSoleJacobianMatchesKdl) {

@@ -1,0 +1,65 @@
+// Exact derivatives of the inverse dynamics (forward-mode dual numbers through the same
+// recursion) against central differences, every component, at random states.
+
+#include <gtest/gtest.h>
+
+#include "dynamics/derivatives.hpp"
+#include "model/model.hpp"
+#include "test_support.hpp"
+
+namespace gs::test {
+namespace {
+
+Vector18d idVector(const StanceChain& c, ChainData& d, const Vector12d& q, const Vector12d& qd, const Vector12d& qdd) {
+  inverseDynamics(c, d, q, qd, qdd);
+  Vector18d v;
+  v << d.ground.force_S_N, d.ground.moment_S_Nm, d.torque_Nm;
+  return v;
+}
+
+TEST(Derivatives, InverseDynamicsMatchesCentralDifferences) {
+  for (const std::string& urdf : {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
+    const Model m = Model::loadUrdfFile(urdf);
+    const StanceChain c = StanceChain::build(m);
+    ChainData d;
+    DerivativeWorkspace ws;
+    std::mt19937_64 rng(71);
+    double worst = 0;
+    for (int s = 0; s < 50; ++s) {
+      const RandomState st = randomState(c, rng);
+      InverseDynamicsDerivatives D;
+      D.d_dq.setConstant(std::nan(""));
+      inverseDynamicsDerivatives(c, ws, st.q, st.qd, st.qdd, D);
+      EXPECT_LT((D.value - idVector(c, d, st.q, st.qd, st.qdd)).cwiseAbs().maxCoeff(), 1e-12);
+      const double h = 1e-6;
+      for (int j = 0; j < 12; ++j) {
+        const Vector12d e = Vector12d::Unit(j) * h;
+        const Vector18d fq = (idVector(c, d, st.q + e, st.qd, st.qdd) - idVector(c, d, st.q - e, st.qd, st.qdd)) / (2 * h);
+        const Vector18d fqd = (idVector(c, d, st.q, st.qd + e, st.qdd) - idVector(c, d, st.q, st.qd - e, st.qdd)) / (2 * h);
+        const Vector18d fqdd = (idVector(c, d, st.q, st.qd, st.qdd + e) - idVector(c, d, st.q, st.qd, st.qdd - e)) / (2 * h);
+        for (int r = 0; r < 18; ++r) {
+          // relative 1e-6 on each component, with an absolute floor for near-zero entries
+          for (const auto& [exact, fd] : {std::pair{D.d_dq(r, j), fq[r]}, std::pair{D.d_dqd(r, j), fqd[r]},
+                                          std::pair{D.d_dqdd(r, j), fqdd[r]}}) {
+            const double err = std::abs(exact - fd) / std::max(1.0, std::abs(fd));
+            if (!(err <= worst)) worst = err;
+          }
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-6) << urdf;
+  }
+}
+
+TEST(Derivatives, NonFiniteInputIsRefused) {
+  const Model m = Model::loadUrdfFile(spejblUrdf());
+  const StanceChain c = StanceChain::build(m);
+  DerivativeWorkspace ws;
+  InverseDynamicsDerivatives D;
+  Vector12d q = Vector12d::Zero();
+  q[4] = std::nan("");
+  EXPECT_THROW(inverseDynamicsDerivatives(c, ws, q, Vector12d::Zero(), Vector12d::Zero(), D), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gs::test
