@@ -9,6 +9,7 @@
 
 #include "model/model.hpp"
 #include "optim/gait_problem.hpp"
+#include "gait_fixtures.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -17,20 +18,7 @@ namespace {
 class GaitProblemTest : public ::testing::Test {
  protected:
   Eigen::VectorXd plausibleParameters(const GaitParametrization& g) {
-    DoubleSupportPose p;
-    p.swing_sole_x_m = -0.10;
-    p.swing_sole_y_m = 0.13;
-    p.pelvis_x_m = -0.14;
-    p.pelvis_y_m = 0.065;
-    p.pelvis_z_m = 0.25;
-    const Vector12d q0 = solveDoubleSupport(chain_, d_, p).q;
-    const Vector12d qT = g.legExchange().apply(q0);
-    const int n = g.timing().segments;
-    Eigen::VectorXd P(g.parameterCount());
-    for (int m = 0; m < n - 1; ++m) P.segment<12>(12 * m) = q0 + (m + 1.0) / n * (qT - q0);
-    P.segment<12>(12 * (n - 1)) = (qT - q0) / g.timing().step_duration_s;
-    P.tail<7>() << p.swing_sole_x_m, p.swing_sole_y_m, 0, p.pelvis_x_m, p.pelvis_y_m, p.pelvis_z_m, 0;
-    return P;
+    return test::plausibleParameters(chain_, d_, g);
   }
   Model model_ = Model::loadUrdfFile(spejblUrdf());
   StanceChain chain_ = StanceChain::build(model_);
