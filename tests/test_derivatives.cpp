@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "dynamics/derivatives.hpp"
+#include "dynamics/impact.hpp"
 #include "model/model.hpp"
 #include "test_support.hpp"
 
@@ -49,6 +50,45 @@ TEST(Derivatives, InverseDynamicsMatchesCentralDifferences) {
     }
     EXPECT_LT(worst, 1e-6) << urdf;
   }
+}
+
+TEST(Derivatives, ImpactMatchesCentralDifferences) {
+  const Model m = Model::loadUrdfFile(spejblUrdf());
+  const StanceChain c = StanceChain::build(m);
+  ChainData d;
+  DerivativeWorkspace ws;
+  std::mt19937_64 rng(72);
+  auto outputs = [&](const Vector12d& q, const Vector12d& qd) {
+    const ImpactResult r = impact(c, d, q, qd);
+    Eigen::Matrix<double, 24, 1> v;
+    v << r.V_plus, r.impulse_S;
+    return v;
+  };
+  double worst = 0;
+  for (int s = 0; s < 20; ++s) {
+    const RandomState st = randomState(c, rng);
+    ImpactDerivatives D;
+    impactDerivatives(c, ws, st.q, st.qd, D);
+    Eigen::Matrix<double, 24, 1> value;
+    value << D.V_plus, D.impulse_S;
+    EXPECT_LT((value - outputs(st.q, st.qd)).cwiseAbs().maxCoeff(), 1e-12);
+    const double h = 1e-6;
+    for (int j = 0; j < 12; ++j) {
+      const Vector12d e = Vector12d::Unit(j) * h;
+      const auto fq = ((outputs(st.q + e, st.qd) - outputs(st.q - e, st.qd)) / (2 * h)).eval();
+      const auto fqd = ((outputs(st.q, st.qd + e) - outputs(st.q, st.qd - e)) / (2 * h)).eval();
+      Eigen::Matrix<double, 24, 1> exact_q, exact_qd;
+      exact_q << D.dVplus_dq.col(j), D.dimpulse_dq.col(j);
+      exact_qd << D.dVplus_dqd.col(j), D.dimpulse_dqd.col(j);
+      for (int r = 0; r < 24; ++r) {
+        for (const auto& [exact, fd] : {std::pair{exact_q[r], fq[r]}, std::pair{exact_qd[r], fqd[r]}}) {
+          const double err = std::abs(exact - fd) / std::max(1.0, std::abs(fd));
+          if (!(err <= worst)) worst = err;
+        }
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
 }
 
 TEST(Derivatives, NonFiniteInputIsRefused) {

@@ -2,7 +2,7 @@
 
 #include <unsupported/Eigen/AutoDiff>
 
-#include "dynamics/kernels.hpp"
+#include "dynamics/impact_kernel.hpp"
 
 namespace gs {
 
@@ -45,6 +45,28 @@ void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& w
   Matrix18d D;
   inertiaMatrix(chain, ws.impl().plain, q, D);
   out.d_dqdd = D.rightCols<kChainJoints>();
+}
+
+void impactDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
+                       const Vector12d& qd_minus, ImpactDerivatives& out) {
+  detail::requireFinite(chain, q, "q");
+  detail::requireFinite(chain, qd_minus, "qd_minus");
+  detail::JointVector<Dual> qD, qdD;
+  for (int i = 0; i < kChainJoints; ++i) {
+    qD[i] = Dual(q[i], 2 * kChainJoints, i);
+    qdD[i] = Dual(qd_minus[i], 2 * kChainJoints, kChainJoints + i);
+  }
+  const detail::ImpactT<Dual> r = detail::impactT(chain, ws.impl().dual, qD, qdD);
+  for (int i = 0; i < 18; ++i) {
+    out.V_plus[i] = r.V_plus[i].value();
+    out.dVplus_dq.row(i) = r.V_plus[i].derivatives().head<kChainJoints>().transpose();
+    out.dVplus_dqd.row(i) = r.V_plus[i].derivatives().tail<kChainJoints>().transpose();
+  }
+  for (int i = 0; i < 6; ++i) {
+    out.impulse_S[i] = r.impulse_S[i].value();
+    out.dimpulse_dq.row(i) = r.impulse_S[i].derivatives().head<kChainJoints>().transpose();
+    out.dimpulse_dqd.row(i) = r.impulse_S[i].derivatives().tail<kChainJoints>().transpose();
+  }
 }
 
 }  // namespace gs

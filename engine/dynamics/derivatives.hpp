@@ -33,6 +33,18 @@ class DerivativeWorkspace {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The impact's outputs and their exact derivatives with respect to the configuration q and
+/// the joint rates qd⁻ just before touchdown (dual numbers through the same impact code).
+struct ImpactDerivatives {
+  Vector18d V_plus;                                        ///< as ImpactResult::V_plus
+  Vector6d impulse_S;                                      ///< as ImpactResult::impulse_S
+  Eigen::Matrix<double, 18, kChainJoints> dVplus_dq, dVplus_dqd;
+  Eigen::Matrix<double, 6, kChainJoints> dimpulse_dq, dimpulse_dqd;
+};
+
+void impactDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
+                       const Vector12d& qd_minus, ImpactDerivatives& out);
+
 /// Fills `out` at (q, qd, qdd). Throws std::invalid_argument on non-finite input.
 void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
                                 const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out);
