@@ -94,6 +94,53 @@ TEST_F(GaitProblemTest, EveryFamilyIsThereWithValuesFromTheDynamics) {
   }
 }
 
+// Exact gradients against central differences of the plain evaluation, for the cost and every
+// constraint, every parameter, at several parameter points (relative 1e-6, floor 1).
+TEST_F(GaitProblemTest, GradientsMatchCentralDifferences) {
+  GaitProblemSettings s;
+  s.timing.samples = 12;
+  s.imposed_speed_mps = 0.3;
+  const GaitProblem problem(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const Eigen::VectorXd P0 = plausibleParameters(problem.parametrization());
+  DerivativeWorkspace ws;
+  std::mt19937_64 rng(81);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int point = 0; point < 3; ++point) {
+    Eigen::VectorXd P = P0;
+    for (int i = 0; i < P.size() - 7; ++i) P[i] += 0.05 * u(rng);  // joint values and rates
+    GaitGradients g;
+    const GaitEvaluation ev = problem.evaluate(P, d_, ws, g);
+    const GaitEvaluation plain = problem.evaluate(P, d_);
+    ASSERT_EQ(ev.constraints.size(), plain.constraints.size());
+    ASSERT_EQ(g.dconstraints_dP.rows(), static_cast<Eigen::Index>(ev.constraints.size()));
+    ASSERT_EQ(g.dconstraints_dP.cols(), P.size());
+    EXPECT_EQ(ev.cost_J, plain.cost_J);
+    const Vector12d warm = ev.step.q0;
+    double worst = 0;
+    std::string worst_what;
+    const double h = 1e-6;
+    for (int j = 0; j < P.size(); ++j) {
+      Eigen::VectorXd Pp = P, Pm = P;
+      Pp[j] += h;
+      Pm[j] -= h;
+      const GaitEvaluation ep = problem.evaluate(Pp, d_, &warm), em = problem.evaluate(Pm, d_, &warm);
+      auto check = [&](double exact, double fd, const std::string& what) {
+        const double err = std::abs(exact - fd) / std::max(1.0, std::abs(fd));
+        if (!(err <= worst)) {
+          worst = err;
+          worst_what = what + " / P[" + std::to_string(j) + "]";
+        }
+      };
+      check(g.dcost_dP[j], (ep.cost_J - em.cost_J) / (2 * h), "cost");
+      for (size_t r = 0; r < ev.constraints.size(); ++r) {
+        check(g.dconstraints_dP(static_cast<Eigen::Index>(r), j),
+              (ep.constraints[r].value - em.constraints[r].value) / (2 * h), ev.constraints[r].name);
+      }
+    }
+    EXPECT_LT(worst, 1e-6) << "worst: " << worst_what;
+  }
+}
+
 TEST_F(GaitProblemTest, BadSettingsAreRefusedByName) {
   const JointLimitSet limits = JointLimitSet::fromChain(chain_);
   auto message = [&](GaitProblemSettings s, JointLimitSet l) {

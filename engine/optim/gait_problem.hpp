@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/derivatives.hpp"
 #include "gait/gait_trajectory.hpp"
 
 namespace gs {
@@ -61,6 +62,12 @@ struct GaitEvaluation {
   double maxViolation() const;
 };
 
+/// Exact first derivatives of an evaluation with respect to the parameter vector P.
+struct GaitGradients {
+  Eigen::RowVectorXd dcost_dP;        ///< 1 x |P|
+  Eigen::MatrixXd dconstraints_dP;    ///< one row per GaitEvaluation::constraints entry
+};
+
 struct GaitProblemSettings {
   GaitTiming timing;
   ContactSettings contact;
@@ -82,7 +89,15 @@ class GaitProblem {
   /// z ≥ c · 4 s (1 − s), s = t / T_s (zero at touchdown and lift-off, c at mid-step).
   GaitEvaluation evaluate(const Eigen::VectorXd& P, ChainData& data, const Vector12d* warm_ik = nullptr) const;
 
+  /// The same, with the exact gradient of the cost and of every constraint value (chain rule
+  /// through the splines, the double-support IK sensitivities, the leg exchange and the
+  /// impact, with the dynamics differentiated by dual numbers; no finite differences).
+  GaitEvaluation evaluate(const Eigen::VectorXd& P, ChainData& data, DerivativeWorkspace& ws,
+                          GaitGradients& gradients, const Vector12d* warm_ik = nullptr) const;
+
  private:
+  GaitEvaluation evaluateImpl(const Eigen::VectorXd& P, ChainData& data, DerivativeWorkspace* ws,
+                              GaitGradients* gradients, const Vector12d* warm_ik) const;
   const StanceChain& chain_;
   GaitProblemSettings settings_;
   JointLimitSet limits_;
