@@ -29,3 +29,10 @@ if(GAITSTUDIO_BENCH_NATIVE)
   gaitstudio_bench(bench_dynamics_native gaitstudio_engine_native "${_bench_flags} -march=native")
   gaitstudio_native_warning_workaround(bench_dynamics_native)
 endif()
+
+# The gait problem's evaluation: plain, exact gradients, forward differences (issue #3 targets).
+add_executable(bench_gait bench_gait.cpp)
+target_link_libraries(bench_gait PRIVATE gaitstudio_engine benchmark::benchmark)
+target_include_directories(bench_gait PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_gait PRIVATE ${GAITSTUDIO_BENCH_DEFS})
+gaitstudio_warnings(bench_gait)

@@ -99,7 +99,9 @@ GaitEvaluation GaitProblem::evaluateImpl(const Eigen::VectorXd& P, ChainData& d,
   const int n = settings_.timing.segments;
   const int o_qdT = 12 * (n - 1), o_pose = 12 * n;
   auto& out = ev.constraints;
+  out.reserve(static_cast<size_t>(70 * N + 20));  // 61 per sample + the clearance rows + the rest
   std::vector<RowVectorXd> rows;  // gradient row of each constraint, when wanted
+  if (want) rows.reserve(out.capacity());
   const RowVectorXd no_row;
   auto add = [&](const char* family, std::string name, double value, double bound, Sense sense,
                  const RowVectorXd& row) {
