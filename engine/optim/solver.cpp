@@ -1,0 +1,266 @@
+#include "optim/solver.hpp"
+
+#include <chrono>
+#include <limits>
+#include <sstream>
+
+#include <nlopt.hpp>
+
+#include "model/summary.hpp"
+
+namespace gs {
+
+const char* toString(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::Converged: return "converged";
+    case SolveStatus::Infeasible: return "infeasible";
+    case SolveStatus::IterationLimit: return "iteration limit";
+    case SolveStatus::Cancelled: return "cancelled";
+    case SolveStatus::Failed: return "failed";
+  }
+  return "failed";
+}
+
+namespace {
+
+struct ZeroPosture {
+  double leg_m, hip_width_m, hip_height_m, ankle_x_m;
+};
+
+ZeroPosture zeroPosture(const StanceChain& chain) {
+  ChainData d;
+  forwardKinematics(chain, d, Vector12d::Zero());
+  return {(d.X_S_body[6].p_AB - d.X_S_body[1].p_AB).norm(), (d.X_S_body[7].p_AB - d.X_S_body[6].p_AB).norm(),
+          d.X_S_body[6].p_AB.z(), d.X_S_body[1].p_AB.x()};
+}
+
+}  // namespace
+
+ParameterBounds ParameterBounds::defaults(const StanceChain& chain, const GaitProblem& problem) {
+  const int n = problem.settings().timing.segments;
+  const int np = problem.parametrization().parameterCount();
+  ParameterBounds b;
+  b.lower.resize(np);
+  b.upper.resize(np);
+  for (int m = 0; m < n - 1; ++m) {
+    for (int i = 0; i < 12; ++i) {
+      b.lower[12 * m + i] = chain.joints()[i].limits.lower_rad;
+      b.upper[12 * m + i] = chain.joints()[i].limits.upper_rad;
+    }
+  }
+  for (int i = 0; i < 12; ++i) {
+    const double v = chain.joints()[i].limits.velocity_radps;
+    b.lower[12 * (n - 1) + i] = -v;
+    b.upper[12 * (n - 1) + i] = v;
+  }
+  const ZeroPosture z = zeroPosture(chain);
+  const int o = 12 * n;
+  const double lo[7] = {-z.leg_m, 0.5 * z.hip_width_m, -0.3, z.ankle_x_m - z.leg_m, -0.5 * z.hip_width_m, 0.5 * z.hip_height_m, -0.3};
+  const double hi[7] = {-0.01, 2.0 * z.hip_width_m, 0.3, z.ankle_x_m + 0.5 * z.leg_m, 1.5 * z.hip_width_m, z.hip_height_m, 0.3};
+  for (int i = 0; i < 7; ++i) {
+    b.lower[o + i] = lo[i];
+    b.upper[o + i] = hi[i];
+  }
+  return b;
+}
+
+Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem& problem) {
+  const ZeroPosture z = zeroPosture(chain);
+  DoubleSupportPose p;
+  p.swing_sole_x_m = -0.4 * z.leg_m;
+  p.swing_sole_y_m = z.hip_width_m;
+  p.pelvis_x_m = z.ankle_x_m + 0.5 * p.swing_sole_x_m;
+  p.pelvis_y_m = 0.5 * z.hip_width_m;
+  p.pelvis_z_m = 0.89 * z.hip_height_m;
+  ChainData d;
+  const GaitParametrization& g = problem.parametrization();
+  const Vector12d q0 = solveDoubleSupport(chain, d, p).q;
+  const Vector12d qT = g.legExchange().apply(q0);
+  const int n = g.timing().segments;
+  Eigen::VectorXd P(g.parameterCount());
+  for (int m = 0; m < n - 1; ++m) P.segment<12>(12 * m) = q0 + (m + 1.0) / n * (qT - q0);
+  P.segment<12>(12 * (n - 1)) = (qT - q0) / g.timing().step_duration_s;
+  P.tail<7>() << p.swing_sole_x_m, p.swing_sole_y_m, p.swing_sole_yaw_rad, p.pelvis_x_m, p.pelvis_y_m,
+      p.pelvis_z_m, p.pelvis_pitch_rad;
+  return P;
+}
+
+namespace {
+
+struct Context {
+  const GaitProblem* problem;
+  const SolverSettings* settings;
+  const std::function<void(const IterationReport&)>* progress;
+  const std::atomic<bool>* cancel;
+  nlopt::opt* opt;
+  ChainData data;
+  DerivativeWorkspace ws;
+  Eigen::VectorXd x;
+  bool valid = false;
+  std::string error;
+  GaitEvaluation ev;
+  GaitGradients grad;
+  Vector12d warm;
+  int evaluations = 0;
+  std::chrono::steady_clock::time_point start;
+  // Best feasible point seen.
+  double best_cost = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_x;
+  bool cancelled = false;
+};
+
+/// Evaluates at x unless it is the point evaluated last (NLopt asks for cost and
+/// constraints separately at the same point).
+bool evaluateAt(Context& c, const double* x, unsigned n) {
+  const Eigen::Map<const Eigen::VectorXd> X(x, n);
+  if (c.evaluations > 0 && c.x.size() == X.size() && c.x == X) return c.valid;
+  c.x = X;
+  ++c.evaluations;
+  try {
+    c.ev = c.problem->evaluate(c.x, c.data, c.ws, c.grad, &c.warm);
+    c.valid = true;
+    c.warm = c.ev.step.q0;
+  } catch (const std::exception& e) {  // e.g. an unreachable double-support pose mid-line-search
+    c.valid = false;
+    c.error = e.what();
+  }
+  if (c.valid) {
+    const double viol = c.ev.maxViolation();
+    if (viol <= c.settings->feasibility_tolerance && c.ev.cost_J < c.best_cost) {
+      c.best_cost = c.ev.cost_J;
+      c.best_x = c.x;
+    }
+    if (*c.progress) {
+      (*c.progress)({c.evaluations, c.ev.cost_J, viol,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
+    }
+  }
+  if (c.cancel != nullptr && c.cancel->load()) {
+    c.cancelled = true;
+    c.opt->force_stop();
+  }
+  return c.valid;
+}
+
+double objective(unsigned n, const double* x, double* grad, void* p) {
+  Context& c = *static_cast<Context*>(p);
+  if (!evaluateAt(c, x, n)) {
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return 1e10;  // outside the reachable set: steer the line search back
+  }
+  if (grad) Eigen::Map<Eigen::RowVectorXd>(grad, n) = c.grad.dcost_dP;
+  return c.ev.cost_J;
+}
+
+/// NLopt wants c(x) ≤ 0 (inequalities) and h(x) = 0 (equalities); `equality` picks which.
+template <bool equality>
+void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* p) {
+  Context& c = *static_cast<Context*>(p);
+  const bool ok = evaluateAt(c, x, n);
+  unsigned r = 0;
+  for (size_t i = 0; ok && i < c.ev.constraints.size(); ++i) {
+    const Constraint& k = c.ev.constraints[i];
+    if ((k.sense == Sense::Equal) != equality) continue;
+    const double sign = k.sense == Sense::AtLeast ? -1.0 : 1.0;  // value ≥ b  ⇔  b − value ≤ 0
+    result[r] = sign * (k.value - k.bound);
+    if (grad) {
+      for (unsigned j = 0; j < n; ++j) grad[r * n + j] = sign * c.grad.dconstraints_dP(static_cast<Eigen::Index>(i), j);
+    }
+    ++r;
+  }
+  if (!ok) {
+    std::fill(result, result + m, 1.0);
+    if (grad) std::fill(grad, grad + static_cast<size_t>(m) * n, 0.0);
+  }
+}
+
+}  // namespace
+
+SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
+                      const SolverSettings& settings, const std::function<void(const IterationReport&)>& progress,
+                      const std::atomic<bool>* cancel) {
+  const int np = problem.parametrization().parameterCount();
+  SolveResult out;
+  Context c;
+  c.problem = &problem;
+  c.settings = &settings;
+  c.progress = &progress;
+  c.cancel = cancel;
+  c.start = std::chrono::steady_clock::now();
+  ChainData d0;
+  GaitEvaluation first = problem.evaluate(P0, d0);  // throws on a bad start, before NLopt
+  c.warm = first.step.q0;
+  unsigned n_eq = 0, n_ineq = 0;
+  for (const Constraint& k : first.constraints) (k.sense == Sense::Equal ? n_eq : n_ineq)++;
+
+  nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
+  c.opt = &opt;
+  const ParameterBounds b = ParameterBounds::defaults(chain, problem);
+  opt.set_lower_bounds(std::vector<double>(b.lower.data(), b.lower.data() + np));
+  opt.set_upper_bounds(std::vector<double>(b.upper.data(), b.upper.data() + np));
+  opt.set_min_objective(objective, &c);
+  opt.add_inequality_mconstraint(constraints<false>, &c, std::vector<double>(n_ineq, 1e-9));
+  if (n_eq > 0) opt.add_equality_mconstraint(constraints<true>, &c, std::vector<double>(n_eq, 1e-9));
+  opt.set_ftol_rel(settings.ftol_rel);
+  opt.set_xtol_rel(settings.xtol_rel);
+  opt.set_maxeval(settings.max_evaluations);
+
+  std::vector<double> x(P0.data(), P0.data() + np);
+  for (int i = 0; i < np; ++i) x[i] = std::clamp(x[i], b.lower[i], b.upper[i]);
+  double f = 0;
+  nlopt::result res = nlopt::FAILURE;
+  std::string nlopt_error;
+  try {
+    res = opt.optimize(x, f);
+  } catch (const nlopt::forced_stop&) {
+    res = nlopt::FORCED_STOP;
+  } catch (const std::exception& e) {
+    nlopt_error = e.what();
+  }
+  out.evaluations = c.evaluations;
+  // The returned point: NLopt's, or the best feasible one if NLopt's is worse or infeasible.
+  out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np);
+  ChainData d;
+  bool have = false;
+  try {
+    out.evaluation = problem.evaluate(out.P, d, &c.warm);
+    have = true;
+  } catch (const std::exception&) {
+  }
+  if (c.best_x.size() == np &&
+      (!have || out.evaluation.maxViolation() > settings.feasibility_tolerance || out.evaluation.cost_J > c.best_cost)) {
+    out.P = c.best_x;
+    out.evaluation = problem.evaluate(out.P, d, &c.warm);
+    have = true;
+  }
+  const double viol = have ? out.evaluation.maxViolation() : std::numeric_limits<double>::infinity();
+  std::ostringstream msg;
+  if (c.cancelled || res == nlopt::FORCED_STOP) {
+    out.status = SolveStatus::Cancelled;
+    msg << "cancelled after " << c.evaluations << " evaluations";
+  } else if (!nlopt_error.empty() || !have) {
+    out.status = SolveStatus::Failed;
+    msg << "NLopt: " << (nlopt_error.empty() ? c.error : nlopt_error);
+  } else if (viol > settings.feasibility_tolerance) {
+    out.status = res == nlopt::MAXEVAL_REACHED ? SolveStatus::IterationLimit : SolveStatus::Infeasible;
+    msg << "max violation " << viol << "; violated:";
+    int listed = 0;
+    for (const Constraint& k : out.evaluation.constraints) {
+      if (-k.margin() > settings.feasibility_tolerance && listed++ < 8) msg << " " << k.name << ";";
+    }
+  } else if (res == nlopt::MAXEVAL_REACHED) {
+    out.status = SolveStatus::IterationLimit;
+    msg << "feasible, but the evaluation limit " << settings.max_evaluations << " was reached";
+  } else if (res > 0) {
+    out.status = SolveStatus::Converged;
+    msg << "NLopt result " << static_cast<int>(res);
+  } else {
+    out.status = SolveStatus::Failed;
+    msg << "NLopt result " << static_cast<int>(res);
+  }
+  out.message = msg.str();
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
+  return out;
+}
+
+}  // namespace gs

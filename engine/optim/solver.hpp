@@ -1,0 +1,63 @@
+#pragma once
+// Solving the optimal-gait problem with NLopt's SLSQP (sequential quadratic programming, as
+// the paper's fmincon) and exact gradients. The problem knows parameters, cost and
+// constraints; this file knows NLopt.
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "optim/gait_problem.hpp"
+
+namespace gs {
+
+enum class SolveStatus { Converged, Infeasible, IterationLimit, Cancelled, Failed };
+const char* toString(SolveStatus s);
+
+/// One report per evaluation of cost and constraints (SLSQP's iterations and line-search
+/// steps alike).
+struct IterationReport {
+  int evaluation = 0;
+  double cost_J = 0.0;
+  double max_violation = 0.0;
+  double elapsed_s = 0.0;
+};
+
+struct SolverSettings {
+  int max_evaluations = 500;
+  double ftol_rel = 1e-10;
+  double xtol_rel = 1e-8;
+  double feasibility_tolerance = 1e-6;  ///< a point is feasible when every margin ≥ −this
+};
+
+/// Box bounds on P (see docs/parameters.md): joint values inside the joint ranges, rates
+/// inside the velocity limits, the double-support pose in a box around the model's size.
+struct ParameterBounds {
+  Eigen::VectorXd lower, upper;
+  static ParameterBounds defaults(const StanceChain& chain, const GaitProblem& problem);
+};
+
+/// A documented default start: the rear sole 0.4 leg lengths behind, one hip width to the
+/// side; the pelvis midway between the ankles, half a hip width to the side, at 0.89 of the
+/// standing hip height; intermediate configurations on the straight line from q(0) to
+/// E q(0) and qd(T_s) its mean rate. Throws if the model cannot reach it.
+Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem& problem);
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::Failed;
+  std::string message;                 ///< NLopt's reason, or the violated constraints
+  Eigen::VectorXd P;                   ///< the returned point (best feasible one seen, if any)
+  GaitEvaluation evaluation;           ///< at P
+  int evaluations = 0;
+  double wall_time_s = 0.0;
+};
+
+/// Minimises J from P0. `progress` is called after every evaluation; setting `*cancel` stops
+/// the solve at the next evaluation (status Cancelled, best feasible point so far).
+SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
+                      const SolverSettings& settings,
+                      const std::function<void(const IterationReport&)>& progress = {},
+                      const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace gs

@@ -1,0 +1,77 @@
+// The paper's set-up solved by SLSQP with exact gradients: converges with every constraint
+// satisfied, deterministically; momentum is periodic over a cycle; cancel is prompt.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "model/model.hpp"
+#include "optim/solver.hpp"
+#include "test_support.hpp"
+
+namespace gs::test {
+namespace {
+
+class Solver : public ::testing::Test {
+ protected:
+  Model model_ = Model::loadUrdfFile(spejblUrdf());
+  StanceChain chain_ = StanceChain::build(model_);
+  GaitProblem problem_{model_, chain_, GaitProblemSettings{}, JointLimitSet::fromChain(chain_)};
+};
+
+TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
+  const Eigen::VectorXd P0 = defaultInitialGuess(chain_, problem_);
+  const SolveResult a = solveGait(chain_, problem_, P0, SolverSettings{});
+  ASSERT_EQ(a.status, SolveStatus::Converged) << a.message;
+  EXPECT_LE(a.evaluation.maxViolation(), 1e-6);
+  const ContactSettings& c = problem_.settings().contact;
+  for (const Eigen::Vector2d& cop : a.evaluation.cop_S_m) {
+    EXPECT_LE(cop.x(), 0.0);
+    EXPECT_GE(cop.x(), -c.sole_length_m);
+    EXPECT_LE(std::abs(cop.y()), c.sole_width_m / 2);
+  }
+  EXPECT_GT(a.evaluation.step.half_step_length_m, 0.05);
+  const SolveResult b = solveGait(chain_, problem_, P0, SolverSettings{});
+  EXPECT_EQ(a.P, b.P) << "not bit-identical";
+  EXPECT_EQ(a.evaluation.cost_J, b.evaluation.cost_J);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  RecordProperty("cost_J", std::to_string(a.evaluation.cost_J));
+  RecordProperty("half_step_m", std::to_string(a.evaluation.step.half_step_length_m));
+  RecordProperty("evaluations", std::to_string(a.evaluations));
+
+  // Momentum over a cycle: ∫F_z dt + I_z = m g T_s, ∫F_x dt + I_x = 0 (trapezoid rule).
+  const GaitEvaluation& ev = a.evaluation;
+  double Fz = 0, Fx = 0;
+  for (size_t k = 0; k + 1 < ev.ground.size(); ++k) {
+    const double dt = ev.step.t_s[k + 1] - ev.step.t_s[k];
+    Fz += 0.5 * dt * (ev.ground[k].force_S_N.z() + ev.ground[k + 1].force_S_N.z());
+    Fx += 0.5 * dt * (ev.ground[k].force_S_N.x() + ev.ground[k + 1].force_S_N.x());
+  }
+  const double mgT = chain_.totalMass_kg() * 9.81 * problem_.settings().timing.step_duration_s;
+  EXPECT_NEAR(Fz + ev.step.impact.impulse_S.z(), mgT, 0.01 * mgT);
+  EXPECT_NEAR(Fx + ev.step.impact.impulse_S.x(), 0.0, 0.01 * mgT);
+}
+
+TEST_F(Solver, CancelReturnsPromptlyWithTheBestFeasiblePoint) {
+  std::atomic<bool> cancel{false};
+  std::chrono::steady_clock::time_point requested;
+  int seen = 0;
+  const SolveResult r = solveGait(chain_, problem_, defaultInitialGuess(chain_, problem_), SolverSettings{},
+                                  [&](const IterationReport& it) {
+                                    seen = it.evaluation;
+                                    if (it.evaluation >= 20 && !cancel) {
+                                      requested = std::chrono::steady_clock::now();
+                                      cancel = true;
+                                    }
+                                  },
+                                  &cancel);
+  const double latency_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - requested).count();
+  EXPECT_EQ(r.status, SolveStatus::Cancelled) << r.message;
+  EXPECT_GE(seen, 20);
+  EXPECT_LE(seen, 21) << "evaluations went on after the cancel";
+  EXPECT_LT(latency_s, 0.05) << "cancel took " << latency_s << " s";
+  EXPECT_EQ(r.P.size(), problem_.parametrization().parameterCount());
+}
+
+}  // namespace
+}  // namespace gs::test
