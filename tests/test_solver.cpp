@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "model/model.hpp"
 #include "optim/solver.hpp"
@@ -35,9 +37,27 @@ TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
   EXPECT_EQ(a.P, b.P) << "not bit-identical";
   EXPECT_EQ(a.evaluation.cost_J, b.evaluation.cost_J);
   EXPECT_EQ(a.evaluations, b.evaluations);
-  RecordProperty("cost_J", std::to_string(a.evaluation.cost_J));
-  RecordProperty("half_step_m", std::to_string(a.evaluation.step.half_step_length_m));
-  RecordProperty("evaluations", std::to_string(a.evaluations));
+  // Figures to set against the paper (docs/paper-comparison.md, issue #3), recorded in the
+  // test's XML output: --gtest_output=xml:solver.xml.
+  double fz_mean = 0, cop_margin = 1e9;
+  for (size_t k = 0; k < a.evaluation.ground.size(); ++k) {
+    fz_mean += a.evaluation.ground[k].force_S_N.z() / a.evaluation.ground.size();
+    const Eigen::Vector2d& cop = a.evaluation.cop_S_m[k];
+    cop_margin = std::min({cop_margin, -cop.x(), cop.x() + c.sole_length_m, c.sole_width_m / 2 - std::abs(cop.y())});
+  }
+  auto record = [&](const char* key, double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    RecordProperty(key, buf);
+  };
+  record("cost_J", a.evaluation.cost_J);
+  record("half_step_m", a.evaluation.step.half_step_length_m);
+  record("speed_mps", a.evaluation.step.half_step_length_m / problem_.settings().timing.step_duration_s);
+  record("mean_normal_force_N", fz_mean);
+  record("min_cop_margin_m", cop_margin);
+  record("impulse_z_Ns", a.evaluation.step.impact.impulse_S.z());
+  record("evaluations", a.evaluations);
+  record("wall_time_s", a.wall_time_s);
 
   // Momentum over a cycle: ∫F_z dt + I_z = m g T_s, ∫F_x dt + I_x = 0 (trapezoid rule).
   const GaitEvaluation& ev = a.evaluation;
