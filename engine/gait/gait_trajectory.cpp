@@ -41,6 +41,18 @@ DoubleSupportPose GaitParametrization::poseFromParameters(const Eigen::VectorXd&
   return p;
 }
 
+Eigen::VectorXd GaitParametrization::straightLineParameters(ChainData& d, const DoubleSupportPose& p) const {
+  const Vector12d q0 = solveDoubleSupport(chain_, d, p).q;
+  const Vector12d qT = exchange_.apply(q0);
+  const int n = timing_.segments;
+  Eigen::VectorXd P(parameterCount());
+  for (int m = 0; m < n - 1; ++m) P.segment<12>(12 * m) = q0 + (m + 1.0) / n * (qT - q0);
+  P.segment<12>(12 * (n - 1)) = (qT - q0) / timing_.step_duration_s;
+  P.tail<7>() << p.swing_sole_x_m, p.swing_sole_y_m, p.swing_sole_yaw_rad, p.pelvis_x_m, p.pelvis_y_m,
+      p.pelvis_z_m, p.pelvis_pitch_rad;
+  return P;
+}
+
 HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d, const Vector12d* warm_ik) const {
   if (P.size() != parameterCount()) {
     throw std::invalid_argument("gait parameters: " + std::to_string(P.size()) + " values, expected " +

@@ -54,6 +54,11 @@ class GaitParametrization {
 
   static DoubleSupportPose poseFromParameters(const Eigen::VectorXd& P, int offset);
 
+  /// A simple parameter vector for `pose`: q(0) by IK, the intermediate configurations on the
+  /// straight line from q(0) to E q(0), qd(T_s) that line's mean rate. A starting point, not
+  /// a gait (the swing foot is not lifted). Throws if the pose is unreachable.
+  Eigen::VectorXd straightLineParameters(ChainData& data, const DoubleSupportPose& pose) const;
+
  private:
   const StanceChain& chain_;
   GaitTiming timing_;

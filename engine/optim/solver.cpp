@@ -6,7 +6,6 @@
 
 #include <nlopt.hpp>
 
-#include "model/summary.hpp"
 
 namespace gs {
 
@@ -73,16 +72,7 @@ Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem&
   p.pelvis_y_m = 0.5 * z.hip_width_m;
   p.pelvis_z_m = 0.89 * z.hip_height_m;
   ChainData d;
-  const GaitParametrization& g = problem.parametrization();
-  const Vector12d q0 = solveDoubleSupport(chain, d, p).q;
-  const Vector12d qT = g.legExchange().apply(q0);
-  const int n = g.timing().segments;
-  Eigen::VectorXd P(g.parameterCount());
-  for (int m = 0; m < n - 1; ++m) P.segment<12>(12 * m) = q0 + (m + 1.0) / n * (qT - q0);
-  P.segment<12>(12 * (n - 1)) = (qT - q0) / g.timing().step_duration_s;
-  P.tail<7>() << p.swing_sole_x_m, p.swing_sole_y_m, p.swing_sole_yaw_rad, p.pelvis_x_m, p.pelvis_y_m,
-      p.pelvis_z_m, p.pelvis_pitch_rad;
-  return P;
+  return problem.parametrization().straightLineParameters(d, p);
 }
 
 namespace {
