@@ -3,6 +3,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge)
 
@@ -23,6 +24,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   gait/gait_trajectory.cpp
   optim/gait_problem.cpp
   optim/solver.cpp
+  io/study.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with
@@ -30,7 +32,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
 function(gaitstudio_add_engine target)
   add_library(${target} STATIC ${GAITSTUDIO_ENGINE_SOURCES})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt nlohmann_json::nlohmann_json)
   target_compile_features(${target} PUBLIC cxx_std_20)
   gaitstudio_warnings(${target})
   if(ARGN STREQUAL "NATIVE")

@@ -19,6 +19,7 @@ gaitstudio_warnings(gaitstudio_kdl_oracle)
 set(GAITSTUDIO_TEST_DEFS
   GAITSTUDIO_SPEJBL_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"
   GAITSTUDIO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GAITSTUDIO_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
   GAITSTUDIO_CLI="$<TARGET_FILE:gaitstudio-cli>")
 
 # gaitstudio_test(<name> sources...): one GoogleTest program, its cases registered in CTest.
@@ -50,3 +51,5 @@ gaitstudio_test(test_gait_trajectory test_gait_trajectory.cpp)
 gaitstudio_test(test_gait_problem test_gait_problem.cpp)
 gaitstudio_test(test_derivatives test_derivatives.cpp)
 gaitstudio_test(test_solver test_solver.cpp)
+gaitstudio_test(test_study test_study.cpp)
+target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,279 @@
+#include "io/study.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+namespace gs {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr std::uintmax_t kMaxStudyBytes = 4u << 20;
+
+/// Reads one JSON object strictly: every key read is ticked off, finish() refuses the rest.
+class ObjectReader {
+ public:
+  ObjectReader(const json& j, std::string path, const std::string& source) : j_(j), path_(std::move(path)), source_(source) {
+    if (!j_.is_object()) fail(path_, "expected an object");
+  }
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw std::invalid_argument(source_ + ": " + path + ": " + what);
+  }
+  std::string key(const char* k) const { return path_ + "." + k; }
+  bool has(const char* k) {
+    seen_.insert(k);
+    return j_.contains(k) && !j_.at(k).is_null();
+  }
+  const json& at(const char* k) {
+    seen_.insert(k);
+    return j_.at(k);
+  }
+  /// A number in [lo, hi] (or (lo, hi] when lo_open); `def` if absent, error if required.
+  double number(const char* k, std::optional<double> def, double lo, double hi, bool lo_open = false) {
+    if (!has(k)) {
+      if (def) return *def;
+      fail(key(k), "missing (a number is required)");
+    }
+    const json& v = j_.at(k);
+    if (!v.is_number()) fail(key(k), std::string("expected a number, found ") + v.type_name());
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || (lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi)) {
+      std::ostringstream m;
+      m << x << " is out of range: expected " << (lo_open ? "> " : ">= ") << lo << " and <= " << hi;
+      fail(key(k), m.str());
+    }
+    return x;
+  }
+  int integer(const char* k, int def, int lo, int hi) {
+    if (!has(k)) return def;
+    const json& v = j_.at(k);
+    if (!v.is_number_integer()) fail(key(k), std::string("expected an integer, found ") + v.type_name());
+    const auto x = v.get<long long>();
+    if (x < lo || x > hi) {
+      fail(key(k), std::to_string(x) + " is out of range: expected " + std::to_string(lo) + " to " + std::to_string(hi));
+    }
+    return static_cast<int>(x);
+  }
+  std::string string(const char* k, const std::optional<std::string>& def) {
+    if (!has(k)) {
+      if (def) return *def;
+      fail(key(k), "missing (a string is required)");
+    }
+    const json& v = j_.at(k);
+    if (!v.is_string()) fail(key(k), std::string("expected a string, found ") + v.type_name());
+    return v.get<std::string>();
+  }
+  void finish() const {
+    for (const auto& [k, v] : j_.items()) {
+      if (!seen_.count(k)) fail(path_ + "." + k, "unknown key");
+    }
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+  const std::string& source_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace
+
+std::string Study::resolvedUrdf(const std::string& study_dir) const {
+  fs::path p(urdf_path);
+  if (p.is_relative()) p = fs::path(study_dir) / p;
+  return p.lexically_normal().string();
+}
+
+JointLimitSet Study::limits(const StanceChain& chain) const {
+  JointLimitSet l = JointLimitSet::fromChain(chain);
+  for (const auto& [name, o] : joints) {
+    int i = 0;
+    while (i < kChainJoints && chain.joints()[i].name != name) ++i;
+    if (i == kChainJoints) {
+      throw std::invalid_argument("$.joints." + name + ": no joint of that name on the sole-to-sole chain");
+    }
+    if (o.lower_rad) l.lower_rad[i] = *o.lower_rad;
+    if (o.upper_rad) l.upper_rad[i] = *o.upper_rad;
+    if (o.velocity_radps) l.velocity_radps[i] = *o.velocity_radps;
+    if (o.effort_Nm) l.effort_Nm[i] = *o.effort_Nm;
+    if (!(l.lower_rad[i] <= l.upper_rad[i])) {
+      throw std::invalid_argument("$.joints." + name + ": lower_rad " + std::to_string(l.lower_rad[i]) +
+                                  " is above upper_rad " + std::to_string(l.upper_rad[i]));
+    }
+  }
+  return l;
+}
+
+Study parseStudy(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
+  }
+  Study s;
+  ObjectReader root(j, "$", source);
+  if (root.string("format", std::nullopt) != "gaitstudio.study") {
+    root.fail("$.format", "expected \"gaitstudio.study\"");
+  }
+  if (root.integer("version", 0, 0, 1000) != 1) root.fail("$.version", "only version 1 is known");
+  {
+    ObjectReader m(root.at("model"), "$.model", source);
+    s.urdf_path = m.string("urdf", std::nullopt);
+    if (s.urdf_path.empty()) m.fail("$.model.urdf", "empty path");
+    s.stance_sole = m.string("stance_sole", std::string("r_sole"));
+    if (s.stance_sole != "r_sole" && s.stance_sole != "l_sole") {
+      m.fail("$.model.stance_sole", "'" + s.stance_sole + "': expected \"r_sole\" or \"l_sole\"");
+    }
+    m.finish();
+  }
+  GaitProblemSettings& p = s.problem;
+  if (root.has("timing")) {
+    ObjectReader t(root.at("timing"), "$.timing", source);
+    p.timing.step_duration_s = t.number("step_duration_s", p.timing.step_duration_s, 0.0, 100.0, true);
+    p.timing.segments = t.integer("segments", p.timing.segments, 1, 50);
+    p.timing.samples = t.integer("samples", p.timing.samples, 2, 10000);
+    t.finish();
+  }
+  if (root.has("speed")) {
+    ObjectReader v(root.at("speed"), "$.speed", source);
+    p.imposed_speed_mps = v.has("imposed_mps") ? v.number("imposed_mps", std::nullopt, 0.0, 100.0, true) : 0.0;
+    v.finish();
+  }
+  if (root.has("contact")) {
+    ObjectReader c(root.at("contact"), "$.contact", source);
+    p.contact.friction_coefficient = c.number("friction_coefficient", p.contact.friction_coefficient, 0.0, 10.0, true);
+    p.contact.sole_length_m = c.number("sole_length_m", p.contact.sole_length_m, 0.0, 10.0, true);
+    p.contact.sole_width_m = c.number("sole_width_m", p.contact.sole_width_m, 0.0, 10.0, true);
+    c.finish();
+  }
+  if (root.has("geometry")) {
+    ObjectReader g(root.at("geometry"), "$.geometry", source);
+    p.geometry.max_hip_ankle_distance_m =
+        g.number("max_hip_ankle_distance_m", p.geometry.max_hip_ankle_distance_m, 0.0, 100.0, true);
+    p.geometry.min_lateral_gap_m = g.number("min_lateral_gap_m", p.geometry.min_lateral_gap_m, 0.0, 10.0);
+    p.geometry.swing_clearance_m = g.number("swing_clearance_m", p.geometry.swing_clearance_m, 0.0, 10.0);
+    p.geometry.min_normal_force_N = g.number("min_normal_force_N", p.geometry.min_normal_force_N, 0.0, 1e6);
+    g.finish();
+  }
+  if (root.has("joints")) {
+    const json& js = root.at("joints");
+    if (!js.is_object()) root.fail("$.joints", "expected an object of joint names");
+    for (const auto& [name, v] : js.items()) {
+      ObjectReader o(v, "$.joints." + name, source);
+      JointLimitOverride ov;
+      if (o.has("lower_rad")) ov.lower_rad = o.number("lower_rad", std::nullopt, -1e3, 1e3);
+      if (o.has("upper_rad")) ov.upper_rad = o.number("upper_rad", std::nullopt, -1e3, 1e3);
+      if (o.has("velocity_radps")) ov.velocity_radps = o.number("velocity_radps", std::nullopt, 0.0, 1e4, true);
+      if (o.has("effort_Nm")) ov.effort_Nm = o.number("effort_Nm", std::nullopt, 0.0, 1e6, true);
+      if (ov.lower_rad && ov.upper_rad && *ov.lower_rad > *ov.upper_rad) {
+        o.fail("$.joints." + name, "lower_rad is above upper_rad");
+      }
+      o.finish();
+      s.joints[name] = ov;
+    }
+  }
+  if (root.has("solver")) {
+    ObjectReader v(root.at("solver"), "$.solver", source);
+    s.solver.max_evaluations = v.integer("max_evaluations", s.solver.max_evaluations, 1, 100000);
+    s.solver.ftol_rel = v.number("ftol_rel", s.solver.ftol_rel, 0.0, 1.0);
+    s.solver.xtol_rel = v.number("xtol_rel", s.solver.xtol_rel, 0.0, 1.0);
+    s.solver.feasibility_tolerance = v.number("feasibility_tolerance", s.solver.feasibility_tolerance, 0.0, 1.0, true);
+    v.finish();
+  }
+  if (root.has("initial_guess")) {
+    const json& g = root.at("initial_guess");
+    if (!g.is_array()) root.fail("$.initial_guess", std::string("expected an array of numbers, found ") + g.type_name());
+    std::vector<double> P;
+    for (size_t i = 0; i < g.size(); ++i) {
+      if (!g[i].is_number() || !std::isfinite(g[i].get<double>())) {
+        root.fail("$.initial_guess[" + std::to_string(i) + "]", "expected a finite number");
+      }
+      P.push_back(g[i].get<double>());
+    }
+    s.initial_guess = P;
+  }
+  root.finish();
+  return s;
+}
+
+Study loadStudyFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw std::invalid_argument(path + (fs::exists(path, ec) ? ": not a regular file" : ": no such study file"));
+  }
+  const auto bytes = fs::file_size(path, ec);
+  if (ec || bytes > kMaxStudyBytes) {
+    throw std::invalid_argument(path + ": the study file is unreadable or larger than " + std::to_string(kMaxStudyBytes) + " bytes");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw std::invalid_argument(path + ": cannot read the study file");
+  return parseStudy(text.str(), path);
+}
+
+std::string studyToJson(const Study& s) {
+  const GaitProblemSettings& p = s.problem;
+  json j;
+  j["format"] = "gaitstudio.study";
+  j["version"] = 1;
+  j["model"] = {{"urdf", s.urdf_path}, {"stance_sole", s.stance_sole}};
+  j["timing"] = {{"step_duration_s", p.timing.step_duration_s}, {"segments", p.timing.segments}, {"samples", p.timing.samples}};
+  j["speed"] = {{"imposed_mps", p.imposed_speed_mps > 0 ? json(p.imposed_speed_mps) : json(nullptr)}};
+  j["contact"] = {{"friction_coefficient", p.contact.friction_coefficient},
+                  {"sole_length_m", p.contact.sole_length_m},
+                  {"sole_width_m", p.contact.sole_width_m}};
+  j["geometry"] = {{"max_hip_ankle_distance_m", p.geometry.max_hip_ankle_distance_m},
+                   {"min_lateral_gap_m", p.geometry.min_lateral_gap_m},
+                   {"swing_clearance_m", p.geometry.swing_clearance_m},
+                   {"min_normal_force_N", p.geometry.min_normal_force_N}};
+  j["joints"] = json::object();
+  for (const auto& [name, o] : s.joints) {
+    json jo = json::object();
+    if (o.lower_rad) jo["lower_rad"] = *o.lower_rad;
+    if (o.upper_rad) jo["upper_rad"] = *o.upper_rad;
+    if (o.velocity_radps) jo["velocity_radps"] = *o.velocity_radps;
+    if (o.effort_Nm) jo["effort_Nm"] = *o.effort_Nm;
+    j["joints"][name] = jo;
+  }
+  j["solver"] = {{"max_evaluations", s.solver.max_evaluations},
+                 {"ftol_rel", s.solver.ftol_rel},
+                 {"xtol_rel", s.solver.xtol_rel},
+                 {"feasibility_tolerance", s.solver.feasibility_tolerance}};
+  j["initial_guess"] = s.initial_guess ? json(*s.initial_guess) : json(nullptr);
+  return j.dump(2) + "\n";
+}
+
+void saveStudyFile(const Study& s, const std::string& path) {
+  const std::string text = studyToJson(s);
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() / (".tmp-" + target.filename().string() + "-" + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(path + ": cannot write the study (disk full or no permission?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(path + ": cannot replace the study file: " + ec.message());
+  }
+}
+
+}  // namespace gs

@@ -1,0 +1,44 @@
+#pragma once
+// Study files (JSON, "gaitstudio.study" version 1; docs/file-formats.md): everything needed to
+// pose the optimal-gait problem. Loading is strict: unknown keys, wrong types and
+// out-of-range values are refused with the key path named ("$.contact.friction_coefficient").
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optim/solver.hpp"
+
+namespace gs {
+
+struct JointLimitOverride {
+  std::optional<double> lower_rad, upper_rad, velocity_radps, effort_Nm;
+};
+
+struct Study {
+  std::string urdf_path;           ///< as written: relative to the study file's folder, or absolute
+  std::string stance_sole = "r_sole";
+  GaitProblemSettings problem;     ///< timing, contact, geometry, imposed speed (0 = free)
+  std::map<std::string, JointLimitOverride> joints;  ///< per URDF joint name
+  SolverSettings solver;
+  std::optional<std::vector<double>> initial_guess;  ///< a parameter vector P, if given
+
+  /// The URDF path resolved against `study_dir` (the study file's folder).
+  std::string resolvedUrdf(const std::string& study_dir) const;
+  /// URDF limits with this study's overrides; throws naming an override for a joint that is
+  /// not on the chain.
+  JointLimitSet limits(const StanceChain& chain) const;
+};
+
+/// Parses study JSON; `source` names it in messages. Throws std::invalid_argument.
+Study parseStudy(const std::string& json_text, const std::string& source);
+/// Reads and parses a study file (regular file, at most 4 MiB).
+Study loadStudyFile(const std::string& path);
+/// The study as JSON text (the format parseStudy reads).
+std::string studyToJson(const Study& study);
+/// Writes atomically (temporary file in the same folder, then rename); throws on failure
+/// and leaves no partial file.
+void saveStudyFile(const Study& study, const std::string& path);
+
+}  // namespace gs
