@@ -9,21 +9,13 @@
 
 #include "model/model.hpp"
 #include "optim/gait_problem.hpp"
-#include "gait_fixtures.hpp"
+#include "gait_test_fixture.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
 namespace {
 
-class GaitProblemTest : public ::testing::Test {
- protected:
-  Eigen::VectorXd plausibleParameters(const GaitParametrization& g) {
-    return test::plausibleParameters(chain_, d_, g);
-  }
-  Model model_ = Model::loadUrdfFile(spejblUrdf());
-  StanceChain chain_ = StanceChain::build(model_);
-  ChainData d_;
-};
+using GaitProblemTest = GaitTestFixture;
 
 TEST_F(GaitProblemTest, CostIsTheTrapezoidRuleOverTheHalfStepLength) {
   GaitProblemSettings s;

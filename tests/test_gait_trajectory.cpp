@@ -5,21 +5,13 @@
 
 #include "gait/gait_trajectory.hpp"
 #include "model/model.hpp"
-#include "gait_fixtures.hpp"
+#include "gait_test_fixture.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
 namespace {
 
-class GaitTrajectory : public ::testing::Test {
- protected:
-  Eigen::VectorXd plausibleParameters(const GaitParametrization& g) {
-    return test::plausibleParameters(chain_, d_, g);
-  }
-  Model model_ = Model::loadUrdfFile(spejblUrdf());
-  StanceChain chain_ = StanceChain::build(model_);
-  ChainData d_;
-};
+using GaitTrajectory = GaitTestFixture;
 
 TEST_F(GaitTrajectory, HalfStepIsCyclic) {
   for (int n : {2, 3, 5}) {
