@@ -1,5 +1,7 @@
 #include "io/study.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,7 +9,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -254,26 +255,6 @@ std::string studyToJson(const Study& s) {
   return j.dump(2) + "\n";
 }
 
-void saveStudyFile(const Study& s, const std::string& path) {
-  const std::string text = studyToJson(s);
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / (".tmp-" + target.filename().string() + "-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(path + ": cannot write the study (disk full or no permission?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot replace the study file: " + ec.message());
-  }
-}
+void saveStudyFile(const Study& s, const std::string& path) { writeFileAtomically(path, studyToJson(s)); }
 
 }  // namespace gs
