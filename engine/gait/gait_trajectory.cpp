@@ -85,13 +85,19 @@ HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d, c
   const int N = timing_.samples;
   Eigen::RowVectorXd wq(n + 3), wqd(n + 3), wqdd(n + 3);
   for (int k = 0; k < N; ++k) {
-    const double t = timing_.step_duration_s * k / (N - 1);
+    const double t = k == N - 1 ? timing_.step_duration_s : timing_.step_duration_s * k / (N - 1);
     spline_.weights(t, wq, wqd, wqdd);
     h.t_s.push_back(t);
     h.q_rad.push_back((wq * data).transpose());
     h.qd_radps.push_back((wqd * data).transpose());
     h.qdd_radps2.push_back((wqdd * data).transpose());
   }
+  // The end samples are the boundary values themselves, not their spline evaluation (equal to
+  // rounding): files then show qd(T_s) = qd− and q(T_s) = E q(0) exactly.
+  h.q_rad.front() = h.q0;
+  h.qd_radps.front() = h.qd0;
+  h.q_rad.back() = h.qT;
+  h.qd_radps.back() = h.qdT;
   return h;
 }
 

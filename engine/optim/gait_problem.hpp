@@ -84,6 +84,7 @@ class GaitProblem {
 
   const GaitParametrization& parametrization() const { return param_; }
   const GaitProblemSettings& settings() const { return settings_; }
+  const JointLimitSet& limits() const { return limits_; }
 
   /// Evaluates cost and constraints at P. The swing-sole corners' clearance profile is
   /// z ≥ c · 4 s (1 − s), s = t / T_s (zero at touchdown and lift-off, c at mid-step).

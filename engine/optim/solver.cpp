@@ -1,6 +1,7 @@
 #include "optim/solver.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -43,12 +44,12 @@ ParameterBounds ParameterBounds::defaults(const StanceChain& chain, const GaitPr
   b.upper.resize(np);
   for (int m = 0; m < n - 1; ++m) {
     for (int i = 0; i < 12; ++i) {
-      b.lower[12 * m + i] = chain.joints()[i].limits.lower_rad;
-      b.upper[12 * m + i] = chain.joints()[i].limits.upper_rad;
+      b.lower[12 * m + i] = problem.limits().lower_rad[i];
+      b.upper[12 * m + i] = problem.limits().upper_rad[i];
     }
   }
   for (int i = 0; i < 12; ++i) {
-    const double v = chain.joints()[i].limits.velocity_radps;
+    const double v = problem.limits().velocity_radps[i];
     b.lower[12 * (n - 1) + i] = -v;
     b.upper[12 * (n - 1) + i] = v;
   }
@@ -92,6 +93,7 @@ struct Context {
   GaitGradients grad;
   Vector12d warm;
   int evaluations = 0;
+  int iterations = 0;
   std::chrono::steady_clock::time_point start;
   // Best feasible point seen.
   double best_cost = std::numeric_limits<double>::infinity();
@@ -120,10 +122,6 @@ bool evaluateAt(Context& c, const double* x, unsigned n) {
       c.best_cost = c.ev.cost_J;
       c.best_x = c.x;
     }
-    if (*c.progress) {
-      (*c.progress)({c.evaluations, c.ev.cost_J, viol,
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
-    }
   }
   if (c.cancel != nullptr && c.cancel->load()) {
     c.cancelled = true;
@@ -134,7 +132,16 @@ bool evaluateAt(Context& c, const double* x, unsigned n) {
 
 double objective(unsigned n, const double* x, double* grad, void* p) {
   Context& c = *static_cast<Context*>(p);
-  if (!evaluateAt(c, x, n)) {
+  const bool ok = evaluateAt(c, x, n);
+  if (grad) {  // NLopt's SLSQP asks for gradients exactly once per iteration
+    ++c.iterations;
+    if (*c.progress) {
+      (*c.progress)({c.iterations, c.evaluations, ok ? c.ev.cost_J : std::nan(""),
+                     ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
+    }
+  }
+  if (!ok) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return 1e10;  // outside the reachable set: steer the line search back
   }
@@ -208,6 +215,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     nlopt_error = e.what();
   }
   out.evaluations = c.evaluations;
+  out.iterations = c.iterations;
   // The returned point: NLopt's, or the best feasible one if NLopt's is worse or infeasible.
   out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np);
   ChainData d;

@@ -15,9 +15,10 @@ namespace gs {
 enum class SolveStatus { Converged, Infeasible, IterationLimit, Cancelled, Failed };
 const char* toString(SolveStatus s);
 
-/// One report per evaluation of cost and constraints (SLSQP's iterations and line-search
-/// steps alike).
+/// One report per SLSQP iteration: the point where NLopt asks for gradients, i.e. the start
+/// and the end of every line search (line-search trial points are evaluations, not iterations).
 struct IterationReport {
+  int iteration = 0;
   int evaluation = 0;
   double cost_J = 0.0;
   double max_violation = 0.0;
@@ -49,12 +50,14 @@ struct SolveResult {
   std::string message;                 ///< NLopt's reason, or the violated constraints
   Eigen::VectorXd P;                   ///< the returned point (best feasible one seen, if any)
   GaitEvaluation evaluation;           ///< at P
-  int evaluations = 0;
+  int iterations = 0;                  ///< SLSQP iterations (gradient evaluations)
+  int evaluations = 0;                 ///< evaluations of cost and constraints
   double wall_time_s = 0.0;
 };
 
-/// Minimises J from P0. `progress` is called after every evaluation; setting `*cancel` stops
-/// the solve at the next evaluation (status Cancelled, best feasible point so far).
+/// Minimises J from P0 (clamped into ParameterBounds::defaults). `progress` is called once
+/// per iteration; setting `*cancel` stops the solve at the next evaluation (status
+/// Cancelled, best feasible point so far).
 SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
                       const SolverSettings& settings,
                       const std::function<void(const IterationReport&)>& progress = {},
