@@ -4,6 +4,7 @@ find_package(assimp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge)
 
@@ -25,6 +26,10 @@ set(GAITSTUDIO_ENGINE_SOURCES
   optim/gait_problem.cpp
   optim/solver.cpp
   io/study.cpp
+  io/atomic_file.cpp
+  run/prepared_study.cpp
+  run/sweep.cpp
+  io/result.cpp
 )
 
 # gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with
@@ -32,7 +37,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
 function(gaitstudio_add_engine target)
   add_library(${target} STATIC ${GAITSTUDIO_ENGINE_SOURCES})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt nlohmann_json::nlohmann_json)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads)
   target_compile_features(${target} PUBLIC cxx_std_20)
   gaitstudio_warnings(${target})
   if(ARGN STREQUAL "NATIVE")

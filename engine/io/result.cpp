@@ -1,0 +1,238 @@
+#include "io/result.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.hpp"
+
+namespace gs {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+/// JSON has no NaN: a value that is not finite is written as null.
+json num(double x) { return std::isfinite(x) ? json(x + 0.0) : json(nullptr); }
+
+template <class V>
+json arr(const V& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(num(v[i]));
+  return a;
+}
+
+template <class V>
+json rows(const std::vector<V>& vs) {
+  json a = json::array();
+  for (const V& v : vs) a.push_back(arr(v));
+  return a;
+}
+
+const char* senseName(Sense s) {
+  switch (s) {
+    case Sense::AtMost: return "at_most";
+    case Sense::AtLeast: return "at_least";
+    default: return "equal";
+  }
+}
+
+/// %.17g: every double read back exactly.
+std::string g17(double x) {
+  if (!std::isfinite(x)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x + 0.0);
+  return buf;
+}
+
+/// A CSV field, quoted when it holds a separator or a quote (names come from the URDF).
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
+  const StanceChain& chain = prep.chain();
+  const GaitEvaluation& ev = r.evaluation;
+  const HalfStep& h = ev.step;
+  const double Ts = prep.study().problem.timing.step_duration_s;
+  const double tol = prep.study().solver.feasibility_tolerance;
+  json j;
+  j["format"] = "gaitstudio.result";
+  j["version"] = 1;
+  json joints = json::array();
+  for (const ChainJoint& cj : chain.joints()) joints.push_back(cj.name);
+  j["model"] = {{"urdf", prep.urdfPath()},
+                {"name", prep.model().name()},
+                {"total_mass_kg", chain.totalMass_kg()},
+                {"gravity_mps2", -chain.g_S_mps2().z()},
+                {"stance_sole", chain.stanceSole()},
+                {"swing_sole", chain.swingSole()},
+                {"joints", joints}};
+  j["study"] = json::parse(studyToJson(prep.study()));
+
+  json active = json::array();
+  json constraints = json::array();
+  for (const Constraint& c : ev.constraints) {
+    const double m = c.margin();
+    if (m <= tol) active.push_back(c.name);
+    constraints.push_back({{"name", c.name},
+                           {"family", c.family},
+                           {"sense", senseName(c.sense)},
+                           {"value", num(c.value)},
+                           {"bound", num(c.bound)},
+                           {"margin", num(m)}});
+  }
+  j["solution"] = {{"status", toString(r.status)},
+                   {"message", r.message},
+                   {"cost_J", num(ev.cost_J)},
+                   {"torque_integral_N2m2s", num(ev.torque_integral_N2m2s)},
+                   {"half_step_length_m", num(h.half_step_length_m)},
+                   {"speed_mps", num(h.half_step_length_m / Ts)},
+                   {"iterations", r.iterations},
+                   {"evaluations", r.evaluations},
+                   {"wall_time_s", r.wall_time_s},
+                   {"max_constraint_violation", num(ev.maxViolation())},
+                   {"parameters", arr(r.P)},
+                   {"active_constraints", active}};
+
+  std::vector<Eigen::Vector3d> force, moment;
+  for (const GroundWrench& w : ev.ground) {
+    force.push_back(w.force_S_N);
+    moment.push_back(w.moment_S_Nm);
+  }
+  j["samples"] = {{"t_s", h.t_s},
+                  {"q_rad", rows(h.q_rad)},
+                  {"qd_radps", rows(h.qd_radps)},
+                  {"qdd_radps2", rows(h.qdd_radps2)},
+                  {"torque_Nm", rows(ev.torque_Nm)},
+                  {"ground_force_N", rows(force)},
+                  {"ground_moment_Nm", rows(moment)},
+                  {"cop_m", rows(ev.cop_S_m)}};
+
+  const Vector12d qd_plus = h.impact.V_plus.tail<12>();
+  const Vector12d qd_next = prep.problem().parametrization().legExchange().E() * qd_plus;
+  j["impact"] = {{"qd_minus_radps", arr(h.qdT)},
+                 {"qd_plus_radps", arr(qd_plus)},
+                 {"qd_plus_exchanged_radps", arr(qd_next)},
+                 {"stance_foot_twist_plus", arr(h.impact.V_plus.head<6>())},
+                 {"impulse_N_s", arr(h.impact.impulse_S.head<3>())},
+                 {"impulse_moment_N_m_s", arr(h.impact.impulse_S.tail<3>())}};
+  j["constraints"] = constraints;
+  // Names come from files: replace invalid UTF-8 rather than fail on it.
+  return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+std::string samplesToCsv(const PreparedStudy& prep, const SolveResult& r) {
+  const GaitEvaluation& ev = r.evaluation;
+  const HalfStep& h = ev.step;
+  std::ostringstream out;
+  out << "t_s";
+  const char* kinds[4][2] = {{"q_", "_rad"}, {"qd_", "_radps"}, {"qdd_", "_radps2"}, {"torque_", "_Nm"}};
+  for (const auto& k : kinds) {
+    for (const ChainJoint& cj : prep.chain().joints()) out << ',' << csvField(k[0] + cj.name + k[1]);
+  }
+  out << ",ground_force_x_N,ground_force_y_N,ground_force_z_N"
+         ",ground_moment_x_Nm,ground_moment_y_Nm,ground_moment_z_Nm,cop_x_m,cop_y_m\n";
+  for (size_t s = 0; s < h.t_s.size(); ++s) {
+    out << g17(h.t_s[s]);
+    for (const Vector12d* v : {&h.q_rad[s], &h.qd_radps[s], &h.qdd_radps2[s], &ev.torque_Nm[s]}) {
+      for (int i = 0; i < 12; ++i) out << ',' << g17((*v)[i]);
+    }
+    for (int i = 0; i < 3; ++i) out << ',' << g17(ev.ground[s].force_S_N[i]);
+    for (int i = 0; i < 3; ++i) out << ',' << g17(ev.ground[s].moment_S_Nm[i]);
+    out << ',' << g17(ev.cop_S_m[s].x()) << ',' << g17(ev.cop_S_m[s].y()) << '\n';
+  }
+  return out.str();
+}
+
+void writeResultFiles(const PreparedStudy& prep, const SolveResult& r, const std::string& dir) {
+  // Build both texts before touching the disk: a failure here writes nothing.
+  const std::string result = resultToJson(prep, r);
+  const std::string samples = samplesToCsv(prep, r);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw std::runtime_error(dir + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
+  }
+  writeFilesAtomically({{(fs::path(dir) / "result.json").string(), result},
+                        {(fs::path(dir) / "samples.csv").string(), samples}});
+}
+
+ResultParameters readResultParameters(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw std::invalid_argument(path + (fs::exists(path, ec) ? ": not a regular file" : ": no such result file"));
+  }
+  if (fs::file_size(path, ec) > (256u << 20)) throw std::invalid_argument(path + ": larger than 256 MiB");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw std::invalid_argument(path + ": cannot read the result file");
+  json j;
+  try {
+    j = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(path + ": not valid JSON (" + e.what() + ")");
+  }
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw std::invalid_argument(path + ": " + key + ": " + what);
+  };
+  if (!j.is_object() || j.value("format", json()) != "gaitstudio.result") fail("$.format", "expected \"gaitstudio.result\"");
+  if (j.value("version", json()) != 1) fail("$.version", "expected 1");
+  ResultParameters out;
+  const json* params = nullptr;
+  if (j.contains("solution") && j["solution"].is_object() && j["solution"].contains("parameters")) {
+    params = &j["solution"]["parameters"];
+  }
+  if (params == nullptr || !params->is_array()) fail("$.solution.parameters", "missing (an array of numbers)");
+  out.parameters.resize(static_cast<Eigen::Index>(params->size()));
+  for (size_t i = 0; i < params->size(); ++i) {
+    const json& v = (*params)[i];
+    if (!v.is_number() || !std::isfinite(v.get<double>())) {
+      fail("$.solution.parameters[" + std::to_string(i) + "]", "not a finite number");
+    }
+    out.parameters[static_cast<Eigen::Index>(i)] = v.get<double>();
+  }
+  const json model = j.value("model", json::object());
+  if (!model.contains("joints") || !model["joints"].is_array()) fail("$.model.joints", "missing (an array of names)");
+  for (const json& n : model["joints"]) {
+    if (!n.is_string()) fail("$.model.joints", "expected joint names");
+    out.joints.push_back(n.get<std::string>());
+  }
+  if (!model.contains("stance_sole") || !model["stance_sole"].is_string()) fail("$.model.stance_sole", "missing");
+  out.stance_sole = model["stance_sole"].get<std::string>();
+  try {
+    out.segments = j.at("study").at("timing").at("segments").get<int>();
+  } catch (const json::exception&) {
+    fail("$.study.timing.segments", "missing (an integer)");
+  }
+  return out;
+}
+
+Eigen::VectorXd warmStartFromResult(const PreparedStudy& prep, const std::string& path) {
+  const ResultParameters r = readResultParameters(path);
+  std::vector<std::string> names;
+  for (const ChainJoint& cj : prep.chain().joints()) names.push_back(cj.name);
+  if (r.joints != names) throw std::invalid_argument(path + ": $.model.joints: not this study's chain");
+  if (r.stance_sole != prep.chain().stanceSole()) {
+    throw std::invalid_argument(path + ": $.model.stance_sole: '" + r.stance_sole + "', the study stands on '" +
+                                prep.chain().stanceSole() + "'");
+  }
+  if (r.segments != prep.study().problem.timing.segments) {
+    throw std::invalid_argument(path + ": $.study.timing.segments: " + std::to_string(r.segments) +
+                                ", the study has " + std::to_string(prep.study().problem.timing.segments));
+  }
+  return prep.startingPoint(r.parameters, path + ": $.solution.parameters");
+}
+
+}  // namespace gs

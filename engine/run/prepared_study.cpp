@@ -1,0 +1,79 @@
+#include "run/prepared_study.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "model/mesh.hpp"
+
+namespace gs {
+
+namespace fs = std::filesystem;
+
+std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const std::string& study_dir) {
+  std::unique_ptr<PreparedStudy> p(new PreparedStudy());
+  p->study_ = study;
+  p->study_dir_ = study_dir;
+  std::error_code ec;
+  const fs::path urdf = fs::absolute(study.resolvedUrdf(study_dir), ec).lexically_normal();
+  p->urdf_abs_ = ec ? study.resolvedUrdf(study_dir) : urdf.string();
+  auto model = std::make_shared<const Model>(Model::loadUrdfFile(p->urdf_abs_));
+  (void)loadModelMeshes(*model);  // a missing or corrupt mesh is bad input here too, not later in the viewer
+  p->model_ = model;
+  try {
+    p->chain_ = std::make_shared<const StanceChain>(StanceChain::build(*model, study.stance_sole));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("$.model.stance_sole: " + std::string(e.what()));
+  }
+  p->limits_ = study.limits(*p->chain_);
+  p->problem_ = std::make_unique<GaitProblem>(*p->model_, *p->chain_, study.problem, p->limits_);
+  return p;
+}
+
+std::unique_ptr<PreparedStudy> PreparedStudy::loadFile(const std::string& study_path) {
+  const Study s = loadStudyFile(study_path);
+  const std::string dir = fs::path(study_path).parent_path().string();
+  try {
+    return prepare(s, dir.empty() ? "." : dir);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(study_path + ": " + e.what());
+  }
+}
+
+Eigen::VectorXd PreparedStudy::startingPoint(const std::optional<Eigen::VectorXd>& warm,
+                                             const std::string& warm_source) const {
+  const int np = parameterCount();
+  auto check = [&](const Eigen::VectorXd& P, const std::string& source) {
+    if (P.size() != np) {
+      throw std::invalid_argument(source + ": " + std::to_string(P.size()) + " parameters, but this study has " +
+                                  std::to_string(np) + " (12 (n - 1) + 12 + 7 with n = " +
+                                  std::to_string(study_.problem.timing.segments) + ")");
+    }
+    for (int i = 0; i < np; ++i) {
+      if (!std::isfinite(P[i])) throw std::invalid_argument(source + ": entry " + std::to_string(i) + " is not finite");
+    }
+    return P;
+  };
+  if (warm) return check(*warm, warm_source);
+  if (study_.initial_guess) {
+    return check(Eigen::Map<const Eigen::VectorXd>(study_.initial_guess->data(),
+                                                   static_cast<Eigen::Index>(study_.initial_guess->size())),
+                 "$.initial_guess");
+  }
+  return defaultInitialGuess(*chain_, *problem_);
+}
+
+std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps) const {
+  std::unique_ptr<PreparedStudy> p(new PreparedStudy());
+  p->study_ = study_;
+  p->study_.problem.imposed_speed_mps = speed_mps;
+  p->study_dir_ = study_dir_;
+  p->urdf_abs_ = urdf_abs_;
+  p->model_ = model_;
+  p->chain_ = chain_;
+  p->limits_ = limits_;
+  p->problem_ = std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);
+  return p;
+}
+
+}  // namespace gs

@@ -1,0 +1,55 @@
+#pragma once
+// A study made ready to solve: its model loaded (URDF and meshes checked), the stance chain
+// built, the joint limits with the study's overrides, the gait problem posed. What the CLI
+// and the app both hold for a study; built all at once or not at all.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "io/study.hpp"
+
+namespace gs {
+
+class PreparedStudy {
+ public:
+  /// `study_dir` is the folder relative model paths are resolved against (the study file's
+  /// folder). Throws std::invalid_argument naming the file and what is wrong (an unreadable
+  /// or malformed URDF, a missing mesh, an unknown sole, a limit override of an unknown
+  /// joint, a bad setting).
+  static std::unique_ptr<PreparedStudy> prepare(const Study& study, const std::string& study_dir);
+  /// loadStudyFile + prepare; messages name the study file.
+  static std::unique_ptr<PreparedStudy> loadFile(const std::string& study_path);
+
+  const Study& study() const { return study_; }
+  const std::string& urdfPath() const { return urdf_abs_; }  ///< absolute path of the URDF loaded
+  const Model& model() const { return *model_; }
+  const StanceChain& chain() const { return *chain_; }
+  const JointLimitSet& limits() const { return limits_; }
+  const GaitProblem& problem() const { return *problem_; }
+  int parameterCount() const { return problem_->parametrization().parameterCount(); }
+
+  /// Where the solver starts: `warm` if given, else the study's initial guess, else the
+  /// default guess (defaultInitialGuess). Throws std::invalid_argument for a wrong size or a
+  /// non-finite entry, naming where the vector came from (`warm_source`).
+  Eigen::VectorXd startingPoint(const std::optional<Eigen::VectorXd>& warm = std::nullopt,
+                                const std::string& warm_source = "warm start") const;
+
+  /// The same study with another imposed speed (0 = free), sharing nothing mutable.
+  std::unique_ptr<PreparedStudy> withImposedSpeed(double speed_mps) const;
+
+  PreparedStudy(const PreparedStudy&) = delete;
+  PreparedStudy& operator=(const PreparedStudy&) = delete;
+
+ private:
+  PreparedStudy() = default;
+  Study study_;
+  std::string study_dir_;
+  std::string urdf_abs_;
+  std::shared_ptr<const Model> model_;         // shared by withImposedSpeed copies
+  std::shared_ptr<const StanceChain> chain_;
+  JointLimitSet limits_;
+  std::unique_ptr<GaitProblem> problem_;
+};
+
+}  // namespace gs

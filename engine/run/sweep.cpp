@@ -1,0 +1,178 @@
+#include "run/sweep.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace gs {
+namespace {
+
+bool isFeasible(const SolveResult& r, double tol) {
+  return !r.evaluation.step.t_s.empty() && r.status != SolveStatus::Failed && r.evaluation.maxViolation() <= tol;
+}
+
+/// `a` better than `b`: feasible where b is not, or both feasible and a's J lower by more
+/// than kMeaningfulGain (relative): smaller gains are the solver's tolerance, and chasing
+/// them would only add rounds.
+constexpr double kMeaningfulGain = 1e-6;
+bool better(const SweepPoint& a, const SweepPoint& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  if (!a.feasible) return false;  // two infeasible points: keep the first
+  return a.result.evaluation.cost_J < b.result.evaluation.cost_J * (1 - kMeaningfulGain);
+}
+
+/// Runs task(i) for i in [0, n) on `jobs` threads; tasks write only their own slot.
+void parallelFor(int n, int jobs, const std::function<void(int)>& task) {
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (int i = next++; i < n; i = next++) {
+      try {
+        task(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const int t = std::max(1, std::min(jobs, n));
+  for (int k = 1; k < t; ++k) threads.emplace_back(worker);
+  worker();
+  for (std::thread& th : threads) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+std::vector<double> parseSpeedRange(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ':')) {
+    size_t used = 0;
+    double x = std::nan("");
+    try {
+      x = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || part.empty() || !std::isfinite(x)) {
+      throw std::invalid_argument("--speeds '" + text + "': '" + part + "' is not a number (expected FROM:TO:STEP in m/s)");
+    }
+    v.push_back(x);
+  }
+  if (v.size() != 3) throw std::invalid_argument("--speeds '" + text + "': expected FROM:TO:STEP in m/s");
+  const double from = v[0], to = v[1], step = v[2];
+  if (!(from > 0)) throw std::invalid_argument("--speeds '" + text + "': FROM must be > 0 m/s");
+  if (!(to >= from)) throw std::invalid_argument("--speeds '" + text + "': TO must be >= FROM");
+  if (!(step > 0)) throw std::invalid_argument("--speeds '" + text + "': STEP must be > 0");
+  const double count = std::floor((to - from) / step + 1e-9) + 1;
+  if (count > 1000) throw std::invalid_argument("--speeds '" + text + "': more than 1000 speeds");
+  std::vector<double> speeds;
+  for (int i = 0; i < static_cast<int>(count); ++i) speeds.push_back(from + i * step);
+  return speeds;
+}
+
+SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, const SweepProgress& progress,
+                          const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  const int K = static_cast<int>(s.speeds_mps.size());
+  if (K == 0) throw std::invalid_argument("the sweep has no speeds");
+  for (int i = 0; i < K; ++i) {
+    if (!(s.speeds_mps[i] > 0) || !std::isfinite(s.speeds_mps[i]) || (i > 0 && !(s.speeds_mps[i] > s.speeds_mps[i - 1]))) {
+      throw std::invalid_argument("sweep speeds must be finite, > 0 and increasing");
+    }
+  }
+  if (s.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
+  const double tol = study.study().solver.feasibility_tolerance;
+  std::vector<std::unique_ptr<PreparedStudy>> problems(K);
+  for (int i = 0; i < K; ++i) problems[i] = study.withImposedSpeed(s.speeds_mps[i]);
+  const Eigen::VectorXd P0 = study.startingPoint();
+
+  std::mutex progress_mutex;
+  auto report = [&](const SweepPoint& p, bool kept, const char* phase) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress(p, kept, phase);
+  };
+  auto solve = [&](const PreparedStudy& prob, double speed, const Eigen::VectorXd& from, int round, int warm_from) {
+    SweepPoint p;
+    p.speed_mps = speed;
+    p.round = round;
+    p.warm_from = warm_from;
+    p.result = solveGait(prob.chain(), prob.problem(), from, prob.study().solver, {}, cancel);
+    p.feasible = isFeasible(p.result, tol);
+    return p;
+  };
+  auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
+
+  SweepResult out;
+  out.points.resize(K);
+  parallelFor(K, s.jobs, [&](int i) {
+    out.points[i] = solve(*problems[i], s.speeds_mps[i], P0, 0, -1);
+    report(out.points[i], true, "start");
+  });
+  std::vector<char> changed(K, 1);
+  const int max_rounds = s.max_rounds > 0 ? s.max_rounds : K;
+  for (int round = 1; round <= max_rounds && !cancelled(); ++round) {
+    const std::vector<SweepPoint> prev = out.points;
+    std::vector<char> now(K, 0);
+    parallelFor(K, s.jobs, [&](int i) {
+      for (int j : {i - 1, i + 1}) {
+        if (j < 0 || j >= K || !changed[j] || !prev[j].feasible || cancelled()) continue;
+        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j);
+        const bool keep = p.result.status != SolveStatus::Cancelled && better(p, out.points[i]);
+        report(p, keep, "warm");
+        if (keep) {
+          out.points[i] = std::move(p);
+          now[i] = 1;
+        }
+      }
+    });
+    out.rounds = round;
+    changed = now;
+    bool any = false;
+    for (char c : now) any = any || c;
+    if (!any) break;
+  }
+
+  // The largest feasible speed: bisect between the last feasible grid speed and the next.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int last = -1;
+  for (int i = 0; i < K; ++i) {
+    if (out.points[i].feasible) last = i;
+  }
+  out.largest_feasible_speed_mps = last >= 0 ? s.speeds_mps[last] : nan;
+  out.smallest_infeasible_speed_mps = last >= 0 && last + 1 < K ? s.speeds_mps[last + 1] : nan;
+  if (last >= 0 && last + 1 < K && s.refine_steps > 0) {
+    double lo = s.speeds_mps[last], hi = s.speeds_mps[last + 1];
+    Eigen::VectorXd from = out.points[last].result.P;
+    for (int step = 0; step < s.refine_steps && !cancelled(); ++step) {
+      const double mid = 0.5 * (lo + hi);
+      const auto prob = study.withImposedSpeed(mid);
+      SweepPoint p = solve(*prob, mid, from, out.rounds + 1 + step, -1);
+      report(p, true, "refine");
+      if (p.result.status == SolveStatus::Cancelled) break;
+      if (p.feasible) {
+        lo = mid;
+        from = p.result.P;
+      } else {
+        hi = mid;
+      }
+      out.refinement.push_back(std::move(p));
+    }
+    out.largest_feasible_speed_mps = lo;
+    out.smallest_infeasible_speed_mps = hi;
+  }
+  out.cancelled = cancelled();
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace gs
