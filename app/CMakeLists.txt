@@ -1,9 +1,9 @@
 find_package(nlohmann_json 3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+find_package(Threads REQUIRED)
 
-add_executable(gaitstudio-cli cli_main.cpp)
-target_link_libraries(gaitstudio-cli PRIVATE gaitstudio_engine nlohmann_json::nlohmann_json)
+add_executable(gaitstudio-cli cli_main.cpp cli_inspect.cpp cli_optimize.cpp cli_sweep.cpp)
+target_link_libraries(gaitstudio-cli PRIVATE gaitstudio_engine nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(gaitstudio-cli PRIVATE
-  GAITSTUDIO_DEFAULT_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf")
+  GAITSTUDIO_DEFAULT_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"
+  GAITSTUDIO_DEFAULT_STUDY="${PROJECT_SOURCE_DIR}/resources/studies/spejbl-paper.json")
 gaitstudio_warnings(gaitstudio-cli)

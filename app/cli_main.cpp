@@ -1,158 +1,68 @@
 // gaitstudio-cli: the headless front end over the engine.
-//   gaitstudio-cli inspect [--urdf PATH] [--stance r_sole|l_sole] [--json]
-// Exit status: 0 success, 2 bad input or usage (one line on stderr).
+//   gaitstudio-cli inspect  [--urdf PATH] [--stance r_sole|l_sole] [--json]
+//   gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT] [--quiet]
+//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--quiet]
+// Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage).
 
+#include <csignal>
 #include <cstdlib>
-#include <iomanip>
 #include <iostream>
-#include <stdexcept>
-#include <string>
-#include <vector>
 
-#include <nlohmann/json.hpp>
+#include "cli.hpp"
 
-#include "model/chain.hpp"
-#include "model/mesh.hpp"
-#include "model/model.hpp"
-#include "model/summary.hpp"
-
-namespace {
-
-constexpr int kExitBadInput = 2;
-
-struct UsageError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
+namespace gs::cli {
 
 std::string defaultUrdf() {
-  if (const char* dir = std::getenv("GAITSTUDIO_MODELS_DIR")) {
-    return std::string(dir) + "/spejbl/spejbl.urdf";
-  }
+  if (const char* dir = std::getenv("GAITSTUDIO_MODELS_DIR")) return std::string(dir) + "/spejbl/spejbl.urdf";
   return GAITSTUDIO_DEFAULT_URDF;
 }
 
+std::string defaultStudy() {
+  if (const char* dir = std::getenv("GAITSTUDIO_RESOURCES_DIR")) return std::string(dir) + "/studies/spejbl-paper.json";
+  return GAITSTUDIO_DEFAULT_STUDY;
+}
+
+std::atomic<bool>& interruptFlag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+namespace {
+extern "C" void onInterrupt(int) { interruptFlag().store(true); }
+}  // namespace
+
+void installInterruptHandler() {
+  static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+  interruptFlag();  // constructed before any signal can arrive
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
+}
+
+const std::string& optionValue(const std::vector<std::string>& args, size_t& i) {
+  if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
+  return args[++i];
+}
+
+int positiveInt(const std::string& option, const std::string& text) {
+  size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || v < 1 || v > 100000) throw UsageError(option + " '" + text + "': expected a positive integer");
+  return static_cast<int>(v);
+}
+
+}  // namespace gs::cli
+
+namespace {
+
 const char* kUsage =
-    "usage: gaitstudio-cli inspect [--urdf PATH] [--stance r_sole|l_sole] [--json]";
-
-/// Adding 0.0 turns -0.0 (from reversed axes) into 0, which reads better.
-double clean(double x) { return x + 0.0; }
-
-nlohmann::json vec(const Eigen::Vector3d& v) { return {clean(v.x()), clean(v.y()), clean(v.z())}; }
-
-nlohmann::json toJson(const gs::ModelSummary& s) {
-  nlohmann::json j;
-  j["format"] = "gaitstudio.model-summary";
-  j["version"] = 1;
-  j["robot"] = s.robot_name;
-  j["urdf"] = s.urdf_path;
-  j["total_mass_kg"] = s.total_mass_kg;
-  j["gravity_mps2"] = s.gravity_mps2;
-  j["stance_sole"] = s.stance_sole;
-  j["swing_sole"] = s.swing_sole;
-  for (const auto& l : s.links) j["links"].push_back({{"name", l.name}, {"mass_kg", l.mass_kg}});
-  j["chain_bodies"] = s.bodies;
-  for (const auto& c : s.chain) {
-    nlohmann::json jj{{"name", c.name},          {"axis_S", vec(c.axis_S)},
-                      {"axis_urdf", vec(c.axis_urdf)}, {"reversed", c.reversed},
-                      {"velocity_limit_radps", c.limits.velocity_radps},
-                      {"effort_limit_Nm", c.limits.effort_Nm}};
-    if (c.limits.upper_rad < 1e299) {
-      jj["lower_rad"] = c.limits.lower_rad;
-      jj["upper_rad"] = c.limits.upper_rad;
-    }
-    j["chain"].push_back(jj);
-  }
-  j["stance_leg_length_m"] = s.stance_leg_length_m;
-  j["swing_leg_length_m"] = s.swing_leg_length_m;
-  j["hip_height_m"] = s.hip_height_m;
-  j["hip_width_m"] = s.hip_width_m;
-  j["p_S_swingsole_m"] = vec(s.p_S_swingsole_m);
-  if (s.sole_length_m) {
-    j["sole"] = {{"length_m", *s.sole_length_m},
-                 {"width_m", *s.sole_width_m},
-                 {"p_S_min_m", {s.p_S_sole_min_m->x(), s.p_S_sole_min_m->y()}},
-                 {"p_S_max_m", {s.p_S_sole_max_m->x(), s.p_S_sole_max_m->y()}}};
-  } else {
-    j["sole"] = nullptr;
-  }
-  j["meshes"] = {{"count", s.mesh_count}, {"triangles", s.triangle_count}};
-  return j;
-}
-
-void printText(const gs::ModelSummary& s) {
-  std::cout << std::fixed << std::setprecision(4);
-  std::cout << "robot        " << s.robot_name << "\nurdf         " << s.urdf_path << "\n\n";
-  std::cout << "links (mass, kg)\n";
-  for (const auto& l : s.links) {
-    std::cout << "  " << std::left << std::setw(20) << l.name << std::right;
-    if (l.mass_kg > 0) std::cout << std::setw(8) << l.mass_kg << "\n";
-    else std::cout << "   frame\n";
-  }
-  std::cout << "  " << std::left << std::setw(20) << "total" << std::right << std::setw(8)
-            << s.total_mass_kg << "\n\n";
-  std::cout << "chain from " << s.stance_sole << " (S) to " << s.swing_sole
-            << "; axes in S at the zero posture\n";
-  std::cout << "   #  joint               axis_S                      range (rad)        vel (rad/s)  effort (N m)\n";
-  for (size_t i = 0; i < s.chain.size(); ++i) {
-    const auto& c = s.chain[i];
-    std::cout << "  " << std::setw(2) << i + 1 << "  " << std::left << std::setw(18) << c.name
-              << std::right << "  (" << std::setw(7) << clean(c.axis_S.x()) << "," << std::setw(7)
-              << clean(c.axis_S.y()) << "," << std::setw(7) << clean(c.axis_S.z()) << ")  ";
-    if (c.limits.upper_rad < 1e299) {
-      std::cout << "[" << std::setw(7) << c.limits.lower_rad << "," << std::setw(7)
-                << c.limits.upper_rad << "]";
-    } else {
-      std::cout << "      (none)     ";
-    }
-    std::cout << "  " << std::setw(9) << c.limits.velocity_radps << "  " << std::setw(10)
-              << c.limits.effort_Nm << (c.reversed ? "   (stance leg, traversed reversed)" : "")
-              << "\n";
-  }
-  std::cout << "\ngeometry at the zero posture (m)\n";
-  std::cout << "  stance leg length   " << s.stance_leg_length_m << "   (hip centre to ankle centre)\n";
-  std::cout << "  swing leg length    " << s.swing_leg_length_m << "\n";
-  std::cout << "  hip height          " << s.hip_height_m << "   (above the stance sole)\n";
-  std::cout << "  hip width           " << s.hip_width_m << "   (between the hip centres)\n";
-  std::cout << "  swing sole in S     (" << clean(s.p_S_swingsole_m.x()) << ", "
-            << clean(s.p_S_swingsole_m.y()) << ", " << clean(s.p_S_swingsole_m.z()) << ")\n";
-  if (s.sole_length_m) {
-    std::cout << "  sole                " << *s.sole_length_m << " x " << *s.sole_width_m
-              << "   (length x width, from the stance foot's meshes)\n";
-  } else {
-    std::cout << "  sole                unknown (the stance foot has no mesh)\n";
-  }
-  std::cout << "  meshes              " << s.mesh_count << " (" << s.triangle_count
-            << " triangles)\n";
-}
-
-int inspect(const std::vector<std::string>& args) {
-  std::string urdf = defaultUrdf();
-  std::string stance = "r_sole";
-  bool json = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--urdf") urdf = value();
-    else if (args[i] == "--stance") stance = value();
-    else if (args[i] == "--json") json = true;
-    else throw UsageError("unknown option '" + args[i] + "' for inspect");
-  }
-  const gs::Model model = gs::Model::loadUrdfFile(urdf);
-  const gs::StanceChain chain = gs::StanceChain::build(model, stance);
-  const auto meshes = gs::loadModelMeshes(model);
-  const gs::ModelSummary s = gs::summarize(model, chain, meshes);
-  if (json) {
-    // Names come from the file: replace invalid UTF-8 rather than fail on it.
-    std::cout << toJson(s).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-  } else {
-    printText(s);
-  }
-  std::cout.flush();
-  if (!std::cout) throw std::runtime_error("cannot write the summary to standard output");
-  return 0;
-}
+    "usage: gaitstudio-cli inspect [--urdf PATH] [--stance r_sole|l_sole] [--json]\n"
+    "       gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT.json] [--quiet]\n"
+    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--quiet]";
 
 /// One line, whatever the message holds.
 std::string oneLine(std::string s) {
@@ -165,20 +75,21 @@ std::string oneLine(std::string s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using namespace gs::cli;
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    if (args.empty()) {
-      std::cerr << kUsage << "\n";
-      return kExitBadInput;
-    }
+    if (args.empty()) throw UsageError("no command given");
     if (args[0] == "--help" || args[0] == "-h") {
       std::cout << kUsage << "\n";
       return 0;
     }
-    if (args[0] == "inspect") return inspect({args.begin() + 1, args.end()});
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (args[0] == "inspect") return inspect(rest);
+    if (args[0] == "optimize") return optimize(rest);
+    if (args[0] == "sweep") return sweep(rest);
     throw UsageError("unknown command '" + args[0] + "'");
   } catch (const UsageError& e) {
-    std::cerr << "gaitstudio-cli: " << oneLine(e.what()) << " (" << kUsage << ")\n";
+    std::cerr << "gaitstudio-cli: " << oneLine(e.what()) << " (see gaitstudio-cli --help)\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "gaitstudio-cli: error: " << oneLine(e.what()) << "\n";

@@ -1,0 +1,40 @@
+#pragma once
+// gaitstudio-cli's commands, one file each, over the engine.
+
+#include <atomic>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gs::cli {
+
+/// Exit statuses: 0 success (optimize: converged), 1 solved but not converged (infeasible,
+/// iteration limit, cancelled, failed; results written), 2 bad input or usage (one line on
+/// stderr, nothing written).
+inline constexpr int kExitNotConverged = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// A mistake in the command line; main prints it with the usage.
+struct UsageError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The bundled SPEJBL URDF and paper study (GAITSTUDIO_MODELS_DIR / GAITSTUDIO_RESOURCES_DIR
+/// override the build tree's folders).
+std::string defaultUrdf();
+std::string defaultStudy();
+
+/// Set by SIGINT / SIGTERM: solves stop at their next evaluation and keep their best point.
+std::atomic<bool>& interruptFlag();
+void installInterruptHandler();
+
+/// The value after option args[i] (advancing i); throws UsageError if there is none.
+const std::string& optionValue(const std::vector<std::string>& args, size_t& i);
+/// A positive integer option value.
+int positiveInt(const std::string& option, const std::string& text);
+
+int inspect(const std::vector<std::string>& args);
+int optimize(const std::vector<std::string>& args);
+int sweep(const std::vector<std::string>& args);
+
+}  // namespace gs::cli

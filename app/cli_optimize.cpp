@@ -1,0 +1,69 @@
+// gaitstudio-cli optimize: solve one study, write result.json and samples.csv.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "cli.hpp"
+#include "io/result.hpp"
+#include "run/prepared_study.hpp"
+
+namespace gs::cli {
+
+namespace fs = std::filesystem;
+
+int optimize(const std::vector<std::string>& args) {
+  std::string study_path = defaultStudy();
+  std::optional<std::string> out_dir, warm_path;
+  bool quiet = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--study") study_path = optionValue(args, i);
+    else if (args[i] == "--out") out_dir = optionValue(args, i);
+    else if (args[i] == "--warm-start") warm_path = optionValue(args, i);
+    else if (args[i] == "--quiet") quiet = true;
+    else throw UsageError("unknown option '" + args[i] + "' for optimize");
+  }
+  // Everything that can be refused is checked before the solve, and nothing is written
+  // until the solve is over.
+  const auto prepared = PreparedStudy::loadFile(study_path);
+  const Eigen::VectorXd P0 =
+      warm_path ? warmStartFromResult(*prepared, *warm_path) : prepared->startingPoint();
+  const std::string dir = out_dir ? *out_dir : (fs::path("results") / fs::path(study_path).stem()).string();
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::invalid_argument("--out " + dir + ": not a folder");
+
+  installInterruptHandler();
+  const GaitTiming& t = prepared->study().problem.timing;
+  if (!quiet) {
+    std::printf("study %s: %s on %s, T_s %.3f s, n %d, %d samples, %d parameters, %s\n", study_path.c_str(),
+                prepared->model().name().c_str(), prepared->chain().stanceSole().c_str(), t.step_duration_s,
+                t.segments, t.samples, prepared->parameterCount(),
+                prepared->study().problem.imposed_speed_mps > 0 ? "imposed speed" : "free speed");
+    std::printf("%5s %6s %14s %12s %9s\n", "iter", "evals", "J", "max viol", "time s");
+    std::fflush(stdout);
+  }
+  auto progress = [&](const IterationReport& r) {
+    if (quiet) return;
+    std::printf("%5d %6d %14.6f %12.3e %9.3f\n", r.iteration, r.evaluation, r.cost_J, r.max_violation, r.elapsed_s);
+    std::fflush(stdout);
+  };
+  const SolveResult r = solveGait(prepared->chain(), prepared->problem(), P0, prepared->study().solver, progress,
+                                  &interruptFlag());
+  if (r.evaluation.step.t_s.empty()) {  // nothing to write: no point could be evaluated
+    std::fprintf(stderr, "gaitstudio-cli: %s: %s\n", toString(r.status), r.message.c_str());
+    return kExitNotConverged;
+  }
+  writeResultFiles(*prepared, r, dir);
+  const HalfStep& h = r.evaluation.step;
+  std::printf("%s: %s\n  J %.6f   half step %.4f m   speed %.4f m/s   max violation %.2e\n"
+              "  %d iterations, %d evaluations, %.2f s\n  wrote %s and %s\n",
+              toString(r.status), r.message.c_str(), r.evaluation.cost_J, h.half_step_length_m,
+              h.half_step_length_m / t.step_duration_s, r.evaluation.maxViolation(), r.iterations, r.evaluations,
+              r.wall_time_s, (fs::path(dir) / "result.json").c_str(), (fs::path(dir) / "samples.csv").c_str());
+  std::fflush(stdout);
+  if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
+  return r.status == SolveStatus::Converged ? 0 : kExitNotConverged;
+}
+
+}  // namespace gs::cli

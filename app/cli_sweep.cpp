@@ -1,0 +1,162 @@
+// gaitstudio-cli sweep: J against imposed speed (the paper's Fig. 8), on N threads.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "io/atomic_file.hpp"
+#include "io/result.hpp"
+#include "run/sweep.hpp"
+
+namespace gs::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fixed(double x, int digits) {
+  if (!std::isfinite(x)) return "";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+std::string g17(double x) {
+  if (!std::isfinite(x)) return "";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+/// Speeds come from FROM + i STEP: 12 digits show them as typed (0.3, not 0.29999999999999999).
+std::string g12(double x) {
+  if (!std::isfinite(x)) return "";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.12g", x);
+  return buf;
+}
+
+std::string resultName(double speed_mps) { return "result-v" + fixed(speed_mps, 4) + ".json"; }
+
+}  // namespace
+
+int sweep(const std::vector<std::string>& args) {
+  std::string study_path = defaultStudy();
+  std::optional<std::string> speeds_text, out_dir;
+  SweepSettings settings;
+  settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool quiet = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--speeds") speeds_text = optionValue(args, i);
+    else if (args[i] == "--study") study_path = optionValue(args, i);
+    else if (args[i] == "--out") out_dir = optionValue(args, i);
+    else if (args[i] == "--jobs") settings.jobs = positiveInt("--jobs", optionValue(args, i));
+    else if (args[i] == "--refine") {
+      const std::string& v = optionValue(args, i);
+      settings.refine_steps = v == "0" ? 0 : positiveInt("--refine", v);
+    } else if (args[i] == "--quiet") quiet = true;
+    else throw UsageError("unknown option '" + args[i] + "' for sweep");
+  }
+  if (!speeds_text) throw UsageError("sweep needs --speeds FROM:TO:STEP (m/s)");
+  try {
+    settings.speeds_mps = parseSpeedRange(*speeds_text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const auto prepared = PreparedStudy::loadFile(study_path);
+  (void)prepared->startingPoint();  // a bad initial guess is bad input, before any solve
+  const std::string dir =
+      out_dir ? *out_dir : (fs::path("results") / (fs::path(study_path).stem().string() + "-sweep")).string();
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::invalid_argument("--out " + dir + ": not a folder");
+
+  installInterruptHandler();
+  if (!quiet) {
+    std::printf("sweep %s: %zu speeds %.4f .. %.4f m/s on %d thread%s\n", study_path.c_str(),
+                settings.speeds_mps.size(), settings.speeds_mps.front(), settings.speeds_mps.back(), settings.jobs,
+                settings.jobs == 1 ? "" : "s");
+    std::fflush(stdout);
+  }
+  auto progress = [&](const SweepPoint& p, bool kept, const char* phase) {
+    if (quiet) return;
+    std::printf("%-6s round %2d  v %.4f m/s  %-15s J %12.6f  max viol %9.2e  %3d it  %6.2f s%s\n", phase, p.round,
+                p.speed_mps, toString(p.result.status), p.result.evaluation.cost_J,
+                p.result.evaluation.step.t_s.empty() ? NAN : p.result.evaluation.maxViolation(), p.result.iterations,
+                p.result.wall_time_s, kept ? "" : "  (not better; discarded)");
+    std::fflush(stdout);
+  };
+  const SweepResult sw = runSpeedSweep(*prepared, settings, progress, &interruptFlag());
+
+  // Build every file, then write them all at once.
+  std::vector<std::pair<std::string, std::string>> files;
+  std::ostringstream csv;
+  csv << "speed_mps,status,cost_J,half_step_length_m,max_constraint_violation,feasible,phase,round,"
+         "warm_from_speed_mps,iterations,evaluations,wall_time_s,result_file\n";
+  nlohmann::json summary;
+  summary["format"] = "gaitstudio.sweep";
+  summary["version"] = 1;
+  summary["study"] = fs::absolute(study_path, ec).lexically_normal().string();
+  auto row = [&](const SweepPoint& p, const char* phase) {
+    const GaitEvaluation& ev = p.result.evaluation;
+    const bool have = !ev.step.t_s.empty();
+    const std::string file = have ? resultName(p.speed_mps) : "";
+    const double warm = p.warm_from >= 0 ? settings.speeds_mps[p.warm_from] : NAN;
+    csv << g12(p.speed_mps) << ',' << toString(p.result.status) << ',' << (have ? g17(ev.cost_J) : "") << ','
+        << (have ? g17(ev.step.half_step_length_m) : "") << ',' << (have ? g17(ev.maxViolation()) : "") << ','
+        << (p.feasible ? "true" : "false") << ',' << phase << ',' << p.round << ',' << g12(warm) << ','
+        << p.result.iterations << ',' << p.result.evaluations << ',' << g17(p.result.wall_time_s) << ',' << file
+        << '\n';
+    if (have) {
+      const auto at_speed = prepared->withImposedSpeed(p.speed_mps);
+      files.push_back({(fs::path(dir) / file).string(), resultToJson(*at_speed, p.result)});
+    }
+    summary["points"].push_back({{"speed_mps", p.speed_mps},
+                                 {"phase", phase},
+                                 {"status", toString(p.result.status)},
+                                 {"feasible", p.feasible},
+                                 {"cost_J", have ? nlohmann::json(ev.cost_J) : nlohmann::json(nullptr)},
+                                 {"result_file", file}});
+  };
+  for (const SweepPoint& p : sw.points) row(p, "grid");
+  for (const SweepPoint& p : sw.refinement) row(p, "refine");
+  auto numOrNull = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  summary["largest_feasible_speed_mps"] = numOrNull(sw.largest_feasible_speed_mps);
+  summary["smallest_infeasible_speed_mps"] = numOrNull(sw.smallest_infeasible_speed_mps);
+  summary["rounds"] = sw.rounds;
+  summary["jobs"] = settings.jobs;
+  summary["wall_time_s"] = sw.wall_time_s;
+  summary["cancelled"] = sw.cancelled;
+  files.push_back({(fs::path(dir) / "sweep.csv").string(), csv.str()});
+  files.push_back({(fs::path(dir) / "sweep.json").string(), summary.dump(1) + "\n"});
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create the output folder");
+  writeFilesAtomically(files);
+
+  int feasible = 0;
+  for (const SweepPoint& p : sw.points) feasible += p.feasible ? 1 : 0;
+  std::printf("%d of %zu speeds feasible; %d warm-start round%s; %.2f s\n", feasible, sw.points.size(), sw.rounds,
+              sw.rounds == 1 ? "" : "s", sw.wall_time_s);
+  if (std::isfinite(sw.largest_feasible_speed_mps)) {
+    std::printf("largest feasible speed %.4f m/s", sw.largest_feasible_speed_mps);
+    if (std::isfinite(sw.smallest_infeasible_speed_mps)) {
+      std::printf(" (none found at %.4f m/s)", sw.smallest_infeasible_speed_mps);
+    } else {
+      std::printf(" (the top of the grid; it may be higher)");
+    }
+    std::printf("\n");
+  } else {
+    std::printf("no feasible speed found\n");
+  }
+  std::printf("wrote %s\n", (fs::path(dir) / "sweep.csv").c_str());
+  std::fflush(stdout);
+  if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
+  if (sw.cancelled) return kExitNotConverged;
+  return feasible > 0 ? 0 : kExitNotConverged;
+}
+
+}  // namespace gs::cli

@@ -1,0 +1,329 @@
+// gaitstudio-cli optimize and sweep, run as a user would: the paper study converges and its
+// result files hold what docs/file-formats.md promises; a warm start from that result
+// finishes at once; every bad study is refused with its key path, exit 2, and nothing
+// written; an interrupted run keeps its result; a sweep gives the same answer on 1 and 2
+// threads.
+
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "test_support.hpp"
+
+namespace gs::test {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
+
+class CliOptimize : public CliTest {
+ protected:
+  /// The paper study with the URDF path made absolute, so the copy can live anywhere.
+  json paperStudy() {
+    json j = json::parse(slurp(paperStudyPath()));
+    j["model"]["urdf"] = spejblUrdf();
+    return j;
+  }
+  std::string writeStudy(const std::string& name, const json& j) {
+    spit(dir_ / name, j.dump(2));
+    return (dir_ / name).string();
+  }
+  /// Names in the scratch folder other than the study files and the captured output.
+  std::vector<std::string> written() {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      const std::string n = e.path().filename().string();
+      if (n != ".out" && n != ".err" && e.path().extension() != ".json" && e.path().extension() != ".urdf" &&
+          n != "meshes") {
+        names.push_back(n);
+      }
+    }
+    return names;
+  }
+};
+
+/// Every number in a JSON array of arrays, row by row.
+std::vector<std::vector<double>> matrix(const json& a) {
+  std::vector<std::vector<double>> m;
+  for (const json& row : a) {
+    m.emplace_back();
+    for (const json& x : row) m.back().push_back(x.is_null() ? std::nan("") : x.get<double>());
+  }
+  return m;
+}
+
+TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
+  const CliRun r = run("optimize --out res");  // the default study is the paper's
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(dir_ / "res" / "result.json"));
+  const json j = json::parse(slurp(dir_ / "res" / "result.json"));
+
+  // The public contract of docs/file-formats.md.
+  EXPECT_EQ(j["format"], "gaitstudio.result");
+  EXPECT_EQ(j["version"], 1);
+  const json& m = j["model"];
+  EXPECT_TRUE(fs::path(m["urdf"].get<std::string>()).is_absolute());
+  EXPECT_EQ(fs::path(m["urdf"].get<std::string>()), fs::path(spejblUrdf()).lexically_normal());
+  EXPECT_NEAR(m["total_mass_kg"].get<double>(), 2.11, 1e-12);
+  EXPECT_EQ(m["gravity_mps2"], 9.81);
+  EXPECT_EQ(m["stance_sole"], "r_sole");
+  EXPECT_EQ(m["swing_sole"], "l_sole");
+  ASSERT_EQ(m["joints"].size(), 12u);
+  EXPECT_EQ(m["joints"][0], "r_ankle_roll");
+  EXPECT_EQ(m["joints"][11], "l_ankle_roll");
+  EXPECT_EQ(j["study"]["contact"], json({{"friction_coefficient", 0.7}, {"sole_length_m", 0.18}, {"sole_width_m", 0.11}}));
+  EXPECT_EQ(j["study"]["timing"]["step_duration_s"], 0.58);
+
+  const json& s = j["solution"];
+  EXPECT_EQ(s["status"], "converged");
+  for (const char* k : {"cost_J", "half_step_length_m", "speed_mps", "wall_time_s", "max_constraint_violation"}) {
+    EXPECT_TRUE(s[k].is_number()) << k;
+  }
+  EXPECT_GT(s["iterations"].get<int>(), 0);
+  EXPECT_GE(s["evaluations"].get<int>(), s["iterations"].get<int>());
+  EXPECT_NEAR(s["speed_mps"].get<double>(), s["half_step_length_m"].get<double>() / 0.58, 1e-15);
+  EXPECT_LE(s["max_constraint_violation"].get<double>(), 1e-6);
+  EXPECT_EQ(s["parameters"].size(), 43u);
+  ASSERT_FALSE(s["active_constraints"].empty());
+
+  const json& sm = j["samples"];
+  const auto t = sm["t_s"].get<std::vector<double>>();
+  ASSERT_EQ(t.size(), 50u);
+  EXPECT_EQ(t.front(), 0.0);
+  EXPECT_NEAR(t.back(), 0.58, 1e-15);
+  const std::pair<const char*, size_t> widths[] = {{"q_rad", 12},          {"qd_radps", 12},       {"qdd_radps2", 12},
+                                                   {"torque_Nm", 12},      {"ground_force_N", 3}, {"ground_moment_Nm", 3},
+                                                   {"cop_m", 2}};
+  for (const auto& [key, width] : widths) {
+    const auto a = matrix(sm[key]);
+    ASSERT_EQ(a.size(), 50u) << key;
+    for (const auto& row : a) ASSERT_EQ(row.size(), width) << key;
+  }
+  // The CoP inside the sole rectangle (−L ≤ x ≤ 0, |y| ≤ l/2) at every sample, and equal to
+  // (−M_y, M_x) / F_z of the recorded wrench.
+  const auto cop = matrix(sm["cop_m"]), f = matrix(sm["ground_force_N"]), mo = matrix(sm["ground_moment_Nm"]);
+  for (size_t k = 0; k < 50; ++k) {
+    EXPECT_LE(cop[k][0], 1e-6);
+    EXPECT_GE(cop[k][0], -0.18 - 1e-6);
+    EXPECT_LE(std::abs(cop[k][1]), 0.055 + 1e-6);
+    EXPECT_NEAR(cop[k][0], -mo[k][1] / f[k][2], 1e-12);
+    EXPECT_NEAR(cop[k][1], mo[k][0] / f[k][2], 1e-12);
+  }
+  // Impact block: qd− is qd(T_s); E qd+ is the next half step's qd(0).
+  const json& im = j["impact"];
+  const auto qd = matrix(sm["qd_radps"]);
+  EXPECT_EQ(im["qd_minus_radps"].get<std::vector<double>>(), qd.back());
+  const auto next = im["qd_plus_exchanged_radps"].get<std::vector<double>>();
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(next[i], qd.front()[i], 1e-9) << i;
+  EXPECT_EQ(im["qd_plus_radps"].size(), 12u);
+  EXPECT_EQ(im["stance_foot_twist_plus"].size(), 6u);
+  EXPECT_EQ(im["impulse_N_s"].size(), 3u);
+  EXPECT_EQ(im["impulse_moment_N_m_s"].size(), 3u);
+  EXPECT_GT(im["impulse_N_s"][2].get<double>(), 0.0);  // the ground pushes the landing foot up
+
+  // Every constraint with name, value, bound and a margin that agrees with them; the
+  // active ones are those at their bound.
+  ASSERT_EQ(j["constraints"].size(), 3051u);
+  std::set<std::string> active;
+  for (const json& c : j["constraints"]) {
+    const double v = c["value"], b = c["bound"], mg = c["margin"];
+    const std::string sense = c["sense"];
+    EXPECT_DOUBLE_EQ(mg, sense == "at_most" ? b - v : sense == "at_least" ? v - b : -std::abs(v - b)) << c["name"];
+    EXPECT_GE(mg, -1e-6) << c["name"];
+    if (mg <= 1e-6) active.insert(c["name"].get<std::string>());
+  }
+  EXPECT_EQ(active, s["active_constraints"].get<std::set<std::string>>());
+
+  // samples.csv: a header naming every column with its unit, then one row per sample that
+  // repeats result.json's numbers exactly.
+  std::istringstream csv(slurp(dir_ / "res" / "samples.csv"));
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t_s,q_r_ankle_roll_rad,", 0), 0u) << header;
+  for (const char* col : {"qd_l_knee_radps", "qdd_r_hip_yaw_radps2", "torque_l_ankle_roll_Nm", "ground_force_z_N",
+                          "ground_moment_x_Nm", "cop_x_m", "cop_y_m"}) {
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  }
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 1u + 4 * 12 + 3 + 3 + 2);
+    EXPECT_EQ(v[0], t[rows]);
+    EXPECT_EQ(v[1 + 12 + 2], qd[rows][2]);  // qd of the stance knee
+    EXPECT_EQ(v[49 + 2], f[rows][2]);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 50);
+
+  // A warm start from this result is already at the optimum: SLSQP (starting again from an
+  // identity Hessian) only confirms it, in well under half the cold start's iterations.
+  const CliRun w = run("optimize --out warm --warm-start res/result.json");
+  ASSERT_EQ(w.status, 0) << w.err << w.out;
+  const json k = json::parse(slurp(dir_ / "warm" / "result.json"));
+  EXPECT_LT(k["solution"]["iterations"].get<int>(), s["iterations"].get<int>() / 2);
+  EXPECT_NEAR(k["solution"]["cost_J"].get<double>(), s["cost_J"].get<double>(), 1e-6 * s["cost_J"].get<double>());
+}
+
+TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
+  // An earlier result in the output folder must survive every refusal untouched.
+  fs::create_directories(dir_ / "keep");
+  spit(dir_ / "keep" / "result.json", "earlier result");
+
+  struct Case {
+    const char* what;
+    std::function<void(json&)> edit;
+    std::string expect;  // in the message
+  };
+  const std::vector<Case> cases = {
+      {"negative friction", [](json& j) { j["contact"]["friction_coefficient"] = -0.7; }, "$.contact.friction_coefficient"},
+      {"zero friction", [](json& j) { j["contact"]["friction_coefficient"] = 0; }, "$.contact.friction_coefficient"},
+      {"empty foot", [](json& j) { j["contact"]["sole_length_m"] = 0; }, "$.contact.sole_length_m"},
+      {"negative sole width", [](json& j) { j["contact"]["sole_width_m"] = -0.1; }, "$.contact.sole_width_m"},
+      {"T_s = 0", [](json& j) { j["timing"]["step_duration_s"] = 0; }, "$.timing.step_duration_s"},
+      {"T_s < 0", [](json& j) { j["timing"]["step_duration_s"] = -0.58; }, "$.timing.step_duration_s"},
+      {"lower > upper", [](json& j) { j["joints"]["r_knee"] = {{"lower_rad", 1.0}, {"upper_rad", 0.5}}; }, "$.joints.r_knee"},
+      {"override of an unknown joint", [](json& j) { j["joints"]["r_elbow"] = {{"effort_Nm", 1.0}}; }, "$.joints.r_elbow"},
+      {"unknown key", [](json& j) { j["contact"]["frictoin"] = 0.7; }, "$.contact.frictoin"},
+      {"wrong type", [](json& j) { j["timing"]["segments"] = "3"; }, "$.timing.segments"},
+      {"unknown sole", [](json& j) { j["model"]["stance_sole"] = "m_sole"; }, "m_sole"},
+      {"initial guess of the wrong size", [](json& j) { j["initial_guess"] = {0.1, 0.2}; }, "$.initial_guess"},
+      {"missing URDF", [](json& j) { j["model"]["urdf"] = "nowhere/robot.urdf"; }, "nowhere/robot.urdf"},
+      {"wrong format", [](json& j) { j["format"] = "gaitstudio.result"; }, "$.format"},
+  };
+  for (const Case& c : cases) {
+    json j = paperStudy();
+    c.edit(j);
+    const std::string study = writeStudy("bad.json", j);
+    for (const char* cmd : {"optimize --out keep --study ", "sweep --speeds 0.2:0.3:0.1 --out keep --study "}) {
+      const CliRun r = run(cmd + quoted(study));
+      EXPECT_EQ(r.status, 2) << c.what << ": " << r.err << r.out;
+      ASSERT_FALSE(r.err.empty()) << c.what;
+      EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.what << ": more than one line: " << r.err;
+      EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.what << ": " << r.err;
+      EXPECT_EQ(written(), std::vector<std::string>{"keep"}) << c.what;
+      EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result") << c.what;
+      EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "keep"), fs::directory_iterator()), 1) << c.what;
+    }
+  }
+
+  // Texts that are not studies: NaN (not JSON), a truncated file, a folder, no file at all.
+  spit(dir_ / "nan.json", std::string(slurp(paperStudyPath())).replace(slurp(paperStudyPath()).find("0.7"), 3, "NaN"));
+  spit(dir_ / "truncated.json", slurp(paperStudyPath()).substr(0, 100));
+  fs::create_directories(dir_ / "folder.json");
+  for (const char* study : {"nan.json", "truncated.json", "folder.json", "absent.json"}) {
+    const CliRun r = run(std::string("optimize --out keep --study ") + study);
+    EXPECT_EQ(r.status, 2) << study;
+    EXPECT_NE(r.err.find(study), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
+  }
+  fs::remove_all(dir_ / "folder.json");
+
+  // A model that is not a 12-joint biped (the right ankle roll made fixed: a 5-joint leg), a
+  // malformed URDF, and a missing mesh.
+  fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir_ / "meshes", fs::copy_options::recursive);
+  std::string urdf = slurp(spejblUrdf());
+  const std::string rev = "<joint name=\"r_ankle_roll\" type=\"revolute\">";
+  std::string five = urdf;
+  five.replace(five.find(rev), rev.size(), "<joint name=\"r_ankle_roll\" type=\"fixed\">");
+  spit(dir_ / "five.urdf", five);
+  spit(dir_ / "truncated.urdf", urdf.substr(0, 3000));
+  spit(dir_ / "nomesh.urdf", urdf);
+  const std::vector<std::pair<std::string, std::string>> models = {
+      {"five.urdf", "r_sole"}, {"truncated.urdf", "malformed XML"}, {"nomesh.urdf", "torso.stl"}};
+  for (const auto& [file, expect] : models) {
+    if (file == "nomesh.urdf") fs::remove(dir_ / "meshes" / "torso.stl");
+    json j = paperStudy();
+    j["model"]["urdf"] = file;  // relative to the study file's folder
+    const CliRun r = run("optimize --out keep --study " + quoted(writeStudy("model.json", j)));
+    EXPECT_EQ(r.status, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
+  }
+
+  // A warm start that is not a result of this study.
+  spit(dir_ / "garbage.json", "{\"format\": \"gaitstudio.result\", \"version\": 1, \"solution\": {\"parameters\": [1, 2]}}");
+  const CliRun g = run("optimize --out keep --warm-start garbage.json");
+  EXPECT_EQ(g.status, 2);
+  EXPECT_NE(g.err.find("garbage.json"), std::string::npos) << g.err;
+  EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
+
+  // Usage mistakes.
+  for (const char* args : {"optimize --bogus", "optimize --study", "sweep", "sweep --speeds 0.3:0.2:0.1",
+                           "sweep --speeds 0.1:0.2:0", "sweep --speeds a:b:c", "sweep --speeds 0.1:0.2:0.1 --jobs 0",
+                           "sweep --speeds -0.1:0.2:0.1"}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
+  }
+  EXPECT_EQ(written(), std::vector<std::string>{"keep"});
+}
+
+TEST_F(CliOptimize, AnInterruptedRunKeepsItsResult) {
+  // SIGINT a second into the solve: the run stops at its next evaluation, writes its point
+  // marked cancelled, and exits 1.
+  const std::string cmd = "cd " + quoted(dir_.string()) + " && (" + quoted(GAITSTUDIO_CLI) +
+                          " optimize --quiet --out res >.out 2>.err & pid=$!; sleep 1; kill -INT $pid; wait $pid)";
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 1) << slurp(dir_ / ".err");
+  const json j = json::parse(slurp(dir_ / "res" / "result.json"));
+  EXPECT_EQ(j["solution"]["status"], "cancelled");
+  EXPECT_LT(j["solution"]["wall_time_s"].get<double>(), 1.5);
+  EXPECT_TRUE(fs::exists(dir_ / "res" / "samples.csv"));
+}
+
+TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
+  json j = paperStudy();
+  j["timing"]["samples"] = 30;  // a coarser grid keeps the test short
+  const std::string study = quoted(writeStudy("coarse.json", j));
+  const CliRun a = run("sweep --speeds 0.28:0.32:0.02 --refine 0 --jobs 1 --quiet --out one --study " + study);
+  ASSERT_EQ(a.status, 0) << a.err << a.out;
+  const CliRun b = run("sweep --speeds 0.28:0.32:0.02 --refine 0 --jobs 2 --quiet --out two --study " + study);
+  ASSERT_EQ(b.status, 0) << b.err << b.out;
+  // Identical but for the wall times.
+  auto strip = [](const std::string& csv) {
+    std::string out;
+    std::istringstream in(csv);
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::istringstream c(line);
+      std::string cell;
+      while (std::getline(c, cell, ',')) cells.push_back(cell);
+      cells.erase(cells.begin() + 11);  // wall_time_s
+      for (const auto& x : cells) out += x + ",";
+      out += "\n";
+    }
+    return out;
+  };
+  const std::string one = slurp(dir_ / "one" / "sweep.csv");
+  EXPECT_EQ(strip(one), strip(slurp(dir_ / "two" / "sweep.csv")));
+  EXPECT_EQ(one.substr(0, one.find('\n')),
+            "speed_mps,status,cost_J,half_step_length_m,max_constraint_violation,feasible,phase,round,"
+            "warm_from_speed_mps,iterations,evaluations,wall_time_s,result_file");
+  const json summary = json::parse(slurp(dir_ / "two" / "sweep.json"));
+  ASSERT_EQ(summary["points"].size(), 3u);
+  for (const json& p : summary["points"]) {
+    ASSERT_EQ(p["status"], "converged") << p;
+    const json r = json::parse(slurp(dir_ / "two" / p["result_file"].get<std::string>()));
+    EXPECT_EQ(r["format"], "gaitstudio.result");
+    EXPECT_NEAR(r["solution"]["speed_mps"].get<double>(), p["speed_mps"].get<double>(), 1e-6);
+    EXPECT_EQ(r["study"]["speed"]["imposed_mps"], p["speed_mps"]);
+  }
+  EXPECT_NEAR(summary["largest_feasible_speed_mps"].get<double>(), 0.32, 1e-12);
+}
+
+}  // namespace
+}  // namespace gs::test
