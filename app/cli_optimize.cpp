@@ -56,10 +56,15 @@ int optimize(const std::vector<std::string>& args) {
   }
   writeResultFiles(*prepared, r, dir);
   const HalfStep& h = r.evaluation.step;
+  const ResultSummary sum = summarizeResult(*prepared, r.evaluation);
   std::printf("%s: %s\n  J %.6f   half step %.4f m   speed %.4f m/s   max violation %.2e\n"
+              "  mean F_z %.3f N (weight %.3f N, impact impulse %.4f N s; momentum balance %.4f)\n"
+              "  smallest CoP margin to the sole edges %.4f m; max |torque| %.3f N m; max |qd| %.3f rad/s\n"
               "  %d iterations, %d evaluations, %.2f s\n  wrote %s and %s\n",
               toString(r.status), r.message.c_str(), r.evaluation.cost_J, h.half_step_length_m,
-              h.half_step_length_m / t.step_duration_s, r.evaluation.maxViolation(), r.iterations, r.evaluations,
+              h.half_step_length_m / t.step_duration_s, r.evaluation.maxViolation(), sum.mean_ground_force_z_N,
+              sum.weight_N, sum.impulse_z_N_s, sum.vertical_momentum_balance, sum.min_cop_margin_m,
+              sum.max_abs_torque_Nm, sum.max_abs_joint_rate_radps, r.iterations, r.evaluations,
               r.wall_time_s, (fs::path(dir) / "result.json").c_str(), (fs::path(dir) / "samples.csv").c_str());
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");

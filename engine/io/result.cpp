@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -59,6 +60,31 @@ std::string csvField(const std::string& s) {
 }
 
 }  // namespace
+
+ResultSummary summarizeResult(const PreparedStudy& prep, const GaitEvaluation& ev) {
+  ResultSummary s;
+  const HalfStep& h = ev.step;
+  const ContactSettings& c = prep.study().problem.contact;
+  const double Ts = prep.study().problem.timing.step_duration_s;
+  const double m = prep.chain().totalMass_kg(), g = -prep.chain().g_S_mps2().z();
+  double fz_integral = 0.0;
+  for (size_t k = 0; k + 1 < h.t_s.size(); ++k) {
+    fz_integral += 0.5 * (ev.ground[k].force_S_N.z() + ev.ground[k + 1].force_S_N.z()) * (h.t_s[k + 1] - h.t_s[k]);
+  }
+  s.mean_ground_force_z_N = fz_integral / Ts;
+  s.weight_N = m * g;
+  s.impulse_z_N_s = h.impact.impulse_S.z();
+  s.vertical_momentum_balance = (fz_integral + s.impulse_z_N_s) / (m * g * Ts);
+  s.min_cop_margin_m = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < ev.cop_S_m.size(); ++k) {
+    const Eigen::Vector2d& p = ev.cop_S_m[k];  // the rectangle −L ≤ x ≤ 0, |y| ≤ l/2
+    const double margin = std::min({-p.x(), p.x() + c.sole_length_m, c.sole_width_m / 2 - std::abs(p.y())});
+    s.min_cop_margin_m = std::min(s.min_cop_margin_m, std::isfinite(margin) ? margin : -std::numeric_limits<double>::infinity());
+    s.max_abs_torque_Nm = std::max(s.max_abs_torque_Nm, ev.torque_Nm[k].cwiseAbs().maxCoeff());
+    s.max_abs_joint_rate_radps = std::max(s.max_abs_joint_rate_radps, h.qd_radps[k].cwiseAbs().maxCoeff());
+  }
+  return s;
+}
 
 std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
   const StanceChain& chain = prep.chain();
@@ -127,6 +153,14 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                  {"stance_foot_twist_plus", arr(h.impact.V_plus.head<6>())},
                  {"impulse_N_s", arr(h.impact.impulse_S.head<3>())},
                  {"impulse_moment_N_m_s", arr(h.impact.impulse_S.tail<3>())}};
+  const ResultSummary sum = summarizeResult(prep, ev);
+  j["summary"] = {{"mean_ground_force_z_N", num(sum.mean_ground_force_z_N)},
+                  {"weight_N", num(sum.weight_N)},
+                  {"impulse_z_N_s", num(sum.impulse_z_N_s)},
+                  {"vertical_momentum_balance", num(sum.vertical_momentum_balance)},
+                  {"min_cop_margin_m", num(sum.min_cop_margin_m)},
+                  {"max_abs_torque_Nm", num(sum.max_abs_torque_Nm)},
+                  {"max_abs_joint_rate_radps", num(sum.max_abs_joint_rate_radps)}};
   j["constraints"] = constraints;
   // Names come from files: replace invalid UTF-8 rather than fail on it.
   return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";

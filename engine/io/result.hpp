@@ -10,6 +10,21 @@
 
 namespace gs {
 
+/// Figures of a solved half step worth reading first (result.json's "summary" block and
+/// what `optimize` prints): how the ground carries the robot and how far the CoP stays from
+/// the sole's edges.
+struct ResultSummary {
+  double mean_ground_force_z_N = 0.0;   ///< (1/T_s) ∫ F_z dt (trapezoid rule)
+  double weight_N = 0.0;                ///< m g
+  double impulse_z_N_s = 0.0;           ///< vertical impact impulse on the landing sole
+  /// (∫ F_z dt + impulse_z) / (m g T_s): 1 for a periodic gait (vertical momentum balance).
+  double vertical_momentum_balance = 0.0;
+  double min_cop_margin_m = 0.0;        ///< smallest distance from the CoP to a sole edge, over the samples
+  double max_abs_torque_Nm = 0.0;       ///< over joints and samples
+  double max_abs_joint_rate_radps = 0.0;
+};
+ResultSummary summarizeResult(const PreparedStudy& prepared, const GaitEvaluation& evaluation);
+
 /// result.json's text for `result`, a solve of `prepared`'s problem.
 std::string resultToJson(const PreparedStudy& prepared, const SolveResult& result);
 
