@@ -128,6 +128,8 @@ int sweep(const std::vector<std::string>& args) {
   summary["largest_feasible_speed_mps"] = numOrNull(sw.largest_feasible_speed_mps);
   summary["smallest_infeasible_speed_mps"] = numOrNull(sw.smallest_infeasible_speed_mps);
   summary["rounds"] = sw.rounds;
+  summary["solves"] = sw.solves;
+  summary["evaluations"] = sw.evaluations;
   summary["jobs"] = settings.jobs;
   summary["wall_time_s"] = sw.wall_time_s;
   summary["cancelled"] = sw.cancelled;
@@ -139,8 +141,8 @@ int sweep(const std::vector<std::string>& args) {
 
   int feasible = 0;
   for (const SweepPoint& p : sw.points) feasible += p.feasible ? 1 : 0;
-  std::printf("%d of %zu speeds feasible; %d warm-start round%s; %.2f s\n", feasible, sw.points.size(), sw.rounds,
-              sw.rounds == 1 ? "" : "s", sw.wall_time_s);
+  std::printf("%d of %zu speeds feasible; %d warm-start round%s, %d solves, %ld evaluations; %.2f s\n", feasible,
+              sw.points.size(), sw.rounds, sw.rounds == 1 ? "" : "s", sw.solves, sw.evaluations, sw.wall_time_s);
   if (std::isfinite(sw.largest_feasible_speed_mps)) {
     std::printf("largest feasible speed %.4f m/s", sw.largest_feasible_speed_mps);
     if (std::isfinite(sw.smallest_infeasible_speed_mps)) {

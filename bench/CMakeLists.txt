@@ -36,3 +36,10 @@ target_link_libraries(bench_gait PRIVATE gaitstudio_engine benchmark::benchmark)
 target_include_directories(bench_gait PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_gait PRIVATE ${GAITSTUDIO_BENCH_DEFS})
 gaitstudio_warnings(bench_gait)
+
+# The speed sweep (issue #3): 16 speeds, --jobs 1 against --jobs 2.
+add_executable(bench_sweep bench_sweep.cpp)
+target_link_libraries(bench_sweep PRIVATE gaitstudio_engine benchmark::benchmark)
+target_compile_definitions(bench_sweep PRIVATE
+  GAITSTUDIO_PAPER_STUDY="${PROJECT_SOURCE_DIR}/resources/studies/spejbl-paper.json")
+gaitstudio_warnings(bench_sweep)

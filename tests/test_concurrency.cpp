@@ -1,6 +1,7 @@
 // One Model and one StanceChain shared by many threads, each with its own ChainData: the
 // results equal the single-threaded ones bit for bit. Also loads URDFs from several threads
-// at once (urdfdom's log capture is process-wide). Run under TSan by the tsan preset.
+// at once (urdfdom's log capture is process-wide), and runs a speed sweep on one thread and on
+// two (the same answer). Run under TSan by the tsan preset.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 
 #include "dynamics/dynamics.hpp"
 #include "model/model.hpp"
+#include "run/sweep.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -85,6 +87,32 @@ TEST(Concurrency, ModelsLoadFromSeveralThreadsAtOnce) {
   for (int t = 0; t < kThreads; ++t) {
     EXPECT_NEAR(masses[t], 2.11, 1e-12);
     EXPECT_NE(errors[t].find("thread.urdf: urdfdom refused the robot"), std::string::npos) << errors[t];
+  }
+}
+
+TEST(Concurrency, SweepOnTwoThreadsGivesTheOneThreadAnswer) {
+  // A small, quick problem: few samples and a short evaluation budget (converging is not
+  // the point; the same schedule and the same numbers are).
+  Study study = loadStudyFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json");
+  study.urdf_path = spejblUrdf();
+  study.problem.timing.samples = 8;
+  study.solver.max_evaluations = 15;
+  const auto prepared = PreparedStudy::prepare(study, ".");
+  SweepSettings s;
+  s.speeds_mps = {0.26, 0.30, 0.34};
+  s.max_rounds = 2;
+  s.refine_steps = 0;
+  s.jobs = 1;
+  const SweepResult one = runSpeedSweep(*prepared, s);
+  s.jobs = 2;
+  const SweepResult two = runSpeedSweep(*prepared, s);
+  ASSERT_EQ(one.points.size(), two.points.size());
+  EXPECT_EQ(one.solves, two.solves);
+  EXPECT_EQ(one.evaluations, two.evaluations);
+  for (size_t i = 0; i < one.points.size(); ++i) {
+    EXPECT_EQ(one.points[i].result.P, two.points[i].result.P) << i;
+    EXPECT_EQ(one.points[i].result.evaluation.cost_J, two.points[i].result.evaluation.cost_J) << i;
+    EXPECT_EQ(one.points[i].round, two.points[i].round) << i;
   }
 }
 

@@ -101,6 +101,8 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress(p, kept, phase);
   };
+  std::atomic<int> solves{0};
+  std::atomic<long> evaluations{0};
   auto solve = [&](const PreparedStudy& prob, double speed, const Eigen::VectorXd& from, int round, int warm_from) {
     SweepPoint p;
     p.speed_mps = speed;
@@ -108,6 +110,8 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
     p.warm_from = warm_from;
     p.result = solveGait(prob.chain(), prob.problem(), from, prob.study().solver, {}, cancel);
     p.feasible = isFeasible(p.result, tol);
+    ++solves;
+    evaluations += p.result.evaluations;
     return p;
   };
   auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
@@ -171,6 +175,8 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
     out.smallest_infeasible_speed_mps = hi;
   }
   out.cancelled = cancelled();
+  out.solves = solves;
+  out.evaluations = evaluations;
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

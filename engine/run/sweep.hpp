@@ -43,6 +43,8 @@ struct SweepResult {
   /// Smallest speed above it found infeasible (NaN if the grid's last speed is feasible).
   double smallest_infeasible_speed_mps = 0.0;
   int rounds = 0;
+  int solves = 0;                  ///< every solve run, kept or not (grid, warm starts, bisection)
+  long evaluations = 0;            ///< their evaluations of cost and constraints, summed
   double wall_time_s = 0.0;
   bool cancelled = false;
 };
