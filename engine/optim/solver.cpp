@@ -140,6 +140,10 @@ double objective(unsigned n, const double* x, double* grad, void* p) {
                      ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
     }
+    if (c.cancel != nullptr && c.cancel->load()) {  // a cancel from the callback itself: stop now
+      c.cancelled = true;
+      c.opt->force_stop();
+    }
   }
   if (!ok) {
     if (grad) std::fill(grad, grad + n, 0.0);
