@@ -139,5 +139,16 @@ TEST_F(ResultIo, ResultsThatCannotWarmStartAreRefusedByName) {
   EXPECT_EQ(P[42], 0.1);
 }
 
+TEST_F(ResultIo, EveryBundledStudyPrepares) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies")) {
+    if (e.path().extension() != ".json") continue;
+    const auto p = PreparedStudy::loadFile(e.path().string());
+    EXPECT_EQ(p->startingPoint().size(), p->parameterCount()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 2);
+}
+
 }  // namespace
 }  // namespace gs::test
