@@ -124,23 +124,39 @@ void BM_Ours_InverseDynamics(benchmark::State& state) {
 }
 BENCHMARK(BM_Ours_InverseDynamics);
 
-// All 18x36 partial derivatives of the same outputs (dual numbers with 24 directions for q and
-// qd, D's columns for qdd): for the gait problem's exact gradients; compare with 36 extra
+// All 18x36 partial derivatives of the same outputs, with the values and the poses (analytic,
+// the default): for the gait problem's exact gradients; compare with 36 extra
 // inverse-dynamics calls per state that central differences would cost.
 void BM_Ours_InverseDynamicsDerivatives(benchmark::State& state) {
   const Fixture& f = fixture();
-  DerivativeWorkspace ws;
+  ChainData d;
   InverseDynamicsDerivatives out;
   int s = 0;
   for (auto _ : state) {
     const test::RandomState& x = f.ours[s++ & (kStates - 1)];
-    inverseDynamicsDerivatives(f.chain, ws, x.q, x.qd, x.qdd, out);
+    inverseDynamicsDerivatives(f.chain, d, x.q, x.qd, x.qdd, out);
     benchmark::DoNotOptimize(out.d_dq.data());
     benchmark::DoNotOptimize(out.d_dqd.data());
     benchmark::ClobberMemory();
   }
 }
 BENCHMARK(BM_Ours_InverseDynamicsDerivatives);
+
+// The same by dual numbers with 24 directions for q and qd (the test oracle), for scale.
+void BM_Ours_InverseDynamicsDerivativesDual(benchmark::State& state) {
+  const Fixture& f = fixture();
+  DerivativeWorkspace ws;
+  InverseDynamicsDerivatives out;
+  int s = 0;
+  for (auto _ : state) {
+    const test::RandomState& x = f.ours[s++ & (kStates - 1)];
+    inverseDynamicsDerivativesDual(f.chain, ws, x.q, x.qd, x.qdd, out);
+    benchmark::DoNotOptimize(out.d_dq.data());
+    benchmark::DoNotOptimize(out.d_dqd.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Ours_InverseDynamicsDerivativesDual);
 
 void BM_Kdl_RNE(benchmark::State& state) {
   const Fixture& f = fixture();

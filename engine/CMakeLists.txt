@@ -18,6 +18,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   dynamics/coriolis.cpp
   dynamics/impact.cpp
   dynamics/derivatives.cpp
+  dynamics/derivatives_analytic.cpp
   gait/spline.cpp
   gait/leg_exchange.cpp
   gait/double_support.cpp

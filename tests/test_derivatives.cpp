@@ -1,7 +1,10 @@
-// Exact derivatives of the inverse dynamics (forward-mode dual numbers through the same
-// recursion) against central differences, every component, at random states.
+// Exact derivatives of the inverse dynamics and the impact against central differences, every
+// component, at random states; and the analytic derivatives (the default) against the
+// dual-number oracle to 1e-9, every component.
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "dynamics/derivatives.hpp"
 #include "dynamics/impact.hpp"
@@ -91,6 +94,73 @@ TEST(Derivatives, ImpactMatchesCentralDifferences) {
   EXPECT_LT(worst, 1e-6);
 }
 
+/// Largest |a − b| / max(1, |b|) over all components.
+template <class A, class B>
+double worstRelative(const A& a, const B& b) {
+  return ((a - b).array().abs() / b.array().abs().max(1.0)).maxCoeff();
+}
+
+TEST(Derivatives, AnalyticInverseDynamicsMatchesDualNumbers) {
+  for (const std::string& urdf : {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
+    const Model m = Model::loadUrdfFile(urdf);
+    const StanceChain c = StanceChain::build(m);
+    ChainData d, ref;
+    DerivativeWorkspace ws;
+    std::mt19937_64 rng(73);
+    double worst = 0;
+    for (int s = 0; s < 200; ++s) {
+      const RandomState st = randomState(c, rng);
+      InverseDynamicsDerivatives exact, oracle;
+      exact.d_dq.setConstant(std::nan(""));
+      exact.d_dqd.setConstant(std::nan(""));
+      exact.d_dqdd.setConstant(std::nan(""));
+      inverseDynamicsDerivatives(c, d, st.q, st.qd, st.qdd, exact);
+      inverseDynamicsDerivativesDual(c, ws, st.q, st.qd, st.qdd, oracle);
+      ASSERT_TRUE(exact.d_dq.allFinite() && exact.d_dqd.allFinite() && exact.d_dqdd.allFinite());
+      worst = std::max({worst, worstRelative(exact.d_dq, oracle.d_dq), worstRelative(exact.d_dqd, oracle.d_dqd),
+                        worstRelative(exact.d_dqdd, oracle.d_dqdd)});
+      // Values, torques, ground wrench and poses left in the data are inverseDynamics' and
+      // forwardKinematics', bit for bit (the gait problem relies on it).
+      EXPECT_EQ(exact.value, idVector(c, ref, st.q, st.qd, st.qdd));
+      EXPECT_EQ(d.torque_Nm, ref.torque_Nm);
+      forwardKinematics(c, ref, st.q);
+      for (int k = 0; k < 14; ++k) {
+        EXPECT_EQ(d.X_S_body[k].R_AB, ref.X_S_body[k].R_AB);
+        EXPECT_EQ(d.X_S_body[k].p_AB, ref.X_S_body[k].p_AB);
+      }
+    }
+    EXPECT_LT(worst, 1e-9) << urdf;
+  }
+}
+
+TEST(Derivatives, AnalyticImpactMatchesDualNumbers) {
+  for (const std::string& urdf : {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
+    const Model m = Model::loadUrdfFile(urdf);
+    const StanceChain c = StanceChain::build(m);
+    ChainData d, ref;
+    DerivativeWorkspace ws;
+    std::mt19937_64 rng(74);
+    double worst = 0;
+    for (int s = 0; s < 50; ++s) {
+      const RandomState st = randomState(c, rng);
+      ImpactDerivatives exact, oracle;
+      exact.dVplus_dq.setConstant(std::nan(""));
+      exact.dimpulse_dq.setConstant(std::nan(""));
+      impactDerivatives(c, d, st.q, st.qd, exact);
+      impactDerivativesDual(c, ws, st.q, st.qd, oracle);
+      ASSERT_TRUE(exact.dVplus_dq.allFinite() && exact.dimpulse_dq.allFinite());
+      worst = std::max({worst, worstRelative(exact.dVplus_dq, oracle.dVplus_dq),
+                        worstRelative(exact.dVplus_dqd, oracle.dVplus_dqd),
+                        worstRelative(exact.dimpulse_dq, oracle.dimpulse_dq),
+                        worstRelative(exact.dimpulse_dqd, oracle.dimpulse_dqd)});
+      const ImpactResult plain = impact(c, ref, st.q, st.qd);
+      EXPECT_EQ(exact.V_plus, plain.V_plus);
+      EXPECT_EQ(exact.impulse_S, plain.impulse_S);
+    }
+    EXPECT_LT(worst, 1e-9) << urdf;
+  }
+}
+
 TEST(Derivatives, NonFiniteInputIsRefused) {
   const Model m = Model::loadUrdfFile(spejblUrdf());
   const StanceChain c = StanceChain::build(m);
@@ -99,6 +169,10 @@ TEST(Derivatives, NonFiniteInputIsRefused) {
   Vector12d q = Vector12d::Zero();
   q[4] = std::nan("");
   EXPECT_THROW(inverseDynamicsDerivatives(c, ws, q, Vector12d::Zero(), Vector12d::Zero(), D), std::invalid_argument);
+  ChainData d;
+  EXPECT_THROW(inverseDynamicsDerivatives(c, d, Vector12d::Zero(), q, Vector12d::Zero(), D), std::invalid_argument);
+  ImpactDerivatives I;
+  EXPECT_THROW(impactDerivatives(c, d, q, Vector12d::Zero(), I), std::invalid_argument);
 }
 
 }  // namespace

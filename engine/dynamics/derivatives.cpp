@@ -1,3 +1,6 @@
+// The dual-number oracle of the derivatives (derivatives.hpp): forward-mode AD through the
+// templated recursion and impact, and the workspace both implementations share.
+
 #include "dynamics/derivatives.hpp"
 
 #include <unsupported/Eigen/AutoDiff>
@@ -18,8 +21,8 @@ DerivativeWorkspace::~DerivativeWorkspace() = default;
 DerivativeWorkspace::DerivativeWorkspace(DerivativeWorkspace&&) noexcept = default;
 DerivativeWorkspace& DerivativeWorkspace::operator=(DerivativeWorkspace&&) noexcept = default;
 
-void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
-                                const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out) {
+void inverseDynamicsDerivativesDual(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
+                                    const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out) {
   detail::requireFinite(chain, q, "q");
   detail::requireFinite(chain, qd, "qd");
   detail::requireFinite(chain, qdd, "qdd");
@@ -47,8 +50,8 @@ void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& w
   out.d_dqdd = D.rightCols<kChainJoints>();
 }
 
-void impactDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
-                       const Vector12d& qd_minus, ImpactDerivatives& out) {
+void impactDerivativesDual(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
+                           const Vector12d& qd_minus, ImpactDerivatives& out) {
   detail::requireFinite(chain, q, "q");
   detail::requireFinite(chain, qd_minus, "qd_minus");
   detail::JointVector<Dual> qD, qdD;
@@ -67,6 +70,17 @@ void impactDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const 
     out.dimpulse_dq.row(i) = r.impulse_S[i].derivatives().head<kChainJoints>().transpose();
     out.dimpulse_dqd.row(i) = r.impulse_S[i].derivatives().tail<kChainJoints>().transpose();
   }
+}
+
+// The analytic versions (derivatives_analytic.cpp) on the workspace's plain ChainData.
+void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
+                                const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out) {
+  inverseDynamicsDerivatives(chain, ws.impl().plain, q, qd, qdd, out);
+}
+
+void impactDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
+                       const Vector12d& qd_minus, ImpactDerivatives& out) {
+  impactDerivatives(chain, ws.impl().plain, q, qd_minus, out);
 }
 
 }  // namespace gs

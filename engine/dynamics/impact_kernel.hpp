@@ -34,25 +34,42 @@ struct ImpactT {
   Vector6T<S> landing_twist_minus_S;  ///< the landing sole's twist before impact
 };
 
+/// The impact's linear system at q, kept for the analytic derivatives (derivatives_analytic.cpp).
+template <class S>
+struct ImpactSystemT {
+  Vector18T<S> V_minus;
+  Eigen::Matrix<S, kFloatingDofs, kFloatingDofs> D;
+  Eigen::Matrix<S, kFloatingDofs, 6> D_f;  ///< transpose of the landing sole's 6x18 Jacobian
+  Eigen::LLT<Eigen::Matrix<S, kFloatingDofs, kFloatingDofs>> llt_D;
+  Eigen::Matrix<S, kFloatingDofs, 6> Dinv_Df;
+  Eigen::LLT<Eigen::Matrix<S, 6, 6>> llt_A;  ///< of A = D_fᵀ D⁻¹ D_f
+  Vector6T<S> I_Rf;                          ///< the sole's impulse on the ground (eq. 18)
+};
+
 /// I_Rf = (D_fᵀ D⁻¹ D_f)⁻¹ D_fᵀ V⁻,  V⁺ = V⁻ − D⁻¹ D_f I_Rf;  the impulse on the sole is −I_Rf.
 template <class S>
-ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q, const JointVector<S>& qd_minus) {
+ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q, const JointVector<S>& qd_minus,
+                   ImpactSystemT<S>& sys) {
   jointRotationsT(chain, d, q);
   forwardKinematicsPassT(chain, d);
-  Eigen::Matrix<S, kFloatingDofs, kFloatingDofs> D;
-  inertiaMatrixPassT(chain, d, D);
-  const Eigen::Matrix<S, kFloatingDofs, 6> D_f = swingSoleJacobianFloatingT(chain, d).transpose();
-  Vector18T<S> V_minus;
-  V_minus << Vector6T<S>::Zero(), qd_minus;
-  const Eigen::LLT<Eigen::Matrix<S, kFloatingDofs, kFloatingDofs>> llt(D);
-  const Eigen::Matrix<S, kFloatingDofs, 6> Dinv_Df = llt.solve(D_f);
-  const Eigen::Matrix<S, 6, 6> A = D_f.transpose() * Dinv_Df;  // D_fᵀ D⁻¹ D_f
+  inertiaMatrixPassT(chain, d, sys.D);
+  sys.D_f = swingSoleJacobianFloatingT(chain, d).transpose();
+  sys.V_minus << Vector6T<S>::Zero(), qd_minus;
+  sys.llt_D.compute(sys.D);
+  sys.Dinv_Df = sys.llt_D.solve(sys.D_f);
+  sys.llt_A.compute(sys.D_f.transpose() * sys.Dinv_Df);  // D_fᵀ D⁻¹ D_f
   ImpactT<S> r;
-  r.landing_twist_minus_S = D_f.transpose() * V_minus;
-  const Vector6T<S> I_Rf = A.llt().solve(r.landing_twist_minus_S);  // eq. 18
-  r.V_plus = V_minus - Dinv_Df * I_Rf;                                // eq. 19
-  r.impulse_S = -I_Rf;
+  r.landing_twist_minus_S = sys.D_f.transpose() * sys.V_minus;
+  sys.I_Rf = sys.llt_A.solve(r.landing_twist_minus_S);  // eq. 18
+  r.V_plus = sys.V_minus - sys.Dinv_Df * sys.I_Rf;       // eq. 19
+  r.impulse_S = -sys.I_Rf;
   return r;
+}
+
+template <class S>
+ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q, const JointVector<S>& qd_minus) {
+  ImpactSystemT<S> sys;
+  return impactT(chain, d, q, qd_minus, sys);
 }
 
 }  // namespace gs::detail

@@ -1,0 +1,246 @@
+// Analytic derivatives of the inverse dynamics and of the impact (derivatives.hpp).
+//
+// The Newton–Euler recursion is rewritten here with spatial vectors expressed in S at the S
+// origin, in the V ordering: motions [linear; angular] (the velocity of the body point at the
+// S origin, the angular velocity) and forces [force; moment about the S origin]. With S_j the
+// motion of joint j ([p_j × a_j; a_j]), v_k and a_k the spatial velocity and acceleration of
+// body k (a_0 the stance foot's: −g for a fixed foot), I_k its spatial inertia in S:
+//   v_k = v_{k−1} + S_k qd_k,   a_k = a_{k−1} + S_k qdd_k + v_k × S_k qd_k,
+//   f_k = I_k a_k + v_k ×* I_k v_k,   F_k = Σ_{l≥k} f_l,   τ_k = S_kᵀ F_k,   W = F_0.
+// A change of q_j rotates everything beyond joint j about S_j (∂S_k = S_j × S_k,
+// ∂I_k = S_j ×* I_k − I_k S_j ×, for k ≥ j), which gives, with composite (k…12) sums
+// I^c, F and M^c = Σ (İ_l + (I_l v_l) ⊼), where İ = v ×* I − I v× and x ×* μ = (μ⊼) x:
+//   ψ_j = v_{j−1} × S_j,   φ_j = ψ_j × v_{j−1} + S_j × a_{j−1},   u_j = S_j × v_j,
+//   ∂F_k/∂q_j  = S_j ×* F_k + M^c_k ψ_j − I^c_k φ_j           (k ≥ j)
+//   ∂F_k/∂qd_j = M^c_k S_j − 2 I^c_k u_j                      (k ≥ j)
+// and for τ_i the rotation of S_i cancels S_j ×* F_i, so with r_i = M^cᵀ_i S_i, s_i = I^c_i S_i:
+//   i ≥ j:  ∂τ_i/∂q_j = r_i·ψ_j − s_i·φ_j,   ∂τ_i/∂qd_j = r_i·S_j − 2 s_i·u_j,   ∂τ_i/∂qdd_j = s_i·S_j
+//   i < j:  S_i· (the derivatives of F_j), since bodies i…j−1 do not move with q_j or qd_j;
+//   and ∂W/∂q_j, ∂W/∂qd_j are those of F_j for the same reason.
+// These are the closed forms of Carpentier & Mansard, "Analytical derivatives of rigid body
+// dynamics algorithms" (RSS 2018), specialised to a chain; the dual-number versions in
+// derivatives.cpp are their oracle (tests/test_derivatives.cpp).
+
+#include <array>
+
+#include "dynamics/derivatives.hpp"
+#include "dynamics/impact_kernel.hpp"
+
+namespace gs {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Matrix18x12d = Eigen::Matrix<double, 18, kChainJoints>;
+
+/// m × n: a motion's cross product with a motion.
+inline Vector6d crossMotion(const Vector6d& m, const Vector6d& n) {
+  Vector6d r;
+  r << m.tail<3>().cross(n.head<3>()) + m.head<3>().cross(n.tail<3>()), m.tail<3>().cross(n.tail<3>());
+  return r;
+}
+
+/// m ×* f: a motion's cross product with a force.
+inline Vector6d crossForce(const Vector6d& m, const Vector6d& f) {
+  Vector6d r;
+  r << m.tail<3>().cross(f.head<3>()), m.tail<3>().cross(f.tail<3>()) + m.head<3>().cross(f.head<3>());
+  return r;
+}
+
+inline Matrix3d skew(const Vector3d& v) {
+  Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// A spatial inertia at the S origin: mass m, first moment h = m c and rotational inertia J
+/// about the origin, all in S. Its time derivative İ has the same form with m = 0, so the
+/// same type holds both.
+struct SpatialInertia {
+  double m = 0.0;
+  Vector3d h = Vector3d::Zero();
+  Matrix3d J = Matrix3d::Zero();
+
+  Vector6d operator*(const Vector6d& x) const {
+    Vector6d r;
+    r << m * x.head<3>() - h.cross(x.tail<3>()), h.cross(x.head<3>()) + J * x.tail<3>();
+    return r;
+  }
+  SpatialInertia& operator+=(const SpatialInertia& o) {
+    m += o.m;
+    h += o.h;
+    J += o.J;
+    return *this;
+  }
+};
+
+/// İ = v ×* I − I v× for a body moving with spatial velocity v: ḣ = m v_lin + ω × h,
+/// J̇ = Y + Yᵀ with Y = [ω]× J − h v_linᵀ + (v_lin·h) 1.
+SpatialInertia rate(const SpatialInertia& I, const Vector6d& v) {
+  const Vector3d vl = v.head<3>(), w = v.tail<3>();
+  SpatialInertia r;
+  r.h = I.m * vl + w.cross(I.h);
+  Matrix3d Y = skew(w) * I.J - I.h * vl.transpose();
+  Y.diagonal().array() += vl.dot(I.h);
+  r.J = Y + Y.transpose();
+  return r;
+}
+
+/// Motion subspaces S_k of the joints (index 1…12) in S, at the poses in d.
+std::array<Vector6d, kChainBodies> jointMotions(const StanceChain& chain, const ChainData& d) {
+  std::array<Vector6d, kChainBodies> S;
+  S[0].setZero();
+  for (int k = 1; k <= kChainJoints; ++k) {
+    const Vector3d a = d.X_S_body[k].R_AB * chain.joints()[k - 1].axis;
+    S[k] << d.X_S_body[k].p_AB.cross(a), a;
+  }
+  return S;
+}
+
+/// The partial derivatives of [W; τ] of the recursion above with respect to q, qd and qdd,
+/// at the poses already in d, with the stance foot at rest (v_0 = 0) and of spatial
+/// acceleration a0. Any output pointer may be null.
+void rneaPartials(const StanceChain& chain, const ChainData& d, const std::array<Vector6d, kChainBodies>& S,
+                  const Vector12d& qd, const Vector12d& qdd, const Vector6d& a0, Matrix18x12d* d_dq,
+                  Matrix18x12d* d_dqd, Matrix18x12d* d_dqdd) {
+  std::array<Vector6d, kChainBodies> v, acc, F, mu_c;
+  std::array<SpatialInertia, kChainBodies> I_c, Idot_c;
+  // Forward: velocities, accelerations, and each body's inertia, momentum, force and İ.
+  for (int k = 0; k < kChainBodies; ++k) {
+    if (k == 0) {
+      v[0].setZero();
+      acc[0] = a0;
+    } else {
+      const Vector6d vj = S[k] * qd[k - 1];
+      v[k] = v[k - 1] + vj;
+      acc[k] = acc[k - 1] + S[k] * qdd[k - 1] + crossMotion(v[k], vj);
+    }
+    const ChainBody& b = chain.bodies()[k];
+    const Pose& X = d.X_S_body[k];
+    const Vector3d c = X * b.p_B_com_m;
+    SpatialInertia& I = I_c[k];
+    I.m = b.mass_kg;
+    I.h = b.mass_kg * c;
+    I.J = X.R_AB * b.I_com_B_kgm2 * X.R_AB.transpose() + b.mass_kg * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
+    mu_c[k] = I * v[k];
+    F[k] = I * acc[k] + crossForce(v[k], mu_c[k]);
+    Idot_c[k] = rate(I, v[k]);
+  }
+  // Backward: composites k…12.
+  for (int k = kChainBodies - 2; k >= 0; --k) {
+    I_c[k] += I_c[k + 1];
+    Idot_c[k] += Idot_c[k + 1];
+    mu_c[k] += mu_c[k + 1];
+    F[k] += F[k + 1];
+  }
+  // Per joint j: the derivatives of F_j (also W's), and r_j, s_j for the torques.
+  std::array<Vector6d, kChainBodies> psi, phi, u, r, s, dF_dq, dF_dqd;
+  for (int j = 1; j <= kChainJoints; ++j) {
+    psi[j] = crossMotion(v[j - 1], S[j]);
+    phi[j] = crossMotion(psi[j], v[j - 1]) + crossMotion(S[j], acc[j - 1]);
+    u[j] = crossMotion(S[j], v[j]);
+    s[j] = I_c[j] * S[j];
+    const Vector6d IdS = Idot_c[j] * S[j], muS = crossForce(S[j], mu_c[j]);
+    r[j] = IdS - muS;  // M^cᵀ S_j: İ is symmetric and μ⊼ skew
+    dF_dq[j] = crossForce(S[j], F[j]) + Idot_c[j] * psi[j] + crossForce(psi[j], mu_c[j]) - I_c[j] * phi[j];
+    dF_dqd[j] = IdS + muS - 2.0 * (I_c[j] * u[j]);
+  }
+  for (int j = 1; j <= kChainJoints; ++j) {
+    const int c = j - 1;
+    if (d_dq) d_dq->col(c).head<6>() = dF_dq[j];
+    if (d_dqd) d_dqd->col(c).head<6>() = dF_dqd[j];
+    if (d_dqdd) d_dqdd->col(c).head<6>() = s[j];
+    for (int i = 1; i <= kChainJoints; ++i) {
+      const int row = 5 + i;
+      if (i >= j) {
+        if (d_dq) (*d_dq)(row, c) = r[i].dot(psi[j]) - s[i].dot(phi[j]);
+        if (d_dqd) (*d_dqd)(row, c) = r[i].dot(S[j]) - 2.0 * s[i].dot(u[j]);
+        if (d_dqdd) (*d_dqdd)(row, c) = s[i].dot(S[j]);
+      } else {
+        if (d_dq) (*d_dq)(row, c) = S[i].dot(dF_dq[j]);
+        if (d_dqd) (*d_dqd)(row, c) = S[i].dot(dF_dqd[j]);
+        if (d_dqdd) (*d_dqdd)(row, c) = S[i].dot(s[j]);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& q, const Vector12d& qd,
+                                const Vector12d& qdd, InverseDynamicsDerivatives& out) {
+  detail::requireFinite(chain, q, "q");
+  detail::requireFinite(chain, qd, "qd");
+  detail::requireFinite(chain, qdd, "qdd");
+  // The values by the same calls as inverseDynamics and forwardKinematics (bit-identical).
+  const Vector3d zero = Vector3d::Zero();
+  detail::jointRotationsT(chain, d, q);
+  detail::passesT<double>(chain, d, qd, qdd, zero, zero, -chain.g_S_mps2());
+  detail::forwardKinematicsPassT(chain, d);
+  out.value << d.ground.force_S_N, d.ground.moment_S_Nm, d.torque_Nm;
+  Vector6d a0;
+  a0 << -chain.g_S_mps2(), zero;  // the fixed stance foot accelerates at −g (gravity folded in)
+  rneaPartials(chain, d, jointMotions(chain, d), qd, qdd, a0, &out.d_dq, &out.d_dqd, &out.d_dqdd);
+}
+
+// The impact solves D (V⁺ − V⁻) + D_f I = 0 and D_fᵀ V⁺ = 0 (the landing sole stops); I is the
+// sole's impulse on the ground I_Rf. Differentiating at fixed V⁻ (for q):
+//   [D  D_f; D_fᵀ 0] [∂V⁺; ∂I] = [−∂D (V⁺ − V⁻) − ∂D_f I;  −∂D_fᵀ V⁺]
+// and for qd⁻ (∂V⁻ = e): ∂I = A⁻¹ D_fᵀ e, ∂V⁺ = e − D⁻¹ D_f ∂I, with A = D_fᵀ D⁻¹ D_f.
+// ∂D x at fixed x = V⁺ − V⁻ is ∂/∂q of the recursion with zero velocity and accelerations x
+// (D x is the inertial wrench and torques of the acceleration x). D_f = J_fᵀ with
+// J_f V = T(p) (V_base + Σ S_k qd_k), p the landing sole's origin, T(p) y = [y_lin − p × y_ang; y_ang];
+// so D_f I = [Ŵ; S_k·Ŵ] with Ŵ = Tᵀ I = [I_lin; I_ang + p × I_lin] (the impulse moved to the origin).
+void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& q, const Vector12d& qd_minus,
+                       ImpactDerivatives& out) {
+  detail::requireFinite(chain, q, "q");
+  detail::requireFinite(chain, qd_minus, "qd_minus");
+  detail::ImpactSystemT<double> sys;
+  const detail::ImpactT<double> r = detail::impactT(chain, d, q, qd_minus, sys);
+  out.V_plus = r.V_plus;
+  out.impulse_S = r.impulse_S;
+
+  // qd⁻
+  const Eigen::Matrix<double, 6, kChainJoints> dI_dqd = sys.llt_A.solve(sys.D_f.bottomRows<kChainJoints>().transpose());
+  out.dVplus_dqd = -sys.Dinv_Df * dI_dqd;
+  out.dVplus_dqd.bottomRows<kChainJoints>().diagonal().array() += 1.0;
+  out.dimpulse_dqd = -dI_dqd;
+
+  // q
+  const std::array<Vector6d, kChainBodies> S = jointMotions(chain, d);
+  const Vector18d dV = r.V_plus - sys.V_minus;
+  Matrix18x12d dDx_dq;
+  rneaPartials(chain, d, S, Vector12d::Zero(), dV.tail<kChainJoints>(), dV.head<6>(), &dDx_dq, nullptr, nullptr);
+  const Vector6d& I = sys.I_Rf;
+  const Vector3d p = d.X_S_body[13].p_AB;
+  Vector6d W;
+  W << I.head<3>(), I.tail<3>() + p.cross(I.head<3>());
+  // The landing sole's spatial velocity after impact, joint by joint: prefix[k] = V⁺_base + Σ_{l≤k} S_l qd⁺_l.
+  std::array<Vector6d, kChainBodies> prefix;
+  prefix[0] = r.V_plus.head<6>();
+  for (int k = 1; k <= kChainJoints; ++k) prefix[k] = prefix[k - 1] + S[k] * r.V_plus[5 + k];
+  const Vector6d& Vs = prefix[kChainJoints];
+  Matrix18x12d B;                                // right-hand sides, first block
+  Eigen::Matrix<double, 6, kChainJoints> C;      // second block
+  for (int j = 1; j <= kChainJoints; ++j) {
+    const Vector3d a = S[j].tail<3>();
+    const Vector3d pdot = a.cross(p - d.X_S_body[j].p_AB);  // ∂p/∂q_j
+    Vector6d dW;
+    dW << Vector3d::Zero(), pdot.cross(I.head<3>());
+    const Vector6d SjW = crossForce(S[j], W);
+    Vector18d dDf_I;  // ∂(D_f I)/∂q_j: S_k (k > j) turns with the joint, Ŵ moves with p
+    dDf_I.head<6>() = dW;
+    for (int k = 1; k <= kChainJoints; ++k) dDf_I[5 + k] = S[k].dot(dW) - (k > j ? S[k].dot(SjW) : 0.0);
+    B.col(j - 1) = -(dDx_dq.col(j - 1) + dDf_I);
+    // ∂(J_f V⁺)/∂q_j = ∂T V_s + T ∂V_s, with ∂V_s = S_j × Σ_{k>j} S_k qd⁺_k.
+    const Vector6d dVs = crossMotion(S[j], Vs - prefix[j]);
+    Vector6d dJV;
+    dJV << -pdot.cross(Vs.tail<3>()) + dVs.head<3>() - p.cross(dVs.tail<3>()), dVs.tail<3>();
+    C.col(j - 1) = -dJV;
+  }
+  const Eigen::Matrix<double, 6, kChainJoints> dI_dq = sys.llt_A.solve(sys.Dinv_Df.transpose() * B - C);
+  out.dVplus_dq = sys.llt_D.solve(B) - sys.Dinv_Df * dI_dq;
+  out.dimpulse_dq = -dI_dq;
+}
+
+}  // namespace gs
