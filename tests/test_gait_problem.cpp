@@ -1,11 +1,13 @@
-// The gait problem's plain evaluation: the cost is the trapezoid rule of ΓᵀΓ over the samples
+// The gait problem's evaluation: the cost is the trapezoid rule of ΓᵀΓ over the samples
 // divided by the half-step length, every constraint family is present with the documented
-// count and sense, values agree with the dynamics computed directly, and bad settings are
-// refused by name.
+// count and sense, values agree with the dynamics computed directly, the cheap (unnamed,
+// reused) form gives the same numbers as the named one, gradients match central differences,
+// and bad settings are refused by name.
 
 #include <gtest/gtest.h>
 
 #include <map>
+#include <random>
 
 #include "model/model.hpp"
 #include "optim/gait_problem.hpp"
@@ -131,6 +133,61 @@ TEST_F(GaitProblemTest, GradientsMatchCentralDifferences) {
     }
     EXPECT_LT(worst, 1e-6) << "worst: " << worst_what;
   }
+}
+
+// The solver's form (no names, storage reused across evaluations) against the named one: the
+// same values bit for bit, the layout carries the names, bounds and senses, maxViolation agrees.
+TEST_F(GaitProblemTest, UnnamedReusedEvaluationsGiveTheNamedNumbers) {
+  GaitProblemSettings s;
+  s.timing.samples = 12;
+  s.imposed_speed_mps = 0.3;
+  const GaitProblem problem(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const ConstraintLayout& layout = problem.constraintLayout();
+  const Eigen::VectorXd P0 = plausibleParameters(problem.parametrization());
+  EvaluationOptions unnamed;
+  unnamed.named_constraints = false;
+  GaitEvaluation reused;
+  GaitGradients reused_g;
+  std::mt19937_64 rng(82);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  DerivativeWorkspace ws;
+  for (int point = 0; point < 4; ++point) {
+    Eigen::VectorXd P = P0;
+    for (int i = 0; i < P.size() - 7; ++i) P[i] += 0.05 * u(rng);
+    const GaitEvaluation named = problem.evaluate(P, d_);
+    ASSERT_EQ(named.constraints.size(), layout.size());
+    ASSERT_EQ(named.constraint_values.size(), static_cast<Eigen::Index>(layout.size()));
+    for (size_t r = 0; r < layout.size(); ++r) {
+      EXPECT_EQ(named.constraints[r].family, layout[r].family);
+      EXPECT_EQ(named.constraints[r].name, layout[r].name);
+      EXPECT_EQ(named.constraints[r].bound, layout[r].bound);
+      EXPECT_EQ(named.constraints[r].sense, layout[r].sense);
+      EXPECT_EQ(named.constraints[r].value, named.constraint_values[static_cast<Eigen::Index>(r)]);
+    }
+    // With and without gradients, into storage that held another point before.
+    for (GaitGradients* g : {static_cast<GaitGradients*>(nullptr), &reused_g}) {
+      problem.evaluate(P, d_, unnamed, reused, g);
+      EXPECT_TRUE(reused.constraints.empty());
+      EXPECT_EQ(reused.constraint_values, named.constraint_values);
+      EXPECT_EQ(reused.cost_J, named.cost_J);
+      EXPECT_EQ(reused.torque_integral_N2m2s, named.torque_integral_N2m2s);
+      EXPECT_EQ(reused.maxViolation(), named.maxViolation());
+      ASSERT_EQ(reused.torque_Nm.size(), named.torque_Nm.size());
+      for (size_t k = 0; k < named.torque_Nm.size(); ++k) EXPECT_EQ(reused.torque_Nm[k], named.torque_Nm[k]);
+      EXPECT_EQ(reused.step.q0, named.step.q0);
+    }
+    GaitGradients g;
+    problem.evaluate(P, d_, ws, g);
+    EXPECT_EQ(reused_g.dconstraints_dP, g.dconstraints_dP);
+    EXPECT_EQ(reused_g.dcost_dP, g.dcost_dP);
+  }
+  // A violated point reads the same violation both ways.
+  Eigen::VectorXd P = P0;
+  P.segment<12>(12 * (s.timing.segments - 1)) *= 40.0;  // qd(T_s) far beyond the velocity limits
+  const GaitEvaluation named = problem.evaluate(P, d_);
+  problem.evaluate(P, d_, unnamed, reused);
+  EXPECT_GT(named.maxViolation(), 1.0);
+  EXPECT_EQ(reused.maxViolation(), named.maxViolation());
 }
 
 TEST_F(GaitProblemTest, BadSettingsAreRefusedByName) {

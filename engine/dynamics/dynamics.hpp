@@ -25,6 +25,10 @@ void jointRotations(const StanceChain& chain, ChainData& data, const Vector12d& 
 /// Poses of bodies 0…12 and of the swing sole (index 13) in S: data.X_S_body.
 void forwardKinematics(const StanceChain& chain, ChainData& data, const Vector12d& q);
 
+/// The same poses at the q of the last jointRotations or inverseDynamics call on `data`: the
+/// rotations already there are reused, not recomputed (bit-identical to forwardKinematics).
+void forwardKinematicsFromRotations(const StanceChain& chain, ChainData& data);
+
 /// Pose in S of any URDF link or frame (by its index in StanceChain::frames()); needs
 /// forwardKinematics at the same q first.
 Pose framePose_S(const StanceChain& chain, const ChainData& data, int frame);

@@ -29,6 +29,10 @@ void forwardKinematics(const StanceChain& chain, ChainData& d, const Vector12d& 
   detail::forwardKinematicsPassT(chain, d);
 }
 
+void forwardKinematicsFromRotations(const StanceChain& chain, ChainData& d) {
+  detail::forwardKinematicsPassT(chain, d);
+}
+
 Pose framePose_S(const StanceChain& chain, const ChainData& d, int frame) {
   if (frame < 0 || frame >= static_cast<int>(chain.frames().size())) {
     throw std::invalid_argument("framePose_S: frame index " + std::to_string(frame) +

@@ -84,8 +84,10 @@ HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d, c
   data.row(n + 2) = h.qdT.transpose();
   const int N = timing_.samples;
   Eigen::RowVectorXd wq(n + 3), wqd(n + 3), wqdd(n + 3);
+  for (auto* v : {&h.q_rad, &h.qd_radps, &h.qdd_radps2}) v->reserve(N);
+  h.t_s.reserve(N);
   for (int k = 0; k < N; ++k) {
-    const double t = timing_.step_duration_s * k / (N - 1);
+    const double t = sampleTime_s(k);
     spline_.weights(t, wq, wqd, wqdd);
     h.t_s.push_back(t);
     h.q_rad.push_back((wq * data).transpose());

@@ -46,6 +46,8 @@ class GaitParametrization {
   const GaitTiming& timing() const { return timing_; }
   const LegExchange& legExchange() const { return exchange_; }
   const SplineBasis& spline() const { return spline_; }
+  /// Sample time t_k of HalfStep sample k (0 … samples − 1).
+  double sampleTime_s(int k) const { return timing_.step_duration_s * k / (timing_.samples - 1); }
 
   /// Evaluates the half step for P. `warm_ik` seeds the double-support IK (e.g. the previous
   /// evaluation's q0). Throws std::invalid_argument for a wrong size or non-finite P, and

@@ -1,11 +1,16 @@
 #include "optim/gait_problem.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 namespace gs {
 namespace {
+
+using Eigen::RowVectorXd;
+using Matrix18x12d = Eigen::Matrix<double, 18, kChainJoints>;
 
 void requirePositive(double v, const char* what) {
   if (!std::isfinite(v) || v <= 0.0) {
@@ -31,6 +36,11 @@ std::array<Eigen::Vector3d, 4> soleCorners(double L, double w) {
 }
 const char* kCornerNames[4] = {"toe left", "toe right", "heel left", "heel right"};
 
+double sgn(double v) { return v >= 0 ? 1.0 : -1.0; }
+
+/// Swing-sole corners are bounded below by this profile, s = t / T_s.
+double clearanceBound(const GeometricLimits& g, double s) { return g.swing_clearance_m * 4 * s * (1 - s); }
+
 }  // namespace
 
 JointLimitSet JointLimitSet::fromChain(const StanceChain& chain) {
@@ -47,7 +57,12 @@ JointLimitSet JointLimitSet::fromChain(const StanceChain& chain) {
 
 double GaitEvaluation::maxViolation() const {
   double v = 0.0;
-  for (const Constraint& c : constraints) v = std::max(v, -c.margin());
+  if (!constraints.empty() || layout == nullptr) {
+    for (const Constraint& c : constraints) v = std::max(v, -c.margin());
+    return v;
+  }
+  const ConstraintLayout& l = *layout;
+  for (Eigen::Index i = 0; i < constraint_values.size(); ++i) v = std::max(v, -l[i].margin(constraint_values[i]));
   return v;
 }
 
@@ -71,181 +86,285 @@ GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const Gai
     requirePositive(limits.velocity_radps[i], ("joint '" + j + "' velocity limit").c_str());
     requirePositive(limits.effort_Nm[i], ("joint '" + j + "' effort limit").c_str());
   }
+  layout_ = buildLayout();
+  // The chain rule applies E by its structure (gait/leg_exchange.hpp: anti-diagonal, signs σ).
+  Matrix12d anti = Matrix12d::Zero();
+  for (int i = 0; i < kChainJoints; ++i) anti(i, 11 - i) = param_.legExchange().signs()[i];
+  if (param_.legExchange().E() != anti) throw std::logic_error("GaitProblem: the leg exchange E is not anti-diagonal");
+  const int N = s.timing.samples, nd = param_.spline().dataSize();
+  w_q_.resize(nd, N);
+  w_qd_.resize(nd, N);
+  w_qdd_.resize(nd, N);
+  RowVectorXd wq(nd), wqd(nd), wqdd(nd);
+  for (int k = 0; k < N; ++k) {
+    param_.spline().weights(param_.sampleTime_s(k), wq, wqd, wqdd);
+    w_q_.col(k) = wq.transpose();
+    w_qd_.col(k) = wqd.transpose();
+    w_qdd_.col(k) = wqdd.transpose();
+  }
+}
+
+// The order here is the order in which evaluate() writes the values; evaluate() checks the count.
+std::shared_ptr<const ConstraintLayout> GaitProblem::buildLayout() const {
+  auto layout = std::make_shared<ConstraintLayout>();
+  ConstraintLayout& out = *layout;
+  const int N = settings_.timing.samples;
+  const double Ts = settings_.timing.step_duration_s;
+  const ContactSettings& c = settings_.contact;
+  const GeometricLimits& g = settings_.geometry;
+  out.reserve(static_cast<size_t>(61 * N + 20));
+  auto add = [&](const char* family, std::string name, double bound, Sense sense) {
+    out.push_back({family, std::move(name), bound, sense});
+  };
+  auto jn = [&](int i) { return chain_.joints()[i].name; };
+  for (int k = 0; k < N; ++k) {
+    const std::string t = at(param_.sampleTime_s(k));
+    for (int i = 0; i < kChainJoints; ++i) {
+      add("torque", "torque " + jn(i) + t, limits_.effort_Nm[i], Sense::AtMost);  // (25)
+      add("joint_velocity", "velocity " + jn(i) + t, limits_.velocity_radps[i], Sense::AtMost);  // (26)
+      add("joint_range", "range " + jn(i) + " lower" + t, limits_.lower_rad[i], Sense::AtLeast);
+      add("joint_range", "range " + jn(i) + " upper" + t, limits_.upper_rad[i], Sense::AtMost);  // (27)
+    }
+    add("normal_force", "normal force" + t, g.min_normal_force_N, Sense::AtLeast);  // (34)
+    add("friction_cone", "friction" + t, 0.0, Sense::AtMost);                     // (32)
+    add("cop", "CoP x front" + t, 0.0, Sense::AtMost);                            // (37)
+    add("cop", "CoP x heel" + t, -c.sole_length_m, Sense::AtLeast);
+    add("cop", "CoP y" + t, c.sole_width_m / 2, Sense::AtMost);                   // (36)
+    for (int j = 0; j < 4; ++j) {
+      add("lateral_separation", std::string("swing ") + kCornerNames[j] + " y" + t,
+          c.sole_width_m / 2 + g.min_lateral_gap_m, Sense::AtLeast);  // (31), all along the swing
+      if (k > 0 && k < N - 1) {
+        add("swing_clearance", std::string("swing ") + kCornerNames[j] + " z" + t,
+            clearanceBound(g, param_.sampleTime_s(k) / Ts), Sense::AtLeast);
+      }
+    }
+  }
+  add("half_step_length", "half-step length", 1e-3, Sense::AtLeast);
+  if (settings_.imposed_speed_mps > 0) add("imposed_speed", "speed d/T_s", settings_.imposed_speed_mps, Sense::Equal);
+  add("hip_ankle_distance", "stance hip-ankle distance", g.max_hip_ankle_distance_m, Sense::AtMost);  // (28)
+  add("hip_ankle_distance", "rear hip-ankle distance", g.max_hip_ankle_distance_m, Sense::AtMost);
+  add("impulse_normal", "impulse normal", 0.0, Sense::AtLeast);      // (35)
+  add("impulse_friction", "impulse friction", 0.0, Sense::AtMost);  // (33)
+  for (int j = 0; j < 4; ++j) {
+    add("rear_foot_takeoff", std::string("rear ") + kCornerNames[j] + " vz after impact", 0.0, Sense::AtLeast);
+  }
+  return layout;
 }
 
 GaitEvaluation GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Vector12d* warm_ik) const {
-  return evaluateImpl(P, d, nullptr, nullptr, warm_ik);
-}
-
-GaitEvaluation GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, DerivativeWorkspace& ws,
-                                     GaitGradients& gradients, const Vector12d* warm_ik) const {
-  return evaluateImpl(P, d, &ws, &gradients, warm_ik);
-}
-
-GaitEvaluation GaitProblem::evaluateImpl(const Eigen::VectorXd& P, ChainData& d, DerivativeWorkspace* ws,
-                                         GaitGradients* grads, const Vector12d* warm_ik) const {
-  using Eigen::MatrixXd;
-  using Eigen::RowVectorXd;
   GaitEvaluation ev;
+  evaluate(P, d, EvaluationOptions{}, ev, nullptr, warm_ik);
+  return ev;
+}
+
+GaitEvaluation GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, DerivativeWorkspace& /*ws*/,
+                                     GaitGradients& gradients, const Vector12d* warm_ik) const {
+  GaitEvaluation ev;
+  evaluate(P, d, EvaluationOptions{}, ev, &gradients, warm_ik);
+  return ev;
+}
+
+void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const EvaluationOptions& options, GaitEvaluation& ev,
+                           GaitGradients* grads, const Vector12d* warm_ik) const {
   ev.step = param_.evaluate(P, d, warm_ik);
   const HalfStep& h = ev.step;
   const int N = static_cast<int>(h.t_s.size());
   const double Ts = settings_.timing.step_duration_s;
   const ContactSettings& c = settings_.contact;
-  const GeometricLimits& g = settings_.geometry;
   const auto corners = soleCorners(c.sole_length_m, c.sole_width_m);
   const bool want = grads != nullptr;
   const int np = static_cast<int>(P.size());
   const int n = settings_.timing.segments;
   const int o_qdT = 12 * (n - 1), o_pose = 12 * n;
-  auto& out = ev.constraints;
-  out.reserve(static_cast<size_t>(70 * N + 20));  // 61 per sample + the clearance rows + the rest
-  std::vector<RowVectorXd> rows;  // gradient row of each constraint, when wanted
-  if (want) rows.reserve(out.capacity());
-  const RowVectorXd no_row;
-  auto add = [&](const char* family, std::string name, double value, double bound, Sense sense,
-                 const RowVectorXd& row) {
-    out.push_back({family, std::move(name), value, bound, sense});
-    if (want) rows.push_back(row);
-  };
-  auto jn = [&](int i) { return chain_.joints()[i].name; };
-  const Matrix12d& E = param_.legExchange().E();
+  const ConstraintLayout& layout = *layout_;
+  const Eigen::Index nc = static_cast<Eigen::Index>(layout.size());
 
-  // --- Derivatives of the spline data with respect to P (12 x |P| each), when wanted.
-  //     data rows: q0, q_int1 … q_int(n−1), qT, qd0, qdT.
-  std::vector<MatrixXd> ddata;
-  MatrixXd dqT, dqdT, dVplus, dimpulse;
-  ImpactDerivatives impact_d;
+  ev.layout = layout_;
+  ev.constraint_values.resize(nc);
+  ev.torque_Nm.resize(N);
+  ev.ground.resize(N);
+  ev.cop_S_m.resize(N);
+  ev.constraints.clear();
+  double* value = ev.constraint_values.data();
+  Eigen::Index row = 0;  // the constraint being written, in layout order
+  GaitGradients::RowMajorMatrixXd* G = nullptr;
   if (want) {
-    MatrixXd dq0 = MatrixXd::Zero(12, np);
-    dq0.middleCols(o_pose, 7) = h.double_support.dq_dp;
-    dqT = E * dq0;
-    dqdT = MatrixXd::Zero(12, np);
-    dqdT.middleCols(o_qdT, 12).setIdentity();
-    impactDerivatives(chain_, *ws, h.qT, h.qdT, impact_d);
-    dVplus = impact_d.dVplus_dq * dqT + impact_d.dVplus_dqd * dqdT;
-    dimpulse = impact_d.dimpulse_dq * dqT + impact_d.dimpulse_dqd * dqdT;
-    const MatrixXd dqd0 = E * dVplus.bottomRows(12);
-    ddata.push_back(dq0);
-    for (int m = 0; m < n - 1; ++m) {
-      MatrixXd dm = MatrixXd::Zero(12, np);
-      dm.middleCols(12 * m, 12).setIdentity();
-      ddata.push_back(dm);
-    }
-    ddata.push_back(dqT);
-    ddata.push_back(dqd0);
-    ddata.push_back(dqdT);
+    grads->dconstraints_dP.resize(nc, np);
+    grads->dcost_dP.setZero(np);
+    G = &grads->dconstraints_dP;
   }
-  RowVectorXd wq(n + 3), wqd(n + 3), wqdd(n + 3);
-  MatrixXd dq_k(12, np), dqd_k(12, np), dqdd_k(12, np), dY(18, np), dcost_integral = MatrixXd::Zero(1, np);
-  InverseDynamicsDerivatives id_d;
 
-  std::vector<double> integrand(N);
+  // --- Derivatives of the spline data [q0, q_int1 … q_int(n−1), qT, qd0, qdT] with respect to
+  //     P = [q_int (12 (n−1)) | qdT (12) | pose (7)]: identities for the intermediate
+  //     configurations and qdT, and four dense blocks:
+  //       q0 = IK(pose):         Q0 = dq0/dpose (12x7)     qT = E q0:  QT = E Q0
+  //       qd0 = E V⁺(qT, qdT):  Vp = E dV⁺/dq QT (12x7),  Vd = E dV⁺/dqd (12x12)
+  const Matrix12d& E = param_.legExchange().E();
+  Eigen::Matrix<double, 12, 7> Q0, QT, Vp;
+  Matrix12d Vd;
+  ImpactDerivatives impact_d;
+  Eigen::Matrix<double, 1, kChainJoints> dstep_dqT;  // d = x of the swing sole at q(T_s)
+  if (want) {
+    Q0 = h.double_support.dq_dp;
+    QT = E * Q0;
+    impactDerivatives(chain_, d, h.qT, h.qdT, impact_d);  // leaves d at the kinematics of qT
+    dstep_dqT = swingSoleJacobian_S(chain_, d).row(0);
+    Vp = E * (impact_d.dVplus_dq.bottomRows<12>() * QT);
+    Vd = E * impact_d.dVplus_dqd.bottomRows<12>();
+  }
+  // Per sample: (q, qd, qdd)(t_k) = W_k · data, so with M_r = w_q,r A + w_qd,r B + w_qdd,r C for
+  // the partials A, B, C of an output with respect to q, qd, qdd, its gradient is
+  //   [M_1 … M_{n−1} | M_{n+2} + M_{n+1} Vd | (M_0 + M_n E) Q0 + M_{n+1} Vp]   (QT = E Q0).
+  // The joint values and rates themselves (A = 1, or B = 1) have the blocks w_r 1 for the
+  // intermediate configurations and dense ones for qdT and the pose.
+  struct JointBlocks {  // row-major: their rows are copied into gradient rows
+    Eigen::Matrix<double, 12, 12, Eigen::RowMajor> qdT;
+    Eigen::Matrix<double, 12, 7, Eigen::RowMajor> pose;
+  };
+  auto jointBlocks = [&](const auto& w) {
+    JointBlocks b;
+    b.qdT = w[n + 1] * Vd;
+    b.qdT.diagonal().array() += w[n + 2];
+    b.pose = w[0] * Q0 + w[n] * QT + w[n + 1] * Vp;
+    return b;
+  };
+  // M E for the anti-diagonal E (checked in the constructor): column c is σ_{11−c} M's 11 − c.
+  const Vector12d& sigma = param_.legExchange().signs();
+  auto timesE = [&](const Matrix18x12d& M) {
+    Matrix18x12d r;
+    for (int col = 0; col < kChainJoints; ++col) r.col(col) = sigma[11 - col] * M.col(11 - col);
+    return r;
+  };
+  // Row-major: their rows are copied into gradient rows.
+  Eigen::Matrix<double, 18, Eigen::Dynamic, Eigen::RowMajor> dY(18, want ? np : 0);  // [F; M; τ] per P
+  Eigen::Matrix<double, 5, Eigen::Dynamic, Eigen::RowMajor> dL(5, want ? np : 0);    // swing sole: [v_y; v_z; ω] per P
+  JointBlocks bq, bqd;  // of q(t_k) and qd(t_k)
+  InverseDynamicsDerivatives id_d;
+  auto chainRule = [&](const auto& wq, const auto& wqd, const auto& wqdd) {
+    auto M = [&](int r) -> Matrix18x12d { return wq[r] * id_d.d_dq + wqd[r] * id_d.d_dqd + wqdd[r] * id_d.d_dqdd; };
+    for (int m = 0; m < n - 1; ++m) dY.middleCols<12>(12 * m) = M(1 + m);
+    const Matrix18x12d M_qd0 = M(n + 1);
+    dY.middleCols<12>(o_qdT) = M(n + 2);
+    dY.middleCols<12>(o_qdT).noalias() += M_qd0.lazyProduct(Vd);
+    const Matrix18x12d M_q0 = M(0) + timesE(M(n));
+    dY.middleCols<7>(o_pose).noalias() = M_q0.lazyProduct(Q0);
+    dY.middleCols<7>(o_pose).noalias() += M_qd0.lazyProduct(Vp);
+    bq = jointBlocks(wq);
+    bqd = jointBlocks(wqd);
+  };
+  // Gradient row of sign · (joint i's value or rate) with weights w and blocks b.
+  auto jointRow = [&](Eigen::Index r, int i, const auto& w, const JointBlocks& b, double sign) {
+    auto g = G->row(r);
+    g.head(o_qdT).setZero();
+    for (int m = 0; m < n - 1; ++m) g[12 * m + i] = sign * w[1 + m];
+    g.segment<12>(o_qdT) = sign * b.qdT.row(i);
+    g.segment<7>(o_pose) = sign * b.pose.row(i);
+  };
+
+  double integral = 0.0;  // J = (1/d) ∫ ΓᵀΓ dt, trapezoid rule on the uniform samples  (eq. 44)
+  double integrand_prev = 0.0;
   for (int k = 0; k < N; ++k) {
-    const double t = h.t_s[k];
-    inverseDynamics(chain_, d, h.q_rad[k], h.qd_radps[k], h.qdd_radps2[k]);
+    if (want) {
+      // Values, poses and partials in one call; the values are inverseDynamics' bit for bit.
+      inverseDynamicsDerivatives(chain_, d, h.q_rad[k], h.qd_radps[k], h.qdd_radps2[k], id_d);
+      chainRule(w_q_.col(k), w_qd_.col(k), w_qdd_.col(k));
+    } else {
+      inverseDynamics(chain_, d, h.q_rad[k], h.qd_radps[k], h.qdd_radps2[k]);
+      forwardKinematicsFromRotations(chain_, d);  // the same q: reuse its joint rotations
+    }
     const Vector12d tau = d.torque_Nm;
     const GroundWrench w = d.ground;
-    ev.torque_Nm.push_back(tau);
-    ev.ground.push_back(w);
-    integrand[k] = tau.squaredNorm();
-    if (want) {
-      // x_k = W_k · data (spline rows), then dY_k = ∂Y/∂q dq_k + ∂Y/∂qd dqd_k + ∂Y/∂qdd dqdd_k.
-      param_.spline().weights(t, wq, wqd, wqdd);
-      dq_k.setZero();
-      dqd_k.setZero();
-      dqdd_k.setZero();
-      for (int r = 0; r < n + 3; ++r) {
-        dq_k += wq[r] * ddata[r];
-        dqd_k += wqd[r] * ddata[r];
-        dqdd_k += wqdd[r] * ddata[r];
-      }
-      inverseDynamicsDerivatives(chain_, *ws, h.q_rad[k], h.qd_radps[k], h.qdd_radps2[k], id_d);
-      dY = id_d.d_dq * dq_k + id_d.d_dqd * dqd_k + id_d.d_dqdd * dqdd_k;
-    }
-    auto dtau = [&](int i) { return want ? RowVectorXd(dY.row(6 + i)) : no_row; };
-    auto sgn = [](double v) { return v >= 0 ? 1.0 : -1.0; };
+    ev.torque_Nm[k] = tau;
+    ev.ground[k] = w;
+    const double integrand = tau.squaredNorm();
+    if (k > 0) integral += 0.5 * (integrand_prev + integrand) * (h.t_s[k] - h.t_s[k - 1]);
+    integrand_prev = integrand;
+
     for (int i = 0; i < kChainJoints; ++i) {
-      add("torque", "torque " + jn(i) + at(t), std::abs(tau[i]), limits_.effort_Nm[i], Sense::AtMost,
-          want ? RowVectorXd(sgn(tau[i]) * dtau(i)) : no_row);  // (25)
-      add("joint_velocity", "velocity " + jn(i) + at(t), std::abs(h.qd_radps[k][i]), limits_.velocity_radps[i],
-          Sense::AtMost, want ? RowVectorXd(sgn(h.qd_radps[k][i]) * dqd_k.row(i)) : no_row);  // (26)
-      add("joint_range", "range " + jn(i) + " lower" + at(t), h.q_rad[k][i], limits_.lower_rad[i], Sense::AtLeast,
-          want ? RowVectorXd(dq_k.row(i)) : no_row);
-      add("joint_range", "range " + jn(i) + " upper" + at(t), h.q_rad[k][i], limits_.upper_rad[i], Sense::AtMost,
-          want ? RowVectorXd(dq_k.row(i)) : no_row);  // (27)
+      const double qd_i = h.qd_radps[k][i];
+      value[row] = std::abs(tau[i]);  // (25)
+      if (want) G->row(row) = sgn(tau[i]) * dY.row(6 + i);
+      value[++row] = std::abs(qd_i);  // (26)
+      if (want) jointRow(row, i, w_qd_.col(k), bqd, sgn(qd_i));
+      value[++row] = h.q_rad[k][i];  // (27), lower and upper
+      if (want) jointRow(row, i, w_q_.col(k), bq, 1.0);
+      value[++row] = h.q_rad[k][i];
+      if (want) G->row(row) = G->row(row - 1);
+      ++row;
     }
     const double fx = w.force_S_N.x(), fy = w.force_S_N.y(), fz = w.force_S_N.z();
     const double mx = w.moment_S_Nm.x(), my = w.moment_S_Nm.y();
-    add("normal_force", "normal force" + at(t), fz, g.min_normal_force_N, Sense::AtLeast,
-        want ? RowVectorXd(dY.row(2)) : no_row);  // (34)
+    value[row] = fz;  // (34)
+    if (want) G->row(row) = dY.row(2);
     const double ft = std::hypot(fx, fy);
-    add("friction_cone", "friction" + at(t), ft - c.friction_coefficient * fz, 0.0, Sense::AtMost,
-        want ? RowVectorXd((ft > 0 ? (fx * dY.row(0) + fy * dY.row(1)) / ft : RowVectorXd(RowVectorXd::Zero(np))) -
-                           c.friction_coefficient * dY.row(2))
-             : no_row);  // (32)
+    value[++row] = ft - c.friction_coefficient * fz;  // (32)
+    if (want) {
+      G->row(row) = -c.friction_coefficient * dY.row(2);
+      if (ft > 0) G->row(row) += (fx / ft) * dY.row(0) + (fy / ft) * dY.row(1);
+    }
     // CoP (36)–(37), with F_z kept off zero so that a lifted foot reads as violated.
     const double fz_safe = std::max(fz, 1e-9);
     const Eigen::Vector2d cop(-my / fz_safe, mx / fz_safe);
-    ev.cop_S_m.push_back(fz > 0 ? cop : Eigen::Vector2d::Constant(std::nan("")));
-    RowVectorXd dcopx, dcopy;
+    ev.cop_S_m[k] = fz > 0 ? cop : Eigen::Vector2d::Constant(std::nan(""));
+    value[++row] = cop.x();
+    value[++row] = cop.x();
+    value[++row] = std::abs(cop.y());
     if (want) {  // x = −M_y / F_z, y = M_x / F_z
-      const RowVectorXd dfz = fz > 1e-9 ? RowVectorXd(dY.row(2)) : RowVectorXd(RowVectorXd::Zero(np));
-      dcopx = (-dY.row(4) - cop.x() * dfz) / fz_safe;
-      dcopy = (dY.row(3) - cop.y() * dfz) / fz_safe;
+      const double dfz = fz > 1e-9 ? 1.0 : 0.0;
+      G->row(row - 2) = (-dY.row(4) - (cop.x() * dfz) * dY.row(2)) / fz_safe;
+      G->row(row - 1) = G->row(row - 2);
+      G->row(row) = (sgn(cop.y()) / fz_safe) * (dY.row(3) - (cop.y() * dfz) * dY.row(2));
     }
-    add("cop", "CoP x front" + at(t), cop.x(), 0.0, Sense::AtMost, dcopx);
-    add("cop", "CoP x heel" + at(t), cop.x(), -c.sole_length_m, Sense::AtLeast, dcopx);
-    add("cop", "CoP y" + at(t), std::abs(cop.y()), c.sole_width_m / 2, Sense::AtMost,
-        want ? RowVectorXd(sgn(cop.y()) * dcopy) : no_row);
+    ++row;
     // Swing-sole corners: clear of the ground along a profile, and of the stance foot laterally.
-    forwardKinematics(chain_, d, h.q_rad[k]);
     const Pose& X_sole = d.X_S_body[13];
-    Matrix6x12d Js;
-    if (want) Js = swingSoleJacobian_S(chain_, d);
-    const double s = t / Ts;
+    if (want) {  // dp = (J_v − [R c]× J_ω) dq = dv − (R c) × dw; rows v_y, v_z, ω of J dq
+      const Eigen::Matrix<double, 5, 12> L = swingSoleJacobian_S(chain_, d).bottomRows<5>();
+      for (int m = 0; m < n - 1; ++m) dL.middleCols<12>(12 * m) = w_q_(1 + m, k) * L;
+      dL.middleCols<12>(o_qdT).noalias() = L.lazyProduct(bq.qdT);
+      dL.middleCols<7>(o_pose).noalias() = L.lazyProduct(bq.pose);
+    }
     for (int j = 0; j < 4; ++j) {
       const Eigen::Vector3d p = X_sole * corners[j];
-      MatrixXd dp;
-      if (want) {  // dp = (J_v − [R c]× J_ω) dq
-        const Eigen::Vector3d rc = X_sole.R_AB * corners[j];
-        Eigen::Matrix3d rcx;
-        rcx << 0, -rc.z(), rc.y(), rc.z(), 0, -rc.x(), -rc.y(), rc.x(), 0;
-        dp = (Js.topRows<3>() - rcx * Js.bottomRows<3>()) * dq_k;
-      }
-      add("lateral_separation", std::string("swing ") + kCornerNames[j] + " y" + at(t), p.y(),
-          c.sole_width_m / 2 + g.min_lateral_gap_m, Sense::AtLeast,
-          want ? RowVectorXd(dp.row(1)) : no_row);  // (31), all along the swing
+      const Eigen::Vector3d rc = X_sole.R_AB * corners[j];
+      value[row] = p.y();  // (31), all along the swing
+      if (want) G->row(row) = dL.row(0) - rc.z() * dL.row(2) + rc.x() * dL.row(4);
+      ++row;
       if (k > 0 && k < N - 1) {
-        add("swing_clearance", std::string("swing ") + kCornerNames[j] + " z" + at(t), p.z(),
-            g.swing_clearance_m * 4 * s * (1 - s), Sense::AtLeast, want ? RowVectorXd(dp.row(2)) : no_row);
+        value[row] = p.z();
+        if (want) G->row(row) = dL.row(1) - rc.x() * dL.row(3) + rc.y() * dL.row(2);
+        ++row;
       }
     }
     if (want) {
       const double wt = (k == 0 || k == N - 1 ? 0.5 : 1.0) * Ts / (N - 1);  // trapezoid weight
-      dcost_integral += wt * 2.0 * tau.transpose() * dY.bottomRows(12);
+      grads->dcost_dP.noalias() += (wt * 2.0) * tau.transpose() * dY.bottomRows<12>();
     }
   }
-  // J = (1/d) ∫ ΓᵀΓ dt, trapezoid rule on the uniform samples  (eq. 44)
-  double integral = 0.0;
-  for (int k = 0; k + 1 < N; ++k) integral += 0.5 * (integrand[k] + integrand[k + 1]) * (h.t_s[k + 1] - h.t_s[k]);
   ev.torque_integral_N2m2s = integral;
+
+  // Rows that depend on P only through the double-support pose and qdT: zero elsewhere.
+  auto sparseRow = [&](const Eigen::Matrix<double, 1, 7>& pose, const Eigen::Matrix<double, 1, 12>* qdT) {
+    G->row(row).setZero();
+    G->row(row).segment<7>(o_pose) = pose;
+    if (qdT) G->row(row).segment<12>(o_qdT) = *qdT;
+  };
   const double dstep = h.half_step_length_m;
-  RowVectorXd dstep_dP;
-  if (want) {  // d = x of the swing sole at q(T_s): dd = J_v,x(q_T) dq_T
-    forwardKinematics(chain_, d, h.qT);
-    dstep_dP = swingSoleJacobian_S(chain_, d).row(0) * dqT;
-  }
-  add("half_step_length", "half-step length", dstep, 1e-3, Sense::AtLeast, dstep_dP);
+  Eigen::Matrix<double, 1, 7> dstep_dpose;
+  if (want) dstep_dpose = dstep_dqT * QT;  // dd = J_v,x(q_T) dq_T
+  value[row] = dstep;
+  if (want) sparseRow(dstep_dpose, nullptr);
+  ++row;
   const double dclip = std::max(dstep, 1e-3);
   ev.cost_J = integral / dclip;
   if (want) {  // J = I / d
-    grads->dcost_dP = dcost_integral / dclip;
-    if (dstep > 1e-3) grads->dcost_dP -= integral / (dstep * dstep) * dstep_dP;
+    grads->dcost_dP /= dclip;
+    if (dstep > 1e-3) grads->dcost_dP.segment<7>(o_pose) -= integral / (dstep * dstep) * dstep_dpose;
   }
   if (settings_.imposed_speed_mps > 0) {
-    add("imposed_speed", "speed d/T_s", dstep / Ts, settings_.imposed_speed_mps, Sense::Equal,
-        want ? RowVectorXd(dstep_dP / Ts) : no_row);
+    value[row] = dstep / Ts;
+    if (want) sparseRow(dstep_dpose / Ts, nullptr);
+    ++row;
   }
 
   // Double support at t = 0: hip-to-ankle distances (28). Point P on body k moves with joints
@@ -259,42 +378,62 @@ GaitEvaluation GaitProblem::evaluateImpl(const Eigen::VectorXd& P, ChainData& d,
     }
     return J;
   };
-  auto distance = [&](int hip, int ankle, const char* name) {
+  auto distance = [&](int hip, int ankle) {
     const Eigen::Vector3d ph = d.X_S_body[hip].p_AB, pa = d.X_S_body[ankle].p_AB;
     const double dist = (ph - pa).norm();
-    RowVectorXd row;
+    value[row] = dist;
     if (want) {
       const Eigen::RowVector3d u = (ph - pa).transpose() / dist;
-      row = u * (pointJacobian(hip, ph) - pointJacobian(ankle, pa)) * ddata[0];
+      sparseRow(u * (pointJacobian(hip, ph) - pointJacobian(ankle, pa)) * Q0, nullptr);
     }
-    add("hip_ankle_distance", name, dist, g.max_hip_ankle_distance_m, Sense::AtMost, row);
+    ++row;
   };
-  distance(6, 1, "stance hip-ankle distance");
-  distance(7, 12, "rear hip-ankle distance");
+  distance(6, 1);   // stance
+  distance(7, 12);  // rear
 
   // Impact at T_s: the impulse pushes and stays in the friction cone (33), (35); every corner
   // of the rear (old stance) sole moves up just after (the rear foot takes off).
   const Vector6d& I = h.impact.impulse_S;
-  add("impulse_normal", "impulse normal", I.z(), 0.0, Sense::AtLeast, want ? RowVectorXd(dimpulse.row(2)) : no_row);
+  Eigen::Matrix<double, 6, 7> dI_pose;
+  if (want) dI_pose = impact_d.dimpulse_dq * QT;
+  value[row] = I.z();
+  if (want) {
+    const Eigen::Matrix<double, 1, 12> qdT = impact_d.dimpulse_dqd.row(2);
+    sparseRow(dI_pose.row(2), &qdT);
+  }
+  ++row;
   const double it = std::hypot(I.x(), I.y());
-  add("impulse_friction", "impulse friction", it - c.friction_coefficient * I.z(), 0.0, Sense::AtMost,
-      want ? RowVectorXd((it > 0 ? (I.x() * dimpulse.row(0) + I.y() * dimpulse.row(1)) / it
-                                 : RowVectorXd(RowVectorXd::Zero(np))) -
-                         c.friction_coefficient * dimpulse.row(2))
-           : no_row);
+  value[row] = it - c.friction_coefficient * I.z();
+  if (want) {
+    const double ux = it > 0 ? I.x() / it : 0.0, uy = it > 0 ? I.y() / it : 0.0, mu = c.friction_coefficient;
+    const Eigen::Matrix<double, 1, 12> qdT =
+        ux * impact_d.dimpulse_dqd.row(0) + uy * impact_d.dimpulse_dqd.row(1) - mu * impact_d.dimpulse_dqd.row(2);
+    sparseRow(ux * dI_pose.row(0) + uy * dI_pose.row(1) - mu * dI_pose.row(2), &qdT);
+  }
+  ++row;
   const Eigen::Vector3d v0 = h.impact.V_plus.head<3>(), w0 = h.impact.V_plus.segment<3>(3);
+  Eigen::Matrix<double, 18, 7> dV_pose;
+  if (want) dV_pose = impact_d.dVplus_dq * QT;
   for (int j = 0; j < 4; ++j) {
     // v_z = v0_z + (ω0 × c)_z = v0_z + ω0_x c_y − ω0_y c_x
     const Eigen::Vector3d& cj = corners[j];
-    add("rear_foot_takeoff", std::string("rear ") + kCornerNames[j] + " vz after impact",
-        (v0 + w0.cross(cj)).z(), 0.0, Sense::AtLeast,
-        want ? RowVectorXd(dVplus.row(2) + cj.y() * dVplus.row(3) - cj.x() * dVplus.row(4)) : no_row);
+    value[row] = (v0 + w0.cross(cj)).z();
+    if (want) {
+      const auto& Vq = impact_d.dVplus_dqd;
+      const Eigen::Matrix<double, 1, 12> qdT = Vq.row(2) + cj.y() * Vq.row(3) - cj.x() * Vq.row(4);
+      sparseRow(dV_pose.row(2) + cj.y() * dV_pose.row(3) - cj.x() * dV_pose.row(4), &qdT);
+    }
+    ++row;
   }
-  if (want) {
-    grads->dconstraints_dP.resize(static_cast<Eigen::Index>(rows.size()), np);
-    for (size_t r = 0; r < rows.size(); ++r) grads->dconstraints_dP.row(static_cast<Eigen::Index>(r)) = rows[r];
+  if (row != nc) throw std::logic_error("GaitProblem: the evaluation wrote a different number of constraints than the layout has");
+
+  if (options.named_constraints) {
+    ev.constraints.reserve(layout.size());
+    for (Eigen::Index r = 0; r < nc; ++r) {
+      const ConstraintInfo& info = layout[r];
+      ev.constraints.push_back({info.family, info.name, value[r], info.bound, info.sense});
+    }
   }
-  return ev;
 }
 
 }  // namespace gs

@@ -1,8 +1,14 @@
 #pragma once
-// The optimal-gait problem's plain evaluation (paper sections 3.2 and 4.3): the cost
+// The optimal-gait problem's evaluation (paper sections 3.2 and 4.3): the cost
 // J = (1/d) ∫ ΓᵀΓ dt and every constraint (25)–(37) of a half step, each with a name, a value,
-// its bound and the margin. Gradients and the solver build on this (issue #3).
+// its bound and the margin, and optionally their exact gradients (issue #3).
+//
+// The constraints' names, bounds and senses depend only on the settings, so a problem builds
+// that layout once; an evaluation then writes values (and gradient rows) into preallocated
+// storage, and builds the named list only when asked (reports), not in the solver's loop.
 
+#include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,6 +40,15 @@ struct JointLimitSet {
 
 enum class Sense { AtMost, AtLeast, Equal };
 
+/// Distance of `value` to `bound` on the feasible side (negative: violated).
+inline double constraintMargin(double value, double bound, Sense sense) {
+  switch (sense) {
+    case Sense::AtMost: return bound - value;
+    case Sense::AtLeast: return value - bound;
+    default: return -std::abs(value - bound);
+  }
+}
+
 /// One scalar constraint: value ≤ bound, value ≥ bound, or value = bound.
 struct Constraint {
   std::string family;  ///< "torque", "joint_velocity", "joint_range", "hip_ankle_distance", …
@@ -42,13 +57,25 @@ struct Constraint {
   double bound = 0.0;
   Sense sense = Sense::AtMost;
   /// Distance to the bound on the feasible side (negative: violated).
-  double margin() const {
-    switch (sense) {
-      case Sense::AtMost: return bound - value;
-      case Sense::AtLeast: return value - bound;
-      default: return -std::abs(value - bound);
-    }
-  }
+  double margin() const { return constraintMargin(value, bound, sense); }
+};
+
+/// Everything about one constraint but its value: the problem's constraint layout, built
+/// once (it depends on the settings and limits, not on P).
+struct ConstraintInfo {
+  std::string family;
+  std::string name;
+  double bound = 0.0;
+  Sense sense = Sense::AtMost;
+  double margin(double value) const { return constraintMargin(value, bound, sense); }
+};
+using ConstraintLayout = std::vector<ConstraintInfo>;
+
+/// What an evaluation fills besides the cost, the per-sample outputs and constraint_values.
+struct EvaluationOptions {
+  /// GaitEvaluation::constraints: one named entry per constraint, for reports and files. The
+  /// solver's inner loop turns it off and reads constraint_values with the layout instead.
+  bool named_constraints = true;
 };
 
 struct GaitEvaluation {
@@ -58,14 +85,23 @@ struct GaitEvaluation {
   std::vector<Vector12d> torque_Nm;        ///< per sample
   std::vector<GroundWrench> ground;        ///< per sample, on the stance foot, in S
   std::vector<Eigen::Vector2d> cop_S_m;    ///< per sample (NaN where F_z ≤ 0)
+  /// Named constraints, in layout order; empty if EvaluationOptions::named_constraints was off.
   std::vector<Constraint> constraints;
+  /// Every constraint's value in layout order (always filled; constraints[i].value when named).
+  Eigen::VectorXd constraint_values;
+  /// The problem's layout that constraint_values follows (shared, never copied).
+  std::shared_ptr<const ConstraintLayout> layout;
+  /// Largest −margin over the constraints (0 if all hold): from `constraints` when filled,
+  /// else from constraint_values and layout.
   double maxViolation() const;
 };
 
 /// Exact first derivatives of an evaluation with respect to the parameter vector P.
 struct GaitGradients {
+  /// Row-major: an evaluation writes one row per constraint, and the solver hands rows on.
+  using RowMajorMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Eigen::RowVectorXd dcost_dP;        ///< 1 x |P|
-  Eigen::MatrixXd dconstraints_dP;    ///< one row per GaitEvaluation::constraints entry
+  RowMajorMatrixXd dconstraints_dP;   ///< one row per constraint, in layout order
 };
 
 struct GaitProblemSettings {
@@ -84,24 +120,37 @@ class GaitProblem {
 
   const GaitParametrization& parametrization() const { return param_; }
   const GaitProblemSettings& settings() const { return settings_; }
+  /// Family, name, bound and sense of every constraint, in evaluation order.
+  const ConstraintLayout& constraintLayout() const { return *layout_; }
 
-  /// Evaluates cost and constraints at P. The swing-sole corners' clearance profile is
+  /// Evaluates cost and constraints at P, named. The swing-sole corners' clearance profile is
   /// z ≥ c · 4 s (1 − s), s = t / T_s (zero at touchdown and lift-off, c at mid-step).
   GaitEvaluation evaluate(const Eigen::VectorXd& P, ChainData& data, const Vector12d* warm_ik = nullptr) const;
 
   /// The same, with the exact gradient of the cost and of every constraint value (chain rule
   /// through the splines, the double-support IK sensitivities, the leg exchange and the
-  /// impact, with the dynamics differentiated by dual numbers; no finite differences).
+  /// impact, with the dynamics' analytic derivatives; no finite differences). `ws` is no
+  /// longer used (the analytic derivatives need none); kept for source compatibility.
   GaitEvaluation evaluate(const Eigen::VectorXd& P, ChainData& data, DerivativeWorkspace& ws,
                           GaitGradients& gradients, const Vector12d* warm_ik = nullptr) const;
 
+  /// The general form, for loops: evaluates into `out`, reusing its storage (its vectors keep
+  /// their size from one evaluation to the next), named or not per `options`, and with
+  /// gradients into `*gradients` (resized only if needed) when it is not null. Values are
+  /// bit-identical whichever options and gradients are asked for.
+  void evaluate(const Eigen::VectorXd& P, ChainData& data, const EvaluationOptions& options, GaitEvaluation& out,
+                GaitGradients* gradients = nullptr, const Vector12d* warm_ik = nullptr) const;
+
  private:
-  GaitEvaluation evaluateImpl(const Eigen::VectorXd& P, ChainData& data, DerivativeWorkspace* ws,
-                              GaitGradients* gradients, const Vector12d* warm_ik) const;
+  std::shared_ptr<const ConstraintLayout> buildLayout() const;
   const StanceChain& chain_;
   GaitProblemSettings settings_;
   JointLimitSet limits_;
   GaitParametrization param_;
+  std::shared_ptr<const ConstraintLayout> layout_;
+  /// Spline weights at every sample time, one column per sample ((n + 3) x samples), for the
+  /// chain rule.
+  Eigen::MatrixXd w_q_, w_qd_, w_qdd_;
 };
 
 }  // namespace gs
