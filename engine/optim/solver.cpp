@@ -84,31 +84,53 @@ struct Context {
   const std::atomic<bool>* cancel;
   nlopt::opt* opt;
   ChainData data;
-  DerivativeWorkspace ws;
+  // The point evaluated last. NLopt asks for cost and constraints separately at the same
+  // point, and for gradients only at iterations (line-search trials need values only).
   Eigen::VectorXd x;
   bool valid = false;
+  bool have_gradients = false;
   std::string error;
-  GaitEvaluation ev;
+  GaitEvaluation ev;  // unnamed, storage reused from one evaluation to the next
   GaitGradients grad;
-  Vector12d warm;
+  Vector12d warm;       // IK seed for the next point
+  Vector12d warm_used;  // the seed ev was computed with, to add its gradients bit-identically
   int evaluations = 0;
+  int iterations = 0;
   std::chrono::steady_clock::time_point start;
   // Best feasible point seen.
   double best_cost = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
   bool cancelled = false;
+  // NLopt's rows: for each inequality (equality) row, the constraint's index and the sign
+  // that turns it into c(x) ≤ 0 (h(x) = 0).
+  std::vector<Eigen::Index> ineq_index, eq_index;
+  std::vector<double> ineq_sign, eq_sign;
 };
 
-/// Evaluates at x unless it is the point evaluated last (NLopt asks for cost and
-/// constraints separately at the same point).
-bool evaluateAt(Context& c, const double* x, unsigned n) {
+/// Evaluates at x (with gradients if `want_gradients`) unless it is the point evaluated last.
+bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
   const Eigen::Map<const Eigen::VectorXd> X(x, n);
-  if (c.evaluations > 0 && c.x.size() == X.size() && c.x == X) return c.valid;
+  const bool same = c.evaluations > 0 && c.x.size() == X.size() && c.x == X;
+  if (same && (!c.valid || c.have_gradients || !want_gradients)) return c.valid;
+  EvaluationOptions unnamed;
+  unnamed.named_constraints = false;
+  if (same) {  // the gradients of the point already evaluated: same seed, same values
+    try {
+      c.problem->evaluate(c.x, c.data, unnamed, c.ev, &c.grad, &c.warm_used);
+      c.have_gradients = true;
+    } catch (const std::exception& e) {  // not expected: the same evaluation succeeded before
+      c.valid = false;
+      c.error = e.what();
+    }
+    return c.valid;
+  }
   c.x = X;
   ++c.evaluations;
+  c.warm_used = c.warm;
   try {
-    c.ev = c.problem->evaluate(c.x, c.data, c.ws, c.grad, &c.warm);
+    c.problem->evaluate(c.x, c.data, unnamed, c.ev, want_gradients ? &c.grad : nullptr, &c.warm_used);
     c.valid = true;
+    c.have_gradients = want_gradients;
     c.warm = c.ev.step.q0;
   } catch (const std::exception& e) {  // e.g. an unreachable double-support pose mid-line-search
     c.valid = false;
@@ -134,7 +156,8 @@ bool evaluateAt(Context& c, const double* x, unsigned n) {
 
 double objective(unsigned n, const double* x, double* grad, void* p) {
   Context& c = *static_cast<Context*>(p);
-  if (!evaluateAt(c, x, n)) {
+  if (grad) ++c.iterations;  // NLopt's SLSQP asks for gradients once per iteration
+  if (!evaluateAt(c, x, n, grad != nullptr)) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return 1e10;  // outside the reachable set: steer the line search back
   }
@@ -143,24 +166,22 @@ double objective(unsigned n, const double* x, double* grad, void* p) {
 }
 
 /// NLopt wants c(x) ≤ 0 (inequalities) and h(x) = 0 (equalities); `equality` picks which.
+/// Values and gradient rows are copied from the unnamed evaluation, row by row.
 template <bool equality>
 void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* p) {
   Context& c = *static_cast<Context*>(p);
-  const bool ok = evaluateAt(c, x, n);
-  unsigned r = 0;
-  for (size_t i = 0; ok && i < c.ev.constraints.size(); ++i) {
-    const Constraint& k = c.ev.constraints[i];
-    if ((k.sense == Sense::Equal) != equality) continue;
-    const double sign = k.sense == Sense::AtLeast ? -1.0 : 1.0;  // value ≥ b  ⇔  b − value ≤ 0
-    result[r] = sign * (k.value - k.bound);
-    if (grad) {
-      for (unsigned j = 0; j < n; ++j) grad[r * n + j] = sign * c.grad.dconstraints_dP(static_cast<Eigen::Index>(i), j);
-    }
-    ++r;
-  }
-  if (!ok) {
+  if (!evaluateAt(c, x, n, grad != nullptr)) {
     std::fill(result, result + m, 1.0);
     if (grad) std::fill(grad, grad + static_cast<size_t>(m) * n, 0.0);
+    return;
+  }
+  const std::vector<Eigen::Index>& index = equality ? c.eq_index : c.ineq_index;
+  const std::vector<double>& sign = equality ? c.eq_sign : c.ineq_sign;
+  const ConstraintLayout& layout = c.problem->constraintLayout();
+  for (unsigned r = 0; r < m; ++r) {
+    const Eigen::Index i = index[r];
+    result[r] = sign[r] * (c.ev.constraint_values[i] - layout[static_cast<size_t>(i)].bound);
+    if (grad) Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = sign[r] * c.grad.dconstraints_dP.row(i);
   }
 }
 
@@ -177,11 +198,18 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   c.progress = &progress;
   c.cancel = cancel;
   c.start = std::chrono::steady_clock::now();
-  ChainData d0;
-  GaitEvaluation first = problem.evaluate(P0, d0);  // throws on a bad start, before NLopt
-  c.warm = first.step.q0;
-  unsigned n_eq = 0, n_ineq = 0;
-  for (const Constraint& k : first.constraints) (k.sense == Sense::Equal ? n_eq : n_ineq)++;
+  EvaluationOptions unnamed;
+  unnamed.named_constraints = false;
+  problem.evaluate(P0, c.data, unnamed, c.ev);  // throws on a bad start, before NLopt
+  c.warm = c.ev.step.q0;
+  const ConstraintLayout& layout = problem.constraintLayout();
+  for (size_t i = 0; i < layout.size(); ++i) {
+    const Sense sense = layout[i].sense;
+    const double sign = sense == Sense::AtLeast ? -1.0 : 1.0;  // value ≥ b  ⇔  b − value ≤ 0
+    (sense == Sense::Equal ? c.eq_index : c.ineq_index).push_back(static_cast<Eigen::Index>(i));
+    (sense == Sense::Equal ? c.eq_sign : c.ineq_sign).push_back(sign);
+  }
+  const auto n_eq = static_cast<unsigned>(c.eq_index.size()), n_ineq = static_cast<unsigned>(c.ineq_index.size());
 
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
   c.opt = &opt;
@@ -208,6 +236,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     nlopt_error = e.what();
   }
   out.evaluations = c.evaluations;
+  out.iterations = c.iterations;
   // The returned point: NLopt's, or the best feasible one if NLopt's is worse or infeasible.
   out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np);
   ChainData d;

@@ -49,12 +49,15 @@ struct SolveResult {
   std::string message;                 ///< NLopt's reason, or the violated constraints
   Eigen::VectorXd P;                   ///< the returned point (best feasible one seen, if any)
   GaitEvaluation evaluation;           ///< at P
-  int evaluations = 0;
+  int iterations = 0;                  ///< SLSQP iterations (gradient evaluations)
+  int evaluations = 0;                 ///< evaluations of cost and constraints (distinct points)
   double wall_time_s = 0.0;
 };
 
 /// Minimises J from P0. `progress` is called after every evaluation; setting `*cancel` stops
-/// the solve at the next evaluation (status Cancelled, best feasible point so far).
+/// the solve at the next evaluation (status Cancelled, best feasible point so far). Inside
+/// NLopt's loop the problem is evaluated unnamed, with gradients only where NLopt asks for
+/// them; SolveResult::evaluation is the named evaluation of the returned point.
 SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
                       const SolverSettings& settings,
                       const std::function<void(const IterationReport&)>& progress = {},
