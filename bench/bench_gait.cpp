@@ -1,13 +1,16 @@
 // The gait problem's evaluation (cost and every constraint of a half step, paper set-up:
-// T_s = 0.58 s, n = 3, 50 samples) three ways, side by side in one run: plain, with exact
-// gradients (dual-number dynamics + chain rule), and with forward-difference gradients
-// (1 + 43 plain evaluations), the baseline the exact gradients must beat.
+// T_s = 0.58 s, n = 3, 50 samples) side by side in one run, in the form the solver's loop
+// uses (unnamed, storage reused): plain; with exact gradients (analytic dynamics derivatives
+// + chain rule); with forward-difference gradients (1 + 43 plain evaluations), the baseline
+// the exact gradients must beat. For scale, the named form that reports and files use, and
+// the full paper solve (SLSQP from the default start).
 
 #include <benchmark/benchmark.h>
 
 #include "gait_fixtures.hpp"
 #include "model/model.hpp"
 #include "optim/gait_problem.hpp"
+#include "optim/solver.hpp"
 
 namespace gs::bench {
 namespace {
@@ -30,47 +33,93 @@ const Fixture& fixture() {
   return f;
 }
 
+EvaluationOptions unnamed() {
+  EvaluationOptions o;
+  o.named_constraints = false;
+  return o;
+}
+
 void BM_Gait_Evaluate(benchmark::State& state) {
   const Fixture& f = fixture();
   ChainData d;
+  GaitEvaluation ev;
   for (auto _ : state) {
-    GaitEvaluation ev = f.problem.evaluate(f.P, d, &f.warm);
-    benchmark::DoNotOptimize(ev.cost_J);
+    f.problem.evaluate(f.P, d, unnamed(), ev, nullptr, &f.warm);
+    benchmark::DoNotOptimize(ev.constraint_values.data());
+    benchmark::ClobberMemory();
   }
-  state.counters["constraints"] = static_cast<double>(f.problem.evaluate(f.P, d).constraints.size());
+  state.counters["constraints"] = static_cast<double>(ev.constraint_values.size());
 }
 BENCHMARK(BM_Gait_Evaluate)->Unit(benchmark::kMicrosecond);
 
 void BM_Gait_EvaluateExactGradients(benchmark::State& state) {
   const Fixture& f = fixture();
   ChainData d;
-  DerivativeWorkspace ws;
+  GaitEvaluation ev;
   GaitGradients g;
   for (auto _ : state) {
-    GaitEvaluation ev = f.problem.evaluate(f.P, d, ws, g, &f.warm);
-    benchmark::DoNotOptimize(ev.cost_J);
+    f.problem.evaluate(f.P, d, unnamed(), ev, &g, &f.warm);
     benchmark::DoNotOptimize(g.dconstraints_dP.data());
+    benchmark::ClobberMemory();
   }
 }
 BENCHMARK(BM_Gait_EvaluateExactGradients)->Unit(benchmark::kMicrosecond);
 
+// The same gradients (cost and all 3,051 constraints) by forward differences.
 void BM_Gait_EvaluateForwardDifferences(benchmark::State& state) {
   const Fixture& f = fixture();
   ChainData d;
+  GaitEvaluation base, e;
+  GaitGradients g;
   const double h = 1e-7;
+  Eigen::VectorXd Pj = f.P;
   for (auto _ : state) {
-    const GaitEvaluation base = f.problem.evaluate(f.P, d, &f.warm);
-    double sink = base.cost_J;
+    f.problem.evaluate(f.P, d, unnamed(), base, nullptr, &f.warm);
+    g.dcost_dP.resize(f.P.size());
+    g.dconstraints_dP.resize(base.constraint_values.size(), f.P.size());
     for (int j = 0; j < f.P.size(); ++j) {
-      Eigen::VectorXd Pj = f.P;
-      Pj[j] += h;
-      const GaitEvaluation e = f.problem.evaluate(Pj, d, &f.warm);
-      sink += (e.cost_J - base.cost_J) / h + (e.constraints[0].value - base.constraints[0].value) / h;
+      Pj[j] = f.P[j] + h;
+      f.problem.evaluate(Pj, d, unnamed(), e, nullptr, &f.warm);
+      Pj[j] = f.P[j];
+      g.dcost_dP[j] = (e.cost_J - base.cost_J) / h;
+      g.dconstraints_dP.col(j) = (e.constraint_values - base.constraint_values) / h;
     }
-    benchmark::DoNotOptimize(sink);
+    benchmark::DoNotOptimize(g.dconstraints_dP.data());
+    benchmark::ClobberMemory();
   }
 }
 BENCHMARK(BM_Gait_EvaluateForwardDifferences)->Unit(benchmark::kMicrosecond);
+
+// The plain evaluation with every constraint named (GaitEvaluation::constraints), as reports
+// and result files get it: for scale, not part of the ratios.
+void BM_Gait_EvaluateNamed(benchmark::State& state) {
+  const Fixture& f = fixture();
+  ChainData d;
+  for (auto _ : state) {
+    GaitEvaluation ev = f.problem.evaluate(f.P, d, &f.warm);
+    benchmark::DoNotOptimize(ev.constraints.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Gait_EvaluateNamed)->Unit(benchmark::kMicrosecond);
+
+// The paper solve of tests/test_solver.cpp: SLSQP from defaultInitialGuess, default settings.
+void BM_Gait_SolvePaper(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const Eigen::VectorXd P0 = defaultInitialGuess(f.chain, f.problem);
+  SolveResult r;
+  for (auto _ : state) {
+    r = solveGait(f.chain, f.problem, P0, SolverSettings{});
+    // Not r.evaluation.cost_J: with GCC 12 and benchmark 1.7.1 its "+m,r" asm garbled that
+    // double here (the counter below read 4.6e-310).
+    benchmark::DoNotOptimize(r.P.data());
+  }
+  if (r.status != SolveStatus::Converged) state.SkipWithError(("not converged: " + r.message).c_str());
+  state.counters["evaluations"] = r.evaluations;
+  state.counters["iterations"] = r.iterations;
+  state.counters["cost_J"] = r.evaluation.cost_J;
+}
+BENCHMARK(BM_Gait_SolvePaper)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace gs::bench
