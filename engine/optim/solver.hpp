@@ -51,13 +51,15 @@ struct SolveResult {
   Eigen::VectorXd P;                   ///< the returned point (best feasible one seen, if any)
   GaitEvaluation evaluation;           ///< at P
   int iterations = 0;                  ///< SLSQP iterations (gradient evaluations)
-  int evaluations = 0;                 ///< evaluations of cost and constraints
+  int evaluations = 0;                 ///< evaluations of cost and constraints (distinct points)
   double wall_time_s = 0.0;
 };
 
 /// Minimises J from P0 (clamped into ParameterBounds::defaults). `progress` is called once
 /// per iteration; setting `*cancel` stops the solve at the next evaluation (status
-/// Cancelled, best feasible point so far).
+/// Cancelled, best feasible point so far). Inside NLopt's loop the problem is evaluated
+/// unnamed, with gradients only where NLopt asks for them; SolveResult::evaluation is the
+/// named evaluation of the returned point.
 SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
                       const SolverSettings& settings,
                       const std::function<void(const IterationReport&)>& progress = {},
