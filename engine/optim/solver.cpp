@@ -106,11 +106,14 @@ struct Context {
   // that turns it into c(x) ≤ 0 (h(x) = 0).
   std::vector<Eigen::Index> ineq_index, eq_index;
   std::vector<double> ineq_sign, eq_sign;
+  // NLopt works on x = P / scale (each entry divided by its box width), so that SLSQP's
+  // first quasi-Newton steps are not dominated by the entries with the widest ranges.
+  Eigen::VectorXd scale;
 };
 
 /// Evaluates at x (with gradients if `want_gradients`) unless it is the point evaluated last.
 bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
-  const Eigen::Map<const Eigen::VectorXd> X(x, n);
+  const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(x, n).cwiseProduct(c.scale);
   const bool same = c.evaluations > 0 && c.x.size() == X.size() && c.x == X;
   if (same && (!c.valid || c.have_gradients || !want_gradients)) return c.valid;
   EvaluationOptions unnamed;
@@ -170,7 +173,7 @@ double objective(unsigned n, const double* x, double* grad, void* p) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return 1e10;  // outside the reachable set: steer the line search back
   }
-  if (grad) Eigen::Map<Eigen::RowVectorXd>(grad, n) = c.grad.dcost_dP;
+  if (grad) Eigen::Map<Eigen::RowVectorXd>(grad, n) = c.grad.dcost_dP.cwiseProduct(c.scale.transpose());
   return c.ev.cost_J;
 }
 
@@ -190,7 +193,10 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
   for (unsigned r = 0; r < m; ++r) {
     const Eigen::Index i = index[r];
     result[r] = sign[r] * (c.ev.constraint_values[i] - layout[static_cast<size_t>(i)].bound);
-    if (grad) Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = sign[r] * c.grad.dconstraints_dP.row(i);
+    if (grad) {
+      Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) =
+          sign[r] * c.grad.dconstraints_dP.row(i).cwiseProduct(c.scale.transpose());
+    }
   }
 }
 
@@ -223,8 +229,10 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
   c.opt = &opt;
   const ParameterBounds b = ParameterBounds::defaults(chain, problem);
-  opt.set_lower_bounds(std::vector<double>(b.lower.data(), b.lower.data() + np));
-  opt.set_upper_bounds(std::vector<double>(b.upper.data(), b.upper.data() + np));
+  c.scale = (b.upper - b.lower).cwiseMax(1e-6);
+  const Eigen::VectorXd lo = b.lower.cwiseQuotient(c.scale), hi = b.upper.cwiseQuotient(c.scale);
+  opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + np));
+  opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + np));
   opt.set_min_objective(objective, &c);
   opt.add_inequality_mconstraint(constraints<false>, &c, std::vector<double>(n_ineq, 1e-9));
   if (n_eq > 0) opt.add_equality_mconstraint(constraints<true>, &c, std::vector<double>(n_eq, 1e-9));
@@ -232,8 +240,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   opt.set_xtol_rel(settings.xtol_rel);
   opt.set_maxeval(settings.max_evaluations);
 
-  std::vector<double> x(P0.data(), P0.data() + np);
-  for (int i = 0; i < np; ++i) x[i] = std::clamp(x[i], b.lower[i], b.upper[i]);
+  std::vector<double> x(np);
+  for (int i = 0; i < np; ++i) x[i] = std::clamp(P0[i], b.lower[i], b.upper[i]) / c.scale[i];
   double f = 0;
   nlopt::result res = nlopt::FAILURE;
   std::string nlopt_error;
@@ -247,7 +255,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   out.evaluations = c.evaluations;
   out.iterations = c.iterations;
   // The returned point: NLopt's, or the best feasible one if NLopt's is worse or infeasible.
-  out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np);
+  out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np).cwiseProduct(c.scale);
   ChainData d;
   bool have = false;
   try {
