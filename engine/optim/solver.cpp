@@ -102,14 +102,26 @@ struct Context {
   double best_cost = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
   bool cancelled = false;
-  // NLopt's rows: for each inequality (equality) row, the constraint's index and the sign
-  // that turns it into c(x) ≤ 0 (h(x) = 0).
-  std::vector<Eigen::Index> ineq_index, eq_index;
-  std::vector<double> ineq_sign, eq_sign;
+  // NLopt's rows. An equality row or a one-sided inequality row is one constraint: its
+  // index and the sign that turns it into h(x) = 0 or c(x) ≤ 0. A two-sided row is a pair of
+  // constraints on the same value (a joint range's lower and upper bound at one sample, the
+  // CoP's front and heel bound), passed as the single row |v − mid| − half ≤ 0: the same
+  // feasible set with one row instead of two, and SLSQP's QP subproblem costs in proportion
+  // to its rows.
+  struct Row {
+    Eigen::Index index = 0;
+    double sign = 1.0;          // one-sided: sign (v − bound) ≤ 0
+    Eigen::Index upper = -1;    // two-sided: the index of the upper bound (index is the lower)
+  };
+  std::vector<Row> ineq_rows, eq_rows;
   // NLopt works on x = P / scale (each entry divided by its box width), so that SLSQP's
   // first quasi-Newton steps are not dominated by the entries with the widest ranges.
   Eigen::VectorXd scale;
 };
+
+/// The families whose lower and upper bounds evaluate() writes as consecutive constraints on
+/// one value.
+bool pairedFamily(const std::string& family) { return family == "joint_range" || family == "cop"; }
 
 /// Evaluates at x (with gradients if `want_gradients`) unless it is the point evaluated last.
 bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
@@ -187,15 +199,23 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
     if (grad) std::fill(grad, grad + static_cast<size_t>(m) * n, 0.0);
     return;
   }
-  const std::vector<Eigen::Index>& index = equality ? c.eq_index : c.ineq_index;
-  const std::vector<double>& sign = equality ? c.eq_sign : c.ineq_sign;
+  const std::vector<Context::Row>& rows = equality ? c.eq_rows : c.ineq_rows;
   const ConstraintLayout& layout = c.problem->constraintLayout();
   for (unsigned r = 0; r < m; ++r) {
-    const Eigen::Index i = index[r];
-    result[r] = sign[r] * (c.ev.constraint_values[i] - layout[static_cast<size_t>(i)].bound);
+    const Context::Row& row = rows[r];
+    const double v = c.ev.constraint_values[row.index];
+    double sign = row.sign;
+    if (row.upper < 0) {
+      result[r] = sign * (v - layout[static_cast<size_t>(row.index)].bound);
+    } else {
+      const double lo = layout[static_cast<size_t>(row.index)].bound, hi = layout[static_cast<size_t>(row.upper)].bound;
+      const double mid = 0.5 * (lo + hi);
+      sign = v >= mid ? 1.0 : -1.0;
+      result[r] = std::abs(v - mid) - 0.5 * (hi - lo);
+    }
     if (grad) {
       Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) =
-          sign[r] * c.grad.dconstraints_dP.row(i).cwiseProduct(c.scale.transpose());
+          sign * c.grad.dconstraints_dP.row(row.index).cwiseProduct(c.scale.transpose());
     }
   }
 }
@@ -220,11 +240,26 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   const ConstraintLayout& layout = problem.constraintLayout();
   for (size_t i = 0; i < layout.size(); ++i) {
     const Sense sense = layout[i].sense;
+    const auto index = static_cast<Eigen::Index>(i);
+    // A lower and an upper bound on the same value, next to each other (same family, equal
+    // values here at the start as at every point: evaluate() writes one value twice), are one
+    // row.
+    if (i + 1 < layout.size() && pairedFamily(layout[i].family) && layout[i + 1].family == layout[i].family &&
+        c.ev.constraint_values[index] == c.ev.constraint_values[index + 1]) {
+      const Sense next = layout[i + 1].sense;
+      if ((sense == Sense::AtLeast && next == Sense::AtMost) || (sense == Sense::AtMost && next == Sense::AtLeast)) {
+        const Eigen::Index lo = sense == Sense::AtLeast ? index : index + 1, hi = lo == index ? index + 1 : index;
+        if (layout[static_cast<size_t>(lo)].bound <= layout[static_cast<size_t>(hi)].bound) {
+          c.ineq_rows.push_back({lo, 1.0, hi});
+          ++i;
+          continue;
+        }
+      }
+    }
     const double sign = sense == Sense::AtLeast ? -1.0 : 1.0;  // value ≥ b  ⇔  b − value ≤ 0
-    (sense == Sense::Equal ? c.eq_index : c.ineq_index).push_back(static_cast<Eigen::Index>(i));
-    (sense == Sense::Equal ? c.eq_sign : c.ineq_sign).push_back(sign);
+    (sense == Sense::Equal ? c.eq_rows : c.ineq_rows).push_back({index, sign, -1});
   }
-  const auto n_eq = static_cast<unsigned>(c.eq_index.size()), n_ineq = static_cast<unsigned>(c.ineq_index.size());
+  const auto n_eq = static_cast<unsigned>(c.eq_rows.size()), n_ineq = static_cast<unsigned>(c.ineq_rows.size());
 
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
   c.opt = &opt;
