@@ -100,6 +100,7 @@ struct Context {
   std::chrono::steady_clock::time_point start;
   // Best feasible point seen.
   double best_cost = std::numeric_limits<double>::infinity();
+  double best_violation = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
   bool cancelled = false;
   // NLopt's rows. An equality row or a one-sided inequality row is one constraint: its
@@ -118,6 +119,18 @@ struct Context {
   // first quasi-Newton steps are not dominated by the entries with the widest ranges.
   Eigen::VectorXd scale;
 };
+
+/// Between two feasible points: the cheaper, unless the costs agree to kSameCost (relative,
+/// far below what a design decision rests on),
+/// then the one further inside the constraints. SLSQP's last iterates differ in J by ~1e-8
+/// while their violations differ by orders of magnitude (1e-7 against 1e-10).
+constexpr double kSameCost = 1e-6;
+bool betterFeasible(double cost, double violation, double best_cost, double best_violation) {
+  if (!std::isfinite(best_cost)) return true;
+  const double margin = kSameCost * std::abs(best_cost);
+  if (cost < best_cost - margin) return true;
+  return cost <= best_cost + margin && violation < best_violation;
+}
 
 /// The families whose lower and upper bounds evaluate() writes as consecutive constraints on
 /// one value.
@@ -154,8 +167,9 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
   }
   if (c.valid) {
     const double viol = c.ev.maxViolation();
-    if (viol <= c.settings->feasibility_tolerance && c.ev.cost_J < c.best_cost) {
+    if (viol <= c.settings->feasibility_tolerance && betterFeasible(c.ev.cost_J, viol, c.best_cost, c.best_violation)) {
       c.best_cost = c.ev.cost_J;
+      c.best_violation = viol;
       c.best_x = c.x;
     }
   }
@@ -298,8 +312,12 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     have = true;
   } catch (const std::exception&) {
   }
+  // NLopt's point unless it is unusable, infeasible, or not the best feasible point seen
+  // (betterFeasible: NLopt's own choice can be an iterate just inside our tolerance, cheaper
+  // by rounding than a later one well inside it).
   if (c.best_x.size() == np &&
-      (!have || out.evaluation.maxViolation() > settings.feasibility_tolerance || out.evaluation.cost_J > c.best_cost)) {
+      (!have || out.evaluation.maxViolation() > settings.feasibility_tolerance ||
+       betterFeasible(c.best_cost, c.best_violation, out.evaluation.cost_J, out.evaluation.maxViolation()))) {
     out.P = c.best_x;
     out.evaluation = problem.evaluate(out.P, d, &c.warm);
     have = true;
