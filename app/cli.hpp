@@ -9,8 +9,8 @@
 namespace gs::cli {
 
 /// Exit statuses: 0 success (optimize: converged), 1 solved but not converged (infeasible,
-/// iteration limit, cancelled, failed; results written), 2 bad input or usage (one line on
-/// stderr, nothing written).
+/// iteration limit, cancelled, failed; results written if any point could be evaluated), 2 bad
+/// input or usage, or a failure to write the results (one line on stderr, nothing written).
 inline constexpr int kExitNotConverged = 1;
 inline constexpr int kExitBadInput = 2;
 
@@ -27,6 +27,10 @@ std::string defaultStudy();
 /// Set by SIGINT / SIGTERM: solves stop at their next evaluation and keep their best point.
 std::atomic<bool>& interruptFlag();
 void installInterruptHandler();
+
+/// Refuses (std::invalid_argument, as bad input) an output folder that cannot be written:
+/// it, or its nearest existing ancestor, must be a writable folder. Creates nothing.
+void checkOutputFolder(const std::string& dir);
 
 /// The value after option args[i] (advancing i); throws UsageError if there is none.
 const std::string& optionValue(const std::vector<std::string>& args, size_t& i);

@@ -5,6 +5,9 @@
 // Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage).
 
 #include <csignal>
+#include <filesystem>
+
+#include <unistd.h>
 #include <cstdlib>
 #include <iostream>
 
@@ -28,7 +31,12 @@ std::atomic<bool>& interruptFlag() {
 }
 
 namespace {
-extern "C" void onInterrupt(int) { interruptFlag().store(true); }
+/// The first signal asks the solve to stop; the handler then steps aside, so a second one
+/// ends the program at once (signal() is async-signal-safe).
+extern "C" void onInterrupt(int sig) {
+  interruptFlag().store(true);
+  std::signal(sig, SIG_DFL);
+}
 }  // namespace
 
 void installInterruptHandler() {
@@ -36,6 +44,15 @@ void installInterruptHandler() {
   interruptFlag();  // constructed before any signal can arrive
   std::signal(SIGINT, onInterrupt);
   std::signal(SIGTERM, onInterrupt);
+}
+
+void checkOutputFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  while (!p.empty() && !fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
+  if (!fs::is_directory(p, ec)) throw std::invalid_argument("--out " + dir + ": " + p.string() + " is not a folder");
+  if (::access(p.c_str(), W_OK | X_OK) != 0) throw std::invalid_argument("--out " + dir + ": " + p.string() + " is not writable");
 }
 
 const std::string& optionValue(const std::vector<std::string>& args, size_t& i) {

@@ -32,6 +32,7 @@ int optimize(const std::vector<std::string>& args) {
   const std::string dir = out_dir ? *out_dir : (fs::path("results") / fs::path(study_path).stem()).string();
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::invalid_argument("--out " + dir + ": not a folder");
+  checkOutputFolder(dir);
 
   installInterruptHandler();
   const GaitTiming& t = prepared->study().problem.timing;

@@ -41,7 +41,13 @@ std::string g12(double x) {
   return buf;
 }
 
-std::string resultName(double speed_mps) { return "result-v" + fixed(speed_mps, 4) + ".json"; }
+/// Grid points: result-v<speed>.json with 4 decimals, or as many as the grid step needs to
+/// tell its speeds apart; bisection points: result-refine<k>-v<speed>.json with 8 decimals.
+/// Names never collide (writeFilesAtomically refuses duplicate targets anyway).
+std::string gridResultName(double speed_mps, int decimals) { return "result-v" + fixed(speed_mps, decimals) + ".json"; }
+std::string refineResultName(int k, double speed_mps) {
+  return "result-refine" + std::to_string(k) + "-v" + fixed(speed_mps, 8) + ".json";
+}
 
 }  // namespace
 
@@ -74,6 +80,7 @@ int sweep(const std::vector<std::string>& args) {
       out_dir ? *out_dir : (fs::path("results") / (fs::path(study_path).stem().string() + "-sweep")).string();
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::invalid_argument("--out " + dir + ": not a folder");
+  checkOutputFolder(dir);
 
   installInterruptHandler();
   if (!quiet) {
@@ -101,11 +108,16 @@ int sweep(const std::vector<std::string>& args) {
   summary["format"] = "gaitstudio.sweep";
   summary["version"] = 1;
   summary["study"] = fs::absolute(study_path, ec).lexically_normal().string();
+  const double step = settings.speeds_mps.size() > 1 ? settings.speeds_mps[1] - settings.speeds_mps[0] : 1.0;
+  const int decimals = std::max(4, static_cast<int>(std::ceil(-std::log10(step) + 1e-9)) + 1);
+  int refine_k = 0;
   auto row = [&](const SweepPoint& p, const char* phase) {
     const GaitEvaluation& ev = p.result.evaluation;
     const bool have = !ev.step.t_s.empty();
-    const std::string file = have ? resultName(p.speed_mps) : "";
-    const double warm = p.warm_from >= 0 ? settings.speeds_mps[p.warm_from] : NAN;
+    const bool grid = std::string(phase) == "grid";
+    const std::string file = !have ? "" : grid ? gridResultName(p.speed_mps, decimals) : refineResultName(refine_k, p.speed_mps);
+    if (!grid) ++refine_k;
+    const double warm = p.warm_from_speed_mps;
     csv << g12(p.speed_mps) << ',' << toString(p.result.status) << ',' << (have ? g17(ev.cost_J) : "") << ','
         << (have ? g17(ev.step.half_step_length_m) : "") << ',' << (have ? g17(ev.maxViolation()) : "") << ','
         << (p.feasible ? "true" : "false") << ',' << phase << ',' << p.round << ',' << g12(warm) << ','

@@ -259,6 +259,12 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
   EXPECT_NE(g.err.find("garbage.json"), std::string::npos) << g.err;
   EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
 
+  // An output folder that cannot be made (below a file) is refused before the solve.
+  const CliRun o = run("optimize --out keep/result.json/sub");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("is not a folder"), std::string::npos) << o.err;
+  EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
+
   // Usage mistakes.
   for (const char* args : {"optimize --bogus", "optimize --study", "sweep", "sweep --speeds 0.3:0.2:0.1",
                            "sweep --speeds 0.1:0.2:0", "sweep --speeds a:b:c", "sweep --speeds 0.1:0.2:0.1 --jobs 0",

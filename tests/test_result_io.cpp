@@ -56,15 +56,21 @@ TEST_F(ResultIo, GroupWritesAreAllOrNothing) {
   EXPECT_EQ(read(dir_ / "a.txt"), "new a");
   EXPECT_EQ(fs::file_size(dir_ / "b.txt"), 1u << 20);
   EXPECT_EQ(entries(), 2u);
-  // A target that is a folder cannot be replaced: the message names it, no temporary is left.
+  // A target that is a folder, or a target named twice, is refused before anything is written
+  // or replaced: the message names it, no temporary is left.
   fs::create_directories(dir_ / "c.txt");
-  try {
-    writeFilesAtomically({{(dir_ / "c.txt").string(), "c"}});
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("c.txt"), std::string::npos) << e.what();
+  for (const auto& group : std::vector<std::vector<std::pair<std::string, std::string>>>{
+           {{(dir_ / "a.txt").string(), "newer a"}, {(dir_ / "c.txt").string(), "c"}},
+           {{(dir_ / "a.txt").string(), "newer a"}, {(dir_ / "." / "a.txt").string(), "again"}}}) {
+    try {
+      writeFilesAtomically(group);
+      ADD_FAILURE() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(group[1].first), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(read(dir_ / "a.txt"), "new a");
+    EXPECT_EQ(entries(), 3u);
   }
-  EXPECT_EQ(entries(), 3u);
 }
 
 TEST_F(ResultIo, SpeedGrid) {

@@ -1,5 +1,6 @@
 #include "io/atomic_file.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -52,6 +53,16 @@ bool writeAll(const fs::path& path, const std::string& content) {
 }  // namespace
 
 void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  // Refuse what would fail or clash half-way through the renames, before writing anything.
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::error_code ec;
+    if (fs::is_directory(files[i].first, ec)) throw std::runtime_error(files[i].first + ": is a folder, not a file");
+    for (size_t j = 0; j < i; ++j) {
+      if (fs::path(files[j].first).lexically_normal() == fs::path(files[i].first).lexically_normal()) {
+        throw std::runtime_error(files[i].first + ": written twice in one group");
+      }
+    }
+  }
   std::vector<fs::path> temps;
   auto cleanup = [&] {
     std::error_code ec;
@@ -78,6 +89,20 @@ void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>
       // Earlier targets are already replaced (complete files); remove what is left.
       for (size_t j = i; j < temps.size(); ++j) fs::remove(temps[j], ec);
       throw std::runtime_error(files[i].first + ": cannot replace the file (" + why + ")");
+    }
+  }
+  // Make the renames themselves durable: fsync each folder once.
+  std::vector<fs::path> folders;
+  for (const auto& f : files) {
+    fs::path dir = fs::path(f.first).parent_path();
+    if (dir.empty()) dir = ".";
+    if (std::find(folders.begin(), folders.end(), dir) == folders.end()) folders.push_back(dir);
+  }
+  for (const fs::path& dir : folders) {
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd >= 0) {
+      (void)::fsync(fd);  // best effort: some file systems refuse fsync on folders
+      ::close(fd);
     }
   }
 }

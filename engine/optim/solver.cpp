@@ -102,6 +102,7 @@ struct Context {
   double best_cost = std::numeric_limits<double>::infinity();
   double best_violation = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
+  Vector12d best_seed;  // the IK seed best_x was evaluated with (re-evaluating gives the same point)
   bool cancelled = false;
   // NLopt's rows. An equality row or a one-sided inequality row is one constraint: its
   // index and the sign that turns it into h(x) = 0 or c(x) ≤ 0. A two-sided row is a pair of
@@ -171,6 +172,7 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
       c.best_cost = c.ev.cost_J;
       c.best_violation = viol;
       c.best_x = c.x;
+      c.best_seed = c.warm_used;
     }
   }
   if (c.cancel != nullptr && c.cancel->load()) {
@@ -263,7 +265,9 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       const Sense next = layout[i + 1].sense;
       if ((sense == Sense::AtLeast && next == Sense::AtMost) || (sense == Sense::AtMost && next == Sense::AtLeast)) {
         const Eigen::Index lo = sense == Sense::AtLeast ? index : index + 1, hi = lo == index ? index + 1 : index;
-        if (layout[static_cast<size_t>(lo)].bound <= layout[static_cast<size_t>(hi)].bound) {
+        // Only a true interval: |v − mid| ≤ 0 (a locked joint) would be a kink at its own
+        // active point, so equal bounds stay two one-sided rows.
+        if (layout[static_cast<size_t>(lo)].bound < layout[static_cast<size_t>(hi)].bound) {
           c.ineq_rows.push_back({lo, 1.0, hi});
           ++i;
           continue;
@@ -298,6 +302,10 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     res = opt.optimize(x, f);
   } catch (const nlopt::forced_stop&) {
     res = nlopt::FORCED_STOP;
+  } catch (const nlopt::roundoff_limited&) {
+    // SLSQP's subproblem became singular or its line search made no progress: a normal end
+    // of the iteration, not an error; the returned point decides the status.
+    res = nlopt::ROUNDOFF_LIMITED;
   } catch (const std::exception& e) {
     nlopt_error = e.what();
   }
@@ -319,8 +327,13 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       (!have || out.evaluation.maxViolation() > settings.feasibility_tolerance ||
        betterFeasible(c.best_cost, c.best_violation, out.evaluation.cost_J, out.evaluation.maxViolation()))) {
     out.P = c.best_x;
-    out.evaluation = problem.evaluate(out.P, d, &c.warm);
-    have = true;
+    try {
+      out.evaluation = problem.evaluate(out.P, d, &c.best_seed);
+      have = true;
+    } catch (const std::exception& e) {  // not expected: this point was evaluated before
+      have = false;
+      c.error = e.what();
+    }
   }
   const double viol = have ? out.evaluation.maxViolation() : std::numeric_limits<double>::infinity();
   std::ostringstream msg;
@@ -343,6 +356,9 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   } else if (res > 0) {
     out.status = SolveStatus::Converged;
     msg << "NLopt result " << static_cast<int>(res);
+  } else if (res == nlopt::ROUNDOFF_LIMITED) {
+    out.status = SolveStatus::Converged;
+    msg << "NLopt stopped by roundoff (SLSQP could make no more progress) at a feasible point";
   } else {
     out.status = SolveStatus::Failed;
     msg << "NLopt result " << static_cast<int>(res);

@@ -103,11 +103,13 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
   };
   std::atomic<int> solves{0};
   std::atomic<long> evaluations{0};
-  auto solve = [&](const PreparedStudy& prob, double speed, const Eigen::VectorXd& from, int round, int warm_from) {
+  auto solve = [&](const PreparedStudy& prob, double speed, const Eigen::VectorXd& from, int round, int warm_from,
+                   double warm_from_speed) {
     SweepPoint p;
     p.speed_mps = speed;
     p.round = round;
     p.warm_from = warm_from;
+    p.warm_from_speed_mps = warm_from_speed;
     p.result = solveGait(prob.chain(), prob.problem(), from, prob.study().solver, {}, cancel);
     p.feasible = isFeasible(p.result, tol);
     ++solves;
@@ -119,7 +121,7 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
   SweepResult out;
   out.points.resize(K);
   parallelFor(K, s.jobs, [&](int i) {
-    out.points[i] = solve(*problems[i], s.speeds_mps[i], P0, 0, -1);
+    out.points[i] = solve(*problems[i], s.speeds_mps[i], P0, 0, -1, std::numeric_limits<double>::quiet_NaN());
     report(out.points[i], true, "start");
   });
   std::vector<char> changed(K, 1);
@@ -130,7 +132,7 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
     parallelFor(K, s.jobs, [&](int i) {
       for (int j : {i - 1, i + 1}) {
         if (j < 0 || j >= K || !changed[j] || !prev[j].feasible || cancelled()) continue;
-        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j);
+        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j, s.speeds_mps[j]);
         const bool keep = p.result.status != SolveStatus::Cancelled && better(p, out.points[i]);
         report(p, keep, "warm");
         if (keep) {
@@ -157,15 +159,17 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
   if (last >= 0 && last + 1 < K && s.refine_steps > 0) {
     double lo = s.speeds_mps[last], hi = s.speeds_mps[last + 1];
     Eigen::VectorXd from = out.points[last].result.P;
+    double from_speed = s.speeds_mps[last];
     for (int step = 0; step < s.refine_steps && !cancelled(); ++step) {
       const double mid = 0.5 * (lo + hi);
       const auto prob = study.withImposedSpeed(mid);
-      SweepPoint p = solve(*prob, mid, from, out.rounds + 1 + step, -1);
+      SweepPoint p = solve(*prob, mid, from, out.rounds + 1 + step, -1, from_speed);
       report(p, true, "refine");
       if (p.result.status == SolveStatus::Cancelled) break;
       if (p.feasible) {
         lo = mid;
         from = p.result.P;
+        from_speed = mid;
       } else {
         hi = mid;
       }

@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -30,7 +31,10 @@ struct SweepSettings {
 struct SweepPoint {
   double speed_mps = 0.0;
   int round = 0;                   ///< the round that produced the kept result
-  int warm_from = -1;              ///< index of the neighbour it was warm-started from; −1: the study's start
+  int warm_from = -1;              ///< grid index of the neighbour it was warm-started from; −1: none on the grid
+  /// Speed of the solution it was warm-started from (a grid neighbour or, in the bisection,
+  /// the last feasible speed); NaN: the study's start.
+  double warm_from_speed_mps = std::numeric_limits<double>::quiet_NaN();
   bool feasible = false;           ///< every constraint within the solver's feasibility tolerance
   SolveResult result;
 };
