@@ -26,20 +26,8 @@ std::string fixed(double x, int digits) {
   std::snprintf(buf, sizeof buf, "%.*f", digits, x);
   return buf;
 }
-std::string g17(double x) {
-  if (!std::isfinite(x)) return "";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 /// Speeds come from FROM + i STEP: 12 digits show them as typed (0.3, not 0.29999999999999999).
-std::string g12(double x) {
-  if (!std::isfinite(x)) return "";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.12g", x);
-  return buf;
-}
+std::string g12(double x) { return csvNumber(x, 12); }
 
 /// Grid points: result-v<speed>.json with 4 decimals, or as many as the grid step needs to
 /// tell its speeds apart; bisection points: result-refine<k>-v<speed>.json with 8 decimals.
@@ -118,10 +106,10 @@ int sweep(const std::vector<std::string>& args) {
     const std::string file = !have ? "" : grid ? gridResultName(p.speed_mps, decimals) : refineResultName(refine_k, p.speed_mps);
     if (!grid) ++refine_k;
     const double warm = p.warm_from_speed_mps;
-    csv << g12(p.speed_mps) << ',' << toString(p.result.status) << ',' << (have ? g17(ev.cost_J) : "") << ','
-        << (have ? g17(ev.step.half_step_length_m) : "") << ',' << (have ? g17(ev.maxViolation()) : "") << ','
+    csv << g12(p.speed_mps) << ',' << toString(p.result.status) << ',' << (have ? csvNumber(ev.cost_J) : "") << ','
+        << (have ? csvNumber(ev.step.half_step_length_m) : "") << ',' << (have ? csvNumber(ev.maxViolation()) : "") << ','
         << (p.feasible ? "true" : "false") << ',' << phase << ',' << p.round << ',' << g12(warm) << ','
-        << p.result.iterations << ',' << p.result.evaluations << ',' << g17(p.result.wall_time_s) << ',' << file
+        << p.result.iterations << ',' << p.result.evaluations << ',' << csvNumber(p.result.wall_time_s) << ',' << file
         << '\n';
     if (have) {
       const auto at_speed = prepared->withImposedSpeed(p.speed_mps);

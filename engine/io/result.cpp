@@ -43,13 +43,6 @@ const char* senseName(Sense s) {
   }
 }
 
-/// %.17g: every double read back exactly.
-std::string g17(double x) {
-  if (!std::isfinite(x)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x + 0.0);
-  return buf;
-}
 
 /// A CSV field, quoted when it holds a separator or a quote (names come from the URDF).
 std::string csvField(const std::string& s) {
@@ -166,6 +159,13 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
   return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
+std::string csvNumber(double x, int significant) {
+  if (!std::isfinite(x)) return "";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, x + 0.0);
+  return buf;
+}
+
 std::string samplesToCsv(const PreparedStudy& prep, const SolveResult& r) {
   const GaitEvaluation& ev = r.evaluation;
   const HalfStep& h = ev.step;
@@ -178,13 +178,13 @@ std::string samplesToCsv(const PreparedStudy& prep, const SolveResult& r) {
   out << ",ground_force_x_N,ground_force_y_N,ground_force_z_N"
          ",ground_moment_x_Nm,ground_moment_y_Nm,ground_moment_z_Nm,cop_x_m,cop_y_m\n";
   for (size_t s = 0; s < h.t_s.size(); ++s) {
-    out << g17(h.t_s[s]);
+    out << csvNumber(h.t_s[s]);
     for (const Vector12d* v : {&h.q_rad[s], &h.qd_radps[s], &h.qdd_radps2[s], &ev.torque_Nm[s]}) {
-      for (int i = 0; i < 12; ++i) out << ',' << g17((*v)[i]);
+      for (int i = 0; i < 12; ++i) out << ',' << csvNumber((*v)[i]);
     }
-    for (int i = 0; i < 3; ++i) out << ',' << g17(ev.ground[s].force_S_N[i]);
-    for (int i = 0; i < 3; ++i) out << ',' << g17(ev.ground[s].moment_S_Nm[i]);
-    out << ',' << g17(ev.cop_S_m[s].x()) << ',' << g17(ev.cop_S_m[s].y()) << '\n';
+    for (int i = 0; i < 3; ++i) out << ',' << csvNumber(ev.ground[s].force_S_N[i]);
+    for (int i = 0; i < 3; ++i) out << ',' << csvNumber(ev.ground[s].moment_S_Nm[i]);
+    out << ',' << csvNumber(ev.cop_S_m[s].x()) << ',' << csvNumber(ev.cop_S_m[s].y()) << '\n';
   }
   return out.str();
 }

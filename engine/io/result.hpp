@@ -33,6 +33,10 @@ std::string resultToJson(const PreparedStudy& prepared, const SolveResult& resul
 /// where the foot carries no load).
 std::string samplesToCsv(const PreparedStudy& prepared, const SolveResult& result);
 
+/// A number for a CSV field: `significant` digits (17 reads back exactly), −0 as 0, and an
+/// empty field when it is not finite.
+std::string csvNumber(double x, int significant = 17);
+
 /// Writes `dir`/result.json and `dir`/samples.csv (the folder is created if missing).
 void writeResultFiles(const PreparedStudy& prepared, const SolveResult& result, const std::string& dir);
 
