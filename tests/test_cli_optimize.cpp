@@ -87,6 +87,7 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   }
   EXPECT_GT(s["iterations"].get<int>(), 0);
   EXPECT_GE(s["evaluations"].get<int>(), s["iterations"].get<int>());
+  EXPECT_EQ(s["restarts"].get<int>(), 0);  // the paper study converges in one SLSQP run
   EXPECT_NEAR(s["speed_mps"].get<double>(), s["half_step_length_m"].get<double>() / 0.58, 1e-15);
   EXPECT_LE(s["max_constraint_violation"].get<double>(), 1e-6);
   EXPECT_EQ(s["parameters"].size(), 43u);
@@ -277,16 +278,20 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
 }
 
 TEST_F(CliOptimize, AnInterruptedRunKeepsItsResult) {
-  // SIGINT a second into the solve: the run stops at its next evaluation, writes its point
-  // marked cancelled, and exits 1.
+  // SIGINT once the solve has printed its fifth iteration (the whole solve takes well under a
+  // second, so a fixed delay would race it): the run stops at its next evaluation, writes its
+  // point marked cancelled, and exits 1.
   const std::string cmd = "cd " + quoted(dir_.string()) + " && (" + quoted(GAITSTUDIO_CLI) +
-                          " optimize --quiet --out res >.out 2>.err & pid=$!; sleep 1; kill -INT $pid; wait $pid)";
+                          " optimize --out res >.out 2>.err & pid=$!; i=0; "
+                          "until grep -qE '^ +5 ' .out || [ $i -ge 1000 ]; do sleep 0.005; i=$((i+1)); done; "
+                          "kill -INT $pid; wait $pid)";
   const int raw = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   EXPECT_EQ(WEXITSTATUS(raw), 1) << slurp(dir_ / ".err");
   const json j = json::parse(slurp(dir_ / "res" / "result.json"));
   EXPECT_EQ(j["solution"]["status"], "cancelled");
   EXPECT_LT(j["solution"]["wall_time_s"].get<double>(), 1.5);
+  EXPECT_GE(j["solution"]["iterations"].get<int>(), 5);
   EXPECT_TRUE(fs::exists(dir_ / "res" / "samples.csv"));
 }
 

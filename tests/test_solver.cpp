@@ -95,3 +95,36 @@ TEST_F(Solver, CancelReturnsPromptlyWithTheBestFeasiblePoint) {
 
 }  // namespace
 }  // namespace gs::test
+
+namespace gs::test {
+namespace {
+
+TEST_F(Solver, AStalledColdStartIsRestartedAndConverges) {
+  // 0.44 m/s imposed from the default start: the first SLSQP run stalls at an infeasible point
+  // (its quasi-Newton matrix steers the QP badly there); the restart from where it stopped,
+  // with a fresh matrix, converges. Without the restart this speed ends infeasible
+  // (docs/performance.md, "Solve").
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 0.44;
+  const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{});
+  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+  EXPECT_GE(r.restarts, 1) << "the restart path was not exercised: pick another speed for this test";
+  EXPECT_NE(r.message.find("restarted"), std::string::npos) << r.message;
+  EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
+  EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, 0.44, 1e-6);
+}
+
+TEST_F(Solver, RestartsNeverExceedTheEvaluationBudget) {
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 0.44;
+  const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  SolverSettings few;
+  few.max_evaluations = 30;
+  const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), few);
+  EXPECT_LE(r.evaluations, 30);
+  EXPECT_EQ(r.status, SolveStatus::IterationLimit) << r.message;
+}
+
+}  // namespace
+}  // namespace gs::test

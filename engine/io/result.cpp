@@ -119,6 +119,7 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                    {"speed_mps", num(h.half_step_length_m / Ts)},
                    {"iterations", r.iterations},
                    {"evaluations", r.evaluations},
+                   {"restarts", r.restarts},
                    {"wall_time_s", r.wall_time_s},
                    {"max_constraint_violation", num(ev.maxViolation())},
                    {"parameters", arr(r.P)},

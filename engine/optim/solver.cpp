@@ -1,5 +1,6 @@
 #include "optim/solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -114,6 +115,7 @@ struct Context {
     Eigen::Index index = 0;
     double sign = 1.0;          // one-sided: sign (v − bound) ≤ 0
     Eigen::Index upper = -1;    // two-sided: the index of the upper bound (index is the lower)
+    double inv_scale = 1.0;     // NLopt sees the row divided by its family's typical magnitude
   };
   std::vector<Row> ineq_rows, eq_rows;
   // NLopt works on x = P / scale (each entry divided by its box width), so that SLSQP's
@@ -136,6 +138,29 @@ bool betterFeasible(double cost, double violation, double best_cost, double best
 /// The families whose lower and upper bounds evaluate() writes as consecutive constraints on
 /// one value.
 bool pairedFamily(const std::string& family) { return family == "joint_range" || family == "cop"; }
+
+/// The magnitude NLopt's row for a constraint is divided by. SLSQP's QP subproblem and its
+/// line search compare rows in their own units; torques (N m), rates (rad/s), forces (N) and
+/// lengths (m) differ by up to three orders of magnitude, and unscaled rows cost the QP more
+/// work per iteration (docs/performance.md, "Solve"). Feasibility is still judged on the
+/// unscaled values (GaitEvaluation::maxViolation).
+///   - two-sided rows: their half width (a joint's half range, half the sole length);
+///   - one-sided rows with a non-zero bound: |bound| (effort, velocity limit, sole half
+///     width, clearance, hip-ankle distance);
+///   - rows bounded by zero: the family's reference, the weight m g for forces, the weight
+///     over one sample interval m g T_s/(N−1) for impulses, 1 for everything else (m/s, m).
+struct RowScales {
+  double weight_N = 1.0, impulse_Ns = 1.0;
+  double invScale(const ConstraintInfo& info, double upper) const {
+    double s = upper != info.bound ? 0.5 * std::abs(upper - info.bound) : std::abs(info.bound);
+    if (s <= 1e-3) {
+      if (info.family == "normal_force" || info.family == "friction_cone") s = weight_N;
+      else if (info.family == "impulse_normal" || info.family == "impulse_friction") s = impulse_Ns;
+      else s = 1.0;
+    }
+    return 1.0 / s;
+  }
+};
 
 /// Evaluates at x (with gradients if `want_gradients`) unless it is the point evaluated last.
 bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
@@ -229,6 +254,8 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
       sign = v >= mid ? 1.0 : -1.0;
       result[r] = std::abs(v - mid) - 0.5 * (hi - lo);
     }
+    result[r] *= row.inv_scale;
+    sign *= row.inv_scale;
     if (grad) {
       Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) =
           sign * c.grad.dconstraints_dP.row(row.index).cwiseProduct(c.scale.transpose());
@@ -254,6 +281,10 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   problem.evaluate(P0, c.data, unnamed, c.ev);  // throws on a bad start, before NLopt
   c.warm = c.ev.step.q0;
   const ConstraintLayout& layout = problem.constraintLayout();
+  RowScales scales;
+  const GaitTiming& timing = problem.settings().timing;
+  scales.weight_N = std::max(1e-9, chain.totalMass_kg() * chain.g_S_mps2().norm());
+  scales.impulse_Ns = scales.weight_N * timing.step_duration_s / std::max(1, timing.samples - 1);
   for (size_t i = 0; i < layout.size(); ++i) {
     const Sense sense = layout[i].sense;
     const auto index = static_cast<Eigen::Index>(i);
@@ -268,14 +299,14 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
         // Only a true interval: |v − mid| ≤ 0 (a locked joint) would be a kink at its own
         // active point, so equal bounds stay two one-sided rows.
         if (layout[static_cast<size_t>(lo)].bound < layout[static_cast<size_t>(hi)].bound) {
-          c.ineq_rows.push_back({lo, 1.0, hi});
+          c.ineq_rows.push_back({lo, 1.0, hi, scales.invScale(layout[static_cast<size_t>(lo)], layout[static_cast<size_t>(hi)].bound)});
           ++i;
           continue;
         }
       }
     }
     const double sign = sense == Sense::AtLeast ? -1.0 : 1.0;  // value ≥ b  ⇔  b − value ≤ 0
-    (sense == Sense::Equal ? c.eq_rows : c.ineq_rows).push_back({index, sign, -1});
+    (sense == Sense::Equal ? c.eq_rows : c.ineq_rows).push_back({index, sign, -1, scales.invScale(layout[i], layout[i].bound)});
   }
   const auto n_eq = static_cast<unsigned>(c.eq_rows.size()), n_ineq = static_cast<unsigned>(c.ineq_rows.size());
 
@@ -291,23 +322,43 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   if (n_eq > 0) opt.add_equality_mconstraint(constraints<true>, &c, std::vector<double>(n_eq, 1e-9));
   opt.set_ftol_rel(settings.ftol_rel);
   opt.set_xtol_rel(settings.xtol_rel);
-  opt.set_maxeval(settings.max_evaluations);
 
   std::vector<double> x(np);
   for (int i = 0; i < np; ++i) x[i] = std::clamp(P0[i], b.lower[i], b.upper[i]) / c.scale[i];
   double f = 0;
   nlopt::result res = nlopt::FAILURE;
   std::string nlopt_error;
-  try {
-    res = opt.optimize(x, f);
-  } catch (const nlopt::forced_stop&) {
-    res = nlopt::FORCED_STOP;
-  } catch (const nlopt::roundoff_limited&) {
-    // SLSQP's subproblem became singular or its line search made no progress: a normal end
-    // of the iteration, not an error; the returned point decides the status.
-    res = nlopt::ROUNDOFF_LIMITED;
-  } catch (const std::exception& e) {
-    nlopt_error = e.what();
+  // SLSQP can stall at an infeasible point: its quasi-Newton matrix, built along the path,
+  // then steers the QP badly (seen from cold starts at high imposed speeds). It is restarted
+  // from where it stopped with a fresh matrix, up to kRestarts times, while evaluations
+  // remain; a feasible end, a cancel or an error ends the loop.
+  constexpr int kRestarts = 2;
+  for (int attempt = 0; attempt <= kRestarts; ++attempt) {
+    const int remaining = settings.max_evaluations - c.evaluations;
+    if (attempt > 0) {
+      if (remaining <= 0 || !nlopt_error.empty() || c.cancelled || res == nlopt::FORCED_STOP ||
+          res == nlopt::MAXEVAL_REACHED) {
+        break;
+      }
+      // Restart only from an infeasible end with no feasible point found so far.
+      if (c.best_x.size() == np) break;
+      ++out.restarts;
+    }
+    opt.set_maxeval(remaining);
+    try {
+      res = opt.optimize(x, f);
+    } catch (const nlopt::forced_stop&) {
+      res = nlopt::FORCED_STOP;
+    } catch (const nlopt::roundoff_limited&) {
+      // SLSQP's subproblem became singular or its line search made no progress: a normal end
+      // of the iteration, not an error; the returned point decides the status.
+      res = nlopt::ROUNDOFF_LIMITED;
+    } catch (const std::exception& e) {
+      // An error in a restart (NLopt's SLSQP can report an internal failure from a badly
+      // infeasible point) leaves the first attempt's end standing.
+      if (attempt == 0) nlopt_error = e.what();
+      break;
+    }
   }
   out.evaluations = c.evaluations;
   out.iterations = c.iterations;
@@ -363,6 +414,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     out.status = SolveStatus::Failed;
     msg << "NLopt result " << static_cast<int>(res);
   }
+  if (out.restarts > 0) msg << " (SLSQP restarted " << out.restarts << (out.restarts == 1 ? " time" : " times") << ")";
   out.message = msg.str();
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
   return out;

@@ -52,6 +52,7 @@ struct SolveResult {
   GaitEvaluation evaluation;           ///< at P
   int iterations = 0;                  ///< SLSQP iterations (gradient evaluations)
   int evaluations = 0;                 ///< evaluations of cost and constraints (distinct points)
+  int restarts = 0;                    ///< SLSQP restarts after an infeasible end (solver.cpp)
   double wall_time_s = 0.0;
 };
 
