@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+option(GAITSTUDIO_BUILD_APP "Build the Qt 6 app, the ui library and the CLI's --plots" ON)
 option(GAITSTUDIO_BUILD_TESTS "Build the tests (needs KDL and GoogleTest)" ON)
 option(GAITSTUDIO_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GAITSTUDIO_BENCH_NATIVE "Also build the benchmarks against a -march=native engine" ON)
@@ -33,6 +34,9 @@ endif()
 set(GAITSTUDIO_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 add_subdirectory(engine)
+if(GAITSTUDIO_BUILD_APP)
+  add_subdirectory(ui)
+endif()
 add_subdirectory(app)
 
 if(GAITSTUDIO_BUILD_TESTS)

@@ -57,3 +57,7 @@ gaitstudio_test(test_cli_optimize test_cli_optimize.cpp)
 target_link_libraries(test_cli_optimize PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_optimize gaitstudio-cli)
 gaitstudio_test(test_result_io test_result_io.cpp)
+
+if(GAITSTUDIO_BUILD_APP)
+  add_subdirectory(ui)
+endif()

@@ -1,0 +1,39 @@
+# QtTest programs for the ui library and the app, one CTest test each, headless:
+#   gaitstudio_qt_test(<name> SOURCES … [GL] [TIMEOUT s])
+# Widget and chart tests run on the offscreen platform. GL tests (GL) run under
+# `xvfb-run -a` on the xcb platform with Mesa's llvmpipe: the offscreen platform has no GL
+# context, and QOpenGLWidget crashes there. Every test has a timeout.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+find_program(GAITSTUDIO_XVFB_RUN xvfb-run REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Screenshots and exported files that reviewers may look at land here.
+set(GAITSTUDIO_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
+
+function(gaitstudio_qt_test name)
+  cmake_parse_arguments(T "GL" "TIMEOUT" "SOURCES" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE gaitstudio_ui Qt6::Test nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_compile_definitions(${name} PRIVATE ${GAITSTUDIO_TEST_DEFS}
+                             GAITSTUDIO_TEST_OUTPUT_DIR="${GAITSTUDIO_TEST_OUTPUT_DIR}")
+  gaitstudio_warnings(${name})
+  if(T_GL)
+    add_test(NAME ${name} COMMAND ${GAITSTUDIO_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1"
+                         TIMEOUT ${T_TIMEOUT} LABELS "ui;gl")
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                         TIMEOUT ${T_TIMEOUT} LABELS "ui")
+  endif()
+endfunction()
+
+include(core.cmake)
+include(charts.cmake)
+include(render.cmake)
+include(widgets.cmake)

@@ -1,0 +1,1 @@
+gaitstudio_qt_test(test_ui_view_data SOURCES test_ui_view_data.cpp)

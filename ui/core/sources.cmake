@@ -1,0 +1,3 @@
+target_sources(gaitstudio_ui PRIVATE
+  core/gait_view_data.cpp
+)

@@ -1,0 +1,2 @@
+target_sources(gaitstudio_ui PRIVATE
+)
