@@ -7,3 +7,10 @@ target_compile_definitions(gaitstudio-cli PRIVATE
   GAITSTUDIO_DEFAULT_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"
   GAITSTUDIO_DEFAULT_STUDY="${PROJECT_SOURCE_DIR}/resources/studies/spejbl-paper.json")
 gaitstudio_warnings(gaitstudio-cli)
+
+if(GAITSTUDIO_BUILD_APP)
+  add_executable(gaitstudio gui_main.cpp)
+  target_link_libraries(gaitstudio PRIVATE gaitstudio_ui)
+  target_compile_definitions(gaitstudio PRIVATE GAITSTUDIO_VERSION="${PROJECT_VERSION}")
+  gaitstudio_warnings(gaitstudio)
+endif()

@@ -1,2 +1,10 @@
 target_sources(gaitstudio_ui PRIVATE
+  widgets/study_document.cpp
+  widgets/study_editor.cpp
+  widgets/engine_runner.cpp
+  widgets/progress_panel.cpp
+  widgets/result_views.cpp
+  widgets/sweep_dialog.cpp
+  widgets/main_window.cpp
 )
+target_compile_definitions(gaitstudio_ui PRIVATE GAITSTUDIO_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")

@@ -1,0 +1,390 @@
+// The main window through its real widgets and worker thread, on the offscreen platform:
+// open, edit (valid and invalid, with the messages and the Run state), undo/redo, run a fast
+// study to completion, cancel, close during a run, save and reload, recent files and
+// settings, drag-and-drop, the sweep dialog, exports, and every bad-input dialog.
+
+#include <QtTest>
+
+#include <QAction>
+#include <QCheckBox>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMimeData>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QUndoStack>
+
+#include <algorithm>
+#include <fstream>
+
+#include "io/study.hpp"
+#include "ui/widgets/engine_runner.hpp"
+#include "ui/widgets/main_window.hpp"
+#include "ui/widgets/progress_panel.hpp"
+#include "ui/widgets/result_views.hpp"
+#include "ui/widgets/study_document.hpp"
+#include "ui/widgets/study_editor.hpp"
+#include "ui/widgets/sweep_dialog.hpp"
+#include "widget_support.hpp"
+
+using namespace gs;
+using namespace gs::ui;
+using namespace gs::ui::test;
+
+namespace {
+
+MainWindow::Options fresh(const QString& study = {}) {
+  MainWindow::Options o;
+  o.study_path = study;
+  o.restore_settings = false;
+  return o;
+}
+
+/// Types `text` into a line edit as a user would (select all, then keys).
+void typeInto(QLineEdit* e, const QString& text) {
+  QVERIFY(e);
+  e->setFocus();
+  e->selectAll();
+  QTest::keyClick(e, Qt::Key_Backspace);
+  QTest::keyClicks(e, text);
+}
+
+bool waitForRun(MainWindow& w, QSignalSpy& spy, int timeout_ms = 120000) {
+  if (spy.count() == 0 && !spy.wait(timeout_ms)) return false;
+  return QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 10000);
+}
+
+}  // namespace
+
+class TestMainWindow : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+
+ private Q_SLOTS:
+  void initTestCase() {
+    QVERIFY(tmp_.isValid());
+    isolateSettings(tmp_);
+  }
+
+  void opensWithThePaperStudy() {
+    MainWindow w(fresh());
+    w.show();
+    QCOMPARE(QFileInfo(w.document()->path()).fileName(), QStringLiteral("spejbl-paper.json"));
+    QVERIFY(w.windowTitle().contains("spejbl-paper.json"));
+    QCOMPARE(w.editor()->field("$.timing.step_duration_s")->text(), QStringLiteral("0.58"));
+    QCOMPARE(w.editor()->field("$.contact.friction_coefficient")->text(), QStringLiteral("0.7"));
+    QCOMPARE(w.editor()->jointTable()->rowCount(), 12);
+    QVERIFY(w.action("actionRun")->isEnabled());
+    QVERIFY(!w.action("actionCancel")->isEnabled());
+    QVERIFY(!w.action("actionExportCsv")->isEnabled());  // nothing to export yet
+  }
+
+  void fieldsValidateAsTypedAndUndo() {
+    MainWindow w(fresh());
+    w.show();
+    StudyEditor* ed = w.editor();
+    QLineEdit* mu = ed->field("$.contact.friction_coefficient");
+    typeInto(mu, "-0.7");
+    QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->isVisibleTo(ed));
+    QVERIFY2(ed->messageLabel("$.contact.friction_coefficient")->text().contains("$.contact.friction_coefficient"),
+             qPrintable(ed->messageLabel("$.contact.friction_coefficient")->text()));
+    QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->text().contains("out of range"));
+    QVERIFY(!w.action("actionRun")->isEnabled());
+    QVERIFY(!w.action("actionSave")->isEnabled());
+    QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.7);  // refused: unchanged
+    typeInto(mu, "abc");
+    QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->text().contains("not a finite number"));
+    QVERIFY(!w.action("actionRun")->isEnabled());
+    typeInto(mu, "0.5");
+    QVERIFY(!ed->messageLabel("$.contact.friction_coefficient")->isVisibleTo(ed));
+    QVERIFY(w.action("actionRun")->isEnabled());
+    QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.5);
+    QVERIFY(w.document()->isModified());
+    QVERIFY(w.isWindowModified());
+    // T_s ≤ 0 and an integer field given a fraction.
+    typeInto(ed->field("$.timing.step_duration_s"), "0");
+    QVERIFY(ed->messageLabel("$.timing.step_duration_s")->text().contains("$.timing.step_duration_s"));
+    typeInto(ed->field("$.timing.step_duration_s"), "0.58");
+    typeInto(ed->field("$.timing.samples"), "2.5");
+    QVERIFY(ed->messageLabel("$.timing.samples")->text().contains("whole number"));
+    typeInto(ed->field("$.timing.samples"), "50");
+    QVERIFY(ed->isValid());
+    // Undo the μ edit (typing "0.5" was one undo step), then redo it.
+    w.action("actionUndo")->trigger();
+    QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.7);
+    QCOMPARE(mu->text(), QStringLiteral("0.7"));
+    w.action("actionRedo")->trigger();
+    QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.5);
+    QCOMPARE(mu->text(), QStringLiteral("0.5"));
+    // The imposed speed: off by default, on with a value.
+    QVERIFY(!ed->field("$.speed.imposed_mps")->isEnabled());
+    ed->imposedSpeedCheck()->setChecked(true);
+    QCOMPARE(w.document()->study().problem.imposed_speed_mps, 0.3);
+    typeInto(ed->field("$.speed.imposed_mps"), "-1");
+    QVERIFY(!ed->isValid());
+    ed->imposedSpeedCheck()->setChecked(false);
+    QVERIFY(ed->isValid());
+    QCOMPARE(w.document()->study().problem.imposed_speed_mps, 0.0);
+  }
+
+  void jointOverridesAreHighlightedAndReset() {
+    MainWindow w(fresh());
+    QTableWidget* t = w.editor()->jointTable();
+    const std::string joint = w.document()->prepared().chain().joints()[3].name;
+    const double urdf_velocity = w.document()->prepared().chain().joints()[3].limits.velocity_radps;
+    QCOMPARE(t->item(3, 2)->text().toDouble(), urdf_velocity);
+    QVERIFY(!t->item(3, 2)->font().bold());
+    t->item(3, 2)->setText("4");
+    QVERIFY(w.document()->study().joints.count(joint));
+    QCOMPARE(*w.document()->study().joints.at(joint).velocity_radps, 4.0);
+    QVERIFY(t->item(3, 2)->font().bold());
+    t->item(3, 2)->setText("-1");  // refused: velocity limits are positive
+    QVERIFY(!w.editor()->isValid());
+    QVERIFY(!w.action("actionRun")->isEnabled());
+    QVERIFY(w.editor()->errors().begin().value().contains(QString::fromStdString(joint)));
+    QCOMPARE(*w.document()->study().joints.at(joint).velocity_radps, 4.0);
+    auto* reset = t->cellWidget(3, 4)->findChild<QPushButton*>();
+    if (!reset) reset = qobject_cast<QPushButton*>(t->cellWidget(3, 4));
+    QVERIFY(reset);
+    reset->click();
+    QVERIFY(!w.document()->study().joints.count(joint));
+    QVERIFY(w.editor()->isValid());
+    QCOMPARE(t->item(3, 2)->text().toDouble(), urdf_velocity);
+    QVERIFY(!t->item(3, 2)->font().bold());
+    // lower above upper is refused with the joint named
+    const double upper = t->item(3, 1)->text().toDouble();
+    t->item(3, 0)->setText(QString::number(upper + 0.5));
+    QVERIFY(!w.editor()->isValid());
+  }
+
+  void runsAFastStudyThroughTheWorkerWithTheUiResponsive() {
+    const QString study = writeStudy(tmp_.filePath("fast.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    w.show();
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    // Event-loop latency: a 5 ms timer's gaps while the solve runs on the worker thread.
+    std::vector<double> gaps_ms;
+    QElapsedTimer clock;
+    QTimer tick;
+    tick.setInterval(5);
+    qint64 last = -1;
+    connect(&tick, &QTimer::timeout, this, [&] {
+      const qint64 now = clock.nsecsElapsed();
+      if (last >= 0) gaps_ms.push_back((now - last) / 1e6);
+      last = now;
+    });
+    clock.start();
+    tick.start();
+    QVERIFY(w.startOptimise());
+    QVERIFY(w.runner()->isRunning());
+    QVERIFY(!w.action("actionRun")->isEnabled());
+    QVERIFY(w.action("actionCancel")->isEnabled());
+    QVERIFY(waitForRun(w, done));
+    tick.stop();
+    const SolveOutcome* o = w.lastOutcome();
+    QVERIFY(o);
+    QCOMPARE(o->result->status, SolveStatus::Converged);
+    QCOMPARE(w.progressPanel()->iterationsShown(), o->result->iterations);  // one progress point per iteration
+    QVERIFY(w.resultViews()->summary()->toPlainText().contains(QString::number(o->view.cost_J, 'g', 7)));
+    QVERIFY(w.action("actionExportCsv")->isEnabled());
+    QVERIFY(w.action("actionRun")->isEnabled());
+    QVERIFY(!gaps_ms.empty());
+    std::sort(gaps_ms.begin(), gaps_ms.end());
+    const double p99 = gaps_ms[static_cast<std::size_t>(0.99 * (gaps_ms.size() - 1))];
+    const double worst = gaps_ms.back();
+    qInfo("event-loop gaps during the solve (5 ms timer): %zu samples, p99 %.1f ms, max %.1f ms", gaps_ms.size(), p99, worst);
+    QVERIFY2(p99 < 50.0, qPrintable(QStringLiteral("p99 gap %1 ms").arg(p99)));
+  }
+
+  void cancelStopsTheWorkerAndTheAppStaysUsable() {
+    const QString study = writeStudy(tmp_.filePath("paper.json"), paperStudyJson());
+    MainWindow w(fresh(study));
+    QSignalSpy progress(w.runner(), &EngineRunner::solveProgress);
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(progress.wait(30000));
+    w.action("actionCancel")->trigger();
+    QVERIFY(waitForRun(w, done, 5000));
+    QCOMPARE(done.count(), 1);
+    const SolveOutcome o = done.first().first().value<SolveOutcome>();
+    QVERIFY(o.result);
+    QCOMPARE(o.result->status, SolveStatus::Cancelled);
+    QVERIFY(!w.runner()->isRunning());
+    QVERIFY(w.action("actionRun")->isEnabled());
+    // Still usable: edit and run again to the end.
+    typeInto(w.editor()->field("$.timing.samples"), "20");
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QCOMPARE(w.lastOutcome()->result->status, SolveStatus::Converged);
+  }
+
+  void closingDuringARunCancelsAndJoinsFirst() {
+    auto* w = new MainWindow(fresh());
+    w->show();
+    QSignalSpy progress(w->runner(), &EngineRunner::solveProgress);
+    QVERIFY(w->startOptimise());
+    QVERIFY(progress.wait(30000));
+    QElapsedTimer t;
+    t.start();
+    QVERIFY(w->close());
+    QVERIFY(!w->runner()->isRunning() || QTest::qWaitFor([&] { return !w->runner()->isRunning(); }, 2000));
+    qInfo("close during a run returned after %lld ms", static_cast<long long>(t.elapsed()));
+    delete w;  // joins nothing more: the worker is gone
+  }
+
+  void saveAndReloadGiveTheSameStudy() {
+    const QString study = writeStudy(tmp_.filePath("orig.json"), paperStudyJson());
+    MainWindow w(fresh(study));
+    typeInto(w.editor()->field("$.contact.friction_coefficient"), "0.6");
+    w.editor()->jointTable()->item(2, 3)->setText("1.75");
+    QVERIFY(w.document()->isModified());
+    QDir(tmp_.path()).mkpath("elsewhere");
+    const QString saved = tmp_.filePath("elsewhere/saved.json");
+    QVERIFY(w.saveStudyAs(saved));
+    QVERIFY(!w.document()->isModified());
+    QVERIFY(!w.isWindowModified());
+    QCOMPARE(w.document()->path(), saved);
+    MainWindow w2(fresh(saved));
+    QCOMPARE(w2.document()->path(), saved);
+    const Study& a = w.document()->study();
+    const Study& b = w2.document()->study();
+    QCOMPARE(studyToJson(a), studyToJson(b));
+    QCOMPARE(b.problem.contact.friction_coefficient, 0.6);
+    QCOMPARE(*b.joints.begin()->second.effort_Nm, 1.75);
+    // The model path was rewritten relative to the new folder and still finds the URDF.
+    QCOMPARE(w2.document()->prepared().urdfPath(), w.document()->prepared().urdfPath());
+  }
+
+  void recentFilesAndTheLastStudyPersist() {
+    const QString a = writeStudy(tmp_.filePath("recent-a.json"), paperStudyJson());
+    const QString b = writeStudy(tmp_.filePath("recent-b.json"), fastStudyJson());
+    {
+      MainWindow::Options o;
+      o.study_path = a;
+      MainWindow w(o);
+      QVERIFY(w.openStudy(b));
+      QCOMPARE(w.recentFiles().value(0), QFileInfo(b).absoluteFilePath());
+      QCOMPARE(w.recentFiles().value(1), QFileInfo(a).absoluteFilePath());
+      w.close();
+    }
+    MainWindow w(MainWindow::Options{});  // no study given: the last one
+    QCOMPARE(w.document()->path(), QFileInfo(b).absoluteFilePath());
+    QVERIFY(w.recentFiles().contains(QFileInfo(a).absoluteFilePath()));
+    QSettings().clear();
+  }
+
+  void droppingAStudyOpensIt() {
+    const QString study = writeStudy(tmp_.filePath("dropped.json"), fastStudyJson());
+    MainWindow w(fresh());
+    w.show();
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(study)});
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &drop);
+    QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
+    QCOMPARE(w.document()->study().problem.timing.samples, 20);
+  }
+
+  void exportsTrajectoriesAsCsvAndJson() {
+    const QString study = writeStudy(tmp_.filePath("export.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    const QString csv = tmp_.filePath("samples.csv"), js = tmp_.filePath("result.json");
+    QVERIFY(w.exportTrajectoriesCsv(csv));
+    QVERIFY(w.exportTrajectoriesJson(js));
+    std::ifstream in(js.toStdString());
+    const json j = json::parse(in);
+    QCOMPARE(j["format"].get<std::string>(), std::string("gaitstudio.result"));
+    QCOMPARE(j["solution"]["cost_J"].get<double>(), w.lastOutcome()->view.cost_J);
+    QCOMPARE(j["samples"]["t_s"].size(), std::size_t(20));
+    QFile f(csv);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), 21);  // header + 20 samples
+    QVERIFY(lines[0].startsWith("t_s"));
+    // Into a folder that does not exist: a dialog, no file.
+    DialogAnswerer answer;
+    QVERIFY(!w.exportTrajectoriesCsv(tmp_.filePath("no/such/dir/samples.csv")));
+    QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 2000) || !w.lastError().isEmpty());
+    QVERIFY(w.lastError().contains("no/such/dir/samples.csv"));
+    QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
+  }
+
+  void theSweepDialogRunsAndOpensAPoint() {
+    const QString study = writeStudy(tmp_.filePath("sweep.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    w.action("actionSweep")->trigger();
+    auto* dlg = w.findChild<SweepDialog*>();
+    QVERIFY(dlg);
+    dlg->setRange(0.28, 0.32, 0.02);
+    QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
+    QVERIFY(dlg->start());
+    QVERIFY(finished.wait(120000));
+    QVERIFY(dlg->outcome());
+    QCOMPARE(dlg->table()->rowCount(), 3);
+    QVERIFY(dlg->statusLabel()->text().contains("feasible"));
+    QVERIFY(dlg->openGridPoint(1));
+    QVERIFY(w.lastOutcome());
+    QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.30) < 1e-6);
+    QVERIFY(!dlg->openGridPoint(7));
+  }
+
+  void badInputShowsADialogAndKeepsTheStudy() {
+    MainWindow w(fresh());
+    const QString before_path = w.document()->path();
+    const std::string before = studyToJson(w.document()->study());
+    DialogAnswerer answer;
+    auto expectRefused = [&](bool ok, const QString& must_contain) {
+      QVERIFY(!ok);
+      QVERIFY2(w.lastError().contains(must_contain), qPrintable(w.lastError()));
+      QCOMPARE(w.document()->path(), before_path);
+      QCOMPARE(studyToJson(w.document()->study()), before);
+    };
+    // An unreadable study file (a folder where the file should be), invalid JSON, a wrong value.
+    QDir(tmp_.path()).mkpath("folder.json");
+    expectRefused(w.openStudy(tmp_.filePath("folder.json")), "not a regular file");
+    expectRefused(w.openStudy(writeText(tmp_.filePath("broken.json"), "{ not json")), "not valid JSON");
+    json j = paperStudyJson();
+    j["contact"]["friction_coefficient"] = -0.7;
+    expectRefused(w.openStudy(writeStudy(tmp_.filePath("negative-mu.json"), j)), "$.contact.friction_coefficient");
+    expectRefused(w.openStudy(tmp_.filePath("missing.json")), "missing.json");
+    // A study naming a URDF that does not exist.
+    j = paperStudyJson();
+    j["model"]["urdf"] = "no-such-model.urdf";
+    expectRefused(w.openStudy(writeStudy(tmp_.filePath("no-model.json"), j)), "no-such-model.urdf");
+    // A malformed URDF, and one whose mesh is missing.
+    expectRefused(w.openUrdf(writeText(tmp_.filePath("broken.urdf"), "<robot name='x'><link name=")), "broken.urdf");
+    // A copy of the URDF in another folder: its relative mesh paths find nothing there.
+    std::ifstream urdf_in(GAITSTUDIO_SPEJBL_URDF);
+    const std::string urdf((std::istreambuf_iterator<char>(urdf_in)), std::istreambuf_iterator<char>());
+    expectRefused(w.openUrdf(writeText(tmp_.filePath("missing-mesh.urdf"), urdf)), "mesh file not found");
+    QVERIFY(w.lastError().contains("missing-mesh.urdf"));
+    QVERIFY(answer.texts.size() >= 7);  // every refusal was a dialog
+    // A solver failure: a start whose double-support pose is unreachable.
+    j = fastStudyJson();
+    std::vector<double> guess(43, 0.0);
+    guess[36 + 5] = 5.0;  // pelvis 5 m above the sole
+    j["initial_guess"] = guess;
+    const QString bad_start = writeStudy(tmp_.filePath("bad-start.json"), j);
+    QVERIFY2(w.openStudy(bad_start), qPrintable(w.lastError()));
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    const int dialogs = static_cast<int>(answer.texts.size());
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QVERIFY(QTest::qWaitFor([&] { return answer.texts.size() > dialogs; }, 5000));
+    QVERIFY2(answer.titles.last().contains("fail"), qPrintable(answer.titles.last()));
+    QVERIFY(!w.runner()->isRunning());
+    QVERIFY(w.action("actionRun")->isEnabled());  // usable after the failure
+  }
+};
+
+QTEST_MAIN(TestMainWindow)
+#include "test_main_window.moc"

@@ -1,0 +1,84 @@
+#pragma once
+// Runs the engine's solver or speed sweep on a worker thread. The engine's progress callbacks
+// run on that thread and are forwarded to the GUI thread by queued signals; a cancel is an
+// atomic flag the engine reads at every evaluation (within milliseconds). One run at a time.
+// The destructor cancels a run in flight and joins its thread, so closing the app never
+// leaves a thread behind.
+
+#include <QObject>
+#include <QString>
+#include <QThread>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+
+#include "io/study.hpp"
+#include "optim/solver.hpp"
+#include "run/prepared_study.hpp"
+#include "run/sweep.hpp"
+#include "ui/core/gait_view_data.hpp"
+
+namespace gs::ui {
+
+/// The end of a solve: what was solved, the result, its view; or why it could not run.
+struct SolveOutcome {
+  std::shared_ptr<const PreparedStudy> prepared;  ///< null if the study could not be prepared
+  std::shared_ptr<const SolveResult> result;      ///< null if preparing or solving threw
+  GaitViewData view;
+  QString error;                                  ///< set when result is null
+};
+
+/// One finished solve of a sweep, as reported while it runs.
+struct SweepTick {
+  double speed_mps = 0.0;
+  bool feasible = false;
+  bool kept = false;
+  double cost_J = 0.0;
+  QString phase;   ///< "grid", "warm", "refine"
+  int solves_done = 0;
+};
+
+struct SweepOutcome {
+  std::shared_ptr<const PreparedStudy> prepared;
+  std::shared_ptr<const SweepResult> result;
+  QString error;
+};
+
+class EngineRunner : public QObject {
+  Q_OBJECT
+ public:
+  explicit EngineRunner(QObject* parent = nullptr);
+  ~EngineRunner() override;
+
+  bool isRunning() const { return thread_ != nullptr; }
+  /// Starts solving `study` (relative model paths resolved against `study_dir`); false if a
+  /// run is already in flight. `warm`: the solver's start (else the study's).
+  bool startSolve(const Study& study, const QString& study_dir, std::optional<Eigen::VectorXd> warm = std::nullopt);
+  /// Starts a speed sweep of `study` over `settings`.
+  bool startSweep(const Study& study, const QString& study_dir, const SweepSettings& settings);
+  /// Asks the run in flight to stop at its next evaluation (idempotent).
+  void cancel();
+  /// Blocks until the worker thread has ended (after cancel(), within one evaluation).
+  void wait();
+
+ Q_SIGNALS:
+  void solveProgress(const gs::IterationReport& report);
+  void solveFinished(const gs::ui::SolveOutcome& outcome);
+  void sweepProgress(const gs::ui::SweepTick& tick);
+  void sweepFinished(const gs::ui::SweepOutcome& outcome);
+  /// After either finished signal, once the thread is joined.
+  void idle();
+
+ private:
+  void launch(QThread* thread);
+  QThread* thread_ = nullptr;
+  std::shared_ptr<std::atomic<bool>> cancel_;
+};
+
+}  // namespace gs::ui
+
+Q_DECLARE_METATYPE(gs::IterationReport)
+Q_DECLARE_METATYPE(gs::ui::SolveOutcome)
+Q_DECLARE_METATYPE(gs::ui::SweepTick)
+Q_DECLARE_METATYPE(gs::ui::SweepOutcome)

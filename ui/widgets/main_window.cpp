@@ -1,0 +1,492 @@
+#include "ui/widgets/main_window.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QKeySequence>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QSaveFile>
+#include <QSettings>
+#include <QStatusBar>
+#include <QUndoStack>
+
+#include <stdexcept>
+
+#include "io/result.hpp"
+#include "ui/widgets/progress_panel.hpp"
+#include "ui/widgets/result_views.hpp"
+#include "ui/widgets/study_document.hpp"
+#include "ui/widgets/study_editor.hpp"
+#include "ui/widgets/sweep_dialog.hpp"
+
+#ifndef GAITSTUDIO_RESOURCES_DIR
+#error "GAITSTUDIO_RESOURCES_DIR must name the resources folder"
+#endif
+
+namespace gs::ui {
+namespace {
+
+constexpr int kMaxRecent = 8;
+
+/// Writes `bytes` to `path` atomically (QSaveFile: a temporary file renamed over the target on
+/// commit). Throws naming the path.
+void writeAtomically(const QString& path, const QByteArray& bytes) {
+  QSaveFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) throw std::runtime_error(QStringLiteral("%1: %2").arg(path, f.errorString()).toStdString());
+  if (f.write(bytes) != bytes.size() || !f.commit()) {
+    const QString why = f.errorString();
+    f.cancelWriting();
+    throw std::runtime_error(QStringLiteral("%1: %2").arg(path, why).toStdString());
+  }
+}
+
+bool isStudyFile(const QString& path) { return path.endsWith(".json", Qt::CaseInsensitive); }
+bool isUrdfFile(const QString& path) { return path.endsWith(".urdf", Qt::CaseInsensitive); }
+
+}  // namespace
+
+QString MainWindow::bundledStudyPath() { return QStringLiteral(GAITSTUDIO_RESOURCES_DIR "/studies/spejbl-paper.json"); }
+
+MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(parent), restore_settings_(options.restore_settings) {
+  setObjectName("MainWindow");
+  setAcceptDrops(true);
+  doc_ = new StudyDocument(this);
+  runner_ = new EngineRunner(this);
+
+  QSettings settings;
+  if (restore_settings_) recent_ = settings.value("recentFiles").toStringList();
+
+  // A study must be loaded before the editor exists: the requested one, the last one, the bundled one.
+  QStringList candidates;
+  if (!options.study_path.isEmpty()) candidates << options.study_path;
+  if (restore_settings_ && options.study_path.isEmpty()) {
+    const QString last = settings.value("lastStudy").toString();
+    if (!last.isEmpty()) candidates << last;
+  }
+  candidates << bundledStudyPath();
+  QString load_error;
+  for (const QString& c : candidates) {
+    try {
+      doc_->load(c);
+      break;
+    } catch (const std::exception& e) {
+      if (load_error.isEmpty()) load_error = QString::fromStdString(e.what());
+    }
+  }
+  if (doc_->path().isEmpty()) throw std::runtime_error("cannot open the bundled study: " + load_error.toStdString());
+
+  editor_ = new StudyEditor(doc_, this);
+  auto* editor_dock = new QDockWidget(tr("Study"), this);
+  editor_dock->setObjectName("StudyDock");
+  editor_dock->setWidget(editor_);
+  addDockWidget(Qt::LeftDockWidgetArea, editor_dock);
+
+  progress_ = new ProgressPanel(this);
+  auto* progress_dock = new QDockWidget(tr("Solver progress"), this);
+  progress_dock->setObjectName("ProgressDock");
+  progress_dock->setWidget(progress_);
+  addDockWidget(Qt::BottomDockWidgetArea, progress_dock);
+
+  views_ = new ResultViews(this);
+  setCentralWidget(views_);
+
+  run_label_ = new QLabel(this);
+  statusBar()->addPermanentWidget(run_label_);
+
+  buildActions();
+  buildMenus();
+  connect(doc_, &StudyDocument::studyChanged, this, [this] {
+    updateActions();
+    updateTitle();
+  });
+  connect(doc_, &StudyDocument::modifiedChanged, this, [this] { updateTitle(); });
+  connect(doc_, &StudyDocument::pathChanged, this, [this](const QString& p) {
+    addRecent(p);
+    updateTitle();
+  });
+  connect(editor_, &StudyEditor::validityChanged, this, [this] { updateActions(); });
+  connect(runner_, &EngineRunner::solveProgress, progress_, &ProgressPanel::addIteration);
+  connect(runner_, &EngineRunner::solveFinished, this, &MainWindow::onSolveFinished);
+  connect(runner_, &EngineRunner::idle, this, [this] { updateActions(); });
+
+  resize(1400, 900);
+  if (restore_settings_) {
+    restoreGeometry(settings.value("geometry").toByteArray());
+    restoreState(settings.value("windowState").toByteArray());
+  }
+  addRecent(doc_->path());
+  updateActions();
+  updateTitle();
+  statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
+  if (!load_error.isEmpty() && !options.study_path.isEmpty() && doc_->path() != QFileInfo(options.study_path).absoluteFilePath()) {
+    last_error_ = load_error;
+    statusBar()->showMessage(tr("Could not open %1: %2").arg(options.study_path, load_error));
+  }
+}
+
+MainWindow::~MainWindow() {
+  // The runner's destructor cancels and joins; do it first, while the views still exist.
+  runner_->cancel();
+  runner_->wait();
+}
+
+QAction* MainWindow::action(const QString& name) const { return findChild<QAction*>(name); }
+
+void MainWindow::buildActions() {
+  auto make = [this](const QString& name, const QString& text, const QKeySequence& key = {}) {
+    auto* a = new QAction(text, this);
+    a->setObjectName(name);
+    if (!key.isEmpty()) a->setShortcut(key);
+    return a;
+  };
+  connect(make("actionOpenStudy", tr("Open &Study…"), QKeySequence::Open), &QAction::triggered, this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open study"), doc_->studyDir(), tr("Studies (*.json);;All files (*)"));
+    if (!p.isEmpty()) openStudy(p);
+  });
+  connect(make("actionOpenUrdf", tr("Open &URDF…")), &QAction::triggered, this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open URDF"), doc_->studyDir(), tr("URDF (*.urdf);;All files (*)"));
+    if (!p.isEmpty()) openUrdf(p);
+  });
+  connect(make("actionSave", tr("&Save Study"), QKeySequence::Save), &QAction::triggered, this, [this] { saveStudy(); });
+  connect(make("actionSaveAs", tr("Save Study &As…"), QKeySequence::SaveAs), &QAction::triggered, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Save study as"), doc_->path(), tr("Studies (*.json)"));
+    if (!p.isEmpty()) saveStudyAs(p);
+  });
+  connect(make("actionQuit", tr("&Quit"), QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);
+  QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setObjectName("actionUndo");
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setObjectName("actionRedo");
+  redo->setShortcut(QKeySequence::Redo);
+  connect(make("actionRun", tr("&Optimise"), QKeySequence(Qt::CTRL | Qt::Key_R)), &QAction::triggered, this,
+          [this] { startOptimise(); });
+  connect(make("actionCancel", tr("&Cancel"), QKeySequence(Qt::Key_Escape)), &QAction::triggered, this, &MainWindow::cancelRun);
+  connect(make("actionSweep", tr("Velocity &sweep…")), &QAction::triggered, this, [this] {
+    if (!sweep_) {
+      sweep_ = new SweepDialog(doc_, runner_, this);
+      connect(sweep_, &SweepDialog::openPoint, this, &MainWindow::showOutcome);
+    }
+    sweep_->show();
+    sweep_->raise();
+  });
+  connect(make("actionExportCsv", tr("Trajectories as &CSV…")), &QAction::triggered, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export samples"), doc_->studyDir() + "/samples.csv", tr("CSV (*.csv)"));
+    if (!p.isEmpty()) exportTrajectoriesCsv(p);
+  });
+  connect(make("actionExportJson", tr("Trajectories as &JSON (result file)…")), &QAction::triggered, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export result"), doc_->studyDir() + "/result.json", tr("JSON (*.json)"));
+    if (!p.isEmpty()) exportTrajectoriesJson(p);
+  });
+  for (const QString& fmt : {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
+    connect(make("actionExportCharts_" + fmt, tr("Every chart as %1…").arg(fmt.toUpper())), &QAction::triggered, this, [this, fmt] {
+      const QString d = QFileDialog::getExistingDirectory(this, tr("Export charts into"), doc_->studyDir());
+      if (!d.isEmpty()) exportCharts(d, fmt);
+    });
+  }
+  connect(make("actionExportReport", tr("&Report (PDF)…")), &QAction::triggered, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export report"), doc_->studyDir() + "/report.pdf", tr("PDF (*.pdf)"));
+    if (!p.isEmpty()) exportReport(p);
+  });
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(action("actionOpenStudy"));
+  file->addAction(action("actionOpenUrdf"));
+  recent_menu_ = file->addMenu(tr("Open &Recent"));
+  recent_menu_->setObjectName("menuRecent");
+  file->addSeparator();
+  file->addAction(action("actionSave"));
+  file->addAction(action("actionSaveAs"));
+  file->addSeparator();
+  QMenu* exp = file->addMenu(tr("&Export"));
+  exp->addAction(action("actionExportCsv"));
+  exp->addAction(action("actionExportJson"));
+  exp->addSeparator();
+  exp->addAction(action("actionExportCharts_png"));
+  exp->addAction(action("actionExportCharts_svg"));
+  exp->addAction(action("actionExportCharts_pdf"));
+  exp->addAction(action("actionExportReport"));
+  file->addSeparator();
+  file->addAction(action("actionQuit"));
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  edit->addAction(action("actionUndo"));
+  edit->addAction(action("actionRedo"));
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  run->addAction(action("actionRun"));
+  run->addAction(action("actionCancel"));
+  run->addSeparator();
+  run->addAction(action("actionSweep"));
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+  rebuildRecentMenu();
+}
+
+void MainWindow::updateActions() {
+  const bool running = runner_->isRunning();
+  const bool valid = editor_->isValid();
+  action("actionRun")->setEnabled(valid && !running);
+  action("actionRun")->setToolTip(valid ? tr("Optimise the study (Ctrl+R)") : tr("The study has invalid fields"));
+  action("actionCancel")->setEnabled(running);
+  action("actionSweep")->setEnabled(valid);
+  action("actionSave")->setEnabled(valid);
+  action("actionSaveAs")->setEnabled(valid);
+  action("actionOpenStudy")->setEnabled(!running);
+  action("actionOpenUrdf")->setEnabled(!running);
+  const bool have = last_.result != nullptr;
+  for (const char* n : {"actionExportCsv", "actionExportJson", "actionExportCharts_png", "actionExportCharts_svg",
+                        "actionExportCharts_pdf", "actionExportReport"}) {
+    action(n)->setEnabled(have);
+  }
+  run_label_->setText(running ? tr("running…") : QString());
+}
+
+void MainWindow::updateTitle() {
+  setWindowTitle(tr("%1[*] — GaitStudio").arg(QFileInfo(doc_->path()).fileName()));
+  setWindowModified(doc_->isModified());
+}
+
+void MainWindow::addRecent(const QString& path) {
+  if (path.isEmpty()) return;
+  recent_.removeAll(path);
+  recent_.prepend(path);
+  while (recent_.size() > kMaxRecent) recent_.removeLast();
+  if (restore_settings_) QSettings().setValue("recentFiles", recent_);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  if (!recent_menu_) return;
+  recent_menu_->clear();
+  for (const QString& p : recent_) {
+    QAction* a = recent_menu_->addAction(QFileInfo(p).fileName() + "  —  " + QDir::toNativeSeparators(QFileInfo(p).absolutePath()));
+    connect(a, &QAction::triggered, this, [this, p] { openDroppedOrChosen(p); });
+  }
+  recent_menu_->setEnabled(!recent_.isEmpty());
+}
+
+void MainWindow::showError(const QString& title, const QString& text) {
+  last_error_ = text;
+  statusBar()->showMessage(title + ": " + text);
+  QMessageBox box(QMessageBox::Critical, title, text, QMessageBox::Ok, this);
+  box.setObjectName("errorDialog");
+  box.exec();
+}
+
+bool MainWindow::openDroppedOrChosen(const QString& path) {
+  if (isUrdfFile(path)) return openUrdf(path);
+  return openStudy(path);
+}
+
+bool MainWindow::openStudy(const QString& path) {
+  if (runner_->isRunning()) {
+    showError(tr("Cannot open a study now"), tr("A run is in progress; cancel it first."));
+    return false;
+  }
+  try {
+    doc_->load(path);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot open the study"), QString::fromStdString(e.what()));
+    return false;
+  }
+  if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
+  statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
+  return true;
+}
+
+bool MainWindow::openUrdf(const QString& path) {
+  if (runner_->isRunning()) {
+    showError(tr("Cannot open a model now"), tr("A run is in progress; cancel it first."));
+    return false;
+  }
+  try {
+    doc_->replaceModel(path);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot open the URDF"), QString::fromStdString(e.what()));
+    return false;
+  }
+  statusBar()->showMessage(tr("Model %1 loaded (joint overrides and the initial guess were cleared)").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+bool MainWindow::saveStudy() { return saveStudyAs(doc_->path()); }
+
+bool MainWindow::saveStudyAs(const QString& path) {
+  if (!editor_->isValid()) {
+    showError(tr("Cannot save the study"), tr("Some fields are invalid: %1").arg(editor_->errors().keys().join(", ")));
+    return false;
+  }
+  try {
+    doc_->save(path);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot save the study"), QString::fromStdString(e.what()));
+    return false;
+  }
+  if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
+  statusBar()->showMessage(tr("Saved %1").arg(QDir::toNativeSeparators(doc_->path())));
+  return true;
+}
+
+bool MainWindow::startOptimise() {
+  if (!editor_->isValid() || runner_->isRunning()) return false;
+  progress_->clear();
+  progress_->setStatus(tr("Preparing %1…").arg(QFileInfo(doc_->path()).fileName()));
+  if (!runner_->startSolve(doc_->study(), doc_->studyDir())) return false;
+  statusBar()->showMessage(tr("Optimising…"));
+  updateActions();
+  return true;
+}
+
+void MainWindow::cancelRun() {
+  if (!runner_->isRunning()) return;
+  runner_->cancel();
+  statusBar()->showMessage(tr("Cancelling…"));
+}
+
+QString MainWindow::describe(const SolveOutcome& o) const {
+  if (!o.result) return tr("Failed: %1").arg(o.error);
+  const GaitViewData& v = o.view;
+  const QString figures = tr("J_Γ %1, half step %2 m, speed %3 m/s, %4 iterations, %5 s")
+                              .arg(v.cost_J, 0, 'g', 7)
+                              .arg(v.half_step_length_m, 0, 'f', 4)
+                              .arg(v.speed_mps, 0, 'f', 4)
+                              .arg(v.iterations)
+                              .arg(v.wall_time_s, 0, 'f', 2);
+  switch (o.result->status) {
+    case SolveStatus::Converged: return tr("Converged: %1").arg(figures);
+    case SolveStatus::Infeasible: return tr("Infeasible (%1)").arg(QString::fromStdString(v.message));
+    case SolveStatus::IterationLimit: return tr("Iteration limit (%1)").arg(QString::fromStdString(v.message));
+    case SolveStatus::Cancelled: return tr("Cancelled; showing the best point so far: %1").arg(figures);
+    case SolveStatus::Failed: return tr("Failed: %1").arg(QString::fromStdString(v.message));
+  }
+  return {};
+}
+
+void MainWindow::onSolveFinished(const SolveOutcome& outcome) {
+  const QString text = describe(outcome);
+  progress_->setStatus(text);
+  statusBar()->showMessage(text);
+  if (!outcome.result) {
+    updateActions();
+    if (!closing_) showError(tr("The run failed"), outcome.error);
+    Q_EMIT runFinished(outcome);
+    return;
+  }
+  showOutcome(outcome);
+  updateActions();
+  if (outcome.result->status == SolveStatus::Failed && !closing_) {
+    showError(tr("The solver failed"), QString::fromStdString(outcome.result->message));
+  }
+  Q_EMIT runFinished(outcome);
+}
+
+void MainWindow::showOutcome(const SolveOutcome& outcome) {
+  if (!outcome.result) return;
+  last_ = outcome;
+  views_->setResult(outcome.view);
+  updateActions();
+}
+
+bool MainWindow::exportTrajectoriesCsv(const QString& path) {
+  if (!last_.result) return false;
+  try {
+    writeAtomically(path, QByteArray::fromStdString(samplesToCsv(*last_.prepared, *last_.result)));
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the samples"), QString::fromStdString(e.what()));
+    return false;
+  }
+  statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+bool MainWindow::exportTrajectoriesJson(const QString& path) {
+  if (!last_.result) return false;
+  try {
+    writeAtomically(path, QByteArray::fromStdString(resultToJson(*last_.prepared, *last_.result)));
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the result"), QString::fromStdString(e.what()));
+    return false;
+  }
+  statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+bool MainWindow::exportCharts(const QString& dir, const QString& format) {
+  if (!last_.result) return false;
+  try {
+    const QStringList files = views_->exportCharts(dir, format);
+    statusBar()->showMessage(tr("Wrote %1 charts into %2").arg(files.size()).arg(QDir::toNativeSeparators(dir)));
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the charts"), QString::fromStdString(e.what()));
+    return false;
+  }
+  return true;
+}
+
+bool MainWindow::exportReport(const QString& path) {
+  if (!last_.result) return false;
+  try {
+    views_->exportReport(path, *last_.prepared, last_.view);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot export the report"), QString::fromStdString(e.what()));
+    return false;
+  }
+  statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (doc_->isModified()) {
+    QMessageBox box(QMessageBox::Question, tr("Unsaved study"),
+                    tr("The study %1 has unsaved changes.").arg(QFileInfo(doc_->path()).fileName()),
+                    QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+    box.setObjectName("unsavedDialog");
+    const int answer = box.exec();
+    if (answer == QMessageBox::Cancel) {
+      event->ignore();
+      return;
+    }
+    if (answer == QMessageBox::Save && !saveStudy()) {
+      event->ignore();
+      return;
+    }
+  }
+  // A run in flight is cancelled and its thread joined before the window goes.
+  closing_ = true;
+  runner_->cancel();
+  runner_->wait();
+  if (restore_settings_) {
+    QSettings s;
+    s.setValue("geometry", saveGeometry());
+    s.setValue("windowState", saveState());
+    s.setValue("lastStudy", doc_->path());
+  }
+  event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  const QList<QUrl> urls = event->mimeData()->urls();
+  if (urls.size() == 1 && urls[0].isLocalFile() && (isStudyFile(urls[0].toLocalFile()) || isUrdfFile(urls[0].toLocalFile()))) {
+    event->acceptProposedAction();
+  }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  const QList<QUrl> urls = event->mimeData()->urls();
+  if (urls.size() != 1 || !urls[0].isLocalFile()) return;
+  event->acceptProposedAction();
+  openDroppedOrChosen(urls[0].toLocalFile());
+}
+
+}  // namespace gs::ui

@@ -1,0 +1,106 @@
+#pragma once
+// The GaitStudio main window: the study editor (dock), live solver progress (dock), the
+// result views (tabs), File / Edit / Run / View / Export menus, recent files, drag-and-drop
+// of .urdf and study files, and QSettings persistence (window layout, recent files, last
+// study). Bad input never replaces the current study: each failure shows a dialog naming
+// what is wrong and where.
+
+#include <QMainWindow>
+#include <QPointer>
+#include <QStringList>
+
+#include <memory>
+
+#include "ui/widgets/engine_runner.hpp"
+
+class QAction;
+class QLabel;
+class QMenu;
+class QTabWidget;
+
+namespace gs::ui {
+
+class StudyDocument;
+class StudyEditor;
+class ProgressPanel;
+class ResultViews;
+class SweepDialog;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  struct Options {
+    QString study_path;         ///< study to open; empty: the last one (QSettings), else the bundled paper study
+    bool restore_settings = true;
+  };
+  explicit MainWindow(const Options& options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// The bundled paper study (resources/studies/spejbl-paper.json).
+  static QString bundledStudyPath();
+
+  // Commands (also the menus' actions). Each reports failure in a dialog and keeps the
+  // current study; the bool says whether it succeeded.
+  bool openStudy(const QString& path);
+  bool openUrdf(const QString& path);
+  bool saveStudy();
+  bool saveStudyAs(const QString& path);
+  bool startOptimise();
+  void cancelRun();
+  bool exportTrajectoriesCsv(const QString& path);
+  bool exportTrajectoriesJson(const QString& path);
+  /// Every chart of the current result into `dir` as <name>.<format> (png, svg or pdf).
+  bool exportCharts(const QString& dir, const QString& format);
+  /// A one-page PDF: the study's inputs, the result's figures and the four main plots.
+  bool exportReport(const QString& path);
+  /// Shows the result of a solve (from a run, or a sweep point) in every view.
+  void showOutcome(const SolveOutcome& outcome);
+
+  StudyDocument* document() const { return doc_; }
+  StudyEditor* editor() const { return editor_; }
+  ProgressPanel* progressPanel() const { return progress_; }
+  ResultViews* resultViews() const { return views_; }
+  EngineRunner* runner() const { return runner_; }
+  const SolveOutcome* lastOutcome() const { return last_.result ? &last_ : nullptr; }
+  QAction* action(const QString& name) const;
+  QStringList recentFiles() const { return recent_; }
+  /// The text of the last error dialog shown (for tests and the status bar).
+  const QString& lastError() const { return last_error_; }
+
+ Q_SIGNALS:
+  /// A run ended (converged, infeasible, cancelled or failed) and the views show it.
+  void runFinished(const gs::ui::SolveOutcome& outcome);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+
+ private:
+  void buildActions();
+  void buildMenus();
+  void updateActions();
+  void updateTitle();
+  void addRecent(const QString& path);
+  void rebuildRecentMenu();
+  void showError(const QString& title, const QString& text);
+  void onSolveFinished(const SolveOutcome& outcome);
+  QString describe(const SolveOutcome& outcome) const;
+  bool openDroppedOrChosen(const QString& path);
+
+  StudyDocument* doc_ = nullptr;
+  StudyEditor* editor_ = nullptr;
+  ProgressPanel* progress_ = nullptr;
+  ResultViews* views_ = nullptr;
+  EngineRunner* runner_ = nullptr;
+  QPointer<SweepDialog> sweep_;
+  QMenu* recent_menu_ = nullptr;
+  QLabel* run_label_ = nullptr;
+  QStringList recent_;
+  SolveOutcome last_;
+  QString last_error_;
+  bool restore_settings_ = true;
+  bool closing_ = false;
+};
+
+}  // namespace gs::ui

@@ -1,0 +1,97 @@
+#include "ui/widgets/progress_panel.hpp"
+
+#include <QChart>
+#include <QChartView>
+#include <QLabel>
+#include <QLineSeries>
+#include <QLogValueAxis>
+#include <QValueAxis>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gs::ui {
+
+ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  summary_ = new QLabel(tr("No run yet"), this);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(summary_);
+  layout->addWidget(status_);
+  auto* chart = new QChart;
+  chart->setTitle(tr("SLSQP progress"));
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  cost_ = new QLineSeries(chart);
+  cost_->setName(tr("J_Γ (N² m s)"));
+  violation_ = new QLineSeries(chart);
+  violation_->setName(tr("max constraint violation"));
+  chart->addSeries(cost_);
+  chart->addSeries(violation_);
+  x_ = new QValueAxis(chart);
+  x_->setTitleText(tr("iteration"));
+  x_->setLabelFormat("%d");
+  y_cost_ = new QValueAxis(chart);
+  y_cost_->setTitleText(tr("J_Γ"));
+  y_violation_ = new QLogValueAxis(chart);
+  y_violation_->setTitleText(tr("violation"));
+  y_violation_->setLabelFormat("%.0e");
+  y_violation_->setBase(10);
+  chart->addAxis(x_, Qt::AlignBottom);
+  chart->addAxis(y_cost_, Qt::AlignLeft);
+  chart->addAxis(y_violation_, Qt::AlignRight);
+  cost_->attachAxis(x_);
+  cost_->attachAxis(y_cost_);
+  violation_->attachAxis(x_);
+  violation_->attachAxis(y_violation_);
+  view_ = new QChartView(chart, this);
+  view_->setRenderHint(QPainter::Antialiasing);
+  view_->setMinimumHeight(180);
+  layout->addWidget(view_, 1);
+  clear();
+}
+
+void ProgressPanel::clear() {
+  cost_->clear();
+  violation_->clear();
+  reports_ = 0;
+  x_->setRange(0, 10);
+  y_cost_->setRange(0, 1);
+  y_violation_->setRange(1e-12, 1);
+  cost_min_ = viol_min_ = std::numeric_limits<double>::infinity();
+  cost_max_ = viol_max_ = -std::numeric_limits<double>::infinity();
+  summary_->setText(tr("No run yet"));
+  status_->clear();
+}
+
+int ProgressPanel::iterationsShown() const { return reports_; }
+
+void ProgressPanel::addIteration(const IterationReport& r) {
+  ++reports_;
+  if (std::isfinite(r.cost_J)) {
+    cost_->append(r.iteration, r.cost_J);
+    cost_min_ = std::min(cost_min_, r.cost_J);
+    cost_max_ = std::max(cost_max_, r.cost_J);
+    const double pad = std::max(1e-9, 0.05 * (cost_max_ - cost_min_));
+    y_cost_->setRange(cost_min_ - pad, cost_max_ + pad);
+  }
+  if (std::isfinite(r.max_violation)) {
+    const double v = std::max(r.max_violation, 1e-16);  // a log axis: zero shown at 1e-16
+    violation_->append(r.iteration, v);
+    viol_min_ = std::min(viol_min_, v);
+    viol_max_ = std::max(viol_max_, v);
+    y_violation_->setRange(std::pow(10.0, std::floor(std::log10(viol_min_))), std::pow(10.0, std::ceil(std::log10(viol_max_)) + 0.01));
+  }
+  x_->setRange(0, std::max(10, r.iteration));
+  summary_->setText(tr("iteration %1 · %2 evaluations · J_Γ %3 · max violation %4 · %5 s")
+                        .arg(r.iteration)
+                        .arg(r.evaluation)
+                        .arg(r.cost_J, 0, 'g', 8)
+                        .arg(r.max_violation, 0, 'e', 2)
+                        .arg(r.elapsed_s, 0, 'f', 2));
+}
+
+void ProgressPanel::setStatus(const QString& status) { status_->setText(status); }
+
+}  // namespace gs::ui

@@ -1,0 +1,43 @@
+#pragma once
+// Live progress of a solve: J and the max constraint violation against the SLSQP iteration
+// (violation on a log axis), with the iteration count, elapsed time and status.
+
+#include <QWidget>
+
+#include "optim/solver.hpp"
+
+class QLabel;
+class QChart;
+class QChartView;
+class QLineSeries;
+class QValueAxis;
+class QLogValueAxis;
+
+namespace gs::ui {
+
+class ProgressPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ProgressPanel(QWidget* parent = nullptr);
+  void clear();
+  void addIteration(const IterationReport& r);
+  void setStatus(const QString& status);
+  int iterationsShown() const;
+  QLineSeries* costSeries() const { return cost_; }
+  QLineSeries* violationSeries() const { return violation_; }
+  QChartView* chartView() const { return view_; }
+
+ private:
+  QLabel* summary_ = nullptr;
+  QLabel* status_ = nullptr;
+  QChartView* view_ = nullptr;
+  QLineSeries* cost_ = nullptr;
+  QLineSeries* violation_ = nullptr;
+  QValueAxis* x_ = nullptr;
+  QValueAxis* y_cost_ = nullptr;
+  QLogValueAxis* y_violation_ = nullptr;
+  int reports_ = 0;
+  double cost_min_ = 0, cost_max_ = 0, viol_min_ = 0, viol_max_ = 0;
+};
+
+}  // namespace gs::ui

@@ -1,0 +1,141 @@
+#include "ui/widgets/study_document.hpp"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QUndoCommand>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "optim/gait_problem.hpp"
+
+namespace gs::ui {
+namespace {
+
+class StudyEdit : public QUndoCommand {
+ public:
+  StudyEdit(StudyDocument* doc, Study before, Study after, const QString& text, int id)
+      : QUndoCommand(text), doc_(doc), before_(std::move(before)), after_(std::move(after)), id_(id) {}
+  void undo() override { doc_->setStudyFromUndo(before_); }
+  void redo() override { doc_->setStudyFromUndo(after_); }
+  int id() const override { return id_; }
+  bool mergeWith(const QUndoCommand* other) override {
+    if (other->id() != id_) return false;
+    after_ = static_cast<const StudyEdit*>(other)->after_;
+    // Typed back to where it started: the step does nothing and leaves the stack.
+    setObsolete(studyToJson(after_) == studyToJson(before_));
+    return true;
+  }
+
+ private:
+  StudyDocument* doc_;
+  Study before_, after_;
+  int id_;
+};
+
+/// "study: $.contact.friction_coefficient: …" → "$.contact.friction_coefficient: …".
+QString withoutSource(const std::string& what, const std::string& source) {
+  std::string s = what;
+  if (s.rfind(source + ": ", 0) == 0) s = s.substr(source.size() + 2);
+  return QString::fromStdString(s);
+}
+
+}  // namespace
+
+StudyDocument::StudyDocument(QObject* parent) : QObject(parent) {
+  connect(&undo_, &QUndoStack::cleanChanged, this, [this](bool clean) { Q_EMIT modifiedChanged(!clean); });
+}
+
+StudyDocument::~StudyDocument() = default;
+
+QString StudyDocument::studyDir() const {
+  return path_.isEmpty() ? QDir::currentPath() : QFileInfo(path_).absolutePath();
+}
+
+void StudyDocument::load(const QString& study_path) {
+  const std::string p = QFileInfo(study_path).absoluteFilePath().toStdString();
+  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::loadFile(p);  // throws, naming the file
+  study_ = prepared->study();
+  prepared_ = std::move(prepared);
+  path_ = QString::fromStdString(p);
+  undo_.clear();
+  undo_.setClean();
+  Q_EMIT pathChanged(path_);
+  Q_EMIT studyChanged();
+  Q_EMIT modifiedChanged(false);
+}
+
+void StudyDocument::save(const QString& study_path) {
+  const QString abs = QFileInfo(study_path).absoluteFilePath();
+  Study s = study_;
+  // A relative model path is relative to the study's folder: keep it pointing at the same
+  // URDF from the new folder.
+  const QString urdf = QString::fromStdString(study_.resolvedUrdf(studyDir().toStdString()));
+  s.urdf_path = QDir(QFileInfo(abs).absolutePath()).relativeFilePath(urdf).toStdString();
+  saveStudyFile(s, abs.toStdString());  // atomic; throws naming the path
+  study_ = s;
+  if (abs != path_) {
+    path_ = abs;
+    Q_EMIT pathChanged(path_);
+  }
+  undo_.setClean();
+}
+
+void StudyDocument::replaceModel(const QString& urdf_path) {
+  Study s = study_;
+  s.urdf_path = QFileInfo(urdf_path).absoluteFilePath().toStdString();
+  // Overrides of joints this model does not have would be refused: the new model starts
+  // from its own URDF limits.
+  s.joints.clear();
+  s.initial_guess.reset();
+  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(s, studyDir().toStdString());  // throws
+  prepared_ = std::move(prepared);
+  undo_.push(new StudyEdit(this, study_, s, tr("Open URDF %1").arg(QFileInfo(urdf_path).fileName()), -1));
+}
+
+QString StudyDocument::check(const Study& candidate) const {
+  const std::string source = "study";
+  try {
+    if (candidate.problem.imposed_speed_mps < 0 || !std::isfinite(candidate.problem.imposed_speed_mps)) {
+      return tr("$.speed.imposed_mps: %1 is out of range: expected > 0").arg(candidate.problem.imposed_speed_mps);
+    }
+    const Study reparsed = parseStudy(studyToJson(candidate), source);
+    if (!prepared_) return {};
+    const JointLimitSet limits = reparsed.limits(prepared_->chain());
+    const GaitProblem problem(prepared_->model(), prepared_->chain(), reparsed.problem, limits);
+    if (candidate.initial_guess && static_cast<int>(candidate.initial_guess->size()) != problem.parametrization().parameterCount()) {
+      return tr("$.initial_guess: %1 numbers, expected %2 for this timing")
+          .arg(candidate.initial_guess->size())
+          .arg(problem.parametrization().parameterCount());
+    }
+  } catch (const std::exception& e) {
+    return withoutSource(e.what(), source);
+  }
+  return {};
+}
+
+QString StudyDocument::edit(const QString& key, const QString& description, const std::function<void(Study&)>& change) {
+  Study after = study_;
+  change(after);
+  const QString error = check(after);
+  if (!error.isEmpty()) return error;
+  if (studyToJson(after) == studyToJson(study_)) return {};  // no change: no undo step
+  undo_.push(new StudyEdit(this, study_, std::move(after), description, static_cast<int>(qHash(key) & 0x3fffffff)));
+  return {};
+}
+
+void StudyDocument::setStudyFromUndo(const Study& s) {
+  const bool model_changed = s.urdf_path != study_.urdf_path;
+  study_ = s;
+  if (model_changed) {
+    try {
+      prepared_ = PreparedStudy::prepare(study_, studyDir().toStdString());
+    } catch (const std::exception&) {
+      // The model was loadable when this state was current; if its files changed since,
+      // the next run reports it.
+    }
+  }
+  Q_EMIT studyChanged();
+}
+
+}  // namespace gs::ui

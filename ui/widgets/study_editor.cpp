@@ -1,0 +1,367 @@
+#include "ui/widgets/study_editor.hpp"
+
+#include <QCheckBox>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QLocale>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+#include "ui/widgets/study_document.hpp"
+
+namespace gs::ui {
+namespace {
+
+QString formatNumber(double v, bool integer) {
+  return integer ? QString::number(static_cast<long long>(std::llround(v))) : QLocale::c().toString(v, 'g', 12);
+}
+
+/// Parses a field's text: C locale ("0.58", "1e-6"), finite; integers for integer fields.
+bool parseNumber(const QString& text, bool integer, double& out, QString& why) {
+  const QString t = text.trimmed();
+  if (t.isEmpty()) {
+    why = QObject::tr("a value is required");
+    return false;
+  }
+  bool ok = false;
+  if (integer) {
+    const qlonglong v = QLocale::c().toLongLong(t, &ok);
+    if (!ok) {
+      why = QObject::tr("'%1' is not a whole number").arg(t);
+      return false;
+    }
+    out = static_cast<double>(v);
+    return true;
+  }
+  const double v = QLocale::c().toDouble(t, &ok);
+  if (!ok || !std::isfinite(v)) {
+    why = QObject::tr("'%1' is not a finite number").arg(t);
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+enum JointColumn { kLower, kUpper, kVelocity, kEffort, kReset, kColumns };
+const char* kJointKeys[4] = {"lower_rad", "upper_rad", "velocity_radps", "effort_Nm"};
+
+std::optional<double>& overrideField(JointLimitOverride& o, int column) {
+  switch (column) {
+    case kLower: return o.lower_rad;
+    case kUpper: return o.upper_rad;
+    case kVelocity: return o.velocity_radps;
+    default: return o.effort_Nm;
+  }
+}
+
+double urdfLimit(const JointLimits& l, int column) {
+  switch (column) {
+    case kLower: return l.lower_rad;
+    case kUpper: return l.upper_rad;
+    case kVelocity: return l.velocity_radps;
+    default: return l.effort_Nm;
+  }
+}
+
+}  // namespace
+
+StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(0, 0, 0, 0);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidgetResizable(true);
+  outer->addWidget(scroll);
+  auto* body = new QWidget(scroll);
+  scroll->setWidget(body);
+  auto* layout = new QVBoxLayout(body);
+
+  model_label_ = new QLabel(body);
+  model_label_->setWordWrap(true);
+  model_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(model_label_);
+
+  auto group = [&](const QString& title) {
+    auto* box = new QGroupBox(title, body);
+    auto* form = new QFormLayout(box);
+    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    layout->addWidget(box);
+    return form;
+  };
+
+  QFormLayout* timing = group(tr("Timing"));
+  addField(timing, "$.timing.step_duration_s", tr("T_s"), tr("s"), false,
+           [](const Study& s) { return s.problem.timing.step_duration_s; },
+           [](Study& s, double v) { s.problem.timing.step_duration_s = v; }, tr("Duration of the single support (the half step)"));
+  addField(timing, "$.timing.segments", tr("Spline segments n"), {}, true,
+           [](const Study& s) { return s.problem.timing.segments; },
+           [](Study& s, double v) {
+             s.problem.timing.segments = static_cast<int>(v);
+             s.initial_guess.reset();  // its size depends on n
+           },
+           tr("n − 1 intermediate configurations; the parameter vector has 12 (n − 1) + 19 entries"));
+  addField(timing, "$.timing.samples", tr("Samples"), {}, true, [](const Study& s) { return s.problem.timing.samples; },
+           [](Study& s, double v) { s.problem.timing.samples = static_cast<int>(v); },
+           tr("Sample times for the cost integral and the constraints, both ends included"));
+
+  QFormLayout* speed = group(tr("Speed"));
+  imposed_check_ = new QCheckBox(tr("Impose the speed d / T_s"), body);
+  speed->addRow(imposed_check_);
+  addField(speed, "$.speed.imposed_mps", tr("Imposed speed"), tr("m/s"), false,
+           [](const Study& s) { return s.problem.imposed_speed_mps > 0 ? s.problem.imposed_speed_mps : 0.3; },
+           [](Study& s, double v) { s.problem.imposed_speed_mps = v; }, tr("The Fig. 8 problem: the half step length is d = v T_s"));
+  connect(imposed_check_, &QCheckBox::toggled, this, [this](bool on) {
+    if (refreshing_) return;
+    Field& f = fields_["$.speed.imposed_mps"];
+    f.edit->setEnabled(on);
+    if (!on) {
+      setError("$.speed.imposed_mps", {});
+      doc_->edit("$.speed", tr("Free speed"), [](Study& s) { s.problem.imposed_speed_mps = 0.0; });
+    } else {
+      onFieldEdited("$.speed.imposed_mps");
+    }
+  });
+
+  QFormLayout* contact = group(tr("Contact"));
+  addField(contact, "$.contact.friction_coefficient", tr("Friction μ"), {}, false,
+           [](const Study& s) { return s.problem.contact.friction_coefficient; },
+           [](Study& s, double v) { s.problem.contact.friction_coefficient = v; });
+  addField(contact, "$.contact.sole_length_m", tr("Sole length"), tr("m"), false,
+           [](const Study& s) { return s.problem.contact.sole_length_m; },
+           [](Study& s, double v) { s.problem.contact.sole_length_m = v; }, tr("The CoP must stay within −L ≤ x ≤ 0 in the sole frame"));
+  addField(contact, "$.contact.sole_width_m", tr("Sole width"), tr("m"), false,
+           [](const Study& s) { return s.problem.contact.sole_width_m; },
+           [](Study& s, double v) { s.problem.contact.sole_width_m = v; }, tr("The CoP must stay within |y| ≤ w/2 in the sole frame"));
+
+  QFormLayout* geometry = group(tr("Geometric limits"));
+  addField(geometry, "$.geometry.max_hip_ankle_distance_m", tr("Max hip–ankle distance"), tr("m"), false,
+           [](const Study& s) { return s.problem.geometry.max_hip_ankle_distance_m; },
+           [](Study& s, double v) { s.problem.geometry.max_hip_ankle_distance_m = v; });
+  addField(geometry, "$.geometry.min_lateral_gap_m", tr("Min lateral gap"), tr("m"), false,
+           [](const Study& s) { return s.problem.geometry.min_lateral_gap_m; },
+           [](Study& s, double v) { s.problem.geometry.min_lateral_gap_m = v; });
+  addField(geometry, "$.geometry.swing_clearance_m", tr("Swing clearance"), tr("m"), false,
+           [](const Study& s) { return s.problem.geometry.swing_clearance_m; },
+           [](Study& s, double v) { s.problem.geometry.swing_clearance_m = v; });
+  addField(geometry, "$.geometry.min_normal_force_N", tr("Min normal force"), tr("N"), false,
+           [](const Study& s) { return s.problem.geometry.min_normal_force_N; },
+           [](Study& s, double v) { s.problem.geometry.min_normal_force_N = v; });
+
+  QFormLayout* solver = group(tr("Solver (SLSQP)"));
+  addField(solver, "$.solver.max_evaluations", tr("Max evaluations"), {}, true,
+           [](const Study& s) { return s.solver.max_evaluations; },
+           [](Study& s, double v) { s.solver.max_evaluations = static_cast<int>(v); });
+  addField(solver, "$.solver.ftol_rel", tr("ftol_rel"), {}, false, [](const Study& s) { return s.solver.ftol_rel; },
+           [](Study& s, double v) { s.solver.ftol_rel = v; });
+  addField(solver, "$.solver.xtol_rel", tr("xtol_rel"), {}, false, [](const Study& s) { return s.solver.xtol_rel; },
+           [](Study& s, double v) { s.solver.xtol_rel = v; });
+  addField(solver, "$.solver.feasibility_tolerance", tr("Feasibility tolerance"), {}, false,
+           [](const Study& s) { return s.solver.feasibility_tolerance; },
+           [](Study& s, double v) { s.solver.feasibility_tolerance = v; });
+
+  auto* jbox = new QGroupBox(tr("Joint limits (URDF defaults; overrides in bold)"), body);
+  auto* jl = new QVBoxLayout(jbox);
+  joints_ = new QTableWidget(12, kColumns, jbox);
+  joints_->setHorizontalHeaderLabels({tr("lower (rad)"), tr("upper (rad)"), tr("velocity (rad/s)"), tr("effort (N m)"), QString()});
+  joints_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  joints_->setMinimumHeight(12 * 26 + 30);
+  jl->addWidget(joints_);
+  joint_message_ = new QLabel(jbox);
+  joint_message_->setWordWrap(true);
+  joint_message_->setStyleSheet("color: #b00020");
+  jl->addWidget(joint_message_);
+  layout->addWidget(jbox);
+  layout->addStretch(1);
+  connect(joints_, &QTableWidget::itemChanged, this, &StudyEditor::onCellChanged);
+
+  connect(doc_, &StudyDocument::studyChanged, this, [this] {
+    if (!refreshing_) refresh();
+  });
+  refresh();
+}
+
+void StudyEditor::addField(QFormLayout* form, const QString& key, const QString& label, const QString& unit, bool integer,
+                           std::function<double(const Study&)> get, std::function<void(Study&, double)> set,
+                           const QString& tooltip) {
+  Field f;
+  f.integer = integer;
+  f.get = std::move(get);
+  f.set = std::move(set);
+  auto* row = new QWidget(this);
+  auto* h = new QVBoxLayout(row);
+  h->setContentsMargins(0, 0, 0, 0);
+  h->setSpacing(1);
+  auto* line = new QWidget(row);
+  auto* lh = new QHBoxLayout(line);
+  lh->setContentsMargins(0, 0, 0, 0);
+  f.edit = new QLineEdit(line);
+  f.edit->setObjectName(key);
+  f.edit->setToolTip(tooltip.isEmpty() ? key : tooltip + "\n" + key);
+  lh->addWidget(f.edit, 1);
+  if (!unit.isEmpty()) lh->addWidget(new QLabel(unit, line));
+  h->addWidget(line);
+  f.message = new QLabel(row);
+  f.message->setWordWrap(true);
+  f.message->setStyleSheet("color: #b00020");
+  f.message->hide();
+  h->addWidget(f.message);
+  form->addRow(label, row);
+  fields_.insert(key, f);
+  connect(f.edit, &QLineEdit::textEdited, this, [this, key] { onFieldEdited(key); });
+}
+
+QLineEdit* StudyEditor::field(const QString& key) const {
+  auto it = fields_.find(key);
+  return it == fields_.end() ? nullptr : it->edit;
+}
+
+QLabel* StudyEditor::messageLabel(const QString& key) const {
+  auto it = fields_.find(key);
+  return it == fields_.end() ? nullptr : it->message;
+}
+
+void StudyEditor::setError(const QString& key, const QString& message) {
+  const bool was_valid = isValid();
+  if (message.isEmpty()) {
+    errors_.remove(key);
+  } else {
+    errors_.insert(key, message);
+  }
+  auto it = fields_.find(key);
+  if (it != fields_.end()) {
+    it->message->setText(message);
+    it->message->setVisible(!message.isEmpty());
+    it->edit->setStyleSheet(message.isEmpty() ? QString() : QStringLiteral("QLineEdit { border: 1px solid #b00020; background: #fff0f0; }"));
+  }
+  if (key.startsWith("$.joints.")) {
+    QStringList lines;
+    for (auto e = errors_.cbegin(); e != errors_.cend(); ++e) {
+      if (e.key().startsWith("$.joints.")) lines << e.value();
+    }
+    lines.sort();
+    joint_message_->setText(lines.join('\n'));
+  }
+  if (was_valid != isValid()) Q_EMIT validityChanged(isValid());
+}
+
+void StudyEditor::onFieldEdited(const QString& key) {
+  Field& f = fields_[key];
+  double v = 0;
+  QString why;
+  if (!parseNumber(f.edit->text(), f.integer, v, why)) {
+    setError(key, why);
+    return;
+  }
+  const bool imposed = key == "$.speed.imposed_mps";
+  if (imposed && !imposed_check_->isChecked()) return;
+  if (imposed && !(v > 0)) {  // 0 would mean "free": refuse it here rather than switch modes
+    setError(key, tr("$.speed.imposed_mps: %1 is out of range: expected > 0").arg(v));
+    return;
+  }
+  refreshing_ = true;
+  const QString error = doc_->edit(key, tr("Edit %1").arg(key.mid(2)), [&](Study& s) { f.set(s, v); });
+  refreshing_ = false;
+  setError(key, error);
+}
+
+void StudyEditor::onCellChanged(QTableWidgetItem* item) {
+  if (refreshing_ || item->column() >= kReset) return;
+  const int row = item->row(), col = item->column();
+  const std::string joint = doc_->prepared().chain().joints()[row].name;
+  const QString key = QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), kJointKeys[col]);
+  double v = 0;
+  QString why;
+  auto mark = [&](const QString& message) {
+    refreshing_ = true;
+    item->setBackground(message.isEmpty() ? QBrush() : QBrush(QColor(255, 230, 230)));
+    item->setToolTip(message);
+    refreshing_ = false;
+    setError(key, message.isEmpty() ? QString() : QString::fromStdString(joint) + " " + kJointKeys[col] + ": " + message);
+  };
+  if (!parseNumber(item->text(), false, v, why)) {
+    mark(why);
+    return;
+  }
+  refreshing_ = true;
+  const QString error = doc_->edit(key, tr("Edit %1 %2").arg(QString::fromStdString(joint), kJointKeys[col]),
+                                   [&](Study& s) { overrideField(s.joints[joint], col) = v; });
+  refreshing_ = false;
+  mark(error);
+  if (error.isEmpty()) refreshJoints();
+}
+
+void StudyEditor::resetJoint(int row) {
+  const std::string joint = doc_->prepared().chain().joints()[row].name;
+  if (!doc_->study().joints.count(joint)) return;
+  const QString error = doc_->edit(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)),
+                                   tr("Reset %1 to its URDF limits").arg(QString::fromStdString(joint)),
+                                   [&](Study& s) { s.joints.erase(joint); });
+  for (const char* k : kJointKeys) setError(QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), k), {});
+  if (!error.isEmpty()) setError(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)), error);
+}
+
+void StudyEditor::refresh() {
+  refreshing_ = true;
+  const Study& s = doc_->study();
+  const QStringList keys = errors_.keys();
+  for (const QString& k : keys) setError(k, {});
+  for (auto it = fields_.begin(); it != fields_.end(); ++it) it->edit->setText(formatNumber(it->get(s), it->integer));
+  imposed_check_->setChecked(s.problem.imposed_speed_mps > 0);
+  fields_["$.speed.imposed_mps"].edit->setEnabled(s.problem.imposed_speed_mps > 0);
+  const QString urdf = QString::fromStdString(doc_->prepared().urdfPath());
+  model_label_->setText(tr("<b>%1</b> — %2, stance on %3, %4 kg<br><small>%5</small>")
+                            .arg(QString::fromStdString(doc_->prepared().model().name()),
+                                 QFileInfo(doc_->path()).fileName(), QString::fromStdString(s.stance_sole))
+                            .arg(doc_->prepared().chain().totalMass_kg(), 0, 'f', 3)
+                            .arg(urdf.toHtmlEscaped()));
+  refreshing_ = false;
+  refreshJoints();
+}
+
+void StudyEditor::refreshJoints() {
+  refreshing_ = true;
+  const Study& s = doc_->study();
+  const StanceChain& chain = doc_->prepared().chain();
+  QStringList names;
+  for (int i = 0; i < 12; ++i) names << QString::fromStdString(chain.joints()[i].name);
+  joints_->setVerticalHeaderLabels(names);
+  for (int i = 0; i < 12; ++i) {
+    const std::string& name = chain.joints()[i].name;
+    const JointLimits& urdf = doc_->prepared().model().joints()[chain.joints()[i].urdf_joint].limits;
+    const auto ov = s.joints.find(name);
+    for (int c = 0; c < kReset; ++c) {
+      std::optional<double> o;
+      if (ov != s.joints.end()) o = overrideField(const_cast<JointLimitOverride&>(ov->second), c);
+      auto* item = joints_->item(i, c);
+      if (!item) {
+        item = new QTableWidgetItem;
+        joints_->setItem(i, c, item);
+      }
+      item->setText(formatNumber(o ? *o : urdfLimit(urdf, c), false));
+      QFont f = item->font();
+      f.setBold(o.has_value());
+      item->setFont(f);
+      item->setBackground(o ? QBrush(QColor(255, 248, 200)) : QBrush());
+      item->setToolTip(o ? tr("override (URDF: %1)").arg(formatNumber(urdfLimit(urdf, c), false)) : tr("URDF default"));
+    }
+    if (!joints_->cellWidget(i, kReset)) {
+      auto* reset = new QPushButton(tr("Reset"), joints_);
+      reset->setObjectName(QStringLiteral("reset_%1").arg(QString::fromStdString(name)));
+      reset->setToolTip(tr("Back to the URDF's limits for this joint"));
+      connect(reset, &QPushButton::clicked, this, [this, i] { resetJoint(i); });
+      joints_->setCellWidget(i, kReset, reset);
+    }
+    joints_->cellWidget(i, kReset)->setEnabled(ov != s.joints.end());
+  }
+  refreshing_ = false;
+}
+
+}  // namespace gs::ui

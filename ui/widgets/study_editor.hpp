@@ -1,0 +1,75 @@
+#pragma once
+// The study editor (a dock): timing, speed, contact, geometry, solver settings and a per-joint
+// table of limits. Every field validates as it is typed: a value the engine accepts becomes an
+// undoable edit of the StudyDocument; one it refuses stays in the field, marked, with the
+// engine's reason next to it, and the editor reports itself invalid (the app disables Run).
+
+#include <QHash>
+#include <QWidget>
+
+#include <functional>
+
+class QFormLayout;
+class QLabel;
+class QLineEdit;
+class QCheckBox;
+class QTableWidget;
+class QTableWidgetItem;
+
+namespace gs {
+struct Study;
+}
+
+namespace gs::ui {
+
+class StudyDocument;
+
+class StudyEditor : public QWidget {
+  Q_OBJECT
+ public:
+  explicit StudyEditor(StudyDocument* doc, QWidget* parent = nullptr);
+
+  /// True when every field holds a value the engine accepts.
+  bool isValid() const { return errors_.isEmpty(); }
+  /// Field keys with their current messages (key: the study file's key path, e.g.
+  /// "$.contact.friction_coefficient", or "$.joints.<joint>.<limit>").
+  const QHash<QString, QString>& errors() const { return errors_; }
+  /// The editor of a field by key (for tests and keyboard focus); null if none.
+  QLineEdit* field(const QString& key) const;
+  /// The message label next to a field; null if none.
+  QLabel* messageLabel(const QString& key) const;
+  QTableWidget* jointTable() const { return joints_; }
+  QCheckBox* imposedSpeedCheck() const { return imposed_check_; }
+
+ Q_SIGNALS:
+  void validityChanged(bool valid);
+
+ private:
+  struct Field {
+    QLineEdit* edit = nullptr;
+    QLabel* message = nullptr;
+    bool integer = false;
+    std::function<double(const Study&)> get;
+    std::function<void(Study&, double)> set;
+  };
+  void addField(QFormLayout* form, const QString& key, const QString& label, const QString& unit, bool integer,
+                std::function<double(const Study&)> get, std::function<void(Study&, double)> set,
+                const QString& tooltip = {});
+  void onFieldEdited(const QString& key);
+  void onCellChanged(QTableWidgetItem* item);
+  void refresh();
+  void refreshJoints();
+  void setError(const QString& key, const QString& message);
+  void resetJoint(int row);
+
+  StudyDocument* doc_;
+  QHash<QString, Field> fields_;
+  QHash<QString, QString> errors_;
+  QCheckBox* imposed_check_ = nullptr;
+  QTableWidget* joints_ = nullptr;
+  QLabel* joint_message_ = nullptr;
+  QLabel* model_label_ = nullptr;
+  bool refreshing_ = false;
+};
+
+}  // namespace gs::ui

@@ -1,0 +1,188 @@
+#include "ui/widgets/sweep_dialog.hpp"
+
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QThread>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+#include "ui/widgets/study_document.hpp"
+
+namespace gs::ui {
+
+SweepDialog::SweepDialog(StudyDocument* doc, EngineRunner* runner, QWidget* parent)
+    : QDialog(parent), doc_(doc), runner_(runner) {
+  setObjectName("SweepDialog");
+  setWindowTitle(tr("Velocity sweep"));
+  resize(900, 650);
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  auto spin = [this](double lo, double hi, double value, double step, int decimals, const QString& suffix) {
+    auto* s = new QDoubleSpinBox(this);
+    s->setRange(lo, hi);
+    s->setDecimals(decimals);
+    s->setSingleStep(step);
+    s->setValue(value);
+    s->setSuffix(suffix);
+    return s;
+  };
+  from_ = spin(0.001, 10.0, 0.10, 0.01, 3, tr(" m/s"));
+  to_ = spin(0.001, 10.0, 0.40, 0.01, 3, tr(" m/s"));
+  step_ = spin(0.001, 5.0, 0.02, 0.005, 3, tr(" m/s"));
+  jobs_ = new QSpinBox(this);
+  jobs_->setRange(1, 64);
+  jobs_->setValue(std::max(1, QThread::idealThreadCount()));
+  refine_ = new QSpinBox(this);
+  refine_->setRange(0, 20);
+  refine_->setValue(6);
+  form->addRow(tr("From"), from_);
+  form->addRow(tr("To"), to_);
+  form->addRow(tr("Step"), step_);
+  form->addRow(tr("Threads"), jobs_);
+  form->addRow(tr("Bisection steps past the last feasible speed"), refine_);
+  layout->addLayout(form);
+  auto* buttons = new QHBoxLayout;
+  run_ = new QPushButton(tr("Run sweep"), this);
+  run_->setObjectName("runSweep");
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setObjectName("cancelSweep");
+  buttons->addWidget(run_);
+  buttons->addWidget(cancel_);
+  buttons->addStretch(1);
+  layout->addLayout(buttons);
+  bar_ = new QProgressBar(this);
+  layout->addWidget(bar_);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  chart_area_ = new QVBoxLayout;
+  layout->addLayout(chart_area_, 2);
+  table_ = new QTableWidget(0, 5, this);
+  table_->setHorizontalHeaderLabels({tr("speed (m/s)"), tr("status"), tr("J_Γ"), tr("d (m)"), tr("max violation")});
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setToolTip(tr("Double-click a speed to open its gait"));
+  layout->addWidget(table_, 1);
+  connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) { openGridPoint(row); });
+  connect(run_, &QPushButton::clicked, this, [this] { start(); });
+  connect(cancel_, &QPushButton::clicked, this, &SweepDialog::cancel);
+  connect(runner_, &EngineRunner::sweepProgress, this, &SweepDialog::onTick);
+  connect(runner_, &EngineRunner::sweepFinished, this, &SweepDialog::onFinished);
+  connect(runner_, &EngineRunner::idle, this, &SweepDialog::updateButtons);
+  updateButtons();
+}
+
+void SweepDialog::setRange(double from_mps, double to_mps, double step_mps) {
+  from_->setValue(from_mps);
+  to_->setValue(to_mps);
+  step_->setValue(step_mps);
+}
+
+void SweepDialog::updateButtons() {
+  run_->setEnabled(!runner_->isRunning());
+  cancel_->setEnabled(runner_->isRunning() && mine_);
+}
+
+bool SweepDialog::start() {
+  if (runner_->isRunning()) {
+    status_->setText(tr("Another run is in progress."));
+    return false;
+  }
+  SweepSettings s;
+  try {
+    s.speeds_mps = parseSpeedRange(QStringLiteral("%1:%2:%3").arg(from_->value(), 0, 'g', 10).arg(to_->value(), 0, 'g', 10).arg(step_->value(), 0, 'g', 10).toStdString());
+  } catch (const std::exception& e) {
+    status_->setText(QString::fromStdString(e.what()));
+    return false;
+  }
+  s.jobs = jobs_->value();
+  s.refine_steps = refine_->value();
+  table_->setRowCount(0);
+  outcome_ = {};
+  bar_->setRange(0, static_cast<int>(s.speeds_mps.size()));
+  bar_->setValue(0);
+  if (!runner_->startSweep(doc_->study(), doc_->studyDir(), s)) return false;
+  mine_ = true;
+  status_->setText(tr("Solving %1 speeds on %2 threads…").arg(s.speeds_mps.size()).arg(s.jobs));
+  updateButtons();
+  return true;
+}
+
+void SweepDialog::cancel() {
+  if (mine_ && runner_->isRunning()) {
+    runner_->cancel();
+    status_->setText(tr("Cancelling…"));
+  }
+}
+
+void SweepDialog::onTick(const SweepTick& t) {
+  if (!mine_) return;
+  if (t.phase == "grid") bar_->setValue(std::min(bar_->maximum(), bar_->value() + 1));
+  status_->setText(tr("%1 solves done; last: %2 m/s (%3) %4, J_Γ %5")
+                       .arg(t.solves_done)
+                       .arg(t.speed_mps, 0, 'f', 4)
+                       .arg(t.phase)
+                       .arg(t.feasible ? tr("feasible") : tr("infeasible"))
+                       .arg(t.cost_J, 0, 'g', 6));
+}
+
+void SweepDialog::onFinished(const SweepOutcome& o) {
+  if (!mine_) return;
+  mine_ = false;
+  outcome_ = o;
+  updateButtons();
+  Q_EMIT sweepFinished();
+  if (!o.result) {
+    status_->setText(tr("The sweep could not run: %1").arg(o.error));
+    return;
+  }
+  const SweepResult& r = *o.result;
+  bar_->setValue(bar_->maximum());
+  table_->setRowCount(static_cast<int>(r.points.size()));
+  for (int i = 0; i < static_cast<int>(r.points.size()); ++i) {
+    const SweepPoint& p = r.points[static_cast<std::size_t>(i)];
+    const GaitEvaluation& ev = p.result.evaluation;
+    const QStringList cells = {QString::number(p.speed_mps, 'f', 4), QString::fromLatin1(toString(p.result.status)),
+                               QString::number(ev.cost_J, 'g', 7), QString::number(ev.step.half_step_length_m, 'f', 4),
+                               QString::number(ev.maxViolation(), 'e', 2)};
+    for (int c = 0; c < cells.size(); ++c) {
+      auto* item = new QTableWidgetItem(cells[c]);
+      if (!p.feasible) item->setForeground(QColor(160, 0, 0));
+      table_->setItem(i, c, item);
+    }
+  }
+  QString text = r.cancelled ? tr("Cancelled. ") : QString();
+  text += std::isfinite(r.largest_feasible_speed_mps)
+              ? tr("Largest feasible speed %1 m/s").arg(r.largest_feasible_speed_mps, 0, 'f', 4)
+              : tr("No feasible speed found");
+  if (std::isfinite(r.smallest_infeasible_speed_mps)) text += tr(" (none found at %1 m/s)").arg(r.smallest_infeasible_speed_mps, 0, 'f', 4);
+  text += tr("; %1 solves, %2 s. Double-click a speed to open its gait.").arg(r.solves).arg(r.wall_time_s, 0, 'f', 1);
+  status_->setText(text);
+}
+
+bool SweepDialog::openGridPoint(int index) {
+  if (!outcome_.result || index < 0 || index >= static_cast<int>(outcome_.result->points.size())) return false;
+  const SweepPoint& p = outcome_.result->points[static_cast<std::size_t>(index)];
+  SolveOutcome o;
+  try {
+    o.prepared = outcome_.prepared->withImposedSpeed(p.speed_mps);
+  } catch (const std::exception& e) {
+    status_->setText(QString::fromStdString(e.what()));
+    return false;
+  }
+  o.result = std::make_shared<SolveResult>(p.result);
+  o.view = GaitViewData::from(*o.prepared, *o.result);
+  Q_EMIT openPoint(o);
+  return true;
+}
+
+}  // namespace gs::ui

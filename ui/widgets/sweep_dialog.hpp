@@ -1,0 +1,65 @@
+#pragma once
+// Velocity sweep (the paper's Fig. 8): a speed range and step, run in the background with
+// per-speed progress and cancel, then J against the imposed speed; choosing a point opens
+// that speed's gait in the main window.
+
+#include <QDialog>
+
+#include <memory>
+
+#include "ui/widgets/engine_runner.hpp"
+
+class QDoubleSpinBox;
+class QSpinBox;
+class QPushButton;
+class QProgressBar;
+class QLabel;
+class QTableWidget;
+class QVBoxLayout;
+
+namespace gs::ui {
+
+class StudyDocument;
+
+class SweepDialog : public QDialog {
+  Q_OBJECT
+ public:
+  SweepDialog(StudyDocument* doc, EngineRunner* runner, QWidget* parent = nullptr);
+
+  bool start();
+  void cancel();
+  void setRange(double from_mps, double to_mps, double step_mps);
+  const SweepOutcome* outcome() const { return outcome_.result ? &outcome_ : nullptr; }
+  /// Opens the kept solve of grid point `index` (emits openPoint); false if out of range.
+  bool openGridPoint(int index);
+  QTableWidget* table() const { return table_; }
+  QLabel* statusLabel() const { return status_; }
+
+ Q_SIGNALS:
+  void openPoint(const gs::ui::SolveOutcome& outcome);
+  void sweepFinished();
+
+ private:
+  void onTick(const SweepTick& tick);
+  void onFinished(const SweepOutcome& outcome);
+  void updateButtons();
+
+  StudyDocument* doc_;
+  EngineRunner* runner_;
+  QDoubleSpinBox* from_ = nullptr;
+  QDoubleSpinBox* to_ = nullptr;
+  QDoubleSpinBox* step_ = nullptr;
+  QSpinBox* jobs_ = nullptr;
+  QSpinBox* refine_ = nullptr;
+  QPushButton* run_ = nullptr;
+  QPushButton* cancel_ = nullptr;
+  QProgressBar* bar_ = nullptr;
+  QLabel* status_ = nullptr;
+  QTableWidget* table_ = nullptr;
+  QVBoxLayout* chart_area_ = nullptr;
+  QWidget* chart_ = nullptr;
+  SweepOutcome outcome_;
+  bool mine_ = false;  // the runner's current run is this dialog's
+};
+
+}  // namespace gs::ui
