@@ -1,0 +1,83 @@
+#include "ui/charts/joint_chart.hpp"
+
+#include <QtCharts/QLegendMarker>
+
+#include <algorithm>
+
+namespace gs::ui {
+namespace {
+
+/// A limit worth drawing: finite and not the URDF's "none" (±1e300 ranges, 0 rates).
+bool drawable(double v) { return std::isfinite(v) && std::abs(v) < 1e6; }
+
+}  // namespace
+
+JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, QGraphicsItem* parent)
+    : TimeChart(quantity == JointQuantity::Position   ? QStringLiteral("Joint angles q (dashed: joint range)")
+                : quantity == JointQuantity::Velocity ? QStringLiteral("Joint velocities dq/dt (dashed: ±velocity limit)")
+                                                      : QStringLiteral("Joint torques Γ (dashed: ±effort limit)"),
+                quantity == JointQuantity::Position   ? QStringLiteral("q (rad)")
+                : quantity == JointQuantity::Velocity ? QStringLiteral("dq/dt (rad/s)")
+                                                      : QStringLiteral("Γ (N m)"),
+                d.step_duration_s, parent),
+      quantity_(quantity) {
+  const std::vector<Vector12d>& values = quantity == JointQuantity::Position   ? d.q_rad
+                                         : quantity == JointQuantity::Velocity ? d.qd_radps
+                                                                               : d.torque_Nm;
+  const std::size_t n = std::min(d.t_s.size(), values.size());
+  for (int i = 0; i < 12; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const QString name = QString::fromStdString(d.joint_names[ui]);
+    const QColor colour = chart_style::jointColour(i);
+    QLineSeries* s = addLine(name, chart_style::solid(colour));
+    QList<QPointF> points;
+    points.reserve(static_cast<qsizetype>(n));
+    for (std::size_t k = 0; k < n; ++k) points.append(QPointF(d.t_s[k], values[k](i)));
+    s->replace(points);
+    joints_[ui] = s;
+
+    double lo = 0, hi = 0;
+    switch (quantity) {
+      case JointQuantity::Position: lo = d.limits.lower_rad(i), hi = d.limits.upper_rad(i); break;
+      case JointQuantity::Velocity: hi = d.limits.velocity_radps(i), lo = -hi; break;
+      case JointQuantity::Torque: hi = d.limits.effort_Nm(i), lo = -hi; break;
+    }
+    // Rates and efforts of 0 mean "none given" (URDF).
+    const bool rate = quantity != JointQuantity::Position;
+    if (drawable(lo) && (!rate || hi > 0)) lower_[ui] = addLevel(name + QStringLiteral(" lower limit"), lo, chart_style::dashed(colour), false);
+    if (drawable(hi) && (!rate || hi > 0)) upper_[ui] = addLevel(name + QStringLiteral(" upper limit"), hi, chart_style::dashed(colour), false);
+  }
+  setJointsShown(std::bitset<12>().set());
+}
+
+void JointChart::setJointsShown(std::bitset<12> shown) {
+  shown_ = shown;
+  for (std::size_t i = 0; i < 12; ++i) {
+    for (QLineSeries* s : {joints_[i], lower_[i], upper_[i]}) {
+      if (s == nullptr) continue;
+      s->setVisible(shown[i]);
+      // Only the joint's own line has a legend entry, and only while it is shown.
+      for (QLegendMarker* m : legend()->markers(s)) m->setVisible(shown[i] && s == joints_[i]);
+    }
+  }
+  fitValueAxis();
+}
+
+void JointChart::fitValueAxis() {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < 12; ++i) {
+    if (!shown_[i]) continue;
+    for (QLineSeries* s : {joints_[i], lower_[i], upper_[i]}) {
+      if (s == nullptr) continue;
+      for (const QPointF& p : s->points()) {
+        if (!std::isfinite(p.y())) continue;
+        lo = std::min(lo, p.y());
+        hi = std::max(hi, p.y());
+      }
+    }
+  }
+  if (lo > hi) lo = -1, hi = 1;  // nothing shown
+  setValueRange(lo, hi);
+}
+
+}  // namespace gs::ui

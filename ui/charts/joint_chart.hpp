@@ -1,0 +1,43 @@
+#pragma once
+// A joint quantity of the half step against time: q (rad), qd (rad/s) or torque (N m) of the
+// 12 joints (chain order, one series each, named by the URDF joint), each joint's limits as
+// dashed lines in its colour (q: range lower and upper; qd: ±velocity; torque: ±effort; a
+// limit the study does not set is not drawn), and the time cursor.
+
+#include <array>
+#include <bitset>
+
+#include "ui/charts/time_chart.hpp"
+#include "ui/core/gait_view_data.hpp"
+
+namespace gs::ui {
+
+enum class JointQuantity { Position, Velocity, Torque };
+
+class JointChart : public TimeChart {
+  Q_OBJECT
+ public:
+  JointChart(const GaitViewData& data, JointQuantity quantity, QGraphicsItem* parent = nullptr);
+
+  JointQuantity quantity() const { return quantity_; }
+  /// Shows joint i (chain order) where bit i is set, with its limit lines; the value axis
+  /// fits the shown joints' samples and limits.
+  void setJointsShown(std::bitset<12> shown);
+  std::bitset<12> jointsShown() const { return shown_; }
+
+  /// Joint i's samples (t_s[k], value[k]) in chain order.
+  QLineSeries* jointSeries(int i) const { return joints_.at(static_cast<std::size_t>(i)); }
+  /// Joint i's lower / upper limit line (two points across the half step); nullptr where the
+  /// study sets no such limit.
+  QLineSeries* lowerLimitSeries(int i) const { return lower_.at(static_cast<std::size_t>(i)); }
+  QLineSeries* upperLimitSeries(int i) const { return upper_.at(static_cast<std::size_t>(i)); }
+
+ private:
+  void fitValueAxis();
+
+  JointQuantity quantity_;
+  std::bitset<12> shown_;
+  std::array<QLineSeries*, 12> joints_{}, lower_{}, upper_{};
+};
+
+}  // namespace gs::ui

@@ -1,0 +1,122 @@
+#include "ui/charts/time_chart.hpp"
+
+#include <QtCharts/QLegendMarker>
+
+#include <algorithm>
+
+namespace gs::ui {
+
+namespace chart_style {
+QPen solid(const QColor& colour, double width_px) {
+  // Not cosmetic: a PNG rendered at 2x gets lines twice as wide, like its text.
+  return QPen(colour, width_px, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
+}
+QPen dashed(const QColor& colour, double width_px) {
+  QPen pen = solid(colour, width_px);
+  pen.setStyle(Qt::DashLine);
+  return pen;
+}
+QColor jointColour(int i) {
+  // Tableau 10's first six hues (dark) and their lighter partners from Tableau 20, a bit
+  // darkened so that they still read on white.
+  static const char* const kDark[6] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
+  static const char* const kLight[6] = {"#6fa8dc", "#f6b26b", "#7fc97f", "#ea7b7b", "#b39ddb", "#c49c94"};
+  const int kind = std::min(i, 11 - i);  // chain order: i and 11 − i are the same joint kind
+  return QColor(i < 6 ? kDark[kind] : kLight[kind]);
+}
+QColor cursorColour() { return QColor("#444444"); }
+}  // namespace chart_style
+
+std::vector<QList<QPointF>> finiteRuns(const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<QList<QPointF>> runs;
+  bool open = false;
+  for (std::size_t k = 0; k < std::min(x.size(), y.size()); ++k) {
+    if (!std::isfinite(x[k]) || !std::isfinite(y[k])) {
+      open = false;
+      continue;
+    }
+    if (!open) runs.emplace_back();
+    open = true;
+    runs.back().append(QPointF(x[k], y[k]));
+  }
+  return runs;
+}
+
+TimeChart::TimeChart(const QString& title, const QString& value_title, double step_duration_s, QGraphicsItem* parent)
+    : QChart(parent), step_duration_s_(step_duration_s) {
+  setTitle(title);
+  QFont title_font = titleFont();
+  title_font.setPointSizeF(title_font.pointSizeF() * 1.25);
+  title_font.setBold(true);
+  setTitleFont(title_font);
+  setBackgroundBrush(Qt::white);
+  setBackgroundRoundness(0);
+  setAnimationOptions(QChart::NoAnimation);
+  legend()->setAlignment(Qt::AlignRight);
+  legend()->setShowToolTips(true);
+
+  time_axis_ = new QValueAxis(this);
+  time_axis_->setTitleText(QStringLiteral("t (s)"));
+  time_axis_->setRange(0.0, step_duration_s_ > 0 ? step_duration_s_ : 1.0);
+  time_axis_->setTickType(QValueAxis::TicksDynamic);
+  time_axis_->setTickAnchor(0.0);
+  time_axis_->setTickInterval(step_duration_s_ > 0.4 ? 0.1 : 0.05);
+  time_axis_->setLabelFormat(QStringLiteral("%.2f"));
+  time_axis_->setMinorTickCount(1);
+  addAxis(time_axis_, Qt::AlignBottom);
+  value_axis_ = new QValueAxis(this);
+  value_axis_->setTitleText(value_title);
+  value_axis_->setLabelFormat(QStringLiteral("%.3g"));
+  addAxis(value_axis_, Qt::AlignLeft);
+
+  cursor_ = addLine(QStringLiteral("time cursor"), chart_style::solid(chart_style::cursorColour(), 1.2), false);
+  cursor_->setVisible(false);
+  connect(value_axis_, &QValueAxis::rangeChanged, this, [this] { updateCursor(); });
+}
+
+QLineSeries* TimeChart::addLine(const QString& name, const QPen& pen, bool in_legend) {
+  auto* s = new QLineSeries(this);
+  s->setName(name);
+  s->setPen(pen);
+  addSeries(s);
+  s->attachAxis(time_axis_);
+  s->attachAxis(value_axis_);
+  if (!in_legend) {
+    for (QLegendMarker* m : legend()->markers(s)) m->setVisible(false);
+  }
+  return s;
+}
+
+QLineSeries* TimeChart::addLevel(const QString& name, double value, const QPen& pen, bool in_legend) {
+  QLineSeries* s = addLine(name, pen, in_legend);
+  s->append(0.0, value);
+  s->append(step_duration_s_, value);
+  return s;
+}
+
+void TimeChart::setValueRange(double lo, double hi) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) lo = -1, hi = 1;
+  if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
+  const double pad = 0.05 * (hi - lo);
+  value_axis_->setRange(lo - pad, hi + pad);
+  value_axis_->applyNiceNumbers();
+  updateCursor();
+}
+
+void TimeChart::setCursorTime(double t_s) {
+  cursor_t_s_ = std::isnan(t_s) ? t_s : std::clamp(t_s, 0.0, step_duration_s_);
+  updateCursor();
+}
+
+void TimeChart::updateCursor() {
+  if (std::isnan(cursor_t_s_)) {
+    cursor_->setVisible(false);
+    return;
+  }
+  cursor_->replace(QList<QPointF>{{cursor_t_s_, value_axis_->min()}, {cursor_t_s_, value_axis_->max()}});
+  cursor_->setVisible(true);
+  // A series shown again gets its legend marker back; the cursor has none.
+  for (QLegendMarker* m : legend()->markers(cursor_)) m->setVisible(false);
+}
+
+}  // namespace gs::ui
