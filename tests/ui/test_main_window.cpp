@@ -21,6 +21,16 @@
 #include <fstream>
 
 #include "io/study.hpp"
+#include <QChartView>
+#include <QImage>
+#include <QLineSeries>
+#include <QListWidget>
+#include <QXmlStreamReader>
+
+#include "ui/charts/cop_view.hpp"
+#include "ui/charts/ground_charts.hpp"
+#include "ui/charts/joint_chart.hpp"
+#include "ui/charts/sweep_chart.hpp"
 #include "ui/widgets/engine_runner.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/progress_panel.hpp"
@@ -178,6 +188,8 @@ class TestMainWindow : public QObject {
     });
     clock.start();
     tick.start();
+    // Only the solve: the result views are rebuilt when it ends (measured separately below).
+    connect(&w, &MainWindow::runFinished, &tick, &QTimer::stop);
     QVERIFY(w.startOptimise());
     QVERIFY(w.runner()->isRunning());
     QVERIFY(!w.action("actionRun")->isEnabled());
@@ -197,6 +209,10 @@ class TestMainWindow : public QObject {
     const double worst = gaps_ms.back();
     qInfo("event-loop gaps during the solve (5 ms timer): %zu samples, p99 %.1f ms, max %.1f ms", gaps_ms.size(), p99, worst);
     QVERIFY2(p99 < 50.0, qPrintable(QStringLiteral("p99 gap %1 ms").arg(p99)));
+    QElapsedTimer rebuild;
+    rebuild.start();
+    w.showOutcome(*o);
+    qInfo("showing a result (summary, 5 charts, CoP view) took %lld ms", static_cast<long long>(rebuild.elapsed()));
   }
 
   void cancelStopsTheWorkerAndTheAppStaysUsable() {
@@ -318,6 +334,88 @@ class TestMainWindow : public QObject {
     QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
   }
 
+
+  void chartsHoldTheResultAndExportEveryFormat() {
+    const QString study = writeStudy(tmp_.filePath("charts.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    w.show();
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    const GaitViewData& v = w.lastOutcome()->view;
+    ResultViews* rv = w.resultViews();
+    for (int quantity = 0; quantity < 3; ++quantity) {
+      JointChart* c = rv->jointChart(quantity);
+      QVERIFY(c);
+      for (int i = 0; i < 12; ++i) {
+        QLineSeries* series = c->jointSeries(i);
+        QCOMPARE(series->count(), static_cast<int>(v.t_s.size()));
+        for (int k = 0; k < series->count(); ++k) {
+          const Vector12d& row = quantity == 0 ? v.q_rad[k] : quantity == 1 ? v.qd_radps[k] : v.torque_Nm[k];
+          QCOMPARE(series->at(k).x(), v.t_s[k]);
+          QCOMPARE(series->at(k).y(), row[i]);
+        }
+      }
+    }
+    QLineSeries* fz = rv->forceChart()->normalForceSeries();
+    QCOMPARE(fz->count(), static_cast<int>(v.t_s.size()));
+    for (int k = 0; k < fz->count(); ++k) QCOMPARE(fz->at(k).y(), v.force_S_N[k].z());
+    QCOMPARE(rv->forceChart()->weightSeries()->at(0).y(), v.weight_N);
+    QCOMPARE(rv->frictionChart()->frictionCoefficientSeries()->at(0).y(), v.friction_coefficient);
+    QCOMPARE(rv->copView()->data().cop_S_m.size(), v.cop_S_m.size());
+    // The checklist hides a joint in all three charts.
+    rv->jointList()->item(4)->setCheckState(Qt::Unchecked);
+    QVERIFY(!rv->jointsShown()[4]);
+    for (int quantity = 0; quantity < 3; ++quantity) QVERIFY(!rv->jointChart(quantity)->jointSeries(4)->isVisible());
+    QVERIFY(rv->jointChart(0)->jointSeries(5)->isVisible());
+    // One playback time for every chart, folded into the half step.
+    rv->setTime(v.step_duration_s + 0.1);
+    QVERIFY(std::abs(rv->jointChart(2)->cursorTime_s() - 0.1) < 1e-12);
+    QVERIFY(std::abs(rv->forceChart()->cursorTime_s() - 0.1) < 1e-12);
+    QVERIFY(std::abs(rv->copView()->cursorTime_s() - 0.1) < 1e-12);
+    // Every chart in every format, and the report.
+    for (const QString& fmt : {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
+      const QString dir = tmp_.filePath("charts-" + fmt);
+      QDir().mkpath(dir);
+      QVERIFY2(w.exportCharts(dir, fmt), qPrintable(w.lastError()));
+      for (const QString& name : ResultViews::chartNames()) {
+        const QString file = QDir(dir).filePath(name + "." + fmt);
+        QFile f(file);
+        QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable(file));
+        const QByteArray bytes = f.readAll();
+        if (fmt == "png") {
+          QImage img;
+          QVERIFY(img.loadFromData(bytes, "PNG"));
+          QVERIFY(img.width() > 100 && img.height() > 100);
+          QVERIFY(img.pixelColor(img.width() / 2, img.height() / 2) != img.pixelColor(2, 2) ||
+                  img.convertToFormat(QImage::Format_Grayscale8).bits()[0] != 0);
+        } else if (fmt == "svg") {
+          QXmlStreamReader xml(bytes);
+          int paths = 0;
+          while (!xml.atEnd()) {
+            if (xml.readNext() == QXmlStreamReader::StartElement && (xml.name() == QStringLiteral("path") || xml.name() == QStringLiteral("polyline"))) ++paths;
+          }
+          QVERIFY2(!xml.hasError(), qPrintable(xml.errorString()));
+          QVERIFY2(paths > 3, qPrintable(file));
+        } else {
+          QVERIFY(bytes.startsWith("%PDF"));
+        }
+      }
+    }
+    const QString report = tmp_.filePath("report.pdf");
+    QVERIFY2(w.exportReport(report), qPrintable(w.lastError()));
+    QFile r(report);
+    QVERIFY(r.open(QIODevice::ReadOnly));
+    const QByteArray pdf = r.readAll();
+    QVERIFY(pdf.startsWith("%PDF"));
+    QVERIFY(pdf.size() > 20000);  // text and four vector plots
+    // Into a folder that does not exist: a dialog naming it, nothing written.
+    DialogAnswerer answer;
+    QVERIFY(!w.exportCharts(tmp_.filePath("nowhere"), "svg"));
+    QVERIFY(w.lastError().contains("nowhere"));
+    QVERIFY(!QFileInfo::exists(tmp_.filePath("nowhere")));
+  }
+
   void theSweepDialogRunsAndOpensAPoint() {
     const QString study = writeStudy(tmp_.filePath("sweep.json"), fastStudyJson());
     MainWindow w(fresh(study));
@@ -335,6 +433,14 @@ class TestMainWindow : public QObject {
     QVERIFY(w.lastOutcome());
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.30) < 1e-6);
     QVERIFY(!dlg->openGridPoint(7));
+    // The J-against-speed chart: a click on a point opens that speed's gait.
+    auto* view = qobject_cast<QChartView*>(dlg->chartView());
+    QVERIFY(view);
+    auto* chart = qobject_cast<SweepChart*>(view->chart());
+    QVERIFY(chart);
+    QCOMPARE(chart->feasibleGridSeries()->count(), 3);
+    Q_EMIT chart->pointClicked(2);
+    QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.32) < 1e-6);
   }
 
   void badInputShowsADialogAndKeepsTheStudy() {

@@ -175,7 +175,7 @@ void MainWindow::buildActions() {
   connect(make("actionSweep", tr("Velocity &sweep…")), &QAction::triggered, this, [this] {
     if (!sweep_) {
       sweep_ = new SweepDialog(doc_, runner_, this);
-      connect(sweep_, &SweepDialog::openPoint, this, &MainWindow::showOutcome);
+      connect(sweep_, &SweepDialog::pointOpened, this, &MainWindow::showOutcome);
     }
     sweep_->show();
     sweep_->raise();

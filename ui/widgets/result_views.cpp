@@ -1,25 +1,162 @@
 #include "ui/widgets/result_views.hpp"
 
+#include <QBuffer>
+#include <QChartView>
+#include <QDir>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QLineSeries>
+#include <QListWidget>
+#include <QPageSize>
+#include <QPainter>
+#include <QPdfWriter>
+#include <QSplitter>
+#include <QSvgRenderer>
 #include <QTextBrowser>
+#include <QTextDocument>
 
 #include <cmath>
 #include <stdexcept>
 
+#include "io/atomic_file.hpp"
 #include "run/prepared_study.hpp"
+#include "ui/charts/chart_export.hpp"
+#include "ui/charts/cop_view.hpp"
+#include "ui/charts/ground_charts.hpp"
+#include "ui/charts/joint_chart.hpp"
 
 namespace gs::ui {
+namespace {
+
+QChartView* makeView(QWidget* parent) {
+  auto* v = new QChartView(parent);
+  v->setRenderHint(QPainter::Antialiasing);
+  v->setMinimumHeight(160);
+  return v;
+}
+
+/// Replaces the chart a view shows, deleting the old one (QChartView only releases it).
+void replaceChart(QChartView* view, QChart* chart) {
+  QChart* old = view->chart();
+  view->setChart(chart);
+  delete old;
+}
+
+ExportFormat formatFromName(const QString& format) {
+  const QString f = format.toLower();
+  if (f == "png") return ExportFormat::Png;
+  if (f == "svg") return ExportFormat::Svg;
+  if (f == "pdf") return ExportFormat::Pdf;
+  throw std::invalid_argument("unknown chart format '" + format.toStdString() + "' (png, svg or pdf)");
+}
+
+std::string toStd(const QByteArray& b) { return std::string(b.constData(), static_cast<std::size_t>(b.size())); }
+
+}  // namespace
 
 ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   setObjectName("ResultViews");
+  shown_.set();
   summary_ = new QTextBrowser(this);
   summary_->setObjectName("summary");
   summary_->setHtml(tr("<p>No result yet: press <b>Optimise</b> (Ctrl+R).</p>"));
   addTab(summary_, tr("Summary"));
+
+  auto* joints = new QWidget(this);
+  auto* jl = new QHBoxLayout(joints);
+  joint_list_ = new QListWidget(joints);
+  joint_list_->setObjectName("jointList");
+  joint_list_->setMaximumWidth(200);
+  joint_list_->setToolTip(tr("Joints shown in the curves"));
+  jl->addWidget(joint_list_);
+  auto* split = new QSplitter(Qt::Vertical, joints);
+  for (auto*& v : joint_views_) {
+    v = makeView(split);
+    split->addWidget(v);
+  }
+  jl->addWidget(split, 1);
+  addTab(joints, tr("Joint curves"));
+  connect(joint_list_, &QListWidget::itemChanged, this, [this] {
+    std::bitset<12> s;
+    for (int i = 0; i < joint_list_->count() && i < 12; ++i) s[static_cast<std::size_t>(i)] = joint_list_->item(i)->checkState() == Qt::Checked;
+    if (s != shown_) setJointsShown(s);
+  });
+
+  auto* ground = new QSplitter(Qt::Vertical, this);
+  force_view_ = makeView(ground);
+  friction_view_ = makeView(ground);
+  ground->addWidget(force_view_);
+  ground->addWidget(friction_view_);
+  addTab(ground, tr("Ground reaction"));
+
+  cop_ = new CopView(this);
+  cop_->setObjectName("copView");
+  addTab(cop_, tr("CoP"));
+}
+
+double ResultViews::halfStepTime(double t) const {
+  const double Ts = view_.step_duration_s;
+  if (!(Ts > 0) || !std::isfinite(t)) return t;
+  if (t <= 0) return 0;
+  const double r = std::fmod(t, Ts);
+  return (r == 0 && t > 0) ? Ts : r;
 }
 
 void ResultViews::setResult(const GaitViewData& view) {
   view_ = view;
   summary_->setHtml(summaryHtml());
+  rebuildCharts();
+}
+
+void ResultViews::rebuildCharts() {
+  if (view_.empty()) return;
+  const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque};
+  for (int i = 0; i < 3; ++i) {
+    joint_charts_[i] = new JointChart(view_, q[i]);
+    joint_charts_[i]->setJointsShown(shown_);
+    replaceChart(joint_views_[i], joint_charts_[i]);
+  }
+  force_ = new GroundForceChart(view_);
+  replaceChart(force_view_, force_);
+  friction_ = new FrictionChart(view_);
+  replaceChart(friction_view_, friction_);
+  cop_->setData(view_);
+  // The checklist, with each joint's colour.
+  const QSignalBlocker block(joint_list_);
+  joint_list_->clear();
+  for (int i = 0; i < 12; ++i) {
+    auto* item = new QListWidgetItem(QString::fromStdString(view_.joint_names[static_cast<std::size_t>(i)]), joint_list_);
+    item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+    item->setCheckState(shown_[static_cast<std::size_t>(i)] ? Qt::Checked : Qt::Unchecked);
+    QPixmap swatch(12, 12);
+    swatch.fill(joint_charts_[0]->jointSeries(i)->color());
+    item->setIcon(QIcon(swatch));
+  }
+  setTime(time_s_);
+}
+
+void ResultViews::setJointsShown(std::bitset<12> shown) {
+  shown_ = shown;
+  for (JointChart* c : joint_charts_) {
+    if (c) c->setJointsShown(shown);
+  }
+  const QSignalBlocker block(joint_list_);
+  for (int i = 0; i < joint_list_->count() && i < 12; ++i) {
+    joint_list_->item(i)->setCheckState(shown[static_cast<std::size_t>(i)] ? Qt::Checked : Qt::Unchecked);
+  }
+}
+
+void ResultViews::setTime(double t_s) {
+  const bool changed = t_s != time_s_;
+  time_s_ = t_s;
+  const double local = halfStepTime(t_s);
+  for (JointChart* c : joint_charts_) {
+    if (c) c->setCursorTime(local);
+  }
+  if (force_) force_->setCursorTime(local);
+  if (friction_) friction_->setCursorTime(local);
+  cop_->setCursorTime(local);
+  if (changed) Q_EMIT timeChanged(t_s);
 }
 
 QString ResultViews::summaryHtml() const {
@@ -47,15 +184,100 @@ QString ResultViews::summaryHtml() const {
   return html;
 }
 
-QStringList ResultViews::exportCharts(const QString& dir, const QString& format) const {
-  (void)dir;
-  (void)format;
-  throw std::runtime_error("chart export is not built yet");
+QStringList ResultViews::chartNames() {
+  return {"joint-angles", "joint-velocities", "joint-torques", "ground-force", "friction-ratio", "cop"};
 }
 
-void ResultViews::exportReport(const QString& path, const PreparedStudy&, const GaitViewData&) const {
-  (void)path;
-  throw std::runtime_error("the PDF report is not built yet");
+QStringList ResultViews::exportCharts(const QString& dir, const QString& format) const {
+  if (view_.empty() || !force_) throw std::runtime_error("there is no result to export");
+  const ExportFormat f = formatFromName(format);
+  const QStringList names = chartNames();
+  std::vector<std::pair<std::string, std::string>> files;
+  QStringList paths;
+  auto add = [&](const QString& name, const QByteArray& bytes) {
+    const QString p = QDir(dir).filePath(name + fileSuffix(f));
+    files.push_back({p.toStdString(), toStd(bytes)});
+    paths << p;
+  };
+  for (int i = 0; i < 3; ++i) {
+    ExportOptions o;
+    o.title = joint_charts_[i]->title();
+    add(names[i], renderChart(*joint_charts_[i], f, o));
+  }
+  ExportOptions o;
+  o.title = force_->title();
+  add(names[3], renderChart(*force_, f, o));
+  o.title = friction_->title();
+  add(names[4], renderChart(*friction_, f, o));
+  ExportOptions cop;
+  cop.size = QSize(520, 720);
+  cop.title = tr("Centre of pressure");
+  add(names[5], renderCopView(view_, cop_->cursorTime_s(), f, cop));
+  if (!QFileInfo(dir).isDir()) throw std::runtime_error(dir.toStdString() + ": no such folder");
+  writeFilesAtomically(files);  // all or nothing; throws naming the path
+  return paths;
+}
+
+void ResultViews::exportReport(const QString& path, const PreparedStudy& prepared, const GaitViewData& v) const {
+  if (v.empty()) throw std::runtime_error("there is no result to report");
+  QBuffer buffer;
+  buffer.open(QIODevice::WriteOnly);
+  {
+    QPdfWriter pdf(&buffer);
+    pdf.setPageSize(QPageSize(QPageSize::A4));
+    pdf.setPageMargins(QMarginsF(12, 12, 12, 12), QPageLayout::Millimeter);
+    pdf.setResolution(144);
+    pdf.setTitle(tr("GaitStudio report: %1").arg(QFileInfo(QString::fromStdString(prepared.study().urdf_path)).fileName()));
+    pdf.setCreator("GaitStudio");
+    QPainter p;
+    if (!p.begin(&pdf)) throw std::runtime_error(path.toStdString() + ": cannot start the PDF");
+    const QRectF page(QPointF(0, 0), QSizeF(pdf.width(), pdf.height()));
+    // Text: inputs on the left, figures on the right.
+    const Study& s = prepared.study();
+    auto fmt = [](double x, int d = 4) { return QString::number(x, 'g', d); };
+    QString inputs = tr("<h2>GaitStudio — %1</h2>").arg(QString::fromStdString(v.model_name));
+    inputs += tr("<p><b>Model</b> %1 (%2 kg), stance on %3<br>").arg(QString::fromStdString(prepared.urdfPath()).toHtmlEscaped(),
+                                                                     fmt(prepared.chain().totalMass_kg()), QString::fromStdString(s.stance_sole));
+    inputs += tr("<b>Timing</b> T_s %1 s, n %2, %3 samples<br>").arg(fmt(s.problem.timing.step_duration_s)).arg(s.problem.timing.segments).arg(s.problem.timing.samples);
+    inputs += s.problem.imposed_speed_mps > 0 ? tr("<b>Speed</b> imposed %1 m/s<br>").arg(fmt(s.problem.imposed_speed_mps)) : tr("<b>Speed</b> free<br>");
+    inputs += tr("<b>Contact</b> μ %1, sole %2 × %3 m<br>").arg(fmt(s.problem.contact.friction_coefficient), fmt(s.problem.contact.sole_length_m), fmt(s.problem.contact.sole_width_m));
+    inputs += tr("<b>Geometry</b> hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, F_z ≥ %4 N<br>")
+                  .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m), fmt(s.problem.geometry.min_lateral_gap_m),
+                       fmt(s.problem.geometry.swing_clearance_m), fmt(s.problem.geometry.min_normal_force_N));
+    inputs += tr("<b>Joint limit overrides</b> %1</p>").arg(s.joints.empty() ? tr("none") : QString::number(s.joints.size()));
+    QString figures = tr("<p><b>%1</b>: J_Γ %2 N² m s, half step %3 m, speed %4 m/s, max violation %5, "
+                         "smallest CoP margin %6 mm, %7 iterations, %8 s</p>")
+                          .arg(QString::fromStdString(v.status), fmt(v.cost_J, 7), QString::number(v.half_step_length_m, 'f', 4),
+                               QString::number(v.speed_mps, 'f', 4), QString::number(v.max_violation, 'e', 1),
+                               std::isfinite(v.min_cop_margin_m) ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) : QStringLiteral("—"))
+                          .arg(v.iterations)
+                          .arg(v.wall_time_s, 0, 'f', 2);
+    QTextDocument doc;
+    doc.setDefaultFont(QFont("DejaVu Sans", 8));
+    doc.setTextWidth(page.width());
+    doc.setHtml(inputs + figures);
+    doc.drawContents(&p);
+    const double top = doc.size().height() + 10;
+    // The four main plots, 2 x 2, as vectors (each rendered to SVG, then drawn).
+    const double w = page.width() / 2, h = (page.height() - top) / 2;
+    auto draw = [&](const QByteArray& svg, const QRectF& cell) {
+      QSvgRenderer r(svg);
+      QSizeF sz = r.defaultSize();
+      sz.scale(cell.size() - QSizeF(8, 8), Qt::KeepAspectRatio);
+      r.render(&p, QRectF(cell.center() - QPointF(sz.width() / 2, sz.height() / 2), sz));
+    };
+    JointChart q(v, JointQuantity::Position), tau(v, JointQuantity::Torque);
+    GroundForceChart force(v);
+    ExportOptions o;
+    draw(renderChart(q, ExportFormat::Svg, o), QRectF(0, top, w, h));
+    draw(renderChart(tau, ExportFormat::Svg, o), QRectF(w, top, w, h));
+    draw(renderChart(force, ExportFormat::Svg, o), QRectF(0, top + h, w, h));
+    ExportOptions cop;
+    cop.size = QSize(520, 720);
+    draw(renderCopView(v, std::numeric_limits<double>::quiet_NaN(), ExportFormat::Svg, cop), QRectF(w, top + h, w, h));
+    p.end();
+  }
+  writeFileAtomically(path.toStdString(), toStd(buffer.data()));  // throws naming the path
 }
 
 }  // namespace gs::ui

@@ -1,19 +1,30 @@
 #pragma once
-// The result views in the main window's centre: a summary of the solve, the joint curves, the
-// ground reaction, the CoP in the sole and the 3D playback, sharing one playback time.
+// The result views in the main window's centre: a summary of the solve, the joint curves
+// (q, qd and torque of the joints chosen in a checklist), the ground reaction (normal force
+// against the weight, friction ratio against μ), the CoP in the sole, and the 3D playback.
+// One playback time is shared: the 3D view's, shown as the charts' cursor and the CoP marker.
 
 #include <QStringList>
 #include <QTabWidget>
 
+#include <bitset>
+
 #include "ui/core/gait_view_data.hpp"
 
 class QTextBrowser;
+class QListWidget;
+class QChartView;
 
 namespace gs {
 class PreparedStudy;
 }
 
 namespace gs::ui {
+
+class JointChart;
+class GroundForceChart;
+class FrictionChart;
+class CopView;
 
 class ResultViews : public QTabWidget {
   Q_OBJECT
@@ -24,15 +35,50 @@ class ResultViews : public QTabWidget {
   /// The summary as HTML (also the report's text).
   QString summaryHtml() const;
   QTextBrowser* summary() const { return summary_; }
-  /// Writes every chart into `dir` as <name>.<format> (png, svg, pdf), all or nothing;
-  /// returns the files written. Throws naming the path on failure.
+
+  /// The playback time (s, over any number of half steps): the charts' cursor and the CoP
+  /// marker show it within the half step.
+  void setTime(double t_s);
+  double time_s() const { return time_s_; }
+  /// Joints shown in the joint curves (chain order).
+  void setJointsShown(std::bitset<12> shown);
+  std::bitset<12> jointsShown() const { return shown_; }
+  QListWidget* jointList() const { return joint_list_; }
+
+  // The live charts (null before the first result).
+  JointChart* jointChart(int quantity) const { return joint_charts_[quantity]; }
+  GroundForceChart* forceChart() const { return force_; }
+  FrictionChart* frictionChart() const { return friction_; }
+  CopView* copView() const { return cop_; }
+
+  /// The file stems exportCharts writes, in order.
+  static QStringList chartNames();
+  /// Writes every chart as shown (joint selection, cursor) into `dir` as <name>.<format>
+  /// (png, svg or pdf), all or nothing; returns the files written. Throws naming the path.
   QStringList exportCharts(const QString& dir, const QString& format) const;
-  /// A one-page PDF report. Throws naming the path on failure.
+  /// A one-page PDF report: the study's inputs, the result's figures, the four main plots
+  /// (joint angles, joint torques, ground reaction, CoP). Throws naming the path.
   void exportReport(const QString& path, const PreparedStudy& prepared, const GaitViewData& view) const;
 
+ Q_SIGNALS:
+  void timeChanged(double t_s);
+
  private:
+  void rebuildCharts();
+  double halfStepTime(double t_s) const;
+
   GaitViewData view_;
+  double time_s_ = 0.0;
+  std::bitset<12> shown_;
   QTextBrowser* summary_ = nullptr;
+  QListWidget* joint_list_ = nullptr;
+  QChartView* joint_views_[3] = {nullptr, nullptr, nullptr};
+  JointChart* joint_charts_[3] = {nullptr, nullptr, nullptr};
+  QChartView* force_view_ = nullptr;
+  QChartView* friction_view_ = nullptr;
+  GroundForceChart* force_ = nullptr;
+  FrictionChart* friction_ = nullptr;
+  CopView* cop_ = nullptr;
 };
 
 }  // namespace gs::ui

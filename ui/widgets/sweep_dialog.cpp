@@ -14,7 +14,10 @@
 
 #include <cmath>
 
+#include "ui/charts/sweep_chart.hpp"
 #include "ui/widgets/study_document.hpp"
+
+#include <QChartView>
 
 namespace gs::ui {
 
@@ -167,11 +170,35 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
   if (std::isfinite(r.smallest_infeasible_speed_mps)) text += tr(" (none found at %1 m/s)").arg(r.smallest_infeasible_speed_mps, 0, 'f', 4);
   text += tr("; %1 solves, %2 s. Double-click a speed to open its gait.").arg(r.solves).arg(r.wall_time_s, 0, 'f', 1);
   status_->setText(text);
+  // J against speed (Fig. 8); clicking a point opens its gait.
+  auto* chart = new SweepChart(r);
+  connect(chart, &SweepChart::pointClicked, this, [this](int index) { openPoint(index); });
+  auto* view = new QChartView(chart, this);
+  view->setObjectName("sweepChartView");
+  view->setRenderHint(QPainter::Antialiasing);
+  view->setMinimumHeight(260);
+  if (chart_) {
+    chart_area_->removeWidget(chart_);
+    chart_->deleteLater();
+  }
+  chart_ = view;
+  chart_area_->addWidget(view);
 }
 
 bool SweepDialog::openGridPoint(int index) {
   if (!outcome_.result || index < 0 || index >= static_cast<int>(outcome_.result->points.size())) return false;
-  const SweepPoint& p = outcome_.result->points[static_cast<std::size_t>(index)];
+  return openPoint(index);
+}
+
+bool SweepDialog::openPoint(int index) {
+  if (!outcome_.result) return false;
+  const SweepPoint* pp = nullptr;
+  try {
+    pp = &SweepChart::pointAt(*outcome_.result, index);
+  } catch (const std::out_of_range&) {
+    return false;
+  }
+  const SweepPoint& p = *pp;
   SolveOutcome o;
   try {
     o.prepared = outcome_.prepared->withImposedSpeed(p.speed_mps);
@@ -181,7 +208,7 @@ bool SweepDialog::openGridPoint(int index) {
   }
   o.result = std::make_shared<SolveResult>(p.result);
   o.view = GaitViewData::from(*o.prepared, *o.result);
-  Q_EMIT openPoint(o);
+  Q_EMIT pointOpened(o);
   return true;
 }
 

@@ -32,11 +32,15 @@ class SweepDialog : public QDialog {
   const SweepOutcome* outcome() const { return outcome_.result ? &outcome_ : nullptr; }
   /// Opens the kept solve of grid point `index` (emits openPoint); false if out of range.
   bool openGridPoint(int index);
+  /// Opens point `index` of SweepChart's numbering (grid, then refinement).
+  bool openPoint(int index);
+  /// The J-against-speed chart of the last sweep (null before one ends).
+  QWidget* chartView() const { return chart_; }
   QTableWidget* table() const { return table_; }
   QLabel* statusLabel() const { return status_; }
 
  Q_SIGNALS:
-  void openPoint(const gs::ui::SolveOutcome& outcome);
+  void pointOpened(const gs::ui::SolveOutcome& outcome);
   void sweepFinished();
 
  private:
