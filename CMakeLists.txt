@@ -24,10 +24,12 @@ endfunction()
 if(GAITSTUDIO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(GAITSTUDIO_SANITIZER_BUILD=1)
 endif()
 if(GAITSTUDIO_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  add_compile_definitions(GAITSTUDIO_SANITIZER_BUILD=1)
 endif()
 
 # The bundled model, found by the CLI when no --urdf is given (also at install time).

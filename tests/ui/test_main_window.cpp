@@ -208,7 +208,11 @@ class TestMainWindow : public QObject {
     const double p99 = gaps_ms[static_cast<std::size_t>(0.99 * (gaps_ms.size() - 1))];
     const double worst = gaps_ms.back();
     qInfo("event-loop gaps during the solve (5 ms timer): %zu samples, p99 %.1f ms, max %.1f ms", gaps_ms.size(), p99, worst);
+#ifndef GAITSTUDIO_SANITIZER_BUILD
+    // The target (issue #4): under 50 ms. Sanitizer builds run everything several times
+    // slower, so there the figure is only recorded.
     QVERIFY2(p99 < 50.0, qPrintable(QStringLiteral("p99 gap %1 ms").arg(p99)));
+#endif
     QElapsedTimer rebuild;
     rebuild.start();
     w.showOutcome(*o);

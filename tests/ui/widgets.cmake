@@ -1,2 +1,4 @@
 # tests of ui/widgets/ (the main window, the study editor, the worker, the sweep dialog)
 gaitstudio_qt_test(test_main_window SOURCES test_main_window.cpp widget_support.hpp TIMEOUT 400)
+# Alone on the machine: it measures the event loop's latency during a solve.
+set_tests_properties(test_main_window PROPERTIES RUN_SERIAL TRUE)

@@ -138,6 +138,11 @@ MainWindow::~MainWindow() {
   // The runner's destructor cancels and joins; do it first, while the views still exist.
   runner_->cancel();
   runner_->wait();
+  // Children outlive this destructor's body (QObject deletes them later): their signals must
+  // no longer reach this half-destroyed window (clearing the undo stack emits cleanChanged).
+  QObject::disconnect(doc_, nullptr, this, nullptr);
+  QObject::disconnect(runner_, nullptr, this, nullptr);
+  QObject::disconnect(editor_, nullptr, this, nullptr);
 }
 
 QAction* MainWindow::action(const QString& name) const { return findChild<QAction*>(name); }
