@@ -1,0 +1,142 @@
+#pragma once
+// The 3D view widget: a QOpenGLWidget drawing the GaitRenderer, an orbit camera driven by the
+// mouse (left drag: orbit; right or middle drag: pan; wheel: zoom; double click: frame the
+// robot again) and a GaitPlayback clock over N half steps.
+//
+// Typical use by the main window:
+//   view->setScene(gs::ui::RobotScene::load(prepared.model()));   // throws naming a bad mesh
+//   view->setGait(viewData);                                        // T_s, sole size, framing
+//   connect(view, &GaitGlView::timeChanged, charts, &Charts::setCursorTime);
+//   connect(charts, &Charts::timeClicked, view, &GaitGlView::setTime);  // t in [0, N T_s]
+//   layout->addWidget(new GaitPlaybackBar(view));
+
+#include <optional>
+
+#include <QOpenGLWidget>
+#include <QPoint>
+
+#include "ui/render/camera.hpp"
+#include "ui/render/gait_playback.hpp"
+#include "ui/render/gait_renderer.hpp"
+#include "ui/render/robot_scene.hpp"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QSlider;
+class QSpinBox;
+class QToolButton;
+
+namespace gs::ui {
+
+class GaitGlView : public QOpenGLWidget {
+  Q_OBJECT
+ public:
+  explicit GaitGlView(QWidget* parent = nullptr);
+  ~GaitGlView() override;
+
+  /// The robot to draw (meshes uploaded at the next paint); the current gait is re-applied
+  /// to it. Throws std::invalid_argument (from RobotScene::setGait) if the gait does not fit.
+  void setScene(RobotScene scene);
+  /// The gait to play back (empty: the zero posture). Sets T_s on the playback, the support
+  /// polygon from the sole size, and frames the camera on the first gait shown. Throws
+  /// std::invalid_argument if it does not fit the scene's model.
+  void setGait(const GaitViewData& gait);
+  const std::optional<RobotScene>& scene() const { return scene_; }
+
+  GaitPlayback* playback() { return &playback_; }
+  double time_s() const { return playback_.time_s(); }
+  const Camera& camera() const { return camera_; }
+  /// The camera as drawn: with followRobot() its target moves with the pelvis over the ground.
+  Camera effectiveCamera() const;
+  /// What the next paint draws (the pose at time_s()).
+  FrameState frameState() const;
+
+  bool showMeshes() const { return show_meshes_; }
+  bool showStickFigure() const { return show_stick_; }
+  bool showGrid() const { return show_grid_; }
+  bool showSupportPolygon() const { return show_support_; }
+  bool followRobot() const { return follow_; }
+  /// The last GL or scene error ("" when fine); also drawn into the view.
+  const QString& renderError() const { return error_; }
+  /// "OpenGL 4.5 (Core Profile) Mesa 22.3.6, llvmpipe …" once initialised.
+  QString glDescription() const { return renderer_.glDescription(); }
+
+ public Q_SLOTS:
+  void play() { playback_.play(); }
+  void pause() { playback_.pause(); }
+  void setPlaying(bool playing) { playback_.setPlaying(playing); }
+  void setSpeed(double factor) { playback_.setSpeed(factor); }
+  void setLoop(bool loop) { playback_.setLoop(loop); }
+  void setHalfSteps(int half_steps) { playback_.setHalfSteps(half_steps); }
+  /// t in [0, N T_s] (s), clamped.
+  void setTime(double t_s) { playback_.setTime(t_s); }
+  void setShowMeshes(bool on);
+  void setShowStickFigure(bool on);
+  void setShowGrid(bool on);
+  void setShowSupportPolygon(bool on);
+  void setFollowRobot(bool on);
+  void setCamera(const Camera& camera);
+  /// Frames the first half step's motion from the current viewing direction.
+  void resetCamera();
+
+ Q_SIGNALS:
+  /// The playback time moved (s, in [0, N T_s]), by playing, by setTime or by the bar.
+  void timeChanged(double t_s);
+  void displayChanged();  ///< a show… toggle or follow changed
+  void renderFailed(const QString& message);
+
+ protected:
+  void initializeGL() override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void mouseDoubleClickEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+
+ private:
+  void releaseGl();
+  void fail(const QString& message);
+  Eigen::Vector3d followOffset_W_m() const;
+
+  std::optional<RobotScene> scene_;
+  GaitViewData gait_;
+  GaitPlayback playback_;
+  GaitRenderer renderer_;
+  Camera camera_;
+  bool camera_framed_ = false;
+  bool meshes_dirty_ = true;
+  bool show_meshes_ = true, show_stick_ = false, show_grid_ = true, show_support_ = true, follow_ = true;
+  QPoint last_mouse_;
+  QString error_;
+  mutable int extent_half_steps_ = -1;  ///< playbackBounds cache key (-1: stale)
+  mutable Eigen::AlignedBox3d extent_W_m_;
+};
+
+/// The playback controls of a GaitGlView: play/pause, speed, loop, half steps, a time slider
+/// with the time, and the mesh / stick figure toggles. Follows the view's playback both ways.
+class GaitPlaybackBar : public QWidget {
+  Q_OBJECT
+ public:
+  explicit GaitPlaybackBar(GaitGlView* view, QWidget* parent = nullptr);
+
+  QToolButton* playButton() const { return play_; }
+  QSlider* timeSlider() const { return slider_; }
+
+ private:
+  void syncFromPlayback();
+  void syncTime(double t_s);
+
+  GaitGlView* view_;
+  QToolButton* play_;
+  QComboBox* speed_;
+  QCheckBox* loop_;
+  QSpinBox* steps_;
+  QSlider* slider_;
+  QLabel* time_label_;
+  QCheckBox* meshes_;
+  QCheckBox* stick_;
+};
+
+}  // namespace gs::ui

@@ -1,0 +1,148 @@
+#include "ui/render/robot_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gs::ui {
+
+RobotScene::RobotScene(const Model& model, std::vector<LinkVisual> visuals)
+    : model_(model), visuals_(std::move(visuals)) {
+  for (const LinkVisual& v : visuals_) {
+    if (v.link < 0 || v.link >= static_cast<int>(model_.links().size())) {
+      throw std::invalid_argument("RobotScene: visual of mesh '" + v.mesh.path + "' names link index " +
+                                  std::to_string(v.link) + "; the model '" + model_.name() + "' has " +
+                                  std::to_string(model_.links().size()) + " links");
+    }
+  }
+  root_frame_ = model_.rootLink();
+  rebuildChains("r_sole");
+}
+
+RobotScene RobotScene::load(const Model& model) { return RobotScene(model, loadModelMeshes(model)); }
+
+void RobotScene::rebuildChains(const std::string& stance_sole) {
+  chain_a_ = StanceChain::build(model_, stance_sole);
+  chain_b_ = StanceChain::build(model_, otherSole(stance_sole));
+  for (int i = 0; i < kChainJoints; ++i) {
+    const int urdf = chain_b_.joints()[i].urdf_joint;
+    int found = -1;
+    for (int j = 0; j < kChainJoints; ++j) {
+      if (chain_a_.joints()[j].urdf_joint == urdf) found = j;
+    }
+    if (found < 0) {
+      throw std::invalid_argument("RobotScene: joint '" + chain_b_.joints()[i].name + "' of the " +
+                                  chain_b_.stanceSole() + " chain is not on the " + stance_sole + " chain");
+    }
+    perm_b_from_a_[i] = found;
+  }
+}
+
+void RobotScene::setGait(const GaitViewData& gait) {
+  if (gait.empty()) {
+    has_gait_ = false;
+    gait_ = GaitViewData{};
+    step_duration_s_ = 0.0;
+    rebuildChains("r_sole");
+    X_S_landing_a_ = X_S_landing_b_ = Pose{};
+    return;
+  }
+  if (!(gait.step_duration_s > 0.0) || !std::isfinite(gait.step_duration_s)) {
+    throw std::invalid_argument("RobotScene::setGait: step_duration_s is " + std::to_string(gait.step_duration_s) +
+                                "; expected a finite T_s > 0");
+  }
+  rebuildChains(gait.stance_sole);
+  for (int i = 0; i < kChainJoints; ++i) {
+    if (gait.joint_names[i] != chain_a_.joints()[i].name) {
+      throw std::invalid_argument("RobotScene::setGait: joint " + std::to_string(i) + " of the gait is '" +
+                                  gait.joint_names[i] + "', the model '" + model_.name() + "' has '" +
+                                  chain_a_.joints()[i].name + "' there (another model?)");
+    }
+  }
+  gait_ = gait;
+  has_gait_ = true;
+  step_duration_s_ = gait.step_duration_s;
+  ChainData data;
+  const Vector12d q_end = gait_.qAt(step_duration_s_);
+  forwardKinematics(chain_a_, data, q_end);
+  X_S_landing_a_ = data.X_S_body[kChainBodies];
+  forwardKinematics(chain_b_, data, mirroredQ(q_end));
+  X_S_landing_b_ = data.X_S_body[kChainBodies];
+}
+
+Vector12d RobotScene::mirroredQ(const Vector12d& q_chainA) const {
+  // u = E q: the mirror posture's URDF joint values, listed in chain A's order.
+  const Vector12d u = gait_.leg_exchange * q_chainA;
+  Vector12d q_b;
+  for (int i = 0; i < kChainJoints; ++i) q_b[i] = u[perm_b_from_a_[i]];
+  return q_b;
+}
+
+Pose RobotScene::X_W_stanceSole(int half_step) const {
+  Pose X;
+  for (int m = 0; m < half_step; ++m) X = X * (m % 2 == 0 ? X_S_landing_a_ : X_S_landing_b_);
+  return X;
+}
+
+RobotPose RobotScene::poseAt(double t_s, int half_steps) const {
+  half_steps = std::max(1, half_steps);
+  if (!has_gait_) return poseInStep(0, 0.0);
+  const double T = step_duration_s_;
+  const double t = std::clamp(std::isfinite(t_s) ? t_s : 0.0, 0.0, half_steps * T);
+  const int m = std::min(half_steps - 1, static_cast<int>(std::floor(t / T)));
+  return poseInStep(m, t - m * T);
+}
+
+RobotPose RobotScene::poseInStep(int half_step, double t_in_step_s) const {
+  RobotPose p;
+  p.half_step = std::max(0, half_step);
+  p.t_in_step_s = has_gait_ ? std::clamp(t_in_step_s, 0.0, step_duration_s_) : 0.0;
+  p.stance_is_first_sole = p.half_step % 2 == 0;
+  const StanceChain& chain = p.stance_is_first_sole ? chain_a_ : chain_b_;
+  if (has_gait_) {
+    const Vector12d q = gait_.qAt(p.t_in_step_s);
+    p.q_rad = p.stance_is_first_sole ? q : mirroredQ(q);
+  }
+  ChainData data;
+  forwardKinematics(chain, data, p.q_rad);
+  const Pose X_W_S = X_W_stanceSole(p.half_step);
+  p.X_W_stance_sole = X_W_S;
+  p.X_W_swing_sole = X_W_S * data.X_S_body[kChainBodies];
+
+  p.X_W_visual.reserve(visuals_.size());
+  for (const LinkVisual& v : visuals_) p.X_W_visual.push_back(X_W_S * framePose_S(chain, data, v.link) * v.X_L_visual);
+
+  p.p_W_chain_m.reserve(kChainBodies + 1);
+  for (int k = 0; k <= kChainBodies; ++k) p.p_W_chain_m.push_back(X_W_S * data.X_S_body[k].p_AB);
+
+  const ChainFrame& root = chain.frames()[root_frame_];
+  const Pose X_W_root = X_W_S * data.X_S_body[root.body] * root.X_body_link;
+  const Eigen::Vector3d p_W_trunk_com = X_W_S * data.X_S_body[root.body] * chain.bodies()[root.body].p_B_com_m;
+  p.p_W_trunk_m = {X_W_root.p_AB, X_W_root.p_AB + 2.0 * (p_W_trunk_com - X_W_root.p_AB)};
+  p.p_W_com_m = X_W_S * centerOfMass_S(chain, data);
+  return p;
+}
+
+Eigen::AlignedBox3d RobotScene::bounds(const RobotPose& pose) const {
+  Eigen::AlignedBox3d box;
+  for (std::size_t i = 0; i < visuals_.size() && i < pose.X_W_visual.size(); ++i) {
+    const Pose& X = pose.X_W_visual[i];
+    for (const Eigen::Vector3f& p : visuals_[i].mesh.positions_m) box.extend(X * p.cast<double>());
+  }
+  for (const Eigen::Vector3d& p : pose.p_W_chain_m) box.extend(p);
+  for (const Eigen::Vector3d& p : pose.p_W_trunk_m) box.extend(p);
+  return box;
+}
+
+Eigen::AlignedBox3d RobotScene::playbackBounds(int half_steps) const {
+  half_steps = std::max(1, half_steps);
+  if (!has_gait_) return bounds(poseInStep(0, 0.0));
+  Eigen::AlignedBox3d box;
+  constexpr int kPerStep = 8;
+  for (int m = 0; m < half_steps; ++m) {
+    for (int k = 0; k <= kPerStep; ++k) box.extend(bounds(poseInStep(m, step_duration_s_ * k / kPerStep)));
+  }
+  return box;
+}
+
+}  // namespace gs::ui

@@ -1,0 +1,107 @@
+#pragma once
+// What the 3D view shows, without any GL: the robot's visuals and stick figure posed in the
+// world at a playback time over N half steps. Multi-step playback follows the cyclic gait's
+// leg exchange (paper Fig. 4, eqs. 23–24):
+//  * half step 0: stance on the study's stance sole (chain A), joints q(t) = GaitViewData::qAt(t);
+//  * half step 1: stance on the other sole (chain B). Its posture is the mirror image of half
+//    step 0's: the URDF joint values are E q(t) written in chain A's order (E maps a posture
+//    onto its mirror image with the legs' roles swapped, so at t = 0 it equals q(T_s), the
+//    posture the previous half step ended in). RobotScene re-orders them into chain B's order
+//    by URDF joint, so the chain B forward kinematics is the engine's own;
+//  * half step m + 1 stands where half step m's swing sole landed:
+//    X_W_S(m+1) = X_W_S(m) · X_S_swingsole(m, T_s).
+// World frame W = the first stance sole's frame S (REP 103: x forward, y left, z up).
+// A RobotScene is a value: built once from a Model, shared read-only; poseAt allocates only
+// its result.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "dynamics/dynamics.hpp"
+#include "model/chain.hpp"
+#include "model/mesh.hpp"
+#include "model/model.hpp"
+#include "ui/core/gait_view_data.hpp"
+
+namespace gs::ui {
+
+/// The robot at one instant, in the world frame W (m).
+struct RobotPose {
+  int half_step = 0;          ///< m, 0-based
+  double t_in_step_s = 0.0;   ///< time inside half step m, in [0, T_s]
+  bool stance_is_first_sole = true;  ///< m even: stance on the study's stance sole
+  Vector12d q_rad = Vector12d::Zero();  ///< joint values in the current stance chain's order
+  /// Pose of every visual, indexed like RobotScene::visuals(): X_W_visual = X_W_S · X_S_link · X_L_visual.
+  std::vector<Pose> X_W_visual;
+  /// Stick figure, one polyline in chain order: the stance sole origin, the 12 joint origins
+  /// (stance ankle roll … swing ankle roll), the swing sole origin. 14 points in W (m).
+  std::vector<Eigen::Vector3d> p_W_chain_m;
+  /// The trunk: from the pelvis (the root link's origin) to the trunk body's centre of mass,
+  /// doubled (about the top of the torso). 2 points in W (m).
+  std::vector<Eigen::Vector3d> p_W_trunk_m;
+  Eigen::Vector3d p_W_com_m = Eigen::Vector3d::Zero();  ///< the whole robot's centre of mass
+  Pose X_W_stance_sole;  ///< S of half step m in W
+  Pose X_W_swing_sole;
+};
+
+class RobotScene {
+ public:
+  /// Builds both stance chains (stance on "r_sole" and on "l_sole") of `model` and keeps the
+  /// visuals. Throws std::invalid_argument (from StanceChain::build) if the model is no biped,
+  /// or naming the visual whose link index is out of range.
+  RobotScene(const Model& model, std::vector<LinkVisual> visuals);
+  /// The same with the meshes read from disk (loadModelMeshes). Throws std::invalid_argument
+  /// naming the link and the mesh file that cannot be read.
+  static RobotScene load(const Model& model);
+
+  /// The gait to play back; empty view data plays the zero posture on r_sole. Throws
+  /// std::invalid_argument if the view data's stance sole or joint names do not match this
+  /// model's chain.
+  void setGait(const GaitViewData& gait);
+  bool hasGait() const { return has_gait_; }
+  /// T_s (s); 0 without a gait.
+  double stepDuration_s() const { return step_duration_s_; }
+
+  /// The pose at playback time t (s) over `half_steps` ≥ 1 half steps; t is clamped into
+  /// [0, half_steps · T_s]. At t = m T_s exactly (0 < m < half_steps) half step m is shown
+  /// at its start (the same posture as half step m − 1's end).
+  RobotPose poseAt(double t_s, int half_steps = 1) const;
+  /// The pose of half step m at time t_in_step (s, clamped into [0, T_s]).
+  RobotPose poseInStep(int half_step, double t_in_step_s) const;
+
+  /// Where half step m's stance sole lies in W.
+  Pose X_W_stanceSole(int half_step) const;
+  /// Joint values (chain B order) of the mirrored half step at time t: E q(t) re-ordered by
+  /// URDF joint from chain A's order into chain B's.
+  Vector12d mirroredQ(const Vector12d& q_chainA) const;
+
+  const std::vector<LinkVisual>& visuals() const { return visuals_; }
+  /// Chain A (stance on the study's stance sole, even half steps) and chain B (odd).
+  const StanceChain& chain(bool first_sole) const { return first_sole ? chain_a_ : chain_b_; }
+  /// Axis-aligned box around every visual's vertices at this pose (W, m); the stick figure if
+  /// there are no visuals.
+  Eigen::AlignedBox3d bounds(const RobotPose& pose) const;
+  /// The box around the robot over the whole playback (sampled every T_s / 8).
+  Eigen::AlignedBox3d playbackBounds(int half_steps) const;
+
+ private:
+  void rebuildChains(const std::string& stance_sole);
+
+  Model model_;
+  std::vector<LinkVisual> visuals_;
+  StanceChain chain_a_, chain_b_;
+  /// perm_b_from_a_[i] = index in chain A's order of chain B's joint i (the same URDF joint).
+  std::array<int, kChainJoints> perm_b_from_a_{};
+  int root_frame_ = -1;     ///< the model's root link (the pelvis)
+  bool has_gait_ = false;
+  GaitViewData gait_;
+  double step_duration_s_ = 0.0;
+  /// Swing sole at the end of a half step in its stance sole frame, for even (A) and odd (B)
+  /// half steps.
+  Pose X_S_landing_a_, X_S_landing_b_;
+};
+
+}  // namespace gs::ui
