@@ -98,7 +98,10 @@ class TestRender : public QObject {
     r_ = std::make_unique<OffscreenRenderer>(paperScene().visuals(), kSize, 4);
     qInfo("%s", qPrintable(r_->glDescription()));
   }
-  void cleanupTestCase() { r_.reset(); }
+  void cleanupTestCase() {
+    QCOMPARE(r_->firstGlError(), 0u);
+    r_.reset();
+  }
 
   void frameIsNotBlankAndIsSaved() {
     const QImage robot = r_->render(framedCamera(), frameAt(0.2));

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ui/render/camera.hpp"
 #include "ui/render/gait_playback.hpp"
 #include "ui/render/robot_scene.hpp"
 #include "ui_fixtures.hpp"
@@ -93,7 +94,9 @@ class TestRobotScene : public QObject {
     ChainData data;
     forwardKinematics(scene.chain(false), data, p.view.leg_exchange * p.view.qAt(0.0));
     const Pose naive_swing = scene.X_W_stanceSole(1) * data.X_S_body[kChainBodies];
-    QVERIFY(poseDistance(naive_swing, scene.poseInStep(0, T).X_W_stance_sole) > 1e-3);
+    const double naive_miss_m = (naive_swing.p_AB - scene.poseInStep(0, T).X_W_stance_sole.p_AB).norm();
+    qInfo("E q used directly as the other chain's q puts the swing sole %.4f m off", naive_miss_m);
+    QVERIFY(naive_miss_m > 1e-3);
   }
 
   // Half step 1 seen from its stance sole is half step 0 mirrored (y -> -y), link by link.
@@ -182,6 +185,45 @@ class TestRobotScene : public QObject {
       const QString what = QString::fromUtf8(e.what());
       QVERIFY2(what.contains("no_such_shin.stl") && what.contains("r_shin"), e.what());
     }
+  }
+
+  // Camera::frame puts every corner of the box inside the view, from any direction; the eye
+  // is distance_m from the target; pan moves the target in the view plane, zoom the distance.
+  void cameraFramesTheBox() {
+    const Eigen::AlignedBox3d box = paperScene().playbackBounds(1);
+    for (double aspect : {0.5, 1.0, 2.0}) {
+      for (double yaw : {-1.1, 0.0, 2.0}) {
+        for (double pitch : {-0.3, 0.35, 1.4}) {
+          Camera c;
+          c.yaw_rad = yaw;
+          c.pitch_rad = pitch;
+          c.frame(box, aspect);
+          QVERIFY(std::abs((c.eye_W_m() - c.target_W_m).norm() - c.distance_m) < 1e-12);
+          const QSize size(int(400 * aspect), 400);
+          const QMatrix4x4 vp = c.projection(size) * c.view();
+          double extent = 0.0;
+          for (int i = 0; i < 8; ++i) {
+            const Eigen::Vector3d p = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
+            const QVector4D q = vp.map(QVector4D(float(p.x()), float(p.y()), float(p.z()), 1.0f));
+            QVERIFY(q.w() > 0.0f);
+            extent = std::max({extent, double(std::abs(q.x() / q.w())), double(std::abs(q.y() / q.w()))});
+            QVERIFY(q.z() / q.w() > -1.0f && q.z() / q.w() < 1.0f);
+          }
+          QVERIFY2(extent < 1.0 && extent > 0.3, qPrintable(QString::number(extent)));
+        }
+      }
+    }
+    Camera c;
+    c.frame(box);
+    const Eigen::Vector3d eye = c.eye_W_m(), target = c.target_W_m;
+    c.pan(10, 0, 400);
+    QVERIFY(std::abs((c.target_W_m - target).dot(eye - target)) < 1e-12);  // in the view plane
+    QVERIFY((c.target_W_m - target).norm() > 0.0);
+    const double d = c.distance_m;
+    c.zoom(1);
+    QVERIFY(std::abs(c.distance_m - 0.85 * d) < 1e-12);
+    c.orbit(0, 1e6);
+    QVERIFY(c.pitch_rad < 1.5708);  // clamped short of the pole: the view matrix stays defined
   }
 
   void playbackClock() {

@@ -46,7 +46,6 @@ void GaitGlView::setScene(RobotScene scene) {
   scene_ = std::move(scene);
   meshes_dirty_ = true;
   extent_half_steps_ = -1;
-  camera_framed_ = false;
   error_.clear();
   resetCamera();
   update();
@@ -57,7 +56,7 @@ void GaitGlView::setGait(const GaitViewData& gait) {
   gait_ = gait;
   extent_half_steps_ = -1;
   playback_.setStepDuration(gait.empty() ? 0.0 : gait.step_duration_s);
-  if (!camera_framed_) resetCamera();
+  if (!camera_user_set_) resetCamera();
   update();
 }
 
@@ -135,7 +134,7 @@ void GaitGlView::setFollowRobot(bool on) {
 
 void GaitGlView::setCamera(const Camera& camera) {
   camera_ = camera;
-  camera_framed_ = true;
+  camera_user_set_ = true;
   update();
 }
 
@@ -143,8 +142,12 @@ void GaitGlView::resetCamera() {
   if (!scene_) return;
   const double aspect = height() > 0 ? double(width()) / height() : 1.0;
   camera_.frame(scene_->playbackBounds(1), aspect);
-  camera_framed_ = scene_->hasGait();
+  camera_user_set_ = false;
   update();
+}
+
+void GaitGlView::resizeGL(int, int) {
+  if (!camera_user_set_) resetCamera();  // keep the robot framed until the user moves the camera
 }
 
 void GaitGlView::fail(const QString& message) {
@@ -197,7 +200,7 @@ void GaitGlView::mouseMoveEvent(QMouseEvent* e) {
   } else {
     return;
   }
-  camera_framed_ = true;
+  camera_user_set_ = true;
   update();
 }
 
@@ -210,7 +213,7 @@ void GaitGlView::mouseDoubleClickEvent(QMouseEvent* e) {
 
 void GaitGlView::wheelEvent(QWheelEvent* e) {
   camera_.zoom(e->angleDelta().y() / 120.0);
-  camera_framed_ = true;
+  camera_user_set_ = true;
   update();
   e->accept();
 }

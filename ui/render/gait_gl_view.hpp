@@ -77,7 +77,8 @@ class GaitGlView : public QOpenGLWidget {
   void setShowSupportPolygon(bool on);
   void setFollowRobot(bool on);
   void setCamera(const Camera& camera);
-  /// Frames the first half step's motion from the current viewing direction.
+  /// Frames the first half step's motion from the current viewing direction; the view keeps
+  /// it framed on resizes until the mouse or setCamera moves the camera.
   void resetCamera();
 
  Q_SIGNALS:
@@ -88,6 +89,7 @@ class GaitGlView : public QOpenGLWidget {
 
  protected:
   void initializeGL() override;
+  void resizeGL(int w, int h) override;
   void paintGL() override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
@@ -105,7 +107,7 @@ class GaitGlView : public QOpenGLWidget {
   GaitPlayback playback_;
   GaitRenderer renderer_;
   Camera camera_;
-  bool camera_framed_ = false;
+  bool camera_user_set_ = false;  ///< moved by the mouse or setCamera: no automatic framing
   bool meshes_dirty_ = true;
   bool show_meshes_ = true, show_stick_ = false, show_grid_ = true, show_support_ = true, follow_ = true;
   QPoint last_mouse_;

@@ -81,6 +81,41 @@ void main() {
 }
 )";
 
+// Wide lines: glLineWidth > 1 is an error in forward-compatible core contexts (what Qt asks
+// for on GLX and macOS), so each segment becomes a screen-space quad here.
+const char* kWideLineGs = R"(#version 330 core
+layout(lines) in;
+layout(triangle_strip, max_vertices = 4) out;
+uniform vec2 u_viewport_px;
+uniform float u_line_width_px;
+in vec4 v_rgba[];
+out vec4 g_rgba;
+void main() {
+  vec4 a = gl_in[0].gl_Position, b = gl_in[1].gl_Position;
+  const float eps = 1e-4;  // clip the segment in front of the eye (w > 0)
+  if (a.w < eps && b.w < eps) return;
+  if (a.w < eps) a = mix(a, b, (eps - a.w) / (b.w - a.w));
+  if (b.w < eps) b = mix(b, a, (eps - b.w) / (a.w - b.w));
+  vec2 half_vp = 0.5 * u_viewport_px;
+  vec2 d = (b.xy / b.w - a.xy / a.w) * half_vp;
+  if (dot(d, d) < 1e-8) d = vec2(1.0, 0.0);
+  vec2 n = normalize(vec2(-d.y, d.x)) * (0.5 * u_line_width_px) / half_vp;
+  g_rgba = v_rgba[0];
+  gl_Position = vec4(a.xy + n * a.w, a.zw); EmitVertex();
+  gl_Position = vec4(a.xy - n * a.w, a.zw); EmitVertex();
+  g_rgba = v_rgba[1];
+  gl_Position = vec4(b.xy + n * b.w, b.zw); EmitVertex();
+  gl_Position = vec4(b.xy - n * b.w, b.zw); EmitVertex();
+  EndPrimitive();
+}
+)";
+
+const char* kWideLineFs = R"(#version 330 core
+in vec4 g_rgba;
+out vec4 o_rgba;
+void main() { o_rgba = g_rgba; }
+)";
+
 struct LineVertex {
   float p[3];
   float rgba[4];
@@ -105,8 +140,10 @@ QMatrix4x4 toQ(const Pose& X) {
   return m;
 }
 
-void buildProgram(QOpenGLShaderProgram& p, const char* vs, const char* fs, const char* name) {
+void buildProgram(QOpenGLShaderProgram& p, const char* vs, const char* fs, const char* name,
+                  const char* gs = nullptr) {
   if (!p.addShaderFromSourceCode(QOpenGLShader::Vertex, vs) ||
+      (gs && !p.addShaderFromSourceCode(QOpenGLShader::Geometry, gs)) ||
       !p.addShaderFromSourceCode(QOpenGLShader::Fragment, fs) || !p.link()) {
     throw std::runtime_error(std::string("GaitRenderer: the ") + name + " shader program does not build: " +
                              p.log().toStdString());
@@ -117,7 +154,7 @@ void buildProgram(QOpenGLShaderProgram& p, const char* vs, const char* fs, const
 
 struct GaitRenderer::Gl {
   QOpenGLContext* context = nullptr;
-  QOpenGLShaderProgram mesh_program, line_program;
+  QOpenGLShaderProgram mesh_program, line_program, wide_line_program;
   QOpenGLVertexArrayObject mesh_vao, line_vao;
   QOpenGLBuffer mesh_vbo{QOpenGLBuffer::VertexBuffer}, mesh_ibo{QOpenGLBuffer::IndexBuffer};
   QOpenGLBuffer line_vbo{QOpenGLBuffer::VertexBuffer};
@@ -127,8 +164,8 @@ struct GaitRenderer::Gl {
     QVector4D rgba;
   };
   std::vector<Draw> draws;  ///< per visual
-  float max_line_width_px = 1.0f;
   QString description;
+  GLenum first_error = GL_NO_ERROR;
 };
 
 GaitRenderer::GaitRenderer() = default;
@@ -167,14 +204,12 @@ void GaitRenderer::initialize(const std::vector<LinkVisual>& visuals) {
   gl->description = QStringLiteral("OpenGL %1, %2")
                         .arg(reinterpret_cast<const char*>(fn->glGetString(GL_VERSION)),
                              reinterpret_cast<const char*>(fn->glGetString(GL_RENDERER)));
-  GLfloat range[2] = {1.0f, 1.0f};
-  fn->glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, range);
-  gl->max_line_width_px = std::max(1.0f, range[1]);
   while (fn->glGetError() != GL_NO_ERROR) {
   }
 
   buildProgram(gl->mesh_program, kMeshVs, kMeshFs, "mesh");
   buildProgram(gl->line_program, kLineVs, kLineFs, "line");
+  buildProgram(gl->wide_line_program, kLineVs, kWideLineFs, "wide line", kWideLineGs);
 
   // One interleaved vertex buffer [p (3), n (3)] and one index buffer for every visual.
   std::vector<float> vertices;
@@ -313,14 +348,20 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
     gl_->line_vbo.allocate(v.data(), static_cast<int>(v.size() * sizeof(LineVertex)));
     gl_->line_vbo.release();
   }
-  QOpenGLShaderProgram& lp = gl_->line_program;
+  // Lines wider than 1 px go through the geometry shader; the grid stays 1 px native lines.
   auto drawLines = [&](GLenum mode, std::size_t first, std::size_t end, float width_px, float point_px) {
     if (end <= first) return;
+    const bool wide = mode == GL_LINES && width_px > 1.0f;
+    QOpenGLShaderProgram& lp = wide ? gl_->wide_line_program : gl_->line_program;
     lp.bind();
     lp.setUniformValue("u_view_projection", view_projection);
     lp.setUniformValue("u_point_size_px", point_px);
-    lp.setUniformValue("u_round_points", mode == GL_POINTS);
-    if (mode == GL_LINES) fn->glLineWidth(std::min(width_px, gl_->max_line_width_px));
+    if (wide) {
+      lp.setUniformValue("u_viewport_px", QVector2D(float(viewport_px.width()), float(viewport_px.height())));
+      lp.setUniformValue("u_line_width_px", width_px);
+    } else {
+      lp.setUniformValue("u_round_points", mode == GL_POINTS);
+    }
     gl_->line_vao.bind();
     fn->glDrawArrays(mode, static_cast<GLint>(first), static_cast<GLsizei>(end - first));
     gl_->line_vao.release();
@@ -362,7 +403,11 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
   drawLines(GL_POINTS, stick_end, points_end, 1.0f, 9.0f);
   fn->glDepthMask(GL_TRUE);
   fn->glEnable(GL_DEPTH_TEST);
-  fn->glLineWidth(1.0f);
+  for (GLenum e = fn->glGetError(); e != GL_NO_ERROR; e = fn->glGetError()) {
+    if (gl_->first_error == GL_NO_ERROR) gl_->first_error = e;
+  }
 }
+
+unsigned GaitRenderer::firstGlError() const { return gl_ ? gl_->first_error : 0u; }
 
 }  // namespace gs::ui

@@ -63,6 +63,8 @@ class GaitRenderer {
 
   /// "OpenGL 3.3 (Core Profile) Mesa …, llvmpipe" of the context initialize() ran in.
   QString glDescription() const;
+  /// The first glGetError() code seen after a render() since initialize (0: none).
+  unsigned firstGlError() const;
 
  private:
   struct Gl;

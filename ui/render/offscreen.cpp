@@ -60,6 +60,7 @@ OffscreenRenderer::~OffscreenRenderer() {
 }
 
 QString OffscreenRenderer::glDescription() const { return d_->renderer.glDescription(); }
+unsigned OffscreenRenderer::firstGlError() const { return d_->renderer.firstGlError(); }
 
 QImage OffscreenRenderer::render(const Camera& camera, const FrameState& frame) {
   d_->makeCurrent();

@@ -31,6 +31,7 @@ class OffscreenRenderer {
   QImage render(const Camera& camera, const FrameState& frame);
   QSize size() const { return size_; }
   QString glDescription() const;
+  unsigned firstGlError() const;  ///< GaitRenderer::firstGlError
 
  private:
   struct Impl;
