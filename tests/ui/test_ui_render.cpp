@@ -162,7 +162,11 @@ class TestRender : public QObject {
           if (QColor::fromRgb(img.pixel(x, y)).hsvSaturation() > 110) sum += x, ++n;
       return n ? sum / n : -1.0;
     };
-    const double x_early = meanColumn(r_->render(side, early)), x_late = meanColumn(r_->render(side, late));
+    const QImage img_late = r_->render(side, late);
+    const double x_early = meanColumn(r_->render(side, early)), x_late = meanColumn(img_late);
+    FrameState shown = late;
+    shown.show_grid = shown.show_support_polygon = shown.show_stick_figure = true;
+    QVERIFY(r_->render(side, shown).save(outputPath("render-paper-half-step-1-side.png")));
     qInfo("robot's mean column: %.1f at t = 0, %.1f in half step 1", x_early, x_late);
     QVERIFY(x_late > x_early + 5);
   }
