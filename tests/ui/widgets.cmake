@@ -2,3 +2,5 @@
 gaitstudio_qt_test(test_main_window SOURCES test_main_window.cpp widget_support.hpp TIMEOUT 400)
 # Alone on the machine: it measures the event loop's latency during a solve.
 set_tests_properties(test_main_window PROPERTIES RUN_SERIAL TRUE)
+# The app with its 3D view on a real GL context (xvfb), writing screenshots after a solve.
+gaitstudio_qt_test(test_app_gl SOURCES test_app_gl.cpp widget_support.hpp GL TIMEOUT 300)

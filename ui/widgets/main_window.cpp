@@ -119,7 +119,9 @@ MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(pa
   connect(runner_, &EngineRunner::solveFinished, this, &MainWindow::onSolveFinished);
   connect(runner_, &EngineRunner::idle, this, [this] { updateActions(); });
 
-  resize(1400, 900);
+  resize(1500, 950);
+  resizeDocks({editor_dock}, {440}, Qt::Horizontal);
+  resizeDocks({progress_dock}, {250}, Qt::Vertical);
   if (restore_settings_) {
     restoreGeometry(settings.value("geometry").toByteArray());
     restoreState(settings.value("windowState").toByteArray());
@@ -399,6 +401,11 @@ void MainWindow::onSolveFinished(const SolveOutcome& outcome) {
 void MainWindow::showOutcome(const SolveOutcome& outcome) {
   if (!outcome.result) return;
   last_ = outcome;
+  try {
+    views_->setModel(*outcome.prepared);
+  } catch (const std::exception& e) {  // the 3D tab says why; the charts still show the result
+    statusBar()->showMessage(tr("3D view: %1").arg(QString::fromStdString(e.what())));
+  }
   views_->setResult(outcome.view);
   updateActions();
 }

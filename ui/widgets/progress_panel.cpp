@@ -6,6 +6,7 @@
 #include <QLineSeries>
 #include <QLogValueAxis>
 #include <QValueAxis>
+#include <QHBoxLayout>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -14,12 +15,20 @@
 namespace gs::ui {
 
 ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
-  auto* layout = new QVBoxLayout(this);
+  auto* layout = new QHBoxLayout(this);
+  auto* text = new QVBoxLayout;
   summary_ = new QLabel(tr("No run yet"), this);
+  summary_->setWordWrap(true);
   status_ = new QLabel(this);
   status_->setWordWrap(true);
-  layout->addWidget(summary_);
-  layout->addWidget(status_);
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  text->addWidget(summary_);
+  text->addWidget(status_);
+  text->addStretch(1);
+  auto* text_box = new QWidget(this);
+  text_box->setLayout(text);
+  text_box->setFixedWidth(380);
+  layout->addWidget(text_box);
   auto* chart = new QChart;
   chart->setTitle(tr("SLSQP progress"));
   chart->legend()->setAlignment(Qt::AlignBottom);
@@ -47,7 +56,7 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   violation_->attachAxis(y_violation_);
   view_ = new QChartView(chart, this);
   view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMinimumHeight(180);
+  view_->setMinimumHeight(200);
   layout->addWidget(view_, 1);
   clear();
 }
@@ -84,7 +93,7 @@ void ProgressPanel::addIteration(const IterationReport& r) {
     y_violation_->setRange(std::pow(10.0, std::floor(std::log10(viol_min_))), std::pow(10.0, std::ceil(std::log10(viol_max_)) + 0.01));
   }
   x_->setRange(0, std::max(10, r.iteration));
-  summary_->setText(tr("iteration %1 · %2 evaluations · J_Γ %3 · max violation %4 · %5 s")
+  summary_->setText(tr("iteration %1 · %2 evaluations<br>J_Γ %3 · max violation %4<br>%5 s")
                         .arg(r.iteration)
                         .arg(r.evaluation)
                         .arg(r.cost_J, 0, 'g', 8)

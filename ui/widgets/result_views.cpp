@@ -24,6 +24,13 @@
 #include "ui/charts/cop_view.hpp"
 #include "ui/charts/ground_charts.hpp"
 #include "ui/charts/joint_chart.hpp"
+#include "ui/render/gait_gl_view.hpp"
+#include "ui/render/offscreen.hpp"
+
+#include <QGuiApplication>
+#include <QLabel>
+#include <QOpenGLContext>
+#include <QVBoxLayout>
 
 namespace gs::ui {
 namespace {
@@ -92,6 +99,53 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   cop_ = new CopView(this);
   cop_->setObjectName("copView");
   addTab(cop_, tr("CoP"));
+
+  auto* three = new QWidget(this);
+  auto* tl = new QVBoxLayout(three);
+  if (openGlAvailable()) {
+    gl_ = new GaitGlView(three);
+    gl_->setObjectName("glView");
+    gl_->setMinimumSize(320, 240);
+    tl->addWidget(gl_, 1);
+    tl->addWidget(new GaitPlaybackBar(gl_, three));
+    connect(gl_, &GaitGlView::timeChanged, this, [this](double t) { setTime(t); });
+  }
+  gl_message_ = new QLabel(three);
+  gl_message_->setWordWrap(true);
+  gl_message_->setAlignment(Qt::AlignCenter);
+  if (!gl_) {
+    gl_message_->setText(tr("The 3D view needs OpenGL 3.3, which the '%1' platform does not provide.")
+                             .arg(QGuiApplication::platformName()));
+  }
+  gl_message_->setVisible(!gl_);
+  tl->addWidget(gl_message_);
+  addTab(three, tr("3D"));
+}
+
+bool ResultViews::openGlAvailable() {
+  static const bool available = [] {
+    if (QGuiApplication::platformName() == QLatin1String("offscreen") || QGuiApplication::platformName() == QLatin1String("minimal")) {
+      return false;  // QOpenGLWidget cannot work there (no GL integration)
+    }
+    QOpenGLContext ctx;
+    ctx.setFormat(gaitSurfaceFormat());
+    return ctx.create() && ctx.format().version() >= qMakePair(3, 3);
+  }();
+  return available;
+}
+
+void ResultViews::setModel(const PreparedStudy& prepared) {
+  if (!gl_ || prepared.urdfPath() == scene_urdf_) return;
+  try {
+    gl_->setScene(RobotScene::load(prepared.model()));
+    scene_urdf_ = prepared.urdfPath();
+    gl_message_->hide();
+  } catch (const std::exception& e) {
+    scene_urdf_.clear();
+    gl_message_->setText(tr("Cannot draw the robot: %1").arg(QString::fromStdString(e.what())));
+    gl_message_->show();
+    throw;
+  }
 }
 
 double ResultViews::halfStepTime(double t) const {
@@ -114,6 +168,7 @@ void ResultViews::rebuildCharts() {
   for (int i = 0; i < 3; ++i) {
     joint_charts_[i] = new JointChart(view_, q[i]);
     joint_charts_[i]->setJointsShown(shown_);
+    joint_charts_[i]->legend()->hide();  // the checklist beside the charts is their legend
     replaceChart(joint_views_[i], joint_charts_[i]);
   }
   force_ = new GroundForceChart(view_);
@@ -121,6 +176,14 @@ void ResultViews::rebuildCharts() {
   friction_ = new FrictionChart(view_);
   replaceChart(friction_view_, friction_);
   cop_->setData(view_);
+  if (gl_ && gl_->scene()) {
+    try {
+      gl_->setGait(view_);
+    } catch (const std::exception& e) {
+      gl_message_->setText(tr("Cannot play this gait: %1").arg(QString::fromStdString(e.what())));
+      gl_message_->show();
+    }
+  }
   // The checklist, with each joint's colour.
   const QSignalBlocker block(joint_list_);
   joint_list_->clear();
@@ -156,6 +219,7 @@ void ResultViews::setTime(double t_s) {
   if (force_) force_->setCursorTime(local);
   if (friction_) friction_->setCursorTime(local);
   cop_->setCursorTime(local);
+  if (gl_ && gl_->time_s() != t_s) gl_->setTime(t_s);
   if (changed) Q_EMIT timeChanged(t_s);
 }
 
@@ -202,7 +266,16 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
   for (int i = 0; i < 3; ++i) {
     ExportOptions o;
     o.title = joint_charts_[i]->title();
-    add(names[i], renderChart(*joint_charts_[i], f, o));
+    joint_charts_[i]->legend()->show();  // a file has no checklist beside it
+    QByteArray bytes;
+    try {
+      bytes = renderChart(*joint_charts_[i], f, o);
+    } catch (...) {
+      joint_charts_[i]->legend()->hide();
+      throw;
+    }
+    joint_charts_[i]->legend()->hide();
+    add(names[i], bytes);
   }
   ExportOptions o;
   o.title = force_->title();

@@ -11,6 +11,7 @@
 
 #include "ui/core/gait_view_data.hpp"
 
+class QLabel;
 class QTextBrowser;
 class QListWidget;
 class QChartView;
@@ -21,6 +22,7 @@ class PreparedStudy;
 
 namespace gs::ui {
 
+class GaitGlView;
 class JointChart;
 class GroundForceChart;
 class FrictionChart;
@@ -31,6 +33,12 @@ class ResultViews : public QTabWidget {
  public:
   explicit ResultViews(QWidget* parent = nullptr);
   void setResult(const GaitViewData& view);
+  /// The robot the 3D view draws (meshes loaded once per URDF). Throws naming a bad mesh.
+  void setModel(const PreparedStudy& prepared);
+  /// The 3D view; null where the platform has no OpenGL (the tab then says so).
+  GaitGlView* glView() const { return gl_; }
+  /// Whether this platform can create an OpenGL context of the renderer's format.
+  static bool openGlAvailable();
   const GaitViewData& result() const { return view_; }
   /// The summary as HTML (also the report's text).
   QString summaryHtml() const;
@@ -79,6 +87,9 @@ class ResultViews : public QTabWidget {
   GroundForceChart* force_ = nullptr;
   FrictionChart* friction_ = nullptr;
   CopView* cop_ = nullptr;
+  GaitGlView* gl_ = nullptr;
+  QLabel* gl_message_ = nullptr;
+  std::string scene_urdf_;  // the URDF the 3D view's scene was loaded from
 };
 
 }  // namespace gs::ui

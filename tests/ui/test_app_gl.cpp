@@ -1,0 +1,116 @@
+// The whole app with its 3D view, on a real GL context (xvfb + Mesa llvmpipe, xcb platform):
+// solve the paper study, check the 3D tab draws the robot and moves it with the playback time
+// (and the charts' cursor follows), and write screenshots of the main window after the solve
+// into the build tree (GAITSTUDIO_TEST_OUTPUT_DIR) for reviewers and the docs.
+
+#include <QtTest>
+
+#include <QAction>
+#include <QDir>
+#include <QImage>
+#include <QTabWidget>
+
+#include "ui/charts/joint_chart.hpp"
+#include "ui/render/gait_gl_view.hpp"
+#include "ui/widgets/main_window.hpp"
+#include "ui/widgets/result_views.hpp"
+#include "ui/widgets/study_document.hpp"
+#include "widget_support.hpp"
+
+using namespace gs;
+using namespace gs::ui;
+using namespace gs::ui::test;
+
+namespace {
+
+/// Pixels that differ between two images of the same size (any channel by more than 8).
+int differingPixels(const QImage& a, const QImage& b) {
+  if (a.size() != b.size()) return -1;
+  const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
+  int n = 0;
+  for (int r = 0; r < x.height(); ++r) {
+    const QRgb* p = reinterpret_cast<const QRgb*>(x.constScanLine(r));
+    const QRgb* q = reinterpret_cast<const QRgb*>(y.constScanLine(r));
+    for (int c = 0; c < x.width(); ++c) {
+      if (std::abs(qRed(p[c]) - qRed(q[c])) > 8 || std::abs(qGreen(p[c]) - qGreen(q[c])) > 8 || std::abs(qBlue(p[c]) - qBlue(q[c])) > 8) ++n;
+    }
+  }
+  return n;
+}
+
+int distinctColours(const QImage& img) {
+  QSet<QRgb> seen;
+  const QImage x = img.convertToFormat(QImage::Format_RGB32);
+  for (int r = 0; r < x.height(); r += 3) {
+    for (int c = 0; c < x.width(); c += 3) seen.insert(x.pixel(c, r) & 0xF0F0F0);
+  }
+  return static_cast<int>(seen.size());
+}
+
+}  // namespace
+
+class TestAppGl : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+
+ private Q_SLOTS:
+  void initTestCase() {
+    QVERIFY(tmp_.isValid());
+    isolateSettings(tmp_);
+    QDir().mkpath(GAITSTUDIO_TEST_OUTPUT_DIR);
+    QVERIFY2(ResultViews::openGlAvailable(), "no OpenGL 3.3 on this platform: run under xvfb-run with QT_QPA_PLATFORM=xcb");
+  }
+
+  void solvesAndPlaysTheGaitIn3dWithScreenshots() {
+    MainWindow::Options o;
+    o.restore_settings = false;
+    MainWindow w(o);
+    w.resize(1500, 950);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(done.wait(120000));
+    QVERIFY(w.lastOutcome());
+    QCOMPARE(w.lastOutcome()->result->status, SolveStatus::Converged);
+
+    ResultViews* rv = w.resultViews();
+    GaitGlView* gl = rv->glView();
+    QVERIFY(gl);
+    QVERIFY(gl->scene().has_value());
+    rv->setCurrentIndex(rv->count() - 1);  // the 3D tab
+    QVERIFY(QTest::qWaitFor([&] { return gl->isVisible() && gl->width() > 100; }, 5000));
+    gl->setTime(0.10);
+    QCoreApplication::processEvents();
+    const QImage a = gl->grabFramebuffer();
+    QVERIFY(gl->renderError().isEmpty());
+    QVERIFY2(distinctColours(a) > 20, "the 3D view looks blank");
+    gl->setTime(0.45);
+    QCoreApplication::processEvents();
+    const QImage b = gl->grabFramebuffer();
+    QVERIFY2(differingPixels(a, b) > 200, "the robot did not move between t = 0.10 s and 0.45 s");
+    // The playback time is the charts' cursor (within the half step).
+    QVERIFY(std::abs(rv->jointChart(0)->cursorTime_s() - 0.45) < 1e-12);
+    gl->setTime(0.58 + 0.20);  // half step 1: the cursor folds back
+    QVERIFY(std::abs(rv->jointChart(0)->cursorTime_s() - 0.20) < 1e-9);
+
+    // Screenshots of the main window after the solve, one per result tab.
+    const QString out = GAITSTUDIO_TEST_OUTPUT_DIR;
+    const QStringList names = {"summary", "joint-curves", "ground-reaction", "cop", "3d"};
+    gl->setTime(0.29);
+    for (int i = 0; i < rv->count() && i < names.size(); ++i) {
+      rv->setCurrentIndex(i);
+      QTest::qWait(50);
+      const QImage shot = w.grab().toImage();
+      QVERIFY(!shot.isNull());
+      QVERIFY(distinctColours(shot) > 20);
+      const QString file = QDir(out).filePath("main-window-" + names[i] + ".png");
+      QVERIFY2(shot.save(file), qPrintable(file));
+    }
+    const QImage frame = gl->grabFramebuffer();
+    QVERIFY(frame.save(QDir(out).filePath("main-window-3d-frame.png")));
+  }
+};
+
+QTEST_MAIN(TestAppGl)
+#include "test_app_gl.moc"
