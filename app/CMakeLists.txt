@@ -6,4 +6,11 @@ target_link_libraries(gaitstudio-cli PRIVATE gaitstudio_engine nlohmann_json::nl
 target_compile_definitions(gaitstudio-cli PRIVATE
   GAITSTUDIO_DEFAULT_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"
   GAITSTUDIO_DEFAULT_STUDY="${PROJECT_SOURCE_DIR}/resources/studies/spejbl-paper.json")
+# --plots draws with ui/charts/ (Qt); a build without the Qt layer refuses the option.
+if(GAITSTUDIO_BUILD_APP)
+  target_sources(gaitstudio-cli PRIVATE cli_plots.cpp)
+  target_link_libraries(gaitstudio-cli PRIVATE gaitstudio_ui)
+else()
+  target_sources(gaitstudio-cli PRIVATE cli_plots_none.cpp)
+endif()
 gaitstudio_warnings(gaitstudio-cli)

@@ -1,7 +1,7 @@
 // gaitstudio-cli: the headless front end over the engine.
 //   gaitstudio-cli inspect  [--urdf PATH] [--stance r_sole|l_sole] [--json]
-//   gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT] [--quiet]
-//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--quiet]
+//   gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT] [--plots] [--quiet]
+//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--plots] [--quiet]
 // Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage).
 
 #include <csignal>
@@ -78,8 +78,11 @@ namespace {
 
 const char* kUsage =
     "usage: gaitstudio-cli inspect [--urdf PATH] [--stance r_sole|l_sole] [--json]\n"
-    "       gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT.json] [--quiet]\n"
-    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--quiet]";
+    "       gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT.json] [--plots] [--quiet]\n"
+    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--plots]\n"
+    "                            [--quiet]\n"
+    "  --plots  also write the charts as PNG and SVG next to the results (plot-*.png, plot-*.svg;\n"
+    "           docs/file-formats.md); draws offscreen, no display needed";
 
 /// One line, whatever the message holds.
 std::string oneLine(std::string s) {

@@ -1,4 +1,5 @@
-// gaitstudio-cli optimize: solve one study, write result.json and samples.csv.
+// gaitstudio-cli optimize: solve one study, write result.json and samples.csv (and with
+// --plots the charts of the solved half step, all in one all-or-nothing group).
 
 #include <cstdio>
 #include <filesystem>
@@ -6,6 +7,8 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "cli_plots.hpp"
+#include "io/atomic_file.hpp"
 #include "io/result.hpp"
 #include "run/prepared_study.hpp"
 
@@ -16,9 +19,10 @@ namespace fs = std::filesystem;
 int optimize(const std::vector<std::string>& args) {
   std::string study_path = defaultStudy();
   std::optional<std::string> out_dir, warm_path;
-  bool quiet = false;
+  bool quiet = false, plots = false;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--study") study_path = optionValue(args, i);
+    else if (args[i] == "--plots") plots = true;
     else if (args[i] == "--out") out_dir = optionValue(args, i);
     else if (args[i] == "--warm-start") warm_path = optionValue(args, i);
     else if (args[i] == "--quiet") quiet = true;
@@ -33,6 +37,9 @@ int optimize(const std::vector<std::string>& args) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::invalid_argument("--out " + dir + ": not a folder");
   checkOutputFolder(dir);
+  // Qt starts before the solve: a platform that cannot start fails before any time is spent.
+  std::optional<PlotSession> plot_session;
+  if (plots) plot_session.emplace();
 
   installInterruptHandler();
   const GaitTiming& t = prepared->study().problem.timing;
@@ -55,7 +62,20 @@ int optimize(const std::vector<std::string>& args) {
     std::fprintf(stderr, "gaitstudio-cli: %s: %s\n", toString(r.status), r.message.c_str());
     return kExitNotConverged;
   }
-  writeResultFiles(*prepared, r, dir);
+  if (plot_session) {
+    // Every text and picture in memory first, then one group write: result files and plots
+    // appear together or not at all.
+    std::vector<std::pair<std::string, std::string>> files = {
+        {(fs::path(dir) / "result.json").string(), resultToJson(*prepared, r)},
+        {(fs::path(dir) / "samples.csv").string(), samplesToCsv(*prepared, r)}};
+    for (auto& f : plot_session->resultPlots(*prepared, r, dir)) files.push_back(std::move(f));
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": cannot create the output folder");
+    writeFilesAtomically(files);
+  } else {
+    writeResultFiles(*prepared, r, dir);
+  }
   const HalfStep& h = r.evaluation.step;
   const ResultSummary sum = summarizeResult(*prepared, r.evaluation);
   std::printf("%s: %s\n  J %.6f   half step %.4f m   speed %.4f m/s   max violation %.2e\n"
@@ -67,6 +87,7 @@ int optimize(const std::vector<std::string>& args) {
               sum.weight_N, sum.impulse_z_N_s, sum.vertical_momentum_balance, sum.min_cop_margin_m,
               sum.max_abs_torque_Nm, sum.max_abs_joint_rate_radps, r.iterations, r.evaluations,
               r.wall_time_s, (fs::path(dir) / "result.json").c_str(), (fs::path(dir) / "samples.csv").c_str());
+  if (plot_session) std::printf("  and the plots %s/plot-*.png, .svg\n", dir.c_str());
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
   return r.status == SolveStatus::Converged ? 0 : kExitNotConverged;

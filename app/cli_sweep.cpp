@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
 #include "io/result.hpp"
 #include "run/sweep.hpp"
@@ -44,9 +45,10 @@ int sweep(const std::vector<std::string>& args) {
   std::optional<std::string> speeds_text, out_dir;
   SweepSettings settings;
   settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool quiet = false;
+  bool quiet = false, plots = false;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--speeds") speeds_text = optionValue(args, i);
+    else if (args[i] == "--plots") plots = true;
     else if (args[i] == "--study") study_path = optionValue(args, i);
     else if (args[i] == "--out") out_dir = optionValue(args, i);
     else if (args[i] == "--jobs") settings.jobs = positiveInt("--jobs", optionValue(args, i));
@@ -69,6 +71,8 @@ int sweep(const std::vector<std::string>& args) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::invalid_argument("--out " + dir + ": not a folder");
   checkOutputFolder(dir);
+  std::optional<PlotSession> plot_session;  // before the solves, like optimize
+  if (plots) plot_session.emplace();
 
   installInterruptHandler();
   if (!quiet) {
@@ -135,6 +139,9 @@ int sweep(const std::vector<std::string>& args) {
   summary["cancelled"] = sw.cancelled;
   files.push_back({(fs::path(dir) / "sweep.csv").string(), csv.str()});
   files.push_back({(fs::path(dir) / "sweep.json").string(), summary.dump(1) + "\n"});
+  if (plot_session) {
+    for (auto& f : plot_session->sweepPlots(sw, dir)) files.push_back(std::move(f));
+  }
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create the output folder");
   writeFilesAtomically(files);
@@ -155,6 +162,7 @@ int sweep(const std::vector<std::string>& args) {
     std::printf("no feasible speed found\n");
   }
   std::printf("wrote %s\n", (fs::path(dir) / "sweep.csv").c_str());
+  if (plot_session) std::printf("wrote %s\n", (fs::path(dir) / "plot-sweep.png").c_str());
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
   if (sw.cancelled) return kExitNotConverged;

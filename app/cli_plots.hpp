@@ -1,0 +1,39 @@
+#pragma once
+// --plots: the charts of ui/charts/ rendered headless for optimize and sweep. Built only with
+// the Qt layer (GAITSTUDIO_BUILD_APP); without it, --plots is refused as a usage error.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "optim/solver.hpp"
+#include "run/prepared_study.hpp"
+#include "run/sweep.hpp"
+
+namespace gs::cli {
+
+/// Qt for the lifetime of one command: a QApplication (Qt Charts draws through
+/// QGraphicsScene, which needs one) on the offscreen platform unless QT_QPA_PLATFORM names
+/// another, so plots need no display. Qt's own debug and warning messages are dropped (the
+/// command's output stays its own); critical ones go to stderr. Create it after the command
+/// line and the study were accepted, before the solve.
+class PlotSession {
+ public:
+  PlotSession();
+  ~PlotSession();
+  PlotSession(const PlotSession&) = delete;
+  PlotSession& operator=(const PlotSession&) = delete;
+
+  /// optimize's plots of `result` (ui::renderPlots), as (path in `dir`, bytes); writes nothing.
+  std::vector<std::pair<std::string, std::string>> resultPlots(const PreparedStudy& prepared, const SolveResult& result,
+                                                               const std::string& dir) const;
+  /// sweep's J-against-speed chart (ui::renderSweepPlots); writes nothing.
+  std::vector<std::pair<std::string, std::string>> sweepPlots(const SweepResult& sweep, const std::string& dir) const;
+
+ private:
+  struct Qt;
+  std::unique_ptr<Qt> qt_;
+};
+
+}  // namespace gs::cli

@@ -1,0 +1,164 @@
+// gaitstudio-cli … --plots, run as a user would, without a display (QT_QPA_PLATFORM and
+// DISPLAY removed from its environment): the plot files appear next to the results and
+// decode; bad input exits 2 writing nothing; a plot that cannot be written takes the result
+// files down with it (one all-or-nothing group).
+
+#include <QtTest>
+
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QXmlStreamReader>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ui/charts/chart_export.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+struct Run {
+  int status = -1;
+  QString out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> namesIn(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool wellFormedSvg(const std::string& text) {
+  QXmlStreamReader xml(QByteArray::fromStdString(text));
+  bool svg = false;
+  while (!xml.atEnd()) {
+    if (xml.readNext() == QXmlStreamReader::StartElement && !svg) svg = xml.name() == QStringLiteral("svg");
+  }
+  return svg && !xml.hasError();
+}
+
+}  // namespace
+
+class TestCliPlots : public QObject {
+  Q_OBJECT
+  QTemporaryDir scratch_;
+
+  fs::path dir() const { return fs::path(scratch_.path().toStdString()); }
+
+  Run cli(const QStringList& args) {
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.remove(QStringLiteral("QT_QPA_PLATFORM"));  // the CLI must choose offscreen itself
+    env.remove(QStringLiteral("DISPLAY"));
+    env.remove(QStringLiteral("WAYLAND_DISPLAY"));
+    p.setProcessEnvironment(env);
+    p.setWorkingDirectory(scratch_.path());
+    p.start(QStringLiteral(GAITSTUDIO_CLI), args);
+    if (!p.waitForFinished(300000)) return {};
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromLocal8Bit(p.readAllStandardOutput()),
+            QString::fromLocal8Bit(p.readAllStandardError())};
+  }
+
+  json paperStudy() const {
+    json j = json::parse(slurp(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"));
+    j["model"]["urdf"] = GAITSTUDIO_SPEJBL_URDF;
+    return j;
+  }
+  QString writeStudy(const std::string& name, const json& j) const {
+    std::ofstream(dir() / name) << j.dump(2);
+    return QString::fromStdString((dir() / name).string());
+  }
+
+ private Q_SLOTS:
+  void initTestCase() { QVERIFY(scratch_.isValid()); }
+
+  void optimizeWritesThePlotsNextToTheResult() {
+    const Run r = cli({"optimize", "--out", "res", "--plots", "--quiet"});
+    QVERIFY2(r.status == 0, qPrintable(r.err + r.out));
+    QCOMPARE(r.err, QString());  // Qt's chatter stays out of the command's output
+    std::vector<std::string> expected = gs::ui::plotFileNames();
+    expected.push_back("result.json");
+    expected.push_back("samples.csv");
+    std::sort(expected.begin(), expected.end());
+    QCOMPARE(namesIn(dir() / "res"), expected);
+    for (const std::string& n : gs::ui::plotFileNames()) {
+      const std::string bytes = slurp(dir() / "res" / n);
+      if (n.ends_with(".png")) {
+        const QImage image = QImage::fromData(QByteArray::fromStdString(bytes), "PNG");
+        QVERIFY2(!image.isNull(), n.c_str());
+        QCOMPARE(image.size(), n == "plot-cop.png" ? QSize(1040, 1440) : QSize(1920, 1200));
+        // Not blank: many colours.
+        QSet<QRgb> colours;
+        for (int y = 0; y < image.height(); y += 4) {
+          for (int x = 0; x < image.width(); x += 4) colours.insert(image.pixel(x, y));
+        }
+        QVERIFY2(colours.size() > 20, n.c_str());
+      } else {
+        QVERIFY2(wellFormedSvg(bytes), n.c_str());
+      }
+    }
+    QVERIFY(json::parse(slurp(dir() / "res" / "result.json"))["solution"]["status"] == "converged");
+  }
+
+  void sweepWritesItsPlot() {
+    json j = paperStudy();
+    j["timing"]["samples"] = 30;  // a coarser grid keeps the test short
+    const Run r = cli({"sweep", "--speeds", "0.28:0.30:0.02", "--refine", "0", "--jobs", "1", "--plots", "--quiet",
+                       "--out", "sw", "--study", writeStudy("coarse.json", j)});
+    QVERIFY2(r.status == 0, qPrintable(r.err + r.out));
+    QCOMPARE(r.err, QString());
+    for (const std::string& n : gs::ui::sweepPlotFileNames()) QVERIFY2(fs::exists(dir() / "sw" / n), n.c_str());
+    QCOMPARE(QImage::fromData(QByteArray::fromStdString(slurp(dir() / "sw" / "plot-sweep.png")), "PNG").size(),
+             QSize(1920, 1200));
+    QVERIFY(wellFormedSvg(slurp(dir() / "sw" / "plot-sweep.svg")));
+    QVERIFY(fs::exists(dir() / "sw" / "sweep.csv"));
+  }
+
+  void badInputExitsTwoAndWritesNothing() {
+    fs::create_directories(dir() / "keep");
+    std::ofstream(dir() / "keep" / "result.json") << "earlier result";
+    json j = paperStudy();
+    j["contact"]["friction_coefficient"] = -0.7;
+    const QString bad = writeStudy("bad.json", j);
+    const QList<QStringList> runs = {
+        {"optimize", "--plots", "--out", "keep", "--study", bad},
+        {"sweep", "--speeds", "0.2:0.3:0.1", "--plots", "--out", "keep", "--study", bad},
+        {"optimize", "--plots", "--out", "new", "--study", bad},
+        {"optimize", "--plots", "--out", "new", "--bogus"},
+    };
+    for (const QStringList& args : runs) {
+      const Run r = cli(args);
+      QVERIFY2(r.status == 2, qPrintable(args.join(' ') + ": " + r.err));
+      QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+      if (args.contains(bad)) QVERIFY2(r.err.contains(QStringLiteral("$.contact.friction_coefficient")), qPrintable(r.err));
+      QCOMPARE(namesIn(dir() / "keep"), std::vector<std::string>{"result.json"});
+      QCOMPARE(slurp(dir() / "keep" / "result.json"), std::string("earlier result"));
+      QVERIFY(!fs::exists(dir() / "new"));
+    }
+  }
+
+  void aPlotThatCannotBeWrittenTakesTheResultWithIt() {
+    // plot-cop.svg is a folder: the group is refused before any file is replaced, so the
+    // earlier result.json stays and no plot appears.
+    fs::create_directories(dir() / "blocked" / "plot-cop.svg");
+    std::ofstream(dir() / "blocked" / "result.json") << "earlier result";
+    const Run r = cli({"optimize", "--plots", "--quiet", "--out", "blocked"});
+    QCOMPARE(r.status, 2);
+    QVERIFY2(r.err.contains(QStringLiteral("plot-cop.svg")), qPrintable(r.err));
+    QCOMPARE(namesIn(dir() / "blocked"), (std::vector<std::string>{"plot-cop.svg", "result.json"}));
+    QCOMPARE(slurp(dir() / "blocked" / "result.json"), std::string("earlier result"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCliPlots)
+#include "test_ui_cli_plots.moc"
