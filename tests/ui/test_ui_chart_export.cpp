@@ -5,6 +5,7 @@
 #include <QtTest>
 
 #include <QXmlStreamReader>
+#include <QtCharts/QChartView>
 
 #include <filesystem>
 #include <fstream>
@@ -142,7 +143,7 @@ class TestChartExport : public QObject {
     const GaitViewData& v = test::solvedPaper().view;
     JointChart chart(v, JointQuantity::Torque);
     ExportOptions o;
-    o.size = QSize(800, 500);
+    o.size_px = QSize(800, 500);
     o.png_scale = 1.5;
     const QByteArray png = renderChart(chart, ExportFormat::Png, o);
     QVERIFY(png.startsWith("\x89PNG\r\n\x1a\n"));
@@ -164,6 +165,28 @@ class TestChartExport : public QObject {
     // The chart is the caller's again, sceneless, and renders the same a second time.
     QVERIFY(chart.scene() == nullptr);
     QCOMPARE(QImage::fromData(renderChart(chart, ExportFormat::Png, o), "PNG"), image);
+  }
+
+  void aChartOnShowIsExportedAndGivenBack() {
+    const GaitViewData& v = test::solvedPaper().view;
+    auto* chart = new GroundForceChart(v);
+    QChartView view(chart);  // owns the chart
+    view.resize(500, 300);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    const QSizeF shown = chart->size();
+    QGraphicsScene* scene = chart->scene();
+    ExportOptions o;
+    o.size_px = QSize(900, 500);
+    o.png_scale = 1.0;
+    const QImage image = QImage::fromData(renderChart(*chart, ExportFormat::Png, o), "PNG");
+    QCOMPARE(image.size(), QSize(900, 500));
+    QVERIFY(inkOf(image).first > 10);
+    QCOMPARE(chart->scene(), scene);
+    QCOMPARE(chart->size(), shown);
+    // The same picture as a chart laid out on its own at that size.
+    GroundForceChart alone(v);
+    QCOMPARE(QImage::fromData(renderChart(alone, ExportFormat::Png, o), "PNG"), image);
   }
 
   void svgIsXmlWithTheSeriesAsPaths() {
@@ -191,11 +214,17 @@ class TestChartExport : public QObject {
     const ExportOptions o;
     const SvgStats cop = parseSvg(renderCopView(v, 0.2, ExportFormat::Svg, o));
     QVERIFY2(cop.well_formed, qPrintable(cop.error));
-    const CopViewGeometry g = copViewGeometry(v, QRectF(QPointF(0, 0), QSizeF(o.size)));
+    const CopViewGeometry g = copViewGeometry(v, QRectF(QPointF(0, 0), QSizeF(o.size_px)));
     const QList<QPointF> path = cop.vertices.value(QStringLiteral("#1f77b4"));
     for (const Eigen::Vector2d& c : v.cop_S_m) {
       if (c.allFinite()) QVERIFY(containsNear(path, g.toDevice(c), 0.05));
     }
+    // An unloaded sample is no vertex: the path skips it.
+    GaitViewData u = v;
+    u.cop_S_m[7].setConstant(std::nan(""));
+    const QList<QPointF> split = parseSvg(renderCopView(u, 0.2, ExportFormat::Svg, o)).vertices.value(QStringLiteral("#1f77b4"));
+    QVERIFY(!containsNear(split, g.toDevice(v.cop_S_m[7]), 0.05));
+    QVERIFY(containsNear(split, g.toDevice(v.cop_S_m[8]), 0.05));
   }
 
   void pdfIsAPdf() {
@@ -258,7 +287,7 @@ class TestChartExport : public QObject {
     QVERIFY(fs::is_empty(dir / "is-a-folder.pdf"));
     // A size that cannot be drawn is refused before anything is written.
     ExportOptions o;
-    o.size = QSize(0, 100);
+    o.size_px = QSize(0, 100);
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, renderChart(chart, ExportFormat::Png, o));
   }
 

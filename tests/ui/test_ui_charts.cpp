@@ -92,14 +92,18 @@ class TestCharts : public QObject {
                           : qty == JointQuantity::Velocity ? v.limits.velocity_radps(i)
                                                            : v.limits.effort_Nm(i);
         // SPEJBL's URDF sets every limit, so each is drawn: two points across the half step,
-        // dashed, in the joint's colour, not in the legend.
+        // dashed, not in the legend, in the joint's colour unless another joint shares the value.
         for (auto [line, at] : {std::pair{chart.lowerLimitSeries(i), lo}, std::pair{chart.upperLimitSeries(i), hi}}) {
           QVERIFY(line != nullptr);
           QCOMPARE(line->count(), 2);
           QCOMPARE(line->at(0), QPointF(0.0, at));
           QCOMPARE(line->at(1), QPointF(v.step_duration_s, at));
           QCOMPARE(line->pen().style(), Qt::DashLine);
-          QCOMPARE(line->pen().color(), s->pen().color());
+          int sharing = 0;
+          for (int o = 0; o < 12; ++o) {
+            for (QLineSeries* l : {chart.lowerLimitSeries(o), chart.upperLimitSeries(o)}) sharing += l->at(0).y() == at ? 1 : 0;
+          }
+          QCOMPARE(line->pen().color(), sharing > 1 ? chart_style::sharedLimitColour() : s->pen().color());
           QVERIFY(!markerVisible(chart, line));
           // The value axis shows the limit.
           QVERIFY(chart.valueAxis()->min() <= at && at <= chart.valueAxis()->max());
@@ -146,6 +150,12 @@ class TestCharts : public QObject {
     // The axis fits the shown joints: their limits inside, and not much more.
     QVERIFY(chart.valueAxis()->min() <= lo && chart.valueAxis()->max() >= hi);
     QVERIFY(chart.valueAxis()->max() - chart.valueAxis()->min() < 2.0 * (hi - lo));
+    // SPEJBL's two knees share their effort limit: grey. One knee alone: its own colour.
+    QCOMPARE(v.limits.effort_Nm(2), v.limits.effort_Nm(9));
+    QCOMPARE(chart.upperLimitSeries(2)->pen().color(), chart_style::sharedLimitColour());
+    chart.setJointsShown(std::bitset<12>().set(9));
+    QCOMPARE(chart.upperLimitSeries(9)->pen().color(), chart_style::jointColour(9));
+    QCOMPARE(chart.lowerLimitSeries(9)->pen().color(), chart_style::jointColour(9));
     chart.setJointsShown(std::bitset<12>().set());
     for (int i = 0; i < 12; ++i) QVERIFY(chart.jointSeries(i)->isVisible());
     chart.setJointsShown({});
@@ -298,6 +308,19 @@ class TestCharts : public QObject {
       paintCopView(p, target, v);
     }
     QVERIFY(!near(g.toDevice(v.cop_S_m[20]), isRed));
+
+    // Unloaded samples (NaN CoP) are skipped; the margin reads as undefined. The path's
+    // vertices avoid them (the next test checks them in SVG); here: it paints.
+    GaitViewData u = v;
+    for (std::size_t k = 5; k < 9; ++k) u.cop_S_m[k].setConstant(std::nan(""));
+    u.min_cop_margin_m = std::nan("");
+    image.fill(Qt::white);
+    {
+      QPainter p(&image);
+      paintCopView(p, target, u, u.t_s[6]);  // the cursor on an unloaded sample: no marker
+    }
+    QVERIFY(!near(g.toDevice(v.cop_S_m[6]), isRed));
+    QVERIFY(near(g.toDevice(v.cop_S_m[12]), isBlue));
 
     // The widget paints the same picture at its size.
     CopView view(v);

@@ -28,8 +28,8 @@ namespace fs = std::filesystem;
 std::string toStd(const QByteArray& bytes) { return std::string(bytes.constData(), static_cast<std::size_t>(bytes.size())); }
 
 void checkSize(const ExportOptions& o) {
-  if (o.size.width() < 1 || o.size.height() < 1 || o.size.width() > 20000 || o.size.height() > 20000) {
-    throw std::invalid_argument("export size " + std::to_string(o.size.width()) + "x" + std::to_string(o.size.height()) +
+  if (o.size_px.width() < 1 || o.size_px.height() < 1 || o.size_px.width() > 20000 || o.size_px.height() > 20000) {
+    throw std::invalid_argument("export size " + std::to_string(o.size_px.width()) + "x" + std::to_string(o.size_px.height()) +
                                 ": expected 1 … 20000 logical pixels each way");
   }
   if (!(o.png_scale > 0 && o.png_scale <= 8)) {
@@ -63,14 +63,14 @@ const char* fileSuffix(ExportFormat f) {
 
 QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const ExportOptions& o) {
   checkSize(o);
-  const QRectF target(QPointF(0, 0), QSizeF(o.size));
+  const QRectF target(QPointF(0, 0), QSizeF(o.size_px));
   QByteArray bytes;
   QBuffer buffer(&bytes);
   buffer.open(QIODevice::WriteOnly);
   switch (format) {
     case ExportFormat::Png: {
-      const QSize px(static_cast<int>(std::lround(o.size.width() * o.png_scale)),
-                     static_cast<int>(std::lround(o.size.height() * o.png_scale)));
+      const QSize px(static_cast<int>(std::lround(o.size_px.width() * o.png_scale)),
+                     static_cast<int>(std::lround(o.size_px.height() * o.png_scale)));
       QImage image(px, QImage::Format_ARGB32_Premultiplied);
       if (image.isNull()) throw std::runtime_error("cannot allocate a PNG image of that size");
       image.fill(Qt::white);
@@ -86,8 +86,8 @@ QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const 
     case ExportFormat::Svg: {
       QSvgGenerator svg;
       svg.setOutputDevice(&buffer);
-      svg.setSize(o.size);
-      svg.setViewBox(QRect(QPoint(0, 0), o.size));
+      svg.setSize(o.size_px);
+      svg.setViewBox(QRect(QPoint(0, 0), o.size_px));
       svg.setResolution(96);
       svg.setTitle(o.title);
       svg.setDescription(QStringLiteral("GaitStudio"));
@@ -103,7 +103,7 @@ QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const 
       pdf.setCreator(QStringLiteral("GaitStudio"));
       pdf.setTitle(o.title);
       pdf.setResolution(96);  // one device unit per logical pixel
-      pdf.setPageSize(QPageSize(QSizeF(o.size) * (72.0 / 96.0), QPageSize::Point, QString(), QPageSize::ExactMatch));
+      pdf.setPageSize(QPageSize(QSizeF(o.size_px) * (72.0 / 96.0), QPageSize::Point, QString(), QPageSize::ExactMatch));
       pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
       QPainter p;
       if (!p.begin(&pdf)) throw std::runtime_error("cannot start the PDF painter");
@@ -131,7 +131,7 @@ QByteArray renderChart(QChart& chart, ExportFormat format, const ExportOptions& 
     scene = scratch.get();
     scene->addItem(&chart);
   }
-  chart.setGeometry(QRectF(chart.pos(), QSizeF(o.size)));
+  chart.setGeometry(QRectF(chart.pos(), QSizeF(o.size_px)));
   // Qt Charts lays out its axes and series on posted layout requests: run them now.
   if (chart.layout() != nullptr) chart.layout()->activate();
   QCoreApplication::sendPostedEvents(&chart, QEvent::LayoutRequest);

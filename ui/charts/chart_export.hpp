@@ -25,7 +25,7 @@ namespace gs::ui {
 enum class ExportFormat { Png, Svg, Pdf };
 
 struct ExportOptions {
-  QSize size{960, 600};     ///< logical pixels
+  QSize size_px{960, 600};  ///< logical pixels
   double png_scale = 2.0;   ///< PNG device pixels per logical pixel
   QString title;            ///< SVG/PDF document title
 };
@@ -41,10 +41,10 @@ const char* fileSuffix(ExportFormat format);
 using PaintFunction = std::function<void(QPainter& painter, const QRectF& target)>;
 QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const ExportOptions& options = {});
 
-/// The chart's picture at options.size. A chart without a scene is laid out in a scratch one;
+/// The chart's picture at options.size_px. A chart without a scene is laid out in a scratch one;
 /// a chart on show (in a QChartView) is resized for the rendering and given its size back.
 QByteArray renderChart(QChart& chart, ExportFormat format, const ExportOptions& options = {});
-/// The CoP view's picture (paintCopView) at options.size.
+/// The CoP view's picture (paintCopView) at options.size_px.
 QByteArray renderCopView(const GaitViewData& data, double cursor_t_s, ExportFormat format,
                          const ExportOptions& options = {});
 

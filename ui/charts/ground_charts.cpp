@@ -53,9 +53,7 @@ FrictionChart::FrictionChart(const GaitViewData& d, QGraphicsItem* parent)
   }
   mu_ = addLevel(QStringLiteral("friction coefficient μ = %1").arg(d.friction_coefficient, 0, 'g', 3),
                  d.friction_coefficient, chart_style::dashed(QColor("#d62728"), 1.4));
-  setValueRange(0.0, hi);
-  // The ratio is ≥ 0: no padding below zero.
-  valueAxis()->setMin(0.0);
+  setValueRange(0.0, hi, false);  // the ratio is ≥ 0: the axis starts at 0
 }
 
 }  // namespace gs::ui

@@ -60,7 +60,27 @@ void JointChart::setJointsShown(std::bitset<12> shown) {
       for (QLegendMarker* m : legend()->markers(s)) m->setVisible(shown[i] && s == joints_[i]);
     }
   }
+  colourLimits();
   fitValueAxis();
+}
+
+void JointChart::colourLimits() {
+  std::vector<double> levels;  // every shown limit value
+  for (std::size_t i = 0; i < 12; ++i) {
+    for (QLineSeries* s : {lower_[i], upper_[i]}) {
+      if (s != nullptr && shown_[i]) levels.push_back(s->at(0).y());
+    }
+  }
+  for (std::size_t i = 0; i < 12; ++i) {
+    for (QLineSeries* s : {lower_[i], upper_[i]}) {
+      if (s == nullptr) continue;
+      const double y = s->at(0).y();
+      const auto same = std::count_if(levels.begin(), levels.end(), [y](double l) { return std::abs(l - y) <= 1e-12 * std::max(1.0, std::abs(y)); });
+      QPen pen = s->pen();
+      pen.setColor(same > 1 ? chart_style::sharedLimitColour() : chart_style::jointColour(static_cast<int>(i)));
+      s->setPen(pen);
+    }
+  }
 }
 
 void JointChart::fitValueAxis() {

@@ -1,8 +1,9 @@
 #pragma once
 // A joint quantity of the half step against time: q (rad), qd (rad/s) or torque (N m) of the
 // 12 joints (chain order, one series each, named by the URDF joint), each joint's limits as
-// dashed lines in its colour (q: range lower and upper; qd: ±velocity; torque: ±effort; a
-// limit the study does not set is not drawn), and the time cursor.
+// dashed lines (q: range lower and upper; qd: ±velocity; torque: ±effort; a limit the study
+// does not set is not drawn), and the time cursor. A limit line is in its joint's colour, or
+// grey where several shown joints share that value (their lines coincide).
 
 #include <array>
 #include <bitset>
@@ -34,6 +35,7 @@ class JointChart : public TimeChart {
 
  private:
   void fitValueAxis();
+  void colourLimits();
 
   JointQuantity quantity_;
   std::bitset<12> shown_;

@@ -25,6 +25,7 @@ QColor jointColour(int i) {
   return QColor(i < 6 ? kDark[kind] : kLight[kind]);
 }
 QColor cursorColour() { return QColor("#444444"); }
+QColor sharedLimitColour() { return QColor("#666666"); }
 }  // namespace chart_style
 
 std::vector<QList<QPointF>> finiteRuns(const std::vector<double>& x, const std::vector<double>& y) {
@@ -94,11 +95,11 @@ QLineSeries* TimeChart::addLevel(const QString& name, double value, const QPen& 
   return s;
 }
 
-void TimeChart::setValueRange(double lo, double hi) {
+void TimeChart::setValueRange(double lo, double hi, bool pad_below) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) lo = -1, hi = 1;
   if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
   const double pad = 0.05 * (hi - lo);
-  value_axis_->setRange(lo - pad, hi + pad);
+  value_axis_->setRange(pad_below ? lo - pad : lo, hi + pad);
   value_axis_->applyNiceNumbers();
   updateCursor();
 }

@@ -34,8 +34,9 @@ class TimeChart : public QChart {
   QLineSeries* addLine(const QString& name, const QPen& pen, bool in_legend = true);
   /// A horizontal line at `value` across the half step.
   QLineSeries* addLevel(const QString& name, double value, const QPen& pen, bool in_legend = true);
-  /// Sets the value axis to [lo, hi] padded by 5 % (nice ticks), keeping the cursor spanning it.
-  void setValueRange(double lo, double hi);
+  /// Sets the value axis to [lo, hi] padded by 5 % (below only if `pad_below`), on nice ticks,
+  /// keeping the cursor spanning it.
+  void setValueRange(double lo, double hi, bool pad_below = true);
 
  private:
   void updateCursor();
@@ -57,6 +58,8 @@ QPen dashed(const QColor& colour, double width_px = 1.2);
 /// knee, hip pitch, hip roll, hip yaw), dark on the stance leg (i < 6), light on the swing leg.
 QColor jointColour(int i);
 QColor cursorColour();
+/// A limit line several joints share.
+QColor sharedLimitColour();
 }  // namespace chart_style
 
 /// Non-finite samples split a line: the finite runs of (x[k], y[k]), each at least one point.
