@@ -46,6 +46,7 @@ SweepChart::SweepChart(const SweepResult& sw, QGraphicsItem* parent) : QChart(pa
   setBackgroundRoundness(0);
   setAnimationOptions(QChart::NoAnimation);
   legend()->setAlignment(Qt::AlignBottom);
+  legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);  // filled and hollow markers as drawn
 
   speed_axis_ = new QValueAxis(this);
   speed_axis_->setTitleText(QStringLiteral("imposed speed v = d / T_s (m/s)"));

@@ -54,6 +54,7 @@ TimeChart::TimeChart(const QString& title, const QString& value_title, double st
   setBackgroundRoundness(0);
   setAnimationOptions(QChart::NoAnimation);
   legend()->setAlignment(Qt::AlignRight);
+  legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);  // lines as lines, dashed ones dashed
   legend()->setShowToolTips(true);
 
   time_axis_ = new QValueAxis(this);
