@@ -104,6 +104,14 @@ class TestCharts : public QObject {
             for (QLineSeries* l : {chart.lowerLimitSeries(o), chart.upperLimitSeries(o)}) sharing += l->at(0).y() == at ? 1 : 0;
           }
           QCOMPARE(line->pen().color(), sharing > 1 ? chart_style::sharedLimitColour() : s->pen().color());
+          // Drawn, by this line or by the one visible line at that value (shared limits once).
+          int visible_at = 0;
+          for (int o = 0; o < 12; ++o) {
+            for (QLineSeries* l : {chart.lowerLimitSeries(o), chart.upperLimitSeries(o)}) {
+              visible_at += l->isVisible() && l->at(0).y() == at ? 1 : 0;
+            }
+          }
+          QCOMPARE(visible_at, 1);
           QVERIFY(!markerVisible(chart, line));
           // The value axis shows the limit.
           QVERIFY(chart.valueAxis()->min() <= at && at <= chart.valueAxis()->max());
@@ -139,8 +147,7 @@ class TestCharts : public QObject {
     for (int i = 0; i < 12; ++i) {
       const bool shown = knees[static_cast<std::size_t>(i)];
       QCOMPARE(chart.jointSeries(i)->isVisible(), shown);
-      QCOMPARE(chart.lowerLimitSeries(i)->isVisible(), shown);
-      QCOMPARE(chart.upperLimitSeries(i)->isVisible(), shown);
+      if (!shown) QVERIFY(!chart.lowerLimitSeries(i)->isVisible() && !chart.upperLimitSeries(i)->isVisible());
       QCOMPARE(markerVisible(chart, chart.jointSeries(i)), shown);
       if (shown) {
         lo = std::min(lo, -v.limits.effort_Nm(i));
@@ -153,9 +160,11 @@ class TestCharts : public QObject {
     // SPEJBL's two knees share their effort limit: grey. One knee alone: its own colour.
     QCOMPARE(v.limits.effort_Nm(2), v.limits.effort_Nm(9));
     QCOMPARE(chart.upperLimitSeries(2)->pen().color(), chart_style::sharedLimitColour());
+    QVERIFY(chart.upperLimitSeries(2)->isVisible() && !chart.upperLimitSeries(9)->isVisible());
     chart.setJointsShown(std::bitset<12>().set(9));
     QCOMPARE(chart.upperLimitSeries(9)->pen().color(), chart_style::jointColour(9));
     QCOMPARE(chart.lowerLimitSeries(9)->pen().color(), chart_style::jointColour(9));
+    QVERIFY(chart.upperLimitSeries(9)->isVisible() && chart.lowerLimitSeries(9)->isVisible());
     chart.setJointsShown(std::bitset<12>().set());
     for (int i = 0; i < 12; ++i) QVERIFY(chart.jointSeries(i)->isVisible());
     chart.setJointsShown({});

@@ -65,20 +65,28 @@ void JointChart::setJointsShown(std::bitset<12> shown) {
 }
 
 void JointChart::colourLimits() {
-  std::vector<double> levels;  // every shown limit value
+  // Shown limit lines at one value coincide: the first is drawn, grey, the others hidden.
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(a)); };
+  std::vector<std::pair<double, QLineSeries*>> drawn;  // (value, the line drawn for it)
+  std::vector<QLineSeries*> shown_lines;
   for (std::size_t i = 0; i < 12; ++i) {
     for (QLineSeries* s : {lower_[i], upper_[i]}) {
-      if (s != nullptr && shown_[i]) levels.push_back(s->at(0).y());
+      if (s != nullptr && shown_[i]) shown_lines.push_back(s);
     }
   }
   for (std::size_t i = 0; i < 12; ++i) {
     for (QLineSeries* s : {lower_[i], upper_[i]}) {
-      if (s == nullptr) continue;
+      if (s == nullptr || !shown_[i]) continue;
       const double y = s->at(0).y();
-      const auto same = std::count_if(levels.begin(), levels.end(), [y](double l) { return std::abs(l - y) <= 1e-12 * std::max(1.0, std::abs(y)); });
+      const auto sharing = std::count_if(shown_lines.begin(), shown_lines.end(),
+                                         [&](const QLineSeries* o) { return same(o->at(0).y(), y); });
+      const bool first = std::none_of(drawn.begin(), drawn.end(), [&](const auto& d) { return same(d.first, y); });
+      if (first) drawn.emplace_back(y, s);
       QPen pen = s->pen();
-      pen.setColor(same > 1 ? chart_style::sharedLimitColour() : chart_style::jointColour(static_cast<int>(i)));
+      pen.setColor(sharing > 1 ? chart_style::sharedLimitColour() : chart_style::jointColour(static_cast<int>(i)));
       s->setPen(pen);
+      s->setVisible(first);
+      for (QLegendMarker* m : legend()->markers(s)) m->setVisible(false);
     }
   }
 }

@@ -2,8 +2,9 @@
 // A joint quantity of the half step against time: q (rad), qd (rad/s) or torque (N m) of the
 // 12 joints (chain order, one series each, named by the URDF joint), each joint's limits as
 // dashed lines (q: range lower and upper; qd: ±velocity; torque: ±effort; a limit the study
-// does not set is not drawn), and the time cursor. A limit line is in its joint's colour, or
-// grey where several shown joints share that value (their lines coincide).
+// does not set is not drawn), and the time cursor. A limit line is in its joint's colour;
+// where several shown joints share a value, one grey line is drawn for all of them (the
+// first joint's, in chain order; the others are hidden).
 
 #include <array>
 #include <bitset>
@@ -21,8 +22,8 @@ class JointChart : public TimeChart {
   JointChart(const GaitViewData& data, JointQuantity quantity, QGraphicsItem* parent = nullptr);
 
   JointQuantity quantity() const { return quantity_; }
-  /// Shows joint i (chain order) where bit i is set, with its limit lines; the value axis
-  /// fits the shown joints' samples and limits.
+  /// Shows joint i (chain order) where bit i is set, with its limit lines (see above for
+  /// shared ones); the value axis fits the shown joints' samples and limits.
   void setJointsShown(std::bitset<12> shown);
   std::bitset<12> jointsShown() const { return shown_; }
 
