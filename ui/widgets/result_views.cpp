@@ -283,7 +283,7 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
   o.title = friction_->title();
   add(names[4], renderChart(*friction_, f, o));
   ExportOptions cop;
-  cop.size = QSize(520, 720);
+  cop.size_px = QSize(520, 720);
   cop.title = tr("Centre of pressure");
   add(names[5], renderCopView(view_, cop_->cursorTime_s(), f, cop));
   if (!QFileInfo(dir).isDir()) throw std::runtime_error(dir.toStdString() + ": no such folder");
@@ -346,7 +346,7 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
     draw(renderChart(tau, ExportFormat::Svg, o), QRectF(w, top, w, h));
     draw(renderChart(force, ExportFormat::Svg, o), QRectF(0, top + h, w, h));
     ExportOptions cop;
-    cop.size = QSize(520, 720);
+    cop.size_px = QSize(520, 720);
     draw(renderCopView(v, std::numeric_limits<double>::quiet_NaN(), ExportFormat::Svg, cop), QRectF(w, top + h, w, h));
     p.end();
   }
