@@ -15,6 +15,7 @@
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/study_document.hpp"
+#include "ui/widgets/sweep_dialog.hpp"
 #include "widget_support.hpp"
 
 using namespace gs;
@@ -109,6 +110,20 @@ class TestAppGl : public QObject {
     }
     const QImage frame = gl->grabFramebuffer();
     QVERIFY(frame.save(QDir(out).filePath("main-window-3d-frame.png")));
+
+    // The velocity sweep dialog after a short sweep (a coarser grid keeps it quick).
+    w.action("actionSweep")->trigger();
+    auto* dlg = w.findChild<SweepDialog*>();
+    QVERIFY(dlg);
+    dlg->setRange(0.10, 0.40, 0.05);
+    QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
+    QVERIFY(dlg->start());
+    QVERIFY(finished.wait(240000));
+    QVERIFY(dlg->outcome());
+    QTest::qWait(50);
+    const QImage sweep = dlg->grab().toImage();
+    QVERIFY(distinctColours(sweep) > 20);
+    QVERIFY(sweep.save(QDir(out).filePath("sweep-dialog.png")));
   }
 };
 

@@ -167,7 +167,11 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
   text += std::isfinite(r.largest_feasible_speed_mps)
               ? tr("Largest feasible speed %1 m/s").arg(r.largest_feasible_speed_mps, 0, 'f', 4)
               : tr("No feasible speed found");
-  if (std::isfinite(r.smallest_infeasible_speed_mps)) text += tr(" (none found at %1 m/s)").arg(r.smallest_infeasible_speed_mps, 0, 'f', 4);
+  if (std::isfinite(r.smallest_infeasible_speed_mps)) {
+    text += tr(" (none found at %1 m/s)").arg(r.smallest_infeasible_speed_mps, 0, 'f', 4);
+  } else if (std::isfinite(r.largest_feasible_speed_mps)) {
+    text += tr(" (the top of the grid: it may be higher)");
+  }
   text += tr("; %1 solves, %2 s. Double-click a speed to open its gait.").arg(r.solves).arg(r.wall_time_s, 0, 'f', 1);
   status_->setText(text);
   // J against speed (Fig. 8); clicking a point opens its gait.
