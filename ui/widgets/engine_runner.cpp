@@ -34,7 +34,19 @@ void EngineRunner::wait() {
   if (thread_) thread_->wait();
 }
 
-void EngineRunner::launch(QThread* thread) {
+template <class Outcome, class Body>
+void EngineRunner::startJob(Body body) {
+  QThread* thread = QThread::create([body = std::move(body)]() mutable {
+    Outcome out;
+    try {
+      body(out);
+    } catch (const std::exception& e) {
+      out.error = QString::fromStdString(e.what());
+    } catch (...) {
+      out.error = QStringLiteral("an unknown error ended the run");
+    }
+    QThread::currentThread()->setProperty("outcome", QVariant::fromValue(out));
+  });
   thread_ = thread;
   // QThread::finished comes from the worker thread as it ends; the lambda runs on this
   // object's (the GUI) thread, queued, so the outcome is handed over after the join and
@@ -56,23 +68,16 @@ bool EngineRunner::startSolve(const Study& study, const QString& study_dir, std:
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   auto cancel = cancel_;
   const std::string dir = study_dir.toStdString();
-  QThread* thread = QThread::create([this, study, dir, warm = std::move(warm), cancel]() mutable {
-    SolveOutcome out;
-    try {
-      std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
-      out.prepared = prepared;
-      const Eigen::VectorXd P0 = prepared->startingPoint(warm, "warm start");
-      auto result = std::make_shared<SolveResult>(solveGait(
-          prepared->chain(), prepared->problem(), P0, prepared->study().solver,
-          [this](const IterationReport& r) { Q_EMIT solveProgress(r); }, cancel.get()));
-      out.view = GaitViewData::from(*prepared, *result);
-      out.result = std::move(result);
-    } catch (const std::exception& e) {
-      out.error = QString::fromStdString(e.what());
-    }
-    QThread::currentThread()->setProperty("outcome", QVariant::fromValue(out));
+  startJob<SolveOutcome>([this, study, dir, warm = std::move(warm), cancel](SolveOutcome& out) {
+    std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
+    out.prepared = prepared;
+    const Eigen::VectorXd P0 = prepared->startingPoint(warm, "warm start");
+    auto result = std::make_shared<SolveResult>(solveGait(
+        prepared->chain(), prepared->problem(), P0, prepared->study().solver,
+        [this](const IterationReport& r) { Q_EMIT solveProgress(r); }, cancel.get()));
+    out.view = GaitViewData::from(*prepared, *result);
+    out.result = std::move(result);
   });
-  launch(thread);
   return true;
 }
 
@@ -81,32 +86,24 @@ bool EngineRunner::startSweep(const Study& study, const QString& study_dir, cons
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   auto cancel = cancel_;
   const std::string dir = study_dir.toStdString();
-  QThread* thread = QThread::create([this, study, dir, settings, cancel] {
-    SweepOutcome out;
-    try {
-      std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
-      out.prepared = prepared;
-      int done = 0;
-      auto result = std::make_shared<SweepResult>(runSpeedSweep(
-          *prepared, settings,
-          [this, &done](const SweepPoint& p, bool kept, const char* phase) {
-            SweepTick t;
-            t.speed_mps = p.speed_mps;
-            t.feasible = p.feasible;
-            t.kept = kept;
-            t.cost_J = p.result.evaluation.cost_J;
-            t.phase = QString::fromLatin1(phase);
-            t.solves_done = ++done;
-            Q_EMIT sweepProgress(t);
-          },
-          cancel.get()));
-      out.result = std::move(result);
-    } catch (const std::exception& e) {
-      out.error = QString::fromStdString(e.what());
-    }
-    QThread::currentThread()->setProperty("outcome", QVariant::fromValue(out));
+  startJob<SweepOutcome>([this, study, dir, settings, cancel](SweepOutcome& out) {
+    std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
+    out.prepared = prepared;
+    int done = 0;
+    out.result = std::make_shared<SweepResult>(runSpeedSweep(
+        *prepared, settings,
+        [this, &done](const SweepPoint& p, bool kept, const char* phase) {
+          SweepTick t;
+          t.speed_mps = p.speed_mps;
+          t.feasible = p.feasible;
+          t.kept = kept;
+          t.cost_J = p.result.evaluation.cost_J;
+          t.phase = QString::fromLatin1(phase);
+          t.solves_done = ++done;
+          Q_EMIT sweepProgress(t);
+        },
+        cancel.get()));
   });
-  launch(thread);
   return true;
 }
 

@@ -71,7 +71,9 @@ class EngineRunner : public QObject {
   void idle();
 
  private:
-  void launch(QThread* thread);
+  /// Runs `body(outcome)` on a new worker thread; what it throws becomes outcome.error.
+  template <class Outcome, class Body>
+  void startJob(Body body);
   QThread* thread_ = nullptr;
   std::shared_ptr<std::atomic<bool>> cancel_;
 };

@@ -291,6 +291,17 @@ void MainWindow::showError(const QString& title, const QString& text) {
   box.exec();
 }
 
+template <class F>
+bool MainWindow::attempt(const QString& title, F&& f) {
+  try {
+    f();
+    return true;
+  } catch (const std::exception& e) {
+    showError(title, QString::fromStdString(e.what()));
+  }
+  return false;
+}
+
 bool MainWindow::openDroppedOrChosen(const QString& path) {
   if (isUrdfFile(path)) return openUrdf(path);
   return openStudy(path);
@@ -301,12 +312,7 @@ bool MainWindow::openStudy(const QString& path) {
     showError(tr("Cannot open a study now"), tr("A run is in progress; cancel it first."));
     return false;
   }
-  try {
-    doc_->load(path);
-  } catch (const std::exception& e) {
-    showError(tr("Cannot open the study"), QString::fromStdString(e.what()));
-    return false;
-  }
+  if (!attempt(tr("Cannot open the study"), [&] { doc_->load(path); })) return false;
   if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
   statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
   return true;
@@ -317,12 +323,7 @@ bool MainWindow::openUrdf(const QString& path) {
     showError(tr("Cannot open a model now"), tr("A run is in progress; cancel it first."));
     return false;
   }
-  try {
-    doc_->replaceModel(path);
-  } catch (const std::exception& e) {
-    showError(tr("Cannot open the URDF"), QString::fromStdString(e.what()));
-    return false;
-  }
+  if (!attempt(tr("Cannot open the URDF"), [&] { doc_->replaceModel(path); })) return false;
   statusBar()->showMessage(tr("Model %1 loaded (joint overrides and the initial guess were cleared)").arg(QDir::toNativeSeparators(path)));
   return true;
 }
@@ -334,12 +335,7 @@ bool MainWindow::saveStudyAs(const QString& path) {
     showError(tr("Cannot save the study"), tr("Some fields are invalid: %1").arg(editor_->errors().keys().join(", ")));
     return false;
   }
-  try {
-    doc_->save(path);
-  } catch (const std::exception& e) {
-    showError(tr("Cannot save the study"), QString::fromStdString(e.what()));
-    return false;
-  }
+  if (!attempt(tr("Cannot save the study"), [&] { doc_->save(path); })) return false;
   if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
   statusBar()->showMessage(tr("Saved %1").arg(QDir::toNativeSeparators(doc_->path())));
   return true;
@@ -412,10 +408,8 @@ void MainWindow::showOutcome(const SolveOutcome& outcome) {
 
 bool MainWindow::exportTrajectoriesCsv(const QString& path) {
   if (!last_.result) return false;
-  try {
-    writeAtomically(path, QByteArray::fromStdString(samplesToCsv(*last_.prepared, *last_.result)));
-  } catch (const std::exception& e) {
-    showError(tr("Cannot export the samples"), QString::fromStdString(e.what()));
+  if (!attempt(tr("Cannot export the samples"),
+               [&] { writeAtomically(path, QByteArray::fromStdString(samplesToCsv(*last_.prepared, *last_.result))); })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
@@ -424,10 +418,8 @@ bool MainWindow::exportTrajectoriesCsv(const QString& path) {
 
 bool MainWindow::exportTrajectoriesJson(const QString& path) {
   if (!last_.result) return false;
-  try {
-    writeAtomically(path, QByteArray::fromStdString(resultToJson(*last_.prepared, *last_.result)));
-  } catch (const std::exception& e) {
-    showError(tr("Cannot export the result"), QString::fromStdString(e.what()));
+  if (!attempt(tr("Cannot export the result"),
+               [&] { writeAtomically(path, QByteArray::fromStdString(resultToJson(*last_.prepared, *last_.result))); })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
@@ -436,24 +428,15 @@ bool MainWindow::exportTrajectoriesJson(const QString& path) {
 
 bool MainWindow::exportCharts(const QString& dir, const QString& format) {
   if (!last_.result) return false;
-  try {
+  return attempt(tr("Cannot export the charts"), [&] {
     const QStringList files = views_->exportCharts(dir, format);
     statusBar()->showMessage(tr("Wrote %1 charts into %2").arg(files.size()).arg(QDir::toNativeSeparators(dir)));
-  } catch (const std::exception& e) {
-    showError(tr("Cannot export the charts"), QString::fromStdString(e.what()));
-    return false;
-  }
-  return true;
+  });
 }
 
 bool MainWindow::exportReport(const QString& path) {
   if (!last_.result) return false;
-  try {
-    views_->exportReport(path, *last_.prepared, last_.view);
-  } catch (const std::exception& e) {
-    showError(tr("Cannot export the report"), QString::fromStdString(e.what()));
-    return false;
-  }
+  if (!attempt(tr("Cannot export the report"), [&] { views_->exportReport(path, *last_.prepared, last_.view); })) return false;
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
   return true;
 }

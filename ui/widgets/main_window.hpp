@@ -84,6 +84,9 @@ class MainWindow : public QMainWindow {
   void addRecent(const QString& path);
   void rebuildRecentMenu();
   void showError(const QString& title, const QString& text);
+  /// Runs `f`; if it throws, shows the error under `title` and returns false.
+  template <class F>
+  bool attempt(const QString& title, F&& f);
   void onSolveFinished(const SolveOutcome& outcome);
   QString describe(const SolveOutcome& outcome) const;
   bool openDroppedOrChosen(const QString& path);
