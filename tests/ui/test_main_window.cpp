@@ -447,6 +447,65 @@ class TestMainWindow : public QObject {
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.32) < 1e-6);
   }
 
+
+  void aSweepCanBeCancelled() {
+    const QString study = writeStudy(tmp_.filePath("sweep-cancel.json"), paperStudyJson());
+    MainWindow w(fresh(study));
+    w.action("actionSweep")->trigger();
+    auto* dlg = w.findChild<SweepDialog*>();
+    QVERIFY(dlg);
+    dlg->setRange(0.10, 0.40, 0.02);
+    QSignalSpy ticks(w.runner(), &EngineRunner::sweepProgress);
+    QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
+    QVERIFY(dlg->start());
+    QVERIFY(!w.action("actionRun")->isEnabled() || w.runner()->isRunning());
+    QVERIFY(ticks.wait(60000));  // at least one speed solved
+    dlg->cancel();
+    QVERIFY(finished.wait(30000));
+    QVERIFY(dlg->outcome());
+    QVERIFY(dlg->outcome()->result->cancelled);
+    QVERIFY(dlg->statusLabel()->text().startsWith("Cancelled"));
+    QVERIFY(QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 5000));
+    QVERIFY(w.action("actionRun")->isEnabled());  // the app is usable again
+  }
+
+  void aFailedSaveShowsADialogAndKeepsTheStudy() {
+    MainWindow w(fresh());
+    typeInto(w.editor()->field("$.contact.friction_coefficient"), "0.65");
+    const QString before = w.document()->path();
+    DialogAnswerer answer;
+    QVERIFY(!w.saveStudyAs(tmp_.filePath("no/such/folder/study.json")));
+    QVERIFY2(w.lastError().contains("no/such/folder/study.json"), qPrintable(w.lastError()));
+    QCOMPARE(w.document()->path(), before);
+    QVERIFY(w.document()->isModified());  // the edit is still there, unsaved
+    QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.65);
+    QVERIFY(!QFileInfo::exists(tmp_.filePath("no")));
+  }
+
+  void aStudyWhoseModelVanishedFailsToRunWithADialog() {
+    // A private copy of the model, removed after the study was opened: the run cannot prepare it.
+    const QString dir = tmp_.filePath("vanishing");
+    QDir().mkpath(dir + "/meshes");
+    const QString src = QFileInfo(GAITSTUDIO_SPEJBL_URDF).absolutePath();
+    QVERIFY(QFile::copy(GAITSTUDIO_SPEJBL_URDF, dir + "/spejbl.urdf"));
+    for (const QString& m : QDir(src + "/meshes").entryList(QDir::Files)) QVERIFY(QFile::copy(src + "/meshes/" + m, dir + "/meshes/" + m));
+    json j = fastStudyJson();
+    j["model"]["urdf"] = "spejbl.urdf";
+    const QString study = writeStudy(dir + "/study.json", j);
+    MainWindow w(fresh(study));
+    QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
+    QVERIFY(QFile::remove(dir + "/spejbl.urdf"));
+    DialogAnswerer answer;
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 5000));
+    QVERIFY2(answer.texts.last().contains("spejbl.urdf"), qPrintable(answer.texts.last()));
+    QVERIFY(!w.lastOutcome());  // nothing to show, nothing replaced
+    QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
+    QVERIFY(w.action("actionRun")->isEnabled());
+  }
+
   void badInputShowsADialogAndKeepsTheStudy() {
     MainWindow w(fresh());
     const QString before_path = w.document()->path();
