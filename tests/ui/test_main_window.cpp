@@ -249,9 +249,15 @@ class TestMainWindow : public QObject {
     QVERIFY(progress.wait(30000));
     QElapsedTimer t;
     t.start();
+    QSignalSpy done(w, &MainWindow::runFinished);
     QVERIFY(w->close());
-    QVERIFY(!w->runner()->isRunning() || QTest::qWaitFor([&] { return !w->runner()->isRunning(); }, 2000));
+    // close() itself cancelled the run and joined the worker: nothing is still running, and
+    // the cancelled point was handed over before close() returned.
+    QVERIFY(!w->runner()->isRunning());
+    QCOMPARE(done.count(), 1);
+    QCOMPARE(done.first().first().value<SolveOutcome>().result->status, SolveStatus::Cancelled);
     qInfo("close during a run returned after %lld ms", static_cast<long long>(t.elapsed()));
+    QVERIFY(t.elapsed() < 2000);
     delete w;  // joins nothing more: the worker is gone
   }
 
@@ -333,8 +339,8 @@ class TestMainWindow : public QObject {
     // Into a folder that does not exist: a dialog, no file.
     DialogAnswerer answer;
     QVERIFY(!w.exportTrajectoriesCsv(tmp_.filePath("no/such/dir/samples.csv")));
-    QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 2000) || !w.lastError().isEmpty());
-    QVERIFY(w.lastError().contains("no/such/dir/samples.csv"));
+    QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 2000));
+    QVERIFY(answer.texts.last().contains("no/such/dir/samples.csv"));
     QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
   }
 
@@ -367,6 +373,8 @@ class TestMainWindow : public QObject {
     QCOMPARE(rv->forceChart()->weightSeries()->at(0).y(), v.weight_N);
     QCOMPARE(rv->frictionChart()->frictionCoefficientSeries()->at(0).y(), v.friction_coefficient);
     QCOMPARE(rv->copView()->data().cop_S_m.size(), v.cop_S_m.size());
+    for (std::size_t k = 0; k < v.cop_S_m.size(); ++k) QCOMPARE(rv->copView()->data().cop_S_m[k], w.lastOutcome()->result->evaluation.cop_S_m[k]);
+    QCOMPARE(rv->copView()->data().sole_length_m, 0.18);
     // The checklist hides a joint in all three charts.
     rv->jointList()->item(4)->setCheckState(Qt::Unchecked);
     QVERIFY(!rv->jointsShown()[4]);
@@ -391,8 +399,11 @@ class TestMainWindow : public QObject {
           QImage img;
           QVERIFY(img.loadFromData(bytes, "PNG"));
           QVERIFY(img.width() > 100 && img.height() > 100);
-          QVERIFY(img.pixelColor(img.width() / 2, img.height() / 2) != img.pixelColor(2, 2) ||
-                  img.convertToFormat(QImage::Format_Grayscale8).bits()[0] != 0);
+          QSet<QRgb> colours;
+          for (int y = 0; y < img.height(); y += 4) {
+            for (int x = 0; x < img.width(); x += 4) colours.insert(img.pixel(x, y));
+          }
+          QVERIFY2(colours.size() > 10, qPrintable(file + ": looks blank"));
         } else if (fmt == "svg") {
           QXmlStreamReader xml(bytes);
           int paths = 0;
@@ -458,7 +469,8 @@ class TestMainWindow : public QObject {
     QSignalSpy ticks(w.runner(), &EngineRunner::sweepProgress);
     QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
     QVERIFY(dlg->start());
-    QVERIFY(!w.action("actionRun")->isEnabled() || w.runner()->isRunning());
+    QVERIFY(!w.action("actionRun")->isEnabled());  // one run at a time: Optimise waits for the sweep
+    QVERIFY(w.action("actionCancel")->isEnabled());
     QVERIFY(ticks.wait(60000));  // at least one speed solved
     dlg->cancel();
     QVERIFY(finished.wait(30000));
@@ -475,6 +487,8 @@ class TestMainWindow : public QObject {
     const QString before = w.document()->path();
     DialogAnswerer answer;
     QVERIFY(!w.saveStudyAs(tmp_.filePath("no/such/folder/study.json")));
+    QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 2000));
+    QVERIFY(answer.titles.last().contains("save"));
     QVERIFY2(w.lastError().contains("no/such/folder/study.json"), qPrintable(w.lastError()));
     QCOMPARE(w.document()->path(), before);
     QVERIFY(w.document()->isModified());  // the edit is still there, unsaved
@@ -503,6 +517,56 @@ class TestMainWindow : public QObject {
     QVERIFY2(answer.texts.last().contains("spejbl.urdf"), qPrintable(answer.texts.last()));
     QVERIFY(!w.lastOutcome());  // nothing to show, nothing replaced
     QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
+    QVERIFY(w.action("actionRun")->isEnabled());
+  }
+
+
+  void openingAnotherStudyAsksBeforeDroppingEdits() {
+    const QString other = writeStudy(tmp_.filePath("other.json"), fastStudyJson());
+    MainWindow w(fresh());
+    const QString first = w.document()->path();
+    typeInto(w.editor()->field("$.contact.friction_coefficient"), "0.55");
+    {
+      DialogAnswerer cancel(QMessageBox::Cancel);
+      QVERIFY(!w.openStudy(other));
+      QCOMPARE(cancel.titles.value(0), QStringLiteral("Unsaved study"));
+      QCOMPARE(w.document()->path(), first);
+      QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.55);
+    }
+    {
+      DialogAnswerer discard(QMessageBox::Discard);
+      QVERIFY(w.openStudy(other));
+      QCOMPARE(discard.titles.value(0), QStringLiteral("Unsaved study"));
+      QCOMPARE(w.document()->path(), QFileInfo(other).absoluteFilePath());
+    }
+  }
+
+  void undoAfterSaveAsElsewhereKeepsTheModel() {
+    // The bundled study's model path is relative (../../models/…); saving it into another
+    // folder must not make undo point it at a URDF that is not there.
+    MainWindow w(fresh());
+    typeInto(w.editor()->field("$.contact.friction_coefficient"), "0.45");
+    QDir().mkpath(tmp_.filePath("deep/er"));
+    QVERIFY(w.saveStudyAs(tmp_.filePath("deep/er/s.json")));
+    w.action("actionUndo")->trigger();
+    QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.7);
+    QVERIFY(w.editor()->isValid());
+    QVERIFY(QFileInfo::exists(QString::fromStdString(w.document()->study().resolvedUrdf(w.document()->studyDir().toStdString()))));
+    QVERIFY(w.saveStudy());
+    MainWindow w2(fresh(tmp_.filePath("deep/er/s.json")));  // the file opens: its model path is right
+    QCOMPARE(w2.document()->prepared().urdfPath(), w.document()->prepared().urdfPath());
+  }
+
+  void aValueRefusedBecauseOfAnotherIsRetriedWhenThatOneChanges() {
+    MainWindow w(fresh());
+    QTableWidget* t = w.editor()->jointTable();
+    const double upper = t->item(3, 1)->text().toDouble();
+    t->item(3, 0)->setText(QString::number(upper + 0.2));  // lower above upper: refused
+    QVERIFY(!w.editor()->isValid());
+    t->item(3, 1)->setText(QString::number(upper + 0.5));  // raise upper: lower now fits
+    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    const std::string joint = w.document()->prepared().chain().joints()[3].name;
+    QCOMPARE(*w.document()->study().joints.at(joint).lower_rad, upper + 0.2);
     QVERIFY(w.action("actionRun")->isEnabled());
   }
 

@@ -1,7 +1,5 @@
 #include "ui/widgets/engine_runner.hpp"
 
-#include <QVariant>
-
 #include <exception>
 
 namespace gs::ui {
@@ -19,7 +17,7 @@ EngineRunner::EngineRunner(QObject* parent) : QObject(parent) {
 
 EngineRunner::~EngineRunner() {
   cancel();
-  if (thread_) {
+  if (thread_) {  // joined, not handed over: the receivers may be going too
     thread_->wait();
     delete thread_;
     thread_ = nullptr;
@@ -31,36 +29,44 @@ void EngineRunner::cancel() {
 }
 
 void EngineRunner::wait() {
-  if (thread_) thread_->wait();
+  if (thread_) finish(job_);
+}
+
+void EngineRunner::finish(unsigned job) {
+  if (job != job_ || !thread_) return;  // handed over already (by wait()), or a stale event
+  QThread* thread = thread_;
+  thread->wait();
+  thread_ = nullptr;
+  const std::function<void()> hand_over = std::move(hand_over_);
+  hand_over_ = nullptr;
+  thread->deleteLater();
+  if (hand_over) hand_over();
+  Q_EMIT idle();
 }
 
 template <class Outcome, class Body>
 void EngineRunner::startJob(Body body) {
-  QThread* thread = QThread::create([body = std::move(body)]() mutable {
-    Outcome out;
+  // The outcome lives in a slot shared by the worker (which fills it before it ends) and the
+  // hand-over (which reads it after the join): no Qt object is touched from the worker.
+  auto slot = std::make_shared<Outcome>();
+  QThread* thread = QThread::create([body = std::move(body), slot]() mutable {
     try {
-      body(out);
+      body(*slot);
     } catch (const std::exception& e) {
-      out.error = QString::fromStdString(e.what());
+      slot->error = QString::fromStdString(e.what());
     } catch (...) {
-      out.error = QStringLiteral("an unknown error ended the run");
+      slot->error = QStringLiteral("an unknown error ended the run");
     }
-    QThread::currentThread()->setProperty("outcome", QVariant::fromValue(out));
   });
   thread_ = thread;
-  // QThread::finished comes from the worker thread as it ends; the lambda runs on this
-  // object's (the GUI) thread, queued, so the outcome is handed over after the join and
-  // isRunning() is already false in the handlers.
-  connect(thread, &QThread::finished, this, [this, thread] {
-    thread->wait();
-    if (thread_ == thread) thread_ = nullptr;
-    const QVariant outcome = thread->property("outcome");
-    thread->deleteLater();
-    if (outcome.metaType() == QMetaType::fromType<SolveOutcome>()) Q_EMIT solveFinished(outcome.value<SolveOutcome>());
-    if (outcome.metaType() == QMetaType::fromType<SweepOutcome>()) Q_EMIT sweepFinished(outcome.value<SweepOutcome>());
-    Q_EMIT idle();
-  }, Qt::QueuedConnection);
+  const unsigned job = ++job_;
+  hand_over_ = [this, slot] { emitOutcome(*slot); };
+  // QThread::finished comes from the worker thread as it ends; queued to this (the GUI)
+  // thread, it hands the outcome over after the join, so isRunning() is already false in
+  // the handlers.
+  connect(thread, &QThread::finished, this, [this, job] { finish(job); }, Qt::QueuedConnection);
   thread->start();
+  Q_EMIT started();
 }
 
 bool EngineRunner::startSolve(const Study& study, const QString& study_dir, std::optional<Eigen::VectorXd> warm) {

@@ -10,6 +10,7 @@
 #include <QThread>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -59,10 +60,14 @@ class EngineRunner : public QObject {
   bool startSweep(const Study& study, const QString& study_dir, const SweepSettings& settings);
   /// Asks the run in flight to stop at its next evaluation (idempotent).
   void cancel();
-  /// Blocks until the worker thread has ended (after cancel(), within one evaluation).
+  /// Blocks until the worker thread has ended (after cancel(), within one evaluation), then
+  /// hands its outcome over at once (the finished signal, then idle()), so that afterwards
+  /// isRunning() is false.
   void wait();
 
  Q_SIGNALS:
+  /// A run started (the app disables what must wait for it).
+  void started();
   void solveProgress(const gs::IterationReport& report);
   void solveFinished(const gs::ui::SolveOutcome& outcome);
   void sweepProgress(const gs::ui::SweepTick& tick);
@@ -74,7 +79,14 @@ class EngineRunner : public QObject {
   /// Runs `body(outcome)` on a new worker thread; what it throws becomes outcome.error.
   template <class Outcome, class Body>
   void startJob(Body body);
+  /// Joins the job's thread and emits its outcome; a no-op for a job already finished.
+  void finish(unsigned job);
+  void emitOutcome(const SolveOutcome& o) { Q_EMIT solveFinished(o); }
+  void emitOutcome(const SweepOutcome& o) { Q_EMIT sweepFinished(o); }
+
   QThread* thread_ = nullptr;
+  unsigned job_ = 0;                        ///< the current job's number (stale finish events carry older ones)
+  std::function<void()> hand_over_;         ///< emits the current job's outcome (GUI thread)
   std::shared_ptr<std::atomic<bool>> cancel_;
 };
 

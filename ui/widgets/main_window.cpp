@@ -18,6 +18,7 @@
 #include <QSaveFile>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 #include <QUndoStack>
 
 #include <stdexcept>
@@ -118,6 +119,10 @@ MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(pa
   connect(runner_, &EngineRunner::solveProgress, progress_, &ProgressPanel::addIteration);
   connect(runner_, &EngineRunner::solveFinished, this, &MainWindow::onSolveFinished);
   connect(runner_, &EngineRunner::idle, this, [this] { updateActions(); });
+  connect(runner_, &EngineRunner::started, this, [this] { updateActions(); });
+  connect(doc_, &StudyDocument::modelProblem, this, [this](const QString& m) {
+    QTimer::singleShot(0, this, [this, m] { showError(tr("The model cannot be loaded"), m); });
+  });
 
   resize(1500, 950);
   resizeDocks({editor_dock}, {440}, Qt::Horizontal);
@@ -307,11 +312,23 @@ bool MainWindow::openDroppedOrChosen(const QString& path) {
   return openStudy(path);
 }
 
+bool MainWindow::maybeSave() {
+  if (!doc_->isModified()) return true;
+  QMessageBox box(QMessageBox::Question, tr("Unsaved study"),
+                  tr("The study %1 has unsaved changes.").arg(QFileInfo(doc_->path()).fileName()),
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+  box.setObjectName("unsavedDialog");
+  const int answer = box.exec();
+  if (answer == QMessageBox::Cancel) return false;
+  return answer != QMessageBox::Save || saveStudy();
+}
+
 bool MainWindow::openStudy(const QString& path) {
   if (runner_->isRunning()) {
     showError(tr("Cannot open a study now"), tr("A run is in progress; cancel it first."));
     return false;
   }
+  if (!maybeSave()) return false;
   if (!attempt(tr("Cannot open the study"), [&] { doc_->load(path); })) return false;
   if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
   statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
@@ -402,14 +419,19 @@ void MainWindow::showOutcome(const SolveOutcome& outcome) {
   } catch (const std::exception& e) {  // the 3D tab says why; the charts still show the result
     statusBar()->showMessage(tr("3D view: %1").arg(QString::fromStdString(e.what())));
   }
-  views_->setResult(outcome.view);
+  try {
+    views_->setResult(outcome.view);
+  } catch (const std::exception& e) {  // never into Qt's event loop
+    showError(tr("Cannot show the result"), QString::fromStdString(e.what()));
+  }
   updateActions();
 }
 
 bool MainWindow::exportTrajectoriesCsv(const QString& path) {
   if (!last_.result) return false;
+  const SolveOutcome o = last_;  // a copy: a run may end while this runs
   if (!attempt(tr("Cannot export the samples"),
-               [&] { writeAtomically(path, QByteArray::fromStdString(samplesToCsv(*last_.prepared, *last_.result))); })) {
+               [&] { writeAtomically(path, QByteArray::fromStdString(samplesToCsv(*o.prepared, *o.result))); })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
@@ -418,8 +440,9 @@ bool MainWindow::exportTrajectoriesCsv(const QString& path) {
 
 bool MainWindow::exportTrajectoriesJson(const QString& path) {
   if (!last_.result) return false;
+  const SolveOutcome o = last_;
   if (!attempt(tr("Cannot export the result"),
-               [&] { writeAtomically(path, QByteArray::fromStdString(resultToJson(*last_.prepared, *last_.result))); })) {
+               [&] { writeAtomically(path, QByteArray::fromStdString(resultToJson(*o.prepared, *o.result))); })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
@@ -436,26 +459,16 @@ bool MainWindow::exportCharts(const QString& dir, const QString& format) {
 
 bool MainWindow::exportReport(const QString& path) {
   if (!last_.result) return false;
-  if (!attempt(tr("Cannot export the report"), [&] { views_->exportReport(path, *last_.prepared, last_.view); })) return false;
+  const SolveOutcome o = last_;
+  if (!attempt(tr("Cannot export the report"), [&] { views_->exportReport(path, *o.prepared, o.view); })) return false;
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
   return true;
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (doc_->isModified()) {
-    QMessageBox box(QMessageBox::Question, tr("Unsaved study"),
-                    tr("The study %1 has unsaved changes.").arg(QFileInfo(doc_->path()).fileName()),
-                    QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
-    box.setObjectName("unsavedDialog");
-    const int answer = box.exec();
-    if (answer == QMessageBox::Cancel) {
-      event->ignore();
-      return;
-    }
-    if (answer == QMessageBox::Save && !saveStudy()) {
-      event->ignore();
-      return;
-    }
+  if (!maybeSave()) {
+    event->ignore();
+    return;
   }
   // A run in flight is cancelled and its thread joined before the window goes.
   closing_ = true;

@@ -90,6 +90,8 @@ class MainWindow : public QMainWindow {
   void onSolveFinished(const SolveOutcome& outcome);
   QString describe(const SolveOutcome& outcome) const;
   bool openDroppedOrChosen(const QString& path);
+  /// With unsaved edits: asks Save / Discard / Cancel; true if the study may be replaced.
+  bool maybeSave();
 
   StudyDocument* doc_ = nullptr;
   StudyEditor* editor_ = nullptr;

@@ -163,7 +163,18 @@ void ResultViews::setResult(const GaitViewData& view) {
 }
 
 void ResultViews::rebuildCharts() {
-  if (view_.empty()) return;
+  if (view_.empty()) {  // nothing evaluated: no stale charts of an earlier result
+    for (int i = 0; i < 3; ++i) {
+      joint_charts_[i] = nullptr;
+      replaceChart(joint_views_[i], new QChart);
+    }
+    force_ = nullptr;
+    friction_ = nullptr;
+    replaceChart(force_view_, new QChart);
+    replaceChart(friction_view_, new QChart);
+    cop_->setData(view_);
+    return;
+  }
   const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque};
   for (int i = 0; i < 3; ++i) {
     joint_charts_[i] = new JointChart(view_, q[i]);
@@ -253,7 +264,12 @@ QStringList ResultViews::chartNames() {
 }
 
 QStringList ResultViews::exportCharts(const QString& dir, const QString& format) const {
-  if (view_.empty() || !force_) throw std::runtime_error("there is no result to export");
+  // Fresh charts from a copy of the result, with the joints and the cursor as shown: the
+  // renderer flushes posted events, and a run ending then replaces the live charts.
+  const GaitViewData v = view_;
+  const std::bitset<12> shown = shown_;
+  const double cursor = cop_->cursorTime_s();
+  if (v.empty()) throw std::runtime_error("there is no result to export");
   const ExportFormat f = formatFromName(format);
   const QStringList names = chartNames();
   std::vector<std::pair<std::string, std::string>> files;
@@ -263,29 +279,26 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
     files.push_back({p.toStdString(), toStd(bytes)});
     paths << p;
   };
-  for (int i = 0; i < 3; ++i) {
+  auto chart = [&](const QString& name, TimeChart& c) {
+    c.setCursorTime(cursor);
     ExportOptions o;
-    o.title = joint_charts_[i]->title();
-    joint_charts_[i]->legend()->show();  // a file has no checklist beside it
-    QByteArray bytes;
-    try {
-      bytes = renderChart(*joint_charts_[i], f, o);
-    } catch (...) {
-      joint_charts_[i]->legend()->hide();
-      throw;
-    }
-    joint_charts_[i]->legend()->hide();
-    add(names[i], bytes);
+    o.title = c.title();
+    add(name, renderChart(c, f, o));
+  };
+  const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque};
+  for (int i = 0; i < 3; ++i) {
+    JointChart c(v, q[i]);
+    c.setJointsShown(shown);
+    chart(names[i], c);
   }
-  ExportOptions o;
-  o.title = force_->title();
-  add(names[3], renderChart(*force_, f, o));
-  o.title = friction_->title();
-  add(names[4], renderChart(*friction_, f, o));
+  GroundForceChart force(v);
+  chart(names[3], force);
+  FrictionChart friction(v);
+  chart(names[4], friction);
   ExportOptions cop;
   cop.size_px = QSize(520, 720);
   cop.title = tr("Centre of pressure");
-  add(names[5], renderCopView(view_, cop_->cursorTime_s(), f, cop));
+  add(names[5], renderCopView(v, cursor, f, cop));
   if (!QFileInfo(dir).isDir()) throw std::runtime_error(dir.toStdString() + ": no such folder");
   writeFilesAtomically(files);  // all or nothing; throws naming the path
   return paths;

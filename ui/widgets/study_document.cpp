@@ -56,6 +56,9 @@ void StudyDocument::load(const QString& study_path) {
   const std::string p = QFileInfo(study_path).absoluteFilePath().toStdString();
   std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::loadFile(p);  // throws, naming the file
   study_ = prepared->study();
+  // In memory the model path is absolute (what the study resolved it to): undo steps and the
+  // runs then never depend on which folder the study is saved in. save() writes it relative.
+  study_.urdf_path = prepared->urdfPath();
   prepared_ = std::move(prepared);
   path_ = QString::fromStdString(p);
   undo_.clear();
@@ -73,7 +76,6 @@ void StudyDocument::save(const QString& study_path) {
   const QString urdf = QString::fromStdString(study_.resolvedUrdf(studyDir().toStdString()));
   s.urdf_path = QDir(QFileInfo(abs).absolutePath()).relativeFilePath(urdf).toStdString();
   saveStudyFile(s, abs.toStdString());  // atomic; throws naming the path
-  study_ = s;
   if (abs != path_) {
     path_ = abs;
     Q_EMIT pathChanged(path_);
@@ -130,9 +132,10 @@ void StudyDocument::setStudyFromUndo(const Study& s) {
   if (model_changed) {
     try {
       prepared_ = PreparedStudy::prepare(study_, studyDir().toStdString());
-    } catch (const std::exception&) {
-      // The model was loadable when this state was current; if its files changed since,
-      // the next run reports it.
+    } catch (const std::exception& e) {
+      // The model was loadable when this state was current; its files changed since. The
+      // next run fails with the same message.
+      Q_EMIT modelProblem(QString::fromStdString(e.what()));
     }
   }
   Q_EMIT studyChanged();

@@ -32,6 +32,8 @@ class StudyDocument : public QObject {
   /// first. Throws naming the URDF and what is wrong; the document is then unchanged.
   void replaceModel(const QString& urdf_path);
 
+  /// The study being edited; its model path is absolute (save() writes it relative to the
+  /// study file's folder).
   const Study& study() const { return study_; }
   /// The model as loaded for this study (chain joint names, URDF limits, mesh check).
   const PreparedStudy& prepared() const { return *prepared_; }
@@ -58,6 +60,8 @@ class StudyDocument : public QObject {
   void studyChanged();             ///< any change: edit, undo, redo, load, model replaced
   void pathChanged(const QString& path);
   void modifiedChanged(bool modified);
+  /// Undo or redo went back to a model that can no longer be loaded (its files changed).
+  void modelProblem(const QString& message);
 
  private:
   Study study_;

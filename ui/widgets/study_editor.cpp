@@ -270,6 +270,24 @@ void StudyEditor::onFieldEdited(const QString& key) {
   const QString error = doc_->edit(key, tr("Edit %1").arg(key.mid(2)), [&](Study& s) { f.set(s, v); });
   refreshing_ = false;
   setError(key, error);
+  if (error.isEmpty()) retryRefused(key);
+}
+
+void StudyEditor::retryRefused(const QString& changed) {
+  // A value refused because of another one (lower above upper, …) may fit now: try the
+  // other refused entries again, as typed.
+  if (retrying_) return;
+  retrying_ = true;
+  const QStringList keys = errors_.keys();
+  for (const QString& k : keys) {
+    if (k == changed || !errors_.contains(k)) continue;
+    if (fields_.contains(k)) {
+      onFieldEdited(k);
+    } else if (auto it = refused_cells_.find(k); it != refused_cells_.end()) {
+      onCellChanged(it.value());
+    }
+  }
+  retrying_ = false;
 }
 
 void StudyEditor::onCellChanged(QTableWidgetItem* item) {
@@ -288,6 +306,7 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
   };
   if (!parseNumber(item->text(), false, v, why)) {
     mark(why);
+    refused_cells_.insert(key, item);
     return;
   }
   refreshing_ = true;
@@ -295,7 +314,13 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
                                    [&](Study& s) { overrideField(s.joints[joint], col) = v; });
   refreshing_ = false;
   mark(error);
-  if (error.isEmpty()) refreshJoints();
+  if (error.isEmpty()) {
+    refused_cells_.remove(key);
+    retryRefused(key);  // before the refresh, which would put the study's values back in those cells
+    refreshJoints();
+  } else {
+    refused_cells_.insert(key, item);
+  }
 }
 
 void StudyEditor::resetJoint(int row) {
@@ -304,7 +329,11 @@ void StudyEditor::resetJoint(int row) {
   const QString error = doc_->edit(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)),
                                    tr("Reset %1 to its URDF limits").arg(QString::fromStdString(joint)),
                                    [&](Study& s) { s.joints.erase(joint); });
-  for (const char* k : kJointKeys) setError(QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), k), {});
+  for (const char* k : kJointKeys) {
+    const QString key = QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), k);
+    setError(key, {});
+    refused_cells_.remove(key);
+  }
   if (!error.isEmpty()) setError(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)), error);
 }
 
@@ -313,6 +342,7 @@ void StudyEditor::refresh() {
   const Study& s = doc_->study();
   const QStringList keys = errors_.keys();
   for (const QString& k : keys) setError(k, {});
+  refused_cells_.clear();
   for (auto it = fields_.begin(); it != fields_.end(); ++it) it->edit->setText(formatNumber(it->get(s), it->integer));
   imposed_check_->setChecked(s.problem.imposed_speed_mps > 0);
   fields_["$.speed.imposed_mps"].edit->setEnabled(s.problem.imposed_speed_mps > 0);
@@ -345,6 +375,8 @@ void StudyEditor::refreshJoints() {
         item = new QTableWidgetItem;
         joints_->setItem(i, c, item);
       }
+      const QString key = QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(name), kJointKeys[c]);
+      if (refused_cells_.contains(key)) continue;  // keeps what was typed, marked, until it fits
       item->setText(formatNumber(o ? *o : urdfLimit(urdf, c), false));
       QFont f = item->font();
       f.setBold(o.has_value());

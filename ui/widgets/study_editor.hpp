@@ -61,6 +61,7 @@ class StudyEditor : public QWidget {
   void refreshJoints();
   void setError(const QString& key, const QString& message);
   void resetJoint(int row);
+  void retryRefused(const QString& changed);
 
   StudyDocument* doc_;
   QHash<QString, Field> fields_;
@@ -70,6 +71,8 @@ class StudyEditor : public QWidget {
   QLabel* joint_message_ = nullptr;
   QLabel* model_label_ = nullptr;
   bool refreshing_ = false;
+  bool retrying_ = false;
+  QHash<QString, QTableWidgetItem*> refused_cells_;  // joint cells holding a refused value
 };
 
 }  // namespace gs::ui

@@ -204,14 +204,14 @@ bool SweepDialog::openPoint(int index) {
   }
   const SweepPoint& p = *pp;
   SolveOutcome o;
-  try {
+  try {  // called from clicks: nothing may escape into Qt's event loop
     o.prepared = outcome_.prepared->withImposedSpeed(p.speed_mps);
+    o.result = std::make_shared<SolveResult>(p.result);
+    o.view = GaitViewData::from(*o.prepared, *o.result);
   } catch (const std::exception& e) {
-    status_->setText(QString::fromStdString(e.what()));
+    status_->setText(tr("Cannot open %1 m/s: %2").arg(p.speed_mps, 0, 'f', 4).arg(QString::fromStdString(e.what())));
     return false;
   }
-  o.result = std::make_shared<SolveResult>(p.result);
-  o.view = GaitViewData::from(*o.prepared, *o.result);
   Q_EMIT pointOpened(o);
   return true;
 }
