@@ -10,6 +10,15 @@ find_package(nlohmann_json 3 REQUIRED)
 # Screenshots and exported files that reviewers may look at land here.
 set(GAITSTUDIO_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 
+# Under ThreadSanitizer: Debian's Qt is not instrumented, so TSan cannot see the locks inside
+# it (a queued signal's arguments are copied inside libQt6Core under its own mutex) and reports
+# every cross-thread signal as a race. ignore_noninstrumented_modules=1 drops accesses made
+# inside uninstrumented libraries; our own code is still checked in full. No suppressions.
+set(GAITSTUDIO_QT_TEST_ENV "")
+if(GAITSTUDIO_TSAN)
+  set(GAITSTUDIO_QT_TEST_ENV ";TSAN_OPTIONS=ignore_noninstrumented_modules=1 halt_on_error=1")
+endif()
+
 function(gaitstudio_qt_test name)
   cmake_parse_arguments(T "GL" "TIMEOUT" "SOURCES" ${ARGN})
   if(NOT T_TIMEOUT)
@@ -24,11 +33,11 @@ function(gaitstudio_qt_test name)
   gaitstudio_warnings(${name})
   if(T_GL)
     add_test(NAME ${name} COMMAND ${GAITSTUDIO_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1"
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1${GAITSTUDIO_QT_TEST_ENV}"
                          TIMEOUT ${T_TIMEOUT} LABELS "ui;gl")
   else()
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen${GAITSTUDIO_QT_TEST_ENV}"
                          TIMEOUT ${T_TIMEOUT} LABELS "ui")
   endif()
 endfunction()
