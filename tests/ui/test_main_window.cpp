@@ -7,6 +7,7 @@
 
 #include <QAction>
 #include <QCheckBox>
+#include <QDockWidget>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QLabel>
@@ -424,6 +425,7 @@ class TestMainWindow : public QObject {
     const QByteArray pdf = r.readAll();
     QVERIFY(pdf.startsWith("%PDF"));
     QVERIFY(pdf.size() > 20000);  // text and four vector plots
+    QCOMPARE(pdf.count("/Type /Page\n") + pdf.count("/Type /Page\r") + pdf.count("/Type /Page "), 1);  // one page
     // Into a folder that does not exist: a dialog naming it, nothing written.
     DialogAnswerer answer;
     QVERIFY(!w.exportCharts(tmp_.filePath("nowhere"), "svg"));
@@ -472,6 +474,7 @@ class TestMainWindow : public QObject {
     QVERIFY(!w.action("actionRun")->isEnabled());  // one run at a time: Optimise waits for the sweep
     QVERIFY(w.action("actionCancel")->isEnabled());
     QVERIFY(ticks.wait(60000));  // at least one speed solved
+    QVERIFY(dlg->statusLabel()->text().contains("solves done"));  // per-speed progress shown
     dlg->cancel();
     QVERIFY(finished.wait(30000));
     QVERIFY(dlg->outcome());
@@ -568,6 +571,61 @@ class TestMainWindow : public QObject {
     const std::string joint = w.document()->prepared().chain().joints()[3].name;
     QCOMPARE(*w.document()->study().joints.at(joint).lower_rad, upper + 0.2);
     QVERIFY(w.action("actionRun")->isEnabled());
+  }
+
+
+  void shortcutsAreTheOnesTheMenusPromise() {
+    MainWindow w(fresh());
+    QCOMPARE(w.action("actionRun")->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_R));
+    QCOMPARE(w.action("actionCancel")->shortcut(), QKeySequence(Qt::Key_Escape));
+    QCOMPARE(w.action("actionUndo")->shortcut(), QKeySequence(QKeySequence::Undo));
+    QCOMPARE(w.action("actionRedo")->shortcut(), QKeySequence(QKeySequence::Redo));
+    QCOMPARE(w.action("actionSave")->shortcut(), QKeySequence(QKeySequence::Save));
+  }
+
+  void jointEditsUndoAndAUrdfDropReplacesTheModel() {
+    MainWindow w(fresh());
+    w.show();
+    QTableWidget* t = w.editor()->jointTable();
+    const std::string joint = w.document()->prepared().chain().joints()[5].name;
+    t->item(5, 3)->setText("1.25");
+    QVERIFY(w.document()->study().joints.count(joint));
+    w.action("actionUndo")->trigger();
+    QVERIFY(!w.document()->study().joints.count(joint));
+    QVERIFY(!t->item(5, 3)->font().bold());
+    w.action("actionRedo")->trigger();
+    QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
+    // Dropping a .urdf opens it as the study's model (an undoable edit): here the same model
+    // by another path, so the overrides are cleared and the study still runs.
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(GAITSTUDIO_SPEJBL_URDF)});
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &drop);
+    QCOMPARE(QString::fromStdString(w.document()->study().urdf_path), QFileInfo(GAITSTUDIO_SPEJBL_URDF).absoluteFilePath());
+    QVERIFY(w.document()->study().joints.empty());
+    w.action("actionUndo")->trigger();  // back to the override
+    QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
+  }
+
+  void theWindowLayoutPersists() {
+    QByteArray state;
+    {
+      MainWindow w(MainWindow::Options{});
+      w.show();
+      auto* dock = w.findChild<QDockWidget*>("ProgressDock");
+      QVERIFY(dock);
+      dock->hide();
+      w.resize(1234, 876);
+      QVERIFY(w.close());
+    }
+    MainWindow w(MainWindow::Options{});
+    w.show();
+    QVERIFY(!w.findChild<QDockWidget*>("ProgressDock")->isVisible());
+    QCOMPARE(w.size(), QSize(1234, 876));
+    QSettings().clear();
   }
 
   void badInputShowsADialogAndKeepsTheStudy() {

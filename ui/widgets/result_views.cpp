@@ -330,7 +330,19 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
     inputs += tr("<b>Geometry</b> hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, F_z ≥ %4 N<br>")
                   .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m), fmt(s.problem.geometry.min_lateral_gap_m),
                        fmt(s.problem.geometry.swing_clearance_m), fmt(s.problem.geometry.min_normal_force_N));
-    inputs += tr("<b>Joint limit overrides</b> %1</p>").arg(s.joints.empty() ? tr("none") : QString::number(s.joints.size()));
+    inputs += tr("<b>Solver</b> SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility tolerance %4<br>")
+                  .arg(s.solver.max_evaluations)
+                  .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel), fmt(s.solver.feasibility_tolerance));
+    QStringList overrides;
+    for (const auto& [joint, o] : s.joints) {
+      QStringList parts;
+      if (o.lower_rad) parts << tr("lower %1 rad").arg(fmt(*o.lower_rad));
+      if (o.upper_rad) parts << tr("upper %1 rad").arg(fmt(*o.upper_rad));
+      if (o.velocity_radps) parts << tr("velocity %1 rad/s").arg(fmt(*o.velocity_radps));
+      if (o.effort_Nm) parts << tr("effort %1 N m").arg(fmt(*o.effort_Nm));
+      if (!parts.isEmpty()) overrides << QString::fromStdString(joint) + " (" + parts.join(", ") + ")";
+    }
+    inputs += tr("<b>Joint limit overrides</b> %1</p>").arg(overrides.isEmpty() ? tr("none (the URDF's limits)") : overrides.join("; ").toHtmlEscaped());
     QString figures = tr("<p><b>%1</b>: J_Γ %2 N² m s, half step %3 m, speed %4 m/s, max violation %5, "
                          "smallest CoP margin %6 mm, %7 iterations, %8 s</p>")
                           .arg(QString::fromStdString(v.status), fmt(v.cost_J, 7), QString::number(v.half_step_length_m, 'f', 4),
