@@ -112,12 +112,9 @@ class TestAppGl : public QObject {
     QVERIFY(frame.save(QDir(out).filePath("main-window-3d-frame.png")));
 
     // The velocity sweep dialog after a short sweep (a coarser grid keeps it quick).
-    w.action("actionSweep")->trigger();
-    auto* dlg = w.findChild<SweepDialog*>();
+    SweepDialog* dlg = startSweep<MainWindow, SweepDialog>(w, 0.10, 0.40, 0.05);
     QVERIFY(dlg);
-    dlg->setRange(0.10, 0.40, 0.05);
     QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
-    QVERIFY(dlg->start());
     QVERIFY(finished.wait(240000));
     QVERIFY(dlg->outcome());
     QTest::qWait(50);

@@ -436,12 +436,9 @@ class TestMainWindow : public QObject {
   void theSweepDialogRunsAndOpensAPoint() {
     const QString study = writeStudy(tmp_.filePath("sweep.json"), fastStudyJson());
     MainWindow w(fresh(study));
-    w.action("actionSweep")->trigger();
-    auto* dlg = w.findChild<SweepDialog*>();
+    SweepDialog* dlg = startSweep<MainWindow, SweepDialog>(w, 0.28, 0.32, 0.02);
     QVERIFY(dlg);
-    dlg->setRange(0.28, 0.32, 0.02);
     QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
-    QVERIFY(dlg->start());
     QVERIFY(finished.wait(120000));
     QVERIFY(dlg->outcome());
     QCOMPARE(dlg->table()->rowCount(), 3);

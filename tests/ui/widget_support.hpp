@@ -53,6 +53,16 @@ inline QString writeText(const QString& path, const std::string& text) {
 }
 inline QString writeStudy(const QString& path, const json& j) { return writeText(path, j.dump(2)); }
 
+/// Opens the main window's sweep dialog, sets the range and starts the sweep; null on failure.
+template <class Window, class Dialog>
+Dialog* startSweep(Window& w, double from_mps, double to_mps, double step_mps) {
+  w.action("actionSweep")->trigger();
+  auto* dlg = w.template findChild<Dialog*>();
+  if (!dlg) return nullptr;
+  dlg->setRange(from_mps, to_mps, step_mps);
+  return dlg->start() ? dlg : nullptr;
+}
+
 /// Answers every modal message box that appears while it lives: records its title and text,
 /// then presses `button`.
 class DialogAnswerer : public QObject {

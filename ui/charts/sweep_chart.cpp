@@ -1,5 +1,7 @@
 #include "ui/charts/sweep_chart.hpp"
 
+#include "ui/charts/chart_style.hpp"
+
 #include <QtCharts/QLegendMarker>
 
 #include <algorithm>
@@ -37,16 +39,7 @@ QScatterSeries* SweepChart::addScatter(const QString& name, QScatterSeries::Mark
 }
 
 SweepChart::SweepChart(const SweepResult& sw, QGraphicsItem* parent) : QChart(parent) {
-  setTitle(QStringLiteral("Optimal cost J against imposed speed"));
-  QFont title_font = titleFont();
-  title_font.setPointSizeF(title_font.pointSizeF() * 1.25);
-  title_font.setBold(true);
-  setTitleFont(title_font);
-  setBackgroundBrush(Qt::white);
-  setBackgroundRoundness(0);
-  setAnimationOptions(QChart::NoAnimation);
-  legend()->setAlignment(Qt::AlignBottom);
-  legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);  // filled and hollow markers as drawn
+  applyChartStyle(*this, QStringLiteral("Optimal cost J against imposed speed"), Qt::AlignBottom);
 
   speed_axis_ = new QValueAxis(this);
   speed_axis_->setTitleText(QStringLiteral("imposed speed v = d / T_s (m/s)"));

@@ -1,5 +1,7 @@
 #include "ui/charts/time_chart.hpp"
 
+#include "ui/charts/chart_style.hpp"
+
 #include <QtCharts/QLegendMarker>
 
 #include <algorithm>
@@ -45,16 +47,7 @@ std::vector<QList<QPointF>> finiteRuns(const std::vector<double>& x, const std::
 
 TimeChart::TimeChart(const QString& title, const QString& value_title, double step_duration_s, QGraphicsItem* parent)
     : QChart(parent), step_duration_s_(step_duration_s) {
-  setTitle(title);
-  QFont title_font = titleFont();
-  title_font.setPointSizeF(title_font.pointSizeF() * 1.25);
-  title_font.setBold(true);
-  setTitleFont(title_font);
-  setBackgroundBrush(Qt::white);
-  setBackgroundRoundness(0);
-  setAnimationOptions(QChart::NoAnimation);
-  legend()->setAlignment(Qt::AlignRight);
-  legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);  // lines as lines, dashed ones dashed
+  applyChartStyle(*this, title, Qt::AlignRight);
   legend()->setShowToolTips(true);
 
   time_axis_ = new QValueAxis(this);
