@@ -8,6 +8,7 @@
 #include <QAction>
 #include <QDir>
 #include <QImage>
+#include <QPainter>
 #include <QTabWidget>
 
 #include "ui/charts/joint_chart.hpp"
@@ -102,7 +103,13 @@ class TestAppGl : public QObject {
     for (int i = 0; i < rv->count() && i < names.size(); ++i) {
       rv->setCurrentIndex(i);
       QTest::qWait(50);
-      const QImage shot = w.grab().toImage();
+      QImage shot = w.grab().toImage();
+      if (names[i] == "3d") {
+        // QWidget::grab composes the GL view without its multisampling (the grid's thin lines
+        // alias into stripes); draw the view's own framebuffer over it, as the screen shows it.
+        QPainter p(&shot);
+        p.drawImage(QRect(gl->mapTo(&w, QPoint(0, 0)), gl->size()), gl->grabFramebuffer());
+      }
       QVERIFY(!shot.isNull());
       QVERIFY(distinctColours(shot) > 20);
       const QString file = QDir(out).filePath("main-window-" + names[i] + ".png");

@@ -126,7 +126,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(pa
 
   resize(1500, 950);
   resizeDocks({editor_dock}, {440}, Qt::Horizontal);
-  resizeDocks({progress_dock}, {250}, Qt::Vertical);
+  resizeDocks({progress_dock}, {290}, Qt::Vertical);
   if (restore_settings_) {
     restoreGeometry(settings.value("geometry").toByteArray());
     restoreState(settings.value("windowState").toByteArray());

@@ -30,8 +30,10 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   text_box->setFixedWidth(380);
   layout->addWidget(text_box);
   auto* chart = new QChart;
-  chart->setTitle(tr("SLSQP progress"));
-  chart->legend()->setAlignment(Qt::AlignBottom);
+  // No title and no legend: the axes' titles, in their series' colours, say what is what,
+  // which leaves the height of a dock to the curves.
+  chart->legend()->hide();
+  chart->setMargins(QMargins(4, 4, 4, 4));
   cost_ = new QLineSeries(chart);
   cost_->setName(tr("J_Γ (N² m s)"));
   violation_ = new QLineSeries(chart);
@@ -42,11 +44,11 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   x_->setTitleText(tr("iteration"));
   x_->setLabelFormat("%d");
   y_cost_ = new QValueAxis(chart);
-  y_cost_->setTitleText(tr("J_Γ"));
+  y_cost_->setTitleText(tr("J_Γ (N² m s)"));
   y_violation_ = new QLogValueAxis(chart);
-  y_violation_->setTitleText(tr("violation"));
-  y_violation_->setLabelFormat("%.0e");
-  y_violation_->setBase(10);
+  y_violation_->setTitleText(tr("max violation"));
+  y_violation_->setLabelFormat("%g");
+  y_violation_->setBase(1000);  // a label every three decades: one per decade crowds a dock-sized axis
   chart->addAxis(x_, Qt::AlignBottom);
   chart->addAxis(y_cost_, Qt::AlignLeft);
   chart->addAxis(y_violation_, Qt::AlignRight);
@@ -54,6 +56,10 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   cost_->attachAxis(y_cost_);
   violation_->attachAxis(x_);
   violation_->attachAxis(y_violation_);
+  y_cost_->setTitleBrush(cost_->color());
+  y_cost_->setLabelsColor(cost_->color());
+  y_violation_->setTitleBrush(violation_->color());
+  y_violation_->setLabelsColor(violation_->color());
   view_ = new QChartView(chart, this);
   view_->setRenderHint(QPainter::Antialiasing);
   view_->setMinimumHeight(200);
@@ -90,7 +96,9 @@ void ProgressPanel::addIteration(const IterationReport& r) {
     violation_->append(r.iteration, v);
     viol_min_ = std::min(viol_min_, v);
     viol_max_ = std::max(viol_max_, v);
-    y_violation_->setRange(std::pow(10.0, std::floor(std::log10(viol_min_))), std::pow(10.0, std::ceil(std::log10(viol_max_)) + 0.01));
+    // Whole powers of 1000 (the axis's base), so that both ends carry a label.
+    const double lo = 3 * std::floor(std::log10(viol_min_) / 3), hi = 3 * std::ceil(std::log10(viol_max_) / 3 + 1e-9);
+    y_violation_->setRange(std::pow(10.0, lo), std::pow(10.0, std::max(hi, lo + 3)));
   }
   x_->setRange(0, std::max(10, r.iteration));
   summary_->setText(tr("iteration %1 · %2 evaluations<br>J_Γ %3 · max violation %4<br>%5 s")
