@@ -15,6 +15,14 @@ set(GAITSTUDIO_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 # every cross-thread signal as a race. ignore_noninstrumented_modules=1 drops accesses made
 # inside uninstrumented libraries; our own code is still checked in full. No suppressions.
 set(GAITSTUDIO_QT_TEST_ENV "")
+# Under ASan, the GL tests leave allocations LeakSanitizer reports in libdbus and in Mesa's
+# driver, which is unloaded at exit (its frames read "<unknown module>", so no suppression can
+# name them). Leak detection is off for the GL tests only; every other test keeps it, and
+# ASan's and UBSan's other checks stay on for the GL tests too.
+set(GAITSTUDIO_GL_TEST_ENV "")
+if(GAITSTUDIO_SANITIZE)
+  set(GAITSTUDIO_GL_TEST_ENV ";ASAN_OPTIONS=detect_leaks=0")
+endif()
 if(GAITSTUDIO_TSAN)
   set(GAITSTUDIO_QT_TEST_ENV ";TSAN_OPTIONS=ignore_noninstrumented_modules=1 halt_on_error=1")
 endif()
@@ -33,7 +41,7 @@ function(gaitstudio_qt_test name)
   gaitstudio_warnings(${name})
   if(T_GL)
     add_test(NAME ${name} COMMAND ${GAITSTUDIO_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1${GAITSTUDIO_QT_TEST_ENV}"
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1${GAITSTUDIO_QT_TEST_ENV}${GAITSTUDIO_GL_TEST_ENV}"
                          TIMEOUT ${T_TIMEOUT} LABELS "ui;gl")
   else()
     add_test(NAME ${name} COMMAND ${name})

@@ -32,7 +32,12 @@ GaitGlView::GaitGlView(QWidget* parent) : QOpenGLWidget(parent) {
   connect(&playback_, &GaitPlayback::settingsChanged, this, qOverload<>(&QWidget::update));
 }
 
-GaitGlView::~GaitGlView() { releaseGl(); }
+GaitGlView::~GaitGlView() {
+  releaseGl();
+  // ~QOpenGLWidget destroys the context, whose aboutToBeDestroyed would then call releaseGl
+  // on what is no longer a GaitGlView (UBSan: downcast of a QOpenGLWidget).
+  if (context()) disconnect(context(), nullptr, this, nullptr);
+}
 
 void GaitGlView::releaseGl() {
   if (!renderer_.isInitialized() || !context()) return;
