@@ -13,6 +13,7 @@
 
 #include "ui/render/gait_gl_view.hpp"
 #include "ui/render/offscreen.hpp"
+#include "render_fixtures.hpp"
 #include "ui_fixtures.hpp"
 
 using namespace gs;
@@ -22,14 +23,7 @@ namespace {
 
 const QSize kSize(480, 360);
 
-const RobotScene& paperScene() {
-  static const RobotScene s = [] {
-    RobotScene r = RobotScene::load(test::solvedPaper().prepared->model());
-    r.setGait(test::solvedPaper().view);
-    return r;
-  }();
-  return s;
-}
+using test::paperScene;
 
 FrameState frameAt(double t_s, int half_steps = 2) {
   FrameState f;

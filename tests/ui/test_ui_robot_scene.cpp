@@ -12,6 +12,7 @@
 #include "ui/render/camera.hpp"
 #include "ui/render/gait_playback.hpp"
 #include "ui/render/robot_scene.hpp"
+#include "render_fixtures.hpp"
 #include "ui_fixtures.hpp"
 
 using namespace gs;
@@ -23,14 +24,7 @@ double poseDistance(const Pose& a, const Pose& b) {
   return (a.p_AB - b.p_AB).norm() + (a.R_AB - b.R_AB).norm();
 }
 
-const RobotScene& paperScene() {
-  static const RobotScene s = [] {
-    RobotScene r = RobotScene::load(test::solvedPaper().prepared->model());
-    r.setGait(test::solvedPaper().view);
-    return r;
-  }();
-  return s;
-}
+using test::paperScene;
 
 /// "r_thigh" <-> "l_thigh"; names without a side map onto themselves.
 std::string mirrorName(const std::string& n) {
