@@ -15,7 +15,6 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QSaveFile>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
@@ -23,6 +22,7 @@
 
 #include <stdexcept>
 
+#include "io/atomic_file.hpp"
 #include "io/result.hpp"
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"
@@ -38,18 +38,6 @@ namespace gs::ui {
 namespace {
 
 constexpr int kMaxRecent = 8;
-
-/// Writes `bytes` to `path` atomically (QSaveFile: a temporary file renamed over the target on
-/// commit). Throws naming the path.
-void writeAtomically(const QString& path, const QByteArray& bytes) {
-  QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly)) throw std::runtime_error(QStringLiteral("%1: %2").arg(path, f.errorString()).toStdString());
-  if (f.write(bytes) != bytes.size() || !f.commit()) {
-    const QString why = f.errorString();
-    f.cancelWriting();
-    throw std::runtime_error(QStringLiteral("%1: %2").arg(path, why).toStdString());
-  }
-}
 
 bool isStudyFile(const QString& path) { return path.endsWith(".json", Qt::CaseInsensitive); }
 bool isUrdfFile(const QString& path) { return path.endsWith(".urdf", Qt::CaseInsensitive); }
@@ -431,7 +419,7 @@ bool MainWindow::exportTrajectoriesCsv(const QString& path) {
   if (!last_.result) return false;
   const SolveOutcome o = last_;  // a copy: a run may end while this runs
   if (!attempt(tr("Cannot export the samples"),
-               [&] { writeAtomically(path, QByteArray::fromStdString(samplesToCsv(*o.prepared, *o.result))); })) {
+               [&] { writeFileAtomically(path.toStdString(), samplesToCsv(*o.prepared, *o.result)); })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
@@ -442,7 +430,7 @@ bool MainWindow::exportTrajectoriesJson(const QString& path) {
   if (!last_.result) return false;
   const SolveOutcome o = last_;
   if (!attempt(tr("Cannot export the result"),
-               [&] { writeAtomically(path, QByteArray::fromStdString(resultToJson(*o.prepared, *o.result))); })) {
+               [&] { writeFileAtomically(path.toStdString(), resultToJson(*o.prepared, *o.result)); })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
