@@ -71,12 +71,14 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   auto linkAbove = [&](int j) { return m.joints()[j].parent_link; };
   std::vector<int> ancestors_stance{stance};
   for (int j : up_stance) ancestors_stance.push_back(linkAbove(j));
+  std::vector<char> is_stance_ancestor(m.links().size(), 0);  // O(1) lookups: chains may be 10^5 deep
+  for (int l : ancestors_stance) is_stance_ancestor[l] = 1;
   int lca = -1;
   size_t swing_depth = 0;
   {
     int cur = swing;
     for (size_t i = 0;; ++i) {
-      if (std::find(ancestors_stance.begin(), ancestors_stance.end(), cur) != ancestors_stance.end()) {
+      if (is_stance_ancestor[cur]) {
         lca = cur;
         swing_depth = i;
         break;
@@ -143,16 +145,22 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
     }
   }
 
-  // Rigid groups: a link belongs to the group of the nearest movable joint above it.
+  // Rigid groups: a link belongs to the group of the nearest movable joint above it. Found
+  // from the root down, parents before children, so that a deep chain costs O(links).
   const size_t nl = m.links().size();
-  std::vector<int> rigid_root(nl);
-  for (size_t l = 0; l < nl; ++l) {
-    int cur = static_cast<int>(l);
-    while (m.links()[cur].parent_joint >= 0 &&
-           !isMovable(m.joints()[m.links()[cur].parent_joint].type)) {
-      cur = linkAbove(m.links()[cur].parent_joint);
+  std::vector<int> rigid_root(nl, -1);
+  {
+    rigid_root[m.rootLink()] = m.rootLink();
+    std::vector<int> stack{m.rootLink()};
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      for (int ji : m.links()[l].child_joints) {
+        const int child = m.joints()[ji].child_link;
+        rigid_root[child] = isMovable(m.joints()[ji].type) ? child : rigid_root[l];
+        stack.push_back(child);
+      }
     }
-    rigid_root[l] = cur;
   }
 
   StanceChain c;

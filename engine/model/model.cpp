@@ -110,20 +110,30 @@ void precheckXml(const std::string& xml, const std::string& source) {
   }
 
   std::vector<std::string> roots;
+  std::map<std::string, std::vector<std::string>> children_of;
+  for (const auto& [child, parent] : parent_link_of) children_of[parent].push_back(child);
   for (const auto& l : links) {
     if (parent_link_of.count(l) == 0) roots.push_back(l);
   }
-  // Every link must reach a root by walking up; a cycle never does.
-  for (const auto& l : links) {
-    std::set<std::string> seen;
-    std::string cur = l;
-    while (parent_link_of.count(cur)) {
-      if (!seen.insert(cur).second) {
-        fail(source, "the joints form a loop through link '" + cur + "' (joint '" +
-                         parent_joint_of[cur] + "'); a URDF must be a tree");
-      }
-      cur = parent_link_of[cur];
+  // Every link must be reached walking down from a root; a link on a cycle (or below one)
+  // never is. One walk down, then at most one walk up: O(links log links) however deep.
+  std::set<std::string> reached(roots.begin(), roots.end());
+  for (std::vector<std::string> stack = roots; !stack.empty();) {
+    const std::string l = std::move(stack.back());
+    stack.pop_back();
+    const auto it = children_of.find(l);
+    if (it == children_of.end()) continue;
+    for (const std::string& c : it->second) {
+      if (reached.insert(c).second) stack.push_back(c);
     }
+  }
+  for (const auto& l : links) {
+    if (reached.count(l)) continue;
+    std::set<std::string> seen;  // walking up from an unreached link ends on its cycle
+    std::string cur = l;
+    while (seen.insert(cur).second) cur = parent_link_of.at(cur);
+    fail(source, "the joints form a loop through link '" + cur + "' (joint '" + parent_joint_of[cur] +
+                     "'); a URDF must be a tree");
   }
   if (roots.size() != 1) {
     std::string names;
@@ -262,10 +272,36 @@ Model Model::loadUrdfFile(const std::string& path) {
   return loadUrdfString(text.str(), abs.string(), abs.parent_path().string());
 }
 
+namespace {
+
+/// urdfdom's links own their children (shared_ptr), so dropping the model of a deep chain
+/// frees it recursively, one call frame per link: a 2·10^5-link chain (within our file size
+/// limit) overflows an 8 MiB stack. Cutting those edges first lets the flat link map free
+/// every link on its own, on every way out of loadUrdfString.
+class FlatUrdfRelease {
+ public:
+  explicit FlatUrdfRelease(urdf::ModelInterfaceSharedPtr& m) : m_(m) {}
+  ~FlatUrdfRelease() {
+    if (!m_) return;
+    for (auto& [name, link] : m_->links_) {
+      if (link) link->child_links.clear();
+    }
+    m_.reset();
+  }
+  FlatUrdfRelease(const FlatUrdfRelease&) = delete;
+  FlatUrdfRelease& operator=(const FlatUrdfRelease&) = delete;
+
+ private:
+  urdf::ModelInterfaceSharedPtr& m_;
+};
+
+}  // namespace
+
 Model Model::loadUrdfString(const std::string& xml, const std::string& source,
                             const std::string& base_dir) {
   precheckXml(xml, source);
   urdf::ModelInterfaceSharedPtr urdf;
+  const FlatUrdfRelease release_flat(urdf);
   std::string urdfdom_log, urdfdom_errors;
   {
     UrdfdomLogCapture capture;
