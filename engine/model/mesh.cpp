@@ -1,7 +1,14 @@
 #include "model/mesh.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -10,61 +17,234 @@
 namespace gs {
 namespace {
 
-void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-                const Eigen::Vector3d& scale, TriangleMesh& out) {
-  const aiMatrix4x4 T = parent * node.mTransformation;
-  aiMatrix3x3 Rn(T);  // normals: rotation part (meshes are not sheared in practice)
-  for (unsigned mi = 0; mi < node.mNumMeshes; ++mi) {
-    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[mi]];
-    const auto base = static_cast<std::uint32_t>(out.positions_m.size());
-    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      const aiVector3D p = T * mesh.mVertices[v];
-      out.positions_m.emplace_back(static_cast<float>(p.x * scale.x()),
-                                   static_cast<float>(p.y * scale.y()),
-                                   static_cast<float>(p.z * scale.z()));
-      aiVector3D n = mesh.HasNormals() ? Rn * mesh.mNormals[v] : aiVector3D(0, 0, 1);
-      n.Normalize();
-      out.normals.emplace_back(n.x, n.y, n.z);
+[[noreturn]] void fail(const std::string& name, const std::string& what) {
+  throw std::invalid_argument(name + ": " + what);
+}
+
+std::string lowerExtension(const std::string& name) {
+  std::string ext = std::filesystem::path(name).extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool startsWithWord(std::string_view bytes, std::string_view word) {
+  std::size_t i = 0;
+  while (i < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[i]))) ++i;
+  return bytes.substr(i, word.size()) == word;
+}
+
+void checkTextSize(std::string_view bytes, const std::string& name, const char* format) {
+  if (bytes.size() > kMaxTextMeshFileBytes) {
+    fail(name, std::string("a ") + format + " mesh of " + std::to_string(bytes.size()) + " bytes, more than the " +
+                   std::to_string(kMaxTextMeshFileBytes) + " we accept for a text mesh format");
+  }
+  if (bytes.find('\0') != std::string_view::npos) {
+    fail(name, std::string("not a ") + format + " file (it has NUL bytes; the format is text)");
+  }
+}
+
+/// ASCII STL, checked token by token before assimp parses it: assimp 5.2's ASCII STL reader
+/// leaks the mesh it was filling when it gives up on a malformed file (found by fuzz_mesh).
+/// Grammar: one or more `solid <name>` { `facet normal` n n n `outer loop` (`vertex` x y z)×3
+/// `endloop` `endfacet` } `endsolid [<name>]`, every number finite.
+void checkAsciiStl(std::string_view bytes, const std::string& name) {
+  std::size_t at = 0;
+  int line = 1;
+  auto skipSpace = [&] {
+    while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) {
+      if (bytes[at] == '\n') ++line;
+      ++at;
     }
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
-      for (unsigned i = 0; i < 3; ++i) out.indices.push_back(base + face.mIndices[i]);
+  };
+  auto next = [&]() -> std::string_view {
+    skipSpace();
+    const std::size_t b = at;
+    while (at < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+    return bytes.substr(b, at - b);
+  };
+  auto restOfLine = [&] {
+    while (at < bytes.size() && bytes[at] != '\n') ++at;
+  };
+  auto bad = [&](std::string_view expected, std::string_view found) {
+    fail(name, "ASCII STL, line " + std::to_string(line) + ": expected " + std::string(expected) + ", found '" +
+                   std::string(found.substr(0, 40)) + "'");
+  };
+  auto word = [&](std::string_view w) {
+    const std::string_view t = next();
+    if (t != w) bad("'" + std::string(w) + "'", t);
+  };
+  auto number = [&] {
+    const std::string_view t = next();
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) bad("a finite number", t);
+  };
+  std::size_t solids = 0;
+  for (skipSpace(); at < bytes.size(); skipSpace()) {
+    word("solid");
+    restOfLine();
+    ++solids;
+    for (;;) {
+      const std::string_view t = next();
+      if (t == "endsolid") {
+        restOfLine();
+        break;
+      }
+      if (t != "facet") bad("'facet' or 'endsolid'", t);
+      word("normal");
+      for (int i = 0; i < 3; ++i) number();
+      word("outer");
+      word("loop");
+      for (int v = 0; v < 3; ++v) {
+        word("vertex");
+        for (int i = 0; i < 3; ++i) number();
+      }
+      word("endloop");
+      word("endfacet");
     }
   }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) {
-    appendNode(scene, *node.mChildren[c], T, scale, out);
+  if (solids == 0) fail(name, "ASCII STL without a solid");
+}
+
+/// Checks the bytes against the format the name's extension says, before assimp sees them;
+/// returns assimp's format hint.
+const char* checkFormat(std::string_view bytes, const std::string& name) {
+  const std::string ext = lowerExtension(name);
+  if (bytes.empty()) fail(name, "the mesh file is empty");
+  if (ext == "stl") {
+    // Binary STL: 80-byte header, uint32 triangle count, 50 bytes per triangle; anything
+    // else must be ASCII STL ("solid …"). assimp tells them apart the same way.
+    if (bytes.size() >= 84) {
+      std::uint32_t n = 0;
+      std::memcpy(&n, bytes.data() + 80, sizeof n);  // little-endian on every platform we build for
+      const std::uintmax_t expected = 84 + 50 * static_cast<std::uintmax_t>(n);
+      if (expected == bytes.size()) {
+        if (n == 0) fail(name, "a binary STL with no triangles");
+        if (n > kMaxMeshTriangles) {
+          fail(name, "a binary STL of " + std::to_string(n) + " triangles, more than the " +
+                         std::to_string(kMaxMeshTriangles) + " we accept");
+        }
+        return "stl";
+      }
+      if (!startsWithWord(bytes, "solid")) {
+        fail(name, "not an STL file: its header counts " + std::to_string(n) + " triangles (" +
+                       std::to_string(expected) + " bytes) but the file has " + std::to_string(bytes.size()) +
+                       " bytes, and it does not begin with 'solid' (ASCII STL)");
+      }
+    } else if (!startsWithWord(bytes, "solid")) {
+      fail(name, "not an STL file: " + std::to_string(bytes.size()) +
+                     " bytes, too short for binary STL, and it does not begin with 'solid' (ASCII STL)");
+    }
+    checkTextSize(bytes, name, "ASCII STL");
+    checkAsciiStl(bytes, name);
+    return "stl";
+  }
+  if (ext == "obj") {
+    checkTextSize(bytes, name, "Wavefront OBJ");
+    return "obj";
+  }
+  if (ext == "dae") {
+    checkTextSize(bytes, name, "Collada");
+    if (bytes.substr(0, 4096).find("<COLLADA") == std::string_view::npos) {
+      fail(name, "not a Collada file (no <COLLADA> element in its first 4096 bytes)");
+    }
+    return "dae";
+  }
+  fail(name, "mesh format '" + (ext.empty() ? std::string("(no extension)") : "." + ext) +
+                 "' is not one we read (binary or ASCII .stl, .obj, .dae)");
+}
+
+/// Appends every mesh of the node tree (iteratively: a file may nest nodes deeply), in the
+/// file's frame scaled by `scale`, within the vertex and triangle limits.
+void appendScene(const aiScene& scene, const Eigen::Vector3d& scale, const std::string& name, TriangleMesh& out) {
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene.mRootNode, aiMatrix4x4()}};
+  while (!stack.empty()) {
+    const auto [node, parent] = stack.back();
+    stack.pop_back();
+    const aiMatrix4x4 T = parent * node->mTransformation;
+    const aiMatrix3x3 Rn(T);  // normals: rotation part (meshes are not sheared in practice)
+    for (unsigned mi = 0; mi < node->mNumMeshes; ++mi) {
+      if (node->mMeshes[mi] >= scene.mNumMeshes) fail(name, "a node names a mesh that does not exist");
+      const aiMesh& mesh = *scene.mMeshes[node->mMeshes[mi]];
+      if (out.positions_m.size() + mesh.mNumVertices > kMaxMeshVertices ||
+          out.indices.size() / 3 + mesh.mNumFaces > kMaxMeshTriangles) {
+        fail(name, "the mesh has more than " + std::to_string(kMaxMeshVertices) + " vertices or " +
+                       std::to_string(kMaxMeshTriangles) + " triangles, which we do not accept");
+      }
+      const auto base = static_cast<std::uint32_t>(out.positions_m.size());
+      for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+        const aiVector3D p = T * mesh.mVertices[v];
+        const Eigen::Vector3f p_m(static_cast<float>(p.x * scale.x()), static_cast<float>(p.y * scale.y()),
+                                  static_cast<float>(p.z * scale.z()));
+        if (!p_m.allFinite()) fail(name, "vertex " + std::to_string(v) + " is not a finite point");
+        out.positions_m.push_back(p_m);
+        Eigen::Vector3f n(0.0f, 0.0f, 1.0f);
+        if (mesh.HasNormals()) {
+          const aiVector3D nv = Rn * mesh.mNormals[v];
+          const Eigen::Vector3f nn(nv.x, nv.y, nv.z);
+          const float len = nn.norm();
+          if (std::isfinite(len) && len > 0.0f) n = nn / len;  // degenerate faces keep +z
+        }
+        out.normals.push_back(n);
+      }
+      for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
+        for (unsigned i = 0; i < 3; ++i) {
+          if (face.mIndices[i] >= mesh.mNumVertices) {
+            fail(name, "face " + std::to_string(f) + " names vertex " + std::to_string(face.mIndices[i]) +
+                           " of " + std::to_string(mesh.mNumVertices));
+          }
+          out.indices.push_back(base + face.mIndices[i]);
+        }
+      }
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) stack.emplace_back(node->mChildren[c], T);
   }
 }
 
 }  // namespace
 
-TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": mesh file not found");
+TriangleMesh loadMeshBytes(std::string_view bytes, const std::string& name, const Eigen::Vector3d& scale) {
+  if (!scale.allFinite()) fail(name, "the mesh scale is not finite");
+  if (bytes.size() > kMaxMeshFileBytes) {
+    fail(name, "mesh file is " + std::to_string(bytes.size()) + " bytes, more than the " +
+                   std::to_string(kMaxMeshFileBytes) + " we accept");
   }
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (ec) throw std::invalid_argument(path + ": cannot read the mesh file: " + ec.message());
-  if (bytes > kMaxMeshFileBytes) {
-    throw std::invalid_argument(path + ": mesh file is " + std::to_string(bytes) +
-                                " bytes, more than the " + std::to_string(kMaxMeshFileBytes) +
-                                " we accept");
-  }
+  const char* hint = checkFormat(bytes, name);
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
-                aiProcess_SortByPType);
-  if (scene == nullptr || scene->mRootNode == nullptr ||
-      (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
-    throw std::invalid_argument(path + ": assimp cannot read the mesh: " +
-                                importer.GetErrorString());
+  const aiScene* scene = importer.ReadFileFromMemory(
+      bytes.data(), bytes.size(),
+      aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+          aiProcess_JoinIdenticalVertices | aiProcess_SortByPType,
+      hint);
+  if (scene == nullptr || scene->mRootNode == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
+    fail(name, std::string("assimp cannot read the mesh: ") + importer.GetErrorString());
   }
   TriangleMesh out;
-  out.path = path;
-  appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, out);
-  if (out.indices.empty()) throw std::invalid_argument(path + ": the mesh has no triangles");
+  out.path = name;
+  appendScene(*scene, scale, name, out);
+  if (out.indices.empty()) fail(name, "the mesh has no triangles");
   return out;
+}
+
+TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "mesh file not found");
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) fail(path, "cannot read the mesh file: " + ec.message());
+  if (bytes > kMaxMeshFileBytes) {
+    fail(path, "mesh file is " + std::to_string(bytes) + " bytes, more than the " +
+                   std::to_string(kMaxMeshFileBytes) + " we accept");
+  }
+  std::string data(static_cast<std::size_t>(bytes), '\0');
+  std::ifstream in(path, std::ios::binary);
+  if (!in || !in.read(data.data(), static_cast<std::streamsize>(data.size())) ||
+      in.peek() != std::ifstream::traits_type::eof()) {
+    fail(path, "cannot read the mesh file (unreadable, or it changed while read)");
+  }
+  return loadMeshBytes(data, path, scale);
 }
 
 std::vector<LinkVisual> loadModelMeshes(const Model& model) {

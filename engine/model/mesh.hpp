@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -21,12 +22,27 @@ struct TriangleMesh {
   std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
-/// Largest mesh file we hand to assimp (bytes); bigger files are refused as bad input.
+// Limits checked before a mesh reaches assimp (docs/file-formats.md, "Robot models"): a file
+// outside them is refused as bad input, so that a hostile mesh cannot take assimp's time or
+// memory.
+/// Largest binary STL file (bytes): 84 + 50 bytes per triangle.
 inline constexpr std::uintmax_t kMaxMeshFileBytes = 64u << 20;
+/// Largest text mesh file (ASCII STL, OBJ, Collada), whose few bytes per face assimp expands
+/// a hundredfold.
+inline constexpr std::uintmax_t kMaxTextMeshFileBytes = 16u << 20;
+/// Most triangles and vertices one mesh file may yield (a binary STL's header count is
+/// checked against it before parsing; every format's result after).
+inline constexpr std::size_t kMaxMeshTriangles = 2'000'000;
+inline constexpr std::size_t kMaxMeshVertices = 3 * kMaxMeshTriangles;
 
-/// Reads one mesh file (STL, Collada, OBJ, … whatever assimp reads), triangulated, with
-/// normals. Throws std::invalid_argument naming the file and what is wrong.
+/// Reads one mesh file: binary or ASCII STL, Wavefront OBJ or Collada (.dae), told by the
+/// file name's extension (any case) and checked against the content before assimp parses
+/// it. Triangulated, with unit normals. Throws std::invalid_argument naming the file and
+/// what is wrong (another format, a size or count limit, content assimp cannot read).
 TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale);
+/// The same from the file's bytes; `name` is the file name (its extension picks the format)
+/// and names it in messages. loadMesh reads the file and calls this.
+TriangleMesh loadMeshBytes(std::string_view bytes, const std::string& name, const Eigen::Vector3d& scale);
 
 /// One loaded visual: which link, where in the link frame, what colour.
 struct LinkVisual {
