@@ -213,10 +213,14 @@ ResultParameters readResultParameters(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   if (!in && !in.eof()) throw std::invalid_argument(path + ": cannot read the result file");
+  return parseResultParameters(text.str(), path);
+}
+
+ResultParameters parseResultParameters(const std::string& text, const std::string& path) {
   json j;
   try {
-    j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+    j = json::parse(text);
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw std::invalid_argument(path + ": not valid JSON (" + e.what() + ")");
   }
   auto fail = [&](const std::string& key, const std::string& what) {
@@ -255,7 +259,10 @@ ResultParameters readResultParameters(const std::string& path) {
 }
 
 Eigen::VectorXd warmStartFromResult(const PreparedStudy& prep, const std::string& path) {
-  const ResultParameters r = readResultParameters(path);
+  return warmStartFromParameters(prep, readResultParameters(path), path);
+}
+
+Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prep, const ResultParameters& r, const std::string& path) {
   std::vector<std::string> names;
   for (const ChainJoint& cj : prep.chain().joints()) names.push_back(cj.name);
   if (r.joints != names) throw std::invalid_argument(path + ": $.model.joints: not this study's chain");

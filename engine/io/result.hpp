@@ -49,9 +49,15 @@ struct ResultParameters {
   int segments = 0;
 };
 ResultParameters readResultParameters(const std::string& path);
+/// The same from result.json's text; `source` names it in messages. readResultParameters
+/// reads the file (regular, at most 256 MiB) and calls this.
+ResultParameters parseResultParameters(const std::string& text, const std::string& source);
 
 /// readResultParameters, then checks it fits `prepared` (same joints in the same order,
 /// same stance sole, same n); returns the parameter vector.
 Eigen::VectorXd warmStartFromResult(const PreparedStudy& prepared, const std::string& path);
+/// The same check on parameters already read; `source` names the result in messages.
+Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prepared, const ResultParameters& parameters,
+                                        const std::string& source);
 
 }  // namespace gs

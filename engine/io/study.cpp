@@ -34,8 +34,10 @@ class ObjectReader {
     seen_.insert(k);
     return j_.contains(k) && !j_.at(k).is_null();
   }
+  /// A required member (model): missing or null is refused with its key path.
   const json& at(const char* k) {
     seen_.insert(k);
+    if (!j_.contains(k) || j_.at(k).is_null()) fail(key(k), "missing (an object is required)");
     return j_.at(k);
   }
   /// A number in [lo, hi] (or (lo, hi] when lo_open); `def` if absent, error if required.
@@ -118,7 +120,7 @@ Study parseStudy(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
   Study s;
