@@ -15,6 +15,7 @@ option(GAITSTUDIO_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GAITSTUDIO_BENCH_NATIVE "Also build the benchmarks against a -march=native engine" ON)
 option(GAITSTUDIO_SANITIZE "Build everything with ASan and UBSan" OFF)
 option(GAITSTUDIO_TSAN "Build everything with ThreadSanitizer" OFF)
+option(GAITSTUDIO_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; engine with ASan+UBSan)" OFF)
 
 # Our own targets are warning-free with -Werror; dependencies' headers are SYSTEM.
 function(gaitstudio_warnings target)
@@ -32,6 +33,20 @@ if(GAITSTUDIO_TSAN)
   add_compile_definitions(GAITSTUDIO_SANITIZER_BUILD=1)
 endif()
 
+if(GAITSTUDIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GAITSTUDIO_FUZZ needs clang (libFuzzer); configure with the 'fuzz' preset (clang++-14)")
+  endif()
+  if(GAITSTUDIO_SANITIZE OR GAITSTUDIO_TSAN)
+    message(FATAL_ERROR "GAITSTUDIO_FUZZ brings its own sanitizers; turn GAITSTUDIO_SANITIZE and GAITSTUDIO_TSAN off")
+  endif()
+  # Everything is instrumented for coverage and ASan+UBSan; only the fuzz targets link the
+  # libFuzzer driver (-fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(GAITSTUDIO_SANITIZER_BUILD=1 GAITSTUDIO_FUZZ_BUILD=1)
+endif()
+
 # The bundled model, found by the CLI when no --urdf is given (also at install time).
 set(GAITSTUDIO_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
@@ -47,4 +62,8 @@ if(GAITSTUDIO_BUILD_TESTS)
 endif()
 if(GAITSTUDIO_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(GAITSTUDIO_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,30 @@
+# Runs one libFuzzer target for SECONDS on a fresh copy of its committed corpus and regression
+# inputs (the committed folders are never written to), and fails on any finding: libFuzzer
+# exits non-zero on a crash, a sanitizer report, a leak, an input slower than TIMEOUT_S or
+# memory above RSS_MB. Inputs it saves are left in WORK/artifacts/.
+foreach(v FUZZER CORPUS WORK SECONDS TIMEOUT_S RSS_MB)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "run_fuzzer.cmake: -D${v}= is required")
+  endif()
+endforeach()
+file(REMOVE_RECURSE "${WORK}/corpus")
+file(MAKE_DIRECTORY "${WORK}/corpus" "${WORK}/artifacts")
+file(GLOB seeds "${CORPUS}/*")
+if(DEFINED REGRESSIONS AND IS_DIRECTORY "${REGRESSIONS}")
+  file(GLOB regressions "${REGRESSIONS}/*")
+  list(APPEND seeds ${regressions})
+endif()
+if(NOT seeds)
+  message(FATAL_ERROR "run_fuzzer.cmake: no seed inputs in ${CORPUS}")
+endif()
+file(COPY ${seeds} DESTINATION "${WORK}/corpus")
+set(args -max_total_time=${SECONDS} -timeout=${TIMEOUT_S} -rss_limit_mb=${RSS_MB} -print_final_stats=1
+         -artifact_prefix=${WORK}/artifacts/)
+if(DICT)
+  list(APPEND args ${DICT})
+endif()
+message(STATUS "${FUZZER} ${args} ${WORK}/corpus")
+execute_process(COMMAND "${FUZZER}" ${args} "${WORK}/corpus" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${FUZZER} failed (exit ${rc}); the input is in ${WORK}/artifacts/")
+endif()
