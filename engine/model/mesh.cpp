@@ -34,33 +34,42 @@ bool startsWithWord(std::string_view bytes, std::string_view word) {
   return bytes.substr(i, word.size()) == word;
 }
 
-void checkTextSize(std::string_view bytes, const std::string& name, const char* format) {
+void checkAsciiStlSize(std::string_view bytes, const std::string& name) {
   if (bytes.size() > kMaxTextMeshFileBytes) {
-    fail(name, std::string("a ") + format + " mesh of " + std::to_string(bytes.size()) + " bytes, more than the " +
-                   std::to_string(kMaxTextMeshFileBytes) + " we accept for a text mesh format");
+    fail(name, "an ASCII STL of " + std::to_string(bytes.size()) + " bytes, more than the " +
+                   std::to_string(kMaxTextMeshFileBytes) + " we accept for a text mesh");
   }
-  if (bytes.find('\0') != std::string_view::npos) {
-    fail(name, std::string("not a ") + format + " file (it has NUL bytes; the format is text)");
-  }
+  if (bytes.find('\0') != std::string_view::npos) fail(name, "not an ASCII STL file (it has NUL bytes)");
 }
 
 /// ASCII STL, checked token by token before assimp parses it: assimp 5.2's ASCII STL reader
 /// leaks the mesh it was filling when it gives up on a malformed file (found by fuzz_mesh).
-/// Grammar: one or more `solid <name>` { `facet normal` n n n `outer loop` (`vertex` x y z)×3
-/// `endloop` `endfacet` } `endsolid [<name>]`, every number finite.
+/// Grammar, one statement a line as assimp reads it: one or more `solid <name>` { `facet
+/// normal n n n` / `outer loop` / (`vertex x y z`)×3 / `endloop` / `endfacet` } `endsolid
+/// [<name>]`, every number finite.
 void checkAsciiStl(std::string_view bytes, const std::string& name) {
+  // Separators as assimp's reader takes them: space and tab within a statement, CR and LF
+  // between statements (a vertical tab, which std::isspace also skips, or a number on the
+  // next line, made assimp give up and leak).
+  auto inlineSpace = [](char c) { return c == ' ' || c == '\t'; };
+  auto space = [&](char c) { return inlineSpace(c) || c == '\r' || c == '\n'; };
   std::size_t at = 0;
   int line = 1;
   auto skipSpace = [&] {
-    while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) {
+    while (at < bytes.size() && space(bytes[at])) {
       if (bytes[at] == '\n') ++line;
       ++at;
     }
   };
-  auto next = [&]() -> std::string_view {
-    skipSpace();
+  // The next token: a statement's first (after any line ends) or one on the same line.
+  auto next = [&](bool first) -> std::string_view {
+    if (first) {
+      skipSpace();
+    } else {
+      while (at < bytes.size() && inlineSpace(bytes[at])) ++at;
+    }
     const std::size_t b = at;
-    while (at < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+    while (at < bytes.size() && !space(bytes[at])) ++at;
     return bytes.substr(b, at - b);
   };
   auto restOfLine = [&] {
@@ -70,38 +79,54 @@ void checkAsciiStl(std::string_view bytes, const std::string& name) {
     fail(name, "ASCII STL, line " + std::to_string(line) + ": expected " + std::string(expected) + ", found '" +
                    std::string(found.substr(0, 40)) + "'");
   };
-  auto word = [&](std::string_view w) {
-    const std::string_view t = next();
-    if (t != w) bad("'" + std::string(w) + "'", t);
+  auto word = [&](std::string_view w, bool first) {
+    const std::string_view t = next(first);
+    if (t != w) {
+      std::string quoted(1, '\'');  // appended: GCC 12 warns falsely (-Wrestrict) on "'" + std::string
+      quoted += w;
+      quoted += '\'';
+      bad(quoted, t);
+    }
   };
   auto number = [&] {
-    const std::string_view t = next();
+    const std::string_view t = next(false);
     double v = 0.0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) bad("a finite number", t);
+    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) {
+      bad("a finite number on the same line", t);
+    }
+  };
+  auto endOfStatement = [&] {
+    const std::string_view t = next(false);
+    if (!t.empty()) bad("the end of the line", t);
   };
   std::size_t solids = 0;
   for (skipSpace(); at < bytes.size(); skipSpace()) {
-    word("solid");
+    word("solid", true);
     restOfLine();
     ++solids;
     for (;;) {
-      const std::string_view t = next();
+      const std::string_view t = next(true);
       if (t == "endsolid") {
         restOfLine();
         break;
       }
       if (t != "facet") bad("'facet' or 'endsolid'", t);
-      word("normal");
+      word("normal", false);
       for (int i = 0; i < 3; ++i) number();
-      word("outer");
-      word("loop");
+      endOfStatement();
+      word("outer", true);
+      word("loop", false);
+      endOfStatement();
       for (int v = 0; v < 3; ++v) {
-        word("vertex");
+        word("vertex", true);
         for (int i = 0; i < 3; ++i) number();
+        endOfStatement();
       }
-      word("endloop");
-      word("endfacet");
+      word("endloop", true);
+      endOfStatement();
+      word("endfacet", true);
+      endOfStatement();
     }
   }
   if (solids == 0) fail(name, "ASCII STL without a solid");
@@ -136,23 +161,22 @@ const char* checkFormat(std::string_view bytes, const std::string& name) {
       fail(name, "not an STL file: " + std::to_string(bytes.size()) +
                      " bytes, too short for binary STL, and it does not begin with 'solid' (ASCII STL)");
     }
-    checkTextSize(bytes, name, "ASCII STL");
+    checkAsciiStlSize(bytes, name);
     checkAsciiStl(bytes, name);
     return "stl";
   }
-  if (ext == "obj") {
-    checkTextSize(bytes, name, "Wavefront OBJ");
-    return "obj";
-  }
-  if (ext == "dae") {
-    checkTextSize(bytes, name, "Collada");
-    if (bytes.substr(0, 4096).find("<COLLADA") == std::string_view::npos) {
-      fail(name, "not a Collada file (no <COLLADA> element in its first 4096 bytes)");
-    }
-    return "dae";
+  if (ext == "obj" || ext == "dae") {
+    // assimp 5.2's OBJ reader leaks what it allocated when it gives up on a malformed file
+    // (found by fuzz_mesh, like its ASCII STL reader); its Collada reader, a larger parser,
+    // has not been fuzzed clean. Neither is read until it has a checker in front of it
+    // like ASCII STL's.
+    fail(name, ext == "obj" ? std::string("Wavefront OBJ meshes are not read (assimp 5.2 leaks memory on malformed "
+                                          "ones); convert the mesh to STL")
+                            : std::string("Collada meshes are not read (assimp 5.2's reader is not fuzzed clean); "
+                                          "convert the mesh to STL"));
   }
   fail(name, "mesh format '" + (ext.empty() ? std::string("(no extension)") : "." + ext) +
-                 "' is not one we read (binary or ASCII .stl, .obj, .dae)");
+                 "' is not one we read (binary or ASCII .stl)");
 }
 
 /// Appends every mesh of the node tree (iteratively: a file may nest nodes deeply), in the
@@ -181,10 +205,12 @@ void appendScene(const aiScene& scene, const Eigen::Vector3d& scale, const std::
         out.positions_m.push_back(p_m);
         Eigen::Vector3f n(0.0f, 0.0f, 1.0f);
         if (mesh.HasNormals()) {
+          // In double: a file's normal may be tiny or huge in float, whose norm then
+          // underflows or overflows (found by fuzz_mesh: a non-unit normal came out).
           const aiVector3D nv = Rn * mesh.mNormals[v];
-          const Eigen::Vector3f nn(nv.x, nv.y, nv.z);
-          const float len = nn.norm();
-          if (std::isfinite(len) && len > 0.0f) n = nn / len;  // degenerate faces keep +z
+          const Eigen::Vector3d nn(nv.x, nv.y, nv.z);
+          const double len = nn.norm();
+          if (std::isfinite(len) && len > 1e-30) n = (nn / len).cast<float>();  // degenerate faces keep +z
         }
         out.normals.push_back(n);
       }

@@ -25,19 +25,21 @@ struct TriangleMesh {
 // Limits checked before a mesh reaches assimp (docs/file-formats.md, "Robot models"): a file
 // outside them is refused as bad input, so that a hostile mesh cannot take assimp's time or
 // memory.
-/// Largest binary STL file (bytes): 84 + 50 bytes per triangle.
-inline constexpr std::uintmax_t kMaxMeshFileBytes = 64u << 20;
-/// Largest text mesh file (ASCII STL, OBJ, Collada), whose few bytes per face assimp expands
-/// a hundredfold.
+/// Largest mesh file (bytes), checked before it is read.
+inline constexpr std::uintmax_t kMaxMeshFileBytes = 16u << 20;
+/// Largest ASCII STL file.
 inline constexpr std::uintmax_t kMaxTextMeshFileBytes = 16u << 20;
 /// Most triangles and vertices one mesh file may yield (a binary STL's header count is
-/// checked against it before parsing; every format's result after).
-inline constexpr std::size_t kMaxMeshTriangles = 2'000'000;
+/// checked against it before parsing; assimp's result after). assimp needs about 1.3 kB per
+/// triangle while it imports (measured: 1.34e6 triangles took 1.7 GB), so 2.5e5 triangles
+/// keep one mesh near 330 MB; robot visual meshes have far fewer.
+inline constexpr std::size_t kMaxMeshTriangles = 250'000;
 inline constexpr std::size_t kMaxMeshVertices = 3 * kMaxMeshTriangles;
 
-/// Reads one mesh file: binary or ASCII STL, Wavefront OBJ or Collada (.dae), told by the
-/// file name's extension (any case) and checked against the content before assimp parses
-/// it. Triangulated, with unit normals. Throws std::invalid_argument naming the file and
+/// Reads one mesh file: binary or ASCII STL (extension .stl, any case), checked against the
+/// content before assimp parses it (binary: size against the header's triangle count;
+/// ASCII: its grammar). Other formats (.obj, .dae, …) are refused without assimp seeing
+/// them. Triangulated, with unit normals. Throws std::invalid_argument naming the file and
 /// what is wrong (another format, a size or count limit, content assimp cannot read).
 TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale);
 /// The same from the file's bytes; `name` is the file name (its extension picks the format)
