@@ -1,0 +1,134 @@
+// Every input a fuzz target (tests/fuzz/) found a crash, hang or leak with, committed under
+// tests/fuzz/regressions/<target>/ and loaded here through the same entry point in the
+// normal suite: each must now be refused as bad input with a clear message.
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "io/result.hpp"
+#include "io/study.hpp"
+#include "model/chain.hpp"
+#include "model/mesh.hpp"
+#include "model/model.hpp"
+
+namespace gs::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string regression(const std::string& target, const std::string& name) {
+  const fs::path p = fs::path(GAITSTUDIO_FUZZ_REGRESSIONS_DIR) / target / name;
+  std::ifstream in(p, std::ios::binary);
+  EXPECT_TRUE(in.good()) << p;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// fuzz_study: a number beyond double's range made nlohmann::json throw out_of_range, which
+// parseStudy did not catch (only parse_error): the CLI reported an internal error instead
+// of bad input naming the file.
+TEST(FuzzRegression, StudyNumberOverflowIsBadJson) {
+  const std::string text = regression("fuzz_study", "number-overflow.json");
+  const std::string msg = refusal([&] { parseStudy(text, "number-overflow.json"); });
+  EXPECT_NE(msg.find("number-overflow.json: not valid JSON: [json.exception.out_of_range.406] number overflow"),
+            std::string::npos)
+      << msg;
+}
+
+// fuzz_study: a study without "model" (here a key renamed) made the reader's json::at throw
+// out_of_range, not the refusal naming $.model.
+TEST(FuzzRegression, StudyWithoutModelNamesTheKey) {
+  const std::string text = regression("fuzz_study", "missing-model.json");
+  const std::string msg = refusal([&] { parseStudy(text, "missing-model.json"); });
+  EXPECT_EQ(msg, "missing-model.json: $.model: missing (an object is required)");
+  EXPECT_EQ(refusal([] { parseStudy(R"({"format": "gaitstudio.study", "version": 1, "model": null})", "null.json"); }),
+            "null.json: $.model: missing (an object is required)");
+}
+
+// fuzz_result: the same in result.json (a warm start).
+TEST(FuzzRegression, ResultNumberOverflowIsBadJson) {
+  const std::string text = regression("fuzz_result", "number-overflow.json");
+  const std::string msg = refusal([&] { parseResultParameters(text, "number-overflow.json"); });
+  EXPECT_NE(msg.find("number-overflow.json: not valid JSON ([json.exception.out_of_range.406] number overflow"),
+            std::string::npos)
+      << msg;
+  // And through the file path the CLI uses.
+  const fs::path file = fs::temp_directory_path() / ("gaitstudio-fuzz-regression-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(file, std::ios::binary) << text;
+  const std::string msg_file = refusal([&] { readResultParameters(file.string()); });
+  fs::remove(file);
+  EXPECT_NE(msg_file.find(file.string() + ": not valid JSON"), std::string::npos) << msg_file;
+}
+
+// fuzz_mesh: assimp 5.2's ASCII STL reader leaked the mesh it was filling (1320 + 1144
+// bytes) on a malformed facet; the file is now refused by our grammar check first. (The
+// first byte of a fuzz_mesh input picks the extension: 3 is ".STL".)
+TEST(FuzzRegression, MalformedAsciiStlIsRefusedBeforeAssimp) {
+  const std::string input = regression("fuzz_mesh", "ascii-stl-bad-normal-leak.bin");
+  ASSERT_FALSE(input.empty());
+  ASSERT_EQ(input[0], '\x03');
+  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "leak.STL", Eigen::Vector3d::Ones()); });
+  EXPECT_EQ(msg, "leak.STL: ASCII STL, line 2: expected a finite number on the same line, found '0)'");
+}
+
+// fuzz_mesh: vertical tabs, which our first ASCII STL check skipped as spaces (std::isspace)
+// and assimp does not, made assimp give up and leak the same way.
+TEST(FuzzRegression, AsciiStlWithVerticalTabsIsRefusedBeforeAssimp) {
+  const std::string input = regression("fuzz_mesh", "ascii-stl-vertical-tab-leak.bin");
+  ASSERT_FALSE(input.empty());
+  ASSERT_EQ(input[0], '\x03');
+  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "vt.STL", Eigen::Vector3d::Ones()); });
+  EXPECT_NE(msg.find("vt.STL: ASCII STL, line 2: expected a finite number on the same line, found '\v"), std::string::npos) << msg;
+}
+
+// fuzz_mesh: a vertex whose numbers went on over the next line, which assimp's line-wise
+// reader does not take (and leaked on).
+TEST(FuzzRegression, AsciiStlVertexOverTwoLinesIsRefusedBeforeAssimp) {
+  const std::string input = regression("fuzz_mesh", "ascii-stl-split-vertex-leak.bin");
+  ASSERT_FALSE(input.empty());
+  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "split.STL", Eigen::Vector3d::Ones()); });
+  EXPECT_EQ(msg, "split.STL: ASCII STL, line 4: expected a finite number on the same line, found ''");
+}
+
+// fuzz_mesh: a binary STL (the bundled r_foot.stl, mutated) whose facet normals are tiny
+// floats: their norm underflowed in float and the "unit" normals handed to the renderer were
+// not unit. The file is a valid mesh: it loads, with unit normals.
+TEST(FuzzRegression, TinyStlNormalsComeOutUnit) {
+  const std::string input = regression("fuzz_mesh", "stl-tiny-normal.bin");
+  ASSERT_FALSE(input.empty());
+  ASSERT_EQ(input[0], '\x00');
+  const TriangleMesh m = loadMeshBytes(std::string_view(input).substr(1), "tiny.stl", Eigen::Vector3d(1.0, 2.0, 0.5));
+  ASSERT_GT(m.triangleCount(), 0u);
+  ASSERT_EQ(m.normals.size(), m.positions_m.size());
+  for (const Eigen::Vector3f& n : m.normals) EXPECT_NEAR(n.norm(), 1.0f, 1e-3f) << n.transpose();
+}
+
+// fuzz_mesh: assimp 5.2's OBJ reader leaked (1392 bytes in 4 allocations) on a face naming
+// vertex -12 of 4; OBJ is now refused before assimp (first byte 1 is ".obj").
+TEST(FuzzRegression, ObjIsRefusedBeforeAssimp) {
+  const std::string input = regression("fuzz_mesh", "obj-bad-face-leak.bin");
+  ASSERT_FALSE(input.empty());
+  ASSERT_EQ(input[0], '\x01');
+  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "leak.obj", Eigen::Vector3d::Ones()); });
+  EXPECT_EQ(msg, "leak.obj: Wavefront OBJ meshes are not read (assimp 5.2 leaks memory on malformed ones); convert the mesh to STL");
+}
+
+}  // namespace
+}  // namespace gs::test
