@@ -4,12 +4,15 @@
 // written; an interrupted run keeps its result; a sweep gives the same answer on 1 and 2
 // threads.
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "run/prepared_study.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -334,6 +337,116 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
     EXPECT_EQ(r["study"]["speed"]["imposed_mps"], p["speed_mps"]);
   }
   EXPECT_NEAR(summary["largest_feasible_speed_mps"].get<double>(), 0.32, 1e-12);
+}
+
+TEST_F(CliOptimize, HostileNumbersAreRefusedWithTheirKeyAndWriteNothing) {
+  fs::create_directories(dir_ / "keep");
+  spit(dir_ / "keep" / "result.json", "earlier result");
+  // Values JSON can hold, and texts it cannot (NaN, infinities, numbers beyond a double).
+  struct Case {
+    const char* key;      // JSON pointer
+    const char* raw;      // put verbatim
+    const char* expect;   // in the message
+  };
+  const Case cases[] = {
+      {"/timing/step_duration_s", "1e9", "$.timing.step_duration_s: 1e+09 is out of range"},
+      {"/timing/step_duration_s", "0.001", "$.timing.step_duration_s: 0.001 is out of range"},
+      {"/timing/samples", "100000000", "$.timing.samples: 100000000 is out of range"},
+      {"/timing/samples", "9223372036854775808", "$.timing.samples: 9223372036854775808 is out of range"},
+      {"/timing/samples", "3.5", "$.timing.samples: expected an integer, found 3.5"},
+      {"/timing/samples", "501", "$.timing.samples: 501 samples with 3 segments (43 parameters) is too large"},
+      {"/timing/segments", "10001", "$.timing.segments: 10001 is out of range"},
+      {"/contact/friction_coefficient", "NaN", "$.contact.friction_coefficient: not valid JSON"},
+      {"/contact/sole_width_m", "-1e999", "$.contact.sole_width_m: not valid JSON"},
+      {"/geometry/min_normal_force_N", "Infinity", "$.geometry.min_normal_force_N: not valid JSON"},
+      {"/solver/max_evaluations", "1e300", "$.solver.max_evaluations: 1e+300 is out of range"},
+  };
+  for (const Case& c : cases) {
+    json j = paperStudy();
+    j[json::json_pointer(c.key)] = "@VALUE@";
+    std::string text = j.dump(2);
+    text.replace(text.find("\"@VALUE@\""), 9, c.raw);
+    spit(dir_ / "hostile.json", text);
+    for (const char* cmd : {"optimize --out keep --study hostile.json", "sweep --speeds 0.2:0.3:0.1 --out keep --study hostile.json"}) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const CliRun r = run(cmd);
+      EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0) << c.key;
+      EXPECT_EQ(r.status, 2) << c.key << " = " << c.raw << ": " << r.err << r.out;
+      EXPECT_NE(r.err.find("hostile.json: " + std::string(c.expect)), std::string::npos) << r.err;
+      EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+      EXPECT_EQ(written(), std::vector<std::string>{"keep"}) << c.key;
+      EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
+    }
+  }
+}
+
+TEST_F(CliOptimize, SolverTroubleExitsOneAndWritesNothingOrAFailedResult) {
+  // 1. Feet of 1e-30 kg (both: the model must stay symmetric): accepted by the loader, but the
+  //    impact's inertia matrix is singular. Exit 1, the reason on stderr, nothing written.
+  fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir_ / "meshes", fs::copy_options::recursive);
+  std::string urdf = slurp(spejblUrdf());
+  auto feet = [&](const std::string& mass) {
+    std::string u = urdf;
+    for (const char* foot : {"<link name=\"r_foot\">", "<link name=\"l_foot\">"}) {
+      const size_t at = u.find("<mass value=\"0.3\"/>", u.find(foot));
+      u.replace(at, 19, "<mass value=\"" + mass + "\"/>");
+      const size_t i = u.find("<inertia ", at);
+      u.replace(i, u.find("/>", i) + 2 - i, "<inertia ixx=\"1e-40\" ixy=\"0\" ixz=\"0\" iyy=\"1e-40\" iyz=\"0\" izz=\"1e-40\"/>");
+    }
+    return u;
+  };
+  spit(dir_ / "light.urdf", feet("1e-30"));
+  spit(dir_ / "massless.urdf", feet("0"));
+  json j = paperStudy();
+  j["model"]["urdf"] = "light.urdf";
+  writeStudy("light.json", j);
+  const CliRun a = run("optimize --out res --study light.json");
+  EXPECT_EQ(a.status, 1) << a.err << a.out;
+  EXPECT_NE(a.err.find("failed: the starting point cannot be evaluated: impact at touchdown: the inertia matrix D"),
+            std::string::npos)
+      << a.err;
+  EXPECT_NE(a.err.find("joint 'l_ankle_roll'"), std::string::npos) << a.err;
+  EXPECT_FALSE(fs::exists(dir_ / "res"));
+  // Massless feet are bad input: exit 2, naming the link.
+  j["model"]["urdf"] = "massless.urdf";
+  writeStudy("massless.json", j);
+  const CliRun b = run("optimize --out res --study massless.json");
+  EXPECT_EQ(b.status, 2) << b.err;
+  EXPECT_NE(b.err.find("link 'l_foot': mass 0 kg"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(dir_ / "res"));
+
+  // 2. An initial guess whose double-support pose no leg reaches: optimize exits 1 and writes
+  //    nothing; a sweep exits 1 and writes its table, every speed failed, no result files.
+  const auto prepared = PreparedStudy::loadFile(paperStudyPath());
+  Eigen::VectorXd P = prepared->startingPoint();
+  const ParameterBounds bounds = ParameterBounds::defaults(prepared->chain(), prepared->problem());
+  const Eigen::Index o = P.size() - 7;
+  P[o] = bounds.lower[o];
+  P[o + 1] = bounds.upper[o + 1];
+  P[o + 3] = bounds.upper[o + 3];
+  P[o + 5] = bounds.upper[o + 5];
+  j = paperStudy();
+  j["initial_guess"] = std::vector<double>(P.data(), P.data() + P.size());
+  writeStudy("unreachable.json", j);
+  const CliRun c = run("optimize --out res --study unreachable.json");
+  EXPECT_EQ(c.status, 1) << c.err << c.out;
+  EXPECT_NE(c.err.find("failed: the starting point cannot be evaluated: double-support pose unreachable"),
+            std::string::npos)
+      << c.err;
+  EXPECT_FALSE(fs::exists(dir_ / "res"));
+  const CliRun d = run("sweep --speeds 0.2:0.3:0.1 --quiet --out sw --study unreachable.json");
+  EXPECT_EQ(d.status, 1) << d.err << d.out;
+  const std::string csv = slurp(dir_ / "sw" / "sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  EXPECT_EQ(csv.find("converged"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("0.2,failed,"), std::string::npos) << csv;
+  const json summary = json::parse(slurp(dir_ / "sw" / "sweep.json"));
+  for (const json& p : summary["points"]) {
+    EXPECT_EQ(p["status"], "failed");
+    EXPECT_EQ(p["result_file"], "");
+  }
+  EXPECT_TRUE(summary["largest_feasible_speed_mps"].is_null());
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "sw"), fs::directory_iterator()), 2);
 }
 
 }  // namespace

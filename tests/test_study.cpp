@@ -125,12 +125,13 @@ TEST(Study, BadValuesAreRefusedWithTheirKeyPath) {
     EXPECT_EQ(msg.rfind("edited.json: ", 0), 0u) << msg;
   }
   EXPECT_NE(errorWith("/model/urdf", nullptr, true).find("$.model.urdf: missing"), std::string::npos);
-  // NaN is not JSON: a parse error with its place.
+  // NaN is not JSON: a parse error with its key path and place.
   try {
     (void)parseStudy("{\"format\": \"gaitstudio.study\", \"version\": 1, \"timing\": {\"step_duration_s\": NaN}}", "nan.json");
     FAIL() << "accepted NaN";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("nan.json: not valid JSON"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nan.json: $.timing.step_duration_s: not valid JSON"), std::string::npos)
+        << e.what();
   }
   // An override for a joint that is not on the chain is caught when limits are built.
   Study s = loadStudyFile(paperStudy());

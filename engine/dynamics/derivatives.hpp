@@ -69,7 +69,7 @@ void inverseDynamicsDerivativesDual(const StanceChain& chain, DerivativeWorkspac
 
 /// The impact at (q, qd⁻) and its derivatives, analytically; V_plus and impulse_S are those
 /// of impact(). `data` is scratch (left at the forward kinematics of q). Throws
-/// std::invalid_argument on non-finite input.
+/// std::invalid_argument on non-finite input, std::runtime_error as impact() for a singular D.
 void impactDerivatives(const StanceChain& chain, ChainData& data, const Vector12d& q, const Vector12d& qd_minus,
                        ImpactDerivatives& out);
 

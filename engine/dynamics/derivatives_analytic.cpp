@@ -215,6 +215,7 @@ void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& 
   detail::requireFinite(chain, qd_minus, "qd_minus");
   detail::ImpactSystemT<double> sys;
   const detail::ImpactT<double> r = detail::impactT(chain, d, q, qd_minus, sys);
+  detail::requireSolvableImpact(chain, sys);
   out.V_plus = r.V_plus;
   out.impulse_S = r.impulse_S;
 

@@ -13,7 +13,9 @@ ImpactResult impact(const StanceChain& chain, ChainData& d, const Vector12d& q,
                     const Vector12d& qd_minus) {
   detail::requireFinite(chain, q, "q");
   detail::requireFinite(chain, qd_minus, "qd_minus");
-  const detail::ImpactT<double> r = detail::impactT(chain, d, q, qd_minus);
+  detail::ImpactSystemT<double> sys;
+  const detail::ImpactT<double> r = detail::impactT(chain, d, q, qd_minus, sys);
+  detail::requireSolvableImpact(chain, sys);
   ImpactResult out;
   out.V_minus << Vector6d::Zero(), qd_minus;
   out.V_plus = r.V_plus;

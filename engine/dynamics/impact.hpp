@@ -24,7 +24,9 @@ struct ImpactResult {
 /// Solves eqs. 15–19 at configuration q with joint rates qd_minus just before touchdown:
 ///   I_Rf = (D_fᵀ D⁻¹ D_f)⁻¹ D_fᵀ V⁻,   V⁺ = V⁻ − D⁻¹ D_f I_Rf,
 /// D_f the transpose of the landing sole's 6x18 Jacobian (origin velocity and angular
-/// velocity in S). Throws std::invalid_argument on non-finite input.
+/// velocity in S). Throws std::invalid_argument on non-finite input, and std::runtime_error
+/// naming the cause when D or D_fᵀ D⁻¹ D_f is singular (reciprocal condition number below
+/// 1e-12: a body with almost no mass or inertia).
 ImpactResult impact(const StanceChain& chain, ChainData& data, const Vector12d& q,
                     const Vector12d& qd_minus);
 

@@ -3,6 +3,9 @@
 // derivatives). Internal; impact.hpp is the checked entry point.
 
 #include <Eigen/Cholesky>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "dynamics/kernels.hpp"
 
@@ -70,6 +73,37 @@ template <class S>
 ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q, const JointVector<S>& qd_minus) {
   ImpactSystemT<S> sys;
   return impactT(chain, d, q, qd_minus, sys);
+}
+
+/// Below this reciprocal condition number (1-norm estimate) D or A is taken as singular: the
+/// impact's velocities would carry no correct digit. SPEJBL's D is near 1e-4 (docs/dynamics.md).
+inline constexpr double kImpactMinRcond = 1e-12;
+
+/// Throws std::runtime_error, naming the cause, when the impact's systems cannot be solved: D
+/// (the 18 x 18 inertia matrix of the chain with a free stance foot) or A = D_fᵀ D⁻¹ D_f
+/// singular or not positive definite. A body with (almost) no mass or inertia makes D so: the
+/// message names the joint whose diagonal entry of D (the inertia it moves) is smallest.
+inline void requireSolvableImpact(const StanceChain& chain, const ImpactSystemT<double>& sys) {
+  const bool d_ok = sys.llt_D.info() == Eigen::Success && sys.llt_D.rcond() >= kImpactMinRcond;
+  if (d_ok && sys.llt_A.info() == Eigen::Success && sys.llt_A.rcond() >= kImpactMinRcond) return;
+  std::ostringstream m;
+  if (!d_ok) {
+    int j = 0;
+    for (int i = 1; i < kChainJoints; ++i) {
+      if (sys.D(6 + i, 6 + i) < sys.D(6 + j, 6 + j)) j = i;
+    }
+    m << "impact at touchdown: the inertia matrix D (18 x 18, free stance foot) is singular ("
+      << (sys.llt_D.info() == Eigen::Success ? "reciprocal condition number " + std::to_string(sys.llt_D.rcond())
+                                              : std::string("not positive definite"))
+      << "); joint '" << chain.joints()[j].name << "' moves the least inertia, " << sys.D(6 + j, 6 + j)
+      << " kg m^2: a link with (almost) no mass or inertia?";
+  } else {
+    m << "impact at touchdown: the landing sole's impulse system D_f^T D^-1 D_f is singular ("
+      << (sys.llt_A.info() == Eigen::Success ? "reciprocal condition number " + std::to_string(sys.llt_A.rcond())
+                                              : std::string("not positive definite"))
+      << ")";
+  }
+  throw std::runtime_error(m.str());
 }
 
 }  // namespace gs::detail

@@ -87,7 +87,7 @@ DoubleSupportSolution solveDoubleSupport(const StanceChain& chain, ChainData& d,
     }
     forwardKinematics(chain, d, s.q);
     err = poseError(target, current()).cwiseAbs().maxCoeff();
-    if (err >= kTolerance) {
+    if (!(err < kTolerance)) {  // NaN too: a target far out (1e300 m) makes Newton's error NaN
       std::ostringstream m;
       m << "double-support pose unreachable by the " << leg << " leg: pose error " << err
         << " left after Newton (pelvis at (" << p.pelvis_x_m << ", " << p.pelvis_y_m << ", " << p.pelvis_z_m

@@ -3,6 +3,8 @@
 #include "io/atomic_file.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -54,13 +56,35 @@ class ObjectReader {
     }
     return x;
   }
+  /// An integer in [lo, hi]; `def` if absent. A number with an integral value written as a
+  /// float (50.0, 1e2) counts as that integer; 3.5 does not.
   int integer(const char* k, int def, int lo, int hi) {
     if (!has(k)) return def;
     const json& v = j_.at(k);
-    if (!v.is_number_integer()) fail(key(k), std::string("expected an integer, found ") + v.type_name());
-    const auto x = v.get<long long>();
+    if (!v.is_number()) fail(key(k), std::string("expected an integer, found ") + v.type_name());
+    auto outOfRange = [&](const std::string& shown) {
+      fail(key(k), shown + " is out of range: expected " + std::to_string(lo) + " to " + std::to_string(hi));
+    };
+    if (v.is_number_unsigned()) {  // may exceed the signed range (2^63 and above)
+      const auto x = v.get<std::uint64_t>();
+      if (x > static_cast<std::uint64_t>(hi) || static_cast<long long>(x) < lo) outOfRange(std::to_string(x));
+      return static_cast<int>(x);
+    }
+    if (v.is_number_integer()) {
+      const auto x = v.get<std::int64_t>();
+      if (x < lo || x > hi) outOfRange(std::to_string(x));
+      return static_cast<int>(x);
+    }
+    const double x = v.get<double>();
+    if (std::floor(x) != x) {
+      std::ostringstream m;
+      m << "expected an integer, found " << x;
+      fail(key(k), m.str());
+    }
     if (x < lo || x > hi) {
-      fail(key(k), std::to_string(x) + " is out of range: expected " + std::to_string(lo) + " to " + std::to_string(hi));
+      std::ostringstream m;
+      m << x;
+      outOfRange(m.str());
     }
     return static_cast<int>(x);
   }
@@ -85,6 +109,76 @@ class ObjectReader {
   const std::string& source_;
   std::set<std::string> seen_;
 };
+
+/// Where a JSON parser stands, as a key path: the parser's callback reports every key and
+/// every finished value, so when it stops on bad text the path names the value it was
+/// reading ("$.timing.step_duration_s" for `"step_duration_s": NaN`).
+class JsonPathTracker {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, const json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: frames_.push_back({false, std::nullopt, 0}); break;
+      case json::parse_event_t::array_start: frames_.push_back({true, std::nullopt, 0}); break;
+      case json::parse_event_t::key:
+        if (!frames_.empty() && parsed.is_string()) frames_.back().key = parsed.get<std::string>();
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        finishedValue();
+        break;
+      case json::parse_event_t::value: finishedValue(); break;
+    }
+    return true;
+  }
+  std::string path() const {
+    std::string p = "$";
+    for (const Frame& f : frames_) {
+      if (f.array) p += "[" + std::to_string(f.count) + "]";
+      else if (f.key) p += "." + *f.key;
+    }
+    return p;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::optional<std::string> key;  // object: the member being read
+    long count;                      // array: elements finished (the index of the one being read)
+  };
+  void finishedValue() {
+    if (frames_.empty()) return;
+    if (frames_.back().array) ++frames_.back().count;
+    else frames_.back().key.reset();
+  }
+  std::vector<Frame> frames_;
+};
+
+/// json::parse, with every failure an std::invalid_argument naming `source` and the key path
+/// it happened at. JSON has no NaN or infinity, and a number beyond ±1.8e308 does not fit a
+/// double: both are refused here, where the text is.
+json parseJson(const std::string& text, const std::string& source) {
+  JsonPathTracker where;
+  const json::parser_callback_t cb = [&where](int depth, json::parse_event_t event, json& parsed) {
+    return where(depth, event, parsed);
+  };
+  try {
+    return json::parse(text, cb);
+  } catch (const json::parse_error& e) {
+    std::string hint;
+    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    if (at < text.size()) {
+      const std::string tail = text.substr(at > 0 && text[at - 1] == '-' ? at - 1 : at, 9);
+      for (const char* word : {"NaN", "nan", "Infinity", "-Infinity", "inf", "-inf"}) {
+        if (tail.rfind(word, 0) == 0) hint = " (JSON has no NaN or infinity: every number must be finite)";
+      }
+    }
+    throw std::invalid_argument(source + ": " + where.path() + ": not valid JSON: " + e.what() + hint);
+  } catch (const json::exception& e) {  // out_of_range.406: a number too large for a double (1e999)
+    throw std::invalid_argument(source + ": " + where.path() + ": not valid JSON: " + e.what() +
+                                " (a number must be finite, within ±1.8e308)");
+  }
+}
 
 }  // namespace
 
@@ -115,12 +209,7 @@ JointLimitSet Study::limits(const StanceChain& chain) const {
 }
 
 Study parseStudy(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
-  }
+  const json j = parseJson(text, source);
   Study s;
   ObjectReader root(j, "$", source);
   if (root.string("format", std::nullopt) != "gaitstudio.study") {
@@ -140,10 +229,15 @@ Study parseStudy(const std::string& text, const std::string& source) {
   GaitProblemSettings& p = s.problem;
   if (root.has("timing")) {
     ObjectReader t(root.at("timing"), "$.timing", source);
-    p.timing.step_duration_s = t.number("step_duration_s", p.timing.step_duration_s, 0.0, 100.0, true);
-    p.timing.segments = t.integer("segments", p.timing.segments, 1, 50);
-    p.timing.samples = t.integer("samples", p.timing.samples, 2, 10000);
+    p.timing.step_duration_s =
+        t.number("step_duration_s", p.timing.step_duration_s, kMinStepDuration_s, kMaxStepDuration_s);
+    p.timing.segments = t.integer("segments", p.timing.segments, 1, kMaxSegments);
+    p.timing.samples = t.integer("samples", p.timing.samples, 2, kMaxSamples);
     t.finish();
+  }
+  // Limits of the timing together (samples x parameters), as GaitProblem checks them.
+  if (const std::string e = gaitTimingLimitError(p.timing); !e.empty()) {
+    root.fail("$." + e.substr(0, e.find(':')), e.substr(e.find(':') + 2));
   }
   if (root.has("speed")) {
     ObjectReader v(root.at("speed"), "$.speed", source);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 namespace gs {
@@ -43,6 +44,27 @@ double clearanceBound(const GeometricLimits& g, double s) { return g.swing_clear
 
 }  // namespace
 
+std::string gaitTimingLimitError(const GaitTiming& t) {
+  std::ostringstream m;
+  if (!(t.step_duration_s >= kMinStepDuration_s && t.step_duration_s <= kMaxStepDuration_s)) {
+    m << "timing.step_duration_s: " << t.step_duration_s << " s is out of range: expected " << kMinStepDuration_s
+      << " to " << kMaxStepDuration_s << " s";
+  } else if (t.segments < 1 || t.segments > kMaxSegments) {
+    m << "timing.segments: " << t.segments << " is out of range: expected 1 to " << kMaxSegments;
+  } else if (t.samples < 2 || t.samples > kMaxSamples) {
+    m << "timing.samples: " << t.samples << " is out of range: expected 2 to " << kMaxSamples;
+  } else {
+    const long parameters = 12L * (t.segments - 1) + 19;
+    if (t.samples * parameters > kMaxSamplesTimesParameters) {
+      m << "timing.samples: " << t.samples << " samples with " << t.segments << " segments (" << parameters
+        << " parameters) is too large a problem: samples x parameters must be at most " << kMaxSamplesTimesParameters
+        << ", i.e. at most " << kMaxSamplesTimesParameters / parameters << " samples with " << t.segments
+        << " segments (the solver's memory grows with the product; docs/file-formats.md)";
+    }
+  }
+  return m.str();
+}
+
 JointLimitSet JointLimitSet::fromChain(const StanceChain& chain) {
   JointLimitSet s;
   for (int i = 0; i < kChainJoints; ++i) {
@@ -69,6 +91,7 @@ double GaitEvaluation::maxViolation() const {
 GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const GaitProblemSettings& s,
                          const JointLimitSet& limits)
     : chain_(chain), settings_(s), limits_(limits), param_(model, chain, s.timing) {
+  if (const std::string e = gaitTimingLimitError(s.timing); !e.empty()) throw std::invalid_argument(e);
   requirePositive(s.contact.friction_coefficient, "contact.friction_coefficient");
   requirePositive(s.contact.sole_length_m, "contact.sole_length_m");
   requirePositive(s.contact.sole_width_m, "contact.sole_width_m");

@@ -104,6 +104,22 @@ struct GaitGradients {
   RowMajorMatrixXd dconstraints_dP;   ///< one row per constraint, in layout order
 };
 
+/// Size limits of a gait problem (docs/file-formats.md, "Limits"). Memory and time grow with
+/// samples × parameters: the constraint Jacobian has about 61 rows per sample and one column
+/// per parameter (12 (n − 1) + 19), and the solver holds it several times over (this
+/// evaluation's rows, NLopt's copy, SLSQP's least-squares workspace).
+inline constexpr int kMaxSegments = 20;
+inline constexpr int kMaxSamples = 10000;
+inline constexpr long kMaxSamplesTimesParameters = 21500;
+/// The step duration T_s accepted (s): shorter is no walking gait (accelerations grow as
+/// 1 / T_s²), longer is standing still.
+inline constexpr double kMinStepDuration_s = 0.01;
+inline constexpr double kMaxStepDuration_s = 100.0;
+
+/// "" if `timing` is within the limits above, else what is wrong, naming the study key
+/// ("timing.samples: …") without the "$." prefix.
+std::string gaitTimingLimitError(const GaitTiming& timing);
+
 struct GaitProblemSettings {
   GaitTiming timing;
   ContactSettings contact;
@@ -114,9 +130,12 @@ struct GaitProblemSettings {
 
 class GaitProblem {
  public:
-  /// Throws std::invalid_argument naming the setting at fault (μ ≤ 0, sole size ≤ 0, NaN, …).
+  /// Throws std::invalid_argument naming the setting at fault (μ ≤ 0, sole size ≤ 0, NaN, a
+  /// timing beyond the limits above, …).
   GaitProblem(const Model& model, const StanceChain& chain, const GaitProblemSettings& settings,
               const JointLimitSet& limits);
+  virtual ~GaitProblem() = default;
+  GaitProblem(const GaitProblem&) = default;
 
   const GaitParametrization& parametrization() const { return param_; }
   const GaitProblemSettings& settings() const { return settings_; }
@@ -139,7 +158,9 @@ class GaitProblem {
   /// their size from one evaluation to the next), named or not per `options`, and with
   /// gradients into `*gradients` (resized only if needed) when it is not null. Values are
   /// bit-identical whichever options and gradients are asked for.
-  void evaluate(const Eigen::VectorXd& P, ChainData& data, const EvaluationOptions& options, GaitEvaluation& out,
+  /// Every other overload and the solver evaluate through this one; it is virtual only so that
+  /// a test can wrap it (tests/test_solver_trouble.cpp makes the k-th evaluation return NaN).
+  virtual void evaluate(const Eigen::VectorXd& P, ChainData& data, const EvaluationOptions& options, GaitEvaluation& out,
                 GaitGradients* gradients = nullptr, const Vector12d* warm_ik = nullptr) const;
 
  private:

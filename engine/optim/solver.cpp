@@ -105,6 +105,13 @@ struct Context {
   Eigen::VectorXd best_x;
   Vector12d best_seed;  // the IK seed best_x was evaluated with (re-evaluating gives the same point)
   bool cancelled = false;
+  // A non-finite cost, constraint value or gradient entry stops the solve (status Failed):
+  // SLSQP would carry it into its quasi-Newton matrix and every later step.
+  bool nonfinite = false;
+  // The last point whose evaluation was finite, and its IK seed: returned when no feasible
+  // point was seen before the solve failed.
+  Eigen::VectorXd last_finite_x;
+  Vector12d last_finite_seed;
   // NLopt's rows. An equality row or a one-sided inequality row is one constraint: its
   // index and the sign that turns it into h(x) = 0 or c(x) ≤ 0. A two-sided row is a pair of
   // constraints on the same value (a joint range's lower and upper bound at one sample, the
@@ -162,8 +169,48 @@ struct RowScales {
   }
 };
 
+/// "" if the evaluation (and the gradients, when given) holds only finite numbers; else what
+/// is not finite, by name: the cost, a constraint ("constraint 'torque r_knee t=0.116s' is
+/// nan"), or a gradient row.
+std::string nonFiniteEntry(const GaitEvaluation& ev, const GaitGradients* g, const ConstraintLayout& layout) {
+  std::ostringstream m;
+  if (!std::isfinite(ev.cost_J)) {
+    m << "the cost J is " << ev.cost_J;
+    return m.str();
+  }
+  for (Eigen::Index i = 0; i < ev.constraint_values.size(); ++i) {
+    if (!std::isfinite(ev.constraint_values[i])) {
+      m << "constraint '" << layout[static_cast<size_t>(i)].name << "' is " << ev.constraint_values[i];
+      return m.str();
+    }
+  }
+  if (g == nullptr) return {};
+  if (!g->dcost_dP.allFinite()) return "the gradient of the cost J has a non-finite entry";
+  if (!g->dconstraints_dP.allFinite()) {
+    for (Eigen::Index i = 0; i < g->dconstraints_dP.rows(); ++i) {
+      if (!g->dconstraints_dP.row(i).allFinite()) {
+        return "the gradient of constraint '" + layout[static_cast<size_t>(i)].name + "' has a non-finite entry";
+      }
+    }
+  }
+  return {};
+}
+
+/// Marks the point just evaluated as invalid when something in it is not finite, and stops
+/// NLopt; returns whether it was finite.
+bool checkFinite(Context& c, bool with_gradients) {
+  const std::string what = nonFiniteEntry(c.ev, with_gradients ? &c.grad : nullptr, c.problem->constraintLayout());
+  if (what.empty()) return true;
+  c.valid = false;
+  c.nonfinite = true;
+  c.error = "evaluation " + std::to_string(c.evaluations) + " gave a non-finite value: " + what;
+  c.opt->force_stop();
+  return false;
+}
+
 /// Evaluates at x (with gradients if `want_gradients`) unless it is the point evaluated last.
 bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
+  if (c.nonfinite) return false;  // stopping: NLopt may still ask for the constraints of this point
   const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(x, n).cwiseProduct(c.scale);
   const bool same = c.evaluations > 0 && c.x.size() == X.size() && c.x == X;
   if (same && (!c.valid || c.have_gradients || !want_gradients)) return c.valid;
@@ -173,6 +220,7 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
     try {
       c.problem->evaluate(c.x, c.data, unnamed, c.ev, &c.grad, &c.warm_used);
       c.have_gradients = true;
+      checkFinite(c, true);
     } catch (const std::exception& e) {  // not expected: the same evaluation succeeded before
       c.valid = false;
       c.error = e.what();
@@ -186,7 +234,11 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
     c.problem->evaluate(c.x, c.data, unnamed, c.ev, want_gradients ? &c.grad : nullptr, &c.warm_used);
     c.valid = true;
     c.have_gradients = want_gradients;
-    c.warm = c.ev.step.q0;
+    if (checkFinite(c, want_gradients)) {
+      c.warm = c.ev.step.q0;
+      c.last_finite_x = c.x;
+      c.last_finite_seed = c.warm_used;
+    }
   } catch (const std::exception& e) {  // e.g. an unreachable double-support pose mid-line-search
     c.valid = false;
     c.error = e.what();
@@ -276,10 +328,40 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   c.progress = &progress;
   c.cancel = cancel;
   c.start = std::chrono::steady_clock::now();
+  auto finish = [&](SolveStatus status, const std::string& message) {
+    out.status = status;
+    out.message = message;
+    out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
+    return out;
+  };
+  if (P0.size() != np) {
+    throw std::invalid_argument("solveGait: the starting point has " + std::to_string(P0.size()) +
+                                " parameters, the problem " + std::to_string(np));
+  }
+  ParameterBounds b = ParameterBounds::defaults(chain, problem);
+  // A box narrower than 1e-9 (a joint range or velocity limit of 1e-320) is a fixed value:
+  // NLopt's bound check fails on such widths once divided by the scale below.
+  for (int i = 0; i < np; ++i) {
+    if (b.upper[i] - b.lower[i] < 1e-9) b.lower[i] = b.upper[i] = 0.5 * (b.lower[i] + b.upper[i]);
+  }
+  // The start as given must evaluate (a start outside the box that cannot is reported, not
+  // silently moved); NLopt then starts from it clamped into the box.
   EvaluationOptions unnamed;
   unnamed.named_constraints = false;
-  problem.evaluate(P0, c.data, unnamed, c.ev);  // throws on a bad start, before NLopt
+  try {
+    problem.evaluate(P0, c.data, unnamed, c.ev);
+  } catch (const std::exception& e) {  // e.g. an unreachable double-support pose, a singular inertia matrix
+    out.P = P0;
+    return finish(SolveStatus::Failed, std::string("the starting point cannot be evaluated: ") + e.what());
+  }
+  if (const std::string what = nonFiniteEntry(c.ev, nullptr, problem.constraintLayout()); !what.empty()) {
+    out.P = P0;
+    return finish(SolveStatus::Failed, "the starting point's evaluation is not finite: " + what);
+  }
+  const Eigen::VectorXd P_start = P0.cwiseMax(b.lower).cwiseMin(b.upper);
   c.warm = c.ev.step.q0;
+  c.last_finite_x = P0;
+  c.last_finite_seed = c.warm;
   const ConstraintLayout& layout = problem.constraintLayout();
   RowScales scales;
   const GaitTiming& timing = problem.settings().timing;
@@ -312,7 +394,6 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
 
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
   c.opt = &opt;
-  const ParameterBounds b = ParameterBounds::defaults(chain, problem);
   c.scale = (b.upper - b.lower).cwiseMax(1e-6);
   const Eigen::VectorXd lo = b.lower.cwiseQuotient(c.scale), hi = b.upper.cwiseQuotient(c.scale);
   opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + np));
@@ -324,7 +405,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   opt.set_xtol_rel(settings.xtol_rel);
 
   std::vector<double> x(np);
-  for (int i = 0; i < np; ++i) x[i] = std::clamp(P0[i], b.lower[i], b.upper[i]) / c.scale[i];
+  for (int i = 0; i < np; ++i) x[i] = P_start[i] / c.scale[i];
   double f = 0;
   nlopt::result res = nlopt::FAILURE;
   std::string nlopt_error;
@@ -362,14 +443,40 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   }
   out.evaluations = c.evaluations;
   out.iterations = c.iterations;
-  // The returned point: NLopt's, or the best feasible one if NLopt's is worse or infeasible.
-  out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np).cwiseProduct(c.scale);
+  // The returned point: NLopt's, or the best feasible one if NLopt's is worse or infeasible;
+  // after a non-finite evaluation, the best feasible point or else the last finite one.
   ChainData d;
   bool have = false;
-  try {
-    out.evaluation = problem.evaluate(out.P, d, &c.warm);
-    have = true;
-  } catch (const std::exception&) {
+  std::string final_error;  // why the returned point's evaluation is unusable
+  auto evaluateReturned = [&](const Vector12d* seed) {
+    try {
+      out.evaluation = problem.evaluate(out.P, d, seed);
+      final_error = nonFiniteEntry(out.evaluation, nullptr, layout);
+      have = final_error.empty();
+    } catch (const std::exception& e) {
+      have = false;
+      final_error = e.what();
+    }
+  };
+  if (c.nonfinite) {
+    const bool feasible_seen = c.best_x.size() == np;
+    out.P = feasible_seen ? c.best_x : c.last_finite_x;
+    evaluateReturned(feasible_seen ? &c.best_seed : &c.last_finite_seed);
+    if (!have) out.evaluation = GaitEvaluation{};
+    std::ostringstream msg;
+    msg << c.error << "; stopped after " << c.evaluations << " evaluations, "
+        << (!have ? "and no point could be re-evaluated"
+                  : feasible_seen ? "returning the best feasible point seen"
+                                  : "returning the last point with finite values (not feasible)");
+    return finish(SolveStatus::Failed, msg.str());
+  }
+  out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np).cwiseProduct(c.scale);
+  evaluateReturned(&c.warm);
+  if (!have && c.best_x.size() != np) {
+    // NLopt stopped on a point that cannot be evaluated (the evaluation limit reached on an
+    // unreachable line-search trial point): the last point that could.
+    out.P = c.last_finite_x;
+    evaluateReturned(&c.last_finite_seed);
   }
   // NLopt's point unless it is unusable, infeasible, or not the best feasible point seen
   // (betterFeasible: NLopt's own choice can be an iterate just inside our tolerance, cheaper
@@ -378,22 +485,22 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       (!have || out.evaluation.maxViolation() > settings.feasibility_tolerance ||
        betterFeasible(c.best_cost, c.best_violation, out.evaluation.cost_J, out.evaluation.maxViolation()))) {
     out.P = c.best_x;
-    try {
-      out.evaluation = problem.evaluate(out.P, d, &c.best_seed);
-      have = true;
-    } catch (const std::exception& e) {  // not expected: this point was evaluated before
-      have = false;
-      c.error = e.what();
-    }
+    evaluateReturned(&c.best_seed);  // not expected to fail: this point was evaluated before
   }
+  if (!have) out.evaluation = GaitEvaluation{};  // nothing half-valid reaches a result file
   const double viol = have ? out.evaluation.maxViolation() : std::numeric_limits<double>::infinity();
   std::ostringstream msg;
   if (c.cancelled || res == nlopt::FORCED_STOP) {
     out.status = SolveStatus::Cancelled;
     msg << "cancelled after " << c.evaluations << " evaluations";
-  } else if (!nlopt_error.empty() || !have) {
+  } else if (!nlopt_error.empty()) {
     out.status = SolveStatus::Failed;
-    msg << "NLopt: " << (nlopt_error.empty() ? c.error : nlopt_error);
+    msg << "NLopt's SLSQP stopped with an error after " << c.evaluations << " evaluations (NLopt: " << nlopt_error
+        << ")";
+    if (have) msg << "; the returned point has max violation " << viol;
+  } else if (!have) {
+    out.status = SolveStatus::Failed;
+    msg << "the point SLSQP returned cannot be evaluated: " << final_error;
   } else if (viol > settings.feasibility_tolerance) {
     out.status = res == nlopt::MAXEVAL_REACHED ? SolveStatus::IterationLimit : SolveStatus::Infeasible;
     msg << "max violation " << viol << "; violated:";

@@ -61,6 +61,20 @@ struct SolveResult {
 /// Cancelled, best feasible point so far). Inside NLopt's loop the problem is evaluated
 /// unnamed, with gradients only where NLopt asks for them; SolveResult::evaluation is the
 /// named evaluation of the returned point.
+///
+/// Trouble ends the solve with status Failed and a message naming the cause, never an
+/// exception (only a P0 of the wrong size throws std::invalid_argument):
+///   - the start cannot be evaluated (an unreachable double-support pose, a singular inertia
+///     matrix at the impact, a non-finite P0) or its evaluation is not finite: message
+///     "the starting point cannot be evaluated: …" / "… is not finite: …", P = P0 (as
+///     given: it is evaluated before it is clamped into the box), `evaluation` empty;
+///   - an evaluation inside the loop gives a non-finite cost, constraint value or gradient
+///     entry: the solve stops at once ("evaluation k gave a non-finite value: constraint
+///     'torque r_knee t=0.116s' is nan; …"), P the best feasible point seen, else the last
+///     point with finite values, and `evaluation` its (finite) evaluation;
+///   - NLopt reports an internal error: its text, with the evaluation count.
+/// A line-search trial point that cannot be evaluated (an unreachable pose) is not trouble:
+/// SLSQP is steered back from it.
 SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
                       const SolverSettings& settings,
                       const std::function<void(const IterationReport&)>& progress = {},

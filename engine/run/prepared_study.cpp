@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include "model/mesh.hpp"
@@ -56,9 +57,32 @@ Eigen::VectorXd PreparedStudy::startingPoint(const std::optional<Eigen::VectorXd
   };
   if (warm) return check(*warm, warm_source);
   if (study_.initial_guess) {
-    return check(Eigen::Map<const Eigen::VectorXd>(study_.initial_guess->data(),
-                                                   static_cast<Eigen::Index>(study_.initial_guess->size())),
-                 "$.initial_guess");
+    const Eigen::VectorXd P = check(Eigen::Map<const Eigen::VectorXd>(study_.initial_guess->data(),
+                                                                      static_cast<Eigen::Index>(study_.initial_guess->size())),
+                                    "$.initial_guess");
+    // The study's own start must lie in the parameter box (docs/parameters.md): an entry
+    // outside it is a mistake in the study (1e300 rad would make the first evaluation
+    // overflow), refused naming the entry and what it is.
+    const ParameterBounds b = ParameterBounds::defaults(*chain_, *problem_);
+    const int n = study_.problem.timing.segments;
+    static const char* kPose[7] = {"rear sole x, m", "rear sole y, m", "rear sole yaw, rad", "pelvis x, m",
+                                   "pelvis y, m",    "pelvis z, m",    "pelvis pitch, rad"};
+    for (int i = 0; i < np; ++i) {
+      if (P[i] >= b.lower[i] && P[i] <= b.upper[i]) continue;
+      std::ostringstream m;
+      m << "$.initial_guess[" << i << "]: " << P[i] << " is outside the parameter box: expected " << b.lower[i]
+        << " to " << b.upper[i] << " (";
+      if (i < 12 * (n - 1)) {
+        m << "intermediate configuration " << i / 12 + 1 << ", joint '" << chain_->joints()[i % 12].name << "', rad";
+      } else if (i < 12 * n) {
+        m << "qd(T_s) of joint '" << chain_->joints()[i % 12].name << "', rad/s";
+      } else {
+        m << "double-support pose: " << kPose[i - 12 * n];
+      }
+      m << "; docs/parameters.md)";
+      throw std::invalid_argument(m.str());
+    }
+    return P;
   }
   return defaultInitialGuess(*chain_, *problem_);
 }
