@@ -43,3 +43,13 @@ target_link_libraries(bench_sweep PRIVATE gaitstudio_engine benchmark::benchmark
 target_compile_definitions(bench_sweep PRIVATE
   GAITSTUDIO_PAPER_STUDY="${PROJECT_SOURCE_DIR}/resources/studies/spejbl-paper.json")
 gaitstudio_warnings(bench_sweep)
+
+# Long runs in one process (issue #5): N consecutive solves and speed sweeps with resident
+# memory and heap in use sampled; the full-size counterpart of tests/test_long_run.cpp, to run
+# under valgrind and heaptrack (docs/performance.md, "Long runs").
+add_executable(bench_long_run long_run.cpp)
+target_link_libraries(bench_long_run PRIVATE gaitstudio_engine)
+target_include_directories(bench_long_run PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_long_run PRIVATE
+  GAITSTUDIO_PAPER_STUDY="${PROJECT_SOURCE_DIR}/resources/studies/spejbl-paper.json")
+gaitstudio_warnings(bench_long_run)
