@@ -17,6 +17,8 @@
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
 #include "model/model.hpp"
+#include "optim/solver.hpp"
+#include "run/prepared_study.hpp"
 
 namespace gs::test {
 namespace {
@@ -47,9 +49,31 @@ std::string refusal(const std::function<void()>& f) {
 TEST(FuzzRegression, StudyNumberOverflowIsBadJson) {
   const std::string text = regression("fuzz_study", "number-overflow.json");
   const std::string msg = refusal([&] { parseStudy(text, "number-overflow.json"); });
-  EXPECT_NE(msg.find("number-overflow.json: not valid JSON: [json.exception.out_of_range.406] number overflow"),
+  EXPECT_NE(msg.find("number-overflow.json: $.timing.segments: not valid JSON: [json.exception.out_of_range.406] number "
+                     "overflow"),
             std::string::npos)
       << msg;
+}
+
+// fuzz_study: the paper study standing on the left sole could not start: the default guess
+// and the pose's bounds put the swing sole at +y whichever sole was the stance, so the right
+// foot was placed on the left of the left one and the double-support IK gave up
+// (std::runtime_error). Now the lateral side is read from the model and the start evaluates.
+// (Tests the same path fuzz_study takes: parse, prepare against the bundled model, start.)
+TEST(FuzzRegression, LeftStanceStudyStartsOnTheRightSide) {
+  Study study = parseStudy(regression("fuzz_study", "left-stance-paper-study.json"), "left-stance-paper-study.json");
+  study.urdf_path = GAITSTUDIO_SPEJBL_URDF;
+  const auto prepared = PreparedStudy::prepare(study, "/");
+  const Eigen::VectorXd P = prepared->startingPoint();
+  ASSERT_EQ(P.size(), prepared->parameterCount());
+  const int o = 12 * study.problem.timing.segments;
+  EXPECT_LT(P[o + 1], 0.0) << "the right (swing) sole starts on the left stance sole's -y side";
+  const ParameterBounds b = ParameterBounds::defaults(prepared->chain(), prepared->problem());
+  EXPECT_TRUE(((P.array() >= b.lower.array()) && (P.array() <= b.upper.array())).all());
+  ChainData data;
+  GaitEvaluation ev;
+  prepared->problem().evaluate(P, data, EvaluationOptions{}, ev);
+  EXPECT_TRUE(std::isfinite(ev.cost_J));
 }
 
 // fuzz_study: a study without "model" (here a key renamed) made the reader's json::at throw

@@ -72,6 +72,31 @@ TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
   EXPECT_NEAR(Fx + ev.step.impact.impulse_S.x(), 0.0, 0.01 * mgT);
 }
 
+// The model is mirror-symmetric, so standing on the left sole is the mirror image of the
+// paper's right-stance problem: the same cost, step and active constraints, with every
+// lateral quantity of the pose on the other side (found by fuzz_study: the default start
+// and the pose's bounds used to put the swing foot at +y whichever sole was the stance).
+TEST_F(Solver, ALeftStanceFootSolvesTheMirrorImageOfTheRightStanceProblem) {
+  const StanceChain left = StanceChain::build(model_, "l_sole");
+  const GaitProblem mirrored(model_, left, GaitProblemSettings{}, JointLimitSet::fromChain(left));
+  EXPECT_EQ(problem_.lateralSign(), 1.0);
+  EXPECT_EQ(mirrored.lateralSign(), -1.0);
+  const SolveResult r = solveGait(chain_, problem_, defaultInitialGuess(chain_, problem_), SolverSettings{});
+  const SolveResult l = solveGait(left, mirrored, defaultInitialGuess(left, mirrored), SolverSettings{});
+  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+  ASSERT_EQ(l.status, SolveStatus::Converged) << l.message;
+  EXPECT_LE(l.evaluation.maxViolation(), 1e-6);
+  EXPECT_NEAR(l.evaluation.cost_J, r.evaluation.cost_J, 1e-6 * r.evaluation.cost_J);
+  EXPECT_NEAR(l.evaluation.step.half_step_length_m, r.evaluation.step.half_step_length_m, 1e-6);
+  const int o = 12 * problem_.settings().timing.segments;  // the pose: x, y, yaw of the rear sole; pelvis x, y, z, pitch
+  for (int i = 0; i < 7; ++i) {
+    const double mirror = (i == 1 || i == 2 || i == 4) ? -1.0 : 1.0;  // y and yaw change sign
+    EXPECT_NEAR(l.P[o + i], mirror * r.P[o + i], 1e-5) << "pose entry " << i;
+  }
+  const ContactSettings& c = mirrored.settings().contact;
+  for (const Eigen::Vector2d& cop : l.evaluation.cop_S_m) EXPECT_LE(std::abs(cop.y()), c.sole_width_m / 2);
+}
+
 TEST_F(Solver, CancelReturnsPromptlyWithTheBestFeasiblePoint) {
   std::atomic<bool> cancel{false};
   std::chrono::steady_clock::time_point requested;

@@ -110,6 +110,11 @@ GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const Gai
     requirePositive(limits.effort_Nm[i], ("joint '" + j + "' effort limit").c_str());
   }
   layout_ = buildLayout();
+  {
+    ChainData d;
+    forwardKinematics(chain, d, Vector12d::Zero());
+    lateral_sign_ = d.X_S_body[13].p_AB.y() >= 0.0 ? 1.0 : -1.0;
+  }
   // The chain rule applies E by its structure (gait/leg_exchange.hpp: anti-diagonal, signs σ).
   Matrix12d anti = Matrix12d::Zero();
   for (int i = 0; i < kChainJoints; ++i) anti(i, 11 - i) = param_.legExchange().signs()[i];
@@ -350,8 +355,8 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     for (int j = 0; j < 4; ++j) {
       const Eigen::Vector3d p = X_sole * corners[j];
       const Eigen::Vector3d rc = X_sole.R_AB * corners[j];
-      value[row] = p.y();  // (31), all along the swing
-      if (want) G->row(row) = dL.row(0) - rc.z() * dL.row(2) + rc.x() * dL.row(4);
+      value[row] = lateral_sign_ * p.y();  // (31), all along the swing, on the swing leg's side
+      if (want) G->row(row) = lateral_sign_ * (dL.row(0) - rc.z() * dL.row(2) + rc.x() * dL.row(4));
       ++row;
       if (k > 0 && k < N - 1) {
         value[row] = p.z();

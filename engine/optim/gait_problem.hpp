@@ -142,6 +142,11 @@ class GaitProblem {
   const JointLimitSet& limits() const { return limits_; }
   /// Family, name, bound and sense of every constraint, in evaluation order.
   const ConstraintLayout& constraintLayout() const { return *layout_; }
+  /// The side of the stance sole the swing leg is on, along S's y: +1 when it is on the +y
+  /// (left) side, so the stance foot is the right one (REP 103), −1 for a left stance foot.
+  /// Read from the model at the zero posture. Constraint (31) and the pose's bounds and
+  /// default start are mirrored by it.
+  double lateralSign() const { return lateral_sign_; }
 
   /// Evaluates cost and constraints at P, named. The swing-sole corners' clearance profile is
   /// z ≥ c · 4 s (1 − s), s = t / T_s (zero at touchdown and lift-off, c at mid-step).
@@ -170,6 +175,7 @@ class GaitProblem {
   JointLimitSet limits_;
   GaitParametrization param_;
   std::shared_ptr<const ConstraintLayout> layout_;
+  double lateral_sign_ = 1.0;
   /// Spline weights at every sample time, one column per sample ((n + 3) x samples), for the
   /// chain rule.
   Eigen::MatrixXd w_q_, w_qd_, w_qdd_;

@@ -56,8 +56,18 @@ ParameterBounds ParameterBounds::defaults(const StanceChain& chain, const GaitPr
   }
   const ZeroPosture z = zeroPosture(chain);
   const int o = 12 * n;
-  const double lo[7] = {-z.leg_m, 0.5 * z.hip_width_m, -0.3, z.ankle_x_m - z.leg_m, -0.5 * z.hip_width_m, 0.5 * z.hip_height_m, -0.3};
-  const double hi[7] = {-0.01, 2.0 * z.hip_width_m, 0.3, z.ankle_x_m + 0.5 * z.leg_m, 1.5 * z.hip_width_m, z.hip_height_m, 0.3};
+  // The lateral entries (rear sole y, pelvis y) on the swing leg's side: mirrored for a left
+  // stance foot.
+  const double s = problem.lateralSign();
+  double lo[7] = {-z.leg_m, 0.5 * z.hip_width_m, -0.3, z.ankle_x_m - z.leg_m, -0.5 * z.hip_width_m, 0.5 * z.hip_height_m, -0.3};
+  double hi[7] = {-0.01, 2.0 * z.hip_width_m, 0.3, z.ankle_x_m + 0.5 * z.leg_m, 1.5 * z.hip_width_m, z.hip_height_m, 0.3};
+  if (s < 0) {
+    for (int i : {1, 4}) {
+      const double l = lo[i];
+      lo[i] = -hi[i];
+      hi[i] = -l;
+    }
+  }
   for (int i = 0; i < 7; ++i) {
     b.lower[o + i] = lo[i];
     b.upper[o + i] = hi[i];
@@ -69,9 +79,10 @@ Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem&
   const ZeroPosture z = zeroPosture(chain);
   DoubleSupportPose p;
   p.swing_sole_x_m = -0.4 * z.leg_m;
-  p.swing_sole_y_m = z.hip_width_m;
+  const double s = problem.lateralSign();  // the swing leg's side of the stance sole
+  p.swing_sole_y_m = s * z.hip_width_m;
   p.pelvis_x_m = z.ankle_x_m + 0.5 * p.swing_sole_x_m;
-  p.pelvis_y_m = 0.5 * z.hip_width_m;
+  p.pelvis_y_m = s * 0.5 * z.hip_width_m;
   p.pelvis_z_m = 0.89 * z.hip_height_m;
   ChainData d;
   return problem.parametrization().straightLineParameters(d, p);
