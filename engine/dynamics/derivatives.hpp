@@ -20,11 +20,13 @@
 namespace gs {
 
 /// Rows: ground force (3, N), ground moment about S (3, N m), joint torques (12, N m), as in
-/// the V ordering; columns: the 12 joints in chain order.
+/// the V ordering; columns: the 12 joints in chain order. Row-major: the gait problem's chain
+/// rule reads them row by row.
 struct InverseDynamicsDerivatives {
-  Eigen::Matrix<double, 18, kChainJoints> d_dq;    ///< per rad
-  Eigen::Matrix<double, 18, kChainJoints> d_dqd;   ///< per rad/s
-  Eigen::Matrix<double, 18, kChainJoints> d_dqdd;  ///< per rad/s^2 (= D's joint columns)
+  using Matrix18x12 = Eigen::Matrix<double, 18, kChainJoints, Eigen::RowMajor>;
+  Matrix18x12 d_dq;    ///< per rad
+  Matrix18x12 d_dqd;   ///< per rad/s
+  Matrix18x12 d_dqdd;  ///< per rad/s^2 (= D's joint columns)
   Vector18d value;                                  ///< [force; moment; torques] at the point
 };
 

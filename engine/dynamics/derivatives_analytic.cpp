@@ -21,9 +21,11 @@
 // dynamics algorithms" (RSS 2018), specialised to a chain; the dual-number versions in
 // derivatives.cpp are their oracle (tests/test_derivatives.cpp).
 
+#include <algorithm>
 #include <array>
 
 #include "dynamics/derivatives.hpp"
+#include "dynamics/gradient_clones.hpp"
 #include "dynamics/impact_kernel.hpp"
 
 namespace gs {
@@ -32,6 +34,7 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 using Matrix18x12d = Eigen::Matrix<double, 18, kChainJoints>;
+using RowMatrix18x12d = InverseDynamicsDerivatives::Matrix18x12;
 
 /// A spatial motion [lin; ang] or force [force; moment about the S origin], in S. Two 3-vectors
 /// rather than one Eigen 6-vector: the cross products work on the halves, and split halves
@@ -104,21 +107,93 @@ std::array<Spatial, kChainBodies> jointMotions(const StanceChain& chain, const C
   return S;
 }
 
+/// Joint j's spatial 6-vectors in SoA form: component c (0–2 linear, 3–5 angular) at [c][j − 1],
+/// so that a loop over the joints runs over contiguous numbers.
+using JointSoa = double[6][kChainJoints];
+void toSoa(const std::array<Spatial, kChainBodies>& x, JointSoa& out) {
+  for (int j = 1; j <= kChainJoints; ++j) {
+    for (int c = 0; c < 3; ++c) {
+      out[c][j - 1] = x[j].lin[c];
+      out[3 + c][j - 1] = x[j].ang[c];
+    }
+  }
+}
+
+/// The torque rows (6–17) of the three row-major 18x12 partial matrices from the per-joint
+/// vectors (JointSoa; i the row's joint, j the column's, both 0-based here):
+///   j ≤ i:  ∂τ_i/∂q_j = r_i·ψ_j − s_i·φ_j,  ∂τ_i/∂qd_j = r_i·S_j + 2 s_i·ψ_j,  ∂τ_i/∂qdd_j = s_i·S_j
+///   j > i:  S_i·∂F_j/∂q_j,  S_i·∂F_j/∂qd_j,  S_i·s_j (= s_j·S_i, D is symmetric).
+/// Each row runs over its columns in blocks of four: one formula for a block wholly on one side
+/// of the diagonal, both and a selection for the block that holds it; fixed-length loops that
+/// vectorise (2 or 4 doubles a time, GS_GRADIENT_CLONES).
+GS_GRADIENT_CLONES void torquePartials(const JointSoa& S, const JointSoa& psi, const JointSoa& phi, const JointSoa& r,
+                                       const JointSoa& s, const JointSoa& dFq, const JointSoa& dFqd, double* dq,
+                                       double* dqd, double* dqdd) {
+  using simd::V4;
+  for (int i = 0; i < kChainJoints; ++i) {
+    double* row_q = dq + kChainJoints * (6 + i);
+    double* row_qd = dqd + kChainJoints * (6 + i);
+    double* row_qdd = dqdd + kChainJoints * (6 + i);
+    for (int j0 = 0; j0 < kChainJoints; j0 += 4) {
+      const bool lower = j0 <= i, upper = j0 + 3 > i;  // the block holds columns ≤ i / > i
+      V4 a_q = {}, a_qd = {}, a_qdd = {}, b_q = {}, b_qd = {}, b_qdd = {};
+      if (lower) {
+        for (int c = 0; c < 6; ++c) {
+          const double ri = r[c][i], si = s[c][i], si2 = 2.0 * s[c][i];
+          V4 ps, ph, Sj;
+          GS_LOAD4(ps, &psi[c][j0]);
+          GS_LOAD4(ph, &phi[c][j0]);
+          GS_LOAD4(Sj, &S[c][j0]);
+          a_q += ri * ps - si * ph;
+          a_qd += ri * Sj + si2 * ps;
+          a_qdd += si * Sj;
+        }
+      }
+      if (upper) {
+        for (int c = 0; c < 6; ++c) {
+          const double Si = S[c][i];
+          V4 fq, fqd, sj;
+          GS_LOAD4(fq, &dFq[c][j0]);
+          GS_LOAD4(fqd, &dFqd[c][j0]);
+          GS_LOAD4(sj, &s[c][j0]);
+          b_q += Si * fq;
+          b_qd += Si * fqd;
+          b_qdd += Si * sj;
+        }
+      }
+      if (!upper) {
+        GS_STORE4(row_q + j0, a_q);
+        GS_STORE4(row_qd + j0, a_qd);
+        GS_STORE4(row_qdd + j0, a_qdd);
+      } else if (!lower) {
+        GS_STORE4(row_q + j0, b_q);
+        GS_STORE4(row_qd + j0, b_qd);
+        GS_STORE4(row_qdd + j0, b_qdd);
+      } else {
+        for (int l = 0; l < 4; ++l) {
+          const bool below = j0 + l <= i;
+          row_q[j0 + l] = below ? a_q[l] : b_q[l];
+          row_qd[j0 + l] = below ? a_qd[l] : b_qd[l];
+          row_qdd[j0 + l] = below ? a_qdd[l] : b_qdd[l];
+        }
+      }
+    }
+  }
+}
+
 /// The partial derivatives of [W; τ] of the recursion above with respect to q, qd and qdd,
 /// at the poses already in d, with the stance foot at rest (v_0 = 0) and of spatial
-/// acceleration a0.
+/// acceleration a0, into `out` (row-major, as InverseDynamicsDerivatives).
 struct Partials {
-  Matrix18x12d d_dq, d_dqd, d_dqdd;
+  RowMatrix18x12d &d_dq, &d_dqd, &d_dqdd;
 };
-Partials rneaPartials(const StanceChain& chain, const ChainData& d, const std::array<Spatial, kChainBodies>& S_in,
-                      const Vector12d& qd, const Vector12d& qdd, const Spatial& a0) {
-  // Local copies and a fresh result: the compiler then knows that no store aliases an input
-  // (about 30 % faster than writing through references to the caller's matrices).
+void rneaPartials(const StanceChain& chain, const ChainData& d, const std::array<Spatial, kChainBodies>& S_in,
+                  const Vector12d& qd, const Vector12d& qdd, const Spatial& a0, const Partials& out) {
+  // A local copy: the compiler then knows that no store aliases an input. The recursion works
+  // on locals only; `out` is written at the end, from the SoA arrays (an earlier version that
+  // wrote through references as it went was about 30 % slower than one returning a fresh
+  // local, which then cost a 5 kB copy per call).
   const std::array<Spatial, kChainBodies> S = S_in;
-  Partials out;
-  Matrix18x12d& d_dq = out.d_dq;
-  Matrix18x12d& d_dqd = out.d_dqd;
-  Matrix18x12d& d_dqdd = out.d_dqdd;
   std::array<Spatial, kChainBodies> v, acc, F, mu_c;
   std::array<SpatialInertia, kChainBodies> I_c, Idot_c;
   // Forward: velocities, accelerations, and each body's inertia, momentum, force and İ.
@@ -160,25 +235,20 @@ Partials rneaPartials(const StanceChain& chain, const ChainData& d, const std::a
     dF_dq[j] = crossForce(S[j], F[j]) + Idot_c[j] * psi[j] + crossForce(psi[j], mu_c[j]) - I_c[j] * phi[j];
     dF_dqd[j] = IdS + muS + 2.0 * (I_c[j] * psi[j]);
   }
-  for (int j = 1; j <= kChainJoints; ++j) {
-    const int c = j - 1;
-    d_dq.col(c).head<3>() = dF_dq[j].lin;
-    d_dq.col(c).segment<3>(3) = dF_dq[j].ang;
-    d_dqd.col(c).head<3>() = dF_dqd[j].lin;
-    d_dqd.col(c).segment<3>(3) = dF_dqd[j].ang;
-    d_dqdd.col(c).head<3>() = s[j].lin;
-    d_dqdd.col(c).segment<3>(3) = s[j].ang;
-    for (int i = 1; i < j; ++i) {
-      d_dq(5 + i, c) = dot(S[i], dF_dq[j]);
-      d_dqd(5 + i, c) = dot(S[i], dF_dqd[j]);
-    }
-    for (int i = j; i <= kChainJoints; ++i) {
-      d_dq(5 + i, c) = dot(r[i], psi[j]) - dot(s[i], phi[j]);
-      d_dqd(5 + i, c) = dot(r[i], S[j]) + 2.0 * dot(s[i], psi[j]);
-      d_dqdd(5 + i, c) = d_dqdd(5 + j, i - 1) = dot(s[i], S[j]);  // D is symmetric
-    }
-  }
-  return out;
+  // The wrench rows (0–5) are ∂F_1/∂(q_j, qd_j) and D's s_j: the SoA arrays themselves.
+  JointSoa S_soa, psi_soa, phi_soa, r_soa, s_soa, dFq_soa, dFqd_soa;
+  toSoa(S, S_soa);
+  toSoa(psi, psi_soa);
+  toSoa(phi, phi_soa);
+  toSoa(r, r_soa);
+  toSoa(s, s_soa);
+  toSoa(dF_dq, dFq_soa);
+  toSoa(dF_dqd, dFqd_soa);
+  std::copy(&dFq_soa[0][0], &dFq_soa[0][0] + 6 * kChainJoints, out.d_dq.data());
+  std::copy(&dFqd_soa[0][0], &dFqd_soa[0][0] + 6 * kChainJoints, out.d_dqd.data());
+  std::copy(&s_soa[0][0], &s_soa[0][0] + 6 * kChainJoints, out.d_dqdd.data());
+  torquePartials(S_soa, psi_soa, phi_soa, r_soa, s_soa, dFq_soa, dFqd_soa, out.d_dq.data(), out.d_dqd.data(),
+                 out.d_dqdd.data());
 }
 
 }  // namespace
@@ -195,10 +265,7 @@ void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& d, const Ve
   detail::forwardKinematicsPassT(chain, d);
   out.value << d.ground.force_S_N, d.ground.moment_S_Nm, d.torque_Nm;
   const Spatial a0{-chain.g_S_mps2(), zero};  // the fixed stance foot accelerates at −g (gravity folded in)
-  const Partials p = rneaPartials(chain, d, jointMotions(chain, d), qd, qdd, a0);
-  out.d_dq = p.d_dq;
-  out.d_dqd = p.d_dqd;
-  out.d_dqdd = p.d_dqdd;
+  rneaPartials(chain, d, jointMotions(chain, d), qd, qdd, a0, Partials{out.d_dq, out.d_dqd, out.d_dqdd});
 }
 
 // The impact solves D (V⁺ − V⁻) + D_f I = 0 and D_fᵀ V⁺ = 0 (the landing sole stops); I is the
@@ -227,8 +294,9 @@ void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& 
   // q
   const std::array<Spatial, kChainBodies> S = jointMotions(chain, d);
   const Vector18d dV = r.V_plus - sys.V_minus;
-  const Matrix18x12d dDx_dq =
-      rneaPartials(chain, d, S, Vector12d::Zero(), dV.tail<kChainJoints>(), Spatial{dV.head<3>(), dV.segment<3>(3)}).d_dq;
+  RowMatrix18x12d dDx_dq, dDx_dqd, dDx_dqdd;  // only the first is used
+  rneaPartials(chain, d, S, Vector12d::Zero(), dV.tail<kChainJoints>(), Spatial{dV.head<3>(), dV.segment<3>(3)},
+               Partials{dDx_dq, dDx_dqd, dDx_dqdd});
   const Vector3d I_lin = sys.I_Rf.head<3>();
   const Vector3d p = d.X_S_body[13].p_AB;
   const Spatial W{I_lin, sys.I_Rf.tail<3>() + p.cross(I_lin)};
