@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "dynamics/gradient_clones.hpp"
+
 namespace gs {
 namespace {
 
 using Eigen::RowVectorXd;
-using Matrix18x12d = Eigen::Matrix<double, 18, kChainJoints>;
+constexpr int J = kChainJoints;
 
 void requirePositive(double v, const char* what) {
   if (!std::isfinite(v) || v <= 0.0) {
@@ -40,6 +42,101 @@ double sgn(double v) { return v >= 0 ? 1.0 : -1.0; }
 
 /// Swing-sole corners are bounded below by this profile, s = t / T_s.
 double clearanceBound(const GeometricLimits& g, double s) { return g.swing_clearance_m * 4 * s * (1 - s); }
+
+/// The chain rule at one sample (see evaluate()): rows 0–4 and 6–17 of dY (row-major, np
+/// columns; row 5, M_z, is read by no constraint and not written) from the row-major 18x12
+/// partials A, B, C of [F; M; τ] with respect to q, qd, qdd and the sample's spline weights
+/// (n + 3 each). Row by row, with m_r the row of M_r = w_q,r A + w_qd,r B + w_qdd,r C:
+///   [m_1 … m_{n−1} | m_{n+2} + m_{n+1} Vd | (m_0 + m_n E) Q0 + m_{n+1} Vp]
+/// Vd 12x12 and QV = [Q0; Vp] 24x8 (column 7 zero) row-major; sigma: the signs of the
+/// anti-diagonal E, so (m E)_l = σ_{11−l} m_{11−l}.
+GS_GRADIENT_CLONES void chainRuleSample(const double* __restrict A, const double* __restrict B,
+                                        const double* __restrict C, const double* __restrict wq,
+                                        const double* __restrict wqd, const double* __restrict wqdd, int n,
+                                        const double* __restrict Vd, const double* __restrict QV,
+                                        const double* __restrict sigma, double* __restrict dY, int np) {
+  using simd::V4;
+  for (int row = 0; row < 18; ++row) {
+    if (row == 5) continue;
+    V4 a[3], b[3], c[3];  // the row of A, B, C: 12 = 3 x 4 doubles
+    for (int v = 0; v < 3; ++v) {
+      GS_LOAD4(a[v], A + J * row + 4 * v);
+      GS_LOAD4(b[v], B + J * row + 4 * v);
+      GS_LOAD4(c[v], C + J * row + 4 * v);
+    }
+    double* y = dY + np * row;
+    for (int m = 0; m < n - 1; ++m) {  // intermediate configurations: m_{1+m} itself
+      const double x = wq[1 + m], xd = wqd[1 + m], xdd = wqdd[1 + m];
+      for (int v = 0; v < 3; ++v) {
+        const V4 r = x * a[v] + xd * b[v] + xdd * c[v];
+        GS_STORE4(y + J * m + 4 * v, r);
+      }
+    }
+    V4 t[3];
+    double m0[J], mn[J], mqd0[J];
+    for (int v = 0; v < 3; ++v) {
+      const V4 r0 = wq[0] * a[v] + wqd[0] * b[v] + wqdd[0] * c[v];
+      const V4 rn = wq[n] * a[v] + wqd[n] * b[v] + wqdd[n] * c[v];
+      const V4 rqd0 = wq[n + 1] * a[v] + wqd[n + 1] * b[v] + wqdd[n + 1] * c[v];
+      t[v] = wq[n + 2] * a[v] + wqd[n + 2] * b[v] + wqdd[n + 2] * c[v];
+      GS_STORE4(m0 + 4 * v, r0);
+      GS_STORE4(mn + 4 * v, rn);
+      GS_STORE4(mqd0 + 4 * v, rqd0);
+    }
+    for (int k = 0; k < J; ++k) {  // qdT: m_{n+2} + m_{n+1} Vd
+      for (int v = 0; v < 3; ++v) {
+        V4 vd;
+        GS_LOAD4(vd, Vd + J * k + 4 * v);
+        t[v] += mqd0[k] * vd;
+      }
+    }
+    for (int v = 0; v < 3; ++v) GS_STORE4(y + J * (n - 1) + 4 * v, t[v]);
+    double mq0[J];
+    for (int l = 0; l < J; ++l) mq0[l] = m0[l] + sigma[J - 1 - l] * mn[J - 1 - l];
+    V4 p0 = {}, p1 = {};
+    for (int k = 0; k < J; ++k) {  // pose: (m_0 + m_n E) Q0 + m_{n+1} Vp
+      V4 q0, q1, v0, v1;
+      GS_LOAD4(q0, QV + 8 * k);
+      GS_LOAD4(q1, QV + 8 * k + 4);
+      GS_LOAD4(v0, QV + 8 * (J + k));
+      GS_LOAD4(v1, QV + 8 * (J + k) + 4);
+      p0 += mq0[k] * q0 + mqd0[k] * v0;
+      p1 += mq0[k] * q1 + mqd0[k] * v1;
+    }
+    GS_STORE4(y + J * n, p0);
+    __builtin_memcpy(y + J * n + 4, &p1, 3 * sizeof(double));  // 7 pose columns
+  }
+}
+
+/// The gradient rows of one sample's joint constraints, written in place: for joint i, rows
+/// 4i … 4i + 3 of g (np columns each) are its torque (dY's row 6 + i times the sign of τ_i),
+/// |qd_i| (sign sgn_qd[i]) and q_i twice (the range's lower and upper bound). A joint's value
+/// and rate depend on the intermediate configurations only through their entry i (weights
+/// w_{1+m}), and on qd(T_s) and the pose through row i of bq, bqd (12x19 row-major, [qdT | pose]).
+GS_GRADIENT_CLONES void jointRows(const double* __restrict dY, const double* __restrict sgn_tau,
+                                  const double* __restrict sgn_qd, const double* __restrict wq,
+                                  const double* __restrict wqd, int n, const double* __restrict bq,
+                                  const double* __restrict bqd, double* __restrict g, int np) {
+  const int o = J * (n - 1);
+  for (int i = 0; i < J; ++i) {
+    double* gt = g + 4 * np * i;
+    double* gv = gt + np;
+    double* glo = gv + np;
+    double* gup = glo + np;
+    const double st = sgn_tau[i], sv = sgn_qd[i];
+    const double* yt = dY + np * (6 + i);
+    for (int l = 0; l < np; ++l) gt[l] = st * yt[l];
+    for (int l = 0; l < o; ++l) gv[l] = glo[l] = gup[l] = 0.0;
+    for (int m = 0; m < n - 1; ++m) {
+      gv[J * m + i] = sv * wqd[1 + m];
+      glo[J * m + i] = gup[J * m + i] = wq[1 + m];
+    }
+    for (int l = 0; l < 19; ++l) {
+      gv[o + l] = sv * bqd[19 * i + l];
+      glo[o + l] = gup[o + l] = bq[19 * i + l];
+    }
+  }
+}
 
 }  // namespace
 
@@ -214,52 +311,31 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
   }
   // Per sample: (q, qd, qdd)(t_k) = W_k · data, so with M_r = w_q,r A + w_qd,r B + w_qdd,r C for
   // the partials A, B, C of an output with respect to q, qd, qdd, its gradient is
-  //   [M_1 … M_{n−1} | M_{n+2} + M_{n+1} Vd | (M_0 + M_n E) Q0 + M_{n+1} Vp]   (QT = E Q0).
-  // The joint values and rates themselves (A = 1, or B = 1) have the blocks w_r 1 for the
-  // intermediate configurations and dense ones for qdT and the pose.
-  struct JointBlocks {  // row-major: their rows are copied into gradient rows
-    Eigen::Matrix<double, 12, 12, Eigen::RowMajor> qdT;
-    Eigen::Matrix<double, 12, 7, Eigen::RowMajor> pose;
+  //   [M_1 … M_{n−1} | M_{n+2} + M_{n+1} Vd | (M_0 + M_n E) Q0 + M_{n+1} Vp]   (QT = E Q0),
+  // chainRuleSample(). The joint values and rates themselves (A = 1, or B = 1) have the blocks
+  // w_r 1 for the intermediate configurations and dense ones for qdT and the pose: a 12x19
+  // row-major [qdT | pose] block each, whose rows jointRows() copies into gradient rows.
+  using JointBlock = Eigen::Matrix<double, 12, 19, Eigen::RowMajor>;
+  auto jointBlock = [&](const double* w, JointBlock& b) {
+    b.leftCols<12>() = w[n + 1] * Vd;
+    b.leftCols<12>().diagonal().array() += w[n + 2];
+    b.rightCols<7>() = w[0] * Q0 + w[n] * QT + w[n + 1] * Vp;
   };
-  auto jointBlocks = [&](const auto& w) {
-    JointBlocks b;
-    b.qdT = w[n + 1] * Vd;
-    b.qdT.diagonal().array() += w[n + 2];
-    b.pose = w[0] * Q0 + w[n] * QT + w[n + 1] * Vp;
-    return b;
-  };
-  // M E for the anti-diagonal E (checked in the constructor): column c is σ_{11−c} M's 11 − c.
+  Eigen::Matrix<double, 12, 12, Eigen::RowMajor> Vd_rm;
+  Eigen::Matrix<double, 24, 8, Eigen::RowMajor> QV;  // [Q0; Vp], column 7 zero
+  if (want) {
+    Vd_rm = Vd;
+    QV.setZero();
+    QV.topLeftCorner<12, 7>() = Q0;
+    QV.bottomLeftCorner<12, 7>() = Vp;
+  }
   const Vector12d& sigma = param_.legExchange().signs();
-  auto timesE = [&](const Matrix18x12d& M) {
-    Matrix18x12d r;
-    for (int col = 0; col < kChainJoints; ++col) r.col(col) = sigma[11 - col] * M.col(11 - col);
-    return r;
-  };
   // Row-major: their rows are copied into gradient rows.
   Eigen::Matrix<double, 18, Eigen::Dynamic, Eigen::RowMajor> dY(18, want ? np : 0);  // [F; M; τ] per P
   Eigen::Matrix<double, 5, Eigen::Dynamic, Eigen::RowMajor> dL(5, want ? np : 0);    // swing sole: [v_y; v_z; ω] per P
-  JointBlocks bq, bqd;  // of q(t_k) and qd(t_k)
+  JointBlock bq, bqd;  // of q(t_k) and qd(t_k)
   InverseDynamicsDerivatives id_d;
-  auto chainRule = [&](const auto& wq, const auto& wqd, const auto& wqdd) {
-    auto M = [&](int r) -> Matrix18x12d { return wq[r] * id_d.d_dq + wqd[r] * id_d.d_dqd + wqdd[r] * id_d.d_dqdd; };
-    for (int m = 0; m < n - 1; ++m) dY.middleCols<12>(12 * m) = M(1 + m);
-    const Matrix18x12d M_qd0 = M(n + 1);
-    dY.middleCols<12>(o_qdT) = M(n + 2);
-    dY.middleCols<12>(o_qdT).noalias() += M_qd0.lazyProduct(Vd);
-    const Matrix18x12d M_q0 = M(0) + timesE(M(n));
-    dY.middleCols<7>(o_pose).noalias() = M_q0.lazyProduct(Q0);
-    dY.middleCols<7>(o_pose).noalias() += M_qd0.lazyProduct(Vp);
-    bq = jointBlocks(wq);
-    bqd = jointBlocks(wqd);
-  };
-  // Gradient row of sign · (joint i's value or rate) with weights w and blocks b.
-  auto jointRow = [&](Eigen::Index r, int i, const auto& w, const JointBlocks& b, double sign) {
-    auto g = G->row(r);
-    g.head(o_qdT).setZero();
-    for (int m = 0; m < n - 1; ++m) g[12 * m + i] = sign * w[1 + m];
-    g.segment<12>(o_qdT) = sign * b.qdT.row(i);
-    g.segment<7>(o_pose) = sign * b.pose.row(i);
-  };
+  Vector12d sgn_tau, sgn_qd;
 
   double integral = 0.0;  // J = (1/d) ∫ ΓᵀΓ dt, trapezoid rule on the uniform samples  (eq. 44)
   double integrand_prev = 0.0;
@@ -267,7 +343,11 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     if (want) {
       // Values, poses and partials in one call; the values are inverseDynamics' bit for bit.
       inverseDynamicsDerivatives(chain_, d, h.q_rad[k], h.qd_radps[k], h.qdd_radps2[k], id_d);
-      chainRule(w_q_.col(k), w_qd_.col(k), w_qdd_.col(k));
+      chainRuleSample(id_d.d_dq.data(), id_d.d_dqd.data(), id_d.d_dqdd.data(), w_q_.col(k).data(),
+                      w_qd_.col(k).data(), w_qdd_.col(k).data(), n, Vd_rm.data(), QV.data(), sigma.data(), dY.data(),
+                      np);
+      jointBlock(w_q_.col(k).data(), bq);
+      jointBlock(w_qd_.col(k).data(), bqd);
     } else {
       inverseDynamics(chain_, d, h.q_rad[k], h.qd_radps[k], h.qdd_radps2[k]);
       forwardKinematicsFromRotations(chain_, d);  // the same q: reuse its joint rotations
@@ -280,17 +360,19 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     if (k > 0) integral += 0.5 * (integrand_prev + integrand) * (h.t_s[k] - h.t_s[k - 1]);
     integrand_prev = integrand;
 
+    const Eigen::Index joint_rows = row;
     for (int i = 0; i < kChainJoints; ++i) {
       const double qd_i = h.qd_radps[k][i];
-      value[row] = std::abs(tau[i]);  // (25)
-      if (want) G->row(row) = sgn(tau[i]) * dY.row(6 + i);
-      value[++row] = std::abs(qd_i);  // (26)
-      if (want) jointRow(row, i, w_qd_.col(k), bqd, sgn(qd_i));
-      value[++row] = h.q_rad[k][i];  // (27), lower and upper
-      if (want) jointRow(row, i, w_q_.col(k), bq, 1.0);
-      value[++row] = h.q_rad[k][i];
-      if (want) G->row(row) = G->row(row - 1);
-      ++row;
+      value[row++] = std::abs(tau[i]);  // (25)
+      value[row++] = std::abs(qd_i);    // (26)
+      value[row++] = h.q_rad[k][i];     // (27), lower and upper
+      value[row++] = h.q_rad[k][i];
+      sgn_tau[i] = sgn(tau[i]);
+      sgn_qd[i] = sgn(qd_i);
+    }
+    if (want) {
+      jointRows(dY.data(), sgn_tau.data(), sgn_qd.data(), w_q_.col(k).data(), w_qd_.col(k).data(), n, bq.data(),
+                bqd.data(), G->row(joint_rows).data(), np);
     }
     const double fx = w.force_S_N.x(), fy = w.force_S_N.y(), fz = w.force_S_N.z();
     const double mx = w.moment_S_Nm.x(), my = w.moment_S_Nm.y();
@@ -321,8 +403,7 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     if (want) {  // dp = (J_v − [R c]× J_ω) dq = dv − (R c) × dw; rows v_y, v_z, ω of J dq
       const Eigen::Matrix<double, 5, 12> L = swingSoleJacobian_S(chain_, d).bottomRows<5>();
       for (int m = 0; m < n - 1; ++m) dL.middleCols<12>(12 * m) = w_q_(1 + m, k) * L;
-      dL.middleCols<12>(o_qdT).noalias() = L.lazyProduct(bq.qdT);
-      dL.middleCols<7>(o_pose).noalias() = L.lazyProduct(bq.pose);
+      dL.rightCols<19>().noalias() = L.lazyProduct(bq);
     }
     for (int j = 0; j < 4; ++j) {
       const Eigen::Vector3d p = X_sole * corners[j];
