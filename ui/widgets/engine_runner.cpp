@@ -58,6 +58,9 @@ void EngineRunner::startJob(Body body) {
       slot->error = QStringLiteral("an unknown error ended the run");
     }
   });
+  // The runner owns the thread object (its child): one still waiting for deleteLater goes
+  // with the runner, and a test can watch the worker end.
+  thread->setParent(this);
   thread_ = thread;
   const unsigned job = ++job_;
   hand_over_ = [this, slot] { emitOutcome(*slot); };

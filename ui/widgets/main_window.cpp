@@ -1,5 +1,6 @@
 #include "ui/widgets/main_window.hpp"
 
+#include <QAbstractButton>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -242,8 +243,7 @@ void MainWindow::updateActions() {
   action("actionSweep")->setEnabled(valid);
   action("actionSave")->setEnabled(valid);
   action("actionSaveAs")->setEnabled(valid);
-  action("actionOpenStudy")->setEnabled(!running);
-  action("actionOpenUrdf")->setEnabled(!running);
+  // Open stays enabled during a run: it asks whether to stop the run first.
   const bool have = last_.result != nullptr;
   for (const char* n : {"actionExportCsv", "actionExportJson", "actionExportCharts_png", "actionExportCharts_svg",
                         "actionExportCharts_pdf", "actionExportReport"}) {
@@ -311,23 +311,48 @@ bool MainWindow::maybeSave() {
   return answer != QMessageBox::Save || saveStudy();
 }
 
+bool MainWindow::stopRunBeforeOpening(const QString& what) {
+  if (!runner_->isRunning()) return true;
+  QMessageBox box(QMessageBox::Question, tr("A run is in progress"),
+                  tr("A run of %1 is in progress. Stop it and open %2?").arg(QFileInfo(doc_->path()).fileName(), what),
+                  QMessageBox::Yes | QMessageBox::No, this);
+  box.setObjectName("runInProgressDialog");
+  box.setInformativeText(tr("Stopping keeps the best point reached so far; it belongs to the current study and is "
+                            "not carried over."));
+  box.button(QMessageBox::Yes)->setText(tr("Stop and open"));
+  box.button(QMessageBox::No)->setText(tr("Keep running"));
+  box.setDefaultButton(QMessageBox::No);
+  // The run may end while the question is open (the dialog runs the event loop): then
+  // cancel() and wait() below have nothing left to do.
+  if (box.exec() != QMessageBox::Yes) return false;
+  runner_->cancel();
+  runner_->wait();  // hands the outcome over now, while its own study is still the document
+  return true;
+}
+
+void MainWindow::clearResult() {
+  last_ = SolveOutcome{};
+  views_->clearResult();
+  progress_->clear();
+  if (sweep_) sweep_->clearResults();
+  updateActions();
+}
+
 bool MainWindow::openStudy(const QString& path) {
-  if (runner_->isRunning()) {
-    showError(tr("Cannot open a study now"), tr("A run is in progress; cancel it first."));
-    return false;
-  }
+  // Never swap the document under a running worker: the run is stopped first, or the open
+  // does not happen. (The worker holds its own copy of the study, but its outcome would land
+  // on the new study's views.)
+  if (!stopRunBeforeOpening(QFileInfo(path).fileName())) return false;
   if (!maybeSave()) return false;
   if (!attempt(tr("Cannot open the study"), [&] { doc_->load(path); })) return false;
+  clearResult();
   if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
   statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
   return true;
 }
 
 bool MainWindow::openUrdf(const QString& path) {
-  if (runner_->isRunning()) {
-    showError(tr("Cannot open a model now"), tr("A run is in progress; cancel it first."));
-    return false;
-  }
+  if (!stopRunBeforeOpening(QFileInfo(path).fileName())) return false;
   if (!attempt(tr("Cannot open the URDF"), [&] { doc_->replaceModel(path); })) return false;
   statusBar()->showMessage(tr("Model %1 loaded (joint overrides and the initial guess were cleared)").arg(QDir::toNativeSeparators(path)));
   return true;

@@ -92,6 +92,13 @@ class MainWindow : public QMainWindow {
   bool openDroppedOrChosen(const QString& path);
   /// With unsaved edits: asks Save / Discard / Cancel; true if the study may be replaced.
   bool maybeSave();
+  /// With a run or sweep in flight: asks whether to stop it before opening `what`; on yes,
+  /// cancels it and joins the worker (its outcome is handed over first, to the study it
+  /// belongs to). True if nothing runs any more.
+  bool stopRunBeforeOpening(const QString& what);
+  /// Drops the shown result, the progress curve and the sweep dialog's points: they belong
+  /// to the study that was just replaced.
+  void clearResult();
 
   StudyDocument* doc_ = nullptr;
   StudyEditor* editor_ = nullptr;

@@ -111,4 +111,6 @@ void ProgressPanel::addIteration(const IterationReport& r) {
 
 void ProgressPanel::setStatus(const QString& status) { status_->setText(status); }
 
+QString ProgressPanel::status() const { return status_->text(); }
+
 }  // namespace gs::ui

@@ -22,6 +22,8 @@ class ProgressPanel : public QWidget {
   void clear();
   void addIteration(const IterationReport& r);
   void setStatus(const QString& status);
+  /// The status line (the run's outcome in words, or what it is doing).
+  QString status() const;
   int iterationsShown() const;
   QLineSeries* costSeries() const { return cost_; }
   QLineSeries* violationSeries() const { return violation_; }

@@ -66,7 +66,7 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   shown_.set();
   summary_ = new QTextBrowser(this);
   summary_->setObjectName("summary");
-  summary_->setHtml(tr("<p>No result yet: press <b>Optimise</b> (Ctrl+R).</p>"));
+  summary_->setHtml(noResultHtml());
   addTab(summary_, tr("Summary"));
 
   auto* joints = new QWidget(this);
@@ -162,6 +162,14 @@ void ResultViews::setResult(const GaitViewData& view) {
   rebuildCharts();
 }
 
+void ResultViews::clearResult() {
+  view_ = GaitViewData{};
+  summary_->setHtml(noResultHtml());
+  rebuildCharts();
+}
+
+QString ResultViews::noResultHtml() { return tr("<p>No result yet: press <b>Optimise</b> (Ctrl+R).</p>"); }
+
 void ResultViews::rebuildCharts() {
   if (view_.empty()) {  // nothing evaluated: no stale charts of an earlier result
     for (int i = 0; i < 3; ++i) {
@@ -173,6 +181,9 @@ void ResultViews::rebuildCharts() {
     replaceChart(force_view_, new QChart);
     replaceChart(friction_view_, new QChart);
     cop_->setData(view_);
+    if (gl_) gl_->setGait(view_);  // the robot stands still
+    const QSignalBlocker block(joint_list_);
+    joint_list_->clear();
     return;
   }
   const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque};

@@ -33,6 +33,8 @@ class ResultViews : public QTabWidget {
  public:
   explicit ResultViews(QWidget* parent = nullptr);
   void setResult(const GaitViewData& view);
+  /// Back to "no result yet" (another study was opened: the old result is not its result).
+  void clearResult();
   /// The robot the 3D view draws (meshes loaded once per URDF). Throws naming a bad mesh.
   void setModel(const PreparedStudy& prepared);
   /// The 3D view; null where the platform has no OpenGL (the tab then says so).
@@ -73,6 +75,7 @@ class ResultViews : public QTabWidget {
 
  private:
   void rebuildCharts();
+  static QString noResultHtml();
   double halfStepTime(double t_s) const;
 
   GaitViewData view_;

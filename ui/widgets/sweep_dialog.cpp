@@ -90,6 +90,18 @@ void SweepDialog::setRange(double from_mps, double to_mps, double step_mps) {
   step_->setValue(step_mps);
 }
 
+void SweepDialog::clearResults() {
+  outcome_ = {};
+  table_->setRowCount(0);
+  bar_->setValue(0);
+  status_->clear();
+  if (chart_) {
+    chart_area_->removeWidget(chart_);
+    chart_->deleteLater();
+    chart_ = nullptr;
+  }
+}
+
 void SweepDialog::updateButtons() {
   run_->setEnabled(!runner_->isRunning());
   cancel_->setEnabled(runner_->isRunning() && mine_);

@@ -29,6 +29,9 @@ class SweepDialog : public QDialog {
   bool start();
   void cancel();
   void setRange(double from_mps, double to_mps, double step_mps);
+  /// Forgets the last sweep (table, chart, outcome): another study was opened, and its
+  /// points are not that study's. Call only while no sweep of this dialog runs.
+  void clearResults();
   const SweepOutcome* outcome() const { return outcome_.result ? &outcome_ : nullptr; }
   /// Opens the kept solve of grid point `index` (emits openPoint); false if out of range.
   bool openGridPoint(int index);
