@@ -243,11 +243,19 @@ class TestMainWindow : public QObject {
   }
 
   void closingDuringARunCancelsAndJoinsFirst() {
-    auto* w = new MainWindow(fresh());
+    const QString dir = tmp_.filePath("close-run");
+    QDir().mkpath(dir);
+    const QString study = writeStudy(dir + "/study.json", paperStudyJson());
+    QSettings().clear();
+    MainWindow::Options opts;
+    opts.study_path = study;
+    opts.restore_settings = true;  // close saves them, run or no run
+    auto* w = new MainWindow(opts);
     w->show();
     QSignalSpy progress(w->runner(), &EngineRunner::solveProgress);
     QVERIFY(w->startOptimise());
     QVERIFY(progress.wait(30000));
+    const QStringList files = folderListing(dir);
     QElapsedTimer t;
     t.start();
     QSignalSpy done(w, &MainWindow::runFinished);
@@ -259,7 +267,14 @@ class TestMainWindow : public QObject {
     QCOMPARE(done.first().first().value<SolveOutcome>().result->status, SolveStatus::Cancelled);
     qInfo("close during a run returned after %lld ms", static_cast<long long>(t.elapsed()));
     QVERIFY(t.elapsed() < 2000);
+    QCOMPARE(folderListing(dir), files);  // nothing written beside the study, nothing partial
+    {
+      QSettings s;
+      QCOMPARE(s.value("lastStudy").toString(), QFileInfo(study).absoluteFilePath());
+      QVERIFY(!s.value("geometry").toByteArray().isEmpty());
+    }
     delete w;  // joins nothing more: the worker is gone
+    QSettings().clear();
   }
 
   void saveAndReloadGiveTheSameStudy() {

@@ -1,6 +1,9 @@
 # tests of ui/widgets/ (the main window, the study editor, the worker, the sweep dialog)
-gaitstudio_qt_test(test_main_window SOURCES test_main_window.cpp widget_support.hpp TIMEOUT 400)
+gaitstudio_qt_test(test_main_window SOURCES test_main_window.cpp widget_support.hpp THREADED TIMEOUT 400)
 # Alone on the machine: it measures the event loop's latency during a solve.
 set_tests_properties(test_main_window PROPERTIES RUN_SERIAL TRUE)
 # The app with its 3D view on a real GL context (xvfb), writing screenshots after a solve.
-gaitstudio_qt_test(test_app_gl SOURCES test_app_gl.cpp widget_support.hpp GL TIMEOUT 300)
+gaitstudio_qt_test(test_app_gl SOURCES test_app_gl.cpp widget_support.hpp GL THREADED TIMEOUT 300)
+# The app under hostile conditions: close, cancel and open during runs and sweeps; writes onto
+# read-only and full tmpfs mounts (root only; skipped, saying why, otherwise).
+gaitstudio_qt_test(test_app_hostile SOURCES test_app_hostile.cpp widget_support.hpp THREADED TIMEOUT 900)
