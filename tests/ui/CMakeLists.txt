@@ -1,5 +1,7 @@
 # QtTest programs for the ui library and the app, one CTest test each, headless:
-#   gaitstudio_qt_test(<name> SOURCES … [GL] [TIMEOUT s])
+#   gaitstudio_qt_test(<name> SOURCES … [GL] [THREADED] [TIMEOUT s])
+# THREADED: the program drives the worker thread (runs, sweeps, cancel, close during a run);
+# it carries the `threaded` label, which the tsan test preset selects.
 # Widget and chart tests run on the offscreen platform. GL tests (GL) run under
 # `xvfb-run -a` on the xcb platform with Mesa's llvmpipe: the offscreen platform has no GL
 # context, and QOpenGLWidget crashes there. Every test has a timeout.
@@ -28,9 +30,13 @@ if(GAITSTUDIO_TSAN)
 endif()
 
 function(gaitstudio_qt_test name)
-  cmake_parse_arguments(T "GL" "TIMEOUT" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "GL;THREADED" "TIMEOUT" "SOURCES" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
+  endif()
+  set(labels "ui")
+  if(T_THREADED)
+    list(APPEND labels threaded)
   endif()
   add_executable(${name} ${T_SOURCES})
   set_target_properties(${name} PROPERTIES AUTOMOC ON)
@@ -42,11 +48,11 @@ function(gaitstudio_qt_test name)
   if(T_GL)
     add_test(NAME ${name} COMMAND ${GAITSTUDIO_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1${GAITSTUDIO_QT_TEST_ENV}${GAITSTUDIO_GL_TEST_ENV}"
-                         TIMEOUT ${T_TIMEOUT} LABELS "ui;gl")
+                         TIMEOUT ${T_TIMEOUT} LABELS "${labels};gl")
   else()
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen${GAITSTUDIO_QT_TEST_ENV}"
-                         TIMEOUT ${T_TIMEOUT} LABELS "ui")
+                         TIMEOUT ${T_TIMEOUT} LABELS "${labels}")
   endif()
 endfunction()
 
