@@ -311,14 +311,13 @@ bool MainWindow::maybeSave() {
   return answer != QMessageBox::Save || saveStudy();
 }
 
-bool MainWindow::stopRunBeforeOpening(const QString& what) {
+bool MainWindow::stopRunBeforeOpening(const QString& what, const QString& consequence) {
   if (!runner_->isRunning()) return true;
   QMessageBox box(QMessageBox::Question, tr("A run is in progress"),
                   tr("A run of %1 is in progress. Stop it and open %2?").arg(QFileInfo(doc_->path()).fileName(), what),
                   QMessageBox::Yes | QMessageBox::No, this);
   box.setObjectName("runInProgressDialog");
-  box.setInformativeText(tr("Stopping keeps the best point reached so far; it belongs to the current study and is "
-                            "not carried over."));
+  box.setInformativeText(consequence);
   box.button(QMessageBox::Yes)->setText(tr("Stop and open"));
   box.button(QMessageBox::No)->setText(tr("Keep running"));
   box.setDefaultButton(QMessageBox::No);
@@ -342,7 +341,11 @@ bool MainWindow::openStudy(const QString& path) {
   // Never swap the document under a running worker: the run is stopped first, or the open
   // does not happen. (The worker holds its own copy of the study, but its outcome would land
   // on the new study's views.)
-  if (!stopRunBeforeOpening(QFileInfo(path).fileName())) return false;
+  if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
+                            tr("The run's best point so far belongs to the current study; the study you open starts "
+                               "without a result."))) {
+    return false;
+  }
   if (!maybeSave()) return false;
   if (!attempt(tr("Cannot open the study"), [&] { doc_->load(path); })) return false;
   clearResult();
@@ -352,7 +355,10 @@ bool MainWindow::openStudy(const QString& path) {
 }
 
 bool MainWindow::openUrdf(const QString& path) {
-  if (!stopRunBeforeOpening(QFileInfo(path).fileName())) return false;
+  if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
+                            tr("The run's best point so far stays shown, as a cancelled run of the current model."))) {
+    return false;
+  }
   if (!attempt(tr("Cannot open the URDF"), [&] { doc_->replaceModel(path); })) return false;
   statusBar()->showMessage(tr("Model %1 loaded (joint overrides and the initial guess were cleared)").arg(QDir::toNativeSeparators(path)));
   return true;

@@ -92,10 +92,10 @@ class MainWindow : public QMainWindow {
   bool openDroppedOrChosen(const QString& path);
   /// With unsaved edits: asks Save / Discard / Cancel; true if the study may be replaced.
   bool maybeSave();
-  /// With a run or sweep in flight: asks whether to stop it before opening `what`; on yes,
-  /// cancels it and joins the worker (its outcome is handed over first, to the study it
-  /// belongs to). True if nothing runs any more.
-  bool stopRunBeforeOpening(const QString& what);
+  /// With a run or sweep in flight: asks whether to stop it before opening `what` (the
+  /// dialog adds `consequence`); on yes, cancels it and joins the worker (its outcome is
+  /// handed over first, to the study it belongs to). True if nothing runs any more.
+  bool stopRunBeforeOpening(const QString& what, const QString& consequence);
   /// Drops the shown result, the progress curve and the sweep dialog's points: they belong
   /// to the study that was just replaced.
   void clearResult();
