@@ -89,7 +89,12 @@ TEST_F(Solver, CancelReturnsPromptlyWithTheBestFeasiblePoint) {
   EXPECT_EQ(r.status, SolveStatus::Cancelled) << r.message;
   EXPECT_GE(seen, 20);
   EXPECT_LE(seen, 21) << "evaluations went on after the cancel";
-  EXPECT_LT(latency_s, 0.05) << "cancel took " << latency_s << " s";
+#ifdef GAITSTUDIO_SANITIZER_BUILD
+  const double bound_s = 0.75;  // ASan/TSan run the evaluations up to ~15 times slower (TSan measured 0.073 s)
+#else
+  const double bound_s = 0.05;
+#endif
+  EXPECT_LT(latency_s, bound_s) << "cancel took " << latency_s << " s";
   EXPECT_EQ(r.P.size(), problem_.parametrization().parameterCount());
 }
 
