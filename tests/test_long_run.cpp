@@ -27,7 +27,7 @@ constexpr int kWarmUp = 20;
 /// Bounds after warm-up: the heap in use may differ by what the allocator keeps for its own
 /// books; resident memory by what glibc keeps cached in its arenas (not returned to the OS).
 constexpr long kHeapBoundBytes = 64 * 1024;
-constexpr long kResidentBoundBytes = 4 * 1024 * 1024;
+[[maybe_unused]] constexpr long kResidentBoundBytes = 4 * 1024 * 1024;  // not asserted under sanitizers
 
 Study cheapStudy() {
   Study s = loadStudyFile(paperStudyPath());

@@ -46,21 +46,6 @@ constexpr int kSlowdown = 15;
 constexpr int kSlowdown = 1;
 #endif
 
-MainWindow::Options fresh(const QString& study = {}) {
-  MainWindow::Options o;
-  o.study_path = study;
-  o.restore_settings = false;
-  return o;
-}
-
-void typeInto(QLineEdit* e, const QString& text) {
-  QVERIFY(e);
-  e->setFocus();
-  e->selectAll();
-  QTest::keyClick(e, Qt::Key_Backspace);
-  QTest::keyClicks(e, text);
-}
-
 /// Waits for the `count`-th runFinished and for the runner to be idle again.
 bool waitForRuns(MainWindow& w, QSignalSpy& done, int count, int timeout_ms = 120000 * kSlowdown) {
   return QTest::qWaitFor([&] { return done.count() >= count && !w.runner()->isRunning(); }, timeout_ms);

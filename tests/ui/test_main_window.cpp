@@ -47,22 +47,6 @@ using namespace gs::ui::test;
 
 namespace {
 
-MainWindow::Options fresh(const QString& study = {}) {
-  MainWindow::Options o;
-  o.study_path = study;
-  o.restore_settings = false;
-  return o;
-}
-
-/// Types `text` into a line edit as a user would (select all, then keys).
-void typeInto(QLineEdit* e, const QString& text) {
-  QVERIFY(e);
-  e->setFocus();
-  e->selectAll();
-  QTest::keyClick(e, Qt::Key_Backspace);
-  QTest::keyClicks(e, text);
-}
-
 bool waitForRun(MainWindow& w, QSignalSpy& spy, int timeout_ms = 120000) {
   if (spy.count() == 0 && !spy.wait(timeout_ms)) return false;
   return QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 10000);

@@ -12,6 +12,8 @@
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTemporaryDir>
+#include <QLineEdit>
+#include <QTest>
 #include <QTimer>
 
 #include <nlohmann/json.hpp>
@@ -25,9 +27,28 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include "ui/widgets/main_window.hpp"
+
 namespace gs::ui::test {
 
 using json = nlohmann::json;
+
+/// A main window on `study` (the paper study when empty) that ignores saved settings.
+inline MainWindow::Options fresh(const QString& study = {}) {
+  MainWindow::Options o;
+  o.study_path = study;
+  o.restore_settings = false;
+  return o;
+}
+
+/// Types `text` into a line edit as a user would (select all, then keys).
+inline void typeInto(QLineEdit* e, const QString& text) {
+  QVERIFY(e);
+  e->setFocus();
+  e->selectAll();
+  QTest::keyClick(e, Qt::Key_Backspace);
+  QTest::keyClicks(e, text);
+}
 
 /// QSettings of the tests go to a temporary folder, never the user's.
 inline void isolateSettings(const QTemporaryDir& dir) {
