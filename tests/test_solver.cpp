@@ -130,24 +130,34 @@ namespace gs::test {
 namespace {
 
 TEST_F(Solver, AStalledColdStartIsRestartedAndConverges) {
-  // 0.44 m/s imposed from the default start: the first SLSQP run stalls at an infeasible point
-  // (its quasi-Newton matrix steers the QP badly there); the restart from where it stopped,
-  // with a fresh matrix, converges. Without the restart this speed ends infeasible
-  // (docs/performance.md, "Solve").
-  GaitProblemSettings s;
-  s.imposed_speed_mps = 0.44;
-  const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
-  const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{});
-  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
-  EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
-  // Whether the first run stalls depends on SLSQP's path to the last bit: the release build
-  // (GCC, the AVX2 gradient kernels) stalls here; the sanitizer builds (clang 14, the baseline
-  // kernels) happen to converge without a restart, so there only convergence is checked.
+  // Imposed speeds of 0.44–0.45 m/s from the default start: there the first SLSQP run can
+  // stall at an infeasible point (its quasi-Newton matrix steers the QP badly); the restart
+  // from where it stopped, with a fresh matrix, converges (docs/performance.md, "Solve").
+  // Which of these speeds stalls depends on SLSQP's path to the last bit of the gradients
+  // (0.44 m/s before the lane kernels of the analytic derivatives, 0.45 m/s after), so the
+  // test solves both: each must converge, and in the release build (GCC, the AVX2 gradient
+  // kernels) at least one must have gone through a restart. The sanitizer builds (clang 14,
+  // the baseline kernels) take other paths; there only convergence is checked.
+  int restarted = 0;
+  for (const double v : {0.44, 0.45}) {
+    SCOPED_TRACE(testing::Message() << v << " m/s");
+    GaitProblemSettings s;
+    s.imposed_speed_mps = v;
+    const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
+    const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{});
+    ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+    EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
+    EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, v, 1e-6);
+    if (r.restarts >= 1) {
+      ++restarted;
+      EXPECT_NE(r.message.find("restarted"), std::string::npos) << r.message;
+    }
+  }
 #ifndef GAITSTUDIO_SANITIZER_BUILD
-  EXPECT_GE(r.restarts, 1) << "the restart path was not exercised: pick another speed for this test";
-  EXPECT_NE(r.message.find("restarted"), std::string::npos) << r.message;
+  EXPECT_GE(restarted, 1) << "the restart path was not exercised: pick other speeds for this test";
+#else
+  (void)restarted;
 #endif
-  EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, 0.44, 1e-6);
 }
 
 TEST_F(Solver, RestartsNeverExceedTheEvaluationBudget) {

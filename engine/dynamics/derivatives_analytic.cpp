@@ -27,6 +27,7 @@
 #include "dynamics/derivatives.hpp"
 #include "dynamics/gradient_clones.hpp"
 #include "dynamics/impact_kernel.hpp"
+#include "dynamics/lanes.hpp"
 
 namespace gs {
 namespace {
@@ -36,9 +37,8 @@ using Eigen::Vector3d;
 using Matrix18x12d = Eigen::Matrix<double, 18, kChainJoints>;
 using RowMatrix18x12d = InverseDynamicsDerivatives::Matrix18x12;
 
-/// A spatial motion [lin; ang] or force [force; moment about the S origin], in S. Two 3-vectors
-/// rather than one Eigen 6-vector: the cross products work on the halves, and split halves
-/// compile to far fewer instructions (measured: 1.8 µs against 3.3 µs for rneaPartials).
+/// A spatial motion [lin; ang] or force [force; moment about the S origin], in S, for the
+/// impact's derivatives; rneaPartials runs on four lanes of the same algebra (lanes.hpp).
 struct Spatial {
   Vector3d lin = Vector3d::Zero();
   Vector3d ang = Vector3d::Zero();
@@ -63,40 +63,6 @@ inline Spatial crossForce(const Spatial& m, const Spatial& f) {
   return {m.ang.cross(f.lin), m.ang.cross(f.ang) + m.lin.cross(f.lin)};
 }
 
-inline Matrix3d skew(const Vector3d& v) {
-  Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-/// A spatial inertia at the S origin: mass m, first moment h = m c and rotational inertia J
-/// about the origin, all in S. Its time derivative İ has the same form with m = 0, so the
-/// same type holds both.
-struct SpatialInertia {
-  double m = 0.0;
-  Vector3d h = Vector3d::Zero();
-  Matrix3d J = Matrix3d::Zero();
-
-  Spatial operator*(const Spatial& x) const { return {m * x.lin - h.cross(x.ang), h.cross(x.lin) + J * x.ang}; }
-  SpatialInertia& operator+=(const SpatialInertia& o) {
-    m += o.m;
-    h += o.h;
-    J += o.J;
-    return *this;
-  }
-};
-
-/// İ = v ×* I − I v× for a body moving with spatial velocity v: ḣ = m v_lin + ω × h,
-/// J̇ = Y + Yᵀ with Y = [ω]× J − h v_linᵀ + (v_lin·h) 1.
-SpatialInertia rate(const SpatialInertia& I, const Spatial& v) {
-  SpatialInertia r;
-  r.h = I.m * v.lin + v.ang.cross(I.h);
-  Matrix3d Y = skew(v.ang) * I.J - I.h * v.lin.transpose();
-  Y.diagonal().array() += v.lin.dot(I.h);
-  r.J = Y + Y.transpose();
-  return r;
-}
-
 /// Motion subspaces S_k of the joints (index 1…12) in S, at the poses in d.
 std::array<Spatial, kChainBodies> jointMotions(const StanceChain& chain, const ChainData& d) {
   std::array<Spatial, kChainBodies> S;
@@ -110,14 +76,6 @@ std::array<Spatial, kChainBodies> jointMotions(const StanceChain& chain, const C
 /// Joint j's spatial 6-vectors in SoA form: component c (0–2 linear, 3–5 angular) at [c][j − 1],
 /// so that a loop over the joints runs over contiguous numbers.
 using JointSoa = double[6][kChainJoints];
-void toSoa(const std::array<Spatial, kChainBodies>& x, JointSoa& out) {
-  for (int j = 1; j <= kChainJoints; ++j) {
-    for (int c = 0; c < 3; ++c) {
-      out[c][j - 1] = x[j].lin[c];
-      out[3 + c][j - 1] = x[j].ang[c];
-    }
-  }
-}
 
 /// The torque rows (6–17) of the three row-major 18x12 partial matrices from the per-joint
 /// vectors (JointSoa; i the row's joint, j the column's, both 0-based here):
@@ -181,76 +139,166 @@ GS_GRADIENT_CLONES void torquePartials(const JointSoa& S, const JointSoa& psi, c
   }
 }
 
+/// The recursion's per-body inputs in lanes (lanes.hpp): body k (0…12) at lane k, lanes 13–15
+/// zero, so that every body loop runs in four blocks of four.
+constexpr int kLanes = 16;
+struct BodyLanes {
+  double R[9][kLanes];     ///< R_S_k, entry (r, c) at row 3r + c
+  double p[3][kLanes];     ///< origin of body k in S
+  double m[1][kLanes];     ///< mass
+  double com[3][kLanes];   ///< COM of body k in its own frame
+  double Icom[6][kLanes];  ///< inertia about the COM in body axes: xx yy zz xy xz yz
+  double S[6][kLanes];     ///< joint k's motion in S (zero for body 0)
+  double qd[1][kLanes];    ///< joint k's rate (zero for body 0)
+  double qdd[1][kLanes];   ///< joint k's acceleration (zero for body 0)
+};
+
+/// The per-joint vectors torquePartials reads, in JointSoa form.
+struct JointLanes {
+  JointSoa S, psi, phi, r, s, dFq, dFqd;
+};
+
+// Rows of the composite (k…12) quantities, one lane per body.
+constexpr int kCompM = 0, kCompH = 1, kCompJ = 4, kCompHdot = 10, kCompJdot = 13, kCompMu = 19, kCompF = 25,
+              kCompRows = 31;
+
+/// The recursion of rneaPartials on lanes: the bodies' inertias, momenta, forces and İ four
+/// bodies at a time, their composites, then ψ, φ, r, s, ∂F four joints at a time. The
+/// velocity and acceleration prefix sums and the composite suffix sums stay scalar (each step
+/// needs the one before).
+GS_GRADIENT_CLONES void rneaLanes(const BodyLanes& in, const double (&a0)[6], JointLanes& out) {
+  using namespace lanes;
+  double v[6][kLanes] = {}, acc[6][kLanes] = {}, inc[6][kLanes];
+  // v_k = v_{k−1} + S_k qd_k
+  for (int k = 1; k < kChainBodies; ++k) {
+    for (int c = 0; c < 6; ++c) v[c][k] = v[c][k - 1] + in.qd[0][k] * in.S[c][k];
+  }
+  // a_k = a_{k−1} + S_k qdd_k + v_k × S_k qd_k: the increments four bodies at a time, then the sum
+  for (int k = 0; k < kLanes; k += 4) {
+    const Sp S = loadSp(in.S, 0, k), vk = loadSp(v, 0, k);
+    L1 qd, qdd;
+    load(qd.v, in.qd, 0, k);
+    load(qdd.v, in.qdd, 0, k);
+    storeSp(inc, 0, k, qdd * S + crossMotion(vk, qd * S));
+  }
+  for (int c = 0; c < 6; ++c) acc[c][0] = a0[c];
+  for (int k = 1; k < kChainBodies; ++k) {
+    for (int c = 0; c < 6; ++c) acc[c][k] = acc[c][k - 1] + inc[c][k];
+  }
+  // Each body's spatial inertia I_k in S, momentum I_k v_k, force I_k a_k + v_k ×* I_k v_k, and İ_k.
+  double comp[kCompRows][kLanes];
+  for (int k = 0; k < kLanes; k += 4) {
+    const V3 R0 = load3(in.R, 0, k), R1 = load3(in.R, 3, k), R2 = load3(in.R, 6, k);  // rows of R
+    const V3 com = load3(in.com, 0, k);
+    L1 m;
+    load(m.v, in.m, 0, k);
+    const V3 c = V3{dot(R0, com).v, dot(R1, com).v, dot(R2, com).v} + load3(in.p, 0, k);
+    const V3 h = m * c;
+    // J = R I_com Rᵀ + m (|c|² 1 − c cᵀ); row r of R I_com is (I_com R_r)ᵀ, I_com being symmetric
+    const Sym3 Icom = loadSym3(in.Icom, 0, k);
+    const V3 T0 = Icom * R0, T1 = Icom * R1, T2 = Icom * R2;
+    const V4 cc = dot(c, c).v;
+    Sym3 J;
+    J.xx = dot(T0, R0).v + m.v * (cc - c.x * c.x);
+    J.yy = dot(T1, R1).v + m.v * (cc - c.y * c.y);
+    J.zz = dot(T2, R2).v + m.v * (cc - c.z * c.z);
+    J.xy = dot(T0, R1).v - m.v * (c.x * c.y);
+    J.xz = dot(T0, R2).v - m.v * (c.x * c.z);
+    J.yz = dot(T1, R2).v - m.v * (c.y * c.z);
+    const Inertia I{m.v, h, J};
+    const Sp vk = loadSp(v, 0, k), ak = loadSp(acc, 0, k);
+    const Sp mu = I * vk;
+    const Sp F = I * ak + crossForce(vk, mu);
+    // İ = v ×* I − I v×: ḣ = m v_lin + ω × h, J̇ = Y + Yᵀ with Y = [ω]× J − h v_linᵀ + (v_lin·h) 1;
+    // W_c = ω × (column c of J) is column c of [ω]× J.
+    const V3& w = vk.ang;
+    const V3& vl = vk.lin;
+    const V3 hdot = m * vl + cross(w, h);
+    const V3 W0 = cross(w, V3{J.xx, J.xy, J.xz}), W1 = cross(w, V3{J.xy, J.yy, J.yz}),
+             W2 = cross(w, V3{J.xz, J.yz, J.zz});
+    const V4 vh = dot(vl, h).v;
+    Sym3 Jdot;
+    Jdot.xx = 2.0 * (W0.x - h.x * vl.x + vh);
+    Jdot.yy = 2.0 * (W1.y - h.y * vl.y + vh);
+    Jdot.zz = 2.0 * (W2.z - h.z * vl.z + vh);
+    Jdot.xy = W1.x + W0.y - h.x * vl.y - h.y * vl.x;
+    Jdot.xz = W2.x + W0.z - h.x * vl.z - h.z * vl.x;
+    Jdot.yz = W2.y + W1.z - h.y * vl.z - h.z * vl.y;
+    store(comp, kCompM, k, m.v);
+    store3(comp, kCompH, k, h);
+    storeSym3(comp, kCompJ, k, J);
+    store3(comp, kCompHdot, k, hdot);
+    storeSym3(comp, kCompJdot, k, Jdot);
+    storeSp(comp, kCompMu, k, mu);
+    storeSp(comp, kCompF, k, F);
+  }
+  // Composites k…12 (only k ≥ 1 are read).
+  for (int k = kChainBodies - 2; k >= 1; --k) {
+    for (int c = 0; c < kCompRows; ++c) comp[c][k] += comp[c][k + 1];
+  }
+  // Per joint j: the derivatives of F_j (also W's), and r_j, s_j for the torques; joint j at
+  // lane j of the body rows and at column j − 1 of the outputs.
+  for (int j = 1; j <= kChainJoints; j += 4) {
+    const Sp S = loadSp(in.S, 0, j), vp = loadSp(v, 0, j - 1), ap = loadSp(acc, 0, j - 1);
+    Inertia Ic;
+    load(Ic.m, comp, kCompM, j);
+    Ic.h = load3(comp, kCompH, j);
+    Ic.J = loadSym3(comp, kCompJ, j);
+    const V3 hdot = load3(comp, kCompHdot, j);
+    const Sym3 Jdot = loadSym3(comp, kCompJdot, j);
+    const Sp mu = loadSp(comp, kCompMu, j), F = loadSp(comp, kCompF, j);
+    const Sp psi = crossMotion(vp, S);
+    const Sp phi = crossMotion(psi, vp) + crossMotion(S, ap);
+    const Sp IdS = rateTimes(hdot, Jdot, S), muS = crossForce(S, mu);
+    storeSp(out.S, 0, j - 1, S);
+    storeSp(out.psi, 0, j - 1, psi);
+    storeSp(out.phi, 0, j - 1, phi);
+    storeSp(out.s, 0, j - 1, Ic * S);
+    storeSp(out.r, 0, j - 1, IdS - muS);  // M^cᵀ S_j: İ is symmetric and μ⊼ skew
+    storeSp(out.dFq, 0, j - 1, crossForce(S, F) + rateTimes(hdot, Jdot, psi) + crossForce(psi, mu) - Ic * phi);
+    storeSp(out.dFqd, 0, j - 1, IdS + muS + 2.0 * (Ic * psi));
+  }
+}
+
 /// The partial derivatives of [W; τ] of the recursion above with respect to q, qd and qdd,
 /// at the poses already in d, with the stance foot at rest (v_0 = 0) and of spatial
 /// acceleration a0, into `out` (row-major, as InverseDynamicsDerivatives).
 struct Partials {
   RowMatrix18x12d &d_dq, &d_dqd, &d_dqdd;
 };
-void rneaPartials(const StanceChain& chain, const ChainData& d, const std::array<Spatial, kChainBodies>& S_in,
+void rneaPartials(const StanceChain& chain, const ChainData& d, const std::array<Spatial, kChainBodies>& S,
                   const Vector12d& qd, const Vector12d& qdd, const Spatial& a0, const Partials& out) {
-  // A local copy: the compiler then knows that no store aliases an input. The recursion works
-  // on locals only; `out` is written at the end, from the SoA arrays (an earlier version that
-  // wrote through references as it went was about 30 % slower than one returning a fresh
-  // local, which then cost a 5 kB copy per call).
-  const std::array<Spatial, kChainBodies> S = S_in;
-  std::array<Spatial, kChainBodies> v, acc, F, mu_c;
-  std::array<SpatialInertia, kChainBodies> I_c, Idot_c;
-  // Forward: velocities, accelerations, and each body's inertia, momentum, force and İ.
+  BodyLanes in{};
   for (int k = 0; k < kChainBodies; ++k) {
-    if (k == 0) {
-      v[0] = Spatial{};
-      acc[0] = a0;
-    } else {
-      const Spatial vj = qd[k - 1] * S[k];
-      v[k] = v[k - 1] + vj;
-      acc[k] = acc[k - 1] + qdd[k - 1] * S[k] + crossMotion(v[k], vj);
-    }
-    const ChainBody& b = chain.bodies()[k];
     const Pose& X = d.X_S_body[k];
-    const Vector3d c = X * b.p_B_com_m;
-    SpatialInertia& I = I_c[k];
-    I.m = b.mass_kg;
-    I.h = b.mass_kg * c;
-    I.J = X.R_AB * b.I_com_B_kgm2 * X.R_AB.transpose() + b.mass_kg * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
-    mu_c[k] = I * v[k];
-    F[k] = I * acc[k] + crossForce(v[k], mu_c[k]);
-    Idot_c[k] = rate(I, v[k]);
+    const ChainBody& b = chain.bodies()[k];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) in.R[3 * r + c][k] = X.R_AB(r, c);
+      in.p[r][k] = X.p_AB[r];
+      in.com[r][k] = b.p_B_com_m[r];
+    }
+    in.m[0][k] = b.mass_kg;
+    const Matrix3d& Ib = b.I_com_B_kgm2;
+    const double sym[6] = {Ib(0, 0), Ib(1, 1), Ib(2, 2), Ib(0, 1), Ib(0, 2), Ib(1, 2)};
+    for (int c = 0; c < 6; ++c) in.Icom[c][k] = sym[c];
+    if (k >= 1) {
+      for (int c = 0; c < 3; ++c) {
+        in.S[c][k] = S[k].lin[c];
+        in.S[3 + c][k] = S[k].ang[c];
+      }
+      in.qd[0][k] = qd[k - 1];
+      in.qdd[0][k] = qdd[k - 1];
+    }
   }
-  // Backward: composites k…12.
-  for (int k = kChainBodies - 2; k >= 0; --k) {
-    I_c[k] += I_c[k + 1];
-    Idot_c[k] += Idot_c[k + 1];
-    mu_c[k] = mu_c[k] + mu_c[k + 1];
-    F[k] = F[k] + F[k + 1];
-  }
-  // Per joint j: the derivatives of F_j (also W's), and r_j, s_j for the torques.
-  std::array<Spatial, kChainBodies> psi, phi, r, s, dF_dq, dF_dqd;
-  for (int j = 1; j <= kChainJoints; ++j) {
-    psi[j] = crossMotion(v[j - 1], S[j]);
-    phi[j] = crossMotion(psi[j], v[j - 1]) + crossMotion(S[j], acc[j - 1]);
-    s[j] = I_c[j] * S[j];
-    const Spatial IdS = Idot_c[j] * S[j], muS = crossForce(S[j], mu_c[j]);
-    r[j] = IdS - muS;  // M^cᵀ S_j: İ is symmetric and μ⊼ skew
-    dF_dq[j] = crossForce(S[j], F[j]) + Idot_c[j] * psi[j] + crossForce(psi[j], mu_c[j]) - I_c[j] * phi[j];
-    dF_dqd[j] = IdS + muS + 2.0 * (I_c[j] * psi[j]);
-  }
+  const double a0_lanes[6] = {a0.lin.x(), a0.lin.y(), a0.lin.z(), a0.ang.x(), a0.ang.y(), a0.ang.z()};
+  JointLanes j;
+  rneaLanes(in, a0_lanes, j);
   // The wrench rows (0–5) are ∂F_1/∂(q_j, qd_j) and D's s_j: the SoA arrays themselves.
-  JointSoa S_soa, psi_soa, phi_soa, r_soa, s_soa, dFq_soa, dFqd_soa;
-  toSoa(S, S_soa);
-  toSoa(psi, psi_soa);
-  toSoa(phi, phi_soa);
-  toSoa(r, r_soa);
-  toSoa(s, s_soa);
-  toSoa(dF_dq, dFq_soa);
-  toSoa(dF_dqd, dFqd_soa);
-  std::copy(&dFq_soa[0][0], &dFq_soa[0][0] + 6 * kChainJoints, out.d_dq.data());
-  std::copy(&dFqd_soa[0][0], &dFqd_soa[0][0] + 6 * kChainJoints, out.d_dqd.data());
-  std::copy(&s_soa[0][0], &s_soa[0][0] + 6 * kChainJoints, out.d_dqdd.data());
-  torquePartials(S_soa, psi_soa, phi_soa, r_soa, s_soa, dFq_soa, dFqd_soa, out.d_dq.data(), out.d_dqd.data(),
-                 out.d_dqdd.data());
+  std::copy(&j.dFq[0][0], &j.dFq[0][0] + 6 * kChainJoints, out.d_dq.data());
+  std::copy(&j.dFqd[0][0], &j.dFqd[0][0] + 6 * kChainJoints, out.d_dqd.data());
+  std::copy(&j.s[0][0], &j.s[0][0] + 6 * kChainJoints, out.d_dqdd.data());
+  torquePartials(j.S, j.psi, j.phi, j.r, j.s, j.dFq, j.dFqd, out.d_dq.data(), out.d_dqd.data(), out.d_dqdd.data());
 }
-
 }  // namespace
 
 void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& q, const Vector12d& qd,
