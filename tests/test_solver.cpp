@@ -129,17 +129,34 @@ TEST_F(Solver, CancelReturnsPromptlyWithTheBestFeasiblePoint) {
 namespace gs::test {
 namespace {
 
+TEST_F(Solver, AnInfeasibleEndIsRestartedAtMostTwice) {
+  // 2 m/s imposed is out of this robot's reach: every SLSQP run ends at an infeasible point,
+  // so the solver restarts it (fresh quasi-Newton matrix, from where it stopped) twice, then
+  // reports the problem infeasible, naming the violated constraints and the restarts.
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 2.0;
+  const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const SolverSettings settings;
+  const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), settings);
+  EXPECT_EQ(r.status, SolveStatus::Infeasible) << r.message;
+  EXPECT_EQ(r.restarts, 2);
+  EXPECT_NE(r.message.find("violated: "), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("(SLSQP restarted 2 times)"), std::string::npos) << r.message;
+  EXPECT_LE(r.evaluations, settings.max_evaluations);
+}
+
 TEST_F(Solver, AStalledColdStartIsRestartedAndConverges) {
-  // Imposed speeds of 0.44–0.45 m/s from the default start: there the first SLSQP run can
-  // stall at an infeasible point (its quasi-Newton matrix steers the QP badly); the restart
-  // from where it stopped, with a fresh matrix, converges (docs/performance.md, "Solve").
-  // Which of these speeds stalls depends on SLSQP's path to the last bit of the gradients
-  // (0.44 m/s before the lane kernels of the analytic derivatives, 0.45 m/s after), so the
-  // test solves both: each must converge, and in the release build (GCC, the AVX2 gradient
-  // kernels) at least one must have gone through a restart. The sanitizer builds (clang 14,
-  // the baseline kernels) take other paths; there only convergence is checked.
+  // Between 0.40 and 0.45 m/s imposed, from the default start, the first SLSQP run can stall
+  // at an infeasible point (its quasi-Newton matrix steers the QP badly) although the problem
+  // is feasible: the restart from where it stopped, with a fresh matrix, converges
+  // (docs/performance.md, "Solve"). Which of these speeds stalls depends on SLSQP's path to
+  // the last bit of the gradients: 0.44 m/s with the gradient kernels of 2026-12-13, 0.45 and
+  // then 0.40 m/s after later changes to them. So the test solves all three: each must
+  // converge, and in the release build (GCC, the AVX2 gradient kernels) at least one must have
+  // converged through a restart. The sanitizer builds (clang 14, the baseline kernels) take
+  // other paths; there only convergence is checked.
   int restarted = 0;
-  for (const double v : {0.44, 0.45}) {
+  for (const double v : {0.40, 0.44, 0.45}) {
     SCOPED_TRACE(testing::Message() << v << " m/s");
     GaitProblemSettings s;
     s.imposed_speed_mps = v;

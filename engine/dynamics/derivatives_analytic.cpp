@@ -268,7 +268,13 @@ struct Partials {
 };
 void rneaPartials(const StanceChain& chain, const ChainData& d, const std::array<Spatial, kChainBodies>& S,
                   const Vector12d& qd, const Vector12d& qdd, const Spatial& a0, const Partials& out) {
-  BodyLanes in{};
+  BodyLanes in;  // every lane is written below: lanes 13–15 zero, then the bodies
+  auto pad = [](auto& rows) {
+    for (auto& row : rows) std::fill(row + kChainBodies, row + kLanes, 0.0);
+  };
+  pad(in.R), pad(in.p), pad(in.m), pad(in.com), pad(in.Icom), pad(in.S), pad(in.qd), pad(in.qdd);
+  for (int c = 0; c < 6; ++c) in.S[c][0] = 0.0;
+  in.qd[0][0] = in.qdd[0][0] = 0.0;
   for (int k = 0; k < kChainBodies; ++k) {
     const Pose& X = d.X_S_body[k];
     const ChainBody& b = chain.bodies()[k];

@@ -139,6 +139,82 @@ GS_GRADIENT_CLONES void jointRows(const double* __restrict dY, const double* __r
   }
 }
 
+
+/// Gradient rows as linear combinations of source rows: dst row o (of `nout`, `dst_stride`
+/// apart) = Σ_s coef[kSrc o + s] · src row s (of kSrc, `src_stride` apart), np columns each;
+/// with `accumulate`, added to dst instead. The force, CoP and swing-sole corner rows of a
+/// sample from 5 rows, the cost gradient from the 12 torque rows (evaluate()). Row by row,
+/// each row's coefficients broadcast once.
+template <int kSrc>
+GS_GRADIENT_CLONES void combineRows(const double* __restrict src, int src_stride, const double* __restrict coef,
+                                    int nout, double* __restrict dst, int dst_stride, int np, bool accumulate) {
+  using simd::V4;
+  const int np4 = np & ~3;
+  for (int o = 0; o < nout; ++o) {
+    const double* c = coef + kSrc * o;
+    double* y = dst + dst_stride * o;
+    for (int l = 0; l < np4; l += 4) {
+      V4 sum;
+      if (accumulate) {
+        GS_LOAD4(sum, y + l);
+      } else {
+        sum = V4{};
+      }
+      for (int s = 0; s < kSrc; ++s) {
+        V4 x;
+        GS_LOAD4(x, src + src_stride * s + l);
+        sum += c[s] * x;
+      }
+      GS_STORE4(y + l, sum);
+    }
+    for (int l = np4; l < np; ++l) {
+      double sum = accumulate ? y[l] : 0.0;
+      for (int s = 0; s < kSrc; ++s) sum += c[s] * src[src_stride * s + l];
+      y[l] = sum;
+    }
+  }
+}
+
+/// The swing sole's rows [v_y; v_z; ω] per P (dL, 5 x np row-major) from those rows L (5x12) of
+/// its Jacobian: L w_{1+m} for the intermediate configurations, L bq for [qdT | pose]
+/// (bq 12x19 row-major, jointRows()).
+GS_GRADIENT_CLONES void soleRows(const double* __restrict L, const double* __restrict wq, int n,
+                                 const double* __restrict bq, double* __restrict dL, int np) {
+  using simd::V4;
+  const int o = J * (n - 1);
+  for (int r = 0; r < 5; ++r) {
+    const double* l = L + J * r;
+    double* y = dL + np * r;
+    for (int m = 0; m < n - 1; ++m) {
+      for (int c = 0; c < J; ++c) y[J * m + c] = wq[1 + m] * l[c];
+    }
+    V4 s0 = {}, s1 = {}, s2 = {}, s3 = {};  // columns 0–15 of the 19
+    double t0 = 0, t1 = 0, t2 = 0;          // 16–18
+    for (int k = 0; k < J; ++k) {
+      const double* b = bq + 19 * k;
+      V4 b0, b1, b2, b3;
+      GS_LOAD4(b0, b);
+      GS_LOAD4(b1, b + 4);
+      GS_LOAD4(b2, b + 8);
+      GS_LOAD4(b3, b + 12);
+      s0 += l[k] * b0;
+      s1 += l[k] * b1;
+      s2 += l[k] * b2;
+      s3 += l[k] * b3;
+      t0 += l[k] * b[16];
+      t1 += l[k] * b[17];
+      t2 += l[k] * b[18];
+    }
+    GS_STORE4(y + o, s0);
+    GS_STORE4(y + o + 4, s1);
+    GS_STORE4(y + o + 8, s2);
+    GS_STORE4(y + o + 12, s3);
+    y[o + 16] = t0;
+    y[o + 17] = t1;
+    y[o + 18] = t2;
+  }
+}
+
 }  // namespace
 
 std::string gaitTimingLimitError(const GaitTiming& t) {
@@ -404,14 +480,10 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     }
     const double fx = w.force_S_N.x(), fy = w.force_S_N.y(), fz = w.force_S_N.z();
     const double mx = w.moment_S_Nm.x(), my = w.moment_S_Nm.y();
+    const Eigen::Index force_rows = row;
     value[row] = fz;  // (34)
-    if (want) G->row(row) = dY.row(2);
     const double ft = std::hypot(fx, fy);
     value[++row] = ft - c.friction_coefficient * fz;  // (32)
-    if (want) {
-      G->row(row) = -c.friction_coefficient * dY.row(2);
-      if (ft > 0) G->row(row) += (fx / ft) * dY.row(0) + (fy / ft) * dY.row(1);
-    }
     // CoP (36)–(37), with F_z kept off zero so that a lifted foot reads as violated.
     const double fz_safe = std::max(fz, 1e-9);
     const Eigen::Vector2d cop(-my / fz_safe, mx / fz_safe);
@@ -419,35 +491,53 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     value[++row] = cop.x();
     value[++row] = cop.x();
     value[++row] = std::abs(cop.y());
-    if (want) {  // x = −M_y / F_z, y = M_x / F_z
-      const double dfz = fz > 1e-9 ? 1.0 : 0.0;
-      G->row(row - 2) = (-dY.row(4) - (cop.x() * dfz) * dY.row(2)) / fz_safe;
-      G->row(row - 1) = G->row(row - 2);
-      G->row(row) = (sgn(cop.y()) / fz_safe) * (dY.row(3) - (cop.y() * dfz) * dY.row(2));
-    }
     ++row;
+    if (want) {
+      // Their gradients from the rows F_x, F_y, F_z, M_x, M_y of dY (x = −M_y / F_z, y = M_x / F_z).
+      const double mu = c.friction_coefficient, dfz = fz > 1e-9 ? 1.0 : 0.0;
+      const double ux = ft > 0 ? fx / ft : 0.0, uy = ft > 0 ? fy / ft : 0.0;
+      const double cx = -(cop.x() * dfz) / fz_safe, sy = sgn(cop.y()) / fz_safe;
+      const double coef[5][5] = {{0, 0, 1, 0, 0},
+                                 {ux, uy, -mu, 0, 0},
+                                 {0, 0, cx, 0, -1 / fz_safe},
+                                 {0, 0, cx, 0, -1 / fz_safe},
+                                 {0, 0, -sy * cop.y() * dfz, sy, 0}};
+      combineRows<5>(dY.data(), np, &coef[0][0], 5, G->row(force_rows).data(), np, np, false);
+    }
     // Swing-sole corners: clear of the ground along a profile, and of the stance foot laterally.
     const Pose& X_sole = d.X_S_body[13];
     if (want) {  // dp = (J_v − [R c]× J_ω) dq = dv − (R c) × dw; rows v_y, v_z, ω of J dq
-      const Eigen::Matrix<double, 5, 12> L = swingSoleJacobian_S(chain_, d).bottomRows<5>();
-      for (int m = 0; m < n - 1; ++m) dL.middleCols<12>(12 * m) = w_q_(1 + m, k) * L;
-      dL.rightCols<19>().noalias() = L.lazyProduct(bq);
+      const Eigen::Matrix<double, 5, 12, Eigen::RowMajor> L = swingSoleJacobian_S(chain_, d).bottomRows<5>();
+      soleRows(L.data(), w_q_.col(k).data(), n, bq.data(), dL.data(), np);
     }
+    const Eigen::Index corner_rows = row;
+    double corner_coef[8][5];  // of the rows v_y, v_z, ω_x, ω_y, ω_z of dL
     for (int j = 0; j < 4; ++j) {
       const Eigen::Vector3d p = X_sole * corners[j];
       const Eigen::Vector3d rc = X_sole.R_AB * corners[j];
+      double* cf = corner_coef[row - corner_rows];
       value[row] = lateral_sign_ * p.y();  // (31), all along the swing, on the swing leg's side
-      if (want) G->row(row) = lateral_sign_ * (dL.row(0) - rc.z() * dL.row(2) + rc.x() * dL.row(4));
+      if (want) {  // y of v − rc × ω
+        cf[0] = lateral_sign_, cf[1] = 0, cf[2] = -lateral_sign_ * rc.z(), cf[3] = 0, cf[4] = lateral_sign_ * rc.x();
+      }
       ++row;
       if (k > 0 && k < N - 1) {
         value[row] = p.z();
-        if (want) G->row(row) = dL.row(1) - rc.x() * dL.row(3) + rc.y() * dL.row(2);
+        if (want) {  // z of v − rc × ω
+          cf += 5;
+          cf[0] = 0, cf[1] = 1, cf[2] = rc.y(), cf[3] = -rc.x(), cf[4] = 0;
+        }
         ++row;
       }
     }
     if (want) {
+      combineRows<5>(dL.data(), np, &corner_coef[0][0], static_cast<int>(row - corner_rows),
+                     G->row(corner_rows).data(), np, np, false);
+    }
+    if (want) {
       const double wt = (k == 0 || k == N - 1 ? 0.5 : 1.0) * Ts / (N - 1);  // trapezoid weight
-      grads->dcost_dP.noalias() += (wt * 2.0) * tau.transpose() * dY.bottomRows<12>();
+      const Vector12d c_tau = (wt * 2.0) * tau;  // dJ·d = Σ 2 w_k τ_kᵀ dτ_k
+      combineRows<12>(dY.row(6).data(), np, c_tau.data(), 1, grads->dcost_dP.data(), np, np, true);
     }
   }
   ev.torque_integral_N2m2s = integral;
