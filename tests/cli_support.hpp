@@ -13,19 +13,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "test_support.hpp"
+
 namespace gs::test {
 
 struct CliRun {
   int status;
   std::string out, err;
 };
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 inline void spit(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;

@@ -21,8 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
-
 class CliOptimize : public CliTest {
  protected:
   /// The paper study with the URDF path made absolute, so the copy can live anywhere.

@@ -16,8 +16,6 @@
 namespace gs::test {
 namespace {
 
-std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
-
 #ifdef GAITSTUDIO_SANITIZER_BUILD
 constexpr int kSolves = 100, kSweeps = 2;  // ASan is ~3-5x slower; its quarantine holds freed memory
 #else

@@ -66,8 +66,6 @@ class PoisonedProblem : public GaitProblem {
   mutable int calls_ = 0, poisoned_ = 0;
 };
 
-std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
-
 /// Every number of a finite evaluation is finite (the CoP of an unloaded foot excepted).
 void expectFinite(const GaitEvaluation& ev) {
   EXPECT_TRUE(std::isfinite(ev.cost_J));

@@ -18,17 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string paperStudy() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(Study, PaperStudyHasThePapersSetUp) {
-  const Study s = loadStudyFile(paperStudy());
+  const Study s = loadStudyFile(paperStudyPath());
   EXPECT_EQ(s.problem.timing.step_duration_s, 0.58);
   EXPECT_EQ(s.problem.timing.segments, 3);
   EXPECT_EQ(s.problem.contact.friction_coefficient, 0.7);
@@ -36,13 +27,13 @@ TEST(Study, PaperStudyHasThePapersSetUp) {
   EXPECT_EQ(s.problem.contact.sole_width_m, 0.11);
   EXPECT_EQ(s.problem.imposed_speed_mps, 0.0);
   EXPECT_FALSE(s.initial_guess.has_value());
-  const std::string urdf = s.resolvedUrdf(fs::path(paperStudy()).parent_path().string());
+  const std::string urdf = s.resolvedUrdf(fs::path(paperStudyPath()).parent_path().string());
   EXPECT_EQ(fs::path(urdf), fs::path(spejblUrdf()).lexically_normal());
   EXPECT_NO_THROW(StanceChain::build(Model::loadUrdfFile(urdf), s.stance_sole));
 }
 
 TEST(Study, SaveAndLoadRoundTrip) {
-  Study s = loadStudyFile(paperStudy());
+  Study s = loadStudyFile(paperStudyPath());
   s.problem.imposed_speed_mps = 0.3;
   s.joints["r_knee"].upper_rad = 1.9;
   s.joints["l_hip_roll"].effort_Nm = 1.5;
@@ -68,13 +59,13 @@ TEST(Study, SaveAndLoadRoundTrip) {
 }
 
 TEST(Study, SavingIntoAMissingFolderFailsAndWritesNothing) {
-  const Study s = loadStudyFile(paperStudy());
+  const Study s = loadStudyFile(paperStudyPath());
   EXPECT_THROW(saveStudyFile(s, "/nonexistent-folder/study.json"), std::runtime_error);
 }
 
 /// The paper study with one edit applied at a JSON pointer; returns the error ("" if none).
 std::string errorWith(const std::string& pointer, const nlohmann::json& value, bool erase = false) {
-  nlohmann::json j = nlohmann::json::parse(slurp(paperStudy()));
+  nlohmann::json j = nlohmann::json::parse(slurp(paperStudyPath()));
   if (erase) {
     j.at(nlohmann::json::json_pointer(pointer).parent_pointer()).erase(nlohmann::json::json_pointer(pointer).back());
   } else {
@@ -134,7 +125,7 @@ TEST(Study, BadValuesAreRefusedWithTheirKeyPath) {
         << e.what();
   }
   // An override for a joint that is not on the chain is caught when limits are built.
-  Study s = loadStudyFile(paperStudy());
+  Study s = loadStudyFile(paperStudyPath());
   s.joints["r_elbow"].effort_Nm = 1.0;
   const Model m = Model::loadUrdfFile(spejblUrdf());
   try {

@@ -27,15 +27,6 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// A numeric key and the range docs/file-formats.md documents for it (with the paper
 /// study's other values: n = 3, so at most 21,500 / 43 = 500 samples; 50 samples, so n ≤ 20).
 struct Field {

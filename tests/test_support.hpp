@@ -1,6 +1,10 @@
 #pragma once
-// Shared helpers for the engine tests: the bundled model's path and random states.
+// Shared helpers for the engine tests: the bundled model's and paper study's paths, reading a
+// file whole, and random states.
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -10,6 +14,17 @@
 namespace gs::test {
 
 inline std::string spejblUrdf() { return GAITSTUDIO_SPEJBL_URDF; }
+
+#ifdef GAITSTUDIO_RESOURCES_DIR
+/// The paper's study, resources/studies/spejbl-paper.json.
+inline std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
+#endif
+
+/// A file's bytes, whole ("" if it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 /// Random joint positions uniformly inside each joint's range, rates inside the velocity
 /// limits, accelerations in ±qdd_max.
