@@ -107,24 +107,14 @@ GS_LANES_INLINE void storeSp(double (*rows)[N], int c, int k, const Sp& o) {
   store3(rows, c + 3, k, o.ang);
 }
 template <int N>
-GS_LANES_INLINE Sym3 loadSym3(const double (*rows)[N], int c, int k) {
-  Sym3 o;
-  load(o.xx, rows, c, k);
-  load(o.yy, rows, c + 1, k);
-  load(o.zz, rows, c + 2, k);
-  load(o.xy, rows, c + 3, k);
-  load(o.xz, rows, c + 4, k);
-  load(o.yz, rows, c + 5, k);
-  return o;
+GS_LANES_INLINE Sym3 loadSym3(const double (*rows)[N], int c, int k) {  // rows c…c+5: xx yy zz xy xz yz
+  const V3 d = load3(rows, c, k), o = load3(rows, c + 3, k);
+  return {d.x, d.y, d.z, o.x, o.y, o.z};
 }
 template <int N>
 GS_LANES_INLINE void storeSym3(double (*rows)[N], int c, int k, const Sym3& o) {
-  store(rows, c, k, o.xx);
-  store(rows, c + 1, k, o.yy);
-  store(rows, c + 2, k, o.zz);
-  store(rows, c + 3, k, o.xy);
-  store(rows, c + 4, k, o.xz);
-  store(rows, c + 5, k, o.yz);
+  store3(rows, c, k, V3{o.xx, o.yy, o.zz});
+  store3(rows, c + 3, k, V3{o.xy, o.xz, o.yz});
 }
 
 }  // namespace gs::lanes
