@@ -139,7 +139,6 @@ GS_GRADIENT_CLONES void jointRows(const double* __restrict dY, const double* __r
   }
 }
 
-
 /// Gradient rows as linear combinations of source rows: dst row o (of `nout`, `dst_stride`
 /// apart) = Σ_s coef[kSrc o + s] · src row s (of kSrc, `src_stride` apart), np columns each;
 /// with `accumulate`, added to dst instead. The force, CoP and swing-sole corner rows of a
