@@ -68,16 +68,6 @@ QByteArray slurp(const QString& path) {
 
 qint64 pageRounded(qint64 bytes) { return (bytes + 4095) / 4096 * 4096; }
 
-void drop(MainWindow& w, const QString& path) {
-  QMimeData mime;
-  mime.setUrls({QUrl::fromLocalFile(path)});
-  QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-  QApplication::sendEvent(&w, &enter);
-  QVERIFY(enter.isAccepted());
-  QDropEvent ev(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-  QApplication::sendEvent(&w, &ev);
-}
-
 }  // namespace
 
 class TestAppHostile : public QObject {
@@ -324,8 +314,8 @@ class TestAppHostile : public QObject {
     QVERIFY(recent);
     recent->trigger();
     // Dropping the study, then a URDF, onto the window.
-    drop(w, other);
-    drop(w, GAITSTUDIO_SPEJBL_URDF);
+    dropFile(w, other);
+    dropFile(w, GAITSTUDIO_SPEJBL_URDF);
     QCOMPARE(keep.titles.size(), 4);
     for (int i = 0; i < 4; ++i) {
       QCOMPARE(keep.titles[i], QStringLiteral("A run is in progress"));

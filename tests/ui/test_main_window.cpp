@@ -306,13 +306,8 @@ class TestMainWindow : public QObject {
     const QString study = writeStudy(tmp_.filePath("dropped.json"), fastStudyJson());
     MainWindow w(fresh());
     w.show();
-    QMimeData mime;
-    mime.setUrls({QUrl::fromLocalFile(study)});
-    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QApplication::sendEvent(&w, &enter);
-    QVERIFY(enter.isAccepted());
-    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QApplication::sendEvent(&w, &drop);
+    dropFile(w, study);
+    if (QTest::currentTestFailed()) return;
     QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
     QCOMPARE(w.document()->study().problem.timing.samples, 20);
   }
@@ -593,13 +588,8 @@ class TestMainWindow : public QObject {
     QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
     // Dropping a .urdf opens it as the study's model (an undoable edit): here the same model
     // by another path, so the overrides are cleared and the study still runs.
-    QMimeData mime;
-    mime.setUrls({QUrl::fromLocalFile(GAITSTUDIO_SPEJBL_URDF)});
-    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QApplication::sendEvent(&w, &enter);
-    QVERIFY(enter.isAccepted());
-    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QApplication::sendEvent(&w, &drop);
+    dropFile(w, GAITSTUDIO_SPEJBL_URDF);
+    if (QTest::currentTestFailed()) return;
     QCOMPARE(QString::fromStdString(w.document()->study().urdf_path), QFileInfo(GAITSTUDIO_SPEJBL_URDF).absoluteFilePath());
     QVERIFY(w.document()->study().joints.empty());
     w.action("actionUndo")->trigger();  // back to the override

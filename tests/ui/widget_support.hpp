@@ -5,10 +5,14 @@
 
 #include <QAbstractButton>
 #include <QApplication>
+#include <QDragEnterEvent>
+#include <QDropEvent>
 #include <QDir>
 #include <QFile>
 #include <QFileDialog>
 #include <QMessageBox>
+#include <QMimeData>
+#include <QUrl>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -42,6 +46,18 @@ inline MainWindow::Options fresh(const QString& study = {}) {
 }
 
 /// Types `text` into a line edit as a user would (select all, then keys).
+/// Drops the file at `path` onto the window as a file manager would: the drag must be
+/// accepted (a failed check is recorded; the caller tests QTest::currentTestFailed()).
+inline void dropFile(MainWindow& w, const QString& path) {
+  QMimeData mime;
+  mime.setUrls({QUrl::fromLocalFile(path)});
+  QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(&w, &enter);
+  QVERIFY(enter.isAccepted());
+  QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(&w, &drop);
+}
+
 inline void typeInto(QLineEdit* e, const QString& text) {
   QVERIFY(e);
   e->setFocus();
