@@ -30,6 +30,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   io/atomic_file.cpp
   run/prepared_study.cpp
   run/sweep.cpp
+  run/worker_pool.cpp
   io/result.cpp
 )
 

@@ -4,6 +4,7 @@
 // repeated speed sweeps, with resident memory and heap in use sampled after each.
 
 #include <cstdio>
+#include <malloc.h>
 #include <functional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "memory_probe.hpp"
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"
+#include "run/worker_pool.hpp"
 
 namespace gs::test {
 
@@ -19,7 +21,13 @@ struct MemorySample {
   long resident_bytes = 0, heap_bytes = 0;
 };
 
-inline MemorySample sampleMemory() { return {residentBytes(), heapInUseBytes()}; }
+/// Memory now. malloc_trim first returns the free pages glibc's arenas keep cached (which
+/// pages stay cached depends on which thread freed what, and so on scheduling), so that the
+/// resident size counts pages that hold live data; the heap in use is the leak check.
+inline MemorySample sampleMemory() {
+  ::malloc_trim(0);
+  return {residentBytes(), heapInUseBytes()};
+}
 
 /// `count` optimisations one after the other, as the app and the CLI run them: each solve
 /// from the study's start, its result written to text (result.json and samples.csv, in
@@ -44,15 +52,18 @@ inline std::vector<MemorySample> consecutiveSolves(const Study& study, const std
 }
 
 /// `repeats` speed sweeps of `prepared` one after the other; returns the memory after each,
-/// its result freed, and the solves of each in `solves` (if given).
+/// its result freed, the solves of each in `solves` and the worker pool's thread count after
+/// each in `pool_threads` (if given).
 inline std::vector<MemorySample> repeatedSweeps(const PreparedStudy& prepared, const SweepSettings& settings,
-                                                int repeats, std::vector<int>* solves = nullptr) {
+                                                int repeats, std::vector<int>* solves = nullptr,
+                                                std::vector<int>* pool_threads = nullptr) {
   std::vector<MemorySample> samples;
   for (int i = 0; i < repeats; ++i) {
     {
       const SweepResult r = runSpeedSweep(prepared, settings);
       if (solves) solves->push_back(r.solves);
     }
+    if (pool_threads) pool_threads->push_back(workerPoolThreads());
     samples.push_back(sampleMemory());
   }
   return samples;

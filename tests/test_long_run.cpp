@@ -19,11 +19,13 @@ namespace {
 #ifdef GAITSTUDIO_SANITIZER_BUILD
 constexpr int kSolves = 100, kSweeps = 2;  // ASan is ~3-5x slower; its quarantine holds freed memory
 #else
-constexpr int kSolves = 500, kSweeps = 3;
+constexpr int kSolves = 500, kSweeps = 4;
 #endif
 constexpr int kWarmUp = 20;
 /// Bounds after warm-up: the heap in use may differ by what the allocator keeps for its own
-/// books; resident memory by what glibc keeps cached in its arenas (not returned to the OS).
+/// books (chunks parked in the threads' caches count as in use); resident memory, sampled
+/// after malloc_trim has handed the arenas' free pages back (long_run.hpp), by the pages
+/// that freed and live chunks share. A leak grows both without bound.
 constexpr long kHeapBoundBytes = 64 * 1024;
 [[maybe_unused]] constexpr long kResidentBoundBytes = 4 * 1024 * 1024;  // not asserted under sanitizers
 
@@ -69,9 +71,13 @@ TEST(LongRun, RepeatedFortySpeedSweepsKeepTheHeapFlat) {
   s.max_rounds = 2;
   s.refine_steps = 3;
   std::vector<int> solves;
-  const std::vector<MemorySample> m = repeatedSweeps(*prepared, s, kSweeps, &solves);
+  std::vector<int> pool_threads;
+  const std::vector<MemorySample> m = repeatedSweeps(*prepared, s, kSweeps, &solves, &pool_threads);
   std::printf("[          ] %d sweeps of 40 speeds, %d solves each\n", kSweeps, solves.front());
   report("40-speed sweeps", m, 0);
+  // The cause of issue #12: every sweep round started threads of its own, and glibc gave each
+  // new thread a new arena. The process's worker pool starts them once (first sweep).
+  EXPECT_EQ(pool_threads.back(), pool_threads.front()) << "the sweeps started new threads";
   for (int k : solves) EXPECT_EQ(k, solves.front());  // the same work each time
   EXPECT_LE(m.back().heap_bytes - m.front().heap_bytes, kHeapBoundBytes);
 #ifndef GAITSTUDIO_SANITIZER_BUILD

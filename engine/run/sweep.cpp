@@ -6,7 +6,8 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+
+#include "run/worker_pool.hpp"
 
 namespace gs {
 namespace {
@@ -23,29 +24,6 @@ bool better(const SweepPoint& a, const SweepPoint& b) {
   if (a.feasible != b.feasible) return a.feasible;
   if (!a.feasible) return false;  // two infeasible points: keep the first
   return a.result.evaluation.cost_J < b.result.evaluation.cost_J * (1 - kMeaningfulGain);
-}
-
-/// Runs task(i) for i in [0, n) on `jobs` threads; tasks write only their own slot.
-void parallelFor(int n, int jobs, const std::function<void(int)>& task) {
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (int i = next++; i < n; i = next++) {
-      try {
-        task(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  const int t = std::max(1, std::min(jobs, n));
-  for (int k = 1; k < t; ++k) threads.emplace_back(worker);
-  worker();
-  for (std::thread& th : threads) th.join();
-  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
