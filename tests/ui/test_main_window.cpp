@@ -52,6 +52,15 @@ bool waitForRun(MainWindow& w, QSignalSpy& spy, int timeout_ms = 120000) {
   return QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 10000);
 }
 
+/// Time this thread has spent runnable but waiting for a CPU, in ms (the second field of
+/// /proc/thread-self/schedstat, in ns); 0 where the kernel does not report it.
+double runQueueWaitMs() {
+  std::ifstream in("/proc/thread-self/schedstat");
+  double run_ns = 0, wait_ns = 0;
+  if (!(in >> run_ns >> wait_ns)) return 0.0;
+  return wait_ns / 1e6;
+}
+
 }  // namespace
 
 class TestMainWindow : public QObject {
@@ -160,16 +169,27 @@ class TestMainWindow : public QObject {
     MainWindow w(fresh(study));
     w.show();
     QSignalSpy done(&w, &MainWindow::runFinished);
-    // Event-loop latency: a 5 ms timer's gaps while the solve runs on the worker thread.
-    std::vector<double> gaps_ms;
+    // Event-loop latency: a 5 ms timer's gaps while the solve runs on the worker thread. A gap
+    // is counted less the time the GUI thread was runnable but waiting for a CPU (the kernel's
+    // run-queue wait, /proc/thread-self/schedstat): on an overloaded machine (ctest -j2 beside
+    // a build on 2 cores) that wait is the scheduler's, not the app's; what is left is the GUI
+    // thread's own work, and any time it was blocked (on a lock the worker holds, say).
+    std::vector<double> gaps_ms, wall_gaps_ms;
     QElapsedTimer clock;
     QTimer tick;
     tick.setInterval(5);
     qint64 last = -1;
+    double last_wait_ms = 0;
     connect(&tick, &QTimer::timeout, this, [&] {
       const qint64 now = clock.nsecsElapsed();
-      if (last >= 0) gaps_ms.push_back((now - last) / 1e6);
+      const double wait_ms = runQueueWaitMs();
+      if (last >= 0) {
+        const double wall = (now - last) / 1e6;
+        wall_gaps_ms.push_back(wall);
+        gaps_ms.push_back(std::max(0.0, wall - (wait_ms - last_wait_ms)));
+      }
       last = now;
+      last_wait_ms = wait_ms;
     });
     clock.start();
     tick.start();
@@ -192,7 +212,11 @@ class TestMainWindow : public QObject {
     std::sort(gaps_ms.begin(), gaps_ms.end());
     const double p99 = gaps_ms[static_cast<std::size_t>(0.99 * (gaps_ms.size() - 1))];
     const double worst = gaps_ms.back();
-    qInfo("event-loop gaps during the solve (5 ms timer): %zu samples, p99 %.1f ms, max %.1f ms", gaps_ms.size(), p99, worst);
+    std::sort(wall_gaps_ms.begin(), wall_gaps_ms.end());
+    qInfo("event-loop gaps during the solve (5 ms timer): %zu samples, p99 %.1f ms, max %.1f ms less run-queue waits; "
+          "wall clock p99 %.1f ms, max %.1f ms",
+          gaps_ms.size(), p99, worst, wall_gaps_ms[static_cast<std::size_t>(0.99 * (wall_gaps_ms.size() - 1))],
+          wall_gaps_ms.back());
 #ifndef GAITSTUDIO_SANITIZER_BUILD
     // The target (issue #4): under 50 ms. Sanitizer builds run everything several times
     // slower, so there the figure is only recorded.
