@@ -7,10 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "model/biped.hpp"
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
 #include "model/model.hpp"
 #include "model/summary.hpp"
+#include "model/symmetry.hpp"
 
 namespace gs::cli {
 namespace {
@@ -58,6 +60,66 @@ nlohmann::json toJson(const gs::ModelSummary& s) {
   }
   j["meshes"] = {{"count", s.mesh_count}, {"triangles", s.triangle_count}};
   return j;
+}
+
+nlohmann::json toJson(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
+  nlohmann::json j;
+  j["trunk"] = b.trunk;
+  j["free_base"] = b.free_base.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.free_base);
+  j["total_mass_kg"] = b.total_mass_kg;
+  j["leg_length_m"] = b.leg_length_m;
+  for (const auto& leg : b.legs) {
+    nlohmann::json jl{{"side", leg.side}};
+    for (size_t i = 0; i < leg.joints.size(); ++i) {
+      jl["joints"].push_back({{"name", leg.joints[i]}, {"class", leg.classes[i]}, {"axis_trunk", vec(leg.axes_trunk[i])}});
+    }
+    j["legs"].push_back(jl);
+  }
+  for (int s = 0; s < 2; ++s) {
+    const auto& so = b.soles[s];
+    const Eigen::Vector3d rpy = so.X_link_sole.R_AB.eulerAngles(2, 1, 0).reverse();
+    j["feet"][s == 0 ? "right" : "left"] = {{"foot_link", so.foot_link}, {"link", so.frame_link},
+                                            {"xyz", vec(so.X_link_sole.p_AB)}, {"rpy", vec(rpy)},
+                                            {"length_m", so.length_m}, {"width_m", so.width_m},
+                                            {"tilt_rad", so.tilt_rad}, {"source", so.source}};
+  }
+  j["locked_joints"] = nlohmann::json::array();
+  for (const auto& l : b.locked) {
+    j["locked_joints"].push_back({{"name", l.name}, {"type", gs::toString(l.type)}, {"value", l.value},
+                                  {"source", l.source}, {"merged_into", l.hangs_from}, {"merged_mass_kg", l.merged_mass_kg}});
+  }
+  j["symmetry"] = {{"symmetrised", sym.symmetrised}, {"largest_mass_relative", sym.largest_mass_relative},
+                   {"largest_geometry_m", sym.largest_geometry_m}, {"summary", sym.summary()}};
+  j["warnings"] = b.warnings;
+  return j;
+}
+
+void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
+  std::cout << std::fixed << std::setprecision(4);
+  std::cout << "biped\n  trunk               " << b.trunk << "\n  free base           "
+            << (b.free_base.empty() ? "none (the root link is the trunk side)" : b.free_base) << "\n";
+  for (const auto& leg : b.legs) {
+    std::cout << "  " << std::left << std::setw(20) << (leg.side + " leg") << std::right;
+    for (size_t i = 0; i < leg.joints.size(); ++i) {
+      std::cout << (i ? ", " : "") << leg.joints[i] << " (" << leg.classes[i] << ")";
+    }
+    std::cout << "\n";
+  }
+  for (const auto& so : b.soles) {
+    std::cout << "  sole on " << std::left << std::setw(12) << so.foot_link << std::right << "S at ("
+              << clean(so.X_link_sole.p_AB.x()) << ", " << clean(so.X_link_sole.p_AB.y()) << ", "
+              << clean(so.X_link_sole.p_AB.z()) << ") in '" << so.frame_link << "'";
+    if (so.length_m > 0) std::cout << ", " << so.length_m << " x " << so.width_m << " m";
+    std::cout << " (" << so.source << ")\n";
+  }
+  std::cout << "  locked joints       " << b.locked.size() << "\n";
+  for (const auto& l : b.locked) {
+    std::cout << "    " << std::left << std::setw(24) << l.name << std::right << std::setw(9) << l.value << "  "
+              << l.source << "; " << l.merged_mass_kg << " kg merged into '" << l.hangs_from << "'\n";
+  }
+  std::cout << "  symmetry            " << sym.summary() << "\n";
+  for (const auto& w : b.warnings) std::cout << "  warning: " << w << "\n";
+  std::cout << "\n";
 }
 
 void printText(const gs::ModelSummary& s) {
@@ -111,6 +173,7 @@ void printText(const gs::ModelSummary& s) {
 int inspect(const std::vector<std::string>& args) {
   std::string urdf = defaultUrdf();
   std::string stance = "r_sole";
+  std::vector<std::string> package_paths;
   bool json = false;
   for (size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() -> const std::string& {
@@ -118,18 +181,35 @@ int inspect(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (args[i] == "--urdf") urdf = value();
+    else if (args[i] == "--package-path") package_paths.push_back(value());
     else if (args[i] == "--stance") stance = value();
     else if (args[i] == "--json") json = true;
     else throw UsageError("unknown option '" + args[i] + "' for inspect");
   }
-  const gs::Model model = gs::Model::loadUrdfFile(urdf);
+  if (stance != "r_sole" && stance != "l_sole") throw UsageError("--stance '" + stance + "': expected r_sole or l_sole");
+  const gs::Biped biped = gs::analyseBiped(gs::Model::loadUrdfFile(urdf, package_paths));
+  const gs::Model& model = biped.model;
   const gs::StanceChain chain = gs::StanceChain::build(model, stance);
-  const auto meshes = gs::loadModelMeshes(model);
+  gs::SymmetryReport sym;
+  std::string symmetry_error;
+  try {
+    (void)gs::symmetrise(model, chain, &sym);
+  } catch (const std::invalid_argument& e) {
+    symmetry_error = e.what();  // shown, not fatal: inspect describes any robot
+  }
+  std::vector<std::string> mesh_warnings;
+  const auto meshes = gs::loadModelMeshes(model, &mesh_warnings);
+  gs::BipedReport report = biped.report;
+  report.warnings.insert(report.warnings.end(), mesh_warnings.begin(), mesh_warnings.end());
+  if (!symmetry_error.empty()) report.warnings.push_back(symmetry_error);
   const gs::ModelSummary s = gs::summarize(model, chain, meshes);
   if (json) {
+    nlohmann::json j = toJson(s);
+    j["biped"] = toJson(report, sym);
     // Names come from the file: replace invalid UTF-8 rather than fail on it.
-    std::cout << toJson(s).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
+    printBiped(report, sym);
     printText(s);
   }
   std::cout.flush();

@@ -1,5 +1,5 @@
 // gaitstudio-cli: the headless front end over the engine.
-//   gaitstudio-cli inspect  [--urdf PATH] [--stance r_sole|l_sole] [--json]
+//   gaitstudio-cli inspect  [--urdf PATH] [--package-path DIR]... [--stance r_sole|l_sole] [--json]
 //   gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT] [--plots] [--quiet]
 //   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--plots] [--quiet]
 // Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage).
@@ -77,7 +77,7 @@ int positiveInt(const std::string& option, const std::string& text) {
 namespace {
 
 const char* kUsage =
-    "usage: gaitstudio-cli inspect [--urdf PATH] [--stance r_sole|l_sole] [--json]\n"
+    "usage: gaitstudio-cli inspect [--urdf PATH] [--package-path DIR]... [--stance r_sole|l_sole] [--json]\n"
     "       gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT.json] [--plots] [--quiet]\n"
     "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--plots]\n"
     "                            [--quiet]\n"

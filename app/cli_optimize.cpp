@@ -31,6 +31,7 @@ int optimize(const std::vector<std::string>& args) {
   // Everything that can be refused is checked before the solve, and nothing is written
   // until the solve is over.
   const auto prepared = PreparedStudy::loadFile(study_path);
+  for (const std::string& w : prepared->warnings()) std::cerr << "gaitstudio-cli: warning: " << w << "\n";
   const Eigen::VectorXd P0 =
       warm_path ? warmStartFromResult(*prepared, *warm_path) : prepared->startingPoint();
   const std::string dir = out_dir ? *out_dir : (fs::path("results") / fs::path(study_path).stem()).string();

@@ -65,6 +65,7 @@ int sweep(const std::vector<std::string>& args) {
     throw UsageError(e.what());
   }
   const auto prepared = PreparedStudy::loadFile(study_path);
+  for (const std::string& w : prepared->warnings()) std::cerr << "gaitstudio-cli: warning: " << w << "\n";
   (void)prepared->startingPoint();  // a bad initial guess is bad input, before any solve
   const std::string dir =
       out_dir ? *out_dir : (fs::path("results") / (fs::path(study_path).stem().string() + "-sweep")).string();

@@ -13,6 +13,8 @@ set(GAITSTUDIO_ENGINE_SOURCES
   model/chain.cpp
   model/mesh.cpp
   model/summary.cpp
+  model/biped.cpp
+  model/symmetry.cpp
   dynamics/kinematics.cpp
   dynamics/rnea.cpp
   dynamics/inertia_matrix.cpp

@@ -18,6 +18,7 @@ gaitstudio_warnings(gaitstudio_kdl_oracle)
 
 set(GAITSTUDIO_TEST_DEFS
   GAITSTUDIO_SPEJBL_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"
+  GAITSTUDIO_MODELS_DIR="${GAITSTUDIO_MODELS_DIR}"
   GAITSTUDIO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GAITSTUDIO_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
   GAITSTUDIO_CLI="$<TARGET_FILE:gaitstudio-cli>")
@@ -44,6 +45,8 @@ endfunction()
 gaitstudio_test(test_dynamics_kdl test_dynamics_kdl.cpp)
 target_link_libraries(test_dynamics_kdl PRIVATE gaitstudio_kdl_oracle)
 
+gaitstudio_test(test_own_robot test_own_robot.cpp)
+target_link_libraries(test_own_robot PRIVATE gaitstudio_kdl_oracle)
 gaitstudio_test(test_model_loading test_model_loading.cpp)
 gaitstudio_test(test_model_hostile test_model_hostile.cpp)
 target_link_libraries(test_model_hostile PRIVATE Threads::Threads)

@@ -9,10 +9,12 @@
 // ChainIdSolver_RNE's efforts of the virtual joints are the ground wrench on the stance
 // foot (force, then moment about the sole origin, in S); JntToMass is the full 18x18 D.
 
+#include <map>
 #include <string>
 #include <vector>
 
 #include <kdl/chain.hpp>
+#include <kdl/frames.hpp>
 #include <kdl/tree.hpp>
 
 namespace gs::test {
@@ -25,5 +27,18 @@ struct KdlOracle {
 
 /// Builds the oracle for `urdf_path` rooted at `stance_sole` ("r_sole" or "l_sole").
 KdlOracle buildKdlOracle(const std::string& urdf_path, const std::string& stance_sole);
+
+/// A sole frame S fixed in a URDF link (for robots whose URDF has no sole frame).
+struct OracleSole {
+  std::string link;
+  KDL::Frame X_link_sole = KDL::Frame::Identity();
+};
+
+/// The same for any humanoid: the chain runs from `stance` to `swing`, and every movable
+/// joint off it is held at its position in `locked` (rad or m; 0 if absent; floating and
+/// planar joints at their origin), its subtree's inertia composed by KDL's own arithmetic
+/// through the joint's pose at that position: nothing of the engine's merge is used.
+KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance, const OracleSole& swing,
+                         const std::map<std::string, double>& locked);
 
 }  // namespace gs::test

@@ -76,13 +76,16 @@ TEST_F(Cli, BrokenCopyIsOneLineAndExitTwo) {
   EXPECT_EQ(t.err.find('\n'), t.err.size() - 1) << t.err;
   EXPECT_NE(t.err.find("malformed XML at line"), std::string::npos) << t.err;
 
-  // A missing mesh is bad input too.
+  // A missing visual mesh is a warning naming the link and the file, never a refusal
+  // (issue #13): the link is drawn as its inertia-equivalent box.
   fs::remove(dir_ / "meshes" / "torso.stl");
   std::ofstream(dir_ / "nomesh.urdf") << slurp(spejblUrdf());
   const CliRun m = run("inspect --urdf '" + (dir_ / "nomesh.urdf").string() + "'");
-  EXPECT_EQ(m.status, 2);
-  EXPECT_NE(m.err.find("link 'torso'"), std::string::npos) << m.err;
-  EXPECT_NE(m.err.find("torso.stl"), std::string::npos) << m.err;
+  EXPECT_EQ(m.status, 0) << m.err;
+  EXPECT_NE(m.out.find("warning: "), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("link 'torso'"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("torso.stl"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("inertia-equivalent box"), std::string::npos) << m.out;
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {

@@ -240,10 +240,10 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
   spit(dir_ / "five.urdf", five);
   spit(dir_ / "truncated.urdf", urdf.substr(0, 3000));
   spit(dir_ / "nomesh.urdf", urdf);
+  // (A missing visual mesh is only a warning since issue #13: CliOptimize.AMissingMesh….)
   const std::vector<std::pair<std::string, std::string>> models = {
-      {"five.urdf", "r_sole"}, {"truncated.urdf", "malformed XML"}, {"nomesh.urdf", "torso.stl"}};
+      {"five.urdf", "has 5 moving joints"}, {"truncated.urdf", "malformed XML"}};
   for (const auto& [file, expect] : models) {
-    if (file == "nomesh.urdf") fs::remove(dir_ / "meshes" / "torso.stl");
     json j = paperStudy();
     j["model"]["urdf"] = file;  // relative to the study file's folder
     const CliRun r = run("optimize --out keep --study " + quoted(writeStudy("model.json", j)));
@@ -252,6 +252,22 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
     EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
     EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
+  }
+
+  // A missing visual mesh: a warning naming the link and the file, and the solve runs.
+  fs::remove(dir_ / "meshes" / "torso.stl");
+  {
+    json j = paperStudy();
+    j["model"]["urdf"] = "nomesh.urdf";
+    j["timing"]["samples"] = 12;
+    j["solver"]["max_evaluations"] = 5;
+    const CliRun r = run("optimize --quiet --out nomesh-out --study " + quoted(writeStudy("nomesh.json", j)));
+    EXPECT_NE(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("gaitstudio-cli: warning: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("link 'torso'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("torso.stl"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(dir_ / "nomesh-out" / "result.json"));
+    fs::remove_all(dir_ / "nomesh-out");  // the checks below are about what bad input writes
   }
 
   // A warm start that is not a result of this study.

@@ -201,10 +201,12 @@ TEST(ModelLoading, SevenJointLegNamesItsJoints) {
   expectRefused(t, {"the leg from 'base_link' to 'r_sole' has 7 movable joints", "r_shin_twist", "r_hip_yaw"});
 }
 
-TEST(ModelLoading, LegsMustMeetAtBaseLink) {
+TEST(ModelLoading, TheLegsMayMeetAtALinkOfAnyName) {
   std::string t = spejblText();
   for (size_t at; (at = t.find("\"base_link\"")) != std::string::npos;) t.replace(at, 11, "\"pelvis\"");
-  expectRefused(t, {"the legs meet at link 'pelvis' and there is no link 'base_link'"});
+  EXPECT_EQ(loadError(t), "");
+  const Model m = Model::loadUrdfString(t, "edited.urdf", fs::path(spejblUrdf()).parent_path());
+  EXPECT_EQ(StanceChain::build(m, "r_sole").bodies()[6].name, "pelvis");
 }
 
 TEST(ModelLoading, SoleFramesMustBeZUp) {

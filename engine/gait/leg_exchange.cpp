@@ -4,10 +4,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/symmetry.hpp"
+
 namespace gs {
 namespace {
 
-constexpr double kTol = 1e-9;
+constexpr double kTol = 1e-9;  // mass properties: PreparedStudy hands over a mirror-averaged chain
+constexpr double kGeometryTol = kMirrorGeometryTolerance_m;
 
 std::string str(const Eigen::Vector3d& v) {
   std::ostringstream s;
@@ -29,7 +32,7 @@ LegExchange LegExchange::build(const Model& model, const StanceChain& chain) {
     const Joint& a = model.joints()[chain.joints()[i].urdf_joint];
     const Joint& b = model.joints()[chain.joints()[kChainJoints - 1 - i].urdf_joint];
     const Pose Xa = W[a.parent_link] * a.X_parent_joint, Xb = W[b.parent_link] * b.X_parent_joint;
-    if ((Xb.p_AB - M * Xa.p_AB).norm() > kTol) {
+    if ((Xb.p_AB - M * Xa.p_AB).norm() > kGeometryTol) {
       fail("joint '" + b.name + "' sits at " + str(Xb.p_AB) + ", the mirror of '" + a.name + "' is " +
            str(M * Xa.p_AB));
     }
@@ -37,7 +40,7 @@ LegExchange LegExchange::build(const Model& model, const StanceChain& chain) {
     const Eigen::Vector3d mirrored = -(M * (Xa.R_AB * a.axis_J));
     const Eigen::Vector3d axis_b = Xb.R_AB * b.axis_J;
     const double s = mirrored.dot(axis_b) >= 0 ? 1.0 : -1.0;
-    if ((mirrored - s * axis_b).norm() > kTol) {
+    if ((mirrored - s * axis_b).norm() > kGeometryTol) {
       fail("joint '" + b.name + "' turns about " + str(axis_b) + ", not about the mirror of '" + a.name +
            "''s axis " + str(mirrored));
     }
@@ -67,7 +70,7 @@ LegExchange LegExchange::build(const Model& model, const StanceChain& chain) {
     }
   }
   const Pose Sa = W[model.linkIndex(chain.stanceSole())], Sb = W[model.linkIndex(chain.swingSole())];
-  if ((Sb.p_AB - M * Sa.p_AB).norm() > kTol || (Sb.R_AB - M * Sa.R_AB * M).cwiseAbs().maxCoeff() > kTol) {
+  if ((Sb.p_AB - M * Sa.p_AB).norm() > kGeometryTol || (Sb.R_AB - M * Sa.R_AB * M).cwiseAbs().maxCoeff() > kGeometryTol) {
     fail("sole '" + chain.swingSole() + "' is not the mirror of '" + chain.stanceSole() + "'");
   }
   return e;

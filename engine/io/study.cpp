@@ -190,6 +190,16 @@ std::string Study::resolvedUrdf(const std::string& study_dir) const {
   return p.lexically_normal().string();
 }
 
+std::vector<std::string> Study::resolvedPackagePaths(const std::string& study_dir) const {
+  std::vector<std::string> out;
+  for (const std::string& d : package_paths) {
+    fs::path p(d);
+    if (p.is_relative()) p = fs::path(study_dir) / p;
+    out.push_back(p.lexically_normal().string());
+  }
+  return out;
+}
+
 JointLimitSet Study::limits(const StanceChain& chain) const {
   JointLimitSet l = JointLimitSet::fromChain(chain);
   for (const auto& [name, o] : joints) {
@@ -225,6 +235,57 @@ Study parseStudy(const std::string& text, const std::string& source) {
     s.stance_sole = m.string("stance_sole", std::string("r_sole"));
     if (s.stance_sole != "r_sole" && s.stance_sole != "l_sole") {
       m.fail("$.model.stance_sole", "'" + s.stance_sole + "': expected \"r_sole\" or \"l_sole\"");
+    }
+    if (m.has("package_paths")) {
+      const json& pp = m.at("package_paths");
+      if (!pp.is_array()) m.fail("$.model.package_paths", "expected an array of folder paths");
+      for (size_t i = 0; i < pp.size(); ++i) {
+        if (!pp[i].is_string() || pp[i].get<std::string>().empty()) {
+          m.fail("$.model.package_paths[" + std::to_string(i) + "]", "expected a folder path (a non-empty string)");
+        }
+        s.package_paths.push_back(pp[i].get<std::string>());
+      }
+    }
+    if (m.has("locked_joints")) {
+      const json& lj = m.at("locked_joints");
+      if (!lj.is_object()) m.fail("$.model.locked_joints", "expected an object: joint name -> position in rad or m");
+      for (const auto& [name, v] : lj.items()) {
+        if (!v.is_number()) m.fail("$.model.locked_joints." + name, std::string("expected a number (rad or m), found ") + v.type_name());
+        const double x = v.get<double>();
+        if (!std::isfinite(x) || std::abs(x) > 1e3) m.fail("$.model.locked_joints." + name, "expected a finite position within ±1000");
+        s.biped.locked_joints[name] = x;
+      }
+    }
+    if (m.has("feet")) {
+      ObjectReader f(m.at("feet"), "$.model.feet", source);
+      for (const char* side : {"right", "left"}) {
+        if (!f.has(side)) continue;
+        const std::string path = std::string("$.model.feet.") + side;
+        ObjectReader o(f.at(side), path, source);
+        SoleOverride so;
+        so.link = o.string("link", std::nullopt);
+        if (so.link.empty()) o.fail(path + ".link", "empty link name");
+        auto vec3 = [&](const char* key) {
+          Eigen::Vector3d v = Eigen::Vector3d::Zero();
+          if (!o.has(key)) return v;
+          const json& a = o.at(key);
+          if (!a.is_array() || a.size() != 3) o.fail(path + "." + key, "expected an array of 3 numbers");
+          for (int i = 0; i < 3; ++i) {
+            if (!a[i].is_number() || !std::isfinite(a[i].get<double>()) || std::abs(a[i].get<double>()) > 1e3) {
+              o.fail(path + "." + key + "[" + std::to_string(i) + "]", "expected a finite number within ±1000");
+            }
+            v[i] = a[i].get<double>();
+          }
+          return v;
+        };
+        so.xyz_m = vec3("xyz");
+        so.rpy_rad = vec3("rpy");
+        so.length_m = o.number("length_m", 0.0, 0.0, 10.0);
+        so.width_m = o.number("width_m", 0.0, 0.0, 10.0);
+        o.finish();
+        (std::string(side) == "right" ? s.biped.right_sole : s.biped.left_sole) = so;
+      }
+      f.finish();
     }
     m.finish();
   }
@@ -325,6 +386,17 @@ std::string studyToJson(const Study& s) {
   j["format"] = "gaitstudio.study";
   j["version"] = 1;
   j["model"] = {{"urdf", s.urdf_path}, {"stance_sole", s.stance_sole}};
+  if (!s.package_paths.empty()) j["model"]["package_paths"] = s.package_paths;
+  if (!s.biped.locked_joints.empty()) j["model"]["locked_joints"] = s.biped.locked_joints;
+  for (const auto& [side, sole] : {std::pair{"right", &s.biped.right_sole}, std::pair{"left", &s.biped.left_sole}}) {
+    if (!*sole) continue;
+    const SoleOverride& o = **sole;
+    j["model"]["feet"][side] = {{"link", o.link},
+                                {"xyz", {o.xyz_m.x(), o.xyz_m.y(), o.xyz_m.z()}},
+                                {"rpy", {o.rpy_rad.x(), o.rpy_rad.y(), o.rpy_rad.z()}},
+                                {"length_m", o.length_m},
+                                {"width_m", o.width_m}};
+  }
   j["timing"] = {{"step_duration_s", p.timing.step_duration_s}, {"segments", p.timing.segments}, {"samples", p.timing.samples}};
   j["speed"] = {{"imposed_mps", p.imposed_speed_mps > 0 ? json(p.imposed_speed_mps) : json(nullptr)}};
   j["contact"] = {{"friction_coefficient", p.contact.friction_coefficient},

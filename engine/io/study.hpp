@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/biped.hpp"
 #include "optim/solver.hpp"
 
 namespace gs {
@@ -19,6 +20,10 @@ struct JointLimitOverride {
 struct Study {
   std::string urdf_path;           ///< as written: relative to the study file's folder, or absolute
   std::string stance_sole = "r_sole";
+  /// model.locked_joints and model.feet: how the biped is found in the URDF (model/biped.hpp).
+  BipedSettings biped;
+  /// model.package_paths: folders for package://NAME/… URIs, relative to the study's folder.
+  std::vector<std::string> package_paths;
   GaitProblemSettings problem;     ///< timing, contact, geometry, imposed speed (0 = free)
   std::map<std::string, JointLimitOverride> joints;  ///< per URDF joint name
   SolverSettings solver;
@@ -26,6 +31,8 @@ struct Study {
 
   /// The URDF path resolved against `study_dir` (the study file's folder).
   std::string resolvedUrdf(const std::string& study_dir) const;
+  /// package_paths resolved against `study_dir`.
+  std::vector<std::string> resolvedPackagePaths(const std::string& study_dir) const;
   /// URDF limits with this study's overrides; throws naming an override for a joint that is
   /// not on the chain.
   JointLimitSet limits(const StanceChain& chain) const;

@@ -54,6 +54,22 @@ int StanceChain::frameIndex(const std::string& link) const {
   return it == link_names_.end() ? -1 : static_cast<int>(it - link_names_.begin());
 }
 
+StanceChain StanceChain::withMassProperties(const std::array<ChainBody, kChainBodies>& bodies) const {
+  StanceChain c = *this;
+  c.total_mass_kg_ = 0.0;
+  for (int b = 0; b < kChainBodies; ++b) {
+    ChainBody& body = c.bodies_[b];
+    body.mass_kg = bodies[b].mass_kg;
+    body.p_B_com_m = bodies[b].p_B_com_m;
+    body.I_com_B_kgm2 = 0.5 * (bodies[b].I_com_B_kgm2 + bodies[b].I_com_B_kgm2.transpose());
+    const Eigen::Vector3d& p = body.p_B_com_m;
+    body.ms_B_kgm = body.mass_kg * p;
+    body.J_B_kgm2 = body.I_com_B_kgm2 + body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
+    c.total_mass_kg_ += body.mass_kg;
+  }
+  return c;
+}
+
 StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   const std::string swing_sole = otherSole(stance_sole);
   const int stance = m.linkIndex(stance_sole);
@@ -61,7 +77,7 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   for (const auto& [name, idx] : {std::pair{stance_sole, stance}, std::pair{swing_sole, swing}}) {
     if (idx < 0) {
       fail(m, "no sole frame '" + name + "': a biped needs links named 'r_sole' and 'l_sole' "
-              "(fixed to each foot, at the middle of the toe edge, z up)");
+              "(fixed to each foot, at the middle of the toe edge, z up; analyseBiped derives them from the feet)");
     }
   }
 
@@ -84,25 +100,6 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
         break;
       }
       cur = linkAbove(up_swing[i]);
-    }
-  }
-  // The legs must meet at the pelvis, base_link (or a link rigidly fixed to it).
-  {
-    int pelvis_root = lca;
-    while (m.links()[pelvis_root].parent_joint >= 0 &&
-           !isMovable(m.joints()[m.links()[pelvis_root].parent_joint].type)) {
-      pelvis_root = linkAbove(m.links()[pelvis_root].parent_joint);
-    }
-    const int base = m.linkIndex("base_link");
-    int base_root = base;
-    while (base_root >= 0 && m.links()[base_root].parent_joint >= 0 &&
-           !isMovable(m.joints()[m.links()[base_root].parent_joint].type)) {
-      base_root = linkAbove(m.links()[base_root].parent_joint);
-    }
-    if (base < 0 || base_root != pelvis_root) {
-      fail(m, "the legs meet at link '" + m.links()[lca].name + "'" +
-              (base < 0 ? std::string(" and there is no link 'base_link'") : std::string(", not at 'base_link'")) +
-              "; a biped's two legs must hang from base_link, the pelvis (REP 103/120)");
     }
   }
   const size_t stance_depth =

@@ -52,8 +52,9 @@ struct ChainFrame {
 class StanceChain {
  public:
   /// Builds the chain from `stance_sole` to the other sole. The model must be a biped: two
-  /// legs of exactly 6 revolute joints each between the pelvis (the soles' common ancestor)
-  /// and the soles, every other joint fixed. Soles are found as links named "r_sole" and
+  /// legs of exactly 6 revolute joints each between the pelvis (the soles' common ancestor,
+  /// any name) and the soles, every other joint fixed (analyseBiped, model/biped.hpp, makes
+  /// such a model from any humanoid URDF). Soles are found as links named "r_sole" and
   /// "l_sole". Throws std::invalid_argument naming what was found otherwise, and naming any
   /// chain body with no mass (a link with no <inertial> moved by a joint).
   static StanceChain build(const Model& model, const std::string& stance_sole = "r_sole");
@@ -71,6 +72,10 @@ class StanceChain {
   /// -1 if the link does not exist.
   int frameIndex(const std::string& link) const;
   double totalMass_kg() const { return total_mass_kg_; }
+  /// The same chain with other mass properties per body (their names and links unchanged):
+  /// the mirror average of model/symmetry.hpp. Each body's mass, p_B_com_m and I_com_B_kgm2
+  /// are taken; ms_B_kgm and J_B_kgm2 are recomputed from them.
+  StanceChain withMassProperties(const std::array<ChainBody, kChainBodies>& bodies) const;
   /// Gravity in S: the stance sole lies flat, z up (REP 103).
   const Eigen::Vector3d& g_S_mps2() const { return g_S_; }
 

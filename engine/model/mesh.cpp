@@ -8,7 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <optional>
 #include <utility>
+
+#include <Eigen/Eigenvalues>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -273,16 +276,70 @@ TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   return loadMeshBytes(data, path, scale);
 }
 
-std::vector<LinkVisual> loadModelMeshes(const Model& model) {
+TriangleMesh boxMesh(const Eigen::Vector3d& size_m) {
+  TriangleMesh m;
+  m.path = "(box)";
+  const Eigen::Vector3f h = (0.5 * size_m).cast<float>();
+  for (int axis = 0; axis < 3; ++axis) {
+    for (float sign : {-1.0f, 1.0f}) {
+      // One face: four corners, two triangles, outward normal sign * e_axis.
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      Eigen::Vector3f n = Eigen::Vector3f::Zero();
+      n[axis] = sign;
+      const auto base = static_cast<std::uint32_t>(m.positions_m.size());
+      for (int k = 0; k < 4; ++k) {
+        Eigen::Vector3f p;
+        p[axis] = sign * h[axis];
+        p[u] = ((k == 1 || k == 2) ? 1.0f : -1.0f) * h[u];
+        p[v] = (k >= 2 ? 1.0f : -1.0f) * h[v];
+        m.positions_m.push_back(p);
+        m.normals.push_back(n);
+      }
+      // Counter-clockwise seen from outside.
+      if (sign > 0) {
+        m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+      } else {
+        m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+      }
+    }
+  }
+  return m;
+}
+
+std::optional<LinkVisual> inertiaBox(const Model& model, int link) {
+  const auto& in = model.links()[static_cast<size_t>(link)].inertial;
+  if (!in || !(in->mass_kg > 0)) return std::nullopt;
+  // A solid box with the same mass and principal moments: I_x = m (b² + c²) / 12, …
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(in->I_com_L_kgm2);
+  const Eigen::Vector3d I = eig.eigenvalues();
+  const double k = 6.0 / in->mass_kg;
+  Eigen::Vector3d size(std::sqrt(std::max(0.0, k * (I[1] + I[2] - I[0]))), std::sqrt(std::max(0.0, k * (I[0] + I[2] - I[1]))),
+                       std::sqrt(std::max(0.0, k * (I[0] + I[1] - I[2]))));
+  size = size.cwiseMax(1e-3);
+  Pose X;
+  X.p_AB = in->p_L_com_m;
+  X.R_AB = eig.eigenvectors();
+  if (X.R_AB.determinant() < 0) X.R_AB.col(2) *= -1.0;
+  return LinkVisual{link, X, Eigen::Vector4d(0.75, 0.55, 0.55, 1.0), boxMesh(size)};
+}
+
+std::vector<LinkVisual> loadModelMeshes(const Model& model, std::vector<std::string>* warnings) {
   std::vector<LinkVisual> out;
   for (size_t l = 0; l < model.links().size(); ++l) {
+    bool substituted = false;
     for (const VisualMesh& v : model.links()[l].meshes) {
       try {
         if (v.mesh_path.empty()) throw std::invalid_argument(v.resolve_error);
         out.push_back({static_cast<int>(l), v.X_L_visual, v.rgba, loadMesh(v.mesh_path, v.scale)});
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(model.source() + ": link '" + model.links()[l].name +
-                                    "', mesh '" + v.uri + "': " + e.what());
+        const std::string what = model.source() + ": link '" + model.links()[l].name + "', mesh '" + v.uri + "': " + e.what();
+        if (warnings == nullptr) throw std::invalid_argument(what);
+        std::optional<LinkVisual> box = substituted ? std::nullopt : inertiaBox(model, static_cast<int>(l));
+        warnings->push_back(what + (box ? "; drawn as its inertia-equivalent box" : substituted ? "" : "; not drawn"));
+        if (box) {
+          out.push_back(std::move(*box));
+          substituted = true;
+        }
       }
     }
   }

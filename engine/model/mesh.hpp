@@ -54,7 +54,13 @@ struct LinkVisual {
   TriangleMesh mesh;
 };
 
-/// Every mesh visual of every link. Throws naming the link and the mesh at fault.
-std::vector<LinkVisual> loadModelMeshes(const Model& model);
+/// Every mesh visual of every link. Without `warnings`, throws naming the link and the mesh
+/// at fault. With it, a mesh that is missing or unreadable is a line in `warnings` and its
+/// link is drawn as the solid box of the same mass and principal moments of inertia (at
+/// its COM, along its principal axes), never a reason to refuse the model.
+std::vector<LinkVisual> loadModelMeshes(const Model& model, std::vector<std::string>* warnings = nullptr);
+
+/// A closed box of the given edge lengths, centred at the origin, with face normals.
+TriangleMesh boxMesh(const Eigen::Vector3d& size_m);
 
 }  // namespace gs

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -201,8 +202,10 @@ Inertial checkedInertial(const urdf::Inertial& in, const std::string& source,
 
 /// Resolves a mesh URI: a plain or file:// path (relative to the URDF's folder), or
 /// package://NAME/rest, where NAME is looked for among the URDF's parent folders and in the
-/// folders of ROS_PACKAGE_PATH. Returns "" and says why in `error` when it cannot.
-std::string resolveMeshUri(const std::string& uri, const std::string& base_dir, std::string& error) {
+/// folders of ROS_PACKAGE_PATH (after the caller's `package_paths`). Returns "" and says why
+/// in `error` when it cannot.
+std::string resolveMeshUri(const std::string& uri, const std::string& base_dir,
+                           const std::vector<std::string>& package_paths, std::string& error) {
   namespace fs = std::filesystem;
   std::string file = uri;
   if (file.rfind("file://", 0) == 0) file = file.substr(7);
@@ -216,6 +219,11 @@ std::string resolveMeshUri(const std::string& uri, const std::string& base_dir, 
   const std::string pkg = rest.substr(0, slash);
   const std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
   std::vector<fs::path> candidates;
+  for (const std::string& dir : package_paths) {
+    if (dir.empty()) continue;
+    if (fs::path(dir).filename() == pkg) candidates.push_back(dir);
+    candidates.push_back(fs::path(dir) / pkg);
+  }
   for (fs::path d = fs::path(base_dir).lexically_normal(); !d.empty(); d = d.parent_path()) {
     if (d.filename() == pkg) candidates.push_back(d);
     if (d == d.parent_path()) break;
@@ -232,7 +240,8 @@ std::string resolveMeshUri(const std::string& uri, const std::string& base_dir, 
   for (const fs::path& c : candidates) {
     if (fs::is_directory(c, ec)) return (c / inside).lexically_normal().string();
   }
-  error = "package '" + pkg + "' not found (looked for a folder of that name above the URDF and in ROS_PACKAGE_PATH)";
+  error = "package '" + pkg + "' not found (looked for a folder of that name in the package paths given" +
+          std::string(package_paths.empty() ? " (none)" : "") + ", above the URDF and in ROS_PACKAGE_PATH)";
   return "";
 }
 
@@ -250,7 +259,7 @@ const char* toString(JointType type) {
   return "unknown";
 }
 
-Model Model::loadUrdfFile(const std::string& path) {
+Model Model::loadUrdfFile(const std::string& path, const std::vector<std::string>& package_paths) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw std::invalid_argument(path + ": no such file");
@@ -269,7 +278,7 @@ Model Model::loadUrdfFile(const std::string& path) {
   text << in.rdbuf();
   if (in.bad()) throw std::invalid_argument(path + ": cannot read the URDF file");
   const std::filesystem::path abs = std::filesystem::absolute(path).lexically_normal();
-  return loadUrdfString(text.str(), abs.string(), abs.parent_path().string());
+  return loadUrdfString(text.str(), abs.string(), abs.parent_path().string(), package_paths);
 }
 
 namespace {
@@ -298,7 +307,7 @@ class FlatUrdfRelease {
 }  // namespace
 
 Model Model::loadUrdfString(const std::string& xml, const std::string& source,
-                            const std::string& base_dir) {
+                            const std::string& base_dir, const std::vector<std::string>& package_paths) {
   precheckXml(xml, source);
   urdf::ModelInterfaceSharedPtr urdf;
   const FlatUrdfRelease release_flat(urdf);
@@ -328,7 +337,7 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
       const auto& mesh = static_cast<const urdf::Mesh&>(*v->geometry);
       VisualMesh vm;
       vm.uri = mesh.filename;
-      vm.mesh_path = resolveMeshUri(mesh.filename, base_dir, vm.resolve_error);
+      vm.mesh_path = resolveMeshUri(mesh.filename, base_dir, package_paths, vm.resolve_error);
       vm.scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
       if (!vm.scale.allFinite()) fail(source, "link '" + name + "': mesh scale is not finite");
       vm.X_L_visual = toPose(v->origin, source, "link '" + name + "' <visual>");
@@ -337,6 +346,51 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
                                   v->material->color.b, v->material->color.a);
       }
       link.meshes.push_back(std::move(vm));
+    }
+    for (const auto& c : l->collision_array) {
+      if (!c || !c->geometry) continue;
+      const std::string where = "link '" + name + "' <collision>";
+      CollisionShape shape;
+      shape.X_L_shape = toPose(c->origin, source, where);
+      switch (c->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+          shape.kind = CollisionShape::Kind::Box;
+          shape.box_size_m = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+          if (!shape.box_size_m.allFinite() || shape.box_size_m.minCoeff() < 0.0) {
+            fail(source, where + ": box size must be finite and not negative");
+          }
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
+          shape.kind = CollisionShape::Kind::Cylinder;
+          shape.radius_m = cy.radius;
+          shape.length_m = cy.length;
+          if (!std::isfinite(cy.radius) || !std::isfinite(cy.length) || cy.radius < 0.0 || cy.length < 0.0) {
+            fail(source, where + ": cylinder radius and length must be finite and not negative");
+          }
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto& sp = static_cast<const urdf::Sphere&>(*c->geometry);
+          shape.kind = CollisionShape::Kind::Sphere;
+          shape.radius_m = sp.radius;
+          if (!std::isfinite(sp.radius) || sp.radius < 0.0) fail(source, where + ": sphere radius must be finite and not negative");
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
+          shape.kind = CollisionShape::Kind::Mesh;
+          shape.uri = mesh.filename;
+          shape.mesh_path = resolveMeshUri(mesh.filename, base_dir, package_paths, shape.resolve_error);
+          shape.scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+          if (!shape.scale.allFinite()) fail(source, where + ": mesh scale is not finite");
+          break;
+        }
+        default: continue;
+      }
+      link.collisions.push_back(std::move(shape));
     }
     link_index[name] = static_cast<int>(m.links_.size());
     m.links_.push_back(std::move(link));
@@ -377,6 +431,17 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
       }
       joint.limits.velocity_radps = l.velocity;
       joint.limits.effort_Nm = l.effort;
+      joint.has_limits = true;
+    }
+    if (j->mimic) {
+      const auto& mi = *j->mimic;
+      if (!std::isfinite(mi.multiplier) || !std::isfinite(mi.offset)) {
+        fail(source, "joint '" + name + "': <mimic> has a non-finite multiplier or offset");
+      }
+      if (urdf->joints_.count(mi.joint_name) == 0) {
+        fail(source, "joint '" + name + "': <mimic> names joint '" + mi.joint_name + "', which does not exist");
+      }
+      joint.mimic = Joint::Mimic{mi.joint_name, mi.multiplier, mi.offset};
     }
     const int ji = static_cast<int>(m.joints_.size());
     m.links_[joint.child_link].parent_joint = ji;
@@ -384,6 +449,72 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
     m.joints_.push_back(std::move(joint));
   }
   m.root_ = link_index.at(urdf->getRoot()->name);
+  return m;
+}
+
+Model Model::withLockedJoints(const std::vector<std::pair<int, double>>& locked, int root,
+                              const std::vector<ExtraFrame>& extra) const {
+  Model m = *this;
+  for (const auto& [ji, value] : locked) {
+    Joint& j = m.joints_.at(static_cast<size_t>(ji));
+    Pose motion;
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous) {
+      motion.R_AB = Eigen::AngleAxisd(value, j.axis_J).toRotationMatrix();
+    } else if (j.type == JointType::Prismatic) {
+      motion.p_AB = value * j.axis_J;
+    }
+    j.X_parent_joint = j.X_parent_joint * motion;
+    j.type = JointType::Fixed;
+  }
+  for (const ExtraFrame& f : extra) {
+    Link link;
+    link.name = f.name;
+    link.parent_joint = static_cast<int>(m.joints_.size());
+    Joint j;
+    j.name = f.name + "_joint";
+    j.type = JointType::Fixed;
+    j.parent_link = f.parent_link;
+    j.child_link = static_cast<int>(m.links_.size());
+    j.X_parent_joint = f.X_parent_frame;
+    m.links_[static_cast<size_t>(f.parent_link)].child_joints.push_back(link.parent_joint);
+    m.links_.push_back(std::move(link));
+    m.joints_.push_back(std::move(j));
+  }
+  if (root != m.root_) {
+    // Drop every link and joint not below `root`; indices are renumbered.
+    std::vector<int> keep_link(m.links_.size(), -1), keep_joint(m.joints_.size(), -1);
+    std::vector<Link> links;
+    std::vector<Joint> joints;
+    std::vector<int> stack{root};
+    keep_link[static_cast<size_t>(root)] = 0;
+    links.push_back(m.links_[static_cast<size_t>(root)]);
+    std::vector<int> order{root};
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      for (int ji : m.links_[static_cast<size_t>(l)].child_joints) {
+        const int c = m.joints_[static_cast<size_t>(ji)].child_link;
+        keep_joint[static_cast<size_t>(ji)] = static_cast<int>(joints.size());
+        joints.push_back(m.joints_[static_cast<size_t>(ji)]);
+        keep_link[static_cast<size_t>(c)] = static_cast<int>(links.size());
+        links.push_back(m.links_[static_cast<size_t>(c)]);
+        stack.push_back(c);
+      }
+    }
+    for (Link& l : links) {
+      l.parent_joint = l.parent_joint >= 0 ? keep_joint[static_cast<size_t>(l.parent_joint)] : -1;
+      std::vector<int> children;
+      for (int ji : l.child_joints) children.push_back(keep_joint[static_cast<size_t>(ji)]);
+      l.child_joints = std::move(children);
+    }
+    for (Joint& j : joints) {
+      j.parent_link = keep_link[static_cast<size_t>(j.parent_link)];
+      j.child_link = keep_link[static_cast<size_t>(j.child_link)];
+    }
+    m.links_ = std::move(links);
+    m.joints_ = std::move(joints);
+    m.root_ = 0;
+  }
   return m;
 }
 

@@ -29,10 +29,25 @@ struct VisualMesh {
   Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);
 };
 
+/// One <collision> element, in its link's frame L.
+struct CollisionShape {
+  enum class Kind { Box, Cylinder, Sphere, Mesh };
+  Kind kind = Kind::Box;
+  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  ///< Box: edge lengths along the shape's axes
+  double radius_m = 0.0;                                 ///< Cylinder, Sphere
+  double length_m = 0.0;                                 ///< Cylinder: along the shape's z
+  std::string mesh_path;      ///< Mesh: absolute path; empty when the URI could not be resolved
+  std::string uri;            ///< Mesh: as written in the URDF
+  std::string resolve_error;  ///< Mesh: why mesh_path is empty
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< Mesh
+  Pose X_L_shape;             ///< the shape's origin in the link frame L
+};
+
 struct Link {
   std::string name;
   std::optional<Inertial> inertial;  ///< absent: a massless frame (e.g. a sole frame)
   std::vector<VisualMesh> meshes;
+  std::vector<CollisionShape> collisions;
   int parent_joint = -1;             ///< index into Model::joints(), -1 for the root
   std::vector<int> child_joints;
 };
@@ -55,6 +70,14 @@ struct Joint {
   Pose X_parent_joint;  ///< joint frame in the parent link frame (URDF <origin>)
   Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();  ///< unit axis in the joint frame
   JointLimits limits;
+  bool has_limits = false;  ///< the URDF gave a <limit> element
+  /// <mimic>: this joint's position is multiplier · q(joint) + offset.
+  struct Mimic {
+    std::string joint;
+    double multiplier = 1.0;
+    double offset = 0.0;
+  };
+  std::optional<Mimic> mimic;
 };
 
 /// Largest URDF file we read (bytes).
@@ -66,10 +89,13 @@ class Model {
   /// Loads and checks a URDF file. Throws std::invalid_argument naming the file, and the
   /// link or joint at fault, on malformed XML, dangling references, loops, several
   /// roots, bad masses or inertias, non-finite numbers or zero-length axes.
-  static Model loadUrdfFile(const std::string& path);
+  /// `package_paths`: folders searched for package://NAME/… mesh URIs (each folder is NAME
+  /// itself or holds a folder NAME), before the URDF's own parent folders and ROS_PACKAGE_PATH.
+  static Model loadUrdfFile(const std::string& path, const std::vector<std::string>& package_paths = {});
   /// Same, from text; `source` names it in messages, `base_dir` resolves relative meshes.
   static Model loadUrdfString(const std::string& xml, const std::string& source,
-                              const std::string& base_dir);
+                              const std::string& base_dir,
+                              const std::vector<std::string>& package_paths = {});
 
   const std::string& name() const { return name_; }
   const std::string& source() const { return source_; }  ///< path or label it came from
@@ -83,6 +109,19 @@ class Model {
   double totalMass_kg() const;
   /// Pose of every link in the root frame with every joint at zero.
   std::vector<Pose> zeroPosePoses() const;
+
+  /// A copy with some joints made fixed at a position (rad or m; a floating or planar joint
+  /// at the identity), with `root` as the new root (a link whose parent joints up to the old
+  /// root are all dropped with the links above it: the free base's dummy links), and with
+  /// `extra` fixed frames added (name, parent link, pose in it). Used by the biped analysis
+  /// (model/biped.hpp); the result is a valid tree like any loaded model.
+  struct ExtraFrame {
+    std::string name;
+    int parent_link = -1;
+    Pose X_parent_frame;
+  };
+  Model withLockedJoints(const std::vector<std::pair<int, double>>& locked, int root,
+                         const std::vector<ExtraFrame>& extra) const;
 
  private:
   std::string name_;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "model/mesh.hpp"
+#include "model/symmetry.hpp"
 
 namespace gs {
 
@@ -18,14 +19,22 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
   std::error_code ec;
   const fs::path urdf = fs::absolute(study.resolvedUrdf(study_dir), ec).lexically_normal();
   p->urdf_abs_ = ec ? study.resolvedUrdf(study_dir) : urdf.string();
-  auto model = std::make_shared<const Model>(Model::loadUrdfFile(p->urdf_abs_));
-  (void)loadModelMeshes(*model);  // a missing or corrupt mesh is bad input here too, not later in the viewer
+  const Model urdf_model = Model::loadUrdfFile(p->urdf_abs_, study.resolvedPackagePaths(study_dir));
+  Biped biped = analyseBiped(urdf_model, study.biped);
+  auto model = std::make_shared<const Model>(std::move(biped.model));
+  p->warnings_ = biped.report.warnings;
+  p->biped_ = std::make_shared<const BipedReport>(std::move(biped.report));
+  // A missing or unreadable visual mesh is a warning (drawn as a box), never a refusal.
+  (void)loadModelMeshes(*model, &p->warnings_);
   p->model_ = model;
+  std::optional<StanceChain> raw;
   try {
-    p->chain_ = std::make_shared<const StanceChain>(StanceChain::build(*model, study.stance_sole));
+    raw = StanceChain::build(*model, study.stance_sole);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("$.model.stance_sole: " + std::string(e.what()));
   }
+  // The gait uses the mirror average of a nearly symmetric robot (CAD exports).
+  p->chain_ = std::make_shared<const StanceChain>(symmetrise(*model, *raw, &p->symmetry_));
   p->limits_ = study.limits(*p->chain_);
   p->problem_ = std::make_unique<GaitProblem>(*p->model_, *p->chain_, study.problem, p->limits_);
   return p;
@@ -94,6 +103,9 @@ std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps)
   p->study_dir_ = study_dir_;
   p->urdf_abs_ = urdf_abs_;
   p->model_ = model_;
+  p->biped_ = biped_;
+  p->symmetry_ = symmetry_;
+  p->warnings_ = warnings_;
   p->chain_ = chain_;
   p->limits_ = limits_;
   p->problem_ = std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);

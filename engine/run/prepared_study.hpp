@@ -8,6 +8,7 @@
 #include <string>
 
 #include "io/study.hpp"
+#include "model/symmetry.hpp"
 
 namespace gs {
 
@@ -23,7 +24,18 @@ class PreparedStudy {
 
   const Study& study() const { return study_; }
   const std::string& urdfPath() const { return urdf_abs_; }  ///< absolute path of the URDF loaded
+  /// The reduced model the gait uses (model/biped.hpp): the URDF with every joint but the
+  /// legs' locked, and sole frames r_sole / l_sole.
   const Model& model() const { return *model_; }
+  /// What the biped analysis found (legs, feet, locked joints, warnings).
+  const BipedReport& biped() const { return *biped_; }
+  /// The mirror check: whether the chain's bodies are the mirror average, and the largest
+  /// asymmetry found (model/symmetry.hpp).
+  const SymmetryReport& symmetry() const { return symmetry_; }
+  /// What the user should know and the solve does not refuse: the biped analysis's warnings
+  /// (placeholder limits, a side whose names disagree with the geometry) and the visual
+  /// meshes that could not be read.
+  const std::vector<std::string>& warnings() const { return warnings_; }
   const StanceChain& chain() const { return *chain_; }
   const JointLimitSet& limits() const { return limits_; }
   const GaitProblem& problem() const { return *problem_; }
@@ -50,6 +62,9 @@ class PreparedStudy {
   std::string study_dir_;
   std::string urdf_abs_;
   std::shared_ptr<const Model> model_;         // shared by withImposedSpeed copies
+  std::shared_ptr<const BipedReport> biped_;
+  SymmetryReport symmetry_;
+  std::vector<std::string> warnings_;
   std::shared_ptr<const StanceChain> chain_;
   JointLimitSet limits_;
   std::unique_ptr<GaitProblem> problem_;

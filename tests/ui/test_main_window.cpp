@@ -661,14 +661,11 @@ class TestMainWindow : public QObject {
     j = paperStudyJson();
     j["model"]["urdf"] = "no-such-model.urdf";
     expectRefused(w.openStudy(writeStudy(tmp_.filePath("no-model.json"), j)), "no-such-model.urdf");
-    // A malformed URDF, and one whose mesh is missing.
+    // A malformed URDF.
     expectRefused(w.openUrdf(writeText(tmp_.filePath("broken.urdf"), "<robot name='x'><link name=")), "broken.urdf");
-    // A copy of the URDF in another folder: its relative mesh paths find nothing there.
-    std::ifstream urdf_in(GAITSTUDIO_SPEJBL_URDF);
-    const std::string urdf((std::istreambuf_iterator<char>(urdf_in)), std::istreambuf_iterator<char>());
-    expectRefused(w.openUrdf(writeText(tmp_.filePath("missing-mesh.urdf"), urdf)), "mesh file not found");
-    QVERIFY(w.lastError().contains("missing-mesh.urdf"));
-    QVERIFY(answer.texts.size() >= 7);  // every refusal was a dialog
+    QVERIFY(answer.texts.size() >= 6);  // every refusal was a dialog
+    // (A URDF whose visual meshes are missing is taken since issue #13: loadModelMeshes
+    // substitutes inertia-equivalent boxes and the 3D view says so.)
     // A solver failure: a start whose double-support pose is unreachable.
     j = fastStudyJson();
     std::vector<double> guess(43, 0.0);

@@ -19,7 +19,9 @@ RobotScene::RobotScene(const Model& model, std::vector<LinkVisual> visuals)
   rebuildChains("r_sole");
 }
 
-RobotScene RobotScene::load(const Model& model) { return RobotScene(model, loadModelMeshes(model)); }
+RobotScene RobotScene::load(const Model& model, std::vector<std::string>* warnings) {
+  return RobotScene(model, loadModelMeshes(model, warnings));
+}
 
 void RobotScene::rebuildChains(const std::string& stance_sole) {
   chain_a_ = StanceChain::build(model_, stance_sole);

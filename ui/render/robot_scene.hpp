@@ -53,9 +53,10 @@ class RobotScene {
   /// visuals. Throws std::invalid_argument (from StanceChain::build) if the model is no biped,
   /// or naming the visual whose link index is out of range.
   RobotScene(const Model& model, std::vector<LinkVisual> visuals);
-  /// The same with the meshes read from disk (loadModelMeshes). Throws std::invalid_argument
-  /// naming the link and the mesh file that cannot be read.
-  static RobotScene load(const Model& model);
+  /// The same with the meshes read from disk (loadModelMeshes). Without `warnings`, throws
+  /// std::invalid_argument naming the link and the mesh file that cannot be read; with it,
+  /// such a link is drawn as its inertia-equivalent box and the warning is added there.
+  static RobotScene load(const Model& model, std::vector<std::string>* warnings = nullptr);
 
   /// The gait to play back; empty view data plays the zero posture on r_sole. Throws
   /// std::invalid_argument if the view data's stance sole or joint names do not match this

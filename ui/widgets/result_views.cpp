@@ -135,11 +135,22 @@ bool ResultViews::openGlAvailable() {
 }
 
 void ResultViews::setModel(const PreparedStudy& prepared) {
-  if (!gl_ || prepared.urdfPath() == scene_urdf_) return;
+  // The scene depends on the URDF and on the postures its locked joints are held at.
+  std::string key = prepared.urdfPath();
+  for (const LockedJoint& l : prepared.biped().locked) key += "|" + l.name + "=" + std::to_string(l.value);
+  if (!gl_ || key == scene_urdf_) return;
   try {
-    gl_->setScene(RobotScene::load(prepared.model()));
-    scene_urdf_ = prepared.urdfPath();
-    gl_message_->hide();
+    std::vector<std::string> warnings;
+    gl_->setScene(RobotScene::load(prepared.model(), &warnings));
+    scene_urdf_ = key;
+    if (warnings.empty()) {
+      gl_message_->hide();
+    } else {
+      gl_message_->setText(tr("%n visual mesh(es) could not be read; drawn as inertia-equivalent boxes: %1", "",
+                              static_cast<int>(warnings.size()))
+                               .arg(QString::fromStdString(warnings.front())));
+      gl_message_->show();
+    }
   } catch (const std::exception& e) {
     scene_urdf_.clear();
     gl_message_->setText(tr("Cannot draw the robot: %1").arg(QString::fromStdString(e.what())));
