@@ -192,14 +192,8 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   std::vector<int> ends;
   double end_bottom = 1e300;
   for (int l : order) {
-    if (group[l] != l || l == root) continue;
-    bool end = true;  // no moving joint anywhere in the group's subtree
-    for (int k : order) {
-      if (group[k] == l && has_moving_below[k]) {
-        for (int cj : links[k].child_joints) end = end && !isMovable(joints[cj].type) && !has_moving_below[joints[cj].child_link];
-      }
-    }
-    if (!end) continue;
+    // An end: a group whose subtree has no moving joint (has_moving_below of its root link).
+    if (group[l] != l || l == root || has_moving_below[l]) continue;
     ends.push_back(l);
     end_bottom = std::min(end_bottom, low[l]);
   }
@@ -244,7 +238,6 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   // --- The trunk, the legs, left and right. -----------------------------------------------
   int trunk = feet[0];
   while (!isAncestor(trunk, feet[1])) trunk = joints[links[trunk].parent_joint].parent_link;
-  const int trunk_group = group[trunk];
   report.trunk = links[trunk].name;
   std::array<std::vector<int>, 2> leg;  // trunk → foot, per found foot
   for (int k = 0; k < 2; ++k) {
@@ -542,7 +535,6 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       for (const auto& i : issues) report.warnings.push_back("joint '" + uj.name + "': " + i);
     }
   }
-  (void)trunk_group;
 
   Biped out{m.withLockedJoints(locked, root, extra), std::move(report)};
   return out;
