@@ -165,9 +165,14 @@ class TestMainWindow : public QObject {
   }
 
   void runsAFastStudyThroughTheWorkerWithTheUiResponsive() {
-    const QString study = writeStudy(tmp_.filePath("fast.json"), fastStudyJson());
+    // The paper's study: about 80 iterations, long enough (0.7 s) for a hundred timer gaps;
+    // the 20-sample study ends in two or three.
+    const QString study = writeStudy(tmp_.filePath("paper-latency.json"), paperStudyJson());
     MainWindow w(fresh(study));
     w.show();
+    // The window's first layout and paint come before the measurement, not inside it.
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QTest::qWait(100);
     QSignalSpy done(&w, &MainWindow::runFinished);
     // Event-loop latency: a 5 ms timer's gaps while the solve runs on the worker thread. A gap
     // is counted less the time the GUI thread was runnable but waiting for a CPU (the kernel's
@@ -208,7 +213,7 @@ class TestMainWindow : public QObject {
     QVERIFY(w.resultViews()->summary()->toPlainText().contains(QString::number(o->view.cost_J, 'g', 7)));
     QVERIFY(w.action("actionExportCsv")->isEnabled());
     QVERIFY(w.action("actionRun")->isEnabled());
-    QVERIFY(!gaps_ms.empty());
+    QVERIFY2(gaps_ms.size() >= 20, qPrintable(QStringLiteral("only %1 timer gaps").arg(gaps_ms.size())));
     std::sort(gaps_ms.begin(), gaps_ms.end());
     const double p99 = gaps_ms[static_cast<std::size_t>(0.99 * (gaps_ms.size() - 1))];
     const double worst = gaps_ms.back();
@@ -475,6 +480,56 @@ class TestMainWindow : public QObject {
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.32) < 1e-6);
   }
 
+
+  // Every runner signal is emitted on the GUI thread, whichever thread (the worker, the
+  // sweep's pool) produced it: a direct connection or a QSignalSpy never runs on a worker.
+  // The progress of a run arrives before its outcome, also when wait() hands it over.
+  void everyRunnerSignalComesOnTheGuiThreadAndProgressBeforeTheOutcome() {
+    const QString path = writeStudy(tmp_.filePath("runner-threads.json"), fastStudyJson());
+    const Study study = loadStudyFile(path.toStdString());
+    const QString dir = QFileInfo(path).absolutePath();
+    EngineRunner runner;
+    QThread* const gui = QThread::currentThread();
+    int off_gui = 0, progress = 0, after_outcome = 0, outcomes = 0;
+    bool ended = false;  // the current run's outcome has been emitted
+    auto check = [&] { off_gui += QThread::currentThread() != gui; };
+    auto tick = [&] {
+      check();
+      ++progress;
+      after_outcome += ended;
+    };
+    auto outcome = [&] {
+      check();
+      ++outcomes;
+      ended = true;
+    };
+    connect(&runner, &EngineRunner::solveProgress, &runner, [&](const IterationReport&) { tick(); }, Qt::DirectConnection);
+    connect(&runner, &EngineRunner::sweepProgress, &runner, [&](const SweepTick&) { tick(); }, Qt::DirectConnection);
+    connect(&runner, &EngineRunner::solveFinished, &runner, [&](const SolveOutcome&) { outcome(); }, Qt::DirectConnection);
+    connect(&runner, &EngineRunner::sweepFinished, &runner, [&](const SweepOutcome&) { outcome(); }, Qt::DirectConnection);
+    connect(&runner, &EngineRunner::started, &runner, check, Qt::DirectConnection);
+    connect(&runner, &EngineRunner::idle, &runner, check, Qt::DirectConnection);
+
+    QVERIFY(runner.startSolve(study, dir));
+    QVERIFY(QTest::qWaitFor([&] { return outcomes == 1; }, 60000));
+    const int solve_ticks = progress;
+    QVERIFY(solve_ticks > 0);
+
+    SweepSettings s;
+    s.speeds_mps = {0.20, 0.24, 0.28};
+    s.jobs = 3;  // the pool's threads report too
+    s.refine_steps = 0;
+    QCOMPARE(after_outcome, 0);
+    ended = false;
+    QVERIFY(runner.startSweep(study, dir, s));
+    runner.wait();  // the hand-over without the event loop: queued progress is delivered first
+    QCOMPARE(outcomes, 2);
+    QVERIFY(progress >= solve_ticks + 3);
+    QCOMPARE(after_outcome, 0);
+    QCOMPARE(off_gui, 0);
+    QCoreApplication::processEvents();  // nothing is left to arrive late
+    QCOMPARE(after_outcome, 0);
+  }
 
   void aSweepCanBeCancelled() {
     const QString study = writeStudy(tmp_.filePath("sweep-cancel.json"), paperStudyJson());

@@ -1,5 +1,8 @@
 #include "ui/widgets/engine_runner.hpp"
 
+#include <QCoreApplication>
+#include <QEvent>
+
 #include <exception>
 
 namespace gs::ui {
@@ -37,6 +40,9 @@ void EngineRunner::finish(unsigned job) {
   QThread* thread = thread_;
   thread->wait();
   thread_ = nullptr;
+  // The progress the worker posted before it ended is delivered now, before the outcome (the
+  // queued finish of this job among those events is a no-op now that thread_ is null).
+  QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
   const std::function<void()> hand_over = std::move(hand_over_);
   hand_over_ = nullptr;
   thread->deleteLater();
@@ -83,7 +89,7 @@ bool EngineRunner::startSolve(const Study& study, const QString& study_dir, std:
     const Eigen::VectorXd P0 = prepared->startingPoint(warm, "warm start");
     auto result = std::make_shared<SolveResult>(solveGait(
         prepared->chain(), prepared->problem(), P0, prepared->study().solver,
-        [this](const IterationReport& r) { Q_EMIT solveProgress(r); }, cancel.get()));
+        [this](const IterationReport& r) { post([this, r] { Q_EMIT solveProgress(r); }); }, cancel.get()));
     out.view = GaitViewData::from(*prepared, *result);
     out.result = std::move(result);
   });
@@ -109,7 +115,7 @@ bool EngineRunner::startSweep(const Study& study, const QString& study_dir, cons
           t.cost_J = p.result.evaluation.cost_J;
           t.phase = QString::fromLatin1(phase);
           t.solves_done = ++done;
-          Q_EMIT sweepProgress(t);
+          post([this, t] { Q_EMIT sweepProgress(t); });
         },
         cancel.get()));
   });

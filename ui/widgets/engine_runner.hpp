@@ -1,6 +1,8 @@
 #pragma once
 // Runs the engine's solver or speed sweep on a worker thread. The engine's progress callbacks
-// run on that thread and are forwarded to the GUI thread by queued signals; a cancel is an
+// run on that thread (or the sweep's pool threads) and are posted to the runner's own (GUI)
+// thread, which emits the progress signals: every signal of the runner is emitted on the GUI
+// thread, so a direct connection or a QSignalSpy never sees a worker thread; a cancel is an
 // atomic flag the engine reads at every evaluation (within milliseconds). One run at a time.
 // The destructor cancels a run in flight and joins its thread, so closing the app never
 // leaves a thread behind.
@@ -13,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "io/study.hpp"
 #include "optim/solver.hpp"
@@ -81,6 +84,9 @@ class EngineRunner : public QObject {
   void startJob(Body body);
   /// Joins the job's thread and emits its outcome; a no-op for a job already finished.
   void finish(unsigned job);
+  /// Runs `f` on the runner's thread from any thread (a queued call; dropped with the runner).
+  template <class F>
+  void post(F f) { QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection); }
   void emitOutcome(const SolveOutcome& o) { Q_EMIT solveFinished(o); }
   void emitOutcome(const SweepOutcome& o) { Q_EMIT sweepFinished(o); }
 

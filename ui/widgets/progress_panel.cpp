@@ -64,10 +64,15 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   view_->setRenderHint(QPainter::Antialiasing);
   view_->setMinimumHeight(200);
   layout->addWidget(view_, 1);
+  redraw_.setSingleShot(true);
+  redraw_.setInterval(kRedrawMs);
+  connect(&redraw_, &QTimer::timeout, this, &ProgressPanel::flush);
   clear();
 }
 
 void ProgressPanel::clear() {
+  redraw_.stop();
+  pending_.clear();
   cost_->clear();
   violation_->clear();
   reports_ = 0;
@@ -84,22 +89,40 @@ int ProgressPanel::iterationsShown() const { return reports_; }
 
 void ProgressPanel::addIteration(const IterationReport& r) {
   ++reports_;
-  if (std::isfinite(r.cost_J)) {
-    cost_->append(r.iteration, r.cost_J);
-    cost_min_ = std::min(cost_min_, r.cost_J);
-    cost_max_ = std::max(cost_max_, r.cost_J);
+  pending_.push_back(r);
+  if (!redraw_.isActive()) redraw_.start();
+}
+
+void ProgressPanel::flush() {
+  redraw_.stop();
+  if (pending_.empty()) return;
+  QList<QPointF> cost, violation;
+  for (const IterationReport& r : pending_) {
+    if (std::isfinite(r.cost_J)) {
+      cost.append(QPointF(r.iteration, r.cost_J));
+      cost_min_ = std::min(cost_min_, r.cost_J);
+      cost_max_ = std::max(cost_max_, r.cost_J);
+    }
+    if (std::isfinite(r.max_violation)) {
+      const double v = std::max(r.max_violation, 1e-16);  // a log axis: zero shown at 1e-16
+      violation.append(QPointF(r.iteration, v));
+      viol_min_ = std::min(viol_min_, v);
+      viol_max_ = std::max(viol_max_, v);
+    }
+  }
+  // One append per series and one range change per axis: each is a relayout of the chart.
+  if (!cost.isEmpty()) {
+    cost_->append(cost);
     const double pad = std::max(1e-9, 0.05 * (cost_max_ - cost_min_));
     y_cost_->setRange(cost_min_ - pad, cost_max_ + pad);
   }
-  if (std::isfinite(r.max_violation)) {
-    const double v = std::max(r.max_violation, 1e-16);  // a log axis: zero shown at 1e-16
-    violation_->append(r.iteration, v);
-    viol_min_ = std::min(viol_min_, v);
-    viol_max_ = std::max(viol_max_, v);
+  if (!violation.isEmpty()) {
+    violation_->append(violation);
     // Whole powers of 1000 (the axis's base), so that both ends carry a label.
     const double lo = 3 * std::floor(std::log10(viol_min_) / 3), hi = 3 * std::ceil(std::log10(viol_max_) / 3 + 1e-9);
     y_violation_->setRange(std::pow(10.0, lo), std::pow(10.0, std::max(hi, lo + 3)));
   }
+  const IterationReport& r = pending_.back();
   x_->setRange(0, std::max(10, r.iteration));
   summary_->setText(tr("iteration %1 · %2 evaluations<br>J_Γ %3 · max violation %4<br>%5 s")
                         .arg(r.iteration)
@@ -107,9 +130,13 @@ void ProgressPanel::addIteration(const IterationReport& r) {
                         .arg(r.cost_J, 0, 'g', 8)
                         .arg(r.max_violation, 0, 'e', 2)
                         .arg(r.elapsed_s, 0, 'f', 2));
+  pending_.clear();
 }
 
-void ProgressPanel::setStatus(const QString& status) { status_->setText(status); }
+void ProgressPanel::setStatus(const QString& status) {
+  flush();  // the status ends or starts a run: the curves show everything up to it
+  status_->setText(status);
+}
 
 QString ProgressPanel::status() const { return status_->text(); }
 

@@ -1,8 +1,13 @@
 #pragma once
 // Live progress of a solve: J and the max constraint violation against the SLSQP iteration
-// (violation on a log axis), with the iteration count, elapsed time and status.
+// (violation on a log axis), with the iteration count, elapsed time and status. Reports are
+// drawn in batches at most every kRedrawMs: a chart redraw costs tens of milliseconds in
+// software rendering, and SLSQP reports up to a hundred iterations a second.
 
+#include <QTimer>
 #include <QWidget>
+
+#include <vector>
 
 #include "optim/solver.hpp"
 
@@ -20,10 +25,15 @@ class ProgressPanel : public QWidget {
  public:
   explicit ProgressPanel(QWidget* parent = nullptr);
   void clear();
+  /// Queues `r`; it is drawn within kRedrawMs (or at once by flush(), setStatus()).
   void addIteration(const IterationReport& r);
+  /// Draws every queued report now.
+  void flush();
+  static constexpr int kRedrawMs = 100;
   void setStatus(const QString& status);
   /// The status line (the run's outcome in words, or what it is doing).
   QString status() const;
+  /// The reports received since clear() (drawn or queued).
   int iterationsShown() const;
   QLineSeries* costSeries() const { return cost_; }
   QLineSeries* violationSeries() const { return violation_; }
@@ -39,6 +49,8 @@ class ProgressPanel : public QWidget {
   QValueAxis* y_cost_ = nullptr;
   QLogValueAxis* y_violation_ = nullptr;
   int reports_ = 0;
+  std::vector<IterationReport> pending_;
+  QTimer redraw_;
   double cost_min_ = 0, cost_max_ = 0, viol_min_ = 0, viol_max_ = 0;
 };
 
