@@ -1,12 +1,15 @@
 // gaitstudio-cli inspect: the model summary (text or JSON).
 
+#include <filesystem>
 #include <iomanip>
+#include <optional>
 #include <iostream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "io/study.hpp"
 #include "model/biped.hpp"
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
@@ -171,8 +174,7 @@ void printText(const gs::ModelSummary& s) {
 }  // namespace
 
 int inspect(const std::vector<std::string>& args) {
-  std::string urdf = defaultUrdf();
-  std::string stance = "r_sole";
+  std::optional<std::string> urdf_arg, study_path, stance_arg;
   std::vector<std::string> package_paths;
   bool json = false;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -180,14 +182,45 @@ int inspect(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
       return args[++i];
     };
-    if (args[i] == "--urdf") urdf = value();
+    if (args[i] == "--urdf") urdf_arg = value();
+    else if (args[i] == "--study") study_path = value();
     else if (args[i] == "--package-path") package_paths.push_back(value());
-    else if (args[i] == "--stance") stance = value();
+    else if (args[i] == "--stance") stance_arg = value();
     else if (args[i] == "--json") json = true;
     else throw UsageError("unknown option '" + args[i] + "' for inspect");
   }
-  if (stance != "r_sole" && stance != "l_sole") throw UsageError("--stance '" + stance + "': expected r_sole or l_sole");
-  const gs::Biped biped = gs::analyseBiped(gs::Model::loadUrdfFile(urdf, package_paths));
+  if (urdf_arg && study_path) throw UsageError("--urdf and --study: give one (a study names its URDF)");
+  if (stance_arg && *stance_arg != "r_sole" && *stance_arg != "l_sole") {
+    throw UsageError("--stance '" + *stance_arg + "': expected r_sole or l_sole");
+  }
+  // With a study, the model is found as its solve finds it: the study's URDF, package
+  // paths, locked joints and soles; and the limits a solve still waits for are listed.
+  std::string urdf = urdf_arg.value_or(defaultUrdf());
+  std::string stance = stance_arg.value_or("r_sole");
+  gs::BipedSettings settings;
+  std::optional<gs::Study> study;
+  if (study_path) {
+    study = gs::loadStudyFile(*study_path);
+    const std::string dir = std::filesystem::path(*study_path).parent_path().string();
+    urdf = study->resolvedUrdf(dir.empty() ? "." : dir);
+    std::vector<std::string> paths = study->resolvedPackagePaths(dir.empty() ? "." : dir);
+    paths.insert(paths.end(), package_paths.begin(), package_paths.end());
+    package_paths = std::move(paths);
+    settings = study->biped;
+    if (!stance_arg) stance = study->stance_sole;
+  }
+  auto analyse = [&] { return gs::analyseBiped(gs::Model::loadUrdfFile(urdf, package_paths), settings); };
+  std::optional<gs::Biped> analysed;
+  if (study_path) {
+    try {
+      analysed = analyse();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(*study_path + ": " + e.what());
+    }
+  } else {
+    analysed = analyse();
+  }
+  const gs::Biped& biped = *analysed;
   const gs::Model& model = biped.model;
   const gs::StanceChain chain = gs::StanceChain::build(model, stance);
   gs::SymmetryReport sym;
@@ -202,6 +235,10 @@ int inspect(const std::vector<std::string>& args) {
   gs::BipedReport report = biped.report;
   report.warnings.insert(report.warnings.end(), mesh_warnings.begin(), mesh_warnings.end());
   if (!symmetry_error.empty()) report.warnings.push_back(symmetry_error);
+  if (study) {
+    const std::vector<gs::LimitIssue> unsettled = study->unsettledLimits(report.limit_issues);
+    if (!unsettled.empty()) report.warnings.push_back("a solve of this study is refused: " + gs::unsettledLimitsMessage(unsettled));
+  }
   const gs::ModelSummary s = gs::summarize(model, chain, meshes);
   if (json) {
     nlohmann::json j = toJson(s);

@@ -1,7 +1,8 @@
 // gaitstudio-cli: the headless front end over the engine.
-//   gaitstudio-cli inspect  [--urdf PATH] [--package-path DIR]... [--stance r_sole|l_sole] [--json]
-//   gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT] [--plots] [--quiet]
-//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--plots] [--quiet]
+//   gaitstudio-cli inspect  [--urdf PATH | --study FILE] [--package-path DIR]... [--stance r_sole|l_sole] [--json]
+//   gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] [--warm-start RESULT] [--plots] [--quiet]
+//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... [--jobs N] [--out DIR]
+//                           [--refine K] [--plots] [--quiet]
 // Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage).
 
 #include <csignal>
@@ -77,10 +78,14 @@ int positiveInt(const std::string& option, const std::string& text) {
 namespace {
 
 const char* kUsage =
-    "usage: gaitstudio-cli inspect [--urdf PATH] [--package-path DIR]... [--stance r_sole|l_sole] [--json]\n"
-    "       gaitstudio-cli optimize [--study FILE] [--out DIR] [--warm-start RESULT.json] [--plots] [--quiet]\n"
-    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--jobs N] [--out DIR] [--refine K] [--plots]\n"
-    "                            [--quiet]\n"
+    "usage: gaitstudio-cli inspect [--urdf PATH | --study FILE] [--package-path DIR]... [--stance r_sole|l_sole]\n"
+    "                              [--json]\n"
+    "       gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] [--warm-start RESULT.json]\n"
+    "                               [--plots] [--quiet]\n"
+    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... [--jobs N] [--out DIR]\n"
+    "                            [--refine K] [--plots] [--quiet]\n"
+    "  --package-path  a folder where package://NAME/... mesh URIs are looked for (NAME itself or its\n"
+    "                  parent), after the study's model.package_paths; repeatable\n"
     "  --plots  also write the charts as PNG and SVG next to the results (plot-*.png, plot-*.svg;\n"
     "           docs/file-formats.md); draws offscreen, no display needed";
 

@@ -18,10 +18,12 @@ namespace fs = std::filesystem;
 
 int optimize(const std::vector<std::string>& args) {
   std::string study_path = defaultStudy();
+  std::vector<std::string> package_paths;
   std::optional<std::string> out_dir, warm_path;
   bool quiet = false, plots = false;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--study") study_path = optionValue(args, i);
+    else if (args[i] == "--package-path") package_paths.push_back(optionValue(args, i));
     else if (args[i] == "--plots") plots = true;
     else if (args[i] == "--out") out_dir = optionValue(args, i);
     else if (args[i] == "--warm-start") warm_path = optionValue(args, i);
@@ -30,7 +32,7 @@ int optimize(const std::vector<std::string>& args) {
   }
   // Everything that can be refused is checked before the solve, and nothing is written
   // until the solve is over.
-  const auto prepared = PreparedStudy::loadFile(study_path);
+  const auto prepared = PreparedStudy::loadFile(study_path, package_paths);
   for (const std::string& w : prepared->warnings()) std::cerr << "gaitstudio-cli: warning: " << w << "\n";
   const Eigen::VectorXd P0 =
       warm_path ? warmStartFromResult(*prepared, *warm_path) : prepared->startingPoint();

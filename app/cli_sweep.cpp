@@ -42,6 +42,7 @@ std::string refineResultName(int k, double speed_mps) {
 
 int sweep(const std::vector<std::string>& args) {
   std::string study_path = defaultStudy();
+  std::vector<std::string> package_paths;
   std::optional<std::string> speeds_text, out_dir;
   SweepSettings settings;
   settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -50,6 +51,7 @@ int sweep(const std::vector<std::string>& args) {
     if (args[i] == "--speeds") speeds_text = optionValue(args, i);
     else if (args[i] == "--plots") plots = true;
     else if (args[i] == "--study") study_path = optionValue(args, i);
+    else if (args[i] == "--package-path") package_paths.push_back(optionValue(args, i));
     else if (args[i] == "--out") out_dir = optionValue(args, i);
     else if (args[i] == "--jobs") settings.jobs = positiveInt("--jobs", optionValue(args, i));
     else if (args[i] == "--refine") {
@@ -64,7 +66,7 @@ int sweep(const std::vector<std::string>& args) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  const auto prepared = PreparedStudy::loadFile(study_path);
+  const auto prepared = PreparedStudy::loadFile(study_path, package_paths);
   for (const std::string& w : prepared->warnings()) std::cerr << "gaitstudio-cli: warning: " << w << "\n";
   (void)prepared->startingPoint();  // a bad initial guess is bad input, before any solve
   const std::string dir =

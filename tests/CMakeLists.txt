@@ -46,7 +46,7 @@ gaitstudio_test(test_dynamics_kdl test_dynamics_kdl.cpp)
 target_link_libraries(test_dynamics_kdl PRIVATE gaitstudio_kdl_oracle)
 
 gaitstudio_test(test_own_robot test_own_robot.cpp)
-target_link_libraries(test_own_robot PRIVATE gaitstudio_kdl_oracle)
+target_link_libraries(test_own_robot PRIVATE gaitstudio_kdl_oracle nlohmann_json::nlohmann_json)
 gaitstudio_test(test_model_loading test_model_loading.cpp)
 gaitstudio_test(test_model_hostile test_model_hostile.cpp)
 target_link_libraries(test_model_hostile PRIVATE Threads::Threads)

@@ -1,11 +1,14 @@
 // gaitstudio-cli inspect, run as a user would: JSON on the bundled model, and a one-line
-// error with exit status 2 on broken input.
+// error with exit status 2 on broken input; a study's robot as its solve finds it, and the
+// package path for robots whose meshes are package:// URIs.
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -90,7 +93,9 @@ TEST_F(Cli, BrokenCopyIsOneLineAndExitTwo) {
 
 TEST_F(Cli, UsageErrorsExitTwo) {
   for (const char* args : {"", "frobnicate", "inspect --bogus", "inspect --urdf", "inspect --stance m_sole",
-                           "inspect --urdf /nonexistent.urdf"}) {
+                           "inspect --urdf /nonexistent.urdf", "inspect --study", "inspect --study /nonexistent.json",
+                           "inspect --urdf a.urdf --study b.json", "inspect --package-path", "optimize --package-path",
+                           "sweep --package-path"}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_FALSE(r.err.empty()) << args;
@@ -102,6 +107,120 @@ TEST_F(Cli, AFailedWriteIsAnError) {
   const std::string cmd = std::string("'") + GAITSTUDIO_CLI + "' inspect --json > /dev/full 2>/dev/null";
   const int raw = std::system(cmd.c_str());
   EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2);
+}
+
+// --- Own robots: a study's model, package paths ---------------------------------------------
+
+std::string humanoidsDir() { return std::string(GAITSTUDIO_MODELS_DIR) + "/humanoids"; }
+
+/// resources/studies/NAME.json with its URDF made absolute and `edit` applied, in `dir`.
+fs::path studyCopy(const fs::path& dir, const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+  const std::string from = std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/" + name + ".json";
+  nlohmann::json j = nlohmann::json::parse(slurp(from));
+  j["model"]["urdf"] = (fs::path(from).parent_path() / j["model"]["urdf"].get<std::string>()).lexically_normal().string();
+  edit(j);
+  const fs::path out = dir / (name + "-copy.json");
+  spit(out, j.dump(2));
+  return out;
+}
+
+TEST_F(Cli, InspectAStudyShowsItsRobotAsItsSolveFindsIt) {
+  const fs::path study = studyCopy(dir_, "atlas10", [](nlohmann::json& j) {
+    j["model"]["locked_joints"] = {{"waist_yaw", 0.2}, {"l_elbow", -0.3}};
+    j["model"]["stance_sole"] = "l_sole";
+  });
+  const CliRun r = run("inspect --json --study " + quoted(study.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["stance_sole"], "l_sole");  // the study's stance, not r_sole
+  std::map<std::string, nlohmann::json> locked;
+  for (const auto& l : j["biped"]["locked_joints"]) locked[l["name"].get<std::string>()] = l;
+  ASSERT_EQ(locked.count("waist_yaw"), 1u);
+  EXPECT_DOUBLE_EQ(locked["waist_yaw"]["value"].get<double>(), 0.2);
+  EXPECT_EQ(locked["waist_yaw"]["source"], "study");
+  EXPECT_DOUBLE_EQ(locked["l_elbow"]["value"].get<double>(), -0.3);
+  EXPECT_DOUBLE_EQ(locked["r_elbow"]["value"].get<double>(), 0.0);
+  // --stance still chooses.
+  const CliRun right = run("inspect --json --stance r_sole --study " + quoted(study.string()));
+  ASSERT_EQ(right.status, 0) << right.err;
+  EXPECT_EQ(nlohmann::json::parse(right.out)["stance_sole"], "r_sole");
+  // A study whose robot cannot be analysed: the message names the study file and the key.
+  const fs::path bad = studyCopy(dir_, "atlas10", [](nlohmann::json& j) { j["model"]["locked_joints"] = {{"r_knee", 0.1}}; });
+  const CliRun b = run("inspect --study " + quoted(bad.string()));
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.err.find(bad.string() + ": "), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("model.locked_joints names 'r_knee', a leg joint"), std::string::npos) << b.err;
+}
+
+TEST_F(Cli, InspectAStudyListsTheLimitsItsSolveWaitsFor) {
+  // atlas10 with placeholder knee limits, as CAD exporters write them.
+  std::string urdf = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
+  const std::string knee = "<limit lower=\"0\" upper=\"2.2\" velocity=\"10\" effort=\"40\"/>";
+  for (auto at = urdf.find(knee); at != std::string::npos; at = urdf.find(knee)) {
+    urdf.replace(at, knee.size(), "<limit lower=\"0\" upper=\"2.2\" velocity=\"1000\" effort=\"40\"/>");
+  }
+  const fs::path pkg = dir_ / "pkgs" / "atlas10_description";
+  fs::create_directories(pkg / "urdf");
+  fs::create_symlink(humanoidsDir() + "/atlas10_description/meshes", pkg / "meshes");
+  spit(pkg / "urdf" / "atlas10.urdf", urdf);
+  const fs::path study = studyCopy(dir_, "atlas10", [&](nlohmann::json& j) { j["model"]["urdf"] = (pkg / "urdf" / "atlas10.urdf").string(); });
+  const CliRun r = run("inspect --study " + quoted(study.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("joint 'r_knee': velocity limit 1000 rad/s looks like a placeholder"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a solve of this study is refused"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("set $.joints.l_knee.velocity_radps"), std::string::npos) << r.out;
+  // optimize refuses, names both joints and writes nothing.
+  const CliRun o = run("optimize --quiet --out res --study " + quoted(study.string()));
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("'r_knee' (velocity limit 1000 rad/s looks like a placeholder: set $.joints.r_knee.velocity_radps)"),
+            std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("'l_knee'"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "res"));
+  // Set in the study, the solve runs (two evaluations here: only that it is not refused).
+  const fs::path set = studyCopy(dir_, "atlas10", [&](nlohmann::json& j) {
+    j["model"]["urdf"] = (pkg / "urdf" / "atlas10.urdf").string();
+    j["joints"] = {{"r_knee", {{"velocity_radps", 10.0}}}, {"l_knee", {{"velocity_radps", 10.0}}}};
+    j["solver"]["max_evaluations"] = 2;
+  });
+  const CliRun s = run("optimize --quiet --out res --study " + quoted(set.string()));
+  EXPECT_EQ(s.status, 1) << s.err;  // stopped at the evaluation budget: not converged, not refused
+  EXPECT_EQ(s.err.find("refused"), std::string::npos) << s.err;
+  EXPECT_EQ(s.err.find("placeholder"), std::string::npos) << s.err;  // settled: no longer warned about
+}
+
+TEST_F(Cli, PackagePathsFromTheCommandLineFindPackageMeshes) {
+  // cad10's URDF alone in a folder: its package://cad10_description/... meshes (the feet's
+  // collision meshes among them) are found only through a package path.
+  spit(dir_ / "cad10.urdf", slurp(humanoidsDir() + "/cad10_description/urdf/cad10.urdf"));
+  const fs::path study = studyCopy(dir_, "cad10", [&](nlohmann::json& j) {
+    j["model"]["urdf"] = "cad10.urdf";
+    j["solver"]["max_evaluations"] = 2;
+  });
+  ::unsetenv("ROS_PACKAGE_PATH");  // only the paths given here
+  const std::string pp = " --package-path " + quoted(humanoidsDir());
+  const std::vector<std::string> commands = {
+      "inspect --urdf cad10.urdf", "optimize --quiet --out res --study " + study.filename().string(),
+      "sweep --quiet --jobs 1 --refine 0 --speeds 0.2:0.2:0.1 --out res --study " + study.filename().string()};
+  for (const std::string& cmd : commands) {
+    const CliRun without = run(cmd);
+    EXPECT_EQ(without.status, 2) << cmd;
+    EXPECT_NE(without.err.find("the right foot 'r_foot' is modelled by a collision mesh, 'package://cad10_description/meshes/"),
+              std::string::npos) << cmd << ": " << without.err;
+    EXPECT_NE(without.err.find("package 'cad10_description' not found"), std::string::npos) << cmd << ": " << without.err;
+    EXPECT_NE(without.err.find("--package-path DIR"), std::string::npos) << cmd << ": " << without.err;
+    EXPECT_FALSE(fs::exists(dir_ / "res")) << cmd;
+    const CliRun with = run(cmd + pp);
+    EXPECT_NE(with.status, 2) << cmd << ": " << with.err;  // optimize and sweep: 1, the budget of two evaluations
+    EXPECT_EQ(with.err.find("not found"), std::string::npos) << cmd << ": " << with.err;
+    fs::remove_all(dir_ / "res");
+  }
+  // A relative --package-path is the working folder's, and the result records it, absolute.
+  fs::create_directories(dir_ / "pk");
+  fs::create_directory_symlink(humanoidsDir() + "/cad10_description", dir_ / "pk" / "cad10_description");
+  const CliRun ok = run("optimize --quiet --out res --package-path pk --study " + study.filename().string());
+  ASSERT_EQ(ok.status, 1) << ok.err;  // the two evaluations' point, written as not converged
+  const nlohmann::json result = nlohmann::json::parse(slurp(dir_ / "res" / "result.json"));
+  EXPECT_EQ(result["study"]["model"]["package_paths"], nlohmann::json::array({(dir_ / "pk").string()}));
 }
 
 }  // namespace

@@ -10,11 +10,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "dynamics/dynamics.hpp"
+#include "io/result.hpp"
 #include "kdl_oracle.hpp"
 #include "model/biped.hpp"
 #include "model/chain.hpp"
@@ -412,6 +416,150 @@ TEST(OwnRobotRefusals, AFootWithoutCollisionGeometryNeedsTheStudysSole) {
   EXPECT_EQ(refusal(t, s), "");
   s.right_sole->link = "l_foot";
   expectRefused(refusal(t, s), {"model.feet.right.link: 'l_foot' is not rigidly on the right foot 'r_foot'"});
+}
+
+TEST(OwnRobotRefusals, APrismaticLegJoint) {
+  expectRefused(refusal(replaceOnce(atlasText(), "<joint name=\"r_knee\" type=\"revolute\">", "<joint name=\"r_knee\" type=\"prismatic\">")),
+                {"joint 'r_knee' on the leg to 'r_foot' is prismatic", "two serial legs of six revolute joints"});
+}
+
+TEST(OwnRobotRefusals, AMimicOnALegJointIsACoupledLeg) {
+  expectRefused(refusal(replaceOnce(atlasText(), "<joint name=\"r_knee\" type=\"revolute\">",
+                                    "<joint name=\"r_knee\" type=\"revolute\"><mimic joint=\"r_hip_pitch\" multiplier=\"-2\"/>")),
+                {"joint 'r_knee' on the leg to 'r_foot' mimics 'r_hip_pitch'", "a coupled (parallel or closed-chain) leg"});
+  // A joint off the legs that follows a leg joint (a knee linkage's rocker on the trunk).
+  expectRefused(refusal(replaceOnce(atlasText(), "<joint name=\"head_yaw\" type=\"revolute\">",
+                                    "<joint name=\"head_yaw\" type=\"revolute\"><mimic joint=\"l_knee\"/>")),
+                {"joint 'head_yaw' mimics the leg joint 'l_knee'", "a parallel or closed-chain leg"});
+}
+
+TEST(OwnRobotRefusals, FeetOnOneSideCannotBeToldApart) {
+  // The right hip moved to the left side: both feet at y = 0.055 m in the trunk frame.
+  const std::string t = replaceOnce(atlasText(), "<origin xyz=\"0 -0.055 -0.06\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0.055 -0.06\" rpy=\"0 0 0\"/>");
+  expectRefused(refusal(t), {"cannot tell left from right", "'r_foot'", "'l_foot'", "in the trunk 'pelvis' frame", "left is y > 0"});
+}
+
+TEST(OwnRobot, SidesComeFromTheGeometryAndDisagreeingNamesAreReported) {
+  // Every r_ name swapped with its l_ twin: the leg at y < 0 is still the right one.
+  std::string t = atlasText();
+  for (auto [from, to] : std::vector<std::pair<std::string, std::string>>{{"\"r_", "\"@_"}, {"\"l_", "\"r_"}, {"\"@_", "\"l_"}}) {
+    for (auto at = t.find(from); at != std::string::npos; at = t.find(from, at + to.size())) t.replace(at, from.size(), to);
+  }
+  const Biped b = analyseBiped(Model::loadUrdfString(t, "swapped.urdf", fs::path(humanoid("atlas10")).parent_path().string()));
+  EXPECT_EQ(b.report.legs[0].side, "right");
+  EXPECT_EQ(b.report.legs[0].joints.front(), "l_hip_pitch");  // the names say left, the geometry right
+  std::string all;
+  for (const auto& w : b.report.warnings) all += w + "\n";
+  EXPECT_NE(all.find("the leg to 'l_foot' is the right leg by the geometry (y < 0 in the trunk frame), but its names say left"),
+            std::string::npos) << all;
+  EXPECT_NE(all.find("the leg to 'r_foot' is the left leg by the geometry (y > 0 in the trunk frame), but its names say right"),
+            std::string::npos) << all;
+  // Unswapped: no such warning.
+  for (const auto& w : analyse("atlas10").report.warnings) EXPECT_EQ(w.find("its names say"), std::string::npos) << w;
+}
+
+TEST(OwnRobot, PlaceholderAndMissingLimitsAreWarningsAndTheSolveWaitsForTheStudy) {
+  std::string t = atlasText();
+  t = replaceOnce(t, "<limit lower=\"0\" upper=\"2.2\" velocity=\"10\" effort=\"40\"/>",
+                  "<limit lower=\"0\" upper=\"2.2\" velocity=\"100\" effort=\"1000\"/>");  // l_knee (the first knee in the file): exporter defaults
+  t = replaceOnce(t, "<joint name=\"l_ankle_roll\" type=\"revolute\">", "<joint name=\"l_ankle_roll\" type=\"continuous\">");
+  const Biped b = analyseBiped(Model::loadUrdfString(t, "limits.urdf", fs::path(humanoid("atlas10")).parent_path().string()));
+  std::map<std::string, std::string> by_key;
+  for (const LimitIssue& i : b.report.limit_issues) by_key[i.joint + "." + i.field] = i.what;
+  EXPECT_EQ(by_key.size(), 3u);
+  EXPECT_EQ(by_key["l_knee.velocity_radps"], "velocity limit 100 rad/s looks like a placeholder");
+  EXPECT_EQ(by_key["l_knee.effort_Nm"], "effort limit 1000 N m looks like a placeholder on a robot of 10 kg");
+  EXPECT_EQ(by_key["l_ankle_roll.range"], "continuous (no range)");
+  std::string all;
+  for (const auto& w : b.report.warnings) all += w + "\n";
+  EXPECT_NE(all.find("joint 'l_knee': velocity limit 100 rad/s looks like a placeholder"), std::string::npos) << all;
+
+  // The study's values settle them one by one; the solve is refused until all are set.
+  Study s;
+  EXPECT_EQ(s.unsettledLimits(b.report.limit_issues).size(), 3u);
+  const std::string msg = unsettledLimitsMessage(s.unsettledLimits(b.report.limit_issues));
+  EXPECT_NE(msg.find("'l_knee' (velocity limit 100 rad/s looks like a placeholder: set $.joints.l_knee.velocity_radps)"),
+            std::string::npos) << msg;
+  EXPECT_NE(msg.find("'l_ankle_roll' (continuous (no range): set $.joints.l_ankle_roll.lower_rad and .upper_rad)"),
+            std::string::npos) << msg;
+  s.joints["l_knee"].velocity_radps = 10.0;
+  s.joints["l_ankle_roll"].lower_rad = -0.5;  // half a range settles nothing
+  EXPECT_EQ(s.unsettledLimits(b.report.limit_issues).size(), 2u);
+  s.joints["l_knee"].effort_Nm = 40.0;
+  s.joints["l_ankle_roll"].upper_rad = 0.5;
+  EXPECT_TRUE(s.unsettledLimits(b.report.limit_issues).empty());
+
+  // Through PreparedStudy: refused with the names, then accepted once the study sets them.
+  const fs::path urdf = fs::path(humanoid("atlas10")).parent_path() / "limits-test.urdf";
+  { std::ofstream(urdf) << t; }
+  Study study = loadStudyFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json");
+  study.urdf_path = urdf.string();
+  std::string refused;
+  try {
+    (void)PreparedStudy::prepare(study, ".");
+  } catch (const std::invalid_argument& e) {
+    refused = e.what();
+  }
+  study.joints["l_knee"].velocity_radps = 10.0;
+  study.joints["l_knee"].effort_Nm = 40.0;
+  study.joints["l_ankle_roll"].lower_rad = -0.5;
+  study.joints["l_ankle_roll"].upper_rad = 0.5;
+  std::string accepted;
+  try {
+    const auto p = PreparedStudy::prepare(study, ".");
+    int knee = 0;
+    while (p->chain().joints()[knee].name != "l_knee") ++knee;
+    EXPECT_EQ(p->limits().velocity_radps[knee], 10.0);
+  } catch (const std::exception& e) {
+    accepted = e.what();
+  }
+  fs::remove(urdf);
+  EXPECT_NE(refused.find("the URDF leaves 3 of them out or as a placeholder"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("set $.joints.l_knee.effort_Nm"), std::string::npos) << refused;
+  EXPECT_EQ(accepted, "");
+  // The bundled robots have real limits: nothing to settle.
+  for (const char* name : {"atlas10", "valkyrie35", "cad10"}) EXPECT_TRUE(analyse(name).report.limit_issues.empty()) << name;
+}
+
+// --- The result file records what the gait used --------------------------------------------
+
+TEST(OwnRobot, TheResultFileRecordsTheLockedJointsSolesSymmetryAndJointClasses) {
+  Study s = loadStudyFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/cad10.json");
+  // Elbows bent alike (pitch axes: a mirror-symmetric posture; a yawed waist would not be).
+  s.biped.locked_joints = {{"l_elbow", -0.3}, {"r_elbow", -0.3}};
+  s.stance_sole = "l_sole";
+  s.solver.max_evaluations = 2;  // any evaluated point: the model keys do not depend on it
+  const auto p = PreparedStudy::prepare(s, std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies");
+  const SolveResult r = solveGait(p->chain(), p->problem(), p->startingPoint(), p->study().solver);
+  const nlohmann::json j = nlohmann::json::parse(resultToJson(*p, r));
+  const nlohmann::json& m = j["model"];
+  EXPECT_DOUBLE_EQ(m["locked_joints"]["l_elbow"].get<double>(), -0.3);
+  EXPECT_DOUBLE_EQ(m["locked_joints"]["waist_yaw"].get<double>(), 0.0);
+  EXPECT_EQ(m["locked_joints"].size(), p->biped().locked.size());  // every locked joint; the free base is dropped
+  EXPECT_FALSE(m["locked_joints"].contains("floating_base"));
+  EXPECT_EQ(m["feet"]["stance"]["frame"], "l_sole");
+  EXPECT_EQ(m["feet"]["swing"]["frame"], "r_sole");
+  const SoleInfo& left = p->biped().soles[1];
+  EXPECT_EQ(m["feet"]["stance"]["link"], left.frame_link);
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(m["feet"]["stance"]["xyz"][i].get<double>(), left.X_link_sole.p_AB[i]);
+  // rpy rebuilds the rotation (URDF convention R = Rz Ry Rx).
+  const auto rpy = m["feet"]["stance"]["rpy"];
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(rpy[2].get<double>(), Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(rpy[1].get<double>(), Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(rpy[0].get<double>(), Eigen::Vector3d::UnitX())).toRotationMatrix();
+  EXPECT_LT((R - left.X_link_sole.R_AB).norm(), 1e-12);
+  EXPECT_GT(m["feet"]["stance"]["length_m"].get<double>(), 0.0);
+  EXPECT_TRUE(m["symmetrised"].get<bool>());
+  EXPECT_GT(m["largest_asymmetry"]["mass_relative"].get<double>(), 1e-3);
+  EXPECT_FALSE(m["largest_asymmetry"]["items"].empty());
+  ASSERT_EQ(m["joint_classes"].size(), 12u);
+  ASSERT_EQ(m["joints"].size(), 12u);
+  EXPECT_EQ(m["joints"][0], "l_ankle_roll");  // chain order, stance ankle first
+  EXPECT_EQ(m["joint_classes"][0], "roll");
+  for (int k = 0; k < 12; ++k) {
+    const std::string c = m["joint_classes"][k];
+    EXPECT_TRUE(c == "yaw" || c == "roll" || c == "pitch" || c == "oblique") << c;
+  }
 }
 
 }  // namespace

@@ -44,6 +44,59 @@ const char* senseName(Sense s) {
 }
 
 
+/// URDF rpy (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation.
+Eigen::Vector3d rpyOf(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::atan2(-R(2, 0), std::hypot(R(2, 1), R(2, 2))), std::atan2(R(1, 0), R(0, 0))};
+}
+
+json vec3(const Eigen::Vector3d& v) { return json::array({num(v.x()), num(v.y()), num(v.z())}); }
+
+/// What the gait used of the URDF, so that an independent tool can rebuild the reduced model
+/// from the URDF alone: the locked joints' values, the soles, the symmetry, the joint classes.
+void describeReduction(const PreparedStudy& prep, json& model) {
+  const BipedReport& b = prep.biped();
+  const StanceChain& chain = prep.chain();
+  json locked = json::object();
+  for (const LockedJoint& l : b.locked) {
+    if (l.type == JointType::Floating || l.type == JointType::Planar) continue;  // the free base is dropped
+    locked[l.name] = num(l.value);
+  }
+  model["locked_joints"] = locked;
+  json classes = json::array();
+  for (const ChainJoint& cj : chain.joints()) {
+    std::string c = "unknown";
+    for (const LegInfo& leg : b.legs) {
+      for (size_t k = 0; k < leg.joints.size(); ++k) {
+        if (leg.joints[k] == cj.name && k < leg.classes.size()) c = leg.classes[k];
+      }
+    }
+    classes.push_back(c);
+  }
+  model["joint_classes"] = classes;
+  const ContactSettings& contact = prep.study().problem.contact;
+  auto sole = [&](const std::string& name) {
+    const SoleInfo& si = b.soles[name == "l_sole" ? 1 : 0];
+    return json{{"frame", name},
+                {"link", si.frame_link},
+                {"xyz", vec3(si.X_link_sole.p_AB)},
+                {"rpy", vec3(rpyOf(si.X_link_sole.R_AB))},
+                {"length_m", num(si.length_m > 0 ? si.length_m : contact.sole_length_m)},
+                {"width_m", num(si.width_m > 0 ? si.width_m : contact.sole_width_m)},
+                {"source", si.source}};
+  };
+  model["feet"] = {{"stance", sole(chain.stanceSole())}, {"swing", sole(chain.swingSole())}};
+  const SymmetryReport& sym = prep.symmetry();
+  model["symmetrised"] = sym.symmetrised;
+  json largest = json::array();
+  for (const Asymmetry& a : sym.largest) {
+    largest.push_back({{"where", a.where}, {"quantity", a.quantity}, {"a", a.a}, {"b", a.b}, {"relative", num(a.relative)}});
+  }
+  model["largest_asymmetry"] = {{"summary", sym.summary()},
+                                {"mass_relative", num(sym.largest_mass_relative)},
+                                {"geometry_m", num(sym.largest_geometry_m)},
+                                {"items", largest}};
+}
+
 /// A CSV field, quoted when it holds a separator or a quote (names come from the URDF).
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -97,6 +150,7 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                 {"stance_sole", chain.stanceSole()},
                 {"swing_sole", chain.swingSole()},
                 {"joints", joints}};
+  describeReduction(prep, j["model"]);
   j["study"] = json::parse(studyToJson(prep.study()));
 
   json active = json::array();

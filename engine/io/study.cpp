@@ -220,6 +220,35 @@ JointLimitSet Study::limits(const StanceChain& chain) const {
   return l;
 }
 
+std::vector<LimitIssue> Study::unsettledLimits(const std::vector<LimitIssue>& issues) const {
+  std::vector<LimitIssue> out;
+  for (const LimitIssue& i : issues) {
+    const auto o = joints.find(i.joint);
+    bool settled = false;
+    if (o != joints.end()) {
+      if (i.field == "range") settled = o->second.lower_rad && o->second.upper_rad;
+      else if (i.field == "velocity_radps") settled = o->second.velocity_radps.has_value();
+      else if (i.field == "effort_Nm") settled = o->second.effort_Nm.has_value();
+    }
+    if (!settled) out.push_back(i);
+  }
+  return out;
+}
+
+std::string unsettledLimitsMessage(const std::vector<LimitIssue>& unsettled) {
+  std::string m =
+      "the solve bounds each leg joint's torque, speed and range by its limits, and the URDF leaves " +
+      std::string(unsettled.size() == 1 ? "one" : std::to_string(unsettled.size())) +
+      " of them out or as a placeholder; set " + (unsettled.size() == 1 ? "it" : "them") +
+      " in the study's \"joints\" section: ";
+  for (size_t k = 0; k < unsettled.size(); ++k) {
+    const LimitIssue& i = unsettled[k];
+    const std::string key = i.field == "range" ? "lower_rad and .upper_rad" : i.field;
+    m += (k ? "; '" : "'") + i.joint + "' (" + i.what + ": set $.joints." + i.joint + "." + key + ")";
+  }
+  return m;
+}
+
 Study parseStudy(const std::string& text, const std::string& source) {
   const json j = parseJson(text, source);
   Study s;

@@ -36,7 +36,13 @@ struct Study {
   /// URDF limits with this study's overrides; throws naming an override for a joint that is
   /// not on the chain.
   JointLimitSet limits(const StanceChain& chain) const;
+  /// The leg joints' missing or placeholder limits (BipedReport::limit_issues) that this
+  /// study's "joints" section does not set: what a solve waits for.
+  std::vector<LimitIssue> unsettledLimits(const std::vector<LimitIssue>& issues) const;
 };
+
+/// "the solve needs ... : 'j' (why; set $.joints.j.velocity_radps), ..." for `unsettled`.
+std::string unsettledLimitsMessage(const std::vector<LimitIssue>& unsettled);
 
 /// Parses study JSON; `source` names it in messages. Throws std::invalid_argument.
 Study parseStudy(const std::string& json_text, const std::string& source);

@@ -116,6 +116,7 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   // --- Lowest points of each rigid group at the zero posture. -----------------------------
   std::vector<std::vector<Eigen::Vector3d>> points(nl);  // per link, root frame
   std::map<std::string, TriangleMesh> meshes;            // collision meshes read, by path
+  std::map<int, std::string> mesh_error;                 // per link: why its first unreadable collision mesh was not read
   auto shapePoints = [&](int l, const CollisionShape& c, std::vector<Eigen::Vector3d>& out) {
     const Pose X = W[l] * c.X_L_shape;
     switch (c.kind) {
@@ -146,6 +147,7 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       case CollisionShape::Kind::Mesh: {
         if (c.mesh_path.empty()) {
           report.warnings.push_back("link '" + links[l].name + "': collision mesh '" + c.uri + "' not found: " + c.resolve_error);
+          mesh_error.emplace(l, "'" + c.uri + "' not found: " + c.resolve_error);
           break;
         }
         auto it = meshes.find(c.mesh_path);
@@ -154,6 +156,7 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
             it = meshes.emplace(c.mesh_path, loadMesh(c.mesh_path, c.scale)).first;
           } catch (const std::invalid_argument& e) {
             report.warnings.push_back("link '" + links[l].name + "': collision mesh not read (" + e.what() + ")");
+            mesh_error.emplace(l, "not read (" + std::string(e.what()) + ")");
             meshes.emplace(c.mesh_path, TriangleMesh{});
             break;
           }
@@ -463,6 +466,16 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       }
       for (const auto& p : points[l]) pts.push_back(W_trunk.inverse() * p);
     }
+    if (pts.empty() && mesh_shapes > 0) {
+      std::string why;
+      for (int l : order) {
+        if (group[l] == foot[s] && mesh_error.count(l) && why.empty()) why = mesh_error.at(l);
+      }
+      fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link + "' is modelled by a collision mesh, " + why +
+                  ", and the URDF has no sole frame '" + sole_names[s] +
+                  "': give the mesh's package folder (--package-path DIR, or model.package_paths in the study) or the sole "
+                  "in the study (" + key + ": link, xyz, rpy, length_m, width_m)");
+    }
     if (pts.empty()) {
       fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link +
                   "' has no collision geometry and the URDF no sole frame '" + sole_names[s] +
@@ -524,15 +537,19 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     for (int j : legs[s]) {
       const Joint& uj = joints[j];
       const JointLimits& L = uj.limits;
-      std::vector<std::string> issues;
-      if (!uj.has_limits) issues.push_back("no <limit>");
-      if (L.velocity_radps <= 0.0) issues.push_back("no velocity limit");
-      else if (L.velocity_radps >= 100.0) issues.push_back("velocity limit " + num(L.velocity_radps) + " rad/s looks like a placeholder");
-      if (L.effort_Nm <= 0.0) issues.push_back("no effort limit");
-      else if (L.effort_Nm >= 1000.0 && report.total_mass_kg < 50.0) issues.push_back("effort limit " + num(L.effort_Nm) + " N m looks like a placeholder");
-      if (uj.type == JointType::Revolute && L.lower_rad == L.upper_rad) issues.push_back("lower = upper");
-      if (uj.type == JointType::Continuous) issues.push_back("continuous (no range)");
-      for (const auto& i : issues) report.warnings.push_back("joint '" + uj.name + "': " + i);
+      std::vector<LimitIssue> issues;
+      auto issue = [&](const char* field, std::string what) { issues.push_back({uj.name, field, std::move(what)}); };
+      const std::string none = uj.has_limits ? "no " : "no <limit>, so no ";
+      if (L.velocity_radps <= 0.0) issue("velocity_radps", none + "velocity limit");
+      else if (L.velocity_radps >= 100.0) issue("velocity_radps", "velocity limit " + num(L.velocity_radps) + " rad/s looks like a placeholder");
+      if (L.effort_Nm <= 0.0) issue("effort_Nm", none + "effort limit");
+      else if (L.effort_Nm >= 1000.0 && report.total_mass_kg < 50.0) issue("effort_Nm", "effort limit " + num(L.effort_Nm) + " N m looks like a placeholder on a robot of " + num(report.total_mass_kg) + " kg");
+      if (uj.type == JointType::Revolute && L.lower_rad == L.upper_rad) issue("range", "lower = upper = " + num(L.lower_rad) + " rad");
+      if (uj.type == JointType::Continuous) issue("range", "continuous (no range)");
+      for (const LimitIssue& i : issues) {
+        report.warnings.push_back("joint '" + uj.name + "': " + i.what);
+        report.limit_issues.push_back(i);
+      }
     }
   }
 

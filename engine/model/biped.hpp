@@ -59,6 +59,16 @@ struct LegInfo {
   std::vector<Eigen::Vector3d> axes_trunk;  ///< unit axes in the trunk frame at the zero posture
 };
 
+/// A leg joint's limit that the URDF leaves out or fills with a placeholder (no <limit>,
+/// velocity ≥ 100 rad/s, effort ≥ 1000 N m on a robot under 50 kg, lower = upper, a
+/// continuous joint). The solve bounds torque, speed and range by these, so it needs each one
+/// set in the study's "joints" section (missingLimits in io/study.hpp).
+struct LimitIssue {
+  std::string joint;
+  std::string field;  ///< the study key that settles it: "range" (lower_rad and upper_rad), "velocity_radps", "effort_Nm"
+  std::string what;   ///< e.g. "velocity limit 1000 rad/s looks like a placeholder"
+};
+
 /// What the analysis found, for `inspect`, `init`, the app and the result file.
 struct BipedReport {
   std::string trunk;                 ///< the link where the legs meet
@@ -67,6 +77,7 @@ struct BipedReport {
   std::array<SoleInfo, 2> soles;     ///< [0] right (r_sole), [1] left (l_sole)
   std::vector<LockedJoint> locked;
   std::vector<std::string> warnings;
+  std::vector<LimitIssue> limit_issues;  ///< also among the warnings
   double total_mass_kg = 0.0;
   double leg_length_m = 0.0;         ///< hip (first leg joint) to ankle (last), at the zero posture
 };

@@ -21,8 +21,19 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
   p->urdf_abs_ = ec ? study.resolvedUrdf(study_dir) : urdf.string();
   const Model urdf_model = Model::loadUrdfFile(p->urdf_abs_, study.resolvedPackagePaths(study_dir));
   Biped biped = analyseBiped(urdf_model, study.biped);
+  // Placeholder or missing leg limits would bound the solve by nothing (or by zero).
+  const std::vector<LimitIssue> unsettled = study.unsettledLimits(biped.report.limit_issues);
+  if (!unsettled.empty()) throw std::invalid_argument(unsettledLimitsMessage(unsettled));
   auto model = std::make_shared<const Model>(std::move(biped.model));
-  p->warnings_ = biped.report.warnings;
+  // A placeholder limit the study sets is settled: no longer worth a warning.
+  for (const std::string& w : biped.report.warnings) {
+    bool settled = false;
+    for (const LimitIssue& i : biped.report.limit_issues) {
+      settled = settled || (w == "joint '" + i.joint + "': " + i.what &&
+                            study.unsettledLimits({i}).empty());
+    }
+    if (!settled) p->warnings_.push_back(w);
+  }
   p->biped_ = std::make_shared<const BipedReport>(std::move(biped.report));
   // A missing or unreadable visual mesh is a warning (drawn as a box), never a refusal.
   (void)loadModelMeshes(*model, &p->warnings_);
@@ -40,8 +51,14 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
   return p;
 }
 
-std::unique_ptr<PreparedStudy> PreparedStudy::loadFile(const std::string& study_path) {
-  const Study s = loadStudyFile(study_path);
+std::unique_ptr<PreparedStudy> PreparedStudy::loadFile(const std::string& study_path,
+                                                       const std::vector<std::string>& extra_package_paths) {
+  Study s = loadStudyFile(study_path);
+  for (const std::string& d : extra_package_paths) {
+    std::error_code ec;
+    const fs::path abs = fs::absolute(d, ec);
+    s.package_paths.push_back((ec ? fs::path(d) : abs).lexically_normal().string());
+  }
   const std::string dir = fs::path(study_path).parent_path().string();
   try {
     return prepare(s, dir.empty() ? "." : dir);

@@ -19,8 +19,11 @@ class PreparedStudy {
   /// or malformed URDF, a missing mesh, an unknown sole, a limit override of an unknown
   /// joint, a bad setting).
   static std::unique_ptr<PreparedStudy> prepare(const Study& study, const std::string& study_dir);
-  /// loadStudyFile + prepare; messages name the study file.
-  static std::unique_ptr<PreparedStudy> loadFile(const std::string& study_path);
+  /// loadStudyFile + prepare; messages name the study file. `extra_package_paths` (the
+  /// CLI's --package-path, relative to the working folder) come after the study's own
+  /// model.package_paths and are recorded, absolute, in study().
+  static std::unique_ptr<PreparedStudy> loadFile(const std::string& study_path,
+                                                 const std::vector<std::string>& extra_package_paths = {});
 
   const Study& study() const { return study_; }
   const std::string& urdfPath() const { return urdf_abs_; }  ///< absolute path of the URDF loaded
