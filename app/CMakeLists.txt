@@ -1,7 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-add_executable(gaitstudio-cli cli_main.cpp cli_inspect.cpp cli_optimize.cpp cli_sweep.cpp)
+add_executable(gaitstudio-cli cli_main.cpp cli_init.cpp cli_inspect.cpp cli_optimize.cpp cli_sweep.cpp)
 target_link_libraries(gaitstudio-cli PRIVATE gaitstudio_engine nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(gaitstudio-cli PRIVATE
   GAITSTUDIO_DEFAULT_URDF="${GAITSTUDIO_MODELS_DIR}/spejbl/spejbl.urdf"

@@ -6,6 +6,11 @@
 #include <string>
 #include <vector>
 
+namespace gs {
+struct BipedReport;
+struct SymmetryReport;
+}  // namespace gs
+
 namespace gs::cli {
 
 /// Exit statuses: 0 success (optimize: converged), 1 solved but not converged (infeasible,
@@ -37,7 +42,12 @@ const std::string& optionValue(const std::vector<std::string>& args, size_t& i);
 /// A positive integer option value.
 int positiveInt(const std::string& option, const std::string& text);
 
+/// The biped analysis as text (inspect, init): trunk, free base, legs with each joint's
+/// class and axis, soles, locked joints, symmetry, warnings.
+void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym);
+
 int inspect(const std::vector<std::string>& args);
+int init(const std::vector<std::string>& args);
 int optimize(const std::vector<std::string>& args);
 int sweep(const std::vector<std::string>& args);
 

@@ -97,6 +97,8 @@ nlohmann::json toJson(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
   return j;
 }
 
+}  // namespace
+
 void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
   std::cout << std::fixed << std::setprecision(4);
   std::cout << "biped\n  trunk               " << b.trunk << "\n  free base           "
@@ -107,6 +109,16 @@ void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
       std::cout << (i ? ", " : "") << leg.joints[i] << " (" << leg.classes[i] << ")";
     }
     std::cout << "\n";
+  }
+  // Each joint's axis in the trunk frame at the zero posture (the trunk's x forward, y left,
+  // z up: the "world" of a robot standing at its zero posture).
+  for (const auto& leg : b.legs) {
+    for (size_t i = 0; i < leg.joints.size() && i < leg.axes_trunk.size(); ++i) {
+      const Eigen::Vector3d& a = leg.axes_trunk[i];
+      std::cout << "    " << std::left << std::setw(24) << leg.joints[i] << std::right << "axis (" << std::setw(7)
+                << clean(a.x()) << "," << std::setw(7) << clean(a.y()) << "," << std::setw(7) << clean(a.z())
+                << ") in '" << b.trunk << "'  " << leg.classes[i] << "\n";
+    }
   }
   for (const auto& so : b.soles) {
     std::cout << "  sole on " << std::left << std::setw(12) << so.foot_link << std::right << "S at ("
@@ -124,6 +136,8 @@ void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
   for (const auto& w : b.warnings) std::cout << "  warning: " << w << "\n";
   std::cout << "\n";
 }
+
+namespace {
 
 void printText(const gs::ModelSummary& s) {
   std::cout << std::fixed << std::setprecision(4);

@@ -1,9 +1,11 @@
 // gaitstudio-cli: the headless front end over the engine.
+//   gaitstudio-cli init     --urdf PATH [--package-path DIR]... [--out STUDY.json] [--force]
 //   gaitstudio-cli inspect  [--urdf PATH | --study FILE] [--package-path DIR]... [--stance r_sole|l_sole] [--json]
 //   gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] [--warm-start RESULT] [--plots] [--quiet]
 //   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... [--jobs N] [--out DIR]
 //                           [--refine K] [--plots] [--quiet]
-// Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage).
+// Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage; init: 0 the
+// study is ready to solve, 1 it was written but needs leg limits set, 2 bad input).
 
 #include <csignal>
 #include <filesystem>
@@ -78,7 +80,8 @@ int positiveInt(const std::string& option, const std::string& text) {
 namespace {
 
 const char* kUsage =
-    "usage: gaitstudio-cli inspect [--urdf PATH | --study FILE] [--package-path DIR]... [--stance r_sole|l_sole]\n"
+    "usage: gaitstudio-cli init --urdf PATH [--package-path DIR]... [--out STUDY.json] [--force]\n"
+    "       gaitstudio-cli inspect [--urdf PATH | --study FILE] [--package-path DIR]... [--stance r_sole|l_sole]\n"
     "                              [--json]\n"
     "       gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] [--warm-start RESULT.json]\n"
     "                               [--plots] [--quiet]\n"
@@ -110,6 +113,7 @@ int main(int argc, char** argv) {
     }
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (args[0] == "inspect") return inspect(rest);
+    if (args[0] == "init") return init(rest);
     if (args[0] == "optimize") return optimize(rest);
     if (args[0] == "sweep") return sweep(rest);
     throw UsageError("unknown command '" + args[0] + "'");

@@ -31,6 +31,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
   io/study.cpp
   io/atomic_file.cpp
   run/prepared_study.cpp
+  run/study_defaults.cpp
   run/sweep.cpp
   run/worker_pool.cpp
   io/result.cpp

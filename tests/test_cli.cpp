@@ -223,5 +223,123 @@ TEST_F(Cli, PackagePathsFromTheCommandLineFindPackageMeshes) {
   EXPECT_EQ(result["study"]["model"]["package_paths"], nlohmann::json::array({(dir_ / "pk").string()}));
 }
 
+// --- init: a study for any robot -------------------------------------------------------------
+
+/// The sections of a study that init scales (everything but the model's paths).
+nlohmann::json settingsOf(const nlohmann::json& study) {
+  nlohmann::json j;
+  for (const char* k : {"timing", "contact", "geometry", "solver", "speed", "joints", "initial_guess"}) j[k] = study[k];
+  j["stance_sole"] = study["model"]["stance_sole"];
+  return j;
+}
+
+TEST_F(Cli, InitScalesThePaperStudyToTheRobot) {
+  // SPEJBL gets the paper's study back; atlas10 and cad10 the bundled studies that
+  // OwnRobotSolve solves to converged, mirror-symmetric gaits.
+  const std::vector<std::pair<std::string, std::string>> robots = {
+      {spejblUrdf(), "spejbl-paper"},
+      {humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf", "atlas10"},
+      {humanoidsDir() + "/cad10_description/urdf/cad10.urdf", "cad10"}};
+  for (const auto& [urdf, bundled] : robots) {
+    const std::string out = bundled + "-init.json";
+    const CliRun r = run("init --urdf " + quoted(urdf) + " --out " + out);
+    ASSERT_EQ(r.status, 0) << bundled << ": " << r.err;
+    EXPECT_NE(r.out.find("study defaults, scaled from the paper's SPEJBL study by the leg length"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("T_s "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(") in '"), std::string::npos) << r.out;  // each leg joint's axis in the trunk frame
+    EXPECT_NE(r.out.find("next: gaitstudio-cli optimize --study " + out), std::string::npos) << r.out;
+    const nlohmann::json written = nlohmann::json::parse(slurp(dir_ / out));
+    const nlohmann::json expected =
+        nlohmann::json::parse(slurp(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/" + bundled + ".json"));
+    EXPECT_EQ(settingsOf(written), settingsOf(expected)) << bundled << "\n" << written.dump(1);
+    // The URDF path is relative to the study's folder, and the study loads from anywhere.
+    EXPECT_EQ((dir_ / written["model"]["urdf"].get<std::string>()).lexically_normal(), fs::path(urdf).lexically_normal());
+    const CliRun again = run("inspect --study " + quoted((dir_ / out).string()));
+    EXPECT_EQ(again.status, 0) << again.err;
+  }
+  // The locked joints are written at the postures used, for the user to edit.
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir_ / "atlas10-init.json"));
+  EXPECT_EQ(a["model"]["locked_joints"].size(), 11u);
+  EXPECT_EQ(a["model"]["locked_joints"]["waist_yaw"], 0.0);
+  // The 35 kg robot: T_s and lengths scaled by L = 0.75 m (3.125 x SPEJBL's).
+  const CliRun v = run("init --urdf " + quoted(humanoidsDir() + "/valkyrie35_description/urdf/valkyrie35.urdf"));
+  ASSERT_EQ(v.status, 0) << v.err;
+  const nlohmann::json vs = nlohmann::json::parse(slurp(dir_ / "valkyrie35.json"));  // named after the robot
+  EXPECT_DOUBLE_EQ(vs["timing"]["step_duration_s"].get<double>(), 1.03);               // 0.58 s x sqrt(3.125)
+  EXPECT_DOUBLE_EQ(vs["geometry"]["max_hip_ankle_distance_m"].get<double>(), 0.735);  // 0.235 m x 3.125
+  EXPECT_DOUBLE_EQ(vs["geometry"]["swing_clearance_m"].get<double>(), 0.031);
+  EXPECT_DOUBLE_EQ(vs["contact"]["sole_length_m"].get<double>(), 0.25);  // the four spheres' footprint
+  EXPECT_DOUBLE_EQ(vs["contact"]["sole_width_m"].get<double>(), 0.14);
+  EXPECT_TRUE(vs["model"]["locked_joints"].contains("leftGripperFinger"));
+  EXPECT_FALSE(vs["model"]["locked_joints"].contains("leftGripperFingerMimic"));  // a mimic follows its leader
+}
+
+TEST_F(Cli, InitWithPlaceholderLimitsWritesTheStudyAndExitsOne) {
+  std::string urdf = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
+  const std::string knee = "<limit lower=\"0\" upper=\"2.2\" velocity=\"10\" effort=\"40\"/>";
+  for (auto at = urdf.find(knee); at != std::string::npos; at = urdf.find(knee)) {
+    urdf.replace(at, knee.size(), "<limit lower=\"0\" upper=\"2.2\" velocity=\"10\" effort=\"10000\"/>");
+  }
+  const fs::path pkg = dir_ / "atlas10_description";
+  fs::create_directories(pkg / "urdf");
+  fs::create_symlink(humanoidsDir() + "/atlas10_description/meshes", pkg / "meshes");
+  spit(pkg / "urdf" / "atlas10.urdf", urdf);
+  const CliRun r = run("init --urdf atlas10_description/urdf/atlas10.urdf --out placeholder.json");
+  EXPECT_EQ(r.status, 1) << r.err;
+  ASSERT_TRUE(fs::exists(dir_ / "placeholder.json"));
+  EXPECT_NE(r.out.find("not ready to solve: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("set $.joints.r_knee.effort_Nm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("set $.joints.l_knee.effort_Nm"), std::string::npos) << r.out;
+  // The study is refused by a solve until the user sets them.
+  const CliRun o = run("optimize --quiet --out res --study placeholder.json");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("effort limit 10000 N m looks like a placeholder"), std::string::npos) << o.err;
+}
+
+TEST_F(Cli, InitRefusesBadInputAndWritesNothing) {
+  EXPECT_EQ(run("init").status, 2);
+  EXPECT_EQ(run("init --urdf").status, 2);
+  EXPECT_EQ(run("init --urdf x.urdf --bogus").status, 2);
+  const CliRun missing = run("init --urdf /nonexistent.urdf --out s.json");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("/nonexistent.urdf"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir_ / "s.json"));
+  // A robot that is not a biped: the analysis's message, nothing written.
+  std::string five = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
+  five.replace(five.find("<joint name=\"r_knee\" type=\"revolute\">"), 35, "<joint name=\"r_knee\" type=\"fixed\">   ");
+  spit(dir_ / "five.urdf", five);
+  const CliRun f = run("init --urdf five.urdf --out s.json");
+  EXPECT_EQ(f.status, 2);
+  EXPECT_NE(f.err.find("has 5 moving joints"), std::string::npos) << f.err;
+  EXPECT_FALSE(fs::exists(dir_ / "s.json"));
+  // An existing study is not replaced without --force.
+  spit(dir_ / "s.json", "my edits");
+  const CliRun exists = run("init --urdf " + quoted(spejblUrdf()) + " --out s.json");
+  EXPECT_EQ(exists.status, 2);
+  EXPECT_NE(exists.err.find("s.json exists; init does not replace a study unless --force is given"), std::string::npos) << exists.err;
+  EXPECT_EQ(slurp(dir_ / "s.json"), "my edits");
+  EXPECT_EQ(run("init --force --urdf " + quoted(spejblUrdf()) + " --out s.json").status, 0);
+  EXPECT_NE(slurp(dir_ / "s.json"), "my edits");
+  // An output folder that cannot be written.
+  const CliRun nowhere = run("init --urdf " + quoted(spejblUrdf()) + " --out /proc/s.json");
+  EXPECT_EQ(nowhere.status, 2);
+}
+
+TEST_F(Cli, InitRecordsPackagePathsRelativeToTheStudy) {
+  spit(dir_ / "cad10.urdf", slurp(humanoidsDir() + "/cad10_description/urdf/cad10.urdf"));
+  fs::create_directories(dir_ / "studies");
+  ::unsetenv("ROS_PACKAGE_PATH");
+  const CliRun r = run("init --urdf cad10.urdf --package-path " + quoted(humanoidsDir()) + " --out studies/cad10.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "studies" / "cad10.json"));
+  EXPECT_EQ(s["model"]["urdf"], "../cad10.urdf");
+  ASSERT_EQ(s["model"]["package_paths"].size(), 1u);
+  EXPECT_EQ((dir_ / "studies" / s["model"]["package_paths"][0].get<std::string>()).lexically_normal(),
+            fs::path(humanoidsDir()).lexically_normal());
+  // Without the package path the mesh feet are not found; the written study carries it.
+  EXPECT_EQ(run("init --urdf cad10.urdf --out other.json").status, 2);
+  EXPECT_EQ(run("inspect --study studies/cad10.json").status, 0);
+}
+
 }  // namespace
 }  // namespace gs::test

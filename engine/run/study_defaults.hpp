@@ -1,0 +1,40 @@
+#pragma once
+// A study for any robot (`gaitstudio-cli init`, docs/own-robot.md "A study for any robot"):
+// the paper's SPEJBL study scaled to the robot by its leg length L (hip to ankle at the zero
+// posture) under dynamic similarity. Lengths scale with L; times with sqrt(L / g), so that the
+// Froude number v² / (g L) of the reference gait is kept. SPEJBL itself (L = 0.24 m) gets
+// the paper's study back, number for number.
+
+#include <string>
+#include <vector>
+
+#include "io/study.hpp"
+#include "model/biped.hpp"
+
+namespace gs {
+
+/// The reference: SPEJBL and the paper's study (resources/studies/spejbl-paper.json).
+struct ReferenceGait {
+  static constexpr double leg_length_m = 0.24;           ///< SPEJBL, hip to ankle
+  static constexpr double step_duration_s = 0.58;        ///< T_s
+  static constexpr double max_hip_ankle_distance_m = 0.235;
+  static constexpr double min_lateral_gap_m = 0.01;
+  static constexpr double swing_clearance_m = 0.01;
+  static constexpr double sole_length_m = 0.18, sole_width_m = 0.11;
+};
+
+struct ScaledStudy {
+  Study study;
+  double scale = 1.0;              ///< L / 0.24 m
+  std::vector<std::string> rules;  ///< one line per scaled setting: "T_s 0.79 s = 0.58 s x sqrt(1.875), to 0.01 s"
+};
+
+/// The study for `report`'s robot, scaled from the reference. Rounding: T_s to 0.01 s,
+/// l_hip to 5 mm, gap and clearance to 1 mm, the sole to 1 mm. The sole is the derived one
+/// (`report.soles`), else `mesh_sole_length_m` x `mesh_sole_width_m` (the stance foot's
+/// meshes, model/summary.hpp) when > 0, else SPEJBL's scaled. The locked joints are written
+/// at the postures the analysis used (mimic joints follow their leader and are left out).
+/// Throws std::invalid_argument for a leg length that is not positive and finite.
+ScaledStudy scaledStudy(const BipedReport& report, double mesh_sole_length_m = 0.0, double mesh_sole_width_m = 0.0);
+
+}  // namespace gs
