@@ -25,6 +25,7 @@
 #include "model/symmetry.hpp"
 #include "optim/solver.hpp"
 #include "run/prepared_study.hpp"
+#include "run/sweep.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -499,6 +500,19 @@ TEST(OwnRobot, PlaceholderAndMissingLimitsAreWarningsAndTheSolveWaitsForTheStudy
     (void)PreparedStudy::prepare(study, ".");
   } catch (const std::invalid_argument& e) {
     refused = e.what();
+  }
+  // Prepared to be edited (the app's document), it loads, lists what a solve waits for, and
+  // a sweep of it is refused all the same.
+  {
+    const auto edit = PreparedStudy::prepare(study, ".", PreparedStudy::Purpose::Edit);
+    EXPECT_EQ(edit->unsettledLimits().size(), 3u);
+    std::string warnings;
+    for (const auto& w : edit->warnings()) warnings += w + "\n";
+    EXPECT_NE(warnings.find("a solve is refused until they are set: "), std::string::npos) << warnings;
+    SweepSettings sw;
+    sw.speeds_mps = {0.2};
+    EXPECT_THROW((void)runSpeedSweep(*edit, sw), std::invalid_argument);
+    EXPECT_EQ(edit->withImposedSpeed(0.2)->unsettledLimits().size(), 3u);
   }
   study.joints["l_knee"].velocity_radps = 10.0;
   study.joints["l_knee"].effort_Nm = 40.0;

@@ -12,7 +12,8 @@ namespace gs {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const std::string& study_dir) {
+std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const std::string& study_dir,
+                                                      Purpose purpose) {
   std::unique_ptr<PreparedStudy> p(new PreparedStudy());
   p->study_ = study;
   p->study_dir_ = study_dir;
@@ -23,7 +24,7 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
   Biped biped = analyseBiped(urdf_model, study.biped);
   // Placeholder or missing leg limits would bound the solve by nothing (or by zero).
   const std::vector<LimitIssue> unsettled = study.unsettledLimits(biped.report.limit_issues);
-  if (!unsettled.empty()) throw std::invalid_argument(unsettledLimitsMessage(unsettled));
+  if (!unsettled.empty() && purpose == Purpose::Solve) throw std::invalid_argument(unsettledLimitsMessage(unsettled));
   auto model = std::make_shared<const Model>(std::move(biped.model));
   // A placeholder limit the study sets is settled: no longer worth a warning.
   for (const std::string& w : biped.report.warnings) {
@@ -33,6 +34,10 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
                             study.unsettledLimits({i}).empty());
     }
     if (!settled) p->warnings_.push_back(w);
+  }
+  if (!unsettled.empty()) {
+    p->unsettled_ = unsettled;
+    p->warnings_.push_back("a solve is refused until they are set: " + unsettledLimitsMessage(unsettled));
   }
   p->biped_ = std::make_shared<const BipedReport>(std::move(biped.report));
   // A missing or unreadable visual mesh is a warning (drawn as a box), never a refusal.
@@ -52,7 +57,8 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
 }
 
 std::unique_ptr<PreparedStudy> PreparedStudy::loadFile(const std::string& study_path,
-                                                       const std::vector<std::string>& extra_package_paths) {
+                                                       const std::vector<std::string>& extra_package_paths,
+                                                       Purpose purpose) {
   Study s = loadStudyFile(study_path);
   for (const std::string& d : extra_package_paths) {
     std::error_code ec;
@@ -61,7 +67,7 @@ std::unique_ptr<PreparedStudy> PreparedStudy::loadFile(const std::string& study_
   }
   const std::string dir = fs::path(study_path).parent_path().string();
   try {
-    return prepare(s, dir.empty() ? "." : dir);
+    return prepare(s, dir.empty() ? "." : dir, purpose);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(study_path + ": " + e.what());
   }
@@ -123,6 +129,7 @@ std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps)
   p->biped_ = biped_;
   p->symmetry_ = symmetry_;
   p->warnings_ = warnings_;
+  p->unsettled_ = unsettled_;
   p->chain_ = chain_;
   p->limits_ = limits_;
   p->problem_ = std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);

@@ -18,12 +18,20 @@ class PreparedStudy {
   /// folder). Throws std::invalid_argument naming the file and what is wrong (an unreadable
   /// or malformed URDF, a missing mesh, an unknown sole, a limit override of an unknown
   /// joint, a bad setting).
-  static std::unique_ptr<PreparedStudy> prepare(const Study& study, const std::string& study_dir);
+  ///
+  /// `purpose`: a study prepared to be solved (the default) is refused while a leg joint's
+  /// limit is a placeholder the study does not set (Study::unsettledLimits); one prepared to
+  /// be edited (the app's document) is not, so that the user can set them, and lists what a
+  /// solve waits for among its warnings() and in unsettledLimits().
+  enum class Purpose { Solve, Edit };
+  static std::unique_ptr<PreparedStudy> prepare(const Study& study, const std::string& study_dir,
+                                                Purpose purpose = Purpose::Solve);
   /// loadStudyFile + prepare; messages name the study file. `extra_package_paths` (the
   /// CLI's --package-path, relative to the working folder) come after the study's own
   /// model.package_paths and are recorded, absolute, in study().
   static std::unique_ptr<PreparedStudy> loadFile(const std::string& study_path,
-                                                 const std::vector<std::string>& extra_package_paths = {});
+                                                 const std::vector<std::string>& extra_package_paths = {},
+                                                 Purpose purpose = Purpose::Solve);
 
   const Study& study() const { return study_; }
   const std::string& urdfPath() const { return urdf_abs_; }  ///< absolute path of the URDF loaded
@@ -39,6 +47,8 @@ class PreparedStudy {
   /// (placeholder limits, a side whose names disagree with the geometry) and the visual
   /// meshes that could not be read.
   const std::vector<std::string>& warnings() const { return warnings_; }
+  /// The leg limits a solve still waits for (empty for a study prepared to be solved).
+  const std::vector<LimitIssue>& unsettledLimits() const { return unsettled_; }
   const StanceChain& chain() const { return *chain_; }
   const JointLimitSet& limits() const { return limits_; }
   const GaitProblem& problem() const { return *problem_; }
@@ -68,6 +78,7 @@ class PreparedStudy {
   std::shared_ptr<const BipedReport> biped_;
   SymmetryReport symmetry_;
   std::vector<std::string> warnings_;
+  std::vector<LimitIssue> unsettled_;
   std::shared_ptr<const StanceChain> chain_;
   JointLimitSet limits_;
   std::unique_ptr<GaitProblem> problem_;

@@ -68,6 +68,7 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
     }
   }
   if (s.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
+  if (!study.unsettledLimits().empty()) throw std::invalid_argument(unsettledLimitsMessage(study.unsettledLimits()));
   const double tol = study.study().solver.feasibility_tolerance;
   std::vector<std::unique_ptr<PreparedStudy>> problems(K);
   for (int i = 0; i < K; ++i) problems[i] = study.withImposedSpeed(s.speeds_mps[i]);

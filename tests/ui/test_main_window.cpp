@@ -15,6 +15,7 @@
 #include <QMimeData>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QStatusBar>
 #include <QTextBrowser>
 #include <QUndoStack>
 
@@ -567,6 +568,42 @@ class TestMainWindow : public QObject {
     QVERIFY(w.document()->isModified());  // the edit is still there, unsaved
     QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.65);
     QVERIFY(!QFileInfo::exists(tmp_.filePath("no")));
+  }
+
+  // A study whose URDF has placeholder leg limits opens, so that they can be set in the app;
+  // a run refuses with the joints and keys named until they are.
+  void aStudyWithPlaceholderLimitsOpensAndItsRunWaitsForThem() {
+    const QString models = QStringLiteral(GAITSTUDIO_MODELS_DIR) + "/humanoids";
+    QFile in(models + "/atlas10_description/urdf/atlas10.urdf");
+    QVERIFY(in.open(QIODevice::ReadOnly));
+    QString urdf = QString::fromUtf8(in.readAll());
+    urdf.replace(R"(velocity="10" effort="40")", R"(velocity="1000" effort="40")");  // both knees
+    const QString dir = tmp_.filePath("placeholder");
+    QDir().mkpath(dir);
+    writeText(dir + "/atlas10.urdf", urdf.toStdString());
+    json j = json::parse(std::ifstream(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json"));
+    j["model"]["urdf"] = "atlas10.urdf";
+    j["model"]["package_paths"] = json::array({models.toStdString()});
+    const QString study = writeStudy(dir + "/study.json", j);
+    MainWindow w(fresh(study));
+    QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());  // opened, not refused
+    QCOMPARE(w.document()->prepared().unsettledLimits().size(), std::size_t{2});
+    QVERIFY2(w.statusBar()->currentMessage().contains("before a run, set the limits"), qPrintable(w.statusBar()->currentMessage()));
+    QVERIFY(w.statusBar()->currentMessage().contains("l_knee"));
+    DialogAnswerer answer;
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 5000));
+    QVERIFY2(answer.texts.last().contains("set $.joints.r_knee.velocity_radps"), qPrintable(answer.texts.last()));
+    QVERIFY(!w.lastOutcome());
+    // Set in the study (the editor's joint table edits these keys), the study prepares to solve.
+    for (const char* knee : {"l_knee", "r_knee"}) {
+      QCOMPARE(w.document()->edit(QStringLiteral("$.joints.%1.velocity_radps").arg(knee), "velocity",
+                                  [&](Study& s) { s.joints[knee].velocity_radps = 10.0; }),
+               QString());
+    }
+    QVERIFY(PreparedStudy::prepare(w.document()->study(), dir.toStdString())->unsettledLimits().empty());
   }
 
   void aStudyWhoseModelVanishedFailsToRunWithADialog() {

@@ -123,7 +123,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(pa
   addRecent(doc_->path());
   updateActions();
   updateTitle();
-  statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
+  showOpened();
   if (!load_error.isEmpty() && !options.study_path.isEmpty() && doc_->path() != QFileInfo(options.study_path).absoluteFilePath()) {
     last_error_ = load_error;
     statusBar()->showMessage(tr("Could not open %1: %2").arg(options.study_path, load_error));
@@ -337,6 +337,20 @@ void MainWindow::clearResult() {
   updateActions();
 }
 
+void MainWindow::showOpened() {
+  if (!doc_->prepared().unsettledLimits().empty()) {
+    // Opened so that they can be set: a run refuses until then, naming them.
+    QStringList joints;
+    for (const LimitIssue& i : doc_->prepared().unsettledLimits()) {
+      if (!joints.contains(QString::fromStdString(i.joint))) joints << QString::fromStdString(i.joint);
+    }
+    statusBar()->showMessage(tr("Opened %1; before a run, set the limits the URDF leaves out or as placeholders: %2")
+                                 .arg(QDir::toNativeSeparators(doc_->path()), joints.join(", ")));
+  } else {
+    statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
+  }
+}
+
 bool MainWindow::openStudy(const QString& path) {
   // Never swap the document under a running worker: the run is stopped first, or the open
   // does not happen. (The worker holds its own copy of the study, but its outcome would land
@@ -350,7 +364,7 @@ bool MainWindow::openStudy(const QString& path) {
   if (!attempt(tr("Cannot open the study"), [&] { doc_->load(path); })) return false;
   clearResult();
   if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
-  statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
+  showOpened();
   return true;
 }
 

@@ -99,6 +99,8 @@ class MainWindow : public QMainWindow {
   /// Drops the shown result, the progress curve and the sweep dialog's points: they belong
   /// to the study that was just replaced.
   void clearResult();
+  /// "Opened PATH" in the status bar, with the leg limits a run still waits for.
+  void showOpened();
 
   StudyDocument* doc_ = nullptr;
   StudyEditor* editor_ = nullptr;

@@ -54,7 +54,7 @@ QString StudyDocument::studyDir() const {
 
 void StudyDocument::load(const QString& study_path) {
   const std::string p = QFileInfo(study_path).absoluteFilePath().toStdString();
-  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::loadFile(p);  // throws, naming the file
+  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::loadFile(p, {}, PreparedStudy::Purpose::Edit);  // throws, naming the file
   study_ = prepared->study();
   // In memory the model path is absolute (what the study resolved it to): undo steps and the
   // runs then never depend on which folder the study is saved in. save() writes it relative.
@@ -90,7 +90,7 @@ void StudyDocument::replaceModel(const QString& urdf_path) {
   // from its own URDF limits.
   s.joints.clear();
   s.initial_guess.reset();
-  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(s, studyDir().toStdString());  // throws
+  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(s, studyDir().toStdString(), PreparedStudy::Purpose::Edit);  // throws
   prepared_ = std::move(prepared);
   undo_.push(new StudyEdit(this, study_, s, tr("Open URDF %1").arg(QFileInfo(urdf_path).fileName()), -1));
 }
@@ -131,7 +131,7 @@ void StudyDocument::setStudyFromUndo(const Study& s) {
   study_ = s;
   if (model_changed) {
     try {
-      prepared_ = PreparedStudy::prepare(study_, studyDir().toStdString());
+      prepared_ = PreparedStudy::prepare(study_, studyDir().toStdString(), PreparedStudy::Purpose::Edit);
     } catch (const std::exception& e) {
       // The model was loadable when this state was current; its files changed since. The
       // next run fails with the same message.

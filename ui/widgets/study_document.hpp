@@ -22,7 +22,9 @@ class StudyDocument : public QObject {
   explicit StudyDocument(QObject* parent = nullptr);
   ~StudyDocument() override;
 
-  /// Loads a study file and the model it names (URDF and meshes). Throws
+  /// Loads a study file and the model it names (URDF and meshes), prepared to be edited: a
+  /// study whose URDF has placeholder leg limits opens, so that they can be set here (a run
+  /// refuses until they are; prepared().unsettledLimits()). Throws
   /// std::invalid_argument naming the file and what is wrong; the document is then unchanged.
   void load(const QString& study_path);
   /// Saves atomically (temporary file + rename). Throws naming the path; on success the
