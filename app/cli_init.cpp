@@ -58,7 +58,10 @@ int init(const std::vector<std::string>& args) {
   const ModelSummary summary = summarize(biped.model, chain, meshes);
   ScaledStudy scaled = scaledStudy(biped.report, summary.sole_length_m.value_or(0.0), summary.sole_width_m.value_or(0.0));
 
-  const fs::path out_path = out ? fs::path(*out) : fs::path(urdf_model.name() + ".json");
+  // The default name is the robot's, as a file name in the working folder (never a path).
+  std::string name = fs::path(urdf_model.name()).filename().string();
+  if (name.empty() || name == "." || name == "..") name = "study";
+  const fs::path out_path = out ? fs::path(*out) : fs::path(name + ".json");
   std::error_code ec;
   if (fs::exists(out_path, ec) && !force) {
     throw std::invalid_argument(out_path.string() + " exists; init does not replace a study unless --force is given");
@@ -72,7 +75,7 @@ int init(const std::vector<std::string>& args) {
   // The study must prepare as written; only the leg limits the URDF leaves out may be left
   // for the user (exit 1), anything else is refused before a file is written.
   const std::vector<LimitIssue> unsettled = s.unsettledLimits(biped.report.limit_issues);
-  if (unsettled.empty()) (void)PreparedStudy::prepare(s, out_dir.string());
+  (void)PreparedStudy::prepare(s, out_dir.string(), PreparedStudy::Purpose::Edit);
   saveStudyFile(s, out_path.string());
 
   BipedReport report = biped.report;

@@ -250,6 +250,10 @@ int inspect(const std::vector<std::string>& args) {
   report.warnings.insert(report.warnings.end(), mesh_warnings.begin(), mesh_warnings.end());
   if (!symmetry_error.empty()) report.warnings.push_back(symmetry_error);
   if (study) {
+    const std::vector<std::string> mesh_and_symmetry(report.warnings.begin() + static_cast<long>(biped.report.warnings.size()),
+                                                     report.warnings.end());
+    report.warnings = study->unsettledWarnings(biped.report);  // a limit the study sets is no longer warned about
+    report.warnings.insert(report.warnings.end(), mesh_and_symmetry.begin(), mesh_and_symmetry.end());
     const std::vector<gs::LimitIssue> unsettled = study->unsettledLimits(report.limit_issues);
     if (!unsettled.empty()) report.warnings.push_back("a solve of this study is refused: " + gs::unsettledLimitsMessage(unsettled));
   }

@@ -186,6 +186,10 @@ TEST_F(Cli, InspectAStudyListsTheLimitsItsSolveWaitsFor) {
   EXPECT_EQ(s.status, 1) << s.err;  // stopped at the evaluation budget: not converged, not refused
   EXPECT_EQ(s.err.find("refused"), std::string::npos) << s.err;
   EXPECT_EQ(s.err.find("placeholder"), std::string::npos) << s.err;  // settled: no longer warned about
+  const CliRun i = run("inspect --study " + quoted(set.string()));
+  EXPECT_EQ(i.status, 0) << i.err;
+  EXPECT_EQ(i.out.find("placeholder"), std::string::npos) << i.out;  // inspect shows the study as its solve finds it
+  EXPECT_EQ(i.out.find("refused"), std::string::npos) << i.out;
 }
 
 TEST_F(Cli, PackagePathsFromTheCommandLineFindPackageMeshes) {
@@ -207,7 +211,7 @@ TEST_F(Cli, PackagePathsFromTheCommandLineFindPackageMeshes) {
     EXPECT_NE(without.err.find("the right foot 'r_foot' is modelled by a collision mesh, 'package://cad10_description/meshes/"),
               std::string::npos) << cmd << ": " << without.err;
     EXPECT_NE(without.err.find("package 'cad10_description' not found"), std::string::npos) << cmd << ": " << without.err;
-    EXPECT_NE(without.err.find("--package-path DIR"), std::string::npos) << cmd << ": " << without.err;
+    EXPECT_NE(without.err.find("--package-path on the command line"), std::string::npos) << cmd << ": " << without.err;
     EXPECT_FALSE(fs::exists(dir_ / "res")) << cmd;
     const CliRun with = run(cmd + pp);
     EXPECT_NE(with.status, 2) << cmd << ": " << with.err;  // optimize and sweep: 1, the budget of two evaluations
@@ -339,6 +343,24 @@ TEST_F(Cli, InitRecordsPackagePathsRelativeToTheStudy) {
   // Without the package path the mesh feet are not found; the written study carries it.
   EXPECT_EQ(run("init --urdf cad10.urdf --out other.json").status, 2);
   EXPECT_EQ(run("inspect --study studies/cad10.json").status, 0);
+}
+
+TEST_F(Cli, InitLeavesOutJointsThatCannotBeLocked) {
+  // A floating joint below the trunk (an IMU on a six-dof mount) is held at its origin: the
+  // study init writes must not name it in model.locked_joints, or it would never load.
+  std::string urdf = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
+  const std::string fixed = "<joint name=\"imu_joint\" type=\"fixed\">";
+  urdf.replace(urdf.find(fixed), fixed.size(), "<joint name=\"imu_joint\" type=\"floating\">");
+  const fs::path pkg = dir_ / "atlas10_description";
+  fs::create_directories(pkg / "urdf");
+  fs::create_symlink(humanoidsDir() + "/atlas10_description/meshes", pkg / "meshes");
+  spit(pkg / "urdf" / "atlas10.urdf", urdf);
+  const CliRun r = run("init --urdf atlas10_description/urdf/atlas10.urdf --out imu.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "imu.json"));
+  EXPECT_FALSE(s["model"]["locked_joints"].contains("imu_joint")) << s.dump(1);
+  EXPECT_TRUE(s["model"]["locked_joints"].contains("waist_yaw"));
+  EXPECT_EQ(run("inspect --study imu.json").status, 0);
 }
 
 }  // namespace

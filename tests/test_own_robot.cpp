@@ -13,6 +13,8 @@
 #include <map>
 #include <random>
 
+#include <unistd.h>
+
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 
 #include <nlohmann/json.hpp>
@@ -238,6 +240,28 @@ INSTANTIATE_TEST_SUITE_P(GeneratedHumanoids, OwnRobotKdl,
                            return std::get<0>(info.param) + (std::get<1>(info.param) == 0 ? "_right" : "_left");
                          });
 
+/// A private copy of a generated humanoid's package in a temporary folder of this test
+/// process, with `urdf_text` as its URDF and the real meshes linked: tests that need a URDF
+/// file never write into the source tree, and parallel test processes never share one.
+fs::path privatePackage(const std::string& name, const std::string& urdf_text) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path root = fs::temp_directory_path() /
+                        ("gaitstudio-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+  const fs::path pkg = root / (name + "_description");
+  fs::remove_all(root);
+  fs::create_directories(pkg / "urdf");
+  fs::create_directory_symlink(fs::path(humanoid(name)).parent_path().parent_path() / "meshes", pkg / "meshes");
+  const fs::path urdf = pkg / "urdf" / (name + ".urdf");
+  std::ofstream(urdf) << urdf_text;
+  return urdf;
+}
+
+/// Removes what privatePackage made, whatever the test did.
+struct PackageCleanup {
+  fs::path urdf;
+  ~PackageCleanup() { fs::remove_all(urdf.parent_path().parent_path().parent_path()); }
+};
+
 // --- The studies in resources/studies/ solve, and the left stance is the right's mirror ----
 
 class OwnRobotSolve : public ::testing::TestWithParam<std::string> {};
@@ -310,19 +334,15 @@ TEST(OwnRobotRefusals, AnAsymmetricRobotIsRefusedWithTheLargestDifferences) {
   const auto m1 = t.find('"', m0);
   const double mass = std::stod(t.substr(m0, m1 - m0));
   t.replace(m0, m1 - m0, std::to_string(mass * 1.05));
-  const fs::path dir = fs::temp_directory_path() / "gaitstudio-asym";
-  fs::create_directories(dir);
-  const fs::path urdf = fs::path(humanoid("atlas10")).parent_path() / "asym-test.urdf";
-  { std::ofstream(urdf) << t; }
+  const PackageCleanup pkg{privatePackage("atlas10", t)};
   Study s = loadStudyFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json");
-  s.urdf_path = urdf.string();
+  s.urdf_path = pkg.urdf.string();
   std::string msg;
   try {
-    (void)PreparedStudy::prepare(s, dir.string());
+    (void)PreparedStudy::prepare(s, pkg.urdf.parent_path().string());
   } catch (const std::invalid_argument& e) {
     msg = e.what();
   }
-  fs::remove(urdf);
   EXPECT_NE(msg.find("not left-right symmetric"), std::string::npos) << msg;
   EXPECT_NE(msg.find("mass of bodies 'r_shin' / 'l_shin'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("full-cycle gait for asymmetric robots is not done yet"), std::string::npos) << msg;
@@ -491,10 +511,9 @@ TEST(OwnRobot, PlaceholderAndMissingLimitsAreWarningsAndTheSolveWaitsForTheStudy
   EXPECT_TRUE(s.unsettledLimits(b.report.limit_issues).empty());
 
   // Through PreparedStudy: refused with the names, then accepted once the study sets them.
-  const fs::path urdf = fs::path(humanoid("atlas10")).parent_path() / "limits-test.urdf";
-  { std::ofstream(urdf) << t; }
+  const PackageCleanup pkg{privatePackage("atlas10", t)};
   Study study = loadStudyFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json");
-  study.urdf_path = urdf.string();
+  study.urdf_path = pkg.urdf.string();
   std::string refused;
   try {
     (void)PreparedStudy::prepare(study, ".");
@@ -527,7 +546,6 @@ TEST(OwnRobot, PlaceholderAndMissingLimitsAreWarningsAndTheSolveWaitsForTheStudy
   } catch (const std::exception& e) {
     accepted = e.what();
   }
-  fs::remove(urdf);
   EXPECT_NE(refused.find("the URDF leaves 3 of them out or as a placeholder"), std::string::npos) << refused;
   EXPECT_NE(refused.find("set $.joints.l_knee.effort_Nm"), std::string::npos) << refused;
   EXPECT_EQ(accepted, "");
@@ -562,7 +580,9 @@ TEST(OwnRobot, TheResultFileRecordsTheLockedJointsSolesSymmetryAndJointClasses) 
                              Eigen::AngleAxisd(rpy[1].get<double>(), Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(rpy[0].get<double>(), Eigen::Vector3d::UnitX())).toRotationMatrix();
   EXPECT_LT((R - left.X_link_sole.R_AB).norm(), 1e-12);
-  EXPECT_GT(m["feet"]["stance"]["length_m"].get<double>(), 0.0);
+  EXPECT_EQ(m["feet"]["stance"]["length_m"].get<double>(), s.problem.contact.sole_length_m);  // what the constraints used
+  EXPECT_EQ(m["feet"]["stance"]["width_m"].get<double>(), s.problem.contact.sole_width_m);
+  EXPECT_DOUBLE_EQ(m["feet"]["stance"]["derived_length_m"].get<double>(), left.length_m);  // the mesh footprint
   EXPECT_TRUE(m["symmetrised"].get<bool>());
   EXPECT_GT(m["largest_asymmetry"]["mass_relative"].get<double>(), 1e-3);
   EXPECT_FALSE(m["largest_asymmetry"]["items"].empty());
@@ -574,6 +594,26 @@ TEST(OwnRobot, TheResultFileRecordsTheLockedJointsSolesSymmetryAndJointClasses) 
     const std::string c = m["joint_classes"][k];
     EXPECT_TRUE(c == "yaw" || c == "roll" || c == "pitch" || c == "oblique") << c;
   }
+}
+
+TEST(OwnRobotRefusals, FeetOnAMeshThatCannotBeReadSayWhyAndWhatToDo) {
+  // Both feet on one garbage STL: each foot's refusal says why (the second foot to use the
+  // mesh too), and asks for another mesh or the study's sole, not for a package path.
+  std::string t = slurp(humanoid("cad10"));
+  for (const char* foot : {"l_foot_collision.stl", "r_foot_collision.stl"}) {
+    t = replaceOnce(t, std::string("package://cad10_description/meshes/") + foot, "garbage.stl");
+  }
+  const PackageCleanup pkg{privatePackage("cad10", t)};
+  { std::ofstream(pkg.urdf.parent_path() / "garbage.stl") << "solid nothing\nthis is not an STL\n"; }
+  std::string msg;
+  try {
+    (void)analyseBiped(Model::loadUrdfFile(pkg.urdf.string()));
+  } catch (const std::invalid_argument& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("foot 'r_foot' is modelled by a collision mesh, 'garbage.stl' could not be read ("), std::string::npos) << msg;
+  EXPECT_NE(msg.find("convert the mesh to STL, or give the sole in the study (model.feet.right"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("package"), std::string::npos) << msg;
 }
 
 }  // namespace

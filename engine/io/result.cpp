@@ -76,13 +76,20 @@ void describeReduction(const PreparedStudy& prep, json& model) {
   const ContactSettings& contact = prep.study().problem.contact;
   auto sole = [&](const std::string& name) {
     const SoleInfo& si = b.soles[name == "l_sole" ? 1 : 0];
-    return json{{"frame", name},
-                {"link", si.frame_link},
-                {"xyz", vec3(si.X_link_sole.p_AB)},
-                {"rpy", vec3(rpyOf(si.X_link_sole.R_AB))},
-                {"length_m", num(si.length_m > 0 ? si.length_m : contact.sole_length_m)},
-                {"width_m", num(si.width_m > 0 ? si.width_m : contact.sole_width_m)},
-                {"source", si.source}};
+    // The sole the constraints used is the study's contact rectangle; the derived one, if
+    // any, is beside it.
+    json f{{"frame", name},
+           {"link", si.frame_link},
+           {"xyz", vec3(si.X_link_sole.p_AB)},
+           {"rpy", vec3(rpyOf(si.X_link_sole.R_AB))},
+           {"length_m", num(contact.sole_length_m)},
+           {"width_m", num(contact.sole_width_m)},
+           {"source", si.source}};
+    if (si.length_m > 0) {
+      f["derived_length_m"] = num(si.length_m);
+      f["derived_width_m"] = num(si.width_m);
+    }
+    return f;
   };
   model["feet"] = {{"stance", sole(chain.stanceSole())}, {"swing", sole(chain.swingSole())}};
   const SymmetryReport& sym = prep.symmetry();

@@ -235,6 +235,18 @@ std::vector<LimitIssue> Study::unsettledLimits(const std::vector<LimitIssue>& is
   return out;
 }
 
+std::vector<std::string> Study::unsettledWarnings(const BipedReport& report) const {
+  std::vector<std::string> out;
+  for (const std::string& w : report.warnings) {
+    bool settled = false;
+    for (const LimitIssue& i : report.limit_issues) {
+      settled = settled || (w == "joint '" + i.joint + "': " + i.what && unsettledLimits({i}).empty());
+    }
+    if (!settled) out.push_back(w);
+  }
+  return out;
+}
+
 std::string unsettledLimitsMessage(const std::vector<LimitIssue>& unsettled) {
   std::string m =
       "the solve bounds each leg joint's torque, speed and range by its limits, and the URDF leaves " +

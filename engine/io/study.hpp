@@ -39,6 +39,8 @@ struct Study {
   /// The leg joints' missing or placeholder limits (BipedReport::limit_issues) that this
   /// study's "joints" section does not set: what a solve waits for.
   std::vector<LimitIssue> unsettledLimits(const std::vector<LimitIssue>& issues) const;
+  /// `report`'s warnings without those about limits this study sets (settled: no longer news).
+  std::vector<std::string> unsettledWarnings(const BipedReport& report) const;
 };
 
 /// "the solve needs ... : 'j' (why; set $.joints.j.velocity_radps), ..." for `unsettled`.

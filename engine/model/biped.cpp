@@ -116,7 +116,8 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   // --- Lowest points of each rigid group at the zero posture. -----------------------------
   std::vector<std::vector<Eigen::Vector3d>> points(nl);  // per link, root frame
   std::map<std::string, TriangleMesh> meshes;            // collision meshes read, by path
-  std::map<int, std::string> mesh_error;                 // per link: why its first unreadable collision mesh was not read
+  std::map<int, std::pair<bool, std::string>> mesh_error;  // per link: its first unusable collision mesh (found?, why)
+  std::map<std::string, std::string> unreadable;           // mesh path → why it was not read
   auto shapePoints = [&](int l, const CollisionShape& c, std::vector<Eigen::Vector3d>& out) {
     const Pose X = W[l] * c.X_L_shape;
     switch (c.kind) {
@@ -147,7 +148,7 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       case CollisionShape::Kind::Mesh: {
         if (c.mesh_path.empty()) {
           report.warnings.push_back("link '" + links[l].name + "': collision mesh '" + c.uri + "' not found: " + c.resolve_error);
-          mesh_error.emplace(l, "'" + c.uri + "' not found: " + c.resolve_error);
+          mesh_error.emplace(l, std::make_pair(false, "'" + c.uri + "' not found: " + c.resolve_error));
           break;
         }
         auto it = meshes.find(c.mesh_path);
@@ -156,10 +157,13 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
             it = meshes.emplace(c.mesh_path, loadMesh(c.mesh_path, c.scale)).first;
           } catch (const std::invalid_argument& e) {
             report.warnings.push_back("link '" + links[l].name + "': collision mesh not read (" + e.what() + ")");
-            mesh_error.emplace(l, "not read (" + std::string(e.what()) + ")");
-            meshes.emplace(c.mesh_path, TriangleMesh{});
-            break;
+            unreadable[c.mesh_path] = e.what();
+            it = meshes.emplace(c.mesh_path, TriangleMesh{}).first;
           }
+        }
+        if (const auto u = unreadable.find(c.mesh_path); u != unreadable.end()) {  // also for a link sharing it
+          mesh_error.emplace(l, std::make_pair(true, "'" + c.uri + "' could not be read (" + u->second + ")"));
+          break;
         }
         for (const Eigen::Vector3f& v : it->second.positions_m) out.push_back(X * v.cast<double>());
         break;
@@ -467,14 +471,19 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       for (const auto& p : points[l]) pts.push_back(W_trunk.inverse() * p);
     }
     if (pts.empty() && mesh_shapes > 0) {
-      std::string why;
+      std::pair<bool, std::string> why{true, "which could not be used"};
       for (int l : order) {
-        if (group[l] == foot[s] && mesh_error.count(l) && why.empty()) why = mesh_error.at(l);
+        if (group[l] == foot[s] && mesh_error.count(l)) {
+          why = mesh_error.at(l);
+          break;
+        }
       }
-      fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link + "' is modelled by a collision mesh, " + why +
-                  ", and the URDF has no sole frame '" + sole_names[s] +
-                  "': give the mesh's package folder (--package-path DIR, or model.package_paths in the study) or the sole "
-                  "in the study (" + key + ": link, xyz, rpy, length_m, width_m)");
+      const std::string sole_key = std::string(key) + ": link, xyz, rpy, length_m, width_m";
+      fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link + "' is modelled by a collision mesh, " +
+                  why.second + ", and the URDF has no sole frame '" + sole_names[s] + "': " +
+                  (why.first ? "convert the mesh to STL, or give the sole in the study (" + sole_key + ")"
+                             : "give the mesh's package folder (model.package_paths in the study, or --package-path "
+                               "on the command line) or the sole in the study (" + sole_key + ")"));
     }
     if (pts.empty()) {
       fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link +

@@ -27,14 +27,7 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
   if (!unsettled.empty() && purpose == Purpose::Solve) throw std::invalid_argument(unsettledLimitsMessage(unsettled));
   auto model = std::make_shared<const Model>(std::move(biped.model));
   // A placeholder limit the study sets is settled: no longer worth a warning.
-  for (const std::string& w : biped.report.warnings) {
-    bool settled = false;
-    for (const LimitIssue& i : biped.report.limit_issues) {
-      settled = settled || (w == "joint '" + i.joint + "': " + i.what &&
-                            study.unsettledLimits({i}).empty());
-    }
-    if (!settled) p->warnings_.push_back(w);
-  }
+  p->warnings_ = study.unsettledWarnings(biped.report);
   if (!unsettled.empty()) {
     p->unsettled_ = unsettled;
     p->warnings_.push_back("a solve is refused until they are set: " + unsettledLimitsMessage(unsettled));

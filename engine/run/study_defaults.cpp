@@ -68,7 +68,8 @@ ScaledStudy scaledStudy(const BipedReport& report, double mesh_sole_length_m, do
   out.rules.push_back("friction 0.7, 3 spline segments, 50 samples, the solver's defaults and its default start "
                       "(already scaled by the leg length, hip width and hip height): as the paper's study");
   for (const LockedJoint& l : report.locked) {
-    if (l.source.rfind("mimics", 0) == 0) continue;
+    if (l.source.rfind("mimics", 0) == 0) continue;                              // follows its leader
+    if (l.type == JointType::Floating || l.type == JointType::Planar) continue;  // held at its origin: nothing to lock
     s.biped.locked_joints[l.name] = l.value;
   }
   return out;

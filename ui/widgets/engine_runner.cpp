@@ -40,11 +40,11 @@ void EngineRunner::finish(unsigned job) {
   QThread* thread = thread_;
   thread->wait();
   thread_ = nullptr;
+  const std::function<void()> hand_over = std::move(hand_over_);
+  hand_over_ = nullptr;
   // The progress the worker posted before it ended is delivered now, before the outcome (the
   // queued finish of this job among those events is a no-op now that thread_ is null).
   QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
-  const std::function<void()> hand_over = std::move(hand_over_);
-  hand_over_ = nullptr;
   thread->deleteLater();
   if (hand_over) hand_over();
   Q_EMIT idle();
