@@ -305,9 +305,10 @@ TEST_P(OwnRobotSolve, ConvergesFeasibleAndTheLeftStanceIsTheMirrorImage) {
               a.wall_time_s, r->symmetry().summary().c_str());
 }
 
-// valkyrie35 is not here: from the default start (scaled from SPEJBL's) its rear ankle pitch
-// is outside its ±0.8 rad range in double support and SLSQP ends infeasible; a start scaled
-// to the robot is `init`'s job (issue #13 §5, not done yet).
+// valkyrie35 is not here: with the study `init` writes for it (T_s 1.03 s) the default start
+// puts its rear ankle pitch below the −0.8 rad limit and the CoP outside the sole at t = 0,
+// and SLSQP ends infeasible after one evaluation. It needs a start built inside the joint
+// ranges (issue #13, not done yet).
 INSTANTIATE_TEST_SUITE_P(GeneratedHumanoids, OwnRobotSolve, ::testing::Values("atlas10", "cad10"));
 
 TEST(OwnRobot, Cad10IsMirrorAveragedWithItsLargestAsymmetryReported) {
