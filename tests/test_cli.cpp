@@ -124,6 +124,22 @@ fs::path studyCopy(const fs::path& dir, const std::string& name, const std::func
   return out;
 }
 
+/// `text` with every `from` replaced by `to`.
+std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+
+/// atlas10's package in `parent` with `urdf` as its URDF and the real meshes linked, as a
+/// vendor package would be laid out; returns the URDF's path.
+fs::path atlasPackage(const fs::path& parent, const std::string& urdf) {
+  const fs::path pkg = parent / "atlas10_description";
+  fs::create_directories(pkg / "urdf");
+  fs::create_symlink(humanoidsDir() + "/atlas10_description/meshes", pkg / "meshes");
+  spit(pkg / "urdf" / "atlas10.urdf", urdf);
+  return pkg / "urdf" / "atlas10.urdf";
+}
+
 TEST_F(Cli, InspectAStudyShowsItsRobotAsItsSolveFindsIt) {
   const fs::path study = studyCopy(dir_, "atlas10", [](nlohmann::json& j) {
     j["model"]["locked_joints"] = {{"waist_yaw", 0.2}, {"l_elbow", -0.3}};
@@ -154,16 +170,9 @@ TEST_F(Cli, InspectAStudyShowsItsRobotAsItsSolveFindsIt) {
 
 TEST_F(Cli, InspectAStudyListsTheLimitsItsSolveWaitsFor) {
   // atlas10 with placeholder knee limits, as CAD exporters write them.
-  std::string urdf = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
-  const std::string knee = "<limit lower=\"0\" upper=\"2.2\" velocity=\"10\" effort=\"40\"/>";
-  for (auto at = urdf.find(knee); at != std::string::npos; at = urdf.find(knee)) {
-    urdf.replace(at, knee.size(), "<limit lower=\"0\" upper=\"2.2\" velocity=\"1000\" effort=\"40\"/>");
-  }
-  const fs::path pkg = dir_ / "pkgs" / "atlas10_description";
-  fs::create_directories(pkg / "urdf");
-  fs::create_symlink(humanoidsDir() + "/atlas10_description/meshes", pkg / "meshes");
-  spit(pkg / "urdf" / "atlas10.urdf", urdf);
-  const fs::path study = studyCopy(dir_, "atlas10", [&](nlohmann::json& j) { j["model"]["urdf"] = (pkg / "urdf" / "atlas10.urdf").string(); });
+  const fs::path urdf = atlasPackage(dir_ / "pkgs", replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
+                                                               "velocity=\"10\" effort=\"40\"", "velocity=\"1000\" effort=\"40\""));
+  const fs::path study = studyCopy(dir_, "atlas10", [&](nlohmann::json& j) { j["model"]["urdf"] = urdf.string(); });
   const CliRun r = run("inspect --study " + quoted(study.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("joint 'r_knee': velocity limit 1000 rad/s looks like a placeholder"), std::string::npos) << r.out;
@@ -178,7 +187,7 @@ TEST_F(Cli, InspectAStudyListsTheLimitsItsSolveWaitsFor) {
   EXPECT_FALSE(fs::exists(dir_ / "res"));
   // Set in the study, the solve runs (two evaluations here: only that it is not refused).
   const fs::path set = studyCopy(dir_, "atlas10", [&](nlohmann::json& j) {
-    j["model"]["urdf"] = (pkg / "urdf" / "atlas10.urdf").string();
+    j["model"]["urdf"] = urdf.string();
     j["joints"] = {{"r_knee", {{"velocity_radps", 10.0}}}, {"l_knee", {{"velocity_radps", 10.0}}}};
     j["solver"]["max_evaluations"] = 2;
   });
@@ -279,15 +288,8 @@ TEST_F(Cli, InitScalesThePaperStudyToTheRobot) {
 }
 
 TEST_F(Cli, InitWithPlaceholderLimitsWritesTheStudyAndExitsOne) {
-  std::string urdf = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
-  const std::string knee = "<limit lower=\"0\" upper=\"2.2\" velocity=\"10\" effort=\"40\"/>";
-  for (auto at = urdf.find(knee); at != std::string::npos; at = urdf.find(knee)) {
-    urdf.replace(at, knee.size(), "<limit lower=\"0\" upper=\"2.2\" velocity=\"10\" effort=\"10000\"/>");
-  }
-  const fs::path pkg = dir_ / "atlas10_description";
-  fs::create_directories(pkg / "urdf");
-  fs::create_symlink(humanoidsDir() + "/atlas10_description/meshes", pkg / "meshes");
-  spit(pkg / "urdf" / "atlas10.urdf", urdf);
+  (void)atlasPackage(dir_, replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
+                                      "velocity=\"10\" effort=\"40\"", "velocity=\"10\" effort=\"10000\""));
   const CliRun r = run("init --urdf atlas10_description/urdf/atlas10.urdf --out placeholder.json");
   EXPECT_EQ(r.status, 1) << r.err;
   ASSERT_TRUE(fs::exists(dir_ / "placeholder.json"));
@@ -348,13 +350,8 @@ TEST_F(Cli, InitRecordsPackagePathsRelativeToTheStudy) {
 TEST_F(Cli, InitLeavesOutJointsThatCannotBeLocked) {
   // A floating joint below the trunk (an IMU on a six-dof mount) is held at its origin: the
   // study init writes must not name it in model.locked_joints, or it would never load.
-  std::string urdf = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
-  const std::string fixed = "<joint name=\"imu_joint\" type=\"fixed\">";
-  urdf.replace(urdf.find(fixed), fixed.size(), "<joint name=\"imu_joint\" type=\"floating\">");
-  const fs::path pkg = dir_ / "atlas10_description";
-  fs::create_directories(pkg / "urdf");
-  fs::create_symlink(humanoidsDir() + "/atlas10_description/meshes", pkg / "meshes");
-  spit(pkg / "urdf" / "atlas10.urdf", urdf);
+  (void)atlasPackage(dir_, replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
+                                      "<joint name=\"imu_joint\" type=\"fixed\">", "<joint name=\"imu_joint\" type=\"floating\">"));
   const CliRun r = run("init --urdf atlas10_description/urdf/atlas10.urdf --out imu.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "imu.json"));
