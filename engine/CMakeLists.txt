@@ -1,6 +1,5 @@
 # The engine: pure C++20, no Qt.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(assimp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -42,7 +41,7 @@ set(GAITSTUDIO_ENGINE_SOURCES
 function(gaitstudio_add_engine target)
   add_library(${target} STATIC ${GAITSTUDIO_ENGINE_SOURCES})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE assimp::assimp tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads)
   target_compile_features(${target} PUBLIC cxx_std_20)
   gaitstudio_warnings(${target})
   if(ARGN STREQUAL "NATIVE")

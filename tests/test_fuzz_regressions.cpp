@@ -102,9 +102,9 @@ TEST(FuzzRegression, ResultNumberOverflowIsBadJson) {
 }
 
 // fuzz_mesh: assimp 5.2's ASCII STL reader leaked the mesh it was filling (1320 + 1144
-// bytes) on a malformed facet; the file is now refused by our grammar check first. (The
-// first byte of a fuzz_mesh input picks the extension: 3 is ".STL".)
-TEST(FuzzRegression, MalformedAsciiStlIsRefusedBeforeAssimp) {
+// bytes) on a malformed facet. Meshes are now read by our own readers; this one names the
+// line. (The first byte of a fuzz_mesh input picks the extension: 3 is ".STL".)
+TEST(FuzzRegression, MalformedAsciiStlIsRefusedWithItsLine) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-bad-normal-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x03');
@@ -113,8 +113,8 @@ TEST(FuzzRegression, MalformedAsciiStlIsRefusedBeforeAssimp) {
 }
 
 // fuzz_mesh: vertical tabs, which our first ASCII STL check skipped as spaces (std::isspace)
-// and assimp does not, made assimp give up and leak the same way.
-TEST(FuzzRegression, AsciiStlWithVerticalTabsIsRefusedBeforeAssimp) {
+// and assimp did not, made assimp give up and leak the same way. Not a separator in STL.
+TEST(FuzzRegression, AsciiStlWithVerticalTabsIsRefusedWithItsLine) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-vertical-tab-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x03');
@@ -123,8 +123,8 @@ TEST(FuzzRegression, AsciiStlWithVerticalTabsIsRefusedBeforeAssimp) {
 }
 
 // fuzz_mesh: a vertex whose numbers went on over the next line, which assimp's line-wise
-// reader does not take (and leaked on).
-TEST(FuzzRegression, AsciiStlVertexOverTwoLinesIsRefusedBeforeAssimp) {
+// reader did not take (and leaked on); nor does ours (one statement a line).
+TEST(FuzzRegression, AsciiStlVertexOverTwoLinesIsRefusedWithItsLine) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-split-vertex-leak.bin");
   ASSERT_FALSE(input.empty());
   const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "split.STL", Eigen::Vector3d::Ones()); });
@@ -145,13 +145,26 @@ TEST(FuzzRegression, TinyStlNormalsComeOutUnit) {
 }
 
 // fuzz_mesh: assimp 5.2's OBJ reader leaked (1392 bytes in 4 allocations) on a face naming
-// vertex -12 of 4; OBJ is now refused before assimp (first byte 1 is ".obj").
-TEST(FuzzRegression, ObjIsRefusedBeforeAssimp) {
+// vertex -12 of 4. Our OBJ reader names the first bad statement (first byte 1 is ".obj").
+TEST(FuzzRegression, MalformedObjIsRefusedWithItsLine) {
   const std::string input = regression("fuzz_mesh", "obj-bad-face-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x01');
   const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "leak.obj", Eigen::Vector3d::Ones()); });
-  EXPECT_EQ(msg, "leak.obj: Wavefront OBJ meshes are not read (assimp 5.2 leaks memory on malformed ones); convert the mesh to STL");
+  EXPECT_EQ(msg, "leak.obj: Wavefront OBJ, line 2: vertex coordinate '0(0/1' is not a finite number");
+}
+
+// fuzz_mesh (CI, stop 18): an ASCII STL whose solid's name held "facet"; assimp 5.2 read the
+// name as one word and the rest of the line as statements, began a facet, found no vertex
+// and leaked the mesh (2464 bytes) when it gave up, past the grammar check we had put in
+// front of it (which took the whole line as the name). The fourth leak of its kind, and why
+// meshes are now read by our own readers: here the solid has no facet.
+TEST(FuzzRegression, AsciiStlWithFacetInTheSolidsNameHasNoTriangles) {
+  const std::string input = regression("fuzz_mesh", "ascii-stl-facet-in-name-leak.bin");
+  ASSERT_FALSE(input.empty());
+  ASSERT_EQ(input[0], '\x03');
+  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "name.STL", Eigen::Vector3d::Ones()); });
+  EXPECT_EQ(msg, "name.STL: the mesh has no triangles");
 }
 
 }  // namespace

@@ -413,7 +413,7 @@ TEST_F(HostileModel, LargestBinaryStlLoadsWithinBounds) {
   const Cost c = measure([&] { triangles = loadMesh(path, Eigen::Vector3d::Ones()).triangleCount(); });
   EXPECT_EQ(triangles, n);
   expectWithin(c, 60.0, 768.0);
-  // One triangle more, its header honest, is refused before assimp parses it.
+  // One triangle more, its header honest, is refused before it is parsed.
   const std::string over = write("over.stl", binaryStl(static_cast<std::uint32_t>(kMaxMeshTriangles + 1),
                                                       static_cast<std::uint32_t>(kMaxMeshTriangles + 1)));
   std::string msg;
@@ -454,20 +454,19 @@ TEST_F(HostileModel, NonFiniteVerticesAreRefused) {
   std::memcpy(stl.data() + 84 + 50 + 12, &inf, 4);  // triangle 1, vertex 0, x
   const std::string path = write("inf.stl", stl);
   const std::string msg = meshRefusal(path);
-  EXPECT_NE(msg.find(path + ": vertex"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("is not a finite point"), std::string::npos) << msg;
+  EXPECT_EQ(msg, path + ": triangle 2 has a corner that is not a finite point");
 }
 
-TEST_F(HostileModel, OtherMeshFormatsAreRefusedBeforeAssimp) {
+TEST_F(HostileModel, OtherMeshFormatsAreRefused) {
   const std::string ply = write("m.ply", "ply\nformat ascii 1.0\nelement vertex 0\nend_header\n");
-  EXPECT_NE(meshRefusal(ply).find(ply + ": mesh format '.ply' is not one we read"), std::string::npos)
-      << meshRefusal(ply);
+  EXPECT_EQ(meshRefusal(ply), ply + ": mesh format '.ply' is not one we read (binary or ASCII .stl, Wavefront .obj, Collada .dae)");
   const std::string none = write("m", "solid x\nendsolid x\n");
   EXPECT_NE(meshRefusal(none).find(none + ": mesh format '(no extension)'"), std::string::npos) << meshRefusal(none);
+  // OBJ and Collada are read (tests/test_mesh_formats.cpp); an empty Collada scene has nothing to draw.
   const std::string dae = write("m.dae", "<?xml version=\"1.0\"?><COLLADA/>");
-  EXPECT_NE(meshRefusal(dae).find(dae + ": Collada meshes are not read"), std::string::npos) << meshRefusal(dae);
-  const std::string obj = write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_NE(meshRefusal(obj).find(obj + ": Wavefront OBJ meshes are not read"), std::string::npos) << meshRefusal(obj);
+  EXPECT_EQ(meshRefusal(dae), dae + ": the mesh has no triangles");
+  const std::string obj = write("m.OBJ", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(meshRefusal(obj), "");
   const std::string garbled = write("garbled.stl", "solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0\n");
   EXPECT_EQ(meshRefusal(garbled), garbled + ": ASCII STL, line 4: expected a finite number on the same line, found ''");
   // Upper-case extensions are the same formats.

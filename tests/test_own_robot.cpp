@@ -613,7 +613,7 @@ TEST(OwnRobotRefusals, FeetOnAMeshThatCannotBeReadSayWhyAndWhatToDo) {
     msg = e.what();
   }
   EXPECT_NE(msg.find("foot 'r_foot' is modelled by a collision mesh, 'garbage.stl' could not be read ("), std::string::npos) << msg;
-  EXPECT_NE(msg.find("convert the mesh to STL, or give the sole in the study (model.feet.right"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("mend or replace the mesh (STL, OBJ or Collada), or give the sole in the study (model.feet.right"), std::string::npos) << msg;
   EXPECT_EQ(msg.find("package"), std::string::npos) << msg;
 }
 

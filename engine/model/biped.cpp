@@ -481,7 +481,7 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       const std::string sole_key = std::string(key) + ": link, xyz, rpy, length_m, width_m";
       fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link + "' is modelled by a collision mesh, " +
                   why.second + ", and the URDF has no sole frame '" + sole_names[s] + "': " +
-                  (why.first ? "convert the mesh to STL, or give the sole in the study (" + sole_key + ")"
+                  (why.first ? "mend or replace the mesh (STL, OBJ or Collada), or give the sole in the study (" + sole_key + ")"
                              : "give the mesh's package folder (model.package_paths in the study, or --package-path "
                                "on the command line) or the sole in the study (" + sole_key + ")"));
     }

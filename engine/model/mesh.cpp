@@ -7,18 +7,24 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
+#include <map>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include <Eigen/Eigenvalues>
-
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#include <Eigen/Geometry>
+#include <tinyxml2.h>
 
 namespace gs {
 namespace {
+
+// Our own readers (STL, OBJ, Collada's geometry), not a general-purpose importer: assimp 5.2's
+// STL and OBJ readers leaked
+// what they had allocated whenever they gave up on a malformed file (found by fuzz_mesh four
+// times, each after a checker in front of them had been patched), so nothing of a mesh file
+// reaches a parser we cannot fuzz and fix. Each reader appends triangles, three corners each,
+// in the file's own units; finish() scales them, checks them and gives them face normals.
 
 [[noreturn]] void fail(const std::string& name, const std::string& what) {
   throw std::invalid_argument(name + ": " + what);
@@ -26,7 +32,7 @@ namespace {
 
 std::string lowerExtension(const std::string& name) {
   std::string ext = std::filesystem::path(name).extension().string();
-  if (!ext.empty()) ext.erase(0, 1);
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
@@ -37,23 +43,57 @@ bool startsWithWord(std::string_view bytes, std::string_view word) {
   return bytes.substr(i, word.size()) == word;
 }
 
-void checkAsciiStlSize(std::string_view bytes, const std::string& name) {
-  if (bytes.size() > kMaxTextMeshFileBytes) {
-    fail(name, "an ASCII STL of " + std::to_string(bytes.size()) + " bytes, more than the " +
-                   std::to_string(kMaxTextMeshFileBytes) + " we accept for a text mesh");
+/// Triangle corners in file units, three per triangle, counter-clockwise seen from outside.
+struct Corners {
+  std::vector<Eigen::Vector3d> p;
+  std::size_t triangles() const { return p.size() / 3; }
+};
+
+void checkTriangleCount(std::size_t n, const std::string& name) {
+  if (n > kMaxMeshTriangles) {
+    fail(name, "the mesh has more than " + std::to_string(kMaxMeshTriangles) + " triangles, which we do not accept");
   }
-  if (bytes.find('\0') != std::string_view::npos) fail(name, "not an ASCII STL file (it has NUL bytes)");
 }
 
-/// ASCII STL, checked token by token before assimp parses it: assimp 5.2's ASCII STL reader
-/// leaks the mesh it was filling when it gives up on a malformed file (found by fuzz_mesh).
-/// Grammar, one statement a line as assimp reads it: one or more `solid <name>` { `facet
-/// normal n n n` / `outer loop` / (`vertex x y z`)×3 / `endloop` / `endfacet` } `endsolid
-/// [<name>]`, every number finite.
-void checkAsciiStl(std::string_view bytes, const std::string& name) {
-  // Separators as assimp's reader takes them: space and tab within a statement, CR and LF
-  // between statements (a vertical tab, which std::isspace also skips, or a number on the
-  // next line, made assimp give up and leak).
+void checkText(std::string_view bytes, const std::string& name, std::string_view format) {
+  if (bytes.size() > kMaxTextMeshFileBytes) {
+    fail(name, "a text mesh (" + std::string(format) + ") of " + std::to_string(bytes.size()) + " bytes, more than the " +
+                   std::to_string(kMaxTextMeshFileBytes) + " we accept");
+  }
+  if (bytes.find('\0') != std::string_view::npos) fail(name, "not an " + std::string(format) + " file (it has NUL bytes)");
+}
+
+/// A decimal number, the whole token ("1", "-2.5e-3", "+4"); nullopt if it is not one or not
+/// finite.
+std::optional<double> parseNumber(std::string_view t) {
+  if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);  // from_chars takes no '+'
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// --- STL ----------------------------------------------------------------------------------
+
+/// Binary STL: 80-byte header, uint32 triangle count, then per triangle a normal and three
+/// vertices (float32, little-endian) and a 2-byte attribute. The file normal is not used.
+void readBinaryStl(std::string_view bytes, std::uint32_t n, Corners& out) {
+  out.p.reserve(3 * static_cast<std::size_t>(n));
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const char* rec = bytes.data() + 84 + 50 * static_cast<std::size_t>(t);
+    for (int v = 0; v < 3; ++v) {
+      float xyz[3];
+      std::memcpy(xyz, rec + 12 + 12 * v, sizeof xyz);  // little-endian on every platform we build for
+      out.p.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
+  }
+}
+
+/// ASCII STL, one statement a line: one or more `solid <name>` { `facet normal n n n` /
+/// `outer loop` / (`vertex x y z`)×3 / `endloop` / `endfacet` } `endsolid [<name>]`, every
+/// number finite. Space and tab separate the words of a statement; CR and LF end it.
+void readAsciiStl(std::string_view bytes, const std::string& name, Corners& out) {
+  checkText(bytes, name, "ASCII STL");
   auto inlineSpace = [](char c) { return c == ' ' || c == '\t'; };
   auto space = [&](char c) { return inlineSpace(c) || c == '\r' || c == '\n'; };
   std::size_t at = 0;
@@ -93,11 +133,9 @@ void checkAsciiStl(std::string_view bytes, const std::string& name) {
   };
   auto number = [&] {
     const std::string_view t = next(false);
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) {
-      bad("a finite number on the same line", t);
-    }
+    const std::optional<double> v = parseNumber(t);
+    if (!v) bad("a finite number on the same line", t);
+    return *v;
   };
   auto endOfStatement = [&] {
     const std::string_view t = next(false);
@@ -106,7 +144,7 @@ void checkAsciiStl(std::string_view bytes, const std::string& name) {
   std::size_t solids = 0;
   for (skipSpace(); at < bytes.size(); skipSpace()) {
     word("solid", true);
-    restOfLine();
+    restOfLine();  // the solid's name
     ++solids;
     for (;;) {
       const std::string_view t = next(true);
@@ -116,121 +154,492 @@ void checkAsciiStl(std::string_view bytes, const std::string& name) {
       }
       if (t != "facet") bad("'facet' or 'endsolid'", t);
       word("normal", false);
-      for (int i = 0; i < 3; ++i) number();
+      for (int i = 0; i < 3; ++i) number();  // not used: normals come from the vertices
       endOfStatement();
       word("outer", true);
       word("loop", false);
       endOfStatement();
       for (int v = 0; v < 3; ++v) {
         word("vertex", true);
-        for (int i = 0; i < 3; ++i) number();
+        Eigen::Vector3d p;
+        for (int i = 0; i < 3; ++i) p[i] = number();
         endOfStatement();
+        out.p.push_back(p);
       }
       word("endloop", true);
       endOfStatement();
       word("endfacet", true);
       endOfStatement();
+      checkTriangleCount(out.triangles(), name);
     }
   }
   if (solids == 0) fail(name, "ASCII STL without a solid");
 }
 
-/// Checks the bytes against the format the name's extension says, before assimp sees them;
-/// returns assimp's format hint.
-const char* checkFormat(std::string_view bytes, const std::string& name) {
-  const std::string ext = lowerExtension(name);
-  if (bytes.empty()) fail(name, "the mesh file is empty");
-  if (ext == "stl") {
-    // Binary STL: 80-byte header, uint32 triangle count, 50 bytes per triangle; anything
-    // else must be ASCII STL ("solid …"). assimp tells them apart the same way.
-    if (bytes.size() >= 84) {
-      std::uint32_t n = 0;
-      std::memcpy(&n, bytes.data() + 80, sizeof n);  // little-endian on every platform we build for
-      const std::uintmax_t expected = 84 + 50 * static_cast<std::uintmax_t>(n);
-      if (expected == bytes.size()) {
-        if (n == 0) fail(name, "a binary STL with no triangles");
-        if (n > kMaxMeshTriangles) {
-          fail(name, "a binary STL of " + std::to_string(n) + " triangles, more than the " +
-                         std::to_string(kMaxMeshTriangles) + " we accept");
-        }
-        return "stl";
+void readStl(std::string_view bytes, const std::string& name, Corners& out) {
+  // Binary when the size matches the header's count (binary files often begin with "solid"
+  // too); otherwise it must be ASCII.
+  if (bytes.size() >= 84) {
+    std::uint32_t n = 0;
+    std::memcpy(&n, bytes.data() + 80, sizeof n);
+    const std::uintmax_t expected = 84 + 50 * static_cast<std::uintmax_t>(n);
+    if (expected == bytes.size()) {
+      if (n == 0) fail(name, "a binary STL with no triangles");
+      if (n > kMaxMeshTriangles) {
+        fail(name, "a binary STL of " + std::to_string(n) + " triangles, more than the " +
+                       std::to_string(kMaxMeshTriangles) + " we accept");
       }
-      if (!startsWithWord(bytes, "solid")) {
-        fail(name, "not an STL file: its header counts " + std::to_string(n) + " triangles (" +
-                       std::to_string(expected) + " bytes) but the file has " + std::to_string(bytes.size()) +
-                       " bytes, and it does not begin with 'solid' (ASCII STL)");
-      }
-    } else if (!startsWithWord(bytes, "solid")) {
-      fail(name, "not an STL file: " + std::to_string(bytes.size()) +
-                     " bytes, too short for binary STL, and it does not begin with 'solid' (ASCII STL)");
+      readBinaryStl(bytes, n, out);
+      return;
     }
-    checkAsciiStlSize(bytes, name);
-    checkAsciiStl(bytes, name);
-    return "stl";
+    if (!startsWithWord(bytes, "solid")) {
+      fail(name, "not an STL file: its header counts " + std::to_string(n) + " triangles (" +
+                     std::to_string(expected) + " bytes) but the file has " + std::to_string(bytes.size()) +
+                     " bytes, and it does not begin with 'solid' (ASCII STL)");
+    }
+  } else if (!startsWithWord(bytes, "solid")) {
+    fail(name, "not an STL file: " + std::to_string(bytes.size()) +
+                   " bytes, too short for binary STL, and it does not begin with 'solid' (ASCII STL)");
   }
-  if (ext == "obj" || ext == "dae") {
-    // assimp 5.2's OBJ reader leaks what it allocated when it gives up on a malformed file
-    // (found by fuzz_mesh, like its ASCII STL reader); its Collada reader, a larger parser,
-    // has not been fuzzed clean. Neither is read until it has a checker in front of it
-    // like ASCII STL's.
-    fail(name, ext == "obj" ? std::string("Wavefront OBJ meshes are not read (assimp 5.2 leaks memory on malformed "
-                                          "ones); convert the mesh to STL")
-                            : std::string("Collada meshes are not read (assimp 5.2's reader is not fuzzed clean); "
-                                          "convert the mesh to STL"));
-  }
-  fail(name, "mesh format '" + (ext.empty() ? std::string("(no extension)") : "." + ext) +
-                 "' is not one we read (binary or ASCII .stl)");
+  readAsciiStl(bytes, name, out);
 }
 
-/// Appends every mesh of the node tree (iteratively: a file may nest nodes deeply), in the
-/// file's frame scaled by `scale`, within the vertex and triangle limits.
-void appendScene(const aiScene& scene, const Eigen::Vector3d& scale, const std::string& name, TriangleMesh& out) {
-  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene.mRootNode, aiMatrix4x4()}};
-  while (!stack.empty()) {
-    const auto [node, parent] = stack.back();
-    stack.pop_back();
-    const aiMatrix4x4 T = parent * node->mTransformation;
-    const aiMatrix3x3 Rn(T);  // normals: rotation part (meshes are not sheared in practice)
-    for (unsigned mi = 0; mi < node->mNumMeshes; ++mi) {
-      if (node->mMeshes[mi] >= scene.mNumMeshes) fail(name, "a node names a mesh that does not exist");
-      const aiMesh& mesh = *scene.mMeshes[node->mMeshes[mi]];
-      if (out.positions_m.size() + mesh.mNumVertices > kMaxMeshVertices ||
-          out.indices.size() / 3 + mesh.mNumFaces > kMaxMeshTriangles) {
-        fail(name, "the mesh has more than " + std::to_string(kMaxMeshVertices) + " vertices or " +
-                       std::to_string(kMaxMeshTriangles) + " triangles, which we do not accept");
+// --- Wavefront OBJ ------------------------------------------------------------------------
+
+/// Wavefront OBJ: the geometry statements `v x y z [w | r g b]` and `f v1 v2 v3 …` (each
+/// corner `v`, `v/vt`, `v//vn` or `v/vt/vn`; negative indices count back from the last
+/// vertex so far; a polygon is cut into a fan of triangles). Everything else (normals,
+/// texture coordinates, groups, materials, lines, comments after '#') carries nothing we
+/// draw or stand on and is skipped. A line that ends in '\' goes on on the next.
+void readObj(std::string_view bytes, const std::string& name, Corners& out) {
+  checkText(bytes, name, "Wavefront OBJ");
+  std::vector<Eigen::Vector3d> vertices;
+  struct Face {
+    std::size_t first;  // into corner_index
+    std::size_t count;
+    int line;
+  };
+  std::vector<long long> corner_index;  // 0-based once resolved; positive ones checked at the end
+  std::vector<Face> faces;
+  long long highest = -1;  // highest 0-based index named by a positive reference
+  int highest_line = 0;
+  std::size_t triangles = 0;
+  std::size_t at = 0;
+  int line = 0;
+  auto bad = [&](int at_line, const std::string& what) {
+    fail(name, "Wavefront OBJ, line " + std::to_string(at_line) + ": " + what);
+  };
+  std::vector<std::string_view> tokens;
+  while (at < bytes.size()) {
+    // One logical line: up to LF, joining lines that end in a backslash.
+    ++line;
+    const int first_line = line;
+    std::string joined;
+    std::string_view text;
+    for (;;) {
+      std::size_t e = bytes.find('\n', at);
+      if (e == std::string_view::npos) e = bytes.size();
+      std::string_view piece = bytes.substr(at, e - at);
+      at = e == bytes.size() ? e : e + 1;
+      if (!piece.empty() && piece.back() == '\r') piece.remove_suffix(1);
+      if (!piece.empty() && piece.back() == '\\' && at < bytes.size()) {
+        joined.append(piece.substr(0, piece.size() - 1)).push_back(' ');
+        ++line;
+        continue;
       }
-      const auto base = static_cast<std::uint32_t>(out.positions_m.size());
-      for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-        const aiVector3D p = T * mesh.mVertices[v];
-        const Eigen::Vector3f p_m(static_cast<float>(p.x * scale.x()), static_cast<float>(p.y * scale.y()),
-                                  static_cast<float>(p.z * scale.z()));
-        if (!p_m.allFinite()) fail(name, "vertex " + std::to_string(v) + " is not a finite point");
-        out.positions_m.push_back(p_m);
-        Eigen::Vector3f n(0.0f, 0.0f, 1.0f);
-        if (mesh.HasNormals()) {
-          // In double: a file's normal may be tiny or huge in float, whose norm then
-          // underflows or overflows (found by fuzz_mesh: a non-unit normal came out).
-          const aiVector3D nv = Rn * mesh.mNormals[v];
-          const Eigen::Vector3d nn(nv.x, nv.y, nv.z);
-          const double len = nn.norm();
-          if (std::isfinite(len) && len > 1e-30) n = (nn / len).cast<float>();  // degenerate faces keep +z
+      if (joined.empty()) {
+        text = piece;
+      } else {
+        joined.append(piece);
+        text = joined;
+      }
+      break;
+    }
+    if (const std::size_t hash = text.find('#'); hash != std::string_view::npos) text = text.substr(0, hash);
+    tokens.clear();
+    for (std::size_t i = 0; i < text.size();) {
+      while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+      const std::size_t b = i;
+      while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+      if (i > b) tokens.push_back(text.substr(b, i - b));
+    }
+    if (tokens.empty()) continue;
+    if (tokens[0] == "v") {
+      if (tokens.size() < 4 || tokens.size() > 8) {
+        bad(first_line, "a vertex 'v x y z' needs three coordinates, found " + std::to_string(tokens.size() - 1));
+      }
+      Eigen::Vector3d p;
+      for (std::size_t i = 1; i < tokens.size(); ++i) {
+        const std::optional<double> x = parseNumber(tokens[i]);
+        if (!x) bad(first_line, "vertex coordinate '" + std::string(tokens[i].substr(0, 40)) + "' is not a finite number");
+        if (i <= 3) p[static_cast<int>(i - 1)] = *x;
+      }
+      if (vertices.size() >= kMaxMeshVertices) {
+        fail(name, "the mesh has more than " + std::to_string(kMaxMeshVertices) + " vertices, which we do not accept");
+      }
+      vertices.push_back(p);
+    } else if (tokens[0] == "f" || tokens[0] == "fo") {
+      if (tokens.size() < 4) {
+        bad(first_line, "a face needs at least three corners, found " + std::to_string(tokens.size() - 1));
+      }
+      const Face face{corner_index.size(), tokens.size() - 1, first_line};
+      for (std::size_t i = 1; i < tokens.size(); ++i) {
+        const std::string_view ref = tokens[i].substr(0, tokens[i].find('/'));
+        long long k = 0;
+        const auto [end, ec] = std::from_chars(ref.data(), ref.data() + ref.size(), k);
+        if (ref.empty() || ec != std::errc() || end != ref.data() + ref.size() || k == 0) {
+          bad(first_line, "face corner '" + std::string(tokens[i].substr(0, 40)) +
+                              "' does not name a vertex (a vertex number from 1, or from -1 back)");
         }
-        out.normals.push_back(n);
-      }
-      for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-        const aiFace& face = mesh.mFaces[f];
-        if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
-        for (unsigned i = 0; i < 3; ++i) {
-          if (face.mIndices[i] >= mesh.mNumVertices) {
-            fail(name, "face " + std::to_string(f) + " names vertex " + std::to_string(face.mIndices[i]) +
-                           " of " + std::to_string(mesh.mNumVertices));
+        if (k < 0) {
+          const long long resolved = static_cast<long long>(vertices.size()) + k;
+          if (resolved < 0) {
+            bad(first_line, "face corner " + std::to_string(k) + " counts back past the first vertex (" +
+                                std::to_string(vertices.size()) + " so far)");
           }
-          out.indices.push_back(base + face.mIndices[i]);
+          k = resolved;
+        } else {
+          k -= 1;
+          if (k > highest) {
+            highest = k;
+            highest_line = first_line;
+          }
+        }
+        corner_index.push_back(k);
+      }
+      triangles += face.count - 2;
+      checkTriangleCount(triangles, name);
+      faces.push_back(face);
+    }
+  }
+  if (highest >= static_cast<long long>(vertices.size())) {
+    bad(highest_line, "a face names vertex " + std::to_string(highest + 1) + " but the file has " +
+                          std::to_string(vertices.size()) + " vertices");
+  }
+  out.p.reserve(out.p.size() + 3 * triangles);
+  for (const Face& f : faces) {
+    const Eigen::Vector3d& a = vertices[static_cast<std::size_t>(corner_index[f.first])];
+    for (std::size_t i = 1; i + 1 < f.count; ++i) {
+      out.p.push_back(a);
+      out.p.push_back(vertices[static_cast<std::size_t>(corner_index[f.first + i])]);
+      out.p.push_back(vertices[static_cast<std::size_t>(corner_index[f.first + i + 1])]);
+    }
+  }
+}
+
+// --- Collada ------------------------------------------------------------------------------
+
+/// Collada 1.4/1.5, the geometry only: the meshes (`<triangles>`, `<polylist>`, `<polygons>`,
+/// `<trifans>`, `<tristrips>`; lines and points are skipped) that the scene instantiates,
+/// through its node tree's `<matrix>`, `<translate>`, `<rotate>` and `<scale>` and
+/// `<instance_node>`, in metres by the asset's `<unit meter>`. The `<up_axis>` is not applied:
+/// URDF tools (rviz, MoveIt, Gazebo) take the vertices in the link frame as they are, and so
+/// do we. Without a scene, every geometry is taken as it is.
+class ColladaReader {
+ public:
+  ColladaReader(std::string_view bytes, const std::string& name, Corners& out) : name_(name), out_(out) {
+    checkText(bytes, name, "Collada");
+    if (doc_.Parse(bytes.data(), bytes.size()) != tinyxml2::XML_SUCCESS) {
+      fail(name, "Collada, line " + std::to_string(doc_.ErrorLineNum()) + ": not well-formed XML (" +
+                     std::string(doc_.ErrorStr() ? doc_.ErrorStr() : "") + ")");
+    }
+  }
+
+  void read() {
+    const tinyxml2::XMLElement* root = doc_.FirstChildElement("COLLADA");
+    if (root == nullptr) fail(name_, "not a Collada file (no <COLLADA> element)");
+    collectIds(root);
+    double metre = 1.0;
+    if (const auto* unit = child(child(root, "asset"), "unit"); unit != nullptr && unit->Attribute("meter") != nullptr) {
+      const std::optional<double> m = parseNumber(unit->Attribute("meter"));
+      if (!m || !(*m > 0.0)) bad(unit, "<unit meter> must be a positive number, found '" + std::string(unit->Attribute("meter")) + "'");
+      metre = *m;
+    }
+    const Eigen::Matrix4d S = Eigen::Vector4d(metre, metre, metre, 1.0).asDiagonal();
+    const tinyxml2::XMLElement* scene = nullptr;
+    if (const auto* inst = child(child(root, "scene"), "instance_visual_scene"); inst != nullptr) {
+      scene = byUrl(inst, "visual_scene");
+    } else if (const auto* lib = child(root, "library_visual_scenes"); lib != nullptr) {
+      scene = child(lib, "visual_scene");
+    }
+    if (scene != nullptr) {
+      walk(scene, S);
+    } else {
+      for (const auto* lib = child(root, "library_geometries"); lib != nullptr; lib = lib->NextSiblingElement("library_geometries")) {
+        for (const auto* g = child(lib, "geometry"); g != nullptr; g = g->NextSiblingElement("geometry")) append(g, S);
+      }
+    }
+  }
+
+ private:
+  static const tinyxml2::XMLElement* child(const tinyxml2::XMLElement* e, const char* tag) {
+    return e == nullptr ? nullptr : e->FirstChildElement(tag);
+  }
+
+  [[noreturn]] void bad(const tinyxml2::XMLElement* e, const std::string& what) const {
+    fail(name_, "Collada, line " + std::to_string(e->GetLineNum()) + ": " + what);
+  }
+
+  void collectIds(const tinyxml2::XMLElement* root) {
+    std::vector<const tinyxml2::XMLElement*> stack{root};
+    while (!stack.empty()) {
+      const tinyxml2::XMLElement* e = stack.back();
+      stack.pop_back();
+      if (const char* id = e->Attribute("id"); id != nullptr) ids_.emplace(id, e);
+      for (const auto* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) stack.push_back(c);
+    }
+  }
+
+  /// The element a `url` or `source` attribute ("#id") names, which must be a `tag`.
+  const tinyxml2::XMLElement* byUrl(const tinyxml2::XMLElement* e, const char* tag, const char* attribute = "url") const {
+    const char* url = e->Attribute(attribute);
+    if (url == nullptr) bad(e, "<" + std::string(e->Name()) + "> without its '" + attribute + "'");
+    if (url[0] != '#') bad(e, "'" + std::string(url) + "' refers to another file, which we do not read");
+    const auto it = ids_.find(url + 1);
+    if (it == ids_.end() || std::string_view(it->second->Name()) != tag) {
+      bad(e, "'" + std::string(url) + "' names no <" + tag + "> in the file");
+    }
+    return it->second;
+  }
+
+  /// The numbers (or, with `integers`, the non-negative integers) of an element's text.
+  std::vector<double> numbers(const tinyxml2::XMLElement* e, bool integers) const {
+    std::vector<double> v;
+    const char* text = e->GetText();
+    const std::string_view s = text == nullptr ? std::string_view() : std::string_view(text);
+    for (std::size_t i = 0; i < s.size();) {
+      while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+      const std::size_t b = i;
+      while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+      if (i == b) break;
+      const std::string_view t = s.substr(b, i - b);
+      if (integers) {
+        std::uint32_t k = 0;
+        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), k);
+        if (ec != std::errc() || end != t.data() + t.size()) {
+          bad(e, "<" + std::string(e->Name()) + "> holds '" + std::string(t.substr(0, 40)) + "', not an index");
+        }
+        v.push_back(k);
+      } else {
+        const std::optional<double> x = parseNumber(t);
+        if (!x) bad(e, "<" + std::string(e->Name()) + "> holds '" + std::string(t.substr(0, 40)) + "', not a finite number");
+        v.push_back(*x);
+      }
+      if (v.size() > 3 * kMaxMeshVertices) bad(e, "<" + std::string(e->Name()) + "> holds more numbers than we accept");
+    }
+    return v;
+  }
+
+  /// The points of a `<source>` (its accessor's first three values per point).
+  const std::vector<Eigen::Vector3d>& points(const tinyxml2::XMLElement* source) {
+    if (const auto it = points_.find(source); it != points_.end()) return it->second;
+    const tinyxml2::XMLElement* accessor = child(child(source, "technique_common"), "accessor");
+    if (accessor == nullptr) bad(source, "<source> without an <accessor>");
+    const std::vector<double> values = numbers(byUrl(accessor, "float_array", "source"), false);
+    const unsigned stride = accessor->UnsignedAttribute("stride", 1);
+    const unsigned offset = accessor->UnsignedAttribute("offset", 0);
+    const unsigned count = accessor->UnsignedAttribute("count", 0);
+    if (stride < 3) bad(accessor, "positions need a stride of at least 3, found " + std::to_string(stride));
+    if (static_cast<std::uint64_t>(offset) + static_cast<std::uint64_t>(count) * stride > values.size() + (stride - 3)) {
+      bad(accessor, "the accessor reads " + std::to_string(count) + " points of stride " + std::to_string(stride) +
+                        " from " + std::to_string(values.size()) + " numbers");
+    }
+    std::vector<Eigen::Vector3d> p(count);
+    for (unsigned i = 0; i < count; ++i) {
+      const std::size_t k = offset + static_cast<std::size_t>(i) * stride;
+      p[i] = Eigen::Vector3d(values[k], values[k + 1], values[k + 2]);
+    }
+    return points_.emplace(source, std::move(p)).first->second;
+  }
+
+  /// Appends one geometry's triangles, placed by T.
+  void append(const tinyxml2::XMLElement* geometry, const Eigen::Matrix4d& T) {
+    const tinyxml2::XMLElement* mesh = child(geometry, "mesh");
+    if (mesh == nullptr) return;  // splines and other geometry: nothing to draw or stand on
+    const bool mirrored = T.topLeftCorner<3, 3>().determinant() < 0.0;
+    auto corner = [&](const Eigen::Vector3d& p) { out_.p.push_back(T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>()); };
+    auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+      corner(a);
+      corner(mirrored ? c : b);
+      corner(mirrored ? b : c);
+      checkTriangleCount(out_.triangles(), name_);
+    };
+    for (const auto* prim = mesh->FirstChildElement(); prim != nullptr; prim = prim->NextSiblingElement()) {
+      const std::string_view kind = prim->Name();
+      if (kind != "triangles" && kind != "polylist" && kind != "polygons" && kind != "trifans" && kind != "tristrips") continue;
+      // The corner layout: one index per input offset; the VERTEX input's gives the position.
+      unsigned stride = 0, vertex_offset = 0;
+      const std::vector<Eigen::Vector3d>* pos = nullptr;
+      for (const auto* in = prim->FirstChildElement("input"); in != nullptr; in = in->NextSiblingElement("input")) {
+        const unsigned off = in->UnsignedAttribute("offset", 0);
+        if (off > 64) bad(in, "an input offset of " + std::to_string(off));
+        stride = std::max(stride, off + 1);
+        if (in->Attribute("semantic", "VERTEX")) {
+          const tinyxml2::XMLElement* vertices = byUrl(in, "vertices", "source");
+          const tinyxml2::XMLElement* position = nullptr;
+          for (const auto* vi = vertices->FirstChildElement("input"); vi != nullptr; vi = vi->NextSiblingElement("input")) {
+            if (vi->Attribute("semantic", "POSITION")) position = vi;
+          }
+          if (position == nullptr) bad(vertices, "<vertices> without a POSITION input");
+          pos = &points(byUrl(position, "source", "source"));
+          vertex_offset = off;
+        }
+      }
+      if (pos == nullptr) bad(prim, "<" + std::string(kind) + "> without a VERTEX input");
+      auto at = [&](const std::vector<double>& p, std::size_t k, const tinyxml2::XMLElement* where) -> const Eigen::Vector3d& {
+        const auto i = static_cast<std::size_t>(p[k * stride + vertex_offset]);
+        if (i >= pos->size()) {
+          bad(where, "corner " + std::to_string(k + 1) + " names position " + std::to_string(i) + " of " + std::to_string(pos->size()));
+        }
+        return (*pos)[i];
+      };
+      auto corners = [&](const std::vector<double>& p, const tinyxml2::XMLElement* where) {
+        if (p.size() % stride != 0) {
+          bad(where, std::to_string(p.size()) + " indices are not whole corners of " + std::to_string(stride));
+        }
+        return p.size() / stride;
+      };
+      auto fan = [&](const std::vector<double>& p, std::size_t first, std::size_t n, const tinyxml2::XMLElement* where) {
+        for (std::size_t i = 1; i + 1 < n; ++i) triangle(at(p, first, where), at(p, first + i, where), at(p, first + i + 1, where));
+      };
+      if (kind == "triangles") {
+        if (const auto* pe = child(prim, "p"); pe != nullptr) {
+          const std::vector<double> p = numbers(pe, true);
+          const std::size_t n = corners(p, pe);
+          if (n % 3 != 0) bad(pe, std::to_string(n) + " corners are not whole triangles");
+          for (std::size_t t = 0; t < n; t += 3) triangle(at(p, t, pe), at(p, t + 1, pe), at(p, t + 2, pe));
+        }
+      } else if (kind == "polylist") {
+        const auto* pe = child(prim, "p");
+        const auto* vc = child(prim, "vcount");
+        if (pe == nullptr || vc == nullptr) continue;
+        const std::vector<double> p = numbers(pe, true);
+        const std::vector<double> counts = numbers(vc, true);
+        const std::size_t n = corners(p, pe);
+        std::size_t first = 0;
+        for (double c : counts) {
+          const auto k = static_cast<std::size_t>(c);
+          if (first + k > n) bad(vc, "<vcount> counts more corners than <p> has (" + std::to_string(n) + ")");
+          fan(p, first, k, pe);
+          first += k;
+        }
+      } else {
+        for (const auto* pe = prim->FirstChildElement("p"); pe != nullptr; pe = pe->NextSiblingElement("p")) {
+          const std::vector<double> p = numbers(pe, true);
+          const std::size_t n = corners(p, pe);
+          if (kind == "tristrips") {
+            for (std::size_t i = 0; i + 2 < n; ++i) {
+              if (i % 2 == 0) {
+                triangle(at(p, i, pe), at(p, i + 1, pe), at(p, i + 2, pe));
+              } else {
+                triangle(at(p, i + 1, pe), at(p, i, pe), at(p, i + 2, pe));
+              }
+            }
+          } else {
+            fan(p, 0, n, pe);  // a polygon or a triangle fan
+          }
         }
       }
     }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) stack.emplace_back(node->mChildren[c], T);
   }
+
+  /// The node tree under a visual scene, each node's transform composed in document order.
+  void walk(const tinyxml2::XMLElement* scene, const Eigen::Matrix4d& S) {
+    struct Item {
+      const tinyxml2::XMLElement* node;
+      Eigen::Matrix4d T;
+      int depth;
+    };
+    std::vector<Item> stack;
+    for (const auto* n = scene->FirstChildElement("node"); n != nullptr; n = n->NextSiblingElement("node")) stack.push_back({n, S, 1});
+    std::size_t visited = 0;
+    while (!stack.empty()) {
+      const Item item = stack.back();
+      stack.pop_back();
+      // instance_node may point back up the tree; a bound on the nodes placed stops a loop.
+      if (++visited > 100000 || item.depth > 100) bad(item.node, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
+      Eigen::Matrix4d T = item.T;
+      for (const auto* e = item.node->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+        const std::string_view tag = e->Name();
+        Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
+        if (tag == "matrix") {
+          const std::vector<double> m = numbers(e, false);
+          if (m.size() != 16) bad(e, "<matrix> needs 16 numbers, found " + std::to_string(m.size()));
+          for (int r = 0; r < 4; ++r) {
+            for (int c = 0; c < 4; ++c) X(r, c) = m[static_cast<std::size_t>(4 * r + c)];
+          }
+        } else if (tag == "translate" || tag == "scale") {
+          const std::vector<double> v = numbers(e, false);
+          if (v.size() != 3) bad(e, "<" + std::string(tag) + "> needs 3 numbers, found " + std::to_string(v.size()));
+          if (tag == "translate") {
+            X.topRightCorner<3, 1>() = Eigen::Vector3d(v[0], v[1], v[2]);
+          } else {
+            X.topLeftCorner<3, 3>() = Eigen::Vector3d(v[0], v[1], v[2]).asDiagonal();
+          }
+        } else if (tag == "rotate") {
+          const std::vector<double> v = numbers(e, false);
+          if (v.size() != 4) bad(e, "<rotate> needs an axis and an angle in degrees, found " + std::to_string(v.size()) + " numbers");
+          const Eigen::Vector3d axis(v[0], v[1], v[2]);
+          if (axis.norm() > 0.0) X.topLeftCorner<3, 3>() = Eigen::AngleAxisd(v[3] * (3.14159265358979323846 / 180.0), axis.normalized()).toRotationMatrix();
+        } else if (tag == "lookat" || tag == "skew") {
+          bad(e, "<" + std::string(tag) + "> transforms are not read; bake them into the vertices");
+        } else if (tag == "instance_geometry") {
+          append(byUrl(e, "geometry"), T);
+          continue;
+        } else if (tag == "instance_node") {
+          stack.push_back({byUrl(e, "node"), T, item.depth + 1});
+          continue;
+        } else if (tag == "node") {
+          stack.push_back({e, T, item.depth + 1});
+          continue;
+        } else {
+          continue;
+        }
+        T = T * X;
+      }
+    }
+  }
+
+  const std::string& name_;
+  Corners& out_;
+  tinyxml2::XMLDocument doc_;
+  std::map<std::string, const tinyxml2::XMLElement*, std::less<>> ids_;
+  std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>> points_;
+};
+
+/// Scales the corners, checks them and gives every triangle its face normal (a zero-area
+/// triangle gets +z). A scale that mirrors (negative determinant) would turn the triangles
+/// inside out; their corners are swapped so that they stay counter-clockwise from outside.
+TriangleMesh finish(const Corners& c, const Eigen::Vector3d& scale, const std::string& name) {
+  if (c.p.empty()) fail(name, "the mesh has no triangles");
+  const bool mirrored = scale.prod() < 0.0;
+  TriangleMesh out;
+  out.path = name;
+  out.positions_m.reserve(c.p.size());
+  out.normals.reserve(c.p.size());
+  out.indices.reserve(c.p.size());
+  for (std::size_t t = 0; t < c.triangles(); ++t) {
+    Eigen::Vector3d p[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = scale.cwiseProduct(c.p[3 * t + static_cast<std::size_t>(k)]);
+      if (!p[k].allFinite() || !p[k].cast<float>().allFinite()) {
+        fail(name, "triangle " + std::to_string(t + 1) + " has a corner that is not a finite point");
+      }
+    }
+    if (mirrored) std::swap(p[1], p[2]);
+    // In double: the cross product of float-sized coordinates may over- or underflow in float
+    // (found by fuzz_mesh: a non-unit normal came out).
+    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double len = n.norm();
+    const Eigen::Vector3f unit = (std::isfinite(len) && len > 1e-300) ? (n / len).cast<float>() : Eigen::Vector3f(0, 0, 1);
+    const auto base = static_cast<std::uint32_t>(out.positions_m.size());
+    for (int k = 0; k < 3; ++k) {
+      out.positions_m.push_back(p[k].cast<float>());
+      out.normals.push_back(unit);
+      out.indices.push_back(base + static_cast<std::uint32_t>(k));
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -241,21 +650,20 @@ TriangleMesh loadMeshBytes(std::string_view bytes, const std::string& name, cons
     fail(name, "mesh file is " + std::to_string(bytes.size()) + " bytes, more than the " +
                    std::to_string(kMaxMeshFileBytes) + " we accept");
   }
-  const char* hint = checkFormat(bytes, name);
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFileFromMemory(
-      bytes.data(), bytes.size(),
-      aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-          aiProcess_JoinIdenticalVertices | aiProcess_SortByPType,
-      hint);
-  if (scene == nullptr || scene->mRootNode == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
-    fail(name, std::string("assimp cannot read the mesh: ") + importer.GetErrorString());
+  if (bytes.empty()) fail(name, "the mesh file is empty");
+  const std::string ext = lowerExtension(name);
+  Corners corners;
+  if (ext == "stl") {
+    readStl(bytes, name, corners);
+  } else if (ext == "obj") {
+    readObj(bytes, name, corners);
+  } else if (ext == "dae") {
+    ColladaReader(bytes, name, corners).read();
+  } else {
+    fail(name, "mesh format '" + (ext.empty() ? std::string("(no extension)") : "." + ext) +
+                   "' is not one we read (binary or ASCII .stl, Wavefront .obj, Collada .dae)");
   }
-  TriangleMesh out;
-  out.path = name;
-  appendScene(*scene, scale, name, out);
-  if (out.indices.empty()) fail(name, "the mesh has no triangles");
-  return out;
+  return finish(corners, scale, name);
 }
 
 TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {

@@ -1,5 +1,6 @@
 #pragma once
-// Triangle meshes of a model's visual geometry, read with assimp. No GPU or Qt types here:
+// Triangle meshes of a model's visual and collision geometry, read by our own STL, OBJ and
+// Collada readers (engine/model/mesh.cpp says why not assimp). No GPU or Qt types here:
 // the UI uploads these arrays into its own buffers.
 
 #include <cstdint>
@@ -22,25 +23,25 @@ struct TriangleMesh {
   std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
-// Limits checked before a mesh reaches assimp (docs/file-formats.md, "Robot models"): a file
-// outside them is refused as bad input, so that a hostile mesh cannot take assimp's time or
-// memory.
+// Limits on a mesh file (docs/file-formats.md, "Robot models"): a file outside them is refused
+// as bad input, so that a hostile mesh cannot take the reader's time or memory.
 /// Largest mesh file (bytes), checked before it is read.
 inline constexpr std::uintmax_t kMaxMeshFileBytes = 16u << 20;
 /// Largest ASCII STL file.
 inline constexpr std::uintmax_t kMaxTextMeshFileBytes = 16u << 20;
 /// Most triangles and vertices one mesh file may yield (a binary STL's header count is
-/// checked against it before parsing; assimp's result after). assimp needs about 1.3 kB per
-/// triangle while it imports (measured: 1.34e6 triangles took 1.7 GB), so 2.5e5 triangles
-/// keep one mesh near 330 MB; robot visual meshes have far fewer.
+/// checked against it before parsing, the others while they are read). Robot visual meshes
+/// have far fewer; a loaded mesh takes 72 bytes per triangle.
 inline constexpr std::size_t kMaxMeshTriangles = 250'000;
 inline constexpr std::size_t kMaxMeshVertices = 3 * kMaxMeshTriangles;
 
-/// Reads one mesh file: binary or ASCII STL (extension .stl, any case), checked against the
-/// content before assimp parses it (binary: size against the header's triangle count;
-/// ASCII: its grammar). Other formats (.obj, .dae, …) are refused without assimp seeing
-/// them. Triangulated, with unit normals. Throws std::invalid_argument naming the file and
-/// what is wrong (another format, a size or count limit, content assimp cannot read).
+/// Reads one mesh file, the format told by the extension (any case): binary or ASCII STL
+/// (.stl; binary when the size matches the header's triangle count), Wavefront OBJ (.obj, its
+/// vertices and faces) or Collada (.dae: the meshes its scene places, in metres by its
+/// <unit>, up axis not applied, as URDF tools do). Other formats are refused. Three vertices per
+/// triangle, each with the triangle's unit face normal (flat shading), counter-clockwise
+/// seen from outside. Throws std::invalid_argument naming the file and what is wrong, with
+/// the line for text formats (another format, a size or count limit, malformed content).
 TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale);
 /// The same from the file's bytes; `name` is the file name (its extension picks the format)
 /// and names it in messages. loadMesh reads the file and calls this.
