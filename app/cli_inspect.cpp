@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "run/study_defaults.hpp"
 #include "io/study.hpp"
 #include "model/biped.hpp"
 #include "model/chain.hpp"
@@ -99,43 +100,7 @@ nlohmann::json toJson(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
 
 }  // namespace
 
-void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
-  std::cout << std::fixed << std::setprecision(4);
-  std::cout << "biped\n  trunk               " << b.trunk << "\n  free base           "
-            << (b.free_base.empty() ? "none (the root link is the trunk side)" : b.free_base) << "\n";
-  for (const auto& leg : b.legs) {
-    std::cout << "  " << std::left << std::setw(20) << (leg.side + " leg") << std::right;
-    for (size_t i = 0; i < leg.joints.size(); ++i) {
-      std::cout << (i ? ", " : "") << leg.joints[i] << " (" << leg.classes[i] << ")";
-    }
-    std::cout << "\n";
-  }
-  // Each joint's axis in the trunk frame at the zero posture (the trunk's x forward, y left,
-  // z up: the "world" of a robot standing at its zero posture).
-  for (const auto& leg : b.legs) {
-    for (size_t i = 0; i < leg.joints.size() && i < leg.axes_trunk.size(); ++i) {
-      const Eigen::Vector3d& a = leg.axes_trunk[i];
-      std::cout << "    " << std::left << std::setw(24) << leg.joints[i] << std::right << "axis (" << std::setw(7)
-                << clean(a.x()) << "," << std::setw(7) << clean(a.y()) << "," << std::setw(7) << clean(a.z())
-                << ") in '" << b.trunk << "'  " << leg.classes[i] << "\n";
-    }
-  }
-  for (const auto& so : b.soles) {
-    std::cout << "  sole on " << std::left << std::setw(12) << so.foot_link << std::right << "S at ("
-              << clean(so.X_link_sole.p_AB.x()) << ", " << clean(so.X_link_sole.p_AB.y()) << ", "
-              << clean(so.X_link_sole.p_AB.z()) << ") in '" << so.frame_link << "'";
-    if (so.length_m > 0) std::cout << ", " << so.length_m << " x " << so.width_m << " m";
-    std::cout << " (" << so.source << ")\n";
-  }
-  std::cout << "  locked joints       " << b.locked.size() << "\n";
-  for (const auto& l : b.locked) {
-    std::cout << "    " << std::left << std::setw(24) << l.name << std::right << std::setw(9) << l.value << "  "
-              << l.source << "; " << l.merged_mass_kg << " kg merged into '" << l.hangs_from << "'\n";
-  }
-  std::cout << "  symmetry            " << sym.summary() << "\n";
-  for (const auto& w : b.warnings) std::cout << "  warning: " << w << "\n";
-  std::cout << "\n";
-}
+void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) { std::cout << gs::describeBiped(b, sym) << "\n"; }
 
 namespace {
 

@@ -3,7 +3,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
+
+#include "model/chain.hpp"
+#include "model/mesh.hpp"
+#include "model/summary.hpp"
+#include "run/prepared_study.hpp"
 
 namespace gs {
 namespace {
@@ -73,6 +81,94 @@ ScaledStudy scaledStudy(const BipedReport& report, double mesh_sole_length_m, do
     s.biped.locked_joints[l.name] = l.value;
   }
   return out;
+}
+
+}  // namespace gs
+
+namespace gs {
+namespace {
+
+double clean(double x) { return x + 0.0; }  // no "-0.0000"
+
+}  // namespace
+
+std::string describeBiped(const BipedReport& b, const SymmetryReport& sym) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(4);
+  o << "biped\n  trunk               " << b.trunk << "\n  free base           "
+    << (b.free_base.empty() ? "none (the root link is the trunk side)" : b.free_base) << "\n";
+  for (const auto& leg : b.legs) {
+    o << "  " << std::left << std::setw(20) << (leg.side + " leg") << std::right;
+    for (size_t i = 0; i < leg.joints.size(); ++i) o << (i ? ", " : "") << leg.joints[i] << " (" << leg.classes[i] << ")";
+    o << "\n";
+  }
+  // Each joint's axis in the trunk frame at the zero posture (the trunk's x forward, y left,
+  // z up: the "world" of a robot standing at its zero posture).
+  for (const auto& leg : b.legs) {
+    for (size_t i = 0; i < leg.joints.size() && i < leg.axes_trunk.size(); ++i) {
+      const Eigen::Vector3d& a = leg.axes_trunk[i];
+      o << "    " << std::left << std::setw(24) << leg.joints[i] << std::right << "axis (" << std::setw(7) << clean(a.x()) << ","
+        << std::setw(7) << clean(a.y()) << "," << std::setw(7) << clean(a.z()) << ") in '" << b.trunk << "'  " << leg.classes[i]
+        << "\n";
+    }
+  }
+  for (const auto& so : b.soles) {
+    o << "  sole on " << std::left << std::setw(12) << so.foot_link << std::right << "S at (" << clean(so.X_link_sole.p_AB.x())
+      << ", " << clean(so.X_link_sole.p_AB.y()) << ", " << clean(so.X_link_sole.p_AB.z()) << ") in '" << so.frame_link << "'";
+    if (so.length_m > 0) o << ", " << so.length_m << " x " << so.width_m << " m";
+    o << " (" << so.source << ")\n";
+  }
+  o << "  locked joints       " << b.locked.size() << "\n";
+  for (const auto& l : b.locked) {
+    o << "    " << std::left << std::setw(24) << l.name << std::right << std::setw(9) << l.value << "  " << l.source << "; "
+      << l.merged_mass_kg << " kg merged into '" << l.hangs_from << "'\n";
+  }
+  o << "  symmetry            " << sym.summary() << "\n";
+  for (const auto& w : b.warnings) o << "  warning: " << w << "\n";
+  return o.str();
+}
+
+NewStudy newStudyForUrdf(const std::string& urdf_path, const std::vector<std::string>& package_paths) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<std::string> packages;
+  for (const std::string& d : package_paths) packages.push_back(fs::absolute(d, ec).lexically_normal().string());
+  const std::string urdf = fs::absolute(urdf_path, ec).lexically_normal().string();
+  // The analysis, as a solve does it.
+  const Model urdf_model = Model::loadUrdfFile(urdf, packages);
+  Biped biped = analyseBiped(urdf_model);
+  const StanceChain chain = StanceChain::build(biped.model, "r_sole");
+  NewStudy out;
+  (void)symmetrise(biped.model, chain, &out.symmetry);  // throws for a robot beyond the tolerances
+  std::vector<std::string> mesh_warnings;
+  const auto meshes = loadModelMeshes(biped.model, &mesh_warnings);
+  const ModelSummary summary = summarize(biped.model, chain, meshes);
+  out.scaled = scaledStudy(biped.report, summary.sole_length_m.value_or(0.0), summary.sole_width_m.value_or(0.0));
+  Study& s = out.scaled.study;
+  s.urdf_path = urdf;
+  s.package_paths = packages;
+  out.unsettled = s.unsettledLimits(biped.report.limit_issues);
+  // It must prepare as it is (only the limits above may be left for the user).
+  (void)PreparedStudy::prepare(s, fs::path(urdf).parent_path().string(), PreparedStudy::Purpose::Edit);
+  out.report = std::move(biped.report);
+  out.report.warnings.insert(out.report.warnings.end(), mesh_warnings.begin(), mesh_warnings.end());
+  out.robot_name = urdf_model.name();
+  return out;
+}
+
+std::string NewStudy::defaultFileName() const {
+  std::string name = std::filesystem::path(robot_name).filename().string();  // never a path
+  if (name.empty() || name == "." || name == "..") name = "study";
+  return name + ".json";
+}
+
+std::string NewStudy::describe() const {
+  std::ostringstream o;
+  o << describeBiped(report, symmetry) << "\n";
+  o << std::fixed << std::setprecision(4) << "study defaults, scaled from the paper's SPEJBL study by the leg length L = "
+    << report.leg_length_m << " m (" << std::setprecision(3) << scaled.scale << " x 0.24 m)\n";
+  for (const std::string& r : scaled.rules) o << "  " << r << "\n";
+  return o.str();
 }
 
 }  // namespace gs

@@ -10,6 +10,7 @@
 
 #include "io/study.hpp"
 #include "model/biped.hpp"
+#include "model/symmetry.hpp"
 
 namespace gs {
 
@@ -36,5 +37,33 @@ struct ScaledStudy {
 /// at the postures the analysis used (mimic joints follow their leader and are left out).
 /// Throws std::invalid_argument for a leg length that is not positive and finite.
 ScaledStudy scaledStudy(const BipedReport& report, double mesh_sole_length_m = 0.0, double mesh_sole_width_m = 0.0);
+
+}  // namespace gs
+
+namespace gs {
+
+/// What `gaitstudio-cli init` and the app's File ▸ New Study from URDF make of a URDF: the
+/// analysis a solve would do, and the scaled study for it (its model and package paths
+/// absolute; written relative by whoever saves it). The study prepares for editing as it
+/// is; `unsettled` lists the leg limits the user must still set before it solves.
+struct NewStudy {
+  ScaledStudy scaled;
+  BipedReport report;               ///< with the mesh warnings appended
+  SymmetryReport symmetry;
+  std::vector<LimitIssue> unsettled;
+  std::string robot_name;           ///< the URDF's <robot name>
+  /// The default study file name: the robot's name as a file name ("study.json" if none).
+  std::string defaultFileName() const;
+  /// describeBiped() of the report, then the scaled settings and what is left to do.
+  std::string describe() const;
+};
+
+/// Throws std::invalid_argument naming the URDF and what is wrong (the same refusals as a
+/// solve: malformed URDF, no two six-joint legs, asymmetric beyond the tolerances, …).
+NewStudy newStudyForUrdf(const std::string& urdf_path, const std::vector<std::string>& package_paths = {});
+
+/// The analysis as text, one fact a line: trunk, free base, each leg's joints with their
+/// axes and classes, the soles, the locked joints, the symmetry, the warnings.
+std::string describeBiped(const BipedReport& report, const SymmetryReport& symmetry);
 
 }  // namespace gs
