@@ -88,7 +88,8 @@ ScaledStudy scaledStudy(const BipedReport& report, double mesh_sole_length_m, do
 namespace gs {
 namespace {
 
-double clean(double x) { return x + 0.0; }  // no "-0.0000"
+/// Printed to 4 decimals: what rounds to zero prints as 0.0000, never -0.0000.
+double clean(double x) { return std::abs(x) < 5e-5 ? 0.0 : x; }
 
 }  // namespace
 

@@ -23,6 +23,7 @@
 #include <fstream>
 
 #include "io/study.hpp"
+#include "run/study_defaults.hpp"
 #include <QChartView>
 #include <QImage>
 #include <QLineSeries>
@@ -570,6 +571,60 @@ class TestMainWindow : public QObject {
     QVERIFY(!QFileInfo::exists(tmp_.filePath("no")));
   }
 
+  // A URDF dropped on the window (or chosen with File ▸ New Study from URDF…) is analysed as
+  // `gaitstudio-cli init` does; the dialog says what was found, and Save writes the scaled
+  // study where the user chooses and opens it. Cancel, or a URDF the analysis refuses, keeps
+  // the current study and writes nothing.
+  void aDroppedUrdfBecomesANewStudyAfterTheAnalysis() {
+    const QString urdf = QStringLiteral(GAITSTUDIO_MODELS_DIR) + "/humanoids/atlas10_description/urdf/atlas10.urdf";
+    MainWindow w(fresh());
+    w.show();
+    const QString first = w.document()->path();
+    {
+      ButtonBoxAnswerer cancel("newStudyDialog", QDialogButtonBox::Cancel);
+      dropFile(w, urdf);
+      QCOMPARE(cancel.summaries.size(), 1);
+      QVERIFY2(cancel.summaries.value(0).startsWith("<b>atlas10</b>: two six-joint legs from 'pelvis', 11 other joints locked"),
+               qPrintable(cancel.summaries.value(0)));
+      QCOMPARE(w.document()->path(), first);
+    }
+    const QString target = tmp_.filePath("made/atlas10-walk.json");
+    QDir().mkpath(tmp_.filePath("made"));
+    {
+      ButtonBoxAnswerer save("newStudyDialog", QDialogButtonBox::Save);
+      FileDialogAnswerer files(target);
+      dropFile(w, urdf);
+      QCOMPARE(save.summaries.size(), 1);
+      QCOMPARE(files.answered, 1);
+    }
+    QCOMPARE(w.document()->path(), QFileInfo(target).absoluteFilePath());
+    QVERIFY(!w.document()->isModified());
+    QCOMPARE(w.document()->prepared().urdfPath(), QFileInfo(urdf).absoluteFilePath().toStdString());
+    QCOMPARE(w.document()->prepared().chain().joints().size(), std::size_t{12});
+    QVERIFY(w.action("actionRun")->isEnabled());
+    // The file is the one init writes: the model path relative to the study's folder and the
+    // same scaled settings.
+    const json written = json::parse(std::ifstream(target.toStdString()));
+    QCOMPARE(QString::fromStdString(written["model"]["urdf"].get<std::string>()),
+             QDir(tmp_.filePath("made")).relativeFilePath(urdf));
+    const NewStudy made = newStudyForUrdf(urdf.toStdString());
+    QCOMPARE(w.document()->study().problem.timing.step_duration_s, made.scaled.study.problem.timing.step_duration_s);
+    QVERIFY(w.document()->study().biped.locked_joints == made.scaled.study.biped.locked_joints);
+    QCOMPARE(w.document()->study().biped.locked_joints.size(), std::size_t{11});
+    // A URDF the analysis refuses: the message, and nothing changes or is written.
+    const QString bad = tmp_.filePath("made/three_joints.urdf");
+    writeText(bad, R"(<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute">
+      <parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)");
+    {
+      DialogAnswerer ok;
+      dropFile(w, bad);
+      QCOMPARE(ok.titles.value(0), QStringLiteral("Cannot make a study for the URDF"));
+      QVERIFY2(ok.texts.value(0).contains("three_joints.urdf"), qPrintable(ok.texts.value(0)));
+    }
+    QCOMPARE(w.document()->path(), QFileInfo(target).absoluteFilePath());
+    QCOMPARE(QDir(tmp_.filePath("made")).entryList(QDir::Files).size(), 2);  // the study and the bad URDF
+  }
+
   // A study whose URDF has placeholder leg limits opens, so that they can be set in the app;
   // a run refuses with the joints and keys named until they are.
   void aStudyWithPlaceholderLimitsOpensAndItsRunWaitsForThem() {
@@ -690,7 +745,7 @@ class TestMainWindow : public QObject {
     QCOMPARE(w.action("actionSave")->shortcut(), QKeySequence(QKeySequence::Save));
   }
 
-  void jointEditsUndoAndAUrdfDropReplacesTheModel() {
+  void jointEditsUndoAndOpenUrdfReplacesTheModel() {
     MainWindow w(fresh());
     w.show();
     QTableWidget* t = w.editor()->jointTable();
@@ -702,10 +757,9 @@ class TestMainWindow : public QObject {
     QVERIFY(!t->item(5, 3)->font().bold());
     w.action("actionRedo")->trigger();
     QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
-    // Dropping a .urdf opens it as the study's model (an undoable edit): here the same model
+    // File ▸ Open URDF… makes it the study's model (an undoable edit): here the same model
     // by another path, so the overrides are cleared and the study still runs.
-    dropFile(w, GAITSTUDIO_SPEJBL_URDF);
-    if (QTest::currentTestFailed()) return;
+    QVERIFY(w.openUrdf(GAITSTUDIO_SPEJBL_URDF));
     QCOMPARE(QString::fromStdString(w.document()->study().urdf_path), QFileInfo(GAITSTUDIO_SPEJBL_URDF).absoluteFilePath());
     QVERIFY(w.document()->study().joints.empty());
     w.action("actionUndo")->trigger();  // back to the override

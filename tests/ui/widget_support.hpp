@@ -5,6 +5,10 @@
 
 #include <QAbstractButton>
 #include <QApplication>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QLabel>
+#include <QPushButton>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QDir>
@@ -135,6 +139,34 @@ class DialogAnswerer : public QObject {
 
  private:
   QList<QMessageBox::StandardButton> buttons_;
+  QTimer timer_;
+};
+
+/// Answers every modal QDialog named `name` that appears while it lives by clicking `button`
+/// in its QDialogButtonBox; records the text of its QLabel named "summary".
+class ButtonBoxAnswerer : public QObject {
+ public:
+  ButtonBoxAnswerer(QString name, QDialogButtonBox::StandardButton button) : name_(std::move(name)), button_(button) {
+    timer_.setInterval(5);
+    QObject::connect(&timer_, &QTimer::timeout, this, [this] {
+      auto* dlg = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+      if (!dlg || dlg->objectName() != name_) return;
+      auto* label = dlg->findChild<QLabel*>("summary");
+      summaries << (label ? label->text() : QString());
+      auto* box = dlg->findChild<QDialogButtonBox*>();
+      if (box && box->button(button_)) {
+        box->button(button_)->click();
+      } else {
+        dlg->reject();
+      }
+    });
+    timer_.start();
+  }
+  QStringList summaries;
+
+ private:
+  QString name_;
+  QDialogButtonBox::StandardButton button_;
   QTimer timer_;
 };
 

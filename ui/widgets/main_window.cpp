@@ -4,27 +4,34 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFontDatabase>
 #include <QKeySequence>
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QPlainTextEdit>
+#include <QPushButton>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
 #include <QUndoStack>
+#include <QVBoxLayout>
 
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
 #include "io/result.hpp"
+#include "run/study_defaults.hpp"
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/study_document.hpp"
@@ -154,6 +161,10 @@ void MainWindow::buildActions() {
     const QString p = QFileDialog::getOpenFileName(this, tr("Open study"), doc_->studyDir(), tr("Studies (*.json);;All files (*)"));
     if (!p.isEmpty()) openStudy(p);
   });
+  connect(make("actionNewStudyFromUrdf", tr("&New Study from URDF…"), QKeySequence::New), &QAction::triggered, this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("New study from URDF"), doc_->studyDir(), tr("URDF (*.urdf);;All files (*)"));
+    if (!p.isEmpty()) newStudyFromUrdf(p);
+  });
   connect(make("actionOpenUrdf", tr("Open &URDF…")), &QAction::triggered, this, [this] {
     const QString p = QFileDialog::getOpenFileName(this, tr("Open URDF"), doc_->studyDir(), tr("URDF (*.urdf);;All files (*)"));
     if (!p.isEmpty()) openUrdf(p);
@@ -203,6 +214,7 @@ void MainWindow::buildActions() {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(action("actionNewStudyFromUrdf"));
   file->addAction(action("actionOpenStudy"));
   file->addAction(action("actionOpenUrdf"));
   recent_menu_ = file->addMenu(tr("Open &Recent"));
@@ -296,7 +308,7 @@ bool MainWindow::attempt(const QString& title, F&& f) {
 }
 
 bool MainWindow::openDroppedOrChosen(const QString& path) {
-  if (isUrdfFile(path)) return openUrdf(path);
+  if (isUrdfFile(path)) return newStudyFromUrdf(path);
   return openStudy(path);
 }
 
@@ -361,11 +373,81 @@ bool MainWindow::openStudy(const QString& path) {
     return false;
   }
   if (!maybeSave()) return false;
+  return loadStudy(path);
+}
+
+bool MainWindow::loadStudy(const QString& path) {
   if (!attempt(tr("Cannot open the study"), [&] { doc_->load(path); })) return false;
   clearResult();
   if (restore_settings_) QSettings().setValue("lastStudy", doc_->path());
   showOpened();
   return true;
+}
+
+bool MainWindow::newStudyFromUrdf(const QString& urdf_path) {
+  NewStudy made;
+  if (!attempt(tr("Cannot make a study for the URDF"), [&] { made = newStudyForUrdf(urdf_path.toStdString()); })) return false;
+  // What was found, as init prints it; the details hold the whole analysis.
+  QStringList legs;
+  for (const auto& leg : made.report.legs) legs << QString::fromStdString(leg.side);
+  QString ready;
+  if (made.unsettled.empty()) {
+    ready = tr("Every leg joint has its limits: the study can run as it is.");
+  } else {
+    QStringList joints;
+    for (const LimitIssue& i : made.unsettled) {
+      if (!joints.contains(QString::fromStdString(i.joint))) joints << QString::fromStdString(i.joint);
+    }
+    ready = tr("Before a run, set the limits the URDF leaves out or as placeholders: %1.").arg(joints.join(", "));
+  }
+  // What was found: a summary line, and the whole analysis in columns as init prints it.
+  QDialog box(this);
+  box.setObjectName("newStudyDialog");
+  box.setWindowTitle(tr("New study from URDF"));
+  auto* summary = new QLabel(tr("<b>%1</b>: two six-joint legs from '%2', %3 other joints locked, %4 warnings. Leg length %5 m; "
+                                "the paper's study scaled by %6.<br>%7 Save the study to open it.")
+                                 .arg(QString::fromStdString(made.robot_name).toHtmlEscaped(),
+                                      QString::fromStdString(made.report.trunk).toHtmlEscaped())
+                                 .arg(made.report.locked.size())
+                                 .arg(made.report.warnings.size())
+                                 .arg(made.report.leg_length_m, 0, 'f', 3)
+                                 .arg(made.scaled.scale, 0, 'f', 3)
+                                 .arg(ready.toHtmlEscaped()),
+                             &box);
+  summary->setObjectName("summary");
+  summary->setWordWrap(true);
+  auto* details = new QPlainTextEdit(QString::fromStdString(made.describe()), &box);
+  details->setObjectName("analysis");
+  details->setReadOnly(true);
+  details->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+  details->setLineWrapMode(QPlainTextEdit::NoWrap);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Save | QDialogButtonBox::Cancel, &box);
+  buttons->button(QDialogButtonBox::Save)->setText(tr("Save Study…"));
+  connect(buttons, &QDialogButtonBox::accepted, &box, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &box, &QDialog::reject);
+  auto* layout = new QVBoxLayout(&box);
+  layout->addWidget(summary);
+  layout->addWidget(details, 1);
+  layout->addWidget(buttons);
+  box.resize(920, 560);
+  if (box.exec() != QDialog::Accepted) return false;
+  const QString dir = doc_->path().isEmpty() ? QDir::currentPath() : doc_->studyDir();
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save the new study as"),
+                                                    dir + "/" + QString::fromStdString(made.defaultFileName()), tr("Studies (*.json)"));
+  if (path.isEmpty()) return false;
+  if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
+                            tr("The run's best point so far belongs to the current study; the new study starts without a "
+                               "result."))) {
+    return false;
+  }
+  if (!maybeSave()) return false;
+  // Written with its paths relative to its own folder, as init writes it.
+  Study s = made.scaled.study;
+  const QDir study_dir = QFileInfo(path).absoluteDir();
+  s.urdf_path = study_dir.relativeFilePath(QString::fromStdString(s.urdf_path)).toStdString();
+  for (std::string& d : s.package_paths) d = study_dir.relativeFilePath(QString::fromStdString(d)).toStdString();
+  if (!attempt(tr("Cannot save the study"), [&] { saveStudyFile(s, QFileInfo(path).absoluteFilePath().toStdString()); })) return false;
+  return loadStudy(path);
 }
 
 bool MainWindow::openUrdf(const QString& path) {

@@ -42,7 +42,14 @@ class MainWindow : public QMainWindow {
   // Commands (also the menus' actions). Each reports failure in a dialog and keeps the
   // current study; the bool says whether it succeeded.
   bool openStudy(const QString& path);
+  /// Points the current study at another URDF (an undoable edit; File ▸ Open URDF…).
   bool openUrdf(const QString& path);
+  /// A new study for a robot (File ▸ New Study from URDF…, or a URDF dropped on the window):
+  /// the analysis `gaitstudio-cli init` does, shown in a dialog (what was found, the scaled
+  /// settings, the limits left to set); on Save, the study is written where the user
+  /// chooses and opened. Cancel anywhere, or a URDF the analysis refuses, keeps the current
+  /// study and writes nothing.
+  bool newStudyFromUrdf(const QString& urdf_path);
   bool saveStudy();
   bool saveStudyAs(const QString& path);
   bool startOptimise();
@@ -90,6 +97,8 @@ class MainWindow : public QMainWindow {
   void onSolveFinished(const SolveOutcome& outcome);
   QString describe(const SolveOutcome& outcome) const;
   bool openDroppedOrChosen(const QString& path);
+  /// Opens a study file into the document (no questions asked: the callers asked them).
+  bool loadStudy(const QString& path);
   /// With unsaved edits: asks Save / Discard / Cancel; true if the study may be replaced.
   bool maybeSave();
   /// With a run or sweep in flight: asks whether to stop it before opening `what` (the
