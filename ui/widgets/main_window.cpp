@@ -385,6 +385,12 @@ bool MainWindow::loadStudy(const QString& path) {
 }
 
 bool MainWindow::newStudyFromUrdf(const QString& urdf_path) {
+  // A run in progress is asked about first, as for any open: declined, nothing else happens.
+  if (!stopRunBeforeOpening(QFileInfo(urdf_path).fileName(),
+                            tr("The run's best point so far belongs to the current study; the new study starts without a "
+                               "result."))) {
+    return false;
+  }
   NewStudy made;
   if (!attempt(tr("Cannot make a study for the URDF"), [&] { made = newStudyForUrdf(urdf_path.toStdString()); })) return false;
   // What was found, as init prints it; the details hold the whole analysis.
@@ -435,11 +441,6 @@ bool MainWindow::newStudyFromUrdf(const QString& urdf_path) {
   const QString path = QFileDialog::getSaveFileName(this, tr("Save the new study as"),
                                                     dir + "/" + QString::fromStdString(made.defaultFileName()), tr("Studies (*.json)"));
   if (path.isEmpty()) return false;
-  if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
-                            tr("The run's best point so far belongs to the current study; the new study starts without a "
-                               "result."))) {
-    return false;
-  }
   if (!maybeSave()) return false;
   // Written with its paths relative to its own folder, as init writes it.
   Study s = made.scaled.study;
