@@ -6,6 +6,7 @@
 // Collada, must reproduce its link's mass centre and inertia tensor from its triangles alone.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -310,6 +311,32 @@ TEST(MeshFormats, MalformedColladaIsRefusedWithItsLine) {
             "m.dae: Collada, line 7: the accessor reads 9 points of stride 3 from 24 numbers");
   EXPECT_EQ(refusal(edit("<instance_node url=\"#placed-box\"/></node>\n      </node>", "<instance_node url=\"#root\"/></node>\n      </node>"), "m.dae"),
             "m.dae: Collada, line 27: the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
+}
+
+TEST(MeshFormats, AColladaSceneThatPlacesOneNodeTooOftenIsRefusedQuickly) {
+  // 15,000 places of a node of 200 transforms (a 0.5 MB file) would be 3·10⁶ elements to
+  // read; the reader stops at 2·10⁶ and names the node. A geometry placed many times is read
+  // once: 50,000 places of one triangle load. (Release build, under load: 0.8 s.)
+  std::string transforms;
+  for (int i = 0; i < 200; ++i) transforms += "<translate>0 0 0</translate>";
+  std::string places;
+  for (int i = 0; i < 15000; ++i) places += "<instance_node url=\"#n\"/>";
+  const std::string tri = R"(<geometry id="g"><mesh><source id="s"><float_array id="a" count="9">0 0 0 1 0 0 0 1 0</float_array>
+    <technique_common><accessor source="#a" count="3" stride="3"/></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#s"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles></mesh></geometry>)";
+  const std::string many = "<COLLADA><library_geometries>" + tri + "</library_geometries><library_nodes><node id=\"n\">" +
+                           transforms + "<instance_geometry url=\"#g\"/></node></library_nodes><library_visual_scenes>"
+                           "<visual_scene id=\"scene\"><node>" + places + "</node></visual_scene></library_visual_scenes></COLLADA>";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(refusal(many, "many.dae"),
+            "many.dae: Collada, line 4: the node tree places more elements than we accept (a node instantiated too often?)");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);  // sanitizer builds too
+  std::string geoms;
+  for (int i = 0; i < 50000; ++i) geoms += "<instance_geometry url=\"#g\"/>";
+  const std::string placed = "<COLLADA><library_geometries>" + tri + "</library_geometries><library_visual_scenes>"
+                             "<visual_scene id=\"scene\"><node>" + geoms + "</node></visual_scene></library_visual_scenes></COLLADA>";
+  EXPECT_EQ(loadMeshBytes(placed, "placed.dae", Eigen::Vector3d::Ones()).triangleCount(), 50000u);
 }
 
 // --- the generated humanoids: every mesh against its link's inertia --------------------

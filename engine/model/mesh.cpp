@@ -452,17 +452,29 @@ class ColladaReader {
     return points_.emplace(source, std::move(p)).first->second;
   }
 
-  /// Appends one geometry's triangles, placed by T.
+  /// Appends one geometry's triangles, placed by T. Each geometry is read once, however
+  /// often the scene places it.
   void append(const tinyxml2::XMLElement* geometry, const Eigen::Matrix4d& T) {
-    const tinyxml2::XMLElement* mesh = child(geometry, "mesh");
-    if (mesh == nullptr) return;  // splines and other geometry: nothing to draw or stand on
+    auto it = geometries_.find(geometry);
+    if (it == geometries_.end()) it = geometries_.emplace(geometry, read(geometry)).first;
+    const std::vector<Eigen::Vector3d>& c = it->second;
+    checkTriangleCount(out_.triangles() + c.size() / 3, name_);
     const bool mirrored = T.topLeftCorner<3, 3>().determinant() < 0.0;
-    auto corner = [&](const Eigen::Vector3d& p) { out_.p.push_back(T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>()); };
+    for (std::size_t k = 0; k < c.size(); k += 3) {
+      for (std::size_t j : {k, mirrored ? k + 2 : k + 1, mirrored ? k + 1 : k + 2}) {
+        out_.p.push_back(T.topLeftCorner<3, 3>() * c[j] + T.topRightCorner<3, 1>());
+      }
+    }
+  }
+
+  /// One geometry's triangles in its own frame.
+  std::vector<Eigen::Vector3d> read(const tinyxml2::XMLElement* geometry) {
+    std::vector<Eigen::Vector3d> out;
+    const tinyxml2::XMLElement* mesh = child(geometry, "mesh");
+    if (mesh == nullptr) return out;  // splines and other geometry: nothing to draw or stand on
     auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-      corner(a);
-      corner(mirrored ? c : b);
-      corner(mirrored ? b : c);
-      checkTriangleCount(out_.triangles(), name_);
+      out.insert(out.end(), {a, b, c});
+      checkTriangleCount(out.size() / 3, name_);
     };
     for (const auto* prim = mesh->FirstChildElement(); prim != nullptr; prim = prim->NextSiblingElement()) {
       const std::string_view kind = prim->Name();
@@ -541,6 +553,7 @@ class ColladaReader {
         }
       }
     }
+    return out;
   }
 
   /// The node tree under a visual scene, each node's transform composed in document order.
@@ -552,14 +565,17 @@ class ColladaReader {
     };
     std::vector<Item> stack;
     for (const auto* n = scene->FirstChildElement("node"); n != nullptr; n = n->NextSiblingElement("node")) stack.push_back({n, S, 1});
-    std::size_t visited = 0;
+    std::size_t visited = 0, elements = 0;
     while (!stack.empty()) {
       const Item item = stack.back();
       stack.pop_back();
-      // instance_node may point back up the tree; a bound on the nodes placed stops a loop.
+      // instance_node may point back up the tree, or place one node many times: bounds on the
+      // nodes placed and on the elements read over all of them stop a loop and keep the time
+      // linear in what a file of kMaxTextMeshFileBytes can hold.
       if (++visited > 100000 || item.depth > 100) bad(item.node, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
       Eigen::Matrix4d T = item.T;
       for (const auto* e = item.node->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+        if (++elements > 2'000'000) bad(item.node, "the node tree places more elements than we accept (a node instantiated too often?)");
         const std::string_view tag = e->Name();
         Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
         if (tag == "matrix") {
@@ -605,6 +621,7 @@ class ColladaReader {
   tinyxml2::XMLDocument doc_;
   std::map<std::string, const tinyxml2::XMLElement*, std::less<>> ids_;
   std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>> points_;
+  std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>> geometries_;  ///< read() of each, in its frame
 };
 
 /// Scales the corners, checks them and gives every triangle its face normal (a zero-area
