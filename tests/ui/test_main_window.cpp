@@ -23,6 +23,7 @@
 #include <fstream>
 
 #include "io/study.hpp"
+#include "model/biped.hpp"
 #include "run/study_defaults.hpp"
 #include <QChartView>
 #include <QImage>
@@ -623,6 +624,64 @@ class TestMainWindow : public QObject {
     }
     QCOMPARE(w.document()->path(), QFileInfo(target).absoluteFilePath());
     QCOMPARE(QDir(tmp_.filePath("made")).entryList(QDir::Files).size(), 2);  // the study and the bad URDF
+  }
+
+  // The locked joints' postures are edited in the study editor: the model is prepared again
+  // with them (the merged inertias move), undo puts them back, a posture outside its range is
+  // refused with the key, and one arm moved alone takes its mirror with it (the half step needs
+  // a mirror-symmetric robot).
+  void lockedPosturesAreEditedWithUndoAndKeepTheRobotSymmetric() {
+    MainWindow w(fresh(QStringLiteral(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json"));
+    w.show();
+    QTableWidget* t = w.editor()->lockedTable();
+    QVERIFY(t->isVisible());
+    QCOMPARE(t->rowCount(), 11);
+    auto row = [&](const QString& name) {
+      for (int i = 0; i < t->rowCount(); ++i) {
+        if (t->verticalHeaderItem(i)->text() == name) return i;
+      }
+      return -1;
+    };
+    auto trunkCom = [&] { return w.document()->prepared().chain().bodies()[6].p_B_com_m; };
+    auto posture = [&](const std::string& joint) {
+      for (const LockedJoint& l : w.document()->prepared().biped().locked) {
+        if (l.name == joint) return l.value;
+      }
+      return std::nan("");
+    };
+    const Eigen::Vector3d com0 = trunkCom();
+    // The head nods forward: on the mid-plane, so the robot stays symmetric.
+    QVERIFY(row("head_pitch") >= 0);
+    t->item(row("head_pitch"), 0)->setText("0.4");
+    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    QCOMPARE(w.document()->study().biped.locked_joints.at("head_pitch"), 0.4);
+    QCOMPARE(posture("head_pitch"), 0.4);
+    QVERIFY((trunkCom() - com0).norm() > 1e-4);
+    QVERIFY(t->item(row("head_pitch"), 0)->font().bold());
+    w.action("actionUndo")->trigger();
+    QCOMPARE(posture("head_pitch"), 0.0);
+    QVERIFY((trunkCom() - com0).norm() < 1e-12);
+    QCOMPARE(t->item(row("head_pitch"), 0)->text(), QStringLiteral("0"));
+    // Outside the joint's range: refused, named, the study unchanged.
+    t->item(row("waist_yaw"), 0)->setText("2");
+    QVERIFY(!w.editor()->isValid());
+    const QString why = w.editor()->errors().value("$.model.locked_joints.waist_yaw");
+    QVERIFY2(why.contains("model.locked_joints.waist_yaw: 2 is outside the joint's range"), qPrintable(why));
+    QVERIFY(!w.document()->study().biped.locked_joints.count("waist_yaw"));
+    t->item(row("waist_yaw"), 0)->setText("0");
+    QVERIFY(w.editor()->isValid());
+    // The left arm forward: the right one follows, one undo step for both.
+    const int undo_steps = w.document()->undoStack()->count();
+    t->item(row("l_shoulder_pitch"), 0)->setText("-0.5");
+    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    QCOMPARE(posture("l_shoulder_pitch"), -0.5);
+    QCOMPARE(posture("r_shoulder_pitch"), -0.5);  // a pitch axis (y) mirrors to itself
+    QCOMPARE(t->item(row("r_shoulder_pitch"), 0)->text(), QStringLiteral("-0.5"));
+    QCOMPARE(w.document()->undoStack()->count(), undo_steps + 1);
+    t->item(row("l_shoulder_roll"), 0)->setText("0.3");  // a roll axis (x) mirrors to minus
+    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    QCOMPARE(posture("r_shoulder_roll"), -0.3);
+    QVERIFY(w.action("actionRun")->isEnabled());
   }
 
   // A study whose URDF has placeholder leg limits opens, so that they can be set in the app;

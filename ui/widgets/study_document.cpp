@@ -33,6 +33,19 @@ class StudyEdit : public QUndoCommand {
   int id_;
 };
 
+/// The study inputs that change the model itself (the URDF, where its meshes are, the
+/// locked postures, the soles): a change re-prepares it.
+bool modelInputsDiffer(const Study& a, const Study& b) {
+  auto soles = [](const std::optional<SoleOverride>& x, const std::optional<SoleOverride>& y) {
+    if (x.has_value() != y.has_value()) return false;
+    return !x || (x->link == y->link && x->xyz_m == y->xyz_m && x->rpy_rad == y->rpy_rad && x->length_m == y->length_m &&
+                  x->width_m == y->width_m);
+  };
+  return a.urdf_path != b.urdf_path || a.package_paths != b.package_paths || a.stance_sole != b.stance_sole ||
+         a.biped.locked_joints != b.biped.locked_joints || !soles(a.biped.right_sole, b.biped.right_sole) ||
+         !soles(a.biped.left_sole, b.biped.left_sole);
+}
+
 /// "study: $.contact.friction_coefficient: …" → "$.contact.friction_coefficient: …".
 QString withoutSource(const std::string& what, const std::string& source) {
   std::string s = what;
@@ -103,8 +116,12 @@ QString StudyDocument::check(const Study& candidate) const {
     }
     const Study reparsed = parseStudy(studyToJson(candidate), source);
     if (!prepared_) return {};
-    const JointLimitSet limits = reparsed.limits(prepared_->chain());
-    const GaitProblem problem(prepared_->model(), prepared_->chain(), reparsed.problem, limits);
+    // A change of the model itself (a locked posture, …) is checked by preparing it, files
+    // and all, as a run will.
+    std::shared_ptr<const PreparedStudy> p = prepared_;
+    if (modelInputsDiffer(candidate, study_)) p = PreparedStudy::prepare(candidate, studyDir().toStdString(), PreparedStudy::Purpose::Edit);
+    const JointLimitSet limits = reparsed.limits(p->chain());
+    const GaitProblem problem(p->model(), p->chain(), reparsed.problem, limits);
     if (candidate.initial_guess && static_cast<int>(candidate.initial_guess->size()) != problem.parametrization().parameterCount()) {
       return tr("$.initial_guess: %1 numbers, expected %2 for this timing")
           .arg(candidate.initial_guess->size())
@@ -127,7 +144,7 @@ QString StudyDocument::edit(const QString& key, const QString& description, cons
 }
 
 void StudyDocument::setStudyFromUndo(const Study& s) {
-  const bool model_changed = s.urdf_path != study_.urdf_path;
+  const bool model_changed = modelInputsDiffer(s, study_);
   study_ = s;
   if (model_changed) {
     try {

@@ -14,8 +14,11 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
 
+#include "model/biped.hpp"
 #include "ui/widgets/study_document.hpp"
 
 namespace gs::ui {
@@ -52,6 +55,7 @@ bool parseNumber(const QString& text, bool integer, double& out, QString& why) {
 }
 
 enum JointColumn { kLower, kUpper, kVelocity, kEffort, kReset, kColumns };
+enum LockedColumn { kPosture, kMerged, kFrom, kLockedColumns };
 const char* kJointKeys[4] = {"lower_rad", "upper_rad", "velocity_radps", "effort_Nm"};
 
 std::optional<double>& overrideField(JointLimitOverride& o, int column) {
@@ -70,6 +74,23 @@ double urdfLimit(const JointLimits& l, int column) {
     case kVelocity: return l.velocity_radps;
     default: return l.effort_Nm;
   }
+}
+
+/// The other side's joint by the usual name patterns (l_/r_, left/Left/right/Right, L_/R_,
+/// _l/_r), among `names`; empty if none.
+std::string mirrorJoint(const std::string& name, const std::vector<std::string>& names) {
+  static const std::pair<const char*, const char*> kPairs[] = {{"l_", "r_"},     {"L_", "R_"},   {"left", "right"},
+                                                             {"Left", "Right"}, {"_l", "_r"},   {"_L", "_R"}};
+  for (const auto& [a, b] : kPairs) {
+    for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
+      const std::size_t at = name.find(from);
+      if (at == std::string::npos) continue;
+      std::string other = name;
+      other.replace(at, std::string_view(from).size(), to);
+      if (other != name && std::find(names.begin(), names.end(), other) != names.end()) return other;
+    }
+  }
+  return {};
 }
 
 }  // namespace
@@ -179,8 +200,26 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   joint_message_->setStyleSheet("color: #b00020");
   jl->addWidget(joint_message_);
   layout->addWidget(jbox);
+
+  // Everything that is not a leg: held at a posture, its subtree merged into the link it
+  // hangs from (model.locked_joints). Hidden for a robot with nothing locked.
+  locked_box_ = new QGroupBox(tr("Locked joints (held at a posture; their masses merged)"), body);
+  auto* ll = new QVBoxLayout(locked_box_);
+  locked_ = new QTableWidget(0, kLockedColumns, locked_box_);
+  locked_->setObjectName("lockedTable");
+  locked_->setHorizontalHeaderLabels({tr("posture (rad, m)"), tr("merged (kg)"), tr("from")});
+  locked_->setWordWrap(false);
+  locked_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  locked_->horizontalHeader()->setStretchLastSection(true);
+  ll->addWidget(locked_);
+  locked_message_ = new QLabel(locked_box_);
+  locked_message_->setWordWrap(true);
+  locked_message_->setStyleSheet("color: #b00020");
+  ll->addWidget(locked_message_);
+  layout->addWidget(locked_box_);
   layout->addStretch(1);
   connect(joints_, &QTableWidget::itemChanged, this, &StudyEditor::onCellChanged);
+  connect(locked_, &QTableWidget::itemChanged, this, &StudyEditor::onLockedChanged);
 
   connect(doc_, &StudyDocument::studyChanged, this, [this] {
     if (!refreshing_) refresh();
@@ -240,6 +279,14 @@ void StudyEditor::setError(const QString& key, const QString& message) {
     it->message->setText(message);
     it->message->setVisible(!message.isEmpty());
     it->edit->setStyleSheet(message.isEmpty() ? QString() : QStringLiteral("QLineEdit { border: 1px solid #b00020; background: #fff0f0; }"));
+  }
+  if (key.startsWith("$.model.locked_joints.")) {
+    QStringList lines;
+    for (auto e = errors_.cbegin(); e != errors_.cend(); ++e) {
+      if (e.key().startsWith("$.model.locked_joints.")) lines << e.value();
+    }
+    lines.sort();
+    locked_message_->setText(lines.join('\n'));
   }
   if (key.startsWith("$.joints.")) {
     QStringList lines;
@@ -323,6 +370,98 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
   }
 }
 
+void StudyEditor::onLockedChanged(QTableWidgetItem* item) {
+  if (refreshing_ || item->column() != kPosture) return;
+  const std::string joint = item->data(Qt::UserRole).toString().toStdString();
+  const QString key = QStringLiteral("$.model.locked_joints.%1").arg(QString::fromStdString(joint));
+  auto mark = [&](const QString& message) {
+    refreshing_ = true;
+    item->setBackground(message.isEmpty() ? QBrush() : QBrush(QColor(255, 230, 230)));
+    item->setToolTip(message);
+    refreshing_ = false;
+    setError(key, message.isEmpty() ? QString() : QString::fromStdString(joint) + ": " + message);
+  };
+  double v = 0;
+  QString why;
+  if (!parseNumber(item->text(), false, v, why)) {
+    mark(why);
+    return;
+  }
+  refreshing_ = true;
+  // The model is prepared again with the new posture (its merged inertias change): refused
+  // postures (outside the joint's range) keep the study as it was.
+  QString error = doc_->edit(key, tr("Set the locked posture of %1").arg(QString::fromStdString(joint)),
+                             [&](Study& s) { s.biped.locked_joints[joint] = v; });
+  // The half step needs the robot to be its own mirror image, so one arm moved alone is
+  // refused; its mirror joint moves with it, by the value (+v or −v, as the axes mirror) that
+  // the engine's symmetry check accepts.
+  if (!error.isEmpty() && error.contains("symmetric")) {
+    std::vector<std::string> names;
+    for (const LockedJoint& l : doc_->prepared().biped().locked) names.push_back(l.name);
+    const std::string other = mirrorJoint(joint, names);
+    for (double sign : {1.0, -1.0}) {
+      if (other.empty()) break;
+      const QString paired = doc_->edit(key, tr("Set the locked posture of %1 and of its mirror %2")
+                                                 .arg(QString::fromStdString(joint), QString::fromStdString(other)),
+                                        [&](Study& s) {
+                                          s.biped.locked_joints[joint] = v;
+                                          s.biped.locked_joints[other] = sign * v;
+                                        });
+      if (paired.isEmpty()) {
+        error.clear();
+        break;
+      }
+    }
+  }
+  refreshing_ = false;
+  mark(error);
+  if (error.isEmpty()) refreshLocked();
+}
+
+void StudyEditor::refreshLocked() {
+  refreshing_ = true;
+  const std::vector<LockedJoint>& locked = doc_->prepared().biped().locked;
+  locked_box_->setVisible(!locked.empty());
+  locked_->setRowCount(static_cast<int>(locked.size()));
+  QStringList names;
+  for (int i = 0; i < static_cast<int>(locked.size()); ++i) {
+    const LockedJoint& l = locked[static_cast<std::size_t>(i)];
+    names << QString::fromStdString(l.name);
+    const QString key = QStringLiteral("$.model.locked_joints.%1").arg(QString::fromStdString(l.name));
+    auto cell = [&](int c) {
+      QTableWidgetItem* item = locked_->item(i, c);
+      if (!item) {
+        item = new QTableWidgetItem;
+        locked_->setItem(i, c, item);
+      }
+      return item;
+    };
+    QTableWidgetItem* posture = cell(kPosture);
+    posture->setData(Qt::UserRole, QString::fromStdString(l.name));
+    // A mimic joint follows its leader and the free base is not a posture: shown, not edited.
+    const bool editable = l.source.rfind("mimics", 0) != 0 && l.type != JointType::Floating && l.type != JointType::Planar;
+    posture->setFlags(editable ? (Qt::ItemIsSelectable | Qt::ItemIsEnabled | Qt::ItemIsEditable) : Qt::ItemIsEnabled);
+    if (!errors_.contains(key)) {
+      posture->setText(formatNumber(l.value, false));
+      posture->setBackground(QBrush());
+    }
+    const bool set = doc_->study().biped.locked_joints.count(l.name) > 0;
+    QFont f = posture->font();
+    f.setBold(set);
+    posture->setFont(f);
+    posture->setToolTip((l.type == JointType::Prismatic ? tr("m") : tr("rad")) + ", " + QString::fromStdString(l.source));
+    QTableWidgetItem* mass = cell(kMerged);
+    mass->setText(QString::number(l.merged_mass_kg, 'f', 3));
+    mass->setFlags(Qt::ItemIsEnabled);
+    QTableWidgetItem* from = cell(kFrom);
+    from->setText(QString::fromStdString(l.source + "; into '" + l.hangs_from + "'"));
+    from->setFlags(Qt::ItemIsEnabled);
+  }
+  locked_->setVerticalHeaderLabels(names);
+  locked_->setMinimumHeight(std::min<int>(8, static_cast<int>(locked.size())) * 26 + 30);
+  refreshing_ = false;
+}
+
 void StudyEditor::resetJoint(int row) {
   const std::string joint = doc_->prepared().chain().joints()[row].name;
   if (!doc_->study().joints.count(joint)) return;
@@ -354,6 +493,7 @@ void StudyEditor::refresh() {
                             .arg(urdf.toHtmlEscaped()));
   refreshing_ = false;
   refreshJoints();
+  refreshLocked();
 }
 
 void StudyEditor::refreshJoints() {

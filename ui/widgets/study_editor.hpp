@@ -1,6 +1,6 @@
 #pragma once
-// The study editor (a dock): timing, speed, contact, geometry, solver settings and a per-joint
-// table of limits. Every field validates as it is typed: a value the engine accepts becomes an
+// The study editor (a dock): timing, speed, contact, geometry, solver settings, a per-joint
+// table of limits and the locked joints' postures. Every field validates as it is typed: a value the engine accepts becomes an
 // undoable edit of the StudyDocument; one it refuses stays in the field, marked, with the
 // engine's reason next to it, and the editor reports itself invalid (the app disables Run).
 
@@ -13,6 +13,7 @@ class QFormLayout;
 class QLabel;
 class QLineEdit;
 class QCheckBox;
+class QGroupBox;
 class QTableWidget;
 class QTableWidgetItem;
 
@@ -39,6 +40,8 @@ class StudyEditor : public QWidget {
   /// The message label next to a field; null if none.
   QLabel* messageLabel(const QString& key) const;
   QTableWidget* jointTable() const { return joints_; }
+  /// The locked joints (one row each, the posture editable: $.model.locked_joints.<joint>).
+  QTableWidget* lockedTable() const { return locked_; }
   QCheckBox* imposedSpeedCheck() const { return imposed_check_; }
 
  Q_SIGNALS:
@@ -57,6 +60,8 @@ class StudyEditor : public QWidget {
                 const QString& tooltip = {});
   void onFieldEdited(const QString& key);
   void onCellChanged(QTableWidgetItem* item);
+  void onLockedChanged(QTableWidgetItem* item);
+  void refreshLocked();
   void refresh();
   void refreshJoints();
   void setError(const QString& key, const QString& message);
@@ -69,6 +74,9 @@ class StudyEditor : public QWidget {
   QCheckBox* imposed_check_ = nullptr;
   QTableWidget* joints_ = nullptr;
   QLabel* joint_message_ = nullptr;
+  QGroupBox* locked_box_ = nullptr;
+  QTableWidget* locked_ = nullptr;
+  QLabel* locked_message_ = nullptr;
   QLabel* model_label_ = nullptr;
   bool refreshing_ = false;
   bool retrying_ = false;
