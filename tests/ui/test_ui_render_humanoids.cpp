@@ -3,7 +3,7 @@
 // replaced by a box), the robot fills the frame upright, and it moves along its gait. The
 // gait is the default start's motion of each robot's study (valkyrie35 does not solve yet;
 // docs/own-robot.md), which is what the app shows before a solve and needs no solve here.
-// PNGs land in GAITSTUDIO_TEST_OUTPUT_DIR.
+// Locked joints are drawn at their study posture. PNGs land in GAITSTUDIO_TEST_OUTPUT_DIR.
 
 #include <QtTest>
 
@@ -100,6 +100,22 @@ class TestRenderHumanoids : public QObject {
     QCOMPARE(r.firstGlError(), 0u);
     QDir().mkpath(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR));
     QVERIFY(early.save(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR) + "/render-" + robot + "-start.png"));
+  }
+
+  // Locked joints are drawn at their study posture: atlas10's arms raised forward
+  // (shoulder pitch −1.2 rad) reach further forward and higher than hanging down.
+  void lockedJointsAreDrawnAtTheirPosture() {
+    auto scene = [](double shoulder_pitch) {
+      NewStudy made = newStudyForUrdf(humanoidUrdf("atlas10"));
+      made.scaled.study.biped.locked_joints["l_shoulder_pitch"] = shoulder_pitch;
+      made.scaled.study.biped.locked_joints["r_shoulder_pitch"] = shoulder_pitch;
+      const auto prepared = PreparedStudy::prepare(made.scaled.study, ".");
+      return RobotScene::load(prepared->model());
+    };
+    const RobotScene down = scene(0.0), forward = scene(-1.2);
+    const Eigen::AlignedBox3d b_down = down.bounds(down.poseAt(0.0)), b_fwd = forward.bounds(forward.poseAt(0.0));
+    qInfo("front of the robot at x %.3f m with the arms down, %.3f m raised", b_down.max().x(), b_fwd.max().x());
+    QVERIFY(b_fwd.max().x() > b_down.max().x() + 0.1);
   }
 };
 
