@@ -102,24 +102,27 @@ TEST(FuzzRegression, ResultNumberOverflowIsBadJson) {
 }
 
 // fuzz_mesh: assimp 5.2's ASCII STL reader leaked the mesh it was filling (1320 + 1144
-// bytes) on a malformed facet. Meshes are now read by our own readers; this one names the
-// line. (The first byte of a fuzz_mesh input picks the extension: 3 is ".STL".)
-TEST(FuzzRegression, MalformedAsciiStlIsRefusedWithItsLine) {
+// bytes) on a facet whose normal was no number ("0)"). Our reader does not use the file's
+// normals (exporters write "nan" for degenerate facets), so the file loads. (The first byte
+// of a fuzz_mesh input picks the extension: 3 is ".STL".)
+TEST(FuzzRegression, AsciiStlWithAMalformedNormalLoads) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-bad-normal-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x03');
-  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "leak.STL", Eigen::Vector3d::Ones()); });
-  EXPECT_EQ(msg, "leak.STL: ASCII STL, line 2: expected a finite number on the same line, found '0)'");
+  EXPECT_EQ(loadMeshBytes(std::string_view(input).substr(1), "leak.STL", Eigen::Vector3d::Ones()).triangleCount(), 2u);
 }
 
-// fuzz_mesh: vertical tabs, which our first ASCII STL check skipped as spaces (std::isspace)
-// and assimp did not, made assimp give up and leak the same way. Not a separator in STL.
-TEST(FuzzRegression, AsciiStlWithVerticalTabsIsRefusedWithItsLine) {
+// fuzz_mesh: vertical tabs as a facet's normal, which our first ASCII STL check skipped as
+// spaces (std::isspace) and assimp did not, made assimp give up and leak the same way. A
+// vertical tab is no separator in STL: here it is the (unused) normal's text, and the file
+// loads; in a vertex it is refused (MeshFormats.* and the next test).
+TEST(FuzzRegression, AsciiStlWithVerticalTabsInTheNormalLoads) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-vertical-tab-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x03');
-  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "vt.STL", Eigen::Vector3d::Ones()); });
-  EXPECT_NE(msg.find("vt.STL: ASCII STL, line 2: expected a finite number on the same line, found '\v"), std::string::npos) << msg;
+  EXPECT_EQ(loadMeshBytes(std::string_view(input).substr(1), "vt.STL", Eigen::Vector3d::Ones()).triangleCount(), 2u);
+  const std::string msg = refusal([&] { loadMeshBytes("solid v\nfacet normal 0 0 1\nouter loop\nvertex 0 \v 0\n", "vt.STL", Eigen::Vector3d::Ones()); });
+  EXPECT_EQ(msg, "vt.STL: ASCII STL, line 4: expected a finite number on the same line, found '\v'");
 }
 
 // fuzz_mesh: a vertex whose numbers went on over the next line, which assimp's line-wise

@@ -283,9 +283,15 @@ TEST(MeshFormats, MalformedObjIsRefusedWithItsLine) {
   EXPECT_EQ(refusal("# c\nv 0 nan 0\n", "m.obj"), "m.obj: Wavefront OBJ, line 2: vertex coordinate 'nan' is not a finite number");
   EXPECT_EQ(refusal("v 0 1e999 0\n", "m.obj"), "m.obj: Wavefront OBJ, line 1: vertex coordinate '1e999' is not a finite number");
   EXPECT_EQ(refusal(v3, "m.obj"), "m.obj: the mesh has no triangles");
-  EXPECT_EQ(refusal(v3 + std::string("f 1 2 3\0", 8), "m.obj"), "m.obj: not an Wavefront OBJ file (it has NUL bytes)");
+  EXPECT_EQ(refusal(v3 + std::string("f 1 2 3\0", 8), "m.obj"), "m.obj: not a Wavefront OBJ file (it has NUL bytes)");
   // A vertex coordinate past float's range is refused, not drawn as infinity.
-  EXPECT_EQ(refusal("v 0 0 1e300\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "m.obj"), "m.obj: triangle 1 has a corner that is not a finite point");
+  EXPECT_EQ(refusal("v 0 0 1e300\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "m.obj"),
+            "m.obj: triangle 1 has a corner at (0, 0, 1e+300) m after the scale, not a point we can draw (not finite, or beyond float's range)");
+  // One face line that would be more triangles than a mesh may have: refused before its
+  // corners are stored.
+  std::string fan = v3 + "f";
+  for (int i = 0; i < 260000; ++i) fan += " 1";
+  EXPECT_EQ(refusal(fan + "\n", "m.obj"), "m.obj: Wavefront OBJ, line 4: more than 250000 triangles, which we do not accept");
 }
 
 TEST(MeshFormats, MalformedColladaIsRefusedWithItsLine) {
@@ -310,7 +316,7 @@ TEST(MeshFormats, MalformedColladaIsRefusedWithItsLine) {
   EXPECT_EQ(refusal(edit("count=\"8\" stride=\"3\"", "count=\"9\" stride=\"3\""), "m.dae"),
             "m.dae: Collada, line 7: the accessor reads 9 points of stride 3 from 24 numbers");
   EXPECT_EQ(refusal(edit("<instance_node url=\"#placed-box\"/></node>\n      </node>", "<instance_node url=\"#root\"/></node>\n      </node>"), "m.dae"),
-            "m.dae: Collada, line 27: the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
+            "m.dae: Collada, line 28: the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
 }
 
 TEST(MeshFormats, AColladaSceneThatPlacesOneNodeTooOftenIsRefusedQuickly) {
@@ -337,6 +343,78 @@ TEST(MeshFormats, AColladaSceneThatPlacesOneNodeTooOftenIsRefusedQuickly) {
   const std::string placed = "<COLLADA><library_geometries>" + tri + "</library_geometries><library_visual_scenes>"
                              "<visual_scene id=\"scene\"><node>" + geoms + "</node></visual_scene></library_visual_scenes></COLLADA>";
   EXPECT_EQ(loadMeshBytes(placed, "placed.dae", Eigen::Vector3d::Ones()).triangleCount(), 50000u);
+}
+
+// What exporters write that the format allows (found by a review of the readers).
+TEST(MeshFormats, ExporterQuirksAreRead) {
+  const std::string stl = asciiStl(1.0);
+  auto replaced = [](std::string s, const std::string& from, const std::string& to) {
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+    return s;
+  };
+  // Old Mac line ends (CR only), a byte order mark, and "nan" file normals on degenerate facets.
+  expectBox(loadMeshBytes(replaced(replaced(stl, "\r\n", "\n"), "\n", "\r"), "cr.stl", Eigen::Vector3d::Ones()));
+  expectBox(loadMeshBytes("\xEF\xBB\xBF" + stl, "bom.stl", Eigen::Vector3d::Ones()));
+  expectBox(loadMeshBytes(replaced(stl, "facet normal 0 0 0", "facet normal nan -1.#IND00e+000 nan"), "nan.stl", Eigen::Vector3d::Ones()));
+  // A binary STL padded past its last triangle, with and without a "solid" header.
+  std::string padded = binaryStl(1.0) + std::string(7, '\0');
+  expectBox(loadMeshBytes(padded, "padded.stl", Eigen::Vector3d::Ones()));
+  std::memcpy(padded.data(), "binary", 6);
+  expectBox(loadMeshBytes(padded, "padded2.stl", Eigen::Vector3d::Ones()));
+  // OBJ with a byte order mark and '+' on an index.
+  expectBox(loadMeshBytes("\xEF\xBB\xBF" + replaced(obj(), "f 1 3 4 2", "f +1 3 4 2"), "bom.obj", Eigen::Vector3d::Ones()));
+  // A skinned Collada export: the geometry through <instance_controller>, in its bind pose.
+  std::string skinned = collada("triangles");
+  skinned = replaced(skinned, "<instance_geometry url=\"#box\"/>", "<instance_controller url=\"#skin\"/>");
+  skinned = replaced(skinned, "  <library_nodes>",
+                     "  <library_controllers><controller id=\"skin\"><skin source=\"#box\"><bind_shape_matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 "
+                     "1</bind_shape_matrix></skin></controller></library_controllers>\n  <library_nodes>");
+  const TriangleMesh m = loadMeshBytes(skinned, "skinned.dae", Eigen::Vector3d::Ones());
+  EXPECT_EQ(m.triangleCount(), 24u);
+  EXPECT_NEAR(solidOf(m).volume_m3, 2 * kSize.prod(), 1e-5 * kSize.prod());
+}
+
+// Hostile Collada that stays small but would cost time or memory in proportion to the
+// places it is read from (found by a review of the reader): each array and transform is
+// parsed once, and the points taken over all sources are bounded.
+TEST(MeshFormats, ColladaReadFromManyPlacesCostsItsSizeOnly) {
+  // One float_array of 750,000 points read by 40 sources: refused, not 40 copies.
+  std::string zeros;
+  for (int i = 0; i < 3 * 750000; ++i) zeros += "0 ";
+  std::string sources, inputs;
+  for (int i = 0; i < 40; ++i) {
+    const std::string k = std::to_string(i);
+    sources += "<source id=\"s" + k + "\"><technique_common><accessor source=\"#a\" count=\"750000\" stride=\"3\"/></technique_common></source>"
+               "<vertices id=\"v" + k + "\"><input semantic=\"POSITION\" source=\"#s" + k + "\"/></vertices>";
+    inputs += "<input semantic=\"VERTEX\" source=\"#v" + k + "\" offset=\"" + k + "\"/>";
+  }
+  const std::string shared = "<COLLADA><library_geometries><geometry id=\"g\"><mesh><source id=\"arr\"><float_array id=\"a\">" +
+                             zeros + "</float_array></source>" + sources + "<triangles>" + inputs +
+                             "<p></p></triangles></mesh></geometry></library_geometries></COLLADA>";
+  auto t0 = std::chrono::steady_clock::now();
+  const std::string why = refusal(shared, "shared.dae");
+  EXPECT_NE(why.find("the sources read more than 750000 points in all, which we do not accept"), std::string::npos) << why;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
+  // A <matrix> padded with 1 MB of spaces, in a node placed 2,000 times: parsed once.
+  const std::string matrix = "<matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1" + std::string(1 << 20, ' ') + "</matrix>";
+  std::string places;
+  for (int i = 0; i < 2000; ++i) places += "<instance_node url=\"#n\"/>";
+  const std::string tri = R"(<geometry id="g"><mesh><source id="s"><float_array id="a" count="9">0 0 0 1 0 0 0 1 0</float_array>
+    <technique_common><accessor source="#a" count="3" stride="3"/></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#s"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles></mesh></geometry>)";
+  const std::string padded = "<COLLADA><library_geometries>" + tri + "</library_geometries><library_nodes><node id=\"n\">" + matrix +
+                             "<instance_geometry url=\"#g\"/></node></library_nodes><library_visual_scenes><visual_scene id=\"scene\"><node>" +
+                             places + "</node></visual_scene></library_visual_scenes></COLLADA>";
+  t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(loadMeshBytes(padded, "padded.dae", Eigen::Vector3d::Ones()).triangleCount(), 2000u);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
+  // A node of 200,000 children: refused as they are met, before they are all stacked.
+  std::string kids;
+  for (int i = 0; i < 200000; ++i) kids += "<node/>";
+  const std::string wide = "<COLLADA><library_visual_scenes><visual_scene id=\"scene\"><node>" + kids +
+                           "</node></visual_scene></library_visual_scenes></COLLADA>";
+  EXPECT_EQ(refusal(wide, "wide.dae"), "wide.dae: Collada, line 1: the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
 }
 
 // --- the generated humanoids: every mesh against its link's inertia --------------------

@@ -454,7 +454,7 @@ TEST_F(HostileModel, NonFiniteVerticesAreRefused) {
   std::memcpy(stl.data() + 84 + 50 + 12, &inf, 4);  // triangle 1, vertex 0, x
   const std::string path = write("inf.stl", stl);
   const std::string msg = meshRefusal(path);
-  EXPECT_EQ(msg, path + ": triangle 2 has a corner that is not a finite point");
+  EXPECT_EQ(msg, path + ": triangle 2 has a corner at (inf, 0, 0) m after the scale, not a point we can draw (not finite, or beyond float's range)");
 }
 
 TEST_F(HostileModel, OtherMeshFormatsAreRefused) {

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +44,11 @@ bool startsWithWord(std::string_view bytes, std::string_view word) {
   return bytes.substr(i, word.size()) == word;
 }
 
+/// Text without a leading UTF-8 byte order mark.
+std::string_view withoutBom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
 /// Triangle corners in file units, three per triangle, counter-clockwise seen from outside.
 struct Corners {
   std::vector<Eigen::Vector3d> p;
@@ -57,10 +63,10 @@ void checkTriangleCount(std::size_t n, const std::string& name) {
 
 void checkText(std::string_view bytes, const std::string& name, std::string_view format) {
   if (bytes.size() > kMaxTextMeshFileBytes) {
-    fail(name, "a text mesh (" + std::string(format) + ") of " + std::to_string(bytes.size()) + " bytes, more than the " +
+    fail(name, std::string(format) + " file of " + std::to_string(bytes.size()) + " bytes, more than the " +
                    std::to_string(kMaxTextMeshFileBytes) + " we accept");
   }
-  if (bytes.find('\0') != std::string_view::npos) fail(name, "not an " + std::string(format) + " file (it has NUL bytes)");
+  if (bytes.find('\0') != std::string_view::npos) fail(name, "not " + std::string(format) + " file (it has NUL bytes)");
 }
 
 /// A decimal number, the whole token ("1", "-2.5e-3", "+4"); nullopt if it is not one or not
@@ -93,14 +99,16 @@ void readBinaryStl(std::string_view bytes, std::uint32_t n, Corners& out) {
 /// `outer loop` / (`vertex x y z`)×3 / `endloop` / `endfacet` } `endsolid [<name>]`, every
 /// number finite. Space and tab separate the words of a statement; CR and LF end it.
 void readAsciiStl(std::string_view bytes, const std::string& name, Corners& out) {
-  checkText(bytes, name, "ASCII STL");
+  checkText(bytes, name, "an ASCII STL");
   auto inlineSpace = [](char c) { return c == ' ' || c == '\t'; };
   auto space = [&](char c) { return inlineSpace(c) || c == '\r' || c == '\n'; };
   std::size_t at = 0;
   int line = 1;
+  // A line ends at LF, CRLF or a lone CR (old Mac exporters).
+  auto lineEnd = [&](std::size_t i) { return bytes[i] == '\n' || (bytes[i] == '\r' && (i + 1 == bytes.size() || bytes[i + 1] != '\n')); };
   auto skipSpace = [&] {
     while (at < bytes.size() && space(bytes[at])) {
-      if (bytes[at] == '\n') ++line;
+      if (lineEnd(at)) ++line;
       ++at;
     }
   };
@@ -116,7 +124,7 @@ void readAsciiStl(std::string_view bytes, const std::string& name, Corners& out)
     return bytes.substr(b, at - b);
   };
   auto restOfLine = [&] {
-    while (at < bytes.size() && bytes[at] != '\n') ++at;
+    while (at < bytes.size() && bytes[at] != '\n' && bytes[at] != '\r') ++at;
   };
   auto bad = [&](std::string_view expected, std::string_view found) {
     fail(name, "ASCII STL, line " + std::to_string(line) + ": expected " + std::string(expected) + ", found '" +
@@ -154,7 +162,11 @@ void readAsciiStl(std::string_view bytes, const std::string& name, Corners& out)
       }
       if (t != "facet") bad("'facet' or 'endsolid'", t);
       word("normal", false);
-      for (int i = 0; i < 3; ++i) number();  // not used: normals come from the vertices
+      // Not used (normals come from the vertices), so not parsed: exporters write "nan" or
+      // "-1.#IND00e+000" for degenerate facets.
+      for (int i = 0; i < 3; ++i) {
+        if (next(false).empty()) bad("three numbers after 'facet normal' on the same line", "");
+      }
       endOfStatement();
       word("outer", true);
       word("loop", false);
@@ -183,7 +195,11 @@ void readStl(std::string_view bytes, const std::string& name, Corners& out) {
     std::uint32_t n = 0;
     std::memcpy(&n, bytes.data() + 80, sizeof n);
     const std::uintmax_t expected = 84 + 50 * static_cast<std::uintmax_t>(n);
-    if (expected == bytes.size()) {
+    // Binary when the size matches the header's count; also when it has bytes past the last
+    // triangle (some exporters pad) and is no text ("solid" with NUL bytes after the header).
+    const bool padded = n > 0 && expected < bytes.size() &&
+                        (!startsWithWord(bytes, "solid") || bytes.find('\0') != std::string_view::npos);
+    if (expected == bytes.size() || padded) {
       if (n == 0) fail(name, "a binary STL with no triangles");
       if (n > kMaxMeshTriangles) {
         fail(name, "a binary STL of " + std::to_string(n) + " triangles, more than the " +
@@ -192,16 +208,16 @@ void readStl(std::string_view bytes, const std::string& name, Corners& out) {
       readBinaryStl(bytes, n, out);
       return;
     }
-    if (!startsWithWord(bytes, "solid")) {
+    if (!startsWithWord(withoutBom(bytes), "solid")) {
       fail(name, "not an STL file: its header counts " + std::to_string(n) + " triangles (" +
                      std::to_string(expected) + " bytes) but the file has " + std::to_string(bytes.size()) +
                      " bytes, and it does not begin with 'solid' (ASCII STL)");
     }
-  } else if (!startsWithWord(bytes, "solid")) {
+  } else if (!startsWithWord(withoutBom(bytes), "solid")) {
     fail(name, "not an STL file: " + std::to_string(bytes.size()) +
                    " bytes, too short for binary STL, and it does not begin with 'solid' (ASCII STL)");
   }
-  readAsciiStl(bytes, name, out);
+  readAsciiStl(withoutBom(bytes), name, out);
 }
 
 // --- Wavefront OBJ ------------------------------------------------------------------------
@@ -211,8 +227,9 @@ void readStl(std::string_view bytes, const std::string& name, Corners& out) {
 /// vertex so far; a polygon is cut into a fan of triangles). Everything else (normals,
 /// texture coordinates, groups, materials, lines, comments after '#') carries nothing we
 /// draw or stand on and is skipped. A line that ends in '\' goes on on the next.
-void readObj(std::string_view bytes, const std::string& name, Corners& out) {
-  checkText(bytes, name, "Wavefront OBJ");
+void readObj(std::string_view file, const std::string& name, Corners& out) {
+  checkText(file, name, "a Wavefront OBJ");
+  const std::string_view bytes = withoutBom(file);
   std::vector<Eigen::Vector3d> vertices;
   struct Face {
     std::size_t first;  // into corner_index
@@ -275,7 +292,7 @@ void readObj(std::string_view bytes, const std::string& name, Corners& out) {
         if (i <= 3) p[static_cast<int>(i - 1)] = *x;
       }
       if (vertices.size() >= kMaxMeshVertices) {
-        fail(name, "the mesh has more than " + std::to_string(kMaxMeshVertices) + " vertices, which we do not accept");
+        bad(first_line, "more than " + std::to_string(kMaxMeshVertices) + " vertices, which we do not accept");
       }
       vertices.push_back(p);
     } else if (tokens[0] == "f" || tokens[0] == "fo") {
@@ -283,8 +300,13 @@ void readObj(std::string_view bytes, const std::string& name, Corners& out) {
         bad(first_line, "a face needs at least three corners, found " + std::to_string(tokens.size() - 1));
       }
       const Face face{corner_index.size(), tokens.size() - 1, first_line};
+      triangles += face.count - 2;  // checked before the corners are stored: one face may be the whole file
+      if (triangles > kMaxMeshTriangles) {
+        bad(first_line, "more than " + std::to_string(kMaxMeshTriangles) + " triangles, which we do not accept");
+      }
       for (std::size_t i = 1; i < tokens.size(); ++i) {
-        const std::string_view ref = tokens[i].substr(0, tokens[i].find('/'));
+        std::string_view ref = tokens[i].substr(0, tokens[i].find('/'));
+        if (ref.size() > 1 && ref[0] == '+') ref.remove_prefix(1);  // from_chars takes no '+'
         long long k = 0;
         const auto [end, ec] = std::from_chars(ref.data(), ref.data() + ref.size(), k);
         if (ref.empty() || ec != std::errc() || end != ref.data() + ref.size() || k == 0) {
@@ -307,8 +329,6 @@ void readObj(std::string_view bytes, const std::string& name, Corners& out) {
         }
         corner_index.push_back(k);
       }
-      triangles += face.count - 2;
-      checkTriangleCount(triangles, name);
       faces.push_back(face);
     }
   }
@@ -338,7 +358,7 @@ void readObj(std::string_view bytes, const std::string& name, Corners& out) {
 class ColladaReader {
  public:
   ColladaReader(std::string_view bytes, const std::string& name, Corners& out) : name_(name), out_(out) {
-    checkText(bytes, name, "Collada");
+    checkText(bytes, name, "a Collada");
     if (doc_.Parse(bytes.data(), bytes.size()) != tinyxml2::XML_SUCCESS) {
       fail(name, "Collada, line " + std::to_string(doc_.ErrorLineNum()) + ": not well-formed XML (" +
                      std::string(doc_.ErrorStr() ? doc_.ErrorStr() : "") + ")");
@@ -435,7 +455,11 @@ class ColladaReader {
     if (const auto it = points_.find(source); it != points_.end()) return it->second;
     const tinyxml2::XMLElement* accessor = child(child(source, "technique_common"), "accessor");
     if (accessor == nullptr) bad(source, "<source> without an <accessor>");
-    const std::vector<double> values = numbers(byUrl(accessor, "float_array", "source"), false);
+    // Each float_array is parsed once, however many sources read it.
+    const tinyxml2::XMLElement* array = byUrl(accessor, "float_array", "source");
+    auto a = arrays_.find(array);
+    if (a == arrays_.end()) a = arrays_.emplace(array, numbers(array, false)).first;
+    const std::vector<double>& values = a->second;
     const unsigned stride = accessor->UnsignedAttribute("stride", 1);
     const unsigned offset = accessor->UnsignedAttribute("offset", 0);
     const unsigned count = accessor->UnsignedAttribute("count", 0);
@@ -443,6 +467,12 @@ class ColladaReader {
     if (static_cast<std::uint64_t>(offset) + static_cast<std::uint64_t>(count) * stride > values.size() + (stride - 3)) {
       bad(accessor, "the accessor reads " + std::to_string(count) + " points of stride " + std::to_string(stride) +
                         " from " + std::to_string(values.size()) + " numbers");
+    }
+    // Sources may share one array: a bound on the points taken over all of them keeps the
+    // memory within what one mesh may have.
+    points_taken_ += count;
+    if (points_taken_ > kMaxMeshVertices) {
+      bad(accessor, "the sources read more than " + std::to_string(kMaxMeshVertices) + " points in all, which we do not accept");
     }
     std::vector<Eigen::Vector3d> p(count);
     for (unsigned i = 0; i < count; ++i) {
@@ -564,56 +594,71 @@ class ColladaReader {
       int depth;
     };
     std::vector<Item> stack;
-    for (const auto* n = scene->FirstChildElement("node"); n != nullptr; n = n->NextSiblingElement("node")) stack.push_back({n, S, 1});
+    // instance_node may point back up the tree, or place one node many times: bounds on the
+    // nodes placed and on the elements read over all of them stop a loop and keep the time
+    // linear in what a file of kMaxTextMeshFileBytes can hold (each transform and geometry
+    // is parsed once).
     std::size_t visited = 0, elements = 0;
+    for (const auto* n = scene->FirstChildElement("node"); n != nullptr; n = n->NextSiblingElement("node")) {
+      if (++visited > 100000) bad(n, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
+      stack.push_back({n, S, 1});
+    }
     while (!stack.empty()) {
       const Item item = stack.back();
       stack.pop_back();
-      // instance_node may point back up the tree, or place one node many times: bounds on the
-      // nodes placed and on the elements read over all of them stop a loop and keep the time
-      // linear in what a file of kMaxTextMeshFileBytes can hold.
-      if (++visited > 100000 || item.depth > 100) bad(item.node, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
       Eigen::Matrix4d T = item.T;
       for (const auto* e = item.node->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
         if (++elements > 2'000'000) bad(item.node, "the node tree places more elements than we accept (a node instantiated too often?)");
         const std::string_view tag = e->Name();
-        Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
-        if (tag == "matrix") {
-          const std::vector<double> m = numbers(e, false);
-          if (m.size() != 16) bad(e, "<matrix> needs 16 numbers, found " + std::to_string(m.size()));
-          for (int r = 0; r < 4; ++r) {
-            for (int c = 0; c < 4; ++c) X(r, c) = m[static_cast<std::size_t>(4 * r + c)];
-          }
-        } else if (tag == "translate" || tag == "scale") {
-          const std::vector<double> v = numbers(e, false);
-          if (v.size() != 3) bad(e, "<" + std::string(tag) + "> needs 3 numbers, found " + std::to_string(v.size()));
-          if (tag == "translate") {
-            X.topRightCorner<3, 1>() = Eigen::Vector3d(v[0], v[1], v[2]);
-          } else {
-            X.topLeftCorner<3, 3>() = Eigen::Vector3d(v[0], v[1], v[2]).asDiagonal();
-          }
-        } else if (tag == "rotate") {
-          const std::vector<double> v = numbers(e, false);
-          if (v.size() != 4) bad(e, "<rotate> needs an axis and an angle in degrees, found " + std::to_string(v.size()) + " numbers");
-          const Eigen::Vector3d axis(v[0], v[1], v[2]);
-          if (axis.norm() > 0.0) X.topLeftCorner<3, 3>() = Eigen::AngleAxisd(v[3] * (3.14159265358979323846 / 180.0), axis.normalized()).toRotationMatrix();
-        } else if (tag == "lookat" || tag == "skew") {
-          bad(e, "<" + std::string(tag) + "> transforms are not read; bake them into the vertices");
-        } else if (tag == "instance_geometry") {
+        if (tag == "instance_geometry") {
           append(byUrl(e, "geometry"), T);
-          continue;
-        } else if (tag == "instance_node") {
-          stack.push_back({byUrl(e, "node"), T, item.depth + 1});
-          continue;
-        } else if (tag == "node") {
-          stack.push_back({e, T, item.depth + 1});
-          continue;
-        } else {
-          continue;
+        } else if (tag == "instance_controller") {
+          // A skinned mesh (an armature's export): its geometry in the bind pose.
+          const tinyxml2::XMLElement* skin = child(byUrl(e, "controller"), "skin");
+          if (skin == nullptr) bad(e, "<instance_controller> of a controller without a <skin>, which we do not read");
+          Eigen::Matrix4d B = Eigen::Matrix4d::Identity();
+          if (const auto* bind = child(skin, "bind_shape_matrix"); bind != nullptr) B = transform(bind, "matrix");
+          append(byUrl(skin, "geometry", "source"), T * B);
+        } else if (tag == "instance_node" || tag == "node") {
+          // Counted when pushed: a node with millions of children is refused before they are stacked.
+          if (++visited > 100000 || item.depth >= 100) {
+            bad(e, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
+          }
+          stack.push_back({tag == "node" ? e : byUrl(e, "node"), T, item.depth + 1});
+        } else if (tag == "matrix" || tag == "translate" || tag == "scale" || tag == "rotate" || tag == "lookat" || tag == "skew") {
+          T = T * transform(e, tag);
         }
-        T = T * X;
       }
     }
+  }
+
+  /// One transform element as a matrix, parsed once however often its node is placed.
+  const Eigen::Matrix4d& transform(const tinyxml2::XMLElement* e, std::string_view tag) {
+    if (const auto it = transforms_.find(e); it != transforms_.end()) return it->second;
+    Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
+    if (tag == "matrix") {
+      const std::vector<double> m = numbers(e, false);
+      if (m.size() != 16) bad(e, "<matrix> needs 16 numbers, found " + std::to_string(m.size()));
+      for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) X(r, c) = m[static_cast<std::size_t>(4 * r + c)];
+      }
+    } else if (tag == "translate" || tag == "scale") {
+      const std::vector<double> v = numbers(e, false);
+      if (v.size() != 3) bad(e, "<" + std::string(tag) + "> needs 3 numbers, found " + std::to_string(v.size()));
+      if (tag == "translate") {
+        X.topRightCorner<3, 1>() = Eigen::Vector3d(v[0], v[1], v[2]);
+      } else {
+        X.topLeftCorner<3, 3>() = Eigen::Vector3d(v[0], v[1], v[2]).asDiagonal();
+      }
+    } else if (tag == "rotate") {
+      const std::vector<double> v = numbers(e, false);
+      if (v.size() != 4) bad(e, "<rotate> needs an axis and an angle in degrees, found " + std::to_string(v.size()) + " numbers");
+      const Eigen::Vector3d axis(v[0], v[1], v[2]);
+      if (axis.norm() > 0.0) X.topLeftCorner<3, 3>() = Eigen::AngleAxisd(v[3] * (3.14159265358979323846 / 180.0), axis.normalized()).toRotationMatrix();
+    } else {
+      bad(e, "<" + std::string(tag) + "> transforms are not read; bake them into the vertices");
+    }
+    return transforms_.emplace(e, X).first->second;
   }
 
   const std::string& name_;
@@ -622,6 +667,9 @@ class ColladaReader {
   std::map<std::string, const tinyxml2::XMLElement*, std::less<>> ids_;
   std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>> points_;
   std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>> geometries_;  ///< read() of each, in its frame
+  std::map<const tinyxml2::XMLElement*, std::vector<double>> arrays_;               ///< each float_array's numbers
+  std::map<const tinyxml2::XMLElement*, Eigen::Matrix4d> transforms_;               ///< each transform element's matrix
+  std::size_t points_taken_ = 0;
 };
 
 /// Scales the corners, checks them and gives every triangle its face normal (a zero-area
@@ -640,7 +688,10 @@ TriangleMesh finish(const Corners& c, const Eigen::Vector3d& scale, const std::s
     for (int k = 0; k < 3; ++k) {
       p[k] = scale.cwiseProduct(c.p[3 * t + static_cast<std::size_t>(k)]);
       if (!p[k].allFinite() || !p[k].cast<float>().allFinite()) {
-        fail(name, "triangle " + std::to_string(t + 1) + " has a corner that is not a finite point");
+        char at[96];
+        std::snprintf(at, sizeof at, "(%g, %g, %g)", p[k].x(), p[k].y(), p[k].z());
+        fail(name, "triangle " + std::to_string(t + 1) + " has a corner at " + at +
+                       " m after the scale, not a point we can draw (not finite, or beyond float's range)");
       }
     }
     if (mirrored) std::swap(p[1], p[2]);
