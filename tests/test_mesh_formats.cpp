@@ -319,28 +319,36 @@ TEST(MeshFormats, MalformedColladaIsRefusedWithItsLine) {
             "m.dae: Collada, line 28: the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
 }
 
+/// One triangle as a Collada geometry "g".
+const std::string kOneTriangle = R"(<geometry id="g"><mesh><source id="s"><float_array id="a" count="9">0 0 0 1 0 0 0 1 0</float_array>
+    <technique_common><accessor source="#a" count="3" stride="3"/></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#s"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles></mesh></geometry>)";
+
+/// A Collada file whose library node "n" holds `node_content` and the triangle, placed
+/// `places` times by <instance_node> from one scene node.
+std::string placedNode(const std::string& node_content, int places) {
+  std::string p;
+  for (int i = 0; i < places; ++i) p += "<instance_node url=\"#n\"/>";
+  return "<COLLADA><library_geometries>" + kOneTriangle + "</library_geometries><library_nodes><node id=\"n\">" + node_content +
+         "<instance_geometry url=\"#g\"/></node></library_nodes><library_visual_scenes><visual_scene id=\"scene\"><node>" + p +
+         "</node></visual_scene></library_visual_scenes></COLLADA>";
+}
+
 TEST(MeshFormats, AColladaSceneThatPlacesOneNodeTooOftenIsRefusedQuickly) {
   // 15,000 places of a node of 200 transforms (a 0.5 MB file) would be 3·10⁶ elements to
   // read; the reader stops at 2·10⁶ and names the node. A geometry placed many times is read
   // once: 50,000 places of one triangle load. (Release build, under load: 0.8 s.)
   std::string transforms;
   for (int i = 0; i < 200; ++i) transforms += "<translate>0 0 0</translate>";
-  std::string places;
-  for (int i = 0; i < 15000; ++i) places += "<instance_node url=\"#n\"/>";
-  const std::string tri = R"(<geometry id="g"><mesh><source id="s"><float_array id="a" count="9">0 0 0 1 0 0 0 1 0</float_array>
-    <technique_common><accessor source="#a" count="3" stride="3"/></technique_common></source>
-    <vertices id="v"><input semantic="POSITION" source="#s"/></vertices>
-    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles></mesh></geometry>)";
-  const std::string many = "<COLLADA><library_geometries>" + tri + "</library_geometries><library_nodes><node id=\"n\">" +
-                           transforms + "<instance_geometry url=\"#g\"/></node></library_nodes><library_visual_scenes>"
-                           "<visual_scene id=\"scene\"><node>" + places + "</node></visual_scene></library_visual_scenes></COLLADA>";
+  const std::string many = placedNode(transforms, 15000);
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(refusal(many, "many.dae"),
             "many.dae: Collada, line 4: the node tree places more elements than we accept (a node instantiated too often?)");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);  // sanitizer builds too
   std::string geoms;
   for (int i = 0; i < 50000; ++i) geoms += "<instance_geometry url=\"#g\"/>";
-  const std::string placed = "<COLLADA><library_geometries>" + tri + "</library_geometries><library_visual_scenes>"
+  const std::string placed = "<COLLADA><library_geometries>" + kOneTriangle + "</library_geometries><library_visual_scenes>"
                              "<visual_scene id=\"scene\"><node>" + geoms + "</node></visual_scene></library_visual_scenes></COLLADA>";
   EXPECT_EQ(loadMeshBytes(placed, "placed.dae", Eigen::Vector3d::Ones()).triangleCount(), 50000u);
 }
@@ -396,16 +404,7 @@ TEST(MeshFormats, ColladaReadFromManyPlacesCostsItsSizeOnly) {
   EXPECT_NE(why.find("the sources read more than 750000 points in all, which we do not accept"), std::string::npos) << why;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
   // A <matrix> padded with 1 MB of spaces, in a node placed 2,000 times: parsed once.
-  const std::string matrix = "<matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1" + std::string(1 << 20, ' ') + "</matrix>";
-  std::string places;
-  for (int i = 0; i < 2000; ++i) places += "<instance_node url=\"#n\"/>";
-  const std::string tri = R"(<geometry id="g"><mesh><source id="s"><float_array id="a" count="9">0 0 0 1 0 0 0 1 0</float_array>
-    <technique_common><accessor source="#a" count="3" stride="3"/></technique_common></source>
-    <vertices id="v"><input semantic="POSITION" source="#s"/></vertices>
-    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles></mesh></geometry>)";
-  const std::string padded = "<COLLADA><library_geometries>" + tri + "</library_geometries><library_nodes><node id=\"n\">" + matrix +
-                             "<instance_geometry url=\"#g\"/></node></library_nodes><library_visual_scenes><visual_scene id=\"scene\"><node>" +
-                             places + "</node></visual_scene></library_visual_scenes></COLLADA>";
+  const std::string padded = placedNode("<matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1" + std::string(1 << 20, ' ') + "</matrix>", 2000);
   t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(loadMeshBytes(padded, "padded.dae", Eigen::Vector3d::Ones()).triangleCount(), 2000u);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);

@@ -280,21 +280,16 @@ void StudyEditor::setError(const QString& key, const QString& message) {
     it->message->setVisible(!message.isEmpty());
     it->edit->setStyleSheet(message.isEmpty() ? QString() : QStringLiteral("QLineEdit { border: 1px solid #b00020; background: #fff0f0; }"));
   }
-  if (key.startsWith("$.model.locked_joints.")) {
+  // A table's messages, under it: every refused cell of that table, one a line.
+  for (const auto& [prefix, label] : {std::pair{QStringLiteral("$.model.locked_joints."), locked_message_},
+                                      std::pair{QStringLiteral("$.joints."), joint_message_}}) {
+    if (!key.startsWith(prefix)) continue;
     QStringList lines;
     for (auto e = errors_.cbegin(); e != errors_.cend(); ++e) {
-      if (e.key().startsWith("$.model.locked_joints.")) lines << e.value();
+      if (e.key().startsWith(prefix)) lines << e.value();
     }
     lines.sort();
-    locked_message_->setText(lines.join('\n'));
-  }
-  if (key.startsWith("$.joints.")) {
-    QStringList lines;
-    for (auto e = errors_.cbegin(); e != errors_.cend(); ++e) {
-      if (e.key().startsWith("$.joints.")) lines << e.value();
-    }
-    lines.sort();
-    joint_message_->setText(lines.join('\n'));
+    label->setText(lines.join('\n'));
   }
   if (was_valid != isValid()) Q_EMIT validityChanged(isValid());
 }
