@@ -338,7 +338,7 @@ std::string placedNode(const std::string& node_content, int places) {
 TEST(MeshFormats, AColladaSceneThatPlacesOneNodeTooOftenIsRefusedQuickly) {
   // 15,000 places of a node of 200 transforms (a 0.5 MB file) would be 3·10⁶ elements to
   // read; the reader stops at 2·10⁶ and names the node. A geometry placed many times is read
-  // once: 50,000 places of one triangle load. (Release build, under load: 0.8 s.)
+  // once: 50,000 places of one triangle load. (Release build, under load: 0.7 s.)
   std::string transforms;
   for (int i = 0; i < 200; ++i) transforms += "<translate>0 0 0</translate>";
   const std::string many = placedNode(transforms, 15000);
