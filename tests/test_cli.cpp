@@ -247,12 +247,13 @@ nlohmann::json settingsOf(const nlohmann::json& study) {
 }
 
 TEST_F(Cli, InitScalesThePaperStudyToTheRobot) {
-  // SPEJBL gets the paper's study back; atlas10 and cad10 the bundled studies that
-  // OwnRobotSolve solves to converged, mirror-symmetric gaits.
+  // SPEJBL gets the paper's study back; atlas10, cad10 and valkyrie35 the bundled studies
+  // that OwnRobotSolve solves to converged, mirror-symmetric gaits.
   const std::vector<std::pair<std::string, std::string>> robots = {
       {spejblUrdf(), "spejbl-paper"},
       {humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf", "atlas10"},
-      {humanoidsDir() + "/cad10_description/urdf/cad10.urdf", "cad10"}};
+      {humanoidsDir() + "/cad10_description/urdf/cad10.urdf", "cad10"},
+      {humanoidsDir() + "/valkyrie35_description/urdf/valkyrie35.urdf", "valkyrie35"}};
   for (const auto& [urdf, bundled] : robots) {
     const std::string out = bundled + "-init.json";
     const CliRun r = run("init --urdf " + quoted(urdf) + " --out " + out);
@@ -265,6 +266,9 @@ TEST_F(Cli, InitScalesThePaperStudyToTheRobot) {
     const nlohmann::json expected =
         nlohmann::json::parse(slurp(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/" + bundled + ".json"));
     EXPECT_EQ(settingsOf(written), settingsOf(expected)) << bundled << "\n" << written.dump(1);
+    if (expected["model"].contains("locked_joints")) {
+      EXPECT_EQ(written["model"]["locked_joints"], expected["model"]["locked_joints"]) << bundled;
+    }
     // The URDF path is relative to the study's folder, and the study loads from anywhere.
     EXPECT_EQ((dir_ / written["model"]["urdf"].get<std::string>()).lexically_normal(), fs::path(urdf).lexically_normal());
     const CliRun again = run("inspect --study " + quoted((dir_ / out).string()));

@@ -305,11 +305,10 @@ TEST_P(OwnRobotSolve, ConvergesFeasibleAndTheLeftStanceIsTheMirrorImage) {
               a.wall_time_s, r->symmetry().summary().c_str());
 }
 
-// valkyrie35 is not here: with the study `init` writes for it (T_s 1.03 s) the default start
-// puts its rear ankle pitch below the −0.8 rad limit and the CoP outside the sole at t = 0,
-// and SLSQP ends infeasible after one evaluation. It needs a start built inside the joint
-// ranges (issue #13, not done yet).
-INSTANTIATE_TEST_SUITE_P(GeneratedHumanoids, OwnRobotSolve, ::testing::Values("atlas10", "cad10"));
+// valkyrie35's default start ends infeasible (its rear ankle pitch below the −0.8 rad limit,
+// the CoP outside the sole at t = 0); the solver's feasibility phases bring both stances to
+// the same gait (engine/optim/solver.cpp).
+INSTANTIATE_TEST_SUITE_P(GeneratedHumanoids, OwnRobotSolve, ::testing::Values("atlas10", "cad10", "valkyrie35"));
 
 TEST(OwnRobot, Cad10IsMirrorAveragedWithItsLargestAsymmetryReported) {
   const std::string study = std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/cad10.json";

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "model/model.hpp"
@@ -129,53 +130,111 @@ TEST_F(Solver, CancelReturnsPromptlyWithTheBestFeasiblePoint) {
 namespace gs::test {
 namespace {
 
-TEST_F(Solver, AnInfeasibleEndIsRestartedAtMostTwice) {
-  // 2 m/s imposed is out of this robot's reach: every SLSQP run ends at an infeasible point,
-  // so the solver restarts it (fresh quasi-Newton matrix, from where it stopped) twice, then
-  // reports the problem infeasible, naming the violated constraints and the restarts.
+TEST_F(Solver, AStudyOutOfReachEndsAtALocalMinimumOfTheViolation) {
+  // 2 m/s imposed is out of this robot's reach: the first SLSQP run ends infeasible, and so
+  // do the feasibility phases from its least violated point. The solve ends there, at that
+  // point, well before the evaluation limit, and says why.
   GaitProblemSettings s;
   s.imposed_speed_mps = 2.0;
   const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
   const SolverSettings settings;
-  const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), settings);
+  const Eigen::VectorXd P0 = defaultInitialGuess(chain_, fast);
+  const SolveResult r = solveGait(chain_, fast, P0, settings);
   EXPECT_EQ(r.status, SolveStatus::Infeasible) << r.message;
-  EXPECT_EQ(r.restarts, 2);
   EXPECT_NE(r.message.find("violated: "), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("(SLSQP restarted 2 times)"), std::string::npos) << r.message;
-  EXPECT_LE(r.evaluations, settings.max_evaluations);
+  EXPECT_NE(r.message.find("feasibility phases from its least violated point"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("elastic then pure found no feasible point"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("looks infeasible from this start"), std::string::npos) << r.message;
+  EXPECT_GE(r.restarts, 2);
+  EXPECT_LT(r.evaluations, settings.max_evaluations / 2) << "infeasibility was not clear early";
+  // The returned point is the least violated one seen, not SLSQP's end: at most the start's.
+  ChainData d;
+  EXPECT_LE(r.evaluation.maxViolation(), fast.evaluate(P0, d).maxViolation());
+  EXPECT_TRUE(std::isfinite(r.evaluation.maxViolation()));
 }
 
-TEST_F(Solver, AStalledColdStartIsRestartedAndConverges) {
-  // Between 0.40 and 0.45 m/s imposed, from the default start, the first SLSQP run can stall
-  // at an infeasible point (its quasi-Newton matrix steers the QP badly) although the problem
-  // is feasible: the restart from where it stopped, with a fresh matrix, converges
-  // (docs/performance.md, "Solve"). Which of these speeds stalls depends on SLSQP's path to
-  // the last bit of the gradients: 0.44 m/s with the gradient kernels of 2026-12-13, 0.45 and
-  // then 0.40 m/s after later changes to them. So the test solves all three: each must
-  // converge, and in the release build (GCC, the AVX2 gradient kernels) at least one must have
-  // converged through a restart. The sanitizer builds (clang 14, the baseline kernels) take
-  // other paths; there only convergence is checked.
-  int restarted = 0;
-  for (const double v : {0.40, 0.44, 0.45}) {
-    SCOPED_TRACE(testing::Message() << v << " m/s");
-    GaitProblemSettings s;
-    s.imposed_speed_mps = v;
-    const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
-    const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{});
-    ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
-    EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
-    EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, v, 1e-6);
-    if (r.restarts >= 1) {
-      ++restarted;
-      EXPECT_NE(r.message.find("restarted"), std::string::npos) << r.message;
-    }
-  }
+TEST_F(Solver, ACancelDuringAFeasibilityPhaseEndsTheSolve) {
+  // At 2 m/s the first SLSQP run ends after about 30 evaluations; the cancel comes in the
+  // phases after it, and nothing runs on.
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 2.0;
+  const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  std::atomic<bool> cancel{false};
+  int seen = 0, at_cancel = 0;
+  const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{},
+                                  [&](const IterationReport& it) {
+                                    seen = it.evaluation;
+                                    if (it.evaluation >= 60 && !cancel) {
+                                      at_cancel = it.evaluation;
+                                      cancel = true;
+                                    }
+                                  },
+                                  &cancel);
+  EXPECT_EQ(r.status, SolveStatus::Cancelled) << r.message;
+  ASSERT_GT(at_cancel, 0) << "the solve ended before the cancel: " << r.message;
 #ifndef GAITSTUDIO_SANITIZER_BUILD
-  EXPECT_GE(restarted, 1) << "the restart path was not exercised: pick other speeds for this test";
-#else
-  (void)restarted;
+  EXPECT_GE(r.restarts, 1) << "the cancel came before the phases: " << r.message;
+#endif
+  EXPECT_LE(seen, at_cancel + 1) << "evaluations went on after the cancel";
+  EXPECT_LE(r.evaluations, at_cancel + 2);
+  EXPECT_EQ(r.P.size(), fast.parametrization().parameterCount());
+}
+
+TEST_F(Solver, AColdStartThatEndsInfeasibleIsRescuedByTheFeasibilityPhases) {
+  // At 0.07 m/s imposed, from the default start, the first SLSQP run ends infeasible
+  // (release build, GCC: max violation 19.9 after 59 evaluations before the phases existed;
+  // docs/performance.md, "Cold starts"). The elastic and the pure phase each lead to a
+  // feasible point; SLSQP converges from both, and the cheaper gait is kept. The sanitizer
+  // builds (clang 14, the baseline kernels) take other paths: there the phases may not be
+  // needed, and only convergence is checked.
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 0.07;
+  const GaitProblem slow(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const SolveResult r = solveGait(chain_, slow, defaultInitialGuess(chain_, slow), SolverSettings{});
+  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+  EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
+  EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, 0.07, 1e-6);
+  EXPECT_LE(r.evaluations, SolverSettings{}.max_evaluations);
+#ifndef GAITSTUDIO_SANITIZER_BUILD
+  EXPECT_GE(r.restarts, 2) << r.message;
+  EXPECT_NE(r.message.find("SLSQP ended infeasible from the start"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("pure led to J"), std::string::npos) << r.message;
+  // The kept gait is the cheaper branch's: J 18.7045 against the elastic branch's infeasible end.
+  EXPECT_NEAR(r.evaluation.cost_J, 18.7045, 1e-3) << r.message;
 #endif
 }
+
+/// Issue #14, part 4: a user who types an imposed speed and presses Run gets a converged gait
+/// from the study's own start, without a sweep's warm start, at every speed from 0.05 to
+/// 0.46 m/s (0.4619 m/s is the largest feasible one, docs/paper-comparison.md). Before the
+/// feasibility phases, 8 of these 42 ended infeasible.
+class ColdStart : public Solver, public ::testing::WithParamInterface<int> {};
+
+TEST_P(ColdStart, EveryImposedSpeedConvergesFromTheDefaultStart) {
+#ifdef GAITSTUDIO_SANITIZER_BUILD
+  // 42 solves of up to 500 evaluations: the release build checks the grid; the sanitizer
+  // builds run the phases in the tests above.
+  if (GetParam() % 10 != 2) GTEST_SKIP() << "sanitizer build: every tenth speed only";
+#endif
+  const double v = 0.05 + 0.01 * GetParam();
+  GaitProblemSettings s;
+  s.imposed_speed_mps = v;
+  const GaitProblem p(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const SolveResult r = solveGait(chain_, p, defaultInitialGuess(chain_, p), SolverSettings{});
+#ifdef GAITSTUDIO_SANITIZER_BUILD
+  if (r.status != SolveStatus::Converged) GTEST_SKIP() << "sanitizer build, another path: " << r.message;
+#endif
+  ASSERT_EQ(r.status, SolveStatus::Converged) << v << " m/s: " << r.message;
+  EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
+  EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, v, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Speeds005To046, ColdStart, ::testing::Range(0, 42),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           char name[16];
+                           std::snprintf(name, sizeof name, "v0_%02d", 5 + i.param);
+                           return std::string(name);
+                         });
 
 TEST_F(Solver, RestartsNeverExceedTheEvaluationBudget) {
   GaitProblemSettings s;

@@ -123,6 +123,22 @@ struct Context {
   // point was seen before the solve failed.
   Eigen::VectorXd last_finite_x;
   Vector12d last_finite_seed;
+  // The point with the smallest max violation seen, and its IK seed: where a restart after an
+  // infeasible end begins (SLSQP's own end can be far worse: from a poor cold start its steps
+  // can diverge to violations of 1e15 before its line search gives up).
+  double least_violation = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd least_violation_x;
+  Vector12d least_violation_seed;
+  // Phase 1 (solveGait): minimise the slack t, the last of NLopt's n + 1 variables, over
+  // every scaled row ≤ t; stops at the first point feasible on the unscaled values.
+  bool phase1 = false;
+  bool phase1_reached = false;
+  double phase1_cost_weight = 0.0;  // the elastic phase's objective w J + t; 0: pure phase, t
+  Eigen::VectorXd phase1_point;     // where the pure phase reached feasibility, and its seed
+  Vector12d phase1_seed;
+  // A phase's stall: iterations since its max violation last fell by kStallFraction.
+  double phase1_least_violation = std::numeric_limits<double>::infinity();
+  int phase1_stalled_iterations = 0;
   // NLopt's rows. An equality row or a one-sided inequality row is one constraint: its
   // index and the sign that turns it into h(x) = 0 or c(x) ≤ 0. A two-sided row is a pair of
   // constraints on the same value (a joint range's lower and upper bound at one sample, the
@@ -262,6 +278,17 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
       c.best_x = c.x;
       c.best_seed = c.warm_used;
     }
+    if (viol < c.least_violation) {
+      c.least_violation = viol;
+      c.least_violation_x = c.x;
+      c.least_violation_seed = c.warm_used;
+    }
+    if (c.phase1 && c.phase1_cost_weight == 0 && viol <= c.settings->feasibility_tolerance && !c.phase1_reached) {
+      c.phase1_reached = true;  // the pure phase has done its work
+      c.phase1_point = c.x;
+      c.phase1_seed = c.warm_used;
+      c.opt->force_stop();
+    }
   }
   if (c.cancel != nullptr && c.cancel->load()) {
     c.cancelled = true;
@@ -293,6 +320,27 @@ double objective(unsigned n, const double* x, double* grad, void* p) {
   return c.ev.cost_J;
 }
 
+/// One NLopt row, scaled, at the point evaluated last: its value into *result and, when
+/// `grad` is given, its gradient with respect to NLopt's first n_x variables.
+void rowValue(const Context& c, const Context::Row& row, double* result, double* grad, unsigned n_x) {
+  const ConstraintLayout& layout = c.problem->constraintLayout();
+  const double v = c.ev.constraint_values[row.index];
+  double sign = row.sign;
+  if (row.upper < 0) {
+    *result = sign * (v - layout[static_cast<size_t>(row.index)].bound);
+  } else {
+    const double lo = layout[static_cast<size_t>(row.index)].bound, hi = layout[static_cast<size_t>(row.upper)].bound;
+    const double mid = 0.5 * (lo + hi);
+    sign = v >= mid ? 1.0 : -1.0;
+    *result = std::abs(v - mid) - 0.5 * (hi - lo);
+  }
+  *result *= row.inv_scale;
+  sign *= row.inv_scale;
+  if (grad) {
+    Eigen::Map<Eigen::RowVectorXd>(grad, n_x) = sign * c.grad.dconstraints_dP.row(row.index).cwiseProduct(c.scale.transpose());
+  }
+}
+
 /// NLopt wants c(x) ≤ 0 (inequalities) and h(x) = 0 (equalities); `equality` picks which.
 /// Values and gradient rows are copied from the unnamed evaluation, row by row.
 template <bool equality>
@@ -304,25 +352,76 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
     return;
   }
   const std::vector<Context::Row>& rows = equality ? c.eq_rows : c.ineq_rows;
-  const ConstraintLayout& layout = c.problem->constraintLayout();
-  for (unsigned r = 0; r < m; ++r) {
-    const Context::Row& row = rows[r];
-    const double v = c.ev.constraint_values[row.index];
-    double sign = row.sign;
-    if (row.upper < 0) {
-      result[r] = sign * (v - layout[static_cast<size_t>(row.index)].bound);
-    } else {
-      const double lo = layout[static_cast<size_t>(row.index)].bound, hi = layout[static_cast<size_t>(row.upper)].bound;
-      const double mid = 0.5 * (lo + hi);
-      sign = v >= mid ? 1.0 : -1.0;
-      result[r] = std::abs(v - mid) - 0.5 * (hi - lo);
+  for (unsigned r = 0; r < m; ++r) rowValue(c, rows[r], result + r, grad ? grad + static_cast<size_t>(r) * n : nullptr, n);
+}
+
+constexpr double kStallFraction = 0.01;
+constexpr int kStallIterations = 30;
+
+/// Phase 1's cost: the slack t, NLopt's last variable. The point is still evaluated, for the
+/// progress report and so that the first feasible point ends the phase (evaluateAt).
+double phase1Objective(unsigned n, const double* x, double* grad, void* p) {
+  Context& c = *static_cast<Context*>(p);
+  const bool ok = evaluateAt(c, x, n - 1, grad != nullptr);
+  if (grad) {
+    ++c.iterations;
+    if (*c.progress) {
+      (*c.progress)({c.iterations, c.evaluations, ok ? c.ev.cost_J : std::nan(""),
+                     ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
     }
-    result[r] *= row.inv_scale;
-    sign *= row.inv_scale;
+    if (c.cancel != nullptr && c.cancel->load()) {
+      c.cancelled = true;
+      c.opt->force_stop();
+    }
+    // While infeasible, a phase whose violation has not fallen by kStallFraction in
+    // kStallIterations iterations has stalled (at 2 m/s the elastic phase crept along at a
+    // max violation of 4.0 for 240 evaluations): stop it.
+    if (ok) {
+      const double viol = c.ev.maxViolation();
+      if (viol < (1.0 - kStallFraction) * c.phase1_least_violation) {
+        c.phase1_least_violation = viol;
+        c.phase1_stalled_iterations = 0;
+      } else if (viol > c.settings->feasibility_tolerance && ++c.phase1_stalled_iterations >= kStallIterations) {
+        c.opt->force_stop();
+      }
+    }
+    std::fill(grad, grad + n, 0.0);
+    if (ok && c.phase1_cost_weight > 0)
+      Eigen::Map<Eigen::RowVectorXd>(grad, n - 1) = c.phase1_cost_weight * c.grad.dcost_dP.cwiseProduct(c.scale.transpose());
+    grad[n - 1] = 1.0;
+  }
+  return ok ? x[n - 1] + c.phase1_cost_weight * c.ev.cost_J : 1e10;
+}
+
+/// Phase 1's rows: every inequality row c ≤ t, every equality row as −t ≤ h ≤ t.
+void phase1Constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* p) {
+  Context& c = *static_cast<Context*>(p);
+  const unsigned n_x = n - 1;
+  if (!evaluateAt(c, x, n_x, grad != nullptr)) {
+    std::fill(result, result + m, 1.0);
+    if (grad) std::fill(grad, grad + static_cast<size_t>(m) * n, 0.0);
+    return;
+  }
+  const double t = x[n_x];
+  auto at = [&](unsigned r) { return grad ? grad + static_cast<size_t>(r) * n : nullptr; };
+  unsigned r = 0;
+  for (const Context::Row& row : c.ineq_rows) {
+    rowValue(c, row, result + r, at(r), n_x);
+    result[r] -= t;
+    if (grad) at(r)[n_x] = -1.0;
+    ++r;
+  }
+  for (const Context::Row& row : c.eq_rows) {
+    rowValue(c, row, result + r, at(r), n_x);
+    result[r + 1] = -result[r];
+    result[r] -= t;
+    result[r + 1] -= t;
     if (grad) {
-      Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) =
-          sign * c.grad.dconstraints_dP.row(row.index).cwiseProduct(c.scale.transpose());
+      Eigen::Map<Eigen::RowVectorXd>(at(r + 1), n_x) = -Eigen::Map<Eigen::RowVectorXd>(at(r), n_x);
+      at(r)[n_x] = at(r + 1)[n_x] = -1.0;
     }
+    r += 2;
   }
 }
 
@@ -420,36 +519,212 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   double f = 0;
   nlopt::result res = nlopt::FAILURE;
   std::string nlopt_error;
-  // SLSQP can stall at an infeasible point: its quasi-Newton matrix, built along the path,
-  // then steers the QP badly (seen from cold starts at high imposed speeds). It is restarted
-  // from where it stopped with a fresh matrix, up to kRestarts times, while evaluations
-  // remain; a feasible end, a cancel or an error ends the loop.
-  constexpr int kRestarts = 2;
-  for (int attempt = 0; attempt <= kRestarts; ++attempt) {
-    const int remaining = settings.max_evaluations - c.evaluations;
-    if (attempt > 0) {
-      if (remaining <= 0 || !nlopt_error.empty() || c.cancelled || res == nlopt::FORCED_STOP ||
-          res == nlopt::MAXEVAL_REACHED) {
-        break;
-      }
-      // Restart only from an infeasible end with no feasible point found so far.
-      if (c.best_x.size() == np) break;
-      ++out.restarts;
-    }
-    opt.set_maxeval(remaining);
+  // One SLSQP run of `o` from xs, within the evaluations left. NLopt's roundoff end is a normal
+  // end of the iteration. An error in the first run fails the solve (nlopt_error); one in a
+  // restart (NLopt's SLSQP can report an internal failure from a badly infeasible point) ends
+  // the iteration with the points found so far.
+  std::string restart_error;  // an error in a restart's SLSQP: the points found so far stand
+  bool phase1_failed = false;  // a phase 1 ended without a feasible point
+  bool no_converged_branch = false;  // a phase found a feasible point, SLSQP converged from none
+  auto run = [&](nlopt::opt& o, std::vector<double>& xs, double& fs) {
+    c.opt = &o;
+    o.set_maxeval(settings.max_evaluations - c.evaluations);
+    nlopt::result r = nlopt::FAILURE;
     try {
-      res = opt.optimize(x, f);
+      r = o.optimize(xs, fs);
     } catch (const nlopt::forced_stop&) {
-      res = nlopt::FORCED_STOP;
+      r = nlopt::FORCED_STOP;
     } catch (const nlopt::roundoff_limited&) {
-      // SLSQP's subproblem became singular or its line search made no progress: a normal end
-      // of the iteration, not an error; the returned point decides the status.
-      res = nlopt::ROUNDOFF_LIMITED;
+      // SLSQP's subproblem became singular or its line search made no progress: the returned
+      // point decides the status.
+      r = nlopt::ROUNDOFF_LIMITED;
     } catch (const std::exception& e) {
-      // An error in a restart (NLopt's SLSQP can report an internal failure from a badly
-      // infeasible point) leaves the first attempt's end standing.
-      if (attempt == 0) nlopt_error = e.what();
-      break;
+      if (out.restarts == 0) {
+        nlopt_error = e.what();
+        r = nlopt::FAILURE;
+      } else {
+        restart_error = e.what();
+        r = nlopt::ROUNDOFF_LIMITED;
+      }
+    }
+    c.opt = &opt;
+    return r;
+  };
+  res = run(opt, x, f);
+  // From a poor start SLSQP can end infeasible: its linearised rows contradict each other
+  // (its QP is then inconsistent and it stops after an evaluation or two), or its steps
+  // diverge. Then, while evaluations remain, two feasibility phases start from the least
+  // violated point seen, each a SLSQP run on (x, t) with every scaled row ≤ t (equality rows
+  // −t ≤ h ≤ t) and t starting at that point's largest scaled row. Their linearisation is
+  // always consistent (t can grow).
+  //   - elastic: minimise J / (kElasticRho |J₀|) + t, J₀ the cost at that point. The cost
+  //     keeps the phase among good gaits; the penalty is not exact, so where it ends with
+  //     t > 0 a pure phase follows from its least violated point;
+  //   - pure: minimise t alone, stopping at the first point feasible on the unscaled values;
+  //     not tried when the elastic branch found no feasible point.
+  // Each feasible end is handed to SLSQP on the gait problem with a fresh quasi-Newton matrix
+  // (phase 2), and the better of the two gaits is kept. Neither dominates (measured from cold
+  // starts, docs/performance.md "Cold starts"): on valkyrie35 the pure phase lands among
+  // gaits ten times as costly, on SPEJBL at some imposed speeds the elastic one does. A
+  // phase that ends without a feasible point has found a local minimum of the violation:
+  // the study is infeasible from this start, and the solve ends instead of spending the
+  // evaluation limit.
+  constexpr double kElasticRho = 10.0;
+  int phases = 0;
+  std::vector<std::string> branch_notes;
+  if (settings.feasibility_phases && settings.max_evaluations - c.evaluations > 0 && nlopt_error.empty() && !c.cancelled &&
+      res != nlopt::FORCED_STOP && res != nlopt::MAXEVAL_REACHED && c.best_x.size() != np &&
+      c.least_violation_x.size() == np) {
+    const Eigen::VectorXd from = c.least_violation_x;
+    const Vector12d from_seed = c.least_violation_seed;
+    // One feasibility phase from (P, seed); returns whether it reached a feasible point and
+    // leaves its end in P and seed.
+    auto phase1 = [&](Eigen::VectorXd& P, Vector12d& seed, bool elastic) {
+      ++phases;
+      ++out.restarts;
+      std::vector<double> y(np + 1);
+      for (int i = 0; i < np; ++i) y[i] = P[i] / c.scale[i];
+      c.warm = seed;
+      std::vector<double> rows0(n_ineq + 2 * n_eq);
+      y[np] = 0.0;  // t's start: the largest scaled row at P (evaluated with t = 0)
+      phase1Constraints(static_cast<unsigned>(rows0.size()), rows0.data(), static_cast<unsigned>(np + 1), y.data(),
+                        nullptr, &c);
+      if (!c.valid) return false;
+      const double t0 = std::max(1e-9, *std::max_element(rows0.begin(), rows0.end()));
+      y[np] = t0;
+      nlopt::opt p1(nlopt::LD_SLSQP, static_cast<unsigned>(np + 1));
+      std::vector<double> lo1(lo.data(), lo.data() + np), hi1(hi.data(), hi.data() + np);
+      lo1.push_back(0.0);
+      hi1.push_back(std::max(1.0, 2.0 * t0));
+      p1.set_lower_bounds(lo1);
+      p1.set_upper_bounds(hi1);
+      p1.set_min_objective(phase1Objective, &c);
+      p1.add_inequality_mconstraint(phase1Constraints, &c, std::vector<double>(rows0.size(), 1e-9));
+      p1.set_ftol_rel(settings.ftol_rel);
+      p1.set_xtol_rel(settings.xtol_rel);
+      c.phase1_cost_weight = elastic ? 1.0 / (kElasticRho * std::max(1e-9, std::abs(c.ev.cost_J))) : 0.0;
+      c.phase1 = true;
+      c.phase1_reached = false;
+      c.phase1_least_violation = std::numeric_limits<double>::infinity();
+      c.phase1_stalled_iterations = 0;
+      c.phase1_point.resize(0);
+      double t = 0;
+      run(p1, y, t);
+      c.phase1 = false;
+      if (c.cancelled || !restart_error.empty()) return false;
+      if (elastic) {
+        // Its end, where t has come down to 0 if the phase succeeded.
+        for (int i = 0; i < np; ++i) P[i] = y[i] * c.scale[i];
+        seed = c.warm;
+        ChainData d;
+        EvaluationOptions o;
+        o.named_constraints = false;
+        GaitEvaluation ev;
+        try {
+          problem.evaluate(P, d, o, ev, nullptr, &seed);
+        } catch (const std::exception&) {
+          return false;
+        }
+        if (ev.maxViolation() <= settings.feasibility_tolerance) return true;
+        P = c.least_violation_x;
+        seed = c.least_violation_seed;
+        return false;
+      }
+      if (!c.phase1_reached) {
+        P = c.least_violation_x;
+        seed = c.least_violation_seed;
+        return false;
+      }
+      P = c.phase1_point;
+      seed = c.phase1_seed;
+      return true;
+    };
+    // Phase 2 from a feasible P: the gait problem's end (its status and point) for the
+    // branch.
+    struct End {
+      nlopt::result res = nlopt::FAILURE;
+      std::vector<double> x;
+      Vector12d seed;
+      double cost = std::numeric_limits<double>::infinity();
+      double violation = std::numeric_limits<double>::infinity();
+    };
+    auto phase2 = [&](const Eigen::VectorXd& P, const Vector12d& seed) {
+      End e;
+      e.x.resize(np);
+      for (int i = 0; i < np; ++i) e.x[i] = P[i] / c.scale[i];
+      c.warm = seed;
+      ++out.restarts;
+      e.res = run(opt, e.x, f);
+      e.seed = c.warm;
+      ChainData d;
+      GaitEvaluation ev;
+      EvaluationOptions o;
+      o.named_constraints = false;
+      try {
+        problem.evaluate(Eigen::Map<const Eigen::VectorXd>(e.x.data(), np).cwiseProduct(c.scale), d, o, ev, nullptr,
+                         &e.seed);
+        e.cost = ev.cost_J;
+        e.violation = ev.maxViolation();
+      } catch (const std::exception&) {
+      }
+      return e;
+    };
+    auto stop = [&] {
+      return c.cancelled || !restart_error.empty() || settings.max_evaluations - c.evaluations <= 0;
+    };
+    std::vector<End> ends;
+    for (const bool elastic : {true, false}) {
+      // The elastic branch's pure phase started from a point at most as violated as `from`
+      // (the least violated point seen) and found no feasible point: a second pure phase
+      // is not tried (at 2 m/s it took another 130 evaluations to fail).
+      if (stop() || (!elastic && ends.empty())) break;
+      Eigen::VectorXd P = from;
+      Vector12d seed = from_seed;
+      std::string name = elastic ? "elastic" : "pure";
+      bool feasible = phase1(P, seed, elastic);
+      if (!feasible && elastic && !stop()) {
+        name = "elastic then pure";
+        feasible = phase1(P, seed, false);
+      }
+      std::ostringstream note;
+      note << name;
+      if (feasible && !stop()) {
+        ends.push_back(phase2(P, seed));
+        const End& e = ends.back();
+        if (e.violation <= settings.feasibility_tolerance) note << " led to J " << e.cost;
+        else note << " led to a feasible point, and SLSQP from there to max violation " << e.violation;
+      } else if (feasible) {
+        note << " reached a feasible point as the solve stopped";
+      } else {
+        note << " found no feasible point";
+      }
+      branch_notes.push_back(note.str());
+    }
+    // The best branch end: feasible and cheapest (betterFeasible); its point and status
+    // stand for the solve's. None feasible: the least violated point is returned below.
+    const End* best = nullptr;
+    for (const End& e : ends) {
+      if (e.violation <= settings.feasibility_tolerance &&
+          (best == nullptr || betterFeasible(e.cost, e.violation, best->cost, best->violation))) {
+        best = &e;
+      }
+    }
+    if (c.cancelled) {
+      res = nlopt::FORCED_STOP;
+    } else if (best != nullptr) {
+      res = best->res == nlopt::FORCED_STOP ? nlopt::ROUNDOFF_LIMITED : best->res;
+      x = best->x;
+      c.warm = best->seed;
+    } else if (c.best_x.size() == np) {
+      // A phase reached a feasible point, but SLSQP did not converge from any: the evaluations
+      // ran out, or its steps diverged from there. The best feasible point seen is returned.
+      res = settings.max_evaluations - c.evaluations <= 0 ? nlopt::MAXEVAL_REACHED : nlopt::FAILURE;
+      no_converged_branch = true;
+      if (!ends.empty()) x = ends.back().x;
+    } else {
+      res = settings.max_evaluations - c.evaluations <= 0 ? nlopt::MAXEVAL_REACHED : nlopt::ROUNDOFF_LIMITED;
+      phase1_failed = res != nlopt::MAXEVAL_REACHED;
+      if (!ends.empty()) x = ends.back().x;
     }
   }
   out.evaluations = c.evaluations;
@@ -481,8 +756,14 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
                                   : "returning the last point with finite values (not feasible)");
     return finish(SolveStatus::Failed, msg.str());
   }
-  out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np).cwiseProduct(c.scale);
-  evaluateReturned(&c.warm);
+  if (c.best_x.size() != np && c.least_violation_x.size() == np) {
+    // No feasible point: the least violated one, not SLSQP's end (which may have diverged).
+    out.P = c.least_violation_x;
+    evaluateReturned(&c.least_violation_seed);
+  } else {
+    out.P = Eigen::Map<Eigen::VectorXd>(x.data(), np).cwiseProduct(c.scale);
+    evaluateReturned(&c.warm);
+  }
   if (!have && c.best_x.size() != np) {
     // NLopt stopped on a point that cannot be evaluated (the evaluation limit reached on an
     // unreachable line-search trial point): the last point that could.
@@ -522,6 +803,10 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   } else if (res == nlopt::MAXEVAL_REACHED) {
     out.status = SolveStatus::IterationLimit;
     msg << "feasible, but the evaluation limit " << settings.max_evaluations << " was reached";
+  } else if (no_converged_branch) {
+    out.status = SolveStatus::Failed;
+    msg << "SLSQP did not converge from the feasible points the feasibility phases found; returning the best "
+           "feasible point seen, which is not an optimum";
   } else if (res > 0) {
     out.status = SolveStatus::Converged;
     msg << "NLopt result " << static_cast<int>(res);
@@ -532,7 +817,14 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     out.status = SolveStatus::Failed;
     msg << "NLopt result " << static_cast<int>(res);
   }
-  if (out.restarts > 0) msg << " (SLSQP restarted " << out.restarts << (out.restarts == 1 ? " time" : " times") << ")";
+  if (phases > 0) {
+    msg << " (SLSQP ended infeasible from the start; " << phases << (phases == 1 ? " feasibility phase" : " feasibility phases")
+        << " from its least violated point:";
+    for (size_t k = 0; k < branch_notes.size(); ++k) msg << (k ? ", " : " ") << branch_notes[k];
+    if (phase1_failed) msg << "; the violation has a local minimum there, so the study looks infeasible from this start";
+    if (!restart_error.empty()) msg << "; a restart stopped with NLopt's error: " << restart_error;
+    msg << ")";
+  }
   out.message = msg.str();
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
   return out;

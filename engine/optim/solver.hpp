@@ -30,6 +30,11 @@ struct SolverSettings {
   double ftol_rel = 1e-10;
   double xtol_rel = 1e-8;
   double feasibility_tolerance = 1e-6;  ///< a point is feasible when every margin ≥ −this
+  /// After a first SLSQP run that ends infeasible, look for a feasible point with the
+  /// feasibility phases (solver.cpp). Not a study setting: a sweep turns it off for warm
+  /// starts at speeds that already have a feasible gait, where an infeasible end only means
+  /// that the neighbour's gait was not a better start.
+  bool feasibility_phases = true;
 };
 
 /// Box bounds on P (see docs/parameters.md): joint values inside the joint ranges, rates

@@ -83,13 +83,15 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
   std::atomic<int> solves{0};
   std::atomic<long> evaluations{0};
   auto solve = [&](const PreparedStudy& prob, double speed, const Eigen::VectorXd& from, int round, int warm_from,
-                   double warm_from_speed) {
+                   double warm_from_speed, bool phases = true) {
     SweepPoint p;
     p.speed_mps = speed;
     p.round = round;
     p.warm_from = warm_from;
     p.warm_from_speed_mps = warm_from_speed;
-    p.result = solveGait(prob.chain(), prob.problem(), from, prob.study().solver, {}, cancel);
+    SolverSettings settings = prob.study().solver;
+    settings.feasibility_phases = phases;
+    p.result = solveGait(prob.chain(), prob.problem(), from, settings, {}, cancel);
     p.feasible = isFeasible(p.result, tol);
     ++solves;
     evaluations += p.result.evaluations;
@@ -111,7 +113,9 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
     parallelFor(K, s.jobs, [&](int i) {
       for (int j : {i - 1, i + 1}) {
         if (j < 0 || j >= K || !changed[j] || !prev[j].feasible || cancelled()) continue;
-        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j, s.speeds_mps[j]);
+        // A speed with a feasible gait only looks for a cheaper one: no feasibility phases.
+        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j, s.speeds_mps[j],
+                             !out.points[i].feasible);
         const bool keep = p.result.status != SolveStatus::Cancelled && better(p, out.points[i]);
         report(p, keep, "warm");
         if (keep) {

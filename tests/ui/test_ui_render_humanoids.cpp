@@ -1,9 +1,8 @@
 // The generated humanoids (models/humanoids/) in the 3D view's renderer, under Mesa llvmpipe
 // (xvfb-run): every visual mesh of each robot is read (STL in millimetres, OBJ, Collada; none
-// replaced by a box), the robot fills the frame upright, and it moves along its gait. The
-// gait is the default start's motion of each robot's study (valkyrie35 does not solve yet;
-// docs/own-robot.md), which is what the app shows before a solve and needs no solve here.
-// Locked joints are drawn at their study posture. PNGs land in GAITSTUDIO_TEST_OUTPUT_DIR.
+// replaced by a box), the robot fills the frame upright, and it moves along its gait: the
+// solved gait of the study `init` writes for it. Locked joints are drawn at their study
+// posture. PNGs land in GAITSTUDIO_TEST_OUTPUT_DIR.
 
 #include <QtTest>
 
@@ -61,12 +60,15 @@ class TestRenderHumanoids : public QObject {
     // The study `init` writes (the bundled atlas10 and cad10 studies are that study).
     const NewStudy made = newStudyForUrdf(humanoidUrdf(robot.toStdString()));
     const auto prepared = PreparedStudy::prepare(made.scaled.study, ".");
-    SolveResult start;
-    start.status = SolveStatus::Infeasible;
-    start.P = prepared->startingPoint();
-    ChainData d;
-    start.evaluation = prepared->problem().evaluate(start.P, d);
-    const GaitViewData view = GaitViewData::from(*prepared, start);
+    const SolveResult solved = solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(),
+                                         prepared->study().solver);
+#ifndef GAITSTUDIO_SANITIZER_BUILD
+    // (The sanitizer builds round differently and may take another path: there the returned
+    // point is drawn whatever its status; OwnRobotSolve checks convergence.)
+    QVERIFY2(solved.status == SolveStatus::Converged, solved.message.c_str());
+#endif
+    QVERIFY2(!solved.evaluation.step.t_s.empty(), solved.message.c_str());
+    const GaitViewData view = GaitViewData::from(*prepared, solved);
 
     std::vector<std::string> warnings;
     RobotScene scene = RobotScene::load(prepared->model(), &warnings);
@@ -91,15 +93,18 @@ class TestRenderHumanoids : public QObject {
     };
     const QImage empty = frame(0.0, false);
     const QImage early = frame(0.0, true), late = frame(0.5 * view.step_duration_s, true);
+    // Saved first: the picture is what to look at when a check below fails.
+    QDir().mkpath(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR));
+    QVERIFY(early.save(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR) + "/render-" + robot + "-gait.png"));
     const Coverage c = coverage(early, empty);
     qInfo("%s: %zu meshes, %d of %d pixels, rows %d to %d", qPrintable(robot), urdf_meshes, c.pixels,
           kSize.width() * kSize.height(), c.top, c.bottom);
-    QVERIFY(c.pixels > 0.05 * kSize.width() * kSize.height());
-    QVERIFY(c.bottom - c.top > kSize.height() / 2);  // framed: it stands tall in the picture
+    // Framed with the whole cycle's travel in view (a stride of 0.8 to 1.3 m): it stands tall
+    // in the picture (measured: rows 123 to 362 of 480, 4.8 to 5.2 % of the pixels).
+    QVERIFY(c.pixels > 0.03 * kSize.width() * kSize.height());
+    QVERIFY(c.bottom - c.top > 0.4 * kSize.height());
     QVERIFY(coverage(late, early).pixels > 300);      // and it moves
     QCOMPARE(r.firstGlError(), 0u);
-    QDir().mkpath(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR));
-    QVERIFY(early.save(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR) + "/render-" + robot + "-start.png"));
   }
 
   // Locked joints are drawn at their study posture: atlas10's arms raised forward
