@@ -3,7 +3,8 @@
 // uses (unnamed, storage reused): plain; with exact gradients (analytic dynamics derivatives
 // + chain rule); with forward-difference gradients (1 + 43 plain evaluations), the baseline
 // the exact gradients must beat. For scale, the named form that reports and files use, and
-// the full paper solve (SLSQP from the default start).
+// the full paper solve (SLSQP from the default start). Then the cold-start grid of imposed
+// speeds with and without the solver's feasibility phases.
 
 #include <benchmark/benchmark.h>
 
@@ -120,6 +121,35 @@ void BM_Gait_SolvePaper(benchmark::State& state) {
   state.counters["cost_J"] = r.evaluation.cost_J;
 }
 BENCHMARK(BM_Gait_SolvePaper)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+// Issue #14, part 4: every imposed speed 0.05, 0.06, ..., 0.46 m/s solved from the default
+// start (no warm start), with the feasibility phases (arg 1) and without them (arg 0: the
+// first SLSQP run's end is the answer). Counters: how many of the 42
+// converge, and the evaluations they took in all. One pass of the grid per iteration.
+void BM_Gait_ColdStartGrid(benchmark::State& state) {
+  const Fixture& f = fixture();
+  SolverSettings settings;
+  settings.feasibility_phases = state.range(0) != 0;
+  int converged = 0;
+  long evaluations = 0;
+  for (auto _ : state) {
+    converged = 0;
+    evaluations = 0;
+    for (int k = 0; k < 42; ++k) {
+      GaitProblemSettings s;
+      s.imposed_speed_mps = 0.05 + 0.01 * k;
+      const GaitProblem p(f.model, f.chain, s, JointLimitSet::fromChain(f.chain));
+      const SolveResult r = solveGait(f.chain, p, defaultInitialGuess(f.chain, p), settings);
+      converged += r.status == SolveStatus::Converged;
+      evaluations += r.evaluations;
+      benchmark::DoNotOptimize(r.P.data());
+    }
+  }
+  state.counters["speeds"] = 42;
+  state.counters["converged"] = converged;
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+}
+BENCHMARK(BM_Gait_ColdStartGrid)->ArgName("phases")->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace gs::bench

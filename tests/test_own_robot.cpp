@@ -277,15 +277,15 @@ TEST_P(OwnRobotSolve, ConvergesFeasibleAndTheLeftStanceIsTheMirrorImage) {
   const SolveResult a = solveGait(r->chain(), r->problem(), r->startingPoint(), r->study().solver);
   const SolveResult b = solveGait(l->chain(), l->problem(), l->startingPoint(), l->study().solver);
   const double tol = r->study().solver.feasibility_tolerance;
+  // The half step to 10 µm. clang's sanitizer builds round differently and SLSQP takes
+  // another path: there the left-stance atlas10 first run ends infeasible where GCC's
+  // release build converges, and the feasibility phases reach the same J (80.2565) with a
+  // half step 15 µm shorter (the optimum is flat along the step), so there 0.1 mm, as for
+  // the double-support pose below.
 #ifdef GAITSTUDIO_SANITIZER_BUILD
-  // clang's sanitizer builds round differently and SLSQP takes another path: there the
-  // left-stance atlas10 cold start ended infeasible (max violation 1.8e12 after two
-  // restarts) where GCC's release build converges. The solves still run here for the
-  // memory checks; convergence and the mirror image are asserted in the release build.
-  // (A cold start that depends on rounding: see the note on issue #13.)
-  if (a.status != SolveStatus::Converged || b.status != SolveStatus::Converged) {
-    GTEST_SKIP() << "sanitizer build: " << a.message << " / " << b.message;
-  }
+  const double step_tol_m = 1e-4;
+#else
+  const double step_tol_m = 1e-5;
 #endif
   ASSERT_EQ(a.status, SolveStatus::Converged) << a.message;
   ASSERT_EQ(b.status, SolveStatus::Converged) << b.message;
@@ -293,7 +293,7 @@ TEST_P(OwnRobotSolve, ConvergesFeasibleAndTheLeftStanceIsTheMirrorImage) {
   EXPECT_LE(b.evaluation.maxViolation(), tol);
   EXPECT_GT(a.evaluation.step.half_step_length_m, 0.05);
   EXPECT_NEAR(b.evaluation.cost_J, a.evaluation.cost_J, 1e-5 * a.evaluation.cost_J);
-  EXPECT_NEAR(b.evaluation.step.half_step_length_m, a.evaluation.step.half_step_length_m, 1e-5);
+  EXPECT_NEAR(b.evaluation.step.half_step_length_m, a.evaluation.step.half_step_length_m, step_tol_m);
   const int o = 12 * r->study().problem.timing.segments;
   for (int i = 0; i < 7; ++i) {
     const double mirror = (i == 1 || i == 2 || i == 4) ? -1.0 : 1.0;  // y and yaw change sign
