@@ -1,7 +1,13 @@
-# Side-by-side Google Benchmark of the engine's dynamics against KDL on the same chain.
-# The KDL library is the distribution's build in both programs; only our code (the engine
-# and the benchmark's own inline code) changes between bench_dynamics and
-# bench_dynamics_native.
+# The benchmark programs (docs/performance.md says how each is run):
+#   bench_dynamics (and bench_dynamics_native with GAITSTUDIO_BENCH_NATIVE): the engine's
+#     dynamics against KDL on the same chain, side by side. The KDL library is the
+#     distribution's build in both; only our code changes between the two programs;
+#   bench_gait: one evaluation of the gait problem (plain, exact gradients, forward
+#     differences), the paper solve, and the cold-start grid with and without the solver's
+#     feasibility phases;
+#   bench_sweep: the 16-speed sweep with --jobs 1 against --jobs 2;
+#   bench_long_run: repeated solves and sweeps, for memory growth (issue #5; not a
+#     Google Benchmark program).
 find_package(benchmark REQUIRED)
 if(NOT TARGET gaitstudio_kdl_oracle)
   message(WARNING "bench/ needs the KDL oracle from tests/ (GAITSTUDIO_BUILD_TESTS=ON); no benchmarks built")
@@ -30,7 +36,8 @@ if(GAITSTUDIO_BENCH_NATIVE)
   gaitstudio_native_warning_workaround(bench_dynamics_native)
 endif()
 
-# The gait problem's evaluation: plain, exact gradients, forward differences (issue #3 targets).
+# The gait problem's evaluation: plain, exact gradients, forward differences (issue #3
+# targets); the paper solve; the cold-start grid (issue #14).
 add_executable(bench_gait bench_gait.cpp)
 target_link_libraries(bench_gait PRIVATE gaitstudio_engine benchmark::benchmark)
 target_include_directories(bench_gait PRIVATE ${PROJECT_SOURCE_DIR}/tests)

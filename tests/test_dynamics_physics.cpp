@@ -46,7 +46,7 @@ class Physics : public ::testing::TestWithParam<std::string> {
   }
   /// Total energy (J): kinetic from D, potential m g z_com, stance foot fixed on the ground.
   double energy(const Vector12d& q, const Vector12d& qd) {
-    const double ke = kineticEnergy_J(*chain_, data_, q, qd);
+    const double ke = kineticEnergy_joule(*chain_, data_, q, qd);
     forwardKinematics(*chain_, data_, q);
     return ke - chain_->totalMass_kg() * chain_->g_S_mps2().dot(centerOfMass_S(*chain_, data_));
   }

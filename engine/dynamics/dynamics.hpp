@@ -77,9 +77,10 @@ Vector18d gravityVector(const StanceChain& chain, ChainData& data, const Vector1
 Vector18d coriolisVector(const StanceChain& chain, ChainData& data, const Vector12d& q,
                          const Vector18d& V);
 
-/// Kinetic energy (J) of the chain with the stance foot fixed, from D's joint block.
-double kineticEnergy_J(const StanceChain& chain, ChainData& data, const Vector12d& q,
-                       const Vector12d& qd);
+/// Kinetic energy (joules) of the chain with the stance foot fixed, from D's joint block.
+/// (Spelled out: the suffix `_J` is the paper's cost J, as in GaitEvaluation::cost_J.)
+double kineticEnergy_joule(const StanceChain& chain, ChainData& data, const Vector12d& q,
+                           const Vector12d& qd);
 
 /// Centre of mass of the whole robot in S; needs forwardKinematics first.
 Eigen::Vector3d centerOfMass_S(const StanceChain& chain, const ChainData& data);

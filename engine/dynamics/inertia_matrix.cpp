@@ -12,8 +12,8 @@ const Matrix18d& inertiaMatrix(const StanceChain& chain, ChainData& d, const Vec
   return D;
 }
 
-double kineticEnergy_J(const StanceChain& chain, ChainData& d, const Vector12d& q,
-                       const Vector12d& qd) {
+double kineticEnergy_joule(const StanceChain& chain, ChainData& d, const Vector12d& q,
+                           const Vector12d& qd) {
   Matrix18d D;
   inertiaMatrix(chain, d, q, D);
   return 0.5 * qd.dot(D.bottomRightCorner<12, 12>() * qd);

@@ -1,6 +1,9 @@
 // Newton–Euler inverse dynamics rooted at the stance foot (Khalil & Dombre's form of
-// Luh–Walker–Paul, paper section 2.3), with the paper's typos read through (PAPER-NOTES.md).
-// The recursion itself is detail::passesT in kernels.hpp; these are the checked entry points.
+// Luh–Walker–Paul, paper section 2.3), with the paper's misprints read through: in (5)/(6)
+// U_j = ω̂̇_j + ω̂_j ω̂_j and F_j = M_j V̇_j + U_j MS_j; in (8) the last term is MS_j × V̇_j (the
+// paper prints a double-dotted ω); (10) for a revolute joint is Γ_j = m_jᵀ a_j, friction and
+// rotor inertia neglected. The recursion itself is detail::passesT in kernels.hpp; these are
+// the checked entry points.
 
 #include "dynamics/dynamics.hpp"
 #include "dynamics/kernels.hpp"

@@ -2,7 +2,8 @@
 // What every view of a solved half step reads: the sampled trajectories with their units and
 // frames, the limits they are drawn against, and the figures printed next to them. Built once
 // from a PreparedStudy and a SolveResult (the app's run, the CLI's --plots, a result loaded
-// for display), copied freely between threads: no Qt and no engine objects inside.
+// for display), copied freely between threads: no Qt inside, and only engine value types
+// (JointLimitSet, Eigen vectors), no pointer or reference into the PreparedStudy.
 
 #include <array>
 #include <string>
