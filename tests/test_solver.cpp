@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 #include "model/model.hpp"
@@ -139,7 +140,10 @@ TEST_F(Solver, AStudyOutOfReachEndsAtALocalMinimumOfTheViolation) {
   const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
   const SolverSettings settings;
   const Eigen::VectorXd P0 = defaultInitialGuess(chain_, fast);
-  const SolveResult r = solveGait(chain_, fast, P0, settings);
+  double least_reported = std::numeric_limits<double>::infinity();
+  const SolveResult r = solveGait(chain_, fast, P0, settings, [&](const IterationReport& it) {
+    least_reported = std::min(least_reported, it.max_violation);
+  });
   EXPECT_EQ(r.status, SolveStatus::Infeasible) << r.message;
   EXPECT_NE(r.message.find("violated: "), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("feasibility phases from its least violated point"), std::string::npos) << r.message;
@@ -147,10 +151,10 @@ TEST_F(Solver, AStudyOutOfReachEndsAtALocalMinimumOfTheViolation) {
   EXPECT_NE(r.message.find("looks infeasible from this start"), std::string::npos) << r.message;
   EXPECT_GE(r.restarts, 2);
   EXPECT_LT(r.evaluations, settings.max_evaluations / 2) << "infeasibility was not clear early";
-  // The returned point is the least violated one seen, not SLSQP's end: at most the start's.
-  ChainData d;
-  EXPECT_LE(r.evaluation.maxViolation(), fast.evaluate(P0, d).maxViolation());
+  // The returned point is the least violated one seen, not SLSQP's end: no iteration
+  // reported a smaller max violation.
   EXPECT_TRUE(std::isfinite(r.evaluation.maxViolation()));
+  EXPECT_LE(r.evaluation.maxViolation(), least_reported);
 }
 
 TEST_F(Solver, ACancelDuringAFeasibilityPhaseEndsTheSolve) {
@@ -180,11 +184,36 @@ TEST_F(Solver, ACancelDuringAFeasibilityPhaseEndsTheSolve) {
   EXPECT_EQ(r.P.size(), fast.parametrization().parameterCount());
 }
 
+TEST_F(Solver, TheFeasibilityPhasesKeepToTheEvaluationLimitAndSayWhenTheyReachIt) {
+  // At 0.07 m/s the first run ends infeasible after 59 evaluations (release build) and the
+  // phases need about 140 more. Cut anywhere in them, the solve stays within the limit and
+  // reports the limit, never a local minimum of the violation or a failure. (Before the fix,
+  // NLopt took a limit of 0 as none: 111 evaluations at a limit of 99; and a phase cut by the
+  // limit read as "looks infeasible".)
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 0.07;
+  const GaitProblem slow(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  for (const int limit : {60, 75, 96, 99, 102, 120, 132, 160}) {
+    SCOPED_TRACE(testing::Message() << "limit " << limit);
+    SolverSettings few;
+    few.max_evaluations = limit;
+    const SolveResult r = solveGait(chain_, slow, defaultInitialGuess(chain_, slow), few);
+    EXPECT_LE(r.evaluations, limit);
+    EXPECT_TRUE(r.status == SolveStatus::IterationLimit || r.status == SolveStatus::Converged) << r.message;
+    EXPECT_EQ(r.message.find("looks infeasible"), std::string::npos) << r.message;
+    if (r.status == SolveStatus::IterationLimit && r.restarts > 0) {
+      EXPECT_NE(r.message.find("evaluation limit"), std::string::npos) << r.message;
+    }
+  }
+}
+
 TEST_F(Solver, AColdStartThatEndsInfeasibleIsRescuedByTheFeasibilityPhases) {
   // At 0.07 m/s imposed, from the default start, the first SLSQP run ends infeasible
   // (release build, GCC: max violation 19.9 after 59 evaluations before the phases existed;
-  // docs/performance.md, "Cold starts"). The elastic and the pure phase each lead to a
-  // feasible point; SLSQP converges from both, and the cheaper gait is kept. The sanitizer
+  // docs/performance.md, "Cold starts"). The elastic phase ends with t > 0 and a pure phase
+  // from its least violated point reaches a feasible point, from which SLSQP diverges; the
+  // pure phase from the first run's least violated point leads to J 18.7045, which is kept.
+  // The sanitizer
   // builds (clang 14, the baseline kernels) take other paths: there the phases may not be
   // needed, and only convergence is checked.
   GaitProblemSettings s;

@@ -526,9 +526,16 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   std::string restart_error;  // an error in a restart's SLSQP: the points found so far stand
   bool phase1_failed = false;  // a phase 1 ended without a feasible point
   bool no_converged_branch = false;  // a phase found a feasible point, SLSQP converged from none
+  bool limit_hit = false;  // a run stopped at the evaluation limit, or none was left to start one
   auto run = [&](nlopt::opt& o, std::vector<double>& xs, double& fs) {
+    // NLopt takes a limit ≤ 0 as no limit at all.
+    const int left = settings.max_evaluations - c.evaluations;
+    if (left <= 0) {
+      limit_hit = true;
+      return nlopt::MAXEVAL_REACHED;
+    }
     c.opt = &o;
-    o.set_maxeval(settings.max_evaluations - c.evaluations);
+    o.set_maxeval(left);
     nlopt::result r = nlopt::FAILURE;
     try {
       r = o.optimize(xs, fs);
@@ -543,11 +550,12 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
         nlopt_error = e.what();
         r = nlopt::FAILURE;
       } else {
-        restart_error = e.what();
-        r = nlopt::ROUNDOFF_LIMITED;
+        restart_error = e.what();  // that run's end is not an optimum
+        r = nlopt::FAILURE;
       }
     }
     c.opt = &opt;
+    if (r == nlopt::MAXEVAL_REACHED) limit_hit = true;
     return r;
   };
   res = run(opt, x, f);
@@ -590,6 +598,16 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       phase1Constraints(static_cast<unsigned>(rows0.size()), rows0.data(), static_cast<unsigned>(np + 1), y.data(),
                         nullptr, &c);
       if (!c.valid) return false;
+      // A start that is feasible already (the elastic phase passed through a feasible point
+      // and ended elsewhere) needs no phase.
+      if (c.ev.maxViolation() <= settings.feasibility_tolerance) {
+        seed = c.warm_used;
+        return true;
+      }
+      if (settings.max_evaluations - c.evaluations <= 0) {
+        limit_hit = true;
+        return false;
+      }
       const double t0 = std::max(1e-9, *std::max_element(rows0.begin(), rows0.end()));
       y[np] = t0;
       nlopt::opt p1(nlopt::LD_SLSQP, static_cast<unsigned>(np + 1));
@@ -609,8 +627,9 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       c.phase1_stalled_iterations = 0;
       c.phase1_point.resize(0);
       double t = 0;
-      run(p1, y, t);
+      const nlopt::result r1 = run(p1, y, t);
       c.phase1 = false;
+      if (r1 == nlopt::MAXEVAL_REACHED && !c.phase1_reached) return false;  // cut short, not a local minimum
       if (c.cancelled || !restart_error.empty()) return false;
       if (elastic) {
         // Its end, where t has come down to 0 if the phase succeeded.
@@ -647,6 +666,10 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       Vector12d seed;
       double cost = std::numeric_limits<double>::infinity();
       double violation = std::numeric_limits<double>::infinity();
+      bool converged() const {
+        return (res > 0 && res != nlopt::MAXEVAL_REACHED && res != nlopt::MAXTIME_REACHED) ||
+               res == nlopt::ROUNDOFF_LIMITED;
+      }
     };
     auto phase2 = [&](const Eigen::VectorXd& P, const Vector12d& seed) {
       End e;
@@ -670,14 +693,17 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       return e;
     };
     auto stop = [&] {
-      return c.cancelled || !restart_error.empty() || settings.max_evaluations - c.evaluations <= 0;
+      return c.cancelled || !restart_error.empty() || limit_hit || settings.max_evaluations - c.evaluations <= 0;
     };
     std::vector<End> ends;
     for (const bool elastic : {true, false}) {
       // The elastic branch's pure phase started from a point at most as violated as `from`
       // (the least violated point seen) and found no feasible point: a second pure phase
       // is not tried (at 2 m/s it took another 130 evaluations to fail).
-      if (stop() || (!elastic && ends.empty())) break;
+      if (stop() || (!elastic && ends.empty())) {
+        if (!elastic && !ends.empty() && limit_hit) branch_notes.push_back("pure not tried: the evaluation limit was reached");
+        break;
+      }
       Eigen::VectorXd P = from;
       Vector12d seed = from_seed;
       std::string name = elastic ? "elastic" : "pure";
@@ -691,40 +717,51 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       if (feasible && !stop()) {
         ends.push_back(phase2(P, seed));
         const End& e = ends.back();
-        if (e.violation <= settings.feasibility_tolerance) note << " led to J " << e.cost;
-        else note << " led to a feasible point, and SLSQP from there to max violation " << e.violation;
+        if (e.violation > settings.feasibility_tolerance) {
+          note << " led to a feasible point, and SLSQP from there to max violation " << e.violation;
+        } else if (!e.converged()) {
+          note << " led to J " << e.cost << (e.res == nlopt::MAXEVAL_REACHED ? " when the evaluation limit was reached"
+                                                                              : " when SLSQP stopped with an error");
+        } else {
+          note << " led to J " << e.cost;
+        }
       } else if (feasible) {
         note << " reached a feasible point as the solve stopped";
+      } else if (limit_hit) {
+        note << " was cut short by the evaluation limit";
       } else {
         note << " found no feasible point";
       }
       branch_notes.push_back(note.str());
     }
-    // The best branch end: feasible and cheapest (betterFeasible); its point and status
-    // stand for the solve's. None feasible: the least violated point is returned below.
+    // The best branch end: converged, feasible and cheapest (betterFeasible); its point and
+    // status stand for the solve's.
     const End* best = nullptr;
     for (const End& e : ends) {
-      if (e.violation <= settings.feasibility_tolerance &&
+      if (e.converged() && e.violation <= settings.feasibility_tolerance &&
           (best == nullptr || betterFeasible(e.cost, e.violation, best->cost, best->violation))) {
         best = &e;
       }
     }
+    if (!ends.empty()) x = ends.back().x;
     if (c.cancelled) {
       res = nlopt::FORCED_STOP;
     } else if (best != nullptr) {
-      res = best->res == nlopt::FORCED_STOP ? nlopt::ROUNDOFF_LIMITED : best->res;
+      res = best->res;
       x = best->x;
       c.warm = best->seed;
+    } else if (limit_hit) {
+      // Cut short by the evaluation limit: the best feasible point seen, if any, else the
+      // least violated one (below), with the status IterationLimit.
+      res = nlopt::MAXEVAL_REACHED;
     } else if (c.best_x.size() == np) {
-      // A phase reached a feasible point, but SLSQP did not converge from any: the evaluations
-      // ran out, or its steps diverged from there. The best feasible point seen is returned.
-      res = settings.max_evaluations - c.evaluations <= 0 ? nlopt::MAXEVAL_REACHED : nlopt::FAILURE;
+      // A phase reached a feasible point, but SLSQP converged from none: its steps diverged
+      // from there, or it stopped with an error. The best feasible point seen is returned.
+      res = nlopt::FAILURE;
       no_converged_branch = true;
-      if (!ends.empty()) x = ends.back().x;
     } else {
-      res = settings.max_evaluations - c.evaluations <= 0 ? nlopt::MAXEVAL_REACHED : nlopt::ROUNDOFF_LIMITED;
-      phase1_failed = res != nlopt::MAXEVAL_REACHED;
-      if (!ends.empty()) x = ends.back().x;
+      res = nlopt::ROUNDOFF_LIMITED;
+      phase1_failed = restart_error.empty();
     }
   }
   out.evaluations = c.evaluations;
