@@ -34,6 +34,13 @@ std::string regression(const std::string& target, const std::string& name) {
   return s.str();
 }
 
+std::string slurpSpejbl() {
+  std::ifstream in(GAITSTUDIO_SPEJBL_URDF, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 std::string refusal(const std::function<void()>& f) {
   try {
     f();
@@ -168,6 +175,28 @@ TEST(FuzzRegression, AsciiStlWithFacetInTheSolidsNameHasNoTriangles) {
   ASSERT_EQ(input[0], '\x03');
   const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "name.STL", Eigen::Vector3d::Ones()); });
   EXPECT_EQ(msg, "name.STL: the mesh has no triangles");
+}
+
+// fuzz_urdf (fresh-clone CI, 2026-12-17): an <origin rpy="0 0 1.57</jo%nt>">. urdfdom 3.x
+// reports a value it cannot parse by passing the value itself to console_bridge as a printf
+// format, and "%n" wrote through a null pointer (SEGV in vsnprintf). Our XML precheck now
+// refuses a '%' in any attribute but a mesh filename, before urdfdom sees the text.
+TEST(FuzzRegression, APercentInAUrdfValueIsRefusedBeforeUrdfdomFormatsIt) {
+  const std::string input = regression("fuzz_urdf", "percent-n-in-rpy-format-string.urdf");
+  ASSERT_NE(input.find("%n"), std::string::npos);
+  const std::string msg = refusal([&] { Model::loadUrdfString(input, "fuzz.urdf", GAITSTUDIO_MODELS_DIR "/spejbl"); });
+  EXPECT_EQ(msg.rfind("fuzz.urdf: line 5: <origin> attribute rpy holds a '%'", 0), 0u) << msg;
+  // Every other attribute too (a name, a limit, a colour); a mesh filename may hold one.
+  const std::string ok = slurpSpejbl();
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"name=\"r_knee\"", "name=\"r_%s_knee\""}, {"effort=\"", "effort=\"%d"}, {"rgba=\"", "rgba=\"%x "}}) {
+    std::string t = ok;
+    const auto at = t.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    const std::string m = refusal([&] { Model::loadUrdfString(t, "spejbl.urdf", GAITSTUDIO_MODELS_DIR "/spejbl"); });
+    EXPECT_NE(m.find("holds a '%'"), std::string::npos) << to << ": " << m;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -9,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -70,6 +72,24 @@ void precheckXml(const std::string& xml, const std::string& source) {
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) fail(source, "no <robot> root element");
+
+  // urdfdom (3.x, Debian 12) reports a value it cannot parse by handing the value itself to
+  // console_bridge as a printf format (CONSOLE_BRIDGE_logError(e.what()) in parsePose,
+  // parseBox, …): a '%' there ("0 0 1.57%n") makes it read or write through garbage
+  // pointers, a crash found by fuzz_urdf. No number, vector or name in a URDF holds a '%';
+  // a mesh filename may (a URL escape such as %20) and is never reported that way. Every
+  // element is visited, iteratively (a deep tree must not exhaust the stack).
+  for (std::vector<const tinyxml2::XMLElement*> stack = {robot}; !stack.empty();) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      if (std::strchr(a->Value(), '%') == nullptr || std::strcmp(a->Name(), "filename") == 0) continue;
+      fail(source, "line " + std::to_string(e->GetLineNum()) + ": <" + e->Name() + "> attribute " + a->Name() +
+                       " holds a '%', which no URDF number, vector or name contains (urdfdom would read it "
+                       "as a format directive when it reports the value)");
+    }
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
 
   std::set<std::string> links;
   for (auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
