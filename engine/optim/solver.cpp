@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <nlopt.hpp>
@@ -297,21 +298,25 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
   return c.valid;
 }
 
+/// One SLSQP iteration done (NLopt asked for the cost's gradient): counted, reported to the
+/// progress callback, and a cancel from the callback itself stops NLopt now.
+void iterationDone(Context& c, bool ok) {
+  ++c.iterations;
+  if (*c.progress) {
+    (*c.progress)({c.iterations, c.evaluations, ok ? c.ev.cost_J : std::nan(""),
+                   ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
+  }
+  if (c.cancel != nullptr && c.cancel->load()) {
+    c.cancelled = true;
+    c.opt->force_stop();
+  }
+}
+
 double objective(unsigned n, const double* x, double* grad, void* p) {
   Context& c = *static_cast<Context*>(p);
   const bool ok = evaluateAt(c, x, n, grad != nullptr);
-  if (grad) {  // NLopt's SLSQP asks for gradients exactly once per iteration
-    ++c.iterations;
-    if (*c.progress) {
-      (*c.progress)({c.iterations, c.evaluations, ok ? c.ev.cost_J : std::nan(""),
-                     ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
-    }
-    if (c.cancel != nullptr && c.cancel->load()) {  // a cancel from the callback itself: stop now
-      c.cancelled = true;
-      c.opt->force_stop();
-    }
-  }
+  if (grad) iterationDone(c, ok);  // NLopt's SLSQP asks for gradients exactly once per iteration
   if (!ok) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return 1e10;  // outside the reachable set: steer the line search back
@@ -364,16 +369,7 @@ double phase1Objective(unsigned n, const double* x, double* grad, void* p) {
   Context& c = *static_cast<Context*>(p);
   const bool ok = evaluateAt(c, x, n - 1, grad != nullptr);
   if (grad) {
-    ++c.iterations;
-    if (*c.progress) {
-      (*c.progress)({c.iterations, c.evaluations, ok ? c.ev.cost_J : std::nan(""),
-                     ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
-    }
-    if (c.cancel != nullptr && c.cancel->load()) {
-      c.cancelled = true;
-      c.opt->force_stop();
-    }
+    iterationDone(c, ok);
     // While infeasible, a phase whose violation has not fallen by kStallFraction in
     // kStallIterations iterations has stalled (at 2 m/s the elastic phase crept along at a
     // max violation of 4.0 for 240 evaluations): stop it.
@@ -585,6 +581,23 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       c.least_violation_x.size() == np) {
     const Eigen::VectorXd from = c.least_violation_x;
     const Vector12d from_seed = c.least_violation_seed;
+    // The cost and max violation at P (evaluated from the IK seed), or none if P cannot be
+    // evaluated.
+    struct Measure {
+      double cost, violation;
+    };
+    auto measure = [&](const Eigen::VectorXd& P, const Vector12d& seed) -> std::optional<Measure> {
+      ChainData d;
+      EvaluationOptions o;
+      o.named_constraints = false;
+      GaitEvaluation ev;
+      try {
+        problem.evaluate(P, d, o, ev, nullptr, &seed);
+      } catch (const std::exception&) {
+        return std::nullopt;
+      }
+      return Measure{ev.cost_J, ev.maxViolation()};
+    };
     // One feasibility phase from (P, seed); returns whether it reached a feasible point and
     // leaves its end in P and seed.
     auto phase1 = [&](Eigen::VectorXd& P, Vector12d& seed, bool elastic) {
@@ -635,16 +648,9 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
         // Its end, where t has come down to 0 if the phase succeeded.
         for (int i = 0; i < np; ++i) P[i] = y[i] * c.scale[i];
         seed = c.warm;
-        ChainData d;
-        EvaluationOptions o;
-        o.named_constraints = false;
-        GaitEvaluation ev;
-        try {
-          problem.evaluate(P, d, o, ev, nullptr, &seed);
-        } catch (const std::exception&) {
-          return false;
-        }
-        if (ev.maxViolation() <= settings.feasibility_tolerance) return true;
+        const std::optional<Measure> m = measure(P, seed);
+        if (!m) return false;
+        if (m->violation <= settings.feasibility_tolerance) return true;
         P = c.least_violation_x;
         seed = c.least_violation_seed;
         return false;
@@ -679,16 +685,10 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       ++out.restarts;
       e.res = run(opt, e.x, f);
       e.seed = c.warm;
-      ChainData d;
-      GaitEvaluation ev;
-      EvaluationOptions o;
-      o.named_constraints = false;
-      try {
-        problem.evaluate(Eigen::Map<const Eigen::VectorXd>(e.x.data(), np).cwiseProduct(c.scale), d, o, ev, nullptr,
-                         &e.seed);
-        e.cost = ev.cost_J;
-        e.violation = ev.maxViolation();
-      } catch (const std::exception&) {
+      if (const std::optional<Measure> m =
+              measure(Eigen::Map<const Eigen::VectorXd>(e.x.data(), np).cwiseProduct(c.scale), e.seed)) {
+        e.cost = m->cost;
+        e.violation = m->violation;
       }
       return e;
     };
