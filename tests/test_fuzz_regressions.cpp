@@ -108,6 +108,28 @@ TEST(FuzzRegression, ResultNumberOverflowIsBadJson) {
   EXPECT_NE(msg_file.find(file.string() + ": not valid JSON"), std::string::npos) << msg_file;
 }
 
+// fuzz_result (fresh-clone CI): $.study.timing.segments of 1e300 went through json's
+// get<int>(), a double-to-int cast out of range (UBSan: undefined behaviour). A count that is
+// not a positive integer is now refused with its key, as are 2.5 and 0.
+TEST(FuzzRegression, ResultSegmentsOutOfIntRangeIsRefusedWithTheKey) {
+  const std::string text = regression("fuzz_result", "segments-out-of-int-range.json");
+  EXPECT_EQ(refusal([&] { parseResultParameters(text, "r.json"); }),
+            "r.json: $.study.timing.segments: 1e+300 is not a positive integer");
+  auto withSegments = [&](const std::string& n) {
+    std::string t = text;
+    t.replace(t.find("1e300"), 5, n);
+    return t;
+  };
+  EXPECT_EQ(refusal([&] { parseResultParameters(withSegments("2.5"), "r.json"); }),
+            "r.json: $.study.timing.segments: 2.5 is not a positive integer");
+  EXPECT_EQ(refusal([&] { parseResultParameters(withSegments("0"), "r.json"); }),
+            "r.json: $.study.timing.segments: 0 is not a positive integer");
+  EXPECT_EQ(refusal([&] { parseResultParameters(withSegments("\"8\""), "r.json"); }),
+            "r.json: $.study.timing.segments: missing (an integer)");
+  EXPECT_EQ(parseResultParameters(withSegments("8"), "r.json").segments, 8);
+  EXPECT_EQ(parseResultParameters(withSegments("8.0"), "r.json").segments, 8);
+}
+
 // fuzz_mesh: assimp 5.2's ASCII STL reader leaked the mesh it was filling (1320 + 1144
 // bytes) on a facet whose normal was no number ("0)"). Our reader does not use the file's
 // normals (exporters write "nan" for degenerate facets), so the file loads. (The first byte

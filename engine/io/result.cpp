@@ -311,11 +311,20 @@ ResultParameters parseResultParameters(const std::string& text, const std::strin
   }
   if (!model.contains("stance_sole") || !model["stance_sole"].is_string()) fail("$.model.stance_sole", "missing");
   out.stance_sole = model["stance_sole"].get<std::string>();
-  try {
-    out.segments = j.at("study").at("timing").at("segments").get<int>();
-  } catch (const json::exception&) {
-    fail("$.study.timing.segments", "missing (an integer)");
+  // Read as a double first: json's get<int>() of 1e300 or 2^40 is an out-of-range cast.
+  const json* segments = nullptr;
+  if (j.contains("study") && j["study"].is_object() && j["study"].contains("timing") &&
+      j["study"]["timing"].is_object() && j["study"]["timing"].contains("segments")) {
+    segments = &j["study"]["timing"]["segments"];
   }
+  if (segments == nullptr || !segments->is_number()) fail("$.study.timing.segments", "missing (an integer)");
+  const double n = segments->get<double>();
+  if (std::floor(n) != n || n < 1 || n > std::numeric_limits<int>::max()) {
+    std::ostringstream shown;
+    shown << n;
+    fail("$.study.timing.segments", shown.str() + " is not a positive integer");
+  }
+  out.segments = static_cast<int>(n);
   return out;
 }
 
