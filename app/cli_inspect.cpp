@@ -15,7 +15,7 @@
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
 #include "model/model.hpp"
-#include "model/summary.hpp"
+#include "run/model_summary.hpp"
 #include "model/symmetry.hpp"
 
 namespace gs::cli {

@@ -9,7 +9,7 @@
 #include "cli.hpp"
 #include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "run/prepared_study.hpp"
 
 namespace gs::cli {

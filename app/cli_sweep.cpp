@@ -13,7 +13,7 @@
 #include "cli.hpp"
 #include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "run/sweep.hpp"
 
 namespace gs::cli {

@@ -7,47 +7,60 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge)
 
-set(GAITSTUDIO_ENGINE_SOURCES
-  model/model.cpp
-  model/chain.cpp
-  model/mesh.cpp
-  model/summary.cpp
-  model/biped.cpp
-  model/symmetry.cpp
-  dynamics/kinematics.cpp
-  dynamics/rnea.cpp
-  dynamics/inertia_matrix.cpp
-  dynamics/coriolis.cpp
-  dynamics/impact.cpp
-  dynamics/derivatives.cpp
-  dynamics/derivatives_analytic.cpp
-  gait/spline.cpp
-  gait/leg_exchange.cpp
-  gait/double_support.cpp
-  gait/gait_trajectory.cpp
-  optim/gait_problem.cpp
-  optim/solver.cpp
-  io/study.cpp
-  io/atomic_file.cpp
-  run/prepared_study.cpp
-  run/study_defaults.cpp
-  run/sweep.cpp
-  run/worker_pool.cpp
-  io/result.cpp
-)
+# One static library per layer, each linking only the layers below it:
+#   core < model < dynamics < gait < optim < io < run
+# (docs/architecture.md). gaitstudio_engine is all of them. An include of a higher layer's
+# header is refused by the test engine.layering (scripts/check-layers); a call into a higher
+# layer fails to link the layer's link check below.
+set(GAITSTUDIO_LAYERS core model dynamics gait optim io run)
+set(GAITSTUDIO_model_SOURCES model/model.cpp model/chain.cpp model/mesh.cpp model/biped.cpp model/symmetry.cpp)
+set(GAITSTUDIO_dynamics_SOURCES
+  dynamics/kinematics.cpp dynamics/rnea.cpp dynamics/inertia_matrix.cpp dynamics/coriolis.cpp
+  dynamics/impact.cpp dynamics/derivatives.cpp dynamics/derivatives_analytic.cpp)
+set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_support.cpp gait/gait_trajectory.cpp)
+set(GAITSTUDIO_optim_SOURCES optim/gait_problem.cpp optim/solver.cpp)
+set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp)
+set(GAITSTUDIO_run_SOURCES
+  run/prepared_study.cpp run/study_defaults.cpp run/model_summary.cpp run/sweep.cpp run/worker_pool.cpp
+  run/result.cpp)
+set(GAITSTUDIO_model_DEPS gaitstudio_core PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM)
+set(GAITSTUDIO_dynamics_DEPS gaitstudio_model)
+set(GAITSTUDIO_gait_DEPS gaitstudio_dynamics)
+set(GAITSTUDIO_optim_DEPS gaitstudio_gait PRIVATE NLopt::nlopt)
+set(GAITSTUDIO_io_DEPS gaitstudio_optim PRIVATE nlohmann_json::nlohmann_json)
+set(GAITSTUDIO_run_DEPS gaitstudio_io PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
-# gaitstudio_add_engine(<target> [NATIVE]): the engine library; NATIVE builds it with
-# -march=native for the side-by-side benchmark.
-function(gaitstudio_add_engine target)
+add_library(gaitstudio_core INTERFACE)  # core/types.hpp: header only
+target_include_directories(gaitstudio_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gaitstudio_core INTERFACE Eigen3::Eigen)
+target_compile_features(gaitstudio_core INTERFACE cxx_std_20)
+set(GAITSTUDIO_ENGINE_SOURCES "")
+foreach(layer IN LISTS GAITSTUDIO_LAYERS)
+  if(layer STREQUAL "core")
+    continue()
+  endif()
+  add_library(gaitstudio_${layer} STATIC ${GAITSTUDIO_${layer}_SOURCES})
+  target_link_libraries(gaitstudio_${layer} PUBLIC ${GAITSTUDIO_${layer}_DEPS})
+  gaitstudio_warnings(gaitstudio_${layer})
+  list(APPEND GAITSTUDIO_ENGINE_SOURCES ${GAITSTUDIO_${layer}_SOURCES})
+  # The link check: every object of the layer, linked against the layers below only, so a
+  # call into a higher layer is an undefined symbol here.
+  add_executable(gaitstudio_layer_check_${layer} layer_check.cpp)
+  target_link_libraries(gaitstudio_layer_check_${layer} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaitstudio_${layer}>")
+endforeach()
+add_library(gaitstudio_engine INTERFACE)
+target_link_libraries(gaitstudio_engine INTERFACE gaitstudio_run)
+
+# gaitstudio_add_native_engine(<target>): the whole engine as one library built with
+# -march=native, for the side-by-side benchmark.
+function(gaitstudio_add_native_engine target)
   add_library(${target} STATIC ${GAITSTUDIO_ENGINE_SOURCES})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads)
   target_compile_features(${target} PUBLIC cxx_std_20)
   gaitstudio_warnings(${target})
-  if(ARGN STREQUAL "NATIVE")
-    target_compile_options(${target} PUBLIC -march=native)
-    gaitstudio_native_warning_workaround(${target})
-  endif()
+  target_compile_options(${target} PUBLIC -march=native)
+  gaitstudio_native_warning_workaround(${target})
 endfunction()
 
 # GCC 12.0-12.2 with AVX-512 enabled warns "'__Y' may be used uninitialized" inside its own
@@ -60,7 +73,6 @@ function(gaitstudio_native_warning_workaround target)
   endif()
 endfunction()
 
-gaitstudio_add_engine(gaitstudio_engine)
 if(GAITSTUDIO_BUILD_BENCH AND GAITSTUDIO_BENCH_NATIVE)
-  gaitstudio_add_engine(gaitstudio_engine_native NATIVE)  # for bench/ only
+  gaitstudio_add_native_engine(gaitstudio_engine_native)  # for bench/ only
 endif()

@@ -86,3 +86,13 @@ if(GAITSTUDIO_BUILD_APP)
   add_subdirectory(ui)
 endif()
 gaitstudio_test(test_long_run test_long_run.cpp)
+
+# The engine's layering (scripts/check-layers.cmake; the link checks are in engine/), and the
+# check itself refusing a model header that includes a run header.
+add_test(NAME engine.layering COMMAND ${CMAKE_COMMAND} -DENGINE=${PROJECT_SOURCE_DIR}/engine
+                                      -P ${PROJECT_SOURCE_DIR}/scripts/check-layers.cmake)
+add_test(NAME engine.layering_check_refuses_an_upward_include
+         COMMAND ${CMAKE_COMMAND} -DENGINE=${CMAKE_CURRENT_SOURCE_DIR}/data/layering-violation
+                 -P ${PROJECT_SOURCE_DIR}/scripts/check-layers.cmake)
+set_tests_properties(engine.layering_check_refuses_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "model/upward.hpp:4: #include \"run/sweep.hpp\": model may not include run")

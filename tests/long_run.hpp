@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "memory_probe.hpp"
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"

@@ -10,7 +10,7 @@
 #include "dynamics/dynamics.hpp"
 #include "model/mesh.hpp"
 #include "model/model.hpp"
-#include "model/summary.hpp"
+#include "run/model_summary.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "io/study.hpp"
 #include "model/chain.hpp"
 #include "model/mesh.hpp"

@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dynamics/dynamics.hpp"
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "kdl_oracle.hpp"
 #include "model/biped.hpp"
 #include "model/chain.hpp"

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"
 #include "test_support.hpp"

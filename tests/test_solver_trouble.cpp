@@ -19,7 +19,7 @@
 
 #include <unistd.h>
 
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "model/model.hpp"
 #include "optim/solver.hpp"
 #include "run/prepared_study.hpp"

@@ -10,7 +10,7 @@
 
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
-#include "model/summary.hpp"
+#include "run/model_summary.hpp"
 #include "run/prepared_study.hpp"
 
 namespace gs {

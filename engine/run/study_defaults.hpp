@@ -33,7 +33,7 @@ struct ScaledStudy {
 /// The study for `report`'s robot, scaled from the reference. Rounding: T_s to 0.01 s,
 /// l_hip to 5 mm, gap and clearance to 1 mm, the sole to 1 mm. The sole is the derived one
 /// (`report.soles`), else `mesh_sole_length_m` x `mesh_sole_width_m` (the stance foot's
-/// meshes, model/summary.hpp) when > 0, else SPEJBL's scaled. The locked joints are written
+/// meshes, run/model_summary.hpp) when > 0, else SPEJBL's scaled. The locked joints are written
 /// at the postures the analysis used (mimic joints follow their leader and are left out).
 /// Throws std::invalid_argument for a leg length that is not positive and finite.
 ScaledStudy scaledStudy(const BipedReport& report, double mesh_sole_length_m = 0.0, double mesh_sole_width_m = 0.0);

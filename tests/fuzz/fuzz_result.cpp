@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "io/study.hpp"
 #include "run/prepared_study.hpp"
 

@@ -9,7 +9,7 @@
 #include "fuzz_support.hpp"
 #include "model/chain.hpp"
 #include "model/model.hpp"
-#include "model/summary.hpp"
+#include "run/model_summary.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string xml(reinterpret_cast<const char*>(data), size);

@@ -22,7 +22,7 @@
 
 #include <algorithm>
 
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "io/study.hpp"
 #include "ui/widgets/engine_runner.hpp"
 #include "ui/widgets/main_window.hpp"

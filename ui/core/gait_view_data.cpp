@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "run/prepared_study.hpp"
 
 namespace gs::ui {

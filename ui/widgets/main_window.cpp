@@ -30,7 +30,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
-#include "io/result.hpp"
+#include "run/result.hpp"
 #include "run/study_defaults.hpp"
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"

@@ -1,4 +1,4 @@
-#include "io/result.hpp"
+#include "run/result.hpp"
 
 #include <cmath>
 #include <cstdio>

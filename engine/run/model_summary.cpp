@@ -1,4 +1,4 @@
-#include "model/summary.hpp"
+#include "run/model_summary.hpp"
 
 #include <limits>
 
