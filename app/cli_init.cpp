@@ -33,11 +33,16 @@ int init(const std::vector<std::string>& args) {
   std::vector<std::string> package_paths;
   bool force = false;
   for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--urdf") urdf = optionValue(args, i);
-    else if (args[i] == "--package-path") package_paths.push_back(optionValue(args, i));
-    else if (args[i] == "--out") out = optionValue(args, i);
-    else if (args[i] == "--force") force = true;
-    else throw UsageError("unknown option '" + args[i] + "' for init");
+    if (args[i] == "--urdf")
+      urdf = optionValue(args, i);
+    else if (args[i] == "--package-path")
+      package_paths.push_back(optionValue(args, i));
+    else if (args[i] == "--out")
+      out = optionValue(args, i);
+    else if (args[i] == "--force")
+      force = true;
+    else
+      throw UsageError("unknown option '" + args[i] + "' for init");
   }
   if (!urdf) throw UsageError("init needs --urdf PATH (the robot's URDF)");
 
@@ -46,7 +51,8 @@ int init(const std::vector<std::string>& args) {
   const fs::path out_path = out ? fs::path(*out) : fs::path(made.defaultFileName());
   std::error_code ec;
   if (fs::exists(out_path, ec) && !force) {
-    throw std::invalid_argument(out_path.string() + " exists; init does not replace a study unless --force is given");
+    throw std::invalid_argument(out_path.string() +
+                                " exists; init does not replace a study unless --force is given");
   }
   const fs::path out_dir = out_path.has_parent_path() ? out_path.parent_path() : fs::path(".");
   checkOutputFolder(out_dir.string());

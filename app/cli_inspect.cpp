@@ -2,29 +2,33 @@
 
 #include <filesystem>
 #include <iomanip>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
-#include "run/study_defaults.hpp"
 #include "io/study.hpp"
 #include "model/biped.hpp"
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
 #include "model/model.hpp"
-#include "run/model_summary.hpp"
 #include "model/symmetry.hpp"
+#include "run/model_summary.hpp"
+#include "run/study_defaults.hpp"
 
 namespace gs::cli {
 namespace {
 
 /// Adding 0.0 turns -0.0 (from reversed axes) into 0, which reads better.
-double clean(double x) { return x + 0.0; }
+double clean(double x) {
+  return x + 0.0;
+}
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {clean(v.x()), clean(v.y()), clean(v.z())}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {clean(v.x()), clean(v.y()), clean(v.z())};
+}
 
 nlohmann::json toJson(const gs::ModelSummary& s) {
   nlohmann::json j;
@@ -39,8 +43,10 @@ nlohmann::json toJson(const gs::ModelSummary& s) {
   for (const auto& l : s.links) j["links"].push_back({{"name", l.name}, {"mass_kg", l.mass_kg}});
   j["chain_bodies"] = s.bodies;
   for (const auto& c : s.chain) {
-    nlohmann::json jj{{"name", c.name},          {"axis_S", vec(c.axis_S)},
-                      {"axis_urdf", vec(c.axis_urdf)}, {"reversed", c.reversed},
+    nlohmann::json jj{{"name", c.name},
+                      {"axis_S", vec(c.axis_S)},
+                      {"axis_urdf", vec(c.axis_urdf)},
+                      {"reversed", c.reversed},
                       {"velocity_limit_radps", c.limits.velocity_radps},
                       {"effort_limit_Nm", c.limits.effort_Nm}};
     if (c.limits.upper_rad < 1e299) {
@@ -75,32 +81,42 @@ nlohmann::json toJson(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
   for (const auto& leg : b.legs) {
     nlohmann::json jl{{"side", leg.side}};
     for (size_t i = 0; i < leg.joints.size(); ++i) {
-      jl["joints"].push_back({{"name", leg.joints[i]}, {"class", leg.classes[i]}, {"axis_trunk", vec(leg.axes_trunk[i])}});
+      jl["joints"].push_back({{"name", leg.joints[i]},
+                              {"class", leg.classes[i]},
+                              {"axis_trunk", vec(leg.axes_trunk[i])}});
     }
     j["legs"].push_back(jl);
   }
   for (int s = 0; s < 2; ++s) {
     const auto& so = b.soles[s];
     const Eigen::Vector3d rpy = so.X_link_sole.R_AB.eulerAngles(2, 1, 0).reverse();
-    j["feet"][s == 0 ? "right" : "left"] = {{"foot_link", so.foot_link}, {"link", so.frame_link},
-                                            {"xyz", vec(so.X_link_sole.p_AB)}, {"rpy", vec(rpy)},
-                                            {"length_m", so.length_m}, {"width_m", so.width_m},
-                                            {"tilt_rad", so.tilt_rad}, {"source", so.source}};
+    j["feet"][s == 0 ? "right" : "left"] = {
+        {"foot_link", so.foot_link}, {"link", so.frame_link},   {"xyz", vec(so.X_link_sole.p_AB)},
+        {"rpy", vec(rpy)},           {"length_m", so.length_m}, {"width_m", so.width_m},
+        {"tilt_rad", so.tilt_rad},   {"source", so.source}};
   }
   j["locked_joints"] = nlohmann::json::array();
   for (const auto& l : b.locked) {
-    j["locked_joints"].push_back({{"name", l.name}, {"type", gs::toString(l.type)}, {"value", l.value},
-                                  {"source", l.source}, {"merged_into", l.hangs_from}, {"merged_mass_kg", l.merged_mass_kg}});
+    j["locked_joints"].push_back({{"name", l.name},
+                                  {"type", gs::toString(l.type)},
+                                  {"value", l.value},
+                                  {"source", l.source},
+                                  {"merged_into", l.hangs_from},
+                                  {"merged_mass_kg", l.merged_mass_kg}});
   }
-  j["symmetry"] = {{"symmetrised", sym.symmetrised}, {"largest_mass_relative", sym.largest_mass_relative},
-                   {"largest_geometry_m", sym.largest_geometry_m}, {"summary", sym.summary()}};
+  j["symmetry"] = {{"symmetrised", sym.symmetrised},
+                   {"largest_mass_relative", sym.largest_mass_relative},
+                   {"largest_geometry_m", sym.largest_geometry_m},
+                   {"summary", sym.summary()}};
   j["warnings"] = b.warnings;
   return j;
 }
 
 }  // namespace
 
-void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) { std::cout << gs::describeBiped(b, sym) << "\n"; }
+void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
+  std::cout << gs::describeBiped(b, sym) << "\n";
+}
 
 namespace {
 
@@ -110,14 +126,17 @@ void printText(const gs::ModelSummary& s) {
   std::cout << "links (mass, kg)\n";
   for (const auto& l : s.links) {
     std::cout << "  " << std::left << std::setw(20) << l.name << std::right;
-    if (l.mass_kg > 0) std::cout << std::setw(8) << l.mass_kg << "\n";
-    else std::cout << "   frame\n";
+    if (l.mass_kg > 0)
+      std::cout << std::setw(8) << l.mass_kg << "\n";
+    else
+      std::cout << "   frame\n";
   }
   std::cout << "  " << std::left << std::setw(20) << "total" << std::right << std::setw(8)
             << s.total_mass_kg << "\n\n";
   std::cout << "chain from " << s.stance_sole << " (S) to " << s.swing_sole
             << "; axes in S at the zero posture\n";
-  std::cout << "   #  joint               axis_S                      range (rad)        vel (rad/s)  effort (N m)\n";
+  std::cout << "   #  joint               axis_S                      range (rad)        vel "
+               "(rad/s)  effort (N m)\n";
   for (size_t i = 0; i < s.chain.size(); ++i) {
     const auto& c = s.chain[i];
     std::cout << "  " << std::setw(2) << i + 1 << "  " << std::left << std::setw(18) << c.name
@@ -134,7 +153,8 @@ void printText(const gs::ModelSummary& s) {
               << "\n";
   }
   std::cout << "\ngeometry at the zero posture (m)\n";
-  std::cout << "  stance leg length   " << s.stance_leg_length_m << "   (hip centre to ankle centre)\n";
+  std::cout << "  stance leg length   " << s.stance_leg_length_m
+            << "   (hip centre to ankle centre)\n";
   std::cout << "  swing leg length    " << s.swing_leg_length_m << "\n";
   std::cout << "  hip height          " << s.hip_height_m << "   (above the stance sole)\n";
   std::cout << "  hip width           " << s.hip_width_m << "   (between the hip centres)\n";
@@ -161,14 +181,21 @@ int inspect(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
       return args[++i];
     };
-    if (args[i] == "--urdf") urdf_arg = value();
-    else if (args[i] == "--study") study_path = value();
-    else if (args[i] == "--package-path") package_paths.push_back(value());
-    else if (args[i] == "--stance") stance_arg = value();
-    else if (args[i] == "--json") json = true;
-    else throw UsageError("unknown option '" + args[i] + "' for inspect");
+    if (args[i] == "--urdf")
+      urdf_arg = value();
+    else if (args[i] == "--study")
+      study_path = value();
+    else if (args[i] == "--package-path")
+      package_paths.push_back(value());
+    else if (args[i] == "--stance")
+      stance_arg = value();
+    else if (args[i] == "--json")
+      json = true;
+    else
+      throw UsageError("unknown option '" + args[i] + "' for inspect");
   }
-  if (urdf_arg && study_path) throw UsageError("--urdf and --study: give one (a study names its URDF)");
+  if (urdf_arg && study_path)
+    throw UsageError("--urdf and --study: give one (a study names its URDF)");
   if (stance_arg && *stance_arg != "r_sole" && *stance_arg != "l_sole") {
     throw UsageError("--stance '" + *stance_arg + "': expected r_sole or l_sole");
   }
@@ -188,7 +215,9 @@ int inspect(const std::vector<std::string>& args) {
     settings = study->biped;
     if (!stance_arg) stance = study->stance_sole;
   }
-  auto analyse = [&] { return gs::analyseBiped(gs::Model::loadUrdfFile(urdf, package_paths), settings); };
+  auto analyse = [&] {
+    return gs::analyseBiped(gs::Model::loadUrdfFile(urdf, package_paths), settings);
+  };
   std::optional<gs::Biped> analysed;
   if (study_path) {
     try {
@@ -215,12 +244,17 @@ int inspect(const std::vector<std::string>& args) {
   report.warnings.insert(report.warnings.end(), mesh_warnings.begin(), mesh_warnings.end());
   if (!symmetry_error.empty()) report.warnings.push_back(symmetry_error);
   if (study) {
-    const std::vector<std::string> mesh_and_symmetry(report.warnings.begin() + static_cast<long>(biped.report.warnings.size()),
-                                                     report.warnings.end());
-    report.warnings = study->unsettledWarnings(biped.report);  // a limit the study sets is no longer warned about
-    report.warnings.insert(report.warnings.end(), mesh_and_symmetry.begin(), mesh_and_symmetry.end());
+    const std::vector<std::string> mesh_and_symmetry(
+        report.warnings.begin() + static_cast<long>(biped.report.warnings.size()),
+        report.warnings.end());
+    report.warnings =
+        study->unsettledWarnings(biped.report);  // a limit the study sets is no longer warned about
+    report.warnings.insert(report.warnings.end(), mesh_and_symmetry.begin(),
+                           mesh_and_symmetry.end());
     const std::vector<gs::LimitIssue> unsettled = study->unsettledLimits(report.limit_issues);
-    if (!unsettled.empty()) report.warnings.push_back("a solve of this study is refused: " + gs::unsettledLimitsMessage(unsettled));
+    if (!unsettled.empty())
+      report.warnings.push_back("a solve of this study is refused: " +
+                                gs::unsettledLimitsMessage(unsettled));
   }
   const gs::ModelSummary s = gs::summarize(model, chain, meshes);
   if (json) {

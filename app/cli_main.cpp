@@ -1,9 +1,11 @@
 // gaitstudio-cli: the headless front end over the engine.
 //   gaitstudio-cli init     --urdf PATH [--package-path DIR]... [--out STUDY.json] [--force]
-//   gaitstudio-cli inspect  [--urdf PATH | --study FILE] [--package-path DIR]... [--stance r_sole|l_sole] [--json]
-//   gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] [--warm-start RESULT] [--plots] [--quiet]
-//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... [--jobs N] [--out DIR]
-//                           [--refine K] [--plots] [--quiet]
+//   gaitstudio-cli inspect  [--urdf PATH | --study FILE] [--package-path DIR]...
+//                           [--stance r_sole|l_sole] [--json]
+//   gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR]
+//                           [--warm-start RESULT] [--plots] [--quiet]
+//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]...
+//                           [--jobs N] [--out DIR] [--refine K] [--plots] [--quiet]
 // Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage; init: 0 the
 // study is ready to solve, 1 it was written but needs leg limits set, 2 bad input).
 
@@ -19,12 +21,14 @@
 namespace gs::cli {
 
 std::string defaultUrdf() {
-  if (const char* dir = std::getenv("GAITSTUDIO_MODELS_DIR")) return std::string(dir) + "/spejbl/spejbl.urdf";
+  if (const char* dir = std::getenv("GAITSTUDIO_MODELS_DIR"))
+    return std::string(dir) + "/spejbl/spejbl.urdf";
   return GAITSTUDIO_DEFAULT_URDF;
 }
 
 std::string defaultStudy() {
-  if (const char* dir = std::getenv("GAITSTUDIO_RESOURCES_DIR")) return std::string(dir) + "/studies/spejbl-paper.json";
+  if (const char* dir = std::getenv("GAITSTUDIO_RESOURCES_DIR"))
+    return std::string(dir) + "/studies/spejbl-paper.json";
   return GAITSTUDIO_DEFAULT_STUDY;
 }
 
@@ -53,9 +57,12 @@ void checkOutputFolder(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::path p = fs::absolute(dir, ec);
-  while (!p.empty() && !fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
-  if (!fs::is_directory(p, ec)) throw std::invalid_argument("--out " + dir + ": " + p.string() + " is not a folder");
-  if (::access(p.c_str(), W_OK | X_OK) != 0) throw std::invalid_argument("--out " + dir + ": " + p.string() + " is not writable");
+  while (!p.empty() && !fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p)
+    p = p.parent_path();
+  if (!fs::is_directory(p, ec))
+    throw std::invalid_argument("--out " + dir + ": " + p.string() + " is not a folder");
+  if (::access(p.c_str(), W_OK | X_OK) != 0)
+    throw std::invalid_argument("--out " + dir + ": " + p.string() + " is not writable");
 }
 
 const std::string& optionValue(const std::vector<std::string>& args, size_t& i) {
@@ -71,7 +78,8 @@ int positiveInt(const std::string& option, const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || v < 1 || v > 100000) throw UsageError(option + " '" + text + "': expected a positive integer");
+  if (used != text.size() || v < 1 || v > 100000)
+    throw UsageError(option + " '" + text + "': expected a positive integer");
   return static_cast<int>(v);
 }
 
@@ -81,13 +89,17 @@ namespace {
 
 const char* kUsage =
     "usage: gaitstudio-cli init --urdf PATH [--package-path DIR]... [--out STUDY.json] [--force]\n"
-    "       gaitstudio-cli inspect [--urdf PATH | --study FILE] [--package-path DIR]... [--stance r_sole|l_sole]\n"
+    "       gaitstudio-cli inspect [--urdf PATH | --study FILE] [--package-path DIR]... [--stance "
+    "r_sole|l_sole]\n"
     "                              [--json]\n"
-    "       gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] [--warm-start RESULT.json]\n"
+    "       gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] "
+    "[--warm-start RESULT.json]\n"
     "                               [--plots] [--quiet]\n"
-    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... [--jobs N] [--out DIR]\n"
+    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... "
+    "[--jobs N] [--out DIR]\n"
     "                            [--refine K] [--plots] [--quiet]\n"
-    "  --package-path  a folder where package://NAME/... mesh URIs are looked for (NAME itself or its\n"
+    "  --package-path  a folder where package://NAME/... mesh URIs are looked for (NAME itself or "
+    "its\n"
     "                  parent), after the study's model.package_paths; repeatable\n"
     "  --plots  also write the charts as PNG and SVG next to the results (plot-*.png, plot-*.svg;\n"
     "           docs/file-formats.md); draws offscreen, no display needed";

@@ -9,8 +9,8 @@
 #include "cli.hpp"
 #include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
-#include "run/result.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 
 namespace gs::cli {
 
@@ -22,23 +22,33 @@ int optimize(const std::vector<std::string>& args) {
   std::optional<std::string> out_dir, warm_path;
   bool quiet = false, plots = false;
   for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--study") study_path = optionValue(args, i);
-    else if (args[i] == "--package-path") package_paths.push_back(optionValue(args, i));
-    else if (args[i] == "--plots") plots = true;
-    else if (args[i] == "--out") out_dir = optionValue(args, i);
-    else if (args[i] == "--warm-start") warm_path = optionValue(args, i);
-    else if (args[i] == "--quiet") quiet = true;
-    else throw UsageError("unknown option '" + args[i] + "' for optimize");
+    if (args[i] == "--study")
+      study_path = optionValue(args, i);
+    else if (args[i] == "--package-path")
+      package_paths.push_back(optionValue(args, i));
+    else if (args[i] == "--plots")
+      plots = true;
+    else if (args[i] == "--out")
+      out_dir = optionValue(args, i);
+    else if (args[i] == "--warm-start")
+      warm_path = optionValue(args, i);
+    else if (args[i] == "--quiet")
+      quiet = true;
+    else
+      throw UsageError("unknown option '" + args[i] + "' for optimize");
   }
   // Everything that can be refused is checked before the solve, and nothing is written
   // until the solve is over.
   const auto prepared = PreparedStudy::loadFile(study_path, package_paths);
-  for (const std::string& w : prepared->warnings()) std::cerr << "gaitstudio-cli: warning: " << w << "\n";
+  for (const std::string& w : prepared->warnings())
+    std::cerr << "gaitstudio-cli: warning: " << w << "\n";
   const Eigen::VectorXd P0 =
       warm_path ? warmStartFromResult(*prepared, *warm_path) : prepared->startingPoint();
-  const std::string dir = out_dir ? *out_dir : (fs::path("results") / fs::path(study_path).stem()).string();
+  const std::string dir =
+      out_dir ? *out_dir : (fs::path("results") / fs::path(study_path).stem()).string();
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::invalid_argument("--out " + dir + ": not a folder");
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw std::invalid_argument("--out " + dir + ": not a folder");
   checkOutputFolder(dir);
   // Qt starts before the solve: a platform that cannot start fails before any time is spent.
   std::optional<PlotSession> plot_session;
@@ -47,20 +57,22 @@ int optimize(const std::vector<std::string>& args) {
   installInterruptHandler();
   const GaitTiming& t = prepared->study().problem.timing;
   if (!quiet) {
-    std::printf("study %s: %s on %s, T_s %.3f s, n %d, %d samples, %d parameters, %s\n", study_path.c_str(),
-                prepared->model().name().c_str(), prepared->chain().stanceSole().c_str(), t.step_duration_s,
-                t.segments, t.samples, prepared->parameterCount(),
+    std::printf("study %s: %s on %s, T_s %.3f s, n %d, %d samples, %d parameters, %s\n",
+                study_path.c_str(), prepared->model().name().c_str(),
+                prepared->chain().stanceSole().c_str(), t.step_duration_s, t.segments, t.samples,
+                prepared->parameterCount(),
                 prepared->study().problem.imposed_speed_mps > 0 ? "imposed speed" : "free speed");
     std::printf("%5s %6s %14s %12s %9s\n", "iter", "evals", "J", "max viol", "time s");
     std::fflush(stdout);
   }
   auto progress = [&](const IterationReport& r) {
     if (quiet) return;
-    std::printf("%5d %6d %14.6f %12.3e %9.3f\n", r.iteration, r.evaluation, r.cost_J, r.max_violation, r.elapsed_s);
+    std::printf("%5d %6d %14.6f %12.3e %9.3f\n", r.iteration, r.evaluation, r.cost_J,
+                r.max_violation, r.elapsed_s);
     std::fflush(stdout);
   };
-  const SolveResult r = solveGait(prepared->chain(), prepared->problem(), P0, prepared->study().solver, progress,
-                                  &interruptFlag());
+  const SolveResult r = solveGait(prepared->chain(), prepared->problem(), P0,
+                                  prepared->study().solver, progress, &interruptFlag());
   if (r.evaluation.step.t_s.empty()) {  // nothing to write: no point could be evaluated
     std::fprintf(stderr, "gaitstudio-cli: %s: %s\n", toString(r.status), r.message.c_str());
     return kExitNotConverged;
@@ -74,22 +86,25 @@ int optimize(const std::vector<std::string>& args) {
     for (auto& f : plot_session->resultPlots(*prepared, r, dir)) files.push_back(std::move(f));
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": cannot create the output folder");
+    if (ec || !fs::is_directory(dir, ec))
+      throw std::runtime_error(dir + ": cannot create the output folder");
     writeFilesAtomically(files);
   } else {
     writeResultFiles(*prepared, r, dir);
   }
   const HalfStep& h = r.evaluation.step;
   const ResultSummary sum = summarizeResult(*prepared, r.evaluation);
-  std::printf("%s: %s\n  J %.6f   half step %.4f m   speed %.4f m/s   max violation %.2e\n"
-              "  mean F_z %.3f N (weight %.3f N, impact impulse %.4f N s; momentum balance %.4f)\n"
-              "  smallest CoP margin to the sole edges %.4f m; max |torque| %.3f N m; max |qd| %.3f rad/s\n"
-              "  %d iterations, %d evaluations, %.2f s\n  wrote %s and %s\n",
-              toString(r.status), r.message.c_str(), r.evaluation.cost_J, h.half_step_length_m,
-              h.half_step_length_m / t.step_duration_s, r.evaluation.maxViolation(), sum.mean_ground_force_z_N,
-              sum.weight_N, sum.impulse_z_N_s, sum.vertical_momentum_balance, sum.min_cop_margin_m,
-              sum.max_abs_torque_Nm, sum.max_abs_joint_rate_radps, r.iterations, r.evaluations,
-              r.wall_time_s, (fs::path(dir) / "result.json").c_str(), (fs::path(dir) / "samples.csv").c_str());
+  std::printf(
+      "%s: %s\n  J %.6f   half step %.4f m   speed %.4f m/s   max violation %.2e\n"
+      "  mean F_z %.3f N (weight %.3f N, impact impulse %.4f N s; momentum balance %.4f)\n"
+      "  smallest CoP margin to the sole edges %.4f m; max |torque| %.3f N m; max |qd| %.3f rad/s\n"
+      "  %d iterations, %d evaluations, %.2f s\n  wrote %s and %s\n",
+      toString(r.status), r.message.c_str(), r.evaluation.cost_J, h.half_step_length_m,
+      h.half_step_length_m / t.step_duration_s, r.evaluation.maxViolation(),
+      sum.mean_ground_force_z_N, sum.weight_N, sum.impulse_z_N_s, sum.vertical_momentum_balance,
+      sum.min_cop_margin_m, sum.max_abs_torque_Nm, sum.max_abs_joint_rate_radps, r.iterations,
+      r.evaluations, r.wall_time_s, (fs::path(dir) / "result.json").c_str(),
+      (fs::path(dir) / "samples.csv").c_str());
   if (plot_session) std::printf("  and the plots %s/plot-*.png, .svg\n", dir.c_str());
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");

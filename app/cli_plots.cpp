@@ -37,14 +37,13 @@ PlotSession::~PlotSession() {
   qInstallMessageHandler(nullptr);
 }
 
-std::vector<std::pair<std::string, std::string>> PlotSession::resultPlots(const PreparedStudy& prepared,
-                                                                          const SolveResult& result,
-                                                                          const std::string& dir) const {
+std::vector<std::pair<std::string, std::string>> PlotSession::resultPlots(
+    const PreparedStudy& prepared, const SolveResult& result, const std::string& dir) const {
   return ui::renderPlots(ui::GaitViewData::from(prepared, result), dir);
 }
 
-std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(const SweepResult& sweep,
-                                                                         const std::string& dir) const {
+std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(
+    const SweepResult& sweep, const std::string& dir) const {
   return ui::renderSweepPlots(sweep, dir);
 }
 

@@ -26,10 +26,12 @@ class PlotSession {
   PlotSession& operator=(const PlotSession&) = delete;
 
   /// optimize's plots of `result` (ui::renderPlots), as (path in `dir`, bytes); writes nothing.
-  std::vector<std::pair<std::string, std::string>> resultPlots(const PreparedStudy& prepared, const SolveResult& result,
+  std::vector<std::pair<std::string, std::string>> resultPlots(const PreparedStudy& prepared,
+                                                               const SolveResult& result,
                                                                const std::string& dir) const;
   /// sweep's J-against-speed chart (ui::renderSweepPlots); writes nothing.
-  std::vector<std::pair<std::string, std::string>> sweepPlots(const SweepResult& sweep, const std::string& dir) const;
+  std::vector<std::pair<std::string, std::string>> sweepPlots(const SweepResult& sweep,
+                                                              const std::string& dir) const;
 
  private:
   struct Qt;

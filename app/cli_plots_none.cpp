@@ -7,15 +7,17 @@ namespace gs::cli {
 struct PlotSession::Qt {};
 
 PlotSession::PlotSession() {
-  throw UsageError("--plots: this gaitstudio-cli was built without the Qt layer (GAITSTUDIO_BUILD_APP=OFF)");
+  throw UsageError(
+      "--plots: this gaitstudio-cli was built without the Qt layer (GAITSTUDIO_BUILD_APP=OFF)");
 }
 PlotSession::~PlotSession() = default;
 
-std::vector<std::pair<std::string, std::string>> PlotSession::resultPlots(const PreparedStudy&, const SolveResult&,
-                                                                          const std::string&) const {
+std::vector<std::pair<std::string, std::string>> PlotSession::resultPlots(
+    const PreparedStudy&, const SolveResult&, const std::string&) const {
   return {};
 }
-std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(const SweepResult&, const std::string&) const {
+std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(const SweepResult&,
+                                                                         const std::string&) const {
   return {};
 }
 

@@ -19,12 +19,14 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("Optimal walking gaits of 3D bipeds");
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addPositionalArgument("study", "Study file to open (default: the last one, else the bundled paper study)");
+  parser.addPositionalArgument(
+      "study", "Study file to open (default: the last one, else the bundled paper study)");
   QCommandLineOption fresh("fresh", "Ignore the saved window layout, recent files and last study");
   parser.addOption(fresh);
   parser.process(app);
   gs::ui::MainWindow::Options options;
-  if (!parser.positionalArguments().isEmpty()) options.study_path = parser.positionalArguments().first();
+  if (!parser.positionalArguments().isEmpty())
+    options.study_path = parser.positionalArguments().first();
   options.restore_settings = !parser.isSet(fresh);
   try {
     gs::ui::MainWindow window(options);

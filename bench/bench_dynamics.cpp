@@ -37,7 +37,7 @@
 namespace gs::bench {
 namespace {
 
-constexpr int kStates = 64;              // a power of two: the loops index with & (kStates-1)
+constexpr int kStates = 64;  // a power of two: the loops index with & (kStates-1)
 constexpr std::uint64_t kSeed = 20240607;
 static_assert((kStates & (kStates - 1)) == 0);
 
@@ -75,7 +75,8 @@ const Fixture& fixture() {
 }
 
 [[noreturn]] void disagree(const char* what, double diff) {
-  std::fprintf(stderr, "bench_dynamics: %s disagrees with KDL by %g; not benchmarking\n", what, diff);
+  std::fprintf(stderr, "bench_dynamics: %s disagrees with KDL by %g; not benchmarking\n", what,
+               diff);
   std::exit(1);
 }
 
@@ -90,7 +91,8 @@ void checkAgreement() {
   ChainData d;
   Matrix18d D_crba, D_wo;
   for (int s = 0; s < kStates; ++s) {
-    if (rne.CartToJnt(f.q18[s], f.qd18[s], f.qdd18[s], fext, tau) < 0 || dyn.JntToMass(f.q18[s], H) < 0) {
+    if (rne.CartToJnt(f.q18[s], f.qd18[s], f.qdd18[s], fext, tau) < 0 ||
+        dyn.JntToMass(f.q18[s], H) < 0) {
       disagree("KDL itself (solver error)", NAN);
     }
     inverseDynamics(f.chain, d, f.ours[s].q, f.ours[s].qd, f.ours[s].qdd);

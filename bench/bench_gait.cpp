@@ -115,7 +115,8 @@ void BM_Gait_SolvePaper(benchmark::State& state) {
     // double here (the counter below read 4.6e-310).
     benchmark::DoNotOptimize(r.P.data());
   }
-  if (r.status != SolveStatus::Converged) state.SkipWithError(("not converged: " + r.message).c_str());
+  if (r.status != SolveStatus::Converged)
+    state.SkipWithError(("not converged: " + r.message).c_str());
   state.counters["evaluations"] = r.evaluations;
   state.counters["iterations"] = r.iterations;
   state.counters["cost_J"] = r.evaluation.cost_J;
@@ -149,7 +150,12 @@ void BM_Gait_ColdStartGrid(benchmark::State& state) {
   state.counters["converged"] = converged;
   state.counters["evaluations"] = static_cast<double>(evaluations);
 }
-BENCHMARK(BM_Gait_ColdStartGrid)->ArgName("phases")->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_Gait_ColdStartGrid)
+    ->ArgName("phases")
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace gs::bench

@@ -23,19 +23,23 @@ void print(const char* what, const std::vector<gs::test::MemorySample>& m, int w
   const auto& b = m.back();
   long peak = 0;
   for (const auto& s : m) peak = std::max(peak, s.resident_bytes);
-  const double n = std::max<double>(1.0, static_cast<double>(m.size() - 1 - static_cast<size_t>(warm)));
-  std::printf("%s: %zu runs; after run %d RSS %.2f MiB heap %.1f KiB; after the last RSS %.2f MiB heap %.1f KiB; "
-              "largest RSS %.2f MiB; growth per run after warm-up %+.1f B RSS, %+.1f B heap\n",
-              what, m.size(), warm + 1, a.resident_bytes / 1048576.0, a.heap_bytes / 1024.0,
-              b.resident_bytes / 1048576.0, b.heap_bytes / 1024.0, peak / 1048576.0,
-              (b.resident_bytes - a.resident_bytes) / n, (b.heap_bytes - a.heap_bytes) / n);
+  const double n =
+      std::max<double>(1.0, static_cast<double>(m.size() - 1 - static_cast<size_t>(warm)));
+  std::printf(
+      "%s: %zu runs; after run %d RSS %.2f MiB heap %.1f KiB; after the last RSS %.2f MiB heap "
+      "%.1f KiB; "
+      "largest RSS %.2f MiB; growth per run after warm-up %+.1f B RSS, %+.1f B heap\n",
+      what, m.size(), warm + 1, a.resident_bytes / 1048576.0, a.heap_bytes / 1024.0,
+      b.resident_bytes / 1048576.0, b.heap_bytes / 1024.0, peak / 1048576.0,
+      (b.resident_bytes - a.resident_bytes) / n, (b.heap_bytes - a.heap_bytes) / n);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string study_path = GAITSTUDIO_PAPER_STUDY, speeds = "0.02:0.8:0.02";
-  int solves = 500, sweeps = 1, jobs = 2, samples = 0, max_evaluations = 0, prepare_every = 0, warm = 10;
+  int solves = 500, sweeps = 1, jobs = 2, samples = 0, max_evaluations = 0, prepare_every = 0,
+      warm = 10;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -45,15 +49,24 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--study") study_path = value();
-    else if (a == "--solves") solves = std::stoi(value());
-    else if (a == "--sweeps") sweeps = std::stoi(value());
-    else if (a == "--speeds") speeds = value();
-    else if (a == "--jobs") jobs = std::stoi(value());
-    else if (a == "--samples") samples = std::stoi(value());
-    else if (a == "--max-evaluations") max_evaluations = std::stoi(value());
-    else if (a == "--prepare-every") prepare_every = std::stoi(value());
-    else if (a == "--warm-up") warm = std::stoi(value());
+    if (a == "--study")
+      study_path = value();
+    else if (a == "--solves")
+      solves = std::stoi(value());
+    else if (a == "--sweeps")
+      sweeps = std::stoi(value());
+    else if (a == "--speeds")
+      speeds = value();
+    else if (a == "--jobs")
+      jobs = std::stoi(value());
+    else if (a == "--samples")
+      samples = std::stoi(value());
+    else if (a == "--max-evaluations")
+      max_evaluations = std::stoi(value());
+    else if (a == "--prepare-every")
+      prepare_every = std::stoi(value());
+    else if (a == "--warm-up")
+      warm = std::stoi(value());
     else {
       std::cerr << "unknown option " << a << "\n";
       return 2;
@@ -66,7 +79,8 @@ int main(int argc, char** argv) {
   if (folder.empty()) folder = std::filesystem::current_path();
   const std::string dir = folder.string();
   const gs::test::MemorySample start = gs::test::sampleMemory();
-  std::printf("start: RSS %.2f MiB heap %.1f KiB\n", start.resident_bytes / 1048576.0, start.heap_bytes / 1024.0);
+  std::printf("start: RSS %.2f MiB heap %.1f KiB\n", start.resident_bytes / 1048576.0,
+              start.heap_bytes / 1024.0);
   if (solves > 0) {
     const auto m = gs::test::consecutiveSolves(study, dir, solves, prepare_every);
     print("consecutive solves", m, warm - 1);
@@ -84,6 +98,7 @@ int main(int argc, char** argv) {
     print("sweeps", m, 0);
   }
   const gs::test::MemorySample end = gs::test::sampleMemory();
-  std::printf("end: RSS %.2f MiB heap %.1f KiB\n", end.resident_bytes / 1048576.0, end.heap_bytes / 1024.0);
+  std::printf("end: RSS %.2f MiB heap %.1f KiB\n", end.resident_bytes / 1048576.0,
+              end.heap_bytes / 1024.0);
   return 0;
 }

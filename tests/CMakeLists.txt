@@ -95,4 +95,4 @@ add_test(NAME engine.layering_check_refuses_an_upward_include
          COMMAND ${CMAKE_COMMAND} -DENGINE=${CMAKE_CURRENT_SOURCE_DIR}/data/layering-violation
                  -P ${PROJECT_SOURCE_DIR}/scripts/check-layers.cmake)
 set_tests_properties(engine.layering_check_refuses_an_upward_include PROPERTIES
-  PASS_REGULAR_EXPRESSION "model/upward.hpp:4: #include \"run/sweep.hpp\": model may not include run")
+  PASS_REGULAR_EXPRESSION "model/upward.hpp:5: #include \"run/sweep.hpp\": model may not include run")

@@ -7,7 +7,8 @@
 
 namespace gs::test {
 
-inline Eigen::VectorXd plausibleParameters(const StanceChain& /*chain*/, ChainData& d, const GaitParametrization& g) {
+inline Eigen::VectorXd plausibleParameters(const StanceChain& /*chain*/, ChainData& d,
+                                           const GaitParametrization& g) {
   DoubleSupportPose p;
   p.swing_sole_x_m = -0.10;
   p.swing_sole_y_m = 0.13;

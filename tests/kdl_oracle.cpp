@@ -3,11 +3,11 @@
 #include <set>
 #include <stdexcept>
 
+#include <urdf_parser/urdf_parser.h>
 #include <kdl/frames.hpp>
 #include <kdl/rigidbodyinertia.hpp>
 #include <kdl/segment.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 namespace gs::test {
 namespace {
@@ -18,7 +18,9 @@ KDL::Frame toKdl(const urdf::Pose& p) {
       KDL::Vector(p.position.x, p.position.y, p.position.z));
 }
 
-KDL::Vector toKdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
+KDL::Vector toKdl(const urdf::Vector3& v) {
+  return KDL::Vector(v.x, v.y, v.z);
+}
 
 // Same reading of <inertial> as kdl_parser: the tensor is about the COM, in the inertial frame.
 KDL::RigidBodyInertia toKdl(const urdf::InertialSharedPtr& i) {
@@ -38,9 +40,7 @@ KDL::Frame jointPose(const urdf::JointConstSharedPtr& j, double q) {
     case urdf::Joint::CONTINUOUS:
       axis.Normalize();
       return origin * KDL::Frame(KDL::Rotation::Rot2(axis, q));
-    case urdf::Joint::PRISMATIC:
-      axis.Normalize();
-      return origin * KDL::Frame(axis * q);
+    case urdf::Joint::PRISMATIC: axis.Normalize(); return origin * KDL::Frame(axis * q);
     default: return origin;
   }
 }
@@ -48,7 +48,8 @@ KDL::Frame jointPose(const urdf::JointConstSharedPtr& j, double q) {
 /// The link's own inertia plus every link hanging off it (through fixed joints, and through
 /// movable ones held at their `locked` position), in its frame, leaving out the links on the
 /// sole-to-sole path (they get segments of their own).
-KDL::RigidBodyInertia mergedInertia(const urdf::LinkConstSharedPtr& link, const std::set<std::string>& path,
+KDL::RigidBodyInertia mergedInertia(const urdf::LinkConstSharedPtr& link,
+                                    const std::set<std::string>& path,
                                     const std::map<std::string, double>* locked = nullptr) {
   KDL::RigidBodyInertia I = toKdl(link->inertial);
   for (const auto& child : link->child_links) {
@@ -64,7 +65,9 @@ KDL::RigidBodyInertia mergedInertia(const urdf::LinkConstSharedPtr& link, const 
   return I;
 }
 
-bool movable(const urdf::JointConstSharedPtr& j) { return j->type != urdf::Joint::FIXED; }
+bool movable(const urdf::JointConstSharedPtr& j) {
+  return j->type != urdf::Joint::FIXED;
+}
 
 }  // namespace
 
@@ -73,7 +76,8 @@ KdlOracle buildKdlOracle(const std::string& urdf_path, const std::string& stance
   return buildKdlOracle(urdf_path, OracleSole{stance_sole}, OracleSole{swing_sole}, {});
 }
 
-KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance, const OracleSole& swing,
+KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance,
+                         const OracleSole& swing,
                          const std::map<std::string, double>& locked_positions) {
   const auto model = urdf::parseURDFFile(urdf_path);
   if (!model) throw std::runtime_error("oracle: urdfdom cannot parse " + urdf_path);
@@ -84,13 +88,15 @@ KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance,
   const std::map<std::string, double>* locked = &locked_positions;
   if (locked_positions.empty()) locked = nullptr;
   KdlOracle o;
-  if (!kdl_parser::treeFromUrdfModel(*model, o.tree)) throw std::runtime_error("oracle: kdl_parser failed");
+  if (!kdl_parser::treeFromUrdfModel(*model, o.tree))
+    throw std::runtime_error("oracle: kdl_parser failed");
 
   // Every joint from each sole up to where the legs meet, nearest the sole first; fixed
   // joints on the way get fixed segments, so transforms and inertias compose across them.
   auto jointsUp = [&](const std::string& sole) {
     std::vector<urdf::JointConstSharedPtr> out;
-    for (auto l = model->getLink(sole); l->parent_joint; l = l->getParent()) out.push_back(l->parent_joint);
+    for (auto l = model->getLink(sole); l->parent_joint; l = l->getParent())
+      out.push_back(l->parent_joint);
     return out;
   };
   auto up_stance = jointsUp(stance_sole);
@@ -115,8 +121,9 @@ KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance,
   // child's origin, then the inverse joint origin; the tip is the parent link's frame.
   for (const auto& j : up_stance) {
     const auto parent = model->getLink(j->parent_link_name);
-    const Joint kj = movable(j) ? Joint(j->name, KDL::Vector::Zero(), -toKdl(j->axis), Joint::RotAxis)
-                                : Joint(j->name, Joint::Fixed);
+    const Joint kj = movable(j)
+                         ? Joint(j->name, KDL::Vector::Zero(), -toKdl(j->axis), Joint::RotAxis)
+                         : Joint(j->name, Joint::Fixed);
     o.chain.addSegment(Segment(j->name, kj, toKdl(j->parent_to_joint_origin_transform).Inverse(),
                                mergedInertia(parent, path, locked)));
     if (movable(j)) o.joint_names.push_back(j->name);
@@ -127,11 +134,13 @@ KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance,
     const KDL::Frame X_PJ = toKdl(j->parent_to_joint_origin_transform);
     const Joint kj = movable(j) ? Joint(j->name, X_PJ.p, X_PJ.M * toKdl(j->axis), Joint::RotAxis)
                                 : Joint(j->name, Joint::Fixed);
-    o.chain.addSegment(Segment(j->name, kj, X_PJ, mergedInertia(model->getLink(j->child_link_name), path, locked)));
+    o.chain.addSegment(Segment(j->name, kj, X_PJ,
+                               mergedInertia(model->getLink(j->child_link_name), path, locked)));
     if (movable(j)) o.joint_names.push_back(j->name);
   }
   if (!(swing.X_link_sole == KDL::Frame::Identity())) {
-    o.chain.addSegment(Segment("swing_sole", Joint(Joint::Fixed), swing.X_link_sole, KDL::RigidBodyInertia::Zero()));
+    o.chain.addSegment(Segment("swing_sole", Joint(Joint::Fixed), swing.X_link_sole,
+                               KDL::RigidBodyInertia::Zero()));
   }
   if (o.joint_names.size() != 12) throw std::runtime_error("oracle: not a 6+6 biped");
   return o;

@@ -20,9 +20,9 @@
 namespace gs::test {
 
 struct KdlOracle {
-  KDL::Chain chain;                       ///< 18 joints as above
-  std::vector<std::string> joint_names;   ///< the 12 leg joints in chain order
-  KDL::Tree tree;                         ///< kdl_parser's tree of the URDF (plain tree walk)
+  KDL::Chain chain;                      ///< 18 joints as above
+  std::vector<std::string> joint_names;  ///< the 12 leg joints in chain order
+  KDL::Tree tree;                        ///< kdl_parser's tree of the URDF (plain tree walk)
 };
 
 /// Builds the oracle for `urdf_path` rooted at `stance_sole` ("r_sole" or "l_sole").
@@ -38,7 +38,7 @@ struct OracleSole {
 /// joint off it is held at its position in `locked` (rad or m; 0 if absent; floating and
 /// planar joints at their origin), its subtree's inertia composed by KDL's own arithmetic
 /// through the joint's pose at that position: nothing of the engine's merge is used.
-KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance, const OracleSole& swing,
-                         const std::map<std::string, double>& locked);
+KdlOracle buildKdlOracle(const std::string& urdf_path, const OracleSole& stance,
+                         const OracleSole& swing, const std::map<std::string, double>& locked);
 
 }  // namespace gs::test

@@ -3,15 +3,15 @@
 // bench/long_run.cpp (the paper's study, full size): many consecutive optimisations and
 // repeated speed sweeps, with resident memory and heap in use sampled after each.
 
-#include <cstdio>
 #include <malloc.h>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "run/result.hpp"
 #include "memory_probe.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 #include "run/sweep.hpp"
 #include "run/worker_pool.hpp"
 
@@ -33,16 +33,17 @@ inline MemorySample sampleMemory() {
 /// from the study's start, its result written to text (result.json and samples.csv, in
 /// memory), and every `prepare_every`-th one on a freshly prepared study (URDF, meshes,
 /// problem; 0: never). Returns the memory after each solve, everything of that solve freed.
-inline std::vector<MemorySample> consecutiveSolves(const Study& study, const std::string& study_dir, int count,
-                                                   int prepare_every) {
+inline std::vector<MemorySample> consecutiveSolves(const Study& study, const std::string& study_dir,
+                                                   int count, int prepare_every) {
   std::vector<MemorySample> samples;
   samples.reserve(static_cast<size_t>(count));
   std::unique_ptr<PreparedStudy> prepared = PreparedStudy::prepare(study, study_dir);
   for (int i = 0; i < count; ++i) {
-    if (prepare_every > 0 && i > 0 && i % prepare_every == 0) prepared = PreparedStudy::prepare(study, study_dir);
+    if (prepare_every > 0 && i > 0 && i % prepare_every == 0)
+      prepared = PreparedStudy::prepare(study, study_dir);
     {
-      const SolveResult r = solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(),
-                                      prepared->study().solver);
+      const SolveResult r = solveGait(prepared->chain(), prepared->problem(),
+                                      prepared->startingPoint(), prepared->study().solver);
       const std::string json = resultToJson(*prepared, r), csv = samplesToCsv(*prepared, r);
       if (json.empty() || csv.empty()) throw std::logic_error("no result text");
     }
@@ -54,8 +55,9 @@ inline std::vector<MemorySample> consecutiveSolves(const Study& study, const std
 /// `repeats` speed sweeps of `prepared` one after the other; returns the memory after each,
 /// its result freed, the solves of each in `solves` and the worker pool's thread count after
 /// each in `pool_threads` (if given).
-inline std::vector<MemorySample> repeatedSweeps(const PreparedStudy& prepared, const SweepSettings& settings,
-                                                int repeats, std::vector<int>* solves = nullptr,
+inline std::vector<MemorySample> repeatedSweeps(const PreparedStudy& prepared,
+                                                const SweepSettings& settings, int repeats,
+                                                std::vector<int>* solves = nullptr,
                                                 std::vector<int>* pool_threads = nullptr) {
   std::vector<MemorySample> samples;
   for (int i = 0; i < repeats; ++i) {

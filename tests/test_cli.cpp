@@ -92,10 +92,11 @@ TEST_F(Cli, BrokenCopyIsOneLineAndExitTwo) {
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {
-  for (const char* args : {"", "frobnicate", "inspect --bogus", "inspect --urdf", "inspect --stance m_sole",
-                           "inspect --urdf /nonexistent.urdf", "inspect --study", "inspect --study /nonexistent.json",
-                           "inspect --urdf a.urdf --study b.json", "inspect --package-path", "optimize --package-path",
-                           "sweep --package-path"}) {
+  for (const char* args :
+       {"", "frobnicate", "inspect --bogus", "inspect --urdf", "inspect --stance m_sole",
+        "inspect --urdf /nonexistent.urdf", "inspect --study", "inspect --study /nonexistent.json",
+        "inspect --urdf a.urdf --study b.json", "inspect --package-path", "optimize --package-path",
+        "sweep --package-path"}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_FALSE(r.err.empty()) << args;
@@ -104,20 +105,26 @@ TEST_F(Cli, UsageErrorsExitTwo) {
 }
 
 TEST_F(Cli, AFailedWriteIsAnError) {
-  const std::string cmd = std::string("'") + GAITSTUDIO_CLI + "' inspect --json > /dev/full 2>/dev/null";
+  const std::string cmd =
+      std::string("'") + GAITSTUDIO_CLI + "' inspect --json > /dev/full 2>/dev/null";
   const int raw = std::system(cmd.c_str());
   EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2);
 }
 
 // --- Own robots: a study's model, package paths ---------------------------------------------
 
-std::string humanoidsDir() { return std::string(GAITSTUDIO_MODELS_DIR) + "/humanoids"; }
+std::string humanoidsDir() {
+  return std::string(GAITSTUDIO_MODELS_DIR) + "/humanoids";
+}
 
 /// resources/studies/NAME.json with its URDF made absolute and `edit` applied, in `dir`.
-fs::path studyCopy(const fs::path& dir, const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+fs::path studyCopy(const fs::path& dir, const std::string& name,
+                   const std::function<void(nlohmann::json&)>& edit) {
   const std::string from = std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/" + name + ".json";
   nlohmann::json j = nlohmann::json::parse(slurp(from));
-  j["model"]["urdf"] = (fs::path(from).parent_path() / j["model"]["urdf"].get<std::string>()).lexically_normal().string();
+  j["model"]["urdf"] = (fs::path(from).parent_path() / j["model"]["urdf"].get<std::string>())
+                           .lexically_normal()
+                           .string();
   edit(j);
   const fs::path out = dir / (name + "-copy.json");
   spit(out, j.dump(2));
@@ -126,7 +133,8 @@ fs::path studyCopy(const fs::path& dir, const std::string& name, const std::func
 
 /// `text` with every `from` replaced by `to`.
 std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
-  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
   return text;
 }
 
@@ -161,28 +169,38 @@ TEST_F(Cli, InspectAStudyShowsItsRobotAsItsSolveFindsIt) {
   ASSERT_EQ(right.status, 0) << right.err;
   EXPECT_EQ(nlohmann::json::parse(right.out)["stance_sole"], "r_sole");
   // A study whose robot cannot be analysed: the message names the study file and the key.
-  const fs::path bad = studyCopy(dir_, "atlas10", [](nlohmann::json& j) { j["model"]["locked_joints"] = {{"r_knee", 0.1}}; });
+  const fs::path bad = studyCopy(dir_, "atlas10", [](nlohmann::json& j) {
+    j["model"]["locked_joints"] = {{"r_knee", 0.1}};
+  });
   const CliRun b = run("inspect --study " + quoted(bad.string()));
   EXPECT_EQ(b.status, 2);
   EXPECT_NE(b.err.find(bad.string() + ": "), std::string::npos) << b.err;
-  EXPECT_NE(b.err.find("model.locked_joints names 'r_knee', a leg joint"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("model.locked_joints names 'r_knee', a leg joint"), std::string::npos)
+      << b.err;
 }
 
 TEST_F(Cli, InspectAStudyListsTheLimitsItsSolveWaitsFor) {
   // atlas10 with placeholder knee limits, as CAD exporters write them.
-  const fs::path urdf = atlasPackage(dir_ / "pkgs", replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
-                                                               "velocity=\"10\" effort=\"40\"", "velocity=\"1000\" effort=\"40\""));
-  const fs::path study = studyCopy(dir_, "atlas10", [&](nlohmann::json& j) { j["model"]["urdf"] = urdf.string(); });
+  const fs::path urdf =
+      atlasPackage(dir_ / "pkgs",
+                   replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
+                              "velocity=\"10\" effort=\"40\"", "velocity=\"1000\" effort=\"40\""));
+  const fs::path study =
+      studyCopy(dir_, "atlas10", [&](nlohmann::json& j) { j["model"]["urdf"] = urdf.string(); });
   const CliRun r = run("inspect --study " + quoted(study.string()));
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("joint 'r_knee': velocity limit 1000 rad/s looks like a placeholder"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("joint 'r_knee': velocity limit 1000 rad/s looks like a placeholder"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("a solve of this study is refused"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("set $.joints.l_knee.velocity_radps"), std::string::npos) << r.out;
   // optimize refuses, names both joints and writes nothing.
   const CliRun o = run("optimize --quiet --out res --study " + quoted(study.string()));
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.err.find("'r_knee' (velocity limit 1000 rad/s looks like a placeholder: set $.joints.r_knee.velocity_radps)"),
-            std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("'r_knee' (velocity limit 1000 rad/s looks like a placeholder: set "
+                       "$.joints.r_knee.velocity_radps)"),
+            std::string::npos)
+      << o.err;
   EXPECT_NE(o.err.find("'l_knee'"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(dir_ / "res"));
   // Set in the study, the solve runs (two evaluations here: only that it is not refused).
@@ -194,10 +212,12 @@ TEST_F(Cli, InspectAStudyListsTheLimitsItsSolveWaitsFor) {
   const CliRun s = run("optimize --quiet --out res --study " + quoted(set.string()));
   EXPECT_EQ(s.status, 1) << s.err;  // stopped at the evaluation budget: not converged, not refused
   EXPECT_EQ(s.err.find("refused"), std::string::npos) << s.err;
-  EXPECT_EQ(s.err.find("placeholder"), std::string::npos) << s.err;  // settled: no longer warned about
+  EXPECT_EQ(s.err.find("placeholder"), std::string::npos)
+      << s.err;  // settled: no longer warned about
   const CliRun i = run("inspect --study " + quoted(set.string()));
   EXPECT_EQ(i.status, 0) << i.err;
-  EXPECT_EQ(i.out.find("placeholder"), std::string::npos) << i.out;  // inspect shows the study as its solve finds it
+  EXPECT_EQ(i.out.find("placeholder"), std::string::npos)
+      << i.out;  // inspect shows the study as its solve finds it
   EXPECT_EQ(i.out.find("refused"), std::string::npos) << i.out;
 }
 
@@ -212,28 +232,38 @@ TEST_F(Cli, PackagePathsFromTheCommandLineFindPackageMeshes) {
   ::unsetenv("ROS_PACKAGE_PATH");  // only the paths given here
   const std::string pp = " --package-path " + quoted(humanoidsDir());
   const std::vector<std::string> commands = {
-      "inspect --urdf cad10.urdf", "optimize --quiet --out res --study " + study.filename().string(),
-      "sweep --quiet --jobs 1 --refine 0 --speeds 0.2:0.2:0.1 --out res --study " + study.filename().string()};
+      "inspect --urdf cad10.urdf",
+      "optimize --quiet --out res --study " + study.filename().string(),
+      "sweep --quiet --jobs 1 --refine 0 --speeds 0.2:0.2:0.1 --out res --study " +
+          study.filename().string()};
   for (const std::string& cmd : commands) {
     const CliRun without = run(cmd);
     EXPECT_EQ(without.status, 2) << cmd;
-    EXPECT_NE(without.err.find("the right foot 'r_foot' is modelled by a collision mesh, 'package://cad10_description/meshes/"),
-              std::string::npos) << cmd << ": " << without.err;
-    EXPECT_NE(without.err.find("package 'cad10_description' not found"), std::string::npos) << cmd << ": " << without.err;
-    EXPECT_NE(without.err.find("--package-path on the command line"), std::string::npos) << cmd << ": " << without.err;
+    EXPECT_NE(without.err.find("the right foot 'r_foot' is modelled by a collision mesh, "
+                               "'package://cad10_description/meshes/"),
+              std::string::npos)
+        << cmd << ": " << without.err;
+    EXPECT_NE(without.err.find("package 'cad10_description' not found"), std::string::npos)
+        << cmd << ": " << without.err;
+    EXPECT_NE(without.err.find("--package-path on the command line"), std::string::npos)
+        << cmd << ": " << without.err;
     EXPECT_FALSE(fs::exists(dir_ / "res")) << cmd;
     const CliRun with = run(cmd + pp);
-    EXPECT_NE(with.status, 2) << cmd << ": " << with.err;  // optimize and sweep: 1, the budget of two evaluations
+    EXPECT_NE(with.status, 2) << cmd << ": "
+                              << with.err;  // optimize and sweep: 1, the budget of two evaluations
     EXPECT_EQ(with.err.find("not found"), std::string::npos) << cmd << ": " << with.err;
     fs::remove_all(dir_ / "res");
   }
   // A relative --package-path is the working folder's, and the result records it, absolute.
   fs::create_directories(dir_ / "pk");
-  fs::create_directory_symlink(humanoidsDir() + "/cad10_description", dir_ / "pk" / "cad10_description");
-  const CliRun ok = run("optimize --quiet --out res --package-path pk --study " + study.filename().string());
+  fs::create_directory_symlink(humanoidsDir() + "/cad10_description",
+                               dir_ / "pk" / "cad10_description");
+  const CliRun ok =
+      run("optimize --quiet --out res --package-path pk --study " + study.filename().string());
   ASSERT_EQ(ok.status, 1) << ok.err;  // the two evaluations' point, written as not converged
   const nlohmann::json result = nlohmann::json::parse(slurp(dir_ / "res" / "result.json"));
-  EXPECT_EQ(result["study"]["model"]["package_paths"], nlohmann::json::array({(dir_ / "pk").string()}));
+  EXPECT_EQ(result["study"]["model"]["package_paths"],
+            nlohmann::json::array({(dir_ / "pk").string()}));
 }
 
 // --- init: a study for any robot -------------------------------------------------------------
@@ -241,7 +271,9 @@ TEST_F(Cli, PackagePathsFromTheCommandLineFindPackageMeshes) {
 /// The sections of a study that init scales (everything but the model's paths).
 nlohmann::json settingsOf(const nlohmann::json& study) {
   nlohmann::json j;
-  for (const char* k : {"timing", "contact", "geometry", "solver", "speed", "joints", "initial_guess"}) j[k] = study[k];
+  for (const char* k :
+       {"timing", "contact", "geometry", "solver", "speed", "joints", "initial_guess"})
+    j[k] = study[k];
   j["stance_sole"] = study["model"]["stance_sole"];
   return j;
 }
@@ -258,19 +290,24 @@ TEST_F(Cli, InitScalesThePaperStudyToTheRobot) {
     const std::string out = bundled + "-init.json";
     const CliRun r = run("init --urdf " + quoted(urdf) + " --out " + out);
     ASSERT_EQ(r.status, 0) << bundled << ": " << r.err;
-    EXPECT_NE(r.out.find("study defaults, scaled from the paper's SPEJBL study by the leg length"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("study defaults, scaled from the paper's SPEJBL study by the leg length"),
+              std::string::npos)
+        << r.out;
     EXPECT_NE(r.out.find("T_s "), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find(") in '"), std::string::npos) << r.out;  // each leg joint's axis in the trunk frame
-    EXPECT_NE(r.out.find("next: gaitstudio-cli optimize --study " + out), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(") in '"), std::string::npos)
+        << r.out;  // each leg joint's axis in the trunk frame
+    EXPECT_NE(r.out.find("next: gaitstudio-cli optimize --study " + out), std::string::npos)
+        << r.out;
     const nlohmann::json written = nlohmann::json::parse(slurp(dir_ / out));
-    const nlohmann::json expected =
-        nlohmann::json::parse(slurp(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/" + bundled + ".json"));
+    const nlohmann::json expected = nlohmann::json::parse(
+        slurp(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/" + bundled + ".json"));
     EXPECT_EQ(settingsOf(written), settingsOf(expected)) << bundled << "\n" << written.dump(1);
     if (expected["model"].contains("locked_joints")) {
       EXPECT_EQ(written["model"]["locked_joints"], expected["model"]["locked_joints"]) << bundled;
     }
     // The URDF path is relative to the study's folder, and the study loads from anywhere.
-    EXPECT_EQ((dir_ / written["model"]["urdf"].get<std::string>()).lexically_normal(), fs::path(urdf).lexically_normal());
+    EXPECT_EQ((dir_ / written["model"]["urdf"].get<std::string>()).lexically_normal(),
+              fs::path(urdf).lexically_normal());
     const CliRun again = run("inspect --study " + quoted((dir_ / out).string()));
     EXPECT_EQ(again.status, 0) << again.err;
   }
@@ -279,21 +316,27 @@ TEST_F(Cli, InitScalesThePaperStudyToTheRobot) {
   EXPECT_EQ(a["model"]["locked_joints"].size(), 11u);
   EXPECT_EQ(a["model"]["locked_joints"]["waist_yaw"], 0.0);
   // The 35 kg robot: T_s and lengths scaled by L = 0.75 m (3.125 x SPEJBL's).
-  const CliRun v = run("init --urdf " + quoted(humanoidsDir() + "/valkyrie35_description/urdf/valkyrie35.urdf"));
+  const CliRun v =
+      run("init --urdf " + quoted(humanoidsDir() + "/valkyrie35_description/urdf/valkyrie35.urdf"));
   ASSERT_EQ(v.status, 0) << v.err;
-  const nlohmann::json vs = nlohmann::json::parse(slurp(dir_ / "valkyrie35.json"));  // named after the robot
-  EXPECT_DOUBLE_EQ(vs["timing"]["step_duration_s"].get<double>(), 1.03);               // 0.58 s x sqrt(3.125)
-  EXPECT_DOUBLE_EQ(vs["geometry"]["max_hip_ankle_distance_m"].get<double>(), 0.735);  // 0.235 m x 3.125
+  const nlohmann::json vs =
+      nlohmann::json::parse(slurp(dir_ / "valkyrie35.json"));             // named after the robot
+  EXPECT_DOUBLE_EQ(vs["timing"]["step_duration_s"].get<double>(), 1.03);  // 0.58 s x sqrt(3.125)
+  EXPECT_DOUBLE_EQ(vs["geometry"]["max_hip_ankle_distance_m"].get<double>(),
+                   0.735);  // 0.235 m x 3.125
   EXPECT_DOUBLE_EQ(vs["geometry"]["swing_clearance_m"].get<double>(), 0.031);
-  EXPECT_DOUBLE_EQ(vs["contact"]["sole_length_m"].get<double>(), 0.25);  // the four spheres' footprint
+  EXPECT_DOUBLE_EQ(vs["contact"]["sole_length_m"].get<double>(),
+                   0.25);  // the four spheres' footprint
   EXPECT_DOUBLE_EQ(vs["contact"]["sole_width_m"].get<double>(), 0.14);
   EXPECT_TRUE(vs["model"]["locked_joints"].contains("leftGripperFinger"));
-  EXPECT_FALSE(vs["model"]["locked_joints"].contains("leftGripperFingerMimic"));  // a mimic follows its leader
+  EXPECT_FALSE(vs["model"]["locked_joints"].contains(
+      "leftGripperFingerMimic"));  // a mimic follows its leader
 }
 
 TEST_F(Cli, InitWithPlaceholderLimitsWritesTheStudyAndExitsOne) {
-  (void)atlasPackage(dir_, replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
-                                      "velocity=\"10\" effort=\"40\"", "velocity=\"10\" effort=\"10000\""));
+  (void)atlasPackage(
+      dir_, replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
+                       "velocity=\"10\" effort=\"40\"", "velocity=\"10\" effort=\"10000\""));
   const CliRun r = run("init --urdf atlas10_description/urdf/atlas10.urdf --out placeholder.json");
   EXPECT_EQ(r.status, 1) << r.err;
   ASSERT_TRUE(fs::exists(dir_ / "placeholder.json"));
@@ -303,7 +346,8 @@ TEST_F(Cli, InitWithPlaceholderLimitsWritesTheStudyAndExitsOne) {
   // The study is refused by a solve until the user sets them.
   const CliRun o = run("optimize --quiet --out res --study placeholder.json");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.err.find("effort limit 10000 N m looks like a placeholder"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("effort limit 10000 N m looks like a placeholder"), std::string::npos)
+      << o.err;
 }
 
 TEST_F(Cli, InitRefusesBadInputAndWritesNothing) {
@@ -316,7 +360,8 @@ TEST_F(Cli, InitRefusesBadInputAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "s.json"));
   // A robot that is not a biped: the analysis's message, nothing written.
   std::string five = slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf");
-  five.replace(five.find("<joint name=\"r_knee\" type=\"revolute\">"), 35, "<joint name=\"r_knee\" type=\"fixed\">   ");
+  five.replace(five.find("<joint name=\"r_knee\" type=\"revolute\">"), 35,
+               "<joint name=\"r_knee\" type=\"fixed\">   ");
   spit(dir_ / "five.urdf", five);
   const CliRun f = run("init --urdf five.urdf --out s.json");
   EXPECT_EQ(f.status, 2);
@@ -326,7 +371,9 @@ TEST_F(Cli, InitRefusesBadInputAndWritesNothing) {
   spit(dir_ / "s.json", "my edits");
   const CliRun exists = run("init --urdf " + quoted(spejblUrdf()) + " --out s.json");
   EXPECT_EQ(exists.status, 2);
-  EXPECT_NE(exists.err.find("s.json exists; init does not replace a study unless --force is given"), std::string::npos) << exists.err;
+  EXPECT_NE(exists.err.find("s.json exists; init does not replace a study unless --force is given"),
+            std::string::npos)
+      << exists.err;
   EXPECT_EQ(slurp(dir_ / "s.json"), "my edits");
   EXPECT_EQ(run("init --force --urdf " + quoted(spejblUrdf()) + " --out s.json").status, 0);
   EXPECT_NE(slurp(dir_ / "s.json"), "my edits");
@@ -339,13 +386,15 @@ TEST_F(Cli, InitRecordsPackagePathsRelativeToTheStudy) {
   spit(dir_ / "cad10.urdf", slurp(humanoidsDir() + "/cad10_description/urdf/cad10.urdf"));
   fs::create_directories(dir_ / "studies");
   ::unsetenv("ROS_PACKAGE_PATH");
-  const CliRun r = run("init --urdf cad10.urdf --package-path " + quoted(humanoidsDir()) + " --out studies/cad10.json");
+  const CliRun r = run("init --urdf cad10.urdf --package-path " + quoted(humanoidsDir()) +
+                       " --out studies/cad10.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "studies" / "cad10.json"));
   EXPECT_EQ(s["model"]["urdf"], "../cad10.urdf");
   ASSERT_EQ(s["model"]["package_paths"].size(), 1u);
-  EXPECT_EQ((dir_ / "studies" / s["model"]["package_paths"][0].get<std::string>()).lexically_normal(),
-            fs::path(humanoidsDir()).lexically_normal());
+  EXPECT_EQ(
+      (dir_ / "studies" / s["model"]["package_paths"][0].get<std::string>()).lexically_normal(),
+      fs::path(humanoidsDir()).lexically_normal());
   // Without the package path the mesh feet are not found; the written study carries it.
   EXPECT_EQ(run("init --urdf cad10.urdf --out other.json").status, 2);
   EXPECT_EQ(run("inspect --study studies/cad10.json").status, 0);
@@ -354,8 +403,10 @@ TEST_F(Cli, InitRecordsPackagePathsRelativeToTheStudy) {
 TEST_F(Cli, InitLeavesOutJointsThatCannotBeLocked) {
   // A floating joint below the trunk (an IMU on a six-dof mount) is held at its origin: the
   // study init writes must not name it in model.locked_joints, or it would never load.
-  (void)atlasPackage(dir_, replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
-                                      "<joint name=\"imu_joint\" type=\"fixed\">", "<joint name=\"imu_joint\" type=\"floating\">"));
+  (void)atlasPackage(dir_,
+                     replaceAll(slurp(humanoidsDir() + "/atlas10_description/urdf/atlas10.urdf"),
+                                "<joint name=\"imu_joint\" type=\"fixed\">",
+                                "<joint name=\"imu_joint\" type=\"floating\">"));
   const CliRun r = run("init --urdf atlas10_description/urdf/atlas10.urdf --out imu.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "imu.json"));

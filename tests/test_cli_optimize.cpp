@@ -38,8 +38,8 @@ class CliOptimize : public CliTest {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir_)) {
       const std::string n = e.path().filename().string();
-      if (n != ".out" && n != ".err" && e.path().extension() != ".json" && e.path().extension() != ".urdf" &&
-          n != "meshes") {
+      if (n != ".out" && n != ".err" && e.path().extension() != ".json" &&
+          e.path().extension() != ".urdf" && n != "meshes") {
         names.push_back(n);
       }
     }
@@ -78,12 +78,14 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   ASSERT_EQ(m["joints"].size(), 12u);
   EXPECT_EQ(m["joints"][0], "r_ankle_roll");
   EXPECT_EQ(m["joints"][11], "l_ankle_roll");
-  EXPECT_EQ(j["study"]["contact"], json({{"friction_coefficient", 0.7}, {"sole_length_m", 0.18}, {"sole_width_m", 0.11}}));
+  EXPECT_EQ(j["study"]["contact"],
+            json({{"friction_coefficient", 0.7}, {"sole_length_m", 0.18}, {"sole_width_m", 0.11}}));
   EXPECT_EQ(j["study"]["timing"]["step_duration_s"], 0.58);
 
   const json& s = j["solution"];
   EXPECT_EQ(s["status"], "converged");
-  for (const char* k : {"cost_J", "half_step_length_m", "speed_mps", "wall_time_s", "max_constraint_violation"}) {
+  for (const char* k :
+       {"cost_J", "half_step_length_m", "speed_mps", "wall_time_s", "max_constraint_violation"}) {
     EXPECT_TRUE(s[k].is_number()) << k;
   }
   EXPECT_GT(s["iterations"].get<int>(), 0);
@@ -99,9 +101,9 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   ASSERT_EQ(t.size(), 50u);
   EXPECT_EQ(t.front(), 0.0);
   EXPECT_NEAR(t.back(), 0.58, 1e-15);
-  const std::pair<const char*, size_t> widths[] = {{"q_rad", 12},          {"qd_radps", 12},       {"qdd_radps2", 12},
-                                                   {"torque_Nm", 12},      {"ground_force_N", 3}, {"ground_moment_Nm", 3},
-                                                   {"cop_m", 2}};
+  const std::pair<const char*, size_t> widths[] = {
+      {"q_rad", 12},         {"qd_radps", 12},        {"qdd_radps2", 12}, {"torque_Nm", 12},
+      {"ground_force_N", 3}, {"ground_moment_Nm", 3}, {"cop_m", 2}};
   for (const auto& [key, width] : widths) {
     const auto a = matrix(sm[key]);
     ASSERT_EQ(a.size(), 50u) << key;
@@ -109,7 +111,8 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   }
   // The CoP inside the sole rectangle (−L ≤ x ≤ 0, |y| ≤ l/2) at every sample, and equal to
   // (−M_y, M_x) / F_z of the recorded wrench.
-  const auto cop = matrix(sm["cop_m"]), f = matrix(sm["ground_force_N"]), mo = matrix(sm["ground_moment_Nm"]);
+  const auto cop = matrix(sm["cop_m"]), f = matrix(sm["ground_force_N"]),
+             mo = matrix(sm["ground_moment_Nm"]);
   for (size_t k = 0; k < 50; ++k) {
     EXPECT_LE(cop[k][0], 1e-6);
     EXPECT_GE(cop[k][0], -0.18 - 1e-6);
@@ -136,7 +139,10 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   for (const json& c : j["constraints"]) {
     const double v = c["value"], b = c["bound"], mg = c["margin"];
     const std::string sense = c["sense"];
-    EXPECT_DOUBLE_EQ(mg, sense == "at_most" ? b - v : sense == "at_least" ? v - b : -std::abs(v - b)) << c["name"];
+    EXPECT_DOUBLE_EQ(mg, sense == "at_most"    ? b - v
+                         : sense == "at_least" ? v - b
+                                               : -std::abs(v - b))
+        << c["name"];
     EXPECT_GE(mg, -1e-6) << c["name"];
     if (mg <= 1e-6) active.insert(c["name"].get<std::string>());
   }
@@ -148,8 +154,8 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   std::string header, line;
   std::getline(csv, header);
   EXPECT_EQ(header.rfind("t_s,q_r_ankle_roll_rad,", 0), 0u) << header;
-  for (const char* col : {"qd_l_knee_radps", "qdd_r_hip_yaw_radps2", "torque_l_ankle_roll_Nm", "ground_force_z_N",
-                          "ground_moment_x_Nm", "cop_x_m", "cop_y_m"}) {
+  for (const char* col : {"qd_l_knee_radps", "qdd_r_hip_yaw_radps2", "torque_l_ankle_roll_Nm",
+                          "ground_force_z_N", "ground_moment_x_Nm", "cop_x_m", "cop_y_m"}) {
     EXPECT_NE(header.find(col), std::string::npos) << col;
   }
   int rows = 0;
@@ -172,7 +178,8 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   ASSERT_EQ(w.status, 0) << w.err << w.out;
   const json k = json::parse(slurp(dir_ / "warm" / "result.json"));
   EXPECT_LT(k["solution"]["iterations"].get<int>(), s["iterations"].get<int>());
-  EXPECT_NEAR(k["solution"]["cost_J"].get<double>(), s["cost_J"].get<double>(), 1e-6 * s["cost_J"].get<double>());
+  EXPECT_NEAR(k["solution"]["cost_J"].get<double>(), s["cost_J"].get<double>(),
+              1e-6 * s["cost_J"].get<double>());
 }
 
 TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
@@ -186,26 +193,44 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
     std::string expect;  // in the message
   };
   const std::vector<Case> cases = {
-      {"negative friction", [](json& j) { j["contact"]["friction_coefficient"] = -0.7; }, "$.contact.friction_coefficient"},
-      {"zero friction", [](json& j) { j["contact"]["friction_coefficient"] = 0; }, "$.contact.friction_coefficient"},
+      {"negative friction", [](json& j) { j["contact"]["friction_coefficient"] = -0.7; },
+       "$.contact.friction_coefficient"},
+      {"zero friction", [](json& j) { j["contact"]["friction_coefficient"] = 0; },
+       "$.contact.friction_coefficient"},
       {"empty foot", [](json& j) { j["contact"]["sole_length_m"] = 0; }, "$.contact.sole_length_m"},
-      {"negative sole width", [](json& j) { j["contact"]["sole_width_m"] = -0.1; }, "$.contact.sole_width_m"},
+      {"negative sole width", [](json& j) { j["contact"]["sole_width_m"] = -0.1; },
+       "$.contact.sole_width_m"},
       {"T_s = 0", [](json& j) { j["timing"]["step_duration_s"] = 0; }, "$.timing.step_duration_s"},
-      {"T_s < 0", [](json& j) { j["timing"]["step_duration_s"] = -0.58; }, "$.timing.step_duration_s"},
-      {"lower > upper", [](json& j) { j["joints"]["r_knee"] = {{"lower_rad", 1.0}, {"upper_rad", 0.5}}; }, "$.joints.r_knee"},
-      {"override of an unknown joint", [](json& j) { j["joints"]["r_elbow"] = {{"effort_Nm", 1.0}}; }, "$.joints.r_elbow"},
+      {"T_s < 0", [](json& j) { j["timing"]["step_duration_s"] = -0.58; },
+       "$.timing.step_duration_s"},
+      {"lower > upper",
+       [](json& j) {
+         j["joints"]["r_knee"] = {{"lower_rad", 1.0}, {"upper_rad", 0.5}};
+       },
+       "$.joints.r_knee"},
+      {"override of an unknown joint",
+       [](json& j) {
+         j["joints"]["r_elbow"] = {{"effort_Nm", 1.0}};
+       },
+       "$.joints.r_elbow"},
       {"unknown key", [](json& j) { j["contact"]["frictoin"] = 0.7; }, "$.contact.frictoin"},
       {"wrong type", [](json& j) { j["timing"]["segments"] = "3"; }, "$.timing.segments"},
       {"unknown sole", [](json& j) { j["model"]["stance_sole"] = "m_sole"; }, "m_sole"},
-      {"initial guess of the wrong size", [](json& j) { j["initial_guess"] = {0.1, 0.2}; }, "$.initial_guess"},
-      {"missing URDF", [](json& j) { j["model"]["urdf"] = "nowhere/robot.urdf"; }, "nowhere/robot.urdf"},
+      {"initial guess of the wrong size",
+       [](json& j) {
+         j["initial_guess"] = {0.1, 0.2};
+       },
+       "$.initial_guess"},
+      {"missing URDF", [](json& j) { j["model"]["urdf"] = "nowhere/robot.urdf"; },
+       "nowhere/robot.urdf"},
       {"wrong format", [](json& j) { j["format"] = "gaitstudio.result"; }, "$.format"},
   };
   for (const Case& c : cases) {
     json j = paperStudy();
     c.edit(j);
     const std::string study = writeStudy("bad.json", j);
-    for (const char* cmd : {"optimize --out keep --study ", "sweep --speeds 0.2:0.3:0.1 --out keep --study "}) {
+    for (const char* cmd :
+         {"optimize --out keep --study ", "sweep --speeds 0.2:0.3:0.1 --out keep --study "}) {
       const CliRun r = run(cmd + quoted(study));
       EXPECT_EQ(r.status, 2) << c.what << ": " << r.err << r.out;
       ASSERT_FALSE(r.err.empty()) << c.what;
@@ -213,12 +238,14 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
       EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.what << ": " << r.err;
       EXPECT_EQ(written(), std::vector<std::string>{"keep"}) << c.what;
       EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result") << c.what;
-      EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "keep"), fs::directory_iterator()), 1) << c.what;
+      EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "keep"), fs::directory_iterator()), 1)
+          << c.what;
     }
   }
 
   // Texts that are not studies: NaN (not JSON), a truncated file, a folder, no file at all.
-  spit(dir_ / "nan.json", std::string(slurp(paperStudyPath())).replace(slurp(paperStudyPath()).find("0.7"), 3, "NaN"));
+  spit(dir_ / "nan.json",
+       std::string(slurp(paperStudyPath())).replace(slurp(paperStudyPath()).find("0.7"), 3, "NaN"));
   spit(dir_ / "truncated.json", slurp(paperStudyPath()).substr(0, 100));
   fs::create_directories(dir_ / "folder.json");
   for (const char* study : {"nan.json", "truncated.json", "folder.json", "absent.json"}) {
@@ -232,7 +259,8 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
 
   // A model that is not a 12-joint biped (the right ankle roll made fixed: a 5-joint leg), a
   // malformed URDF, and a missing mesh.
-  fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir_ / "meshes", fs::copy_options::recursive);
+  fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir_ / "meshes",
+           fs::copy_options::recursive);
   std::string urdf = slurp(spejblUrdf());
   const std::string rev = "<joint name=\"r_ankle_roll\" type=\"revolute\">";
   std::string five = urdf;
@@ -261,7 +289,8 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
     j["model"]["urdf"] = "nomesh.urdf";
     j["timing"]["samples"] = 12;
     j["solver"]["max_evaluations"] = 5;
-    const CliRun r = run("optimize --quiet --out nomesh-out --study " + quoted(writeStudy("nomesh.json", j)));
+    const CliRun r =
+        run("optimize --quiet --out nomesh-out --study " + quoted(writeStudy("nomesh.json", j)));
     EXPECT_NE(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("gaitstudio-cli: warning: "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("link 'torso'"), std::string::npos) << r.err;
@@ -271,7 +300,9 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
   }
 
   // A warm start that is not a result of this study.
-  spit(dir_ / "garbage.json", "{\"format\": \"gaitstudio.result\", \"version\": 1, \"solution\": {\"parameters\": [1, 2]}}");
+  spit(dir_ / "garbage.json",
+       "{\"format\": \"gaitstudio.result\", \"version\": 1, \"solution\": {\"parameters\": [1, "
+       "2]}}");
   const CliRun g = run("optimize --out keep --warm-start garbage.json");
   EXPECT_EQ(g.status, 2);
   EXPECT_NE(g.err.find("garbage.json"), std::string::npos) << g.err;
@@ -284,9 +315,10 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
   EXPECT_EQ(slurp(dir_ / "keep" / "result.json"), "earlier result");
 
   // Usage mistakes.
-  for (const char* args : {"optimize --bogus", "optimize --study", "sweep", "sweep --speeds 0.3:0.2:0.1",
-                           "sweep --speeds 0.1:0.2:0", "sweep --speeds a:b:c", "sweep --speeds 0.1:0.2:0.1 --jobs 0",
-                           "sweep --speeds -0.1:0.2:0.1"}) {
+  for (const char* args :
+       {"optimize --bogus", "optimize --study", "sweep", "sweep --speeds 0.3:0.2:0.1",
+        "sweep --speeds 0.1:0.2:0", "sweep --speeds a:b:c", "sweep --speeds 0.1:0.2:0.1 --jobs 0",
+        "sweep --speeds -0.1:0.2:0.1"}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
@@ -298,10 +330,11 @@ TEST_F(CliOptimize, AnInterruptedRunKeepsItsResult) {
   // SIGINT once the solve has printed its fifth iteration (the whole solve takes well under a
   // second, so a fixed delay would race it): the run stops at its next evaluation, writes its
   // point marked cancelled, and exits 1.
-  const std::string cmd = "cd " + quoted(dir_.string()) + " && (" + quoted(GAITSTUDIO_CLI) +
-                          " optimize --out res >.out 2>.err & pid=$!; i=0; "
-                          "until grep -qE '^ +5 ' .out || [ $i -ge 1000 ]; do sleep 0.005; i=$((i+1)); done; "
-                          "kill -INT $pid; wait $pid)";
+  const std::string cmd =
+      "cd " + quoted(dir_.string()) + " && (" + quoted(GAITSTUDIO_CLI) +
+      " optimize --out res >.out 2>.err & pid=$!; i=0; "
+      "until grep -qE '^ +5 ' .out || [ $i -ge 1000 ]; do sleep 0.005; i=$((i+1)); done; "
+      "kill -INT $pid; wait $pid)";
   const int raw = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   EXPECT_EQ(WEXITSTATUS(raw), 1) << slurp(dir_ / ".err");
@@ -316,9 +349,11 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
   json j = paperStudy();
   j["timing"]["samples"] = 30;  // a coarser grid keeps the test short
   const std::string study = quoted(writeStudy("coarse.json", j));
-  const CliRun a = run("sweep --speeds 0.28:0.32:0.02 --refine 0 --jobs 1 --quiet --out one --study " + study);
+  const CliRun a =
+      run("sweep --speeds 0.28:0.32:0.02 --refine 0 --jobs 1 --quiet --out one --study " + study);
   ASSERT_EQ(a.status, 0) << a.err << a.out;
-  const CliRun b = run("sweep --speeds 0.28:0.32:0.02 --refine 0 --jobs 2 --quiet --out two --study " + study);
+  const CliRun b =
+      run("sweep --speeds 0.28:0.32:0.02 --refine 0 --jobs 2 --quiet --out two --study " + study);
   ASSERT_EQ(b.status, 0) << b.err << b.out;
   // Identical but for the wall times.
   auto strip = [](const std::string& csv) {
@@ -338,9 +373,10 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
   };
   const std::string one = slurp(dir_ / "one" / "sweep.csv");
   EXPECT_EQ(strip(one), strip(slurp(dir_ / "two" / "sweep.csv")));
-  EXPECT_EQ(one.substr(0, one.find('\n')),
-            "speed_mps,status,cost_J,half_step_length_m,max_constraint_violation,feasible,phase,round,"
-            "warm_from_speed_mps,iterations,evaluations,wall_time_s,result_file");
+  EXPECT_EQ(
+      one.substr(0, one.find('\n')),
+      "speed_mps,status,cost_J,half_step_length_m,max_constraint_violation,feasible,phase,round,"
+      "warm_from_speed_mps,iterations,evaluations,wall_time_s,result_file");
   const json summary = json::parse(slurp(dir_ / "two" / "sweep.json"));
   ASSERT_EQ(summary["points"].size(), 3u);
   for (const json& p : summary["points"]) {
@@ -358,17 +394,19 @@ TEST_F(CliOptimize, HostileNumbersAreRefusedWithTheirKeyAndWriteNothing) {
   spit(dir_ / "keep" / "result.json", "earlier result");
   // Values JSON can hold, and texts it cannot (NaN, infinities, numbers beyond a double).
   struct Case {
-    const char* key;      // JSON pointer
-    const char* raw;      // put verbatim
-    const char* expect;   // in the message
+    const char* key;     // JSON pointer
+    const char* raw;     // put verbatim
+    const char* expect;  // in the message
   };
   const Case cases[] = {
       {"/timing/step_duration_s", "1e9", "$.timing.step_duration_s: 1e+09 is out of range"},
       {"/timing/step_duration_s", "0.001", "$.timing.step_duration_s: 0.001 is out of range"},
       {"/timing/samples", "100000000", "$.timing.samples: 100000000 is out of range"},
-      {"/timing/samples", "9223372036854775808", "$.timing.samples: 9223372036854775808 is out of range"},
+      {"/timing/samples", "9223372036854775808",
+       "$.timing.samples: 9223372036854775808 is out of range"},
       {"/timing/samples", "3.5", "$.timing.samples: expected an integer, found 3.5"},
-      {"/timing/samples", "501", "$.timing.samples: 501 samples with 3 segments (43 parameters) is too large"},
+      {"/timing/samples", "501",
+       "$.timing.samples: 501 samples with 3 segments (43 parameters) is too large"},
       {"/timing/segments", "10001", "$.timing.segments: 10001 is out of range"},
       {"/contact/friction_coefficient", "NaN", "$.contact.friction_coefficient: not valid JSON"},
       {"/contact/sole_width_m", "-1e999", "$.contact.sole_width_m: not valid JSON"},
@@ -381,10 +419,12 @@ TEST_F(CliOptimize, HostileNumbersAreRefusedWithTheirKeyAndWriteNothing) {
     std::string text = j.dump(2);
     text.replace(text.find("\"@VALUE@\""), 9, c.raw);
     spit(dir_ / "hostile.json", text);
-    for (const char* cmd : {"optimize --out keep --study hostile.json", "sweep --speeds 0.2:0.3:0.1 --out keep --study hostile.json"}) {
+    for (const char* cmd : {"optimize --out keep --study hostile.json",
+                            "sweep --speeds 0.2:0.3:0.1 --out keep --study hostile.json"}) {
       const auto t0 = std::chrono::steady_clock::now();
       const CliRun r = run(cmd);
-      EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0) << c.key;
+      EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0)
+          << c.key;
       EXPECT_EQ(r.status, 2) << c.key << " = " << c.raw << ": " << r.err << r.out;
       EXPECT_NE(r.err.find("hostile.json: " + std::string(c.expect)), std::string::npos) << r.err;
       EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
@@ -397,7 +437,8 @@ TEST_F(CliOptimize, HostileNumbersAreRefusedWithTheirKeyAndWriteNothing) {
 TEST_F(CliOptimize, SolverTroubleExitsOneAndWritesNothingOrAFailedResult) {
   // 1. Feet of 1e-30 kg (both: the model must stay symmetric): accepted by the loader, but the
   //    impact's inertia matrix is singular. Exit 1, the reason on stderr, nothing written.
-  fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir_ / "meshes", fs::copy_options::recursive);
+  fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir_ / "meshes",
+           fs::copy_options::recursive);
   std::string urdf = slurp(spejblUrdf());
   auto feet = [&](const std::string& mass) {
     std::string u = urdf;
@@ -405,7 +446,9 @@ TEST_F(CliOptimize, SolverTroubleExitsOneAndWritesNothingOrAFailedResult) {
       const size_t at = u.find("<mass value=\"0.3\"/>", u.find(foot));
       u.replace(at, 19, "<mass value=\"" + mass + "\"/>");
       const size_t i = u.find("<inertia ", at);
-      u.replace(i, u.find("/>", i) + 2 - i, "<inertia ixx=\"1e-40\" ixy=\"0\" ixz=\"0\" iyy=\"1e-40\" iyz=\"0\" izz=\"1e-40\"/>");
+      u.replace(
+          i, u.find("/>", i) + 2 - i,
+          "<inertia ixx=\"1e-40\" ixy=\"0\" ixz=\"0\" iyy=\"1e-40\" iyz=\"0\" izz=\"1e-40\"/>");
     }
     return u;
   };
@@ -416,7 +459,8 @@ TEST_F(CliOptimize, SolverTroubleExitsOneAndWritesNothingOrAFailedResult) {
   writeStudy("light.json", j);
   const CliRun a = run("optimize --out res --study light.json");
   EXPECT_EQ(a.status, 1) << a.err << a.out;
-  EXPECT_NE(a.err.find("failed: the starting point cannot be evaluated: impact at touchdown: the inertia matrix D"),
+  EXPECT_NE(a.err.find("failed: the starting point cannot be evaluated: impact at touchdown: the "
+                       "inertia matrix D"),
             std::string::npos)
       << a.err;
   EXPECT_NE(a.err.find("joint 'l_ankle_roll'"), std::string::npos) << a.err;
@@ -444,8 +488,9 @@ TEST_F(CliOptimize, SolverTroubleExitsOneAndWritesNothingOrAFailedResult) {
   writeStudy("unreachable.json", j);
   const CliRun c = run("optimize --out res --study unreachable.json");
   EXPECT_EQ(c.status, 1) << c.err << c.out;
-  EXPECT_NE(c.err.find("failed: the starting point cannot be evaluated: double-support pose unreachable"),
-            std::string::npos)
+  EXPECT_NE(
+      c.err.find("failed: the starting point cannot be evaluated: double-support pose unreachable"),
+      std::string::npos)
       << c.err;
   EXPECT_FALSE(fs::exists(dir_ / "res"));
   const CliRun d = run("sweep --speeds 0.2:0.3:0.1 --quiet --out sw --study unreachable.json");

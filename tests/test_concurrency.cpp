@@ -48,7 +48,8 @@ TEST(Concurrency, SharedChainSeparateDataGivesIdenticalResults) {
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       ChainData d;  // each thread owns its workspace
-      for (int i = 0; i < kStates; ++i) results[t].push_back(compute(d, states[(i + 37 * t) % kStates]));
+      for (int i = 0; i < kStates; ++i)
+        results[t].push_back(compute(d, states[(i + 37 * t) % kStates]));
     });
   }
   for (auto& th : threads) th.join();
@@ -74,9 +75,10 @@ TEST(Concurrency, ModelsLoadFromSeveralThreadsAtOnce) {
       for (int i = 0; i < 10; ++i) {
         masses[t] = StanceChain::build(Model::loadUrdfFile(spejblUrdf())).totalMass_kg();
         try {  // a refused model in between must not disturb the others' messages
-          (void)Model::loadUrdfString("<robot name='x'><link name='a'/><joint name='j' type='revolute'>"
-                                      "<parent link='a'/><child link='b'/></joint><link name='b'/></robot>",
-                                      "thread.urdf", ".");
+          (void)Model::loadUrdfString(
+              "<robot name='x'><link name='a'/><joint name='j' type='revolute'>"
+              "<parent link='a'/><child link='b'/></joint><link name='b'/></robot>",
+              "thread.urdf", ".");
         } catch (const std::invalid_argument& e) {
           errors[t] = e.what();
         }
@@ -86,7 +88,8 @@ TEST(Concurrency, ModelsLoadFromSeveralThreadsAtOnce) {
   for (auto& th : threads) th.join();
   for (int t = 0; t < kThreads; ++t) {
     EXPECT_NEAR(masses[t], 2.11, 1e-12);
-    EXPECT_NE(errors[t].find("thread.urdf: urdfdom refused the robot"), std::string::npos) << errors[t];
+    EXPECT_NE(errors[t].find("thread.urdf: urdfdom refused the robot"), std::string::npos)
+        << errors[t];
   }
 }
 

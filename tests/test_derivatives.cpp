@@ -14,7 +14,8 @@
 namespace gs::test {
 namespace {
 
-Vector18d idVector(const StanceChain& c, ChainData& d, const Vector12d& q, const Vector12d& qd, const Vector12d& qdd) {
+Vector18d idVector(const StanceChain& c, ChainData& d, const Vector12d& q, const Vector12d& qd,
+                   const Vector12d& qdd) {
   inverseDynamics(c, d, q, qd, qdd);
   Vector18d v;
   v << d.ground.force_S_N, d.ground.moment_S_Nm, d.torque_Nm;
@@ -22,7 +23,8 @@ Vector18d idVector(const StanceChain& c, ChainData& d, const Vector12d& q, const
 }
 
 TEST(Derivatives, InverseDynamicsMatchesCentralDifferences) {
-  for (const std::string& urdf : {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
+  for (const std::string& urdf :
+       {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
     const Model m = Model::loadUrdfFile(urdf);
     const StanceChain c = StanceChain::build(m);
     ChainData d;
@@ -38,13 +40,20 @@ TEST(Derivatives, InverseDynamicsMatchesCentralDifferences) {
       const double h = 1e-6;
       for (int j = 0; j < 12; ++j) {
         const Vector12d e = Vector12d::Unit(j) * h;
-        const Vector18d fq = (idVector(c, d, st.q + e, st.qd, st.qdd) - idVector(c, d, st.q - e, st.qd, st.qdd)) / (2 * h);
-        const Vector18d fqd = (idVector(c, d, st.q, st.qd + e, st.qdd) - idVector(c, d, st.q, st.qd - e, st.qdd)) / (2 * h);
-        const Vector18d fqdd = (idVector(c, d, st.q, st.qd, st.qdd + e) - idVector(c, d, st.q, st.qd, st.qdd - e)) / (2 * h);
+        const Vector18d fq =
+            (idVector(c, d, st.q + e, st.qd, st.qdd) - idVector(c, d, st.q - e, st.qd, st.qdd)) /
+            (2 * h);
+        const Vector18d fqd =
+            (idVector(c, d, st.q, st.qd + e, st.qdd) - idVector(c, d, st.q, st.qd - e, st.qdd)) /
+            (2 * h);
+        const Vector18d fqdd =
+            (idVector(c, d, st.q, st.qd, st.qdd + e) - idVector(c, d, st.q, st.qd, st.qdd - e)) /
+            (2 * h);
         for (int r = 0; r < 18; ++r) {
           // relative 1e-6 on each component, with an absolute floor for near-zero entries
-          for (const auto& [exact, fd] : {std::pair{D.d_dq(r, j), fq[r]}, std::pair{D.d_dqd(r, j), fqd[r]},
-                                          std::pair{D.d_dqdd(r, j), fqdd[r]}}) {
+          for (const auto& [exact, fd] :
+               {std::pair{D.d_dq(r, j), fq[r]}, std::pair{D.d_dqd(r, j), fqd[r]},
+                std::pair{D.d_dqdd(r, j), fqdd[r]}}) {
             const double err = std::abs(exact - fd) / std::max(1.0, std::abs(fd));
             if (!(err <= worst)) worst = err;
           }
@@ -84,7 +93,8 @@ TEST(Derivatives, ImpactMatchesCentralDifferences) {
       exact_q << D.dVplus_dq.col(j), D.dimpulse_dq.col(j);
       exact_qd << D.dVplus_dqd.col(j), D.dimpulse_dqd.col(j);
       for (int r = 0; r < 24; ++r) {
-        for (const auto& [exact, fd] : {std::pair{exact_q[r], fq[r]}, std::pair{exact_qd[r], fqd[r]}}) {
+        for (const auto& [exact, fd] :
+             {std::pair{exact_q[r], fq[r]}, std::pair{exact_qd[r], fqd[r]}}) {
           const double err = std::abs(exact - fd) / std::max(1.0, std::abs(fd));
           if (!(err <= worst)) worst = err;
         }
@@ -101,7 +111,8 @@ double worstRelative(const A& a, const B& b) {
 }
 
 TEST(Derivatives, AnalyticInverseDynamicsMatchesDualNumbers) {
-  for (const std::string& urdf : {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
+  for (const std::string& urdf :
+       {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
     const Model m = Model::loadUrdfFile(urdf);
     const StanceChain c = StanceChain::build(m);
     ChainData d, ref;
@@ -117,7 +128,8 @@ TEST(Derivatives, AnalyticInverseDynamicsMatchesDualNumbers) {
       inverseDynamicsDerivatives(c, d, st.q, st.qd, st.qdd, exact);
       inverseDynamicsDerivativesDual(c, ws, st.q, st.qd, st.qdd, oracle);
       ASSERT_TRUE(exact.d_dq.allFinite() && exact.d_dqd.allFinite() && exact.d_dqdd.allFinite());
-      worst = std::max({worst, worstRelative(exact.d_dq, oracle.d_dq), worstRelative(exact.d_dqd, oracle.d_dqd),
+      worst = std::max({worst, worstRelative(exact.d_dq, oracle.d_dq),
+                        worstRelative(exact.d_dqd, oracle.d_dqd),
                         worstRelative(exact.d_dqdd, oracle.d_dqdd)});
       // Values, torques, ground wrench and poses left in the data are inverseDynamics' and
       // forwardKinematics', bit for bit (the gait problem relies on it).
@@ -134,7 +146,8 @@ TEST(Derivatives, AnalyticInverseDynamicsMatchesDualNumbers) {
 }
 
 TEST(Derivatives, AnalyticImpactMatchesDualNumbers) {
-  for (const std::string& urdf : {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
+  for (const std::string& urdf :
+       {spejblUrdf(), std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"}) {
     const Model m = Model::loadUrdfFile(urdf);
     const StanceChain c = StanceChain::build(m);
     ChainData d, ref;
@@ -168,9 +181,11 @@ TEST(Derivatives, NonFiniteInputIsRefused) {
   InverseDynamicsDerivatives D;
   Vector12d q = Vector12d::Zero();
   q[4] = std::nan("");
-  EXPECT_THROW(inverseDynamicsDerivatives(c, ws, q, Vector12d::Zero(), Vector12d::Zero(), D), std::invalid_argument);
+  EXPECT_THROW(inverseDynamicsDerivatives(c, ws, q, Vector12d::Zero(), Vector12d::Zero(), D),
+               std::invalid_argument);
   ChainData d;
-  EXPECT_THROW(inverseDynamicsDerivatives(c, d, Vector12d::Zero(), q, Vector12d::Zero(), D), std::invalid_argument);
+  EXPECT_THROW(inverseDynamicsDerivatives(c, d, Vector12d::Zero(), q, Vector12d::Zero(), D),
+               std::invalid_argument);
   ImpactDerivatives I;
   EXPECT_THROW(impactDerivatives(c, d, q, Vector12d::Zero(), I), std::invalid_argument);
 }

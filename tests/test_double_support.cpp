@@ -46,7 +46,8 @@ TEST_F(DoubleSupport, ReachesThePoseTo1e12) {
     EXPECT_LT(sol.residual, 1e-12);
     forwardKinematics(chain_, d_, sol.q);
     const Pose pelvis = pelvisPose_S(chain_, d_);
-    EXPECT_LT((pelvis.p_AB - Eigen::Vector3d(p.pelvis_x_m, p.pelvis_y_m, p.pelvis_z_m)).norm(), 1e-12);
+    EXPECT_LT((pelvis.p_AB - Eigen::Vector3d(p.pelvis_x_m, p.pelvis_y_m, p.pelvis_z_m)).norm(),
+              1e-12);
     const Pose sole = d_.X_S_body[13];
     EXPECT_NEAR(sole.p_AB.z(), 0.0, 1e-12);
     EXPECT_NEAR(sole.R_AB(2, 2), 1.0, 1e-12);  // flat
@@ -79,7 +80,8 @@ TEST_F(DoubleSupport, UnreachablePoseIsReportedNotClamped) {
     (void)solveDoubleSupport(chain_, d_, p);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("unreachable by the stance leg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unreachable by the stance leg"), std::string::npos)
+        << e.what();
   }
   p = typical();
   p.swing_sole_x_m = -0.6;
@@ -87,7 +89,8 @@ TEST_F(DoubleSupport, UnreachablePoseIsReportedNotClamped) {
     (void)solveDoubleSupport(chain_, d_, p);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("unreachable by the swing leg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unreachable by the swing leg"), std::string::npos)
+        << e.what();
   }
   p.pelvis_z_m = std::nan("");
   EXPECT_THROW(solveDoubleSupport(chain_, d_, p), std::invalid_argument);

@@ -58,7 +58,9 @@ KDL::JntArray chainQ(const Vector12d& q) {
 /// joint axes and a massive link fixed mid-leg (tests/data/make_general_biped.py).
 using Case = std::tuple<std::string, std::string>;
 
-std::string generalBiped() { return std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf"; }
+std::string generalBiped() {
+  return std::string(GAITSTUDIO_TEST_DATA_DIR) + "/general_biped.urdf";
+}
 
 class KdlOracleTest : public ::testing::TestWithParam<Case> {
  protected:
@@ -82,7 +84,8 @@ TEST_P(KdlOracleTest, ChainForwardKinematicsMatchesPlainTreeWalk) {
   std::map<std::string, unsigned> tree_index;
   for (const auto& [name, el] : oracle_.tree.getSegments()) {
     const KDL::Segment& seg = GetTreeElementSegment(el);
-    if (seg.getJoint().getType() != KDL::Joint::Fixed) tree_index[seg.getJoint().getName()] = GetTreeElementQNr(el);
+    if (seg.getJoint().getType() != KDL::Joint::Fixed)
+      tree_index[seg.getJoint().getName()] = GetTreeElementQNr(el);
   }
   const std::string stance = std::get<1>(GetParam()), swing = chain_->swingSole();
   std::mt19937_64 rng(1);

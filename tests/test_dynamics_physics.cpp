@@ -74,7 +74,8 @@ TEST_P(Physics, JointPowerEqualsRateOfTotalEnergy) {
     for (double t = 0; t <= 1.0; t += 0.01) {
       inverseDynamics(*chain_, data_, tr.q(t), tr.qd(t), tr.qdd(t));
       const double power_W = data_.torque_Nm.dot(tr.qd(t));  // the fixed foot does no work
-      const double dEdt = (energy(tr.q(t + h), tr.qd(t + h)) - energy(tr.q(t - h), tr.qd(t - h))) / (2 * h);
+      const double dEdt =
+          (energy(tr.q(t + h), tr.qd(t + h)) - energy(tr.q(t - h), tr.qd(t - h))) / (2 * h);
       worst = std::max(worst, std::abs(power_W - dEdt));
       scale = std::max(scale, std::abs(power_W));
     }
@@ -112,7 +113,8 @@ TEST_P(Physics, GroundWrenchIsNewtonAndEulerForTheWholeRobot) {
       // M_O = dH_O/dt - c × M g  (moments about the fixed S origin).
       const double hh = 1e-6;
       const Eigen::Vector3d dH = (angularMomentum(tr.q(t + hh), tr.qd(t + hh)) -
-                                  angularMomentum(tr.q(t - hh), tr.qd(t - hh))) / (2 * hh);
+                                  angularMomentum(tr.q(t - hh), tr.qd(t - hh))) /
+                                 (2 * hh);
       EXPECT_LT((w.moment_S_Nm - (dH - c0.cross(M * g))).norm(), 1e-6);
     }
   }
@@ -175,7 +177,8 @@ TEST_P(Physics, InertiaMatrixIsSymmetricPositiveDefinite) {
     ASSERT_TRUE(D.allFinite());
     EXPECT_EQ((D - D.transpose()).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_EQ(Eigen::LLT<Matrix18d>(D).info(), Eigen::Success);
-    min_eig = std::min(min_eig, Eigen::SelfAdjointEigenSolver<Matrix18d>(D).eigenvalues().minCoeff());
+    min_eig =
+        std::min(min_eig, Eigen::SelfAdjointEigenSolver<Matrix18d>(D).eigenvalues().minCoeff());
     EXPECT_NEAR(D(0, 0), chain_->totalMass_kg(), 1e-14);
   }
   EXPECT_GT(min_eig, 0.0);

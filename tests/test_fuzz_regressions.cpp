@@ -7,18 +7,18 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
-#include "run/result.hpp"
 #include "io/study.hpp"
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
 #include "model/model.hpp"
 #include "optim/solver.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 
 namespace gs::test {
 namespace {
@@ -56,7 +56,8 @@ std::string refusal(const std::function<void()>& f) {
 TEST(FuzzRegression, StudyNumberOverflowIsBadJson) {
   const std::string text = regression("fuzz_study", "number-overflow.json");
   const std::string msg = refusal([&] { parseStudy(text, "number-overflow.json"); });
-  EXPECT_NE(msg.find("number-overflow.json: $.timing.segments: not valid JSON: [json.exception.out_of_range.406] number "
+  EXPECT_NE(msg.find("number-overflow.json: $.timing.segments: not valid JSON: "
+                     "[json.exception.out_of_range.406] number "
                      "overflow"),
             std::string::npos)
       << msg;
@@ -68,7 +69,8 @@ TEST(FuzzRegression, StudyNumberOverflowIsBadJson) {
 // (std::runtime_error). Now the lateral side is read from the model and the start evaluates.
 // (Tests the same path fuzz_study takes: parse, prepare against the bundled model, start.)
 TEST(FuzzRegression, LeftStanceStudyStartsOnTheRightSide) {
-  Study study = parseStudy(regression("fuzz_study", "left-stance-paper-study.json"), "left-stance-paper-study.json");
+  Study study = parseStudy(regression("fuzz_study", "left-stance-paper-study.json"),
+                           "left-stance-paper-study.json");
   study.urdf_path = GAITSTUDIO_SPEJBL_URDF;
   const auto prepared = PreparedStudy::prepare(study, "/");
   const Eigen::VectorXd P = prepared->startingPoint();
@@ -89,7 +91,10 @@ TEST(FuzzRegression, StudyWithoutModelNamesTheKey) {
   const std::string text = regression("fuzz_study", "missing-model.json");
   const std::string msg = refusal([&] { parseStudy(text, "missing-model.json"); });
   EXPECT_EQ(msg, "missing-model.json: $.model: missing (an object is required)");
-  EXPECT_EQ(refusal([] { parseStudy(R"({"format": "gaitstudio.study", "version": 1, "model": null})", "null.json"); }),
+  EXPECT_EQ(refusal([] {
+              parseStudy(R"({"format": "gaitstudio.study", "version": 1, "model": null})",
+                         "null.json");
+            }),
             "null.json: $.model: missing (an object is required)");
 }
 
@@ -97,11 +102,13 @@ TEST(FuzzRegression, StudyWithoutModelNamesTheKey) {
 TEST(FuzzRegression, ResultNumberOverflowIsBadJson) {
   const std::string text = regression("fuzz_result", "number-overflow.json");
   const std::string msg = refusal([&] { parseResultParameters(text, "number-overflow.json"); });
-  EXPECT_NE(msg.find("number-overflow.json: not valid JSON ([json.exception.out_of_range.406] number overflow"),
+  EXPECT_NE(msg.find("number-overflow.json: not valid JSON ([json.exception.out_of_range.406] "
+                     "number overflow"),
             std::string::npos)
       << msg;
   // And through the file path the CLI uses.
-  const fs::path file = fs::temp_directory_path() / ("gaitstudio-fuzz-regression-" + std::to_string(::getpid()) + ".json");
+  const fs::path file = fs::temp_directory_path() /
+                        ("gaitstudio-fuzz-regression-" + std::to_string(::getpid()) + ".json");
   std::ofstream(file, std::ios::binary) << text;
   const std::string msg_file = refusal([&] { readResultParameters(file.string()); });
   fs::remove(file);
@@ -138,7 +145,9 @@ TEST(FuzzRegression, AsciiStlWithAMalformedNormalLoads) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-bad-normal-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x03');
-  EXPECT_EQ(loadMeshBytes(std::string_view(input).substr(1), "leak.STL", Eigen::Vector3d::Ones()).triangleCount(), 2u);
+  EXPECT_EQ(loadMeshBytes(std::string_view(input).substr(1), "leak.STL", Eigen::Vector3d::Ones())
+                .triangleCount(),
+            2u);
 }
 
 // fuzz_mesh: vertical tabs as a facet's normal, which our first ASCII STL check skipped as
@@ -149,9 +158,15 @@ TEST(FuzzRegression, AsciiStlWithVerticalTabsInTheNormalLoads) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-vertical-tab-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x03');
-  EXPECT_EQ(loadMeshBytes(std::string_view(input).substr(1), "vt.STL", Eigen::Vector3d::Ones()).triangleCount(), 2u);
-  const std::string msg = refusal([&] { loadMeshBytes("solid v\nfacet normal 0 0 1\nouter loop\nvertex 0 \v 0\n", "vt.STL", Eigen::Vector3d::Ones()); });
-  EXPECT_EQ(msg, "vt.STL: ASCII STL, line 4: expected a finite number on the same line, found '\v'");
+  EXPECT_EQ(loadMeshBytes(std::string_view(input).substr(1), "vt.STL", Eigen::Vector3d::Ones())
+                .triangleCount(),
+            2u);
+  const std::string msg = refusal([&] {
+    loadMeshBytes("solid v\nfacet normal 0 0 1\nouter loop\nvertex 0 \v 0\n", "vt.STL",
+                  Eigen::Vector3d::Ones());
+  });
+  EXPECT_EQ(msg,
+            "vt.STL: ASCII STL, line 4: expected a finite number on the same line, found '\v'");
 }
 
 // fuzz_mesh: a vertex whose numbers went on over the next line, which assimp's line-wise
@@ -159,8 +174,11 @@ TEST(FuzzRegression, AsciiStlWithVerticalTabsInTheNormalLoads) {
 TEST(FuzzRegression, AsciiStlVertexOverTwoLinesIsRefusedWithItsLine) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-split-vertex-leak.bin");
   ASSERT_FALSE(input.empty());
-  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "split.STL", Eigen::Vector3d::Ones()); });
-  EXPECT_EQ(msg, "split.STL: ASCII STL, line 4: expected a finite number on the same line, found ''");
+  const std::string msg = refusal([&] {
+    loadMeshBytes(std::string_view(input).substr(1), "split.STL", Eigen::Vector3d::Ones());
+  });
+  EXPECT_EQ(msg,
+            "split.STL: ASCII STL, line 4: expected a finite number on the same line, found ''");
 }
 
 // fuzz_mesh: a binary STL (the bundled r_foot.stl, mutated) whose facet normals are tiny
@@ -170,7 +188,8 @@ TEST(FuzzRegression, TinyStlNormalsComeOutUnit) {
   const std::string input = regression("fuzz_mesh", "stl-tiny-normal.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x00');
-  const TriangleMesh m = loadMeshBytes(std::string_view(input).substr(1), "tiny.stl", Eigen::Vector3d(1.0, 2.0, 0.5));
+  const TriangleMesh m =
+      loadMeshBytes(std::string_view(input).substr(1), "tiny.stl", Eigen::Vector3d(1.0, 2.0, 0.5));
   ASSERT_GT(m.triangleCount(), 0u);
   ASSERT_EQ(m.normals.size(), m.positions_m.size());
   for (const Eigen::Vector3f& n : m.normals) EXPECT_NEAR(n.norm(), 1.0f, 1e-3f) << n.transpose();
@@ -182,8 +201,11 @@ TEST(FuzzRegression, MalformedObjIsRefusedWithItsLine) {
   const std::string input = regression("fuzz_mesh", "obj-bad-face-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x01');
-  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "leak.obj", Eigen::Vector3d::Ones()); });
-  EXPECT_EQ(msg, "leak.obj: Wavefront OBJ, line 2: vertex coordinate '0(0/1' is not a finite number");
+  const std::string msg = refusal([&] {
+    loadMeshBytes(std::string_view(input).substr(1), "leak.obj", Eigen::Vector3d::Ones());
+  });
+  EXPECT_EQ(msg,
+            "leak.obj: Wavefront OBJ, line 2: vertex coordinate '0(0/1' is not a finite number");
 }
 
 // fuzz_mesh (CI, stop 18): an ASCII STL whose solid's name held "facet"; assimp 5.2 read the
@@ -195,7 +217,9 @@ TEST(FuzzRegression, AsciiStlWithFacetInTheSolidsNameHasNoTriangles) {
   const std::string input = regression("fuzz_mesh", "ascii-stl-facet-in-name-leak.bin");
   ASSERT_FALSE(input.empty());
   ASSERT_EQ(input[0], '\x03');
-  const std::string msg = refusal([&] { loadMeshBytes(std::string_view(input).substr(1), "name.STL", Eigen::Vector3d::Ones()); });
+  const std::string msg = refusal([&] {
+    loadMeshBytes(std::string_view(input).substr(1), "name.STL", Eigen::Vector3d::Ones());
+  });
   EXPECT_EQ(msg, "name.STL: the mesh has no triangles");
 }
 
@@ -206,17 +230,21 @@ TEST(FuzzRegression, AsciiStlWithFacetInTheSolidsNameHasNoTriangles) {
 TEST(FuzzRegression, APercentInAUrdfValueIsRefusedBeforeUrdfdomFormatsIt) {
   const std::string input = regression("fuzz_urdf", "percent-n-in-rpy-format-string.urdf");
   ASSERT_NE(input.find("%n"), std::string::npos);
-  const std::string msg = refusal([&] { Model::loadUrdfString(input, "fuzz.urdf", GAITSTUDIO_MODELS_DIR "/spejbl"); });
+  const std::string msg =
+      refusal([&] { Model::loadUrdfString(input, "fuzz.urdf", GAITSTUDIO_MODELS_DIR "/spejbl"); });
   EXPECT_EQ(msg.rfind("fuzz.urdf: line 5: <origin> attribute rpy holds a '%'", 0), 0u) << msg;
   // Every other attribute too (a name, a limit, a colour); a mesh filename may hold one.
   const std::string ok = slurpSpejbl();
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"name=\"r_knee\"", "name=\"r_%s_knee\""}, {"effort=\"", "effort=\"%d"}, {"rgba=\"", "rgba=\"%x "}}) {
+  for (const auto& [from, to] :
+       std::vector<std::pair<std::string, std::string>>{{"name=\"r_knee\"", "name=\"r_%s_knee\""},
+                                                        {"effort=\"", "effort=\"%d"},
+                                                        {"rgba=\"", "rgba=\"%x "}}) {
     std::string t = ok;
     const auto at = t.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     t.replace(at, from.size(), to);
-    const std::string m = refusal([&] { Model::loadUrdfString(t, "spejbl.urdf", GAITSTUDIO_MODELS_DIR "/spejbl"); });
+    const std::string m =
+        refusal([&] { Model::loadUrdfString(t, "spejbl.urdf", GAITSTUDIO_MODELS_DIR "/spejbl"); });
     EXPECT_NE(m.find("holds a '%'"), std::string::npos) << to << ": " << m;
   }
 }

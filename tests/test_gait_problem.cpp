@@ -9,9 +9,9 @@
 #include <map>
 #include <random>
 
+#include "gait_test_fixture.hpp"
 #include "model/model.hpp"
 #include "optim/gait_problem.hpp"
-#include "gait_test_fixture.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -28,7 +28,8 @@ TEST_F(GaitProblemTest, CostIsTheTrapezoidRuleOverTheHalfStepLength) {
   for (int k = 0; k + 1 < 21; ++k) {
     inverseDynamics(chain_, d_, ev.step.q_rad[k], ev.step.qd_radps[k], ev.step.qdd_radps2[k]);
     const double a = d_.torque_Nm.squaredNorm();
-    inverseDynamics(chain_, d_, ev.step.q_rad[k + 1], ev.step.qd_radps[k + 1], ev.step.qdd_radps2[k + 1]);
+    inverseDynamics(chain_, d_, ev.step.q_rad[k + 1], ev.step.qd_radps[k + 1],
+                    ev.step.qdd_radps2[k + 1]);
     integral += 0.5 * (a + d_.torque_Nm.squaredNorm()) * 0.58 / 20;
   }
   EXPECT_NEAR(ev.torque_integral_N2m2s, integral, 1e-12 * integral);
@@ -117,7 +118,8 @@ TEST_F(GaitProblemTest, GradientsMatchCentralDifferences) {
       Eigen::VectorXd Pp = P, Pm = P;
       Pp[j] += h;
       Pm[j] -= h;
-      const GaitEvaluation ep = problem.evaluate(Pp, d_, &warm), em = problem.evaluate(Pm, d_, &warm);
+      const GaitEvaluation ep = problem.evaluate(Pp, d_, &warm),
+                           em = problem.evaluate(Pm, d_, &warm);
       auto check = [&](double exact, double fd, const std::string& what) {
         const double err = std::abs(exact - fd) / std::max(1.0, std::abs(fd));
         if (!(err <= worst)) {
@@ -128,7 +130,8 @@ TEST_F(GaitProblemTest, GradientsMatchCentralDifferences) {
       check(g.dcost_dP[j], (ep.cost_J - em.cost_J) / (2 * h), "cost");
       for (size_t r = 0; r < ev.constraints.size(); ++r) {
         check(g.dconstraints_dP(static_cast<Eigen::Index>(r), j),
-              (ep.constraints[r].value - em.constraints[r].value) / (2 * h), ev.constraints[r].name);
+              (ep.constraints[r].value - em.constraints[r].value) / (2 * h),
+              ev.constraints[r].name);
       }
     }
     EXPECT_LT(worst, 1e-6) << "worst: " << worst_what;
@@ -173,7 +176,8 @@ TEST_F(GaitProblemTest, UnnamedReusedEvaluationsGiveTheNamedNumbers) {
       EXPECT_EQ(reused.torque_integral_N2m2s, named.torque_integral_N2m2s);
       EXPECT_EQ(reused.maxViolation(), named.maxViolation());
       ASSERT_EQ(reused.torque_Nm.size(), named.torque_Nm.size());
-      for (size_t k = 0; k < named.torque_Nm.size(); ++k) EXPECT_EQ(reused.torque_Nm[k], named.torque_Nm[k]);
+      for (size_t k = 0; k < named.torque_Nm.size(); ++k)
+        EXPECT_EQ(reused.torque_Nm[k], named.torque_Nm[k]);
       EXPECT_EQ(reused.step.q0, named.step.q0);
     }
     GaitGradients g;

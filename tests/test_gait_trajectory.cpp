@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "gait/gait_trajectory.hpp"
-#include "model/model.hpp"
 #include "gait_test_fixture.hpp"
+#include "model/model.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -23,8 +23,9 @@ TEST_F(GaitTrajectory, HalfStepIsCyclic) {
     EXPECT_EQ(h.t_s.front(), 0.0);
     EXPECT_EQ(h.t_s.back(), 0.58);
     const Matrix12d& E = g.legExchange().E();
-    EXPECT_LT((h.q_rad.back() - E * h.q_rad.front()).cwiseAbs().maxCoeff(), 1e-9);          // eq. 23
-    EXPECT_LT((h.qd_radps.front() - E * h.impact.V_plus.tail<12>()).cwiseAbs().maxCoeff(), 1e-9);  // eq. 24
+    EXPECT_LT((h.q_rad.back() - E * h.q_rad.front()).cwiseAbs().maxCoeff(), 1e-9);  // eq. 23
+    EXPECT_LT((h.qd_radps.front() - E * h.impact.V_plus.tail<12>()).cwiseAbs().maxCoeff(),
+              1e-9);  // eq. 24
     EXPECT_LT((h.qd_radps.back() - P.segment<12>(12 * (n - 1))).cwiseAbs().maxCoeff(), 1e-9);
     EXPECT_LT((h.impact.V_minus.tail<12>() - h.qd_radps.back()).cwiseAbs().maxCoeff(), 1e-12);
     // Both feet flat on the ground at t = 0 and t = T_s; the rear foot 0.10 m behind.
@@ -38,7 +39,8 @@ TEST_F(GaitTrajectory, HalfStepIsCyclic) {
 }
 
 TEST_F(GaitTrajectory, SplinesPassThroughTheIntermediateConfigurations) {
-  const GaitParametrization g(model_, chain_, {0.6, 3, 7});  // samples at k T/6 hit the knots T/3, 2T/3
+  const GaitParametrization g(model_, chain_,
+                              {0.6, 3, 7});  // samples at k T/6 hit the knots T/3, 2T/3
   const Eigen::VectorXd P = plausibleParameters(g);
   const HalfStep h = g.evaluate(P, d_);
   EXPECT_LT((h.q_rad[2] - P.segment<12>(0)).cwiseAbs().maxCoeff(), 1e-12);

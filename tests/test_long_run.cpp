@@ -17,7 +17,8 @@ namespace gs::test {
 namespace {
 
 #ifdef GAITSTUDIO_SANITIZER_BUILD
-constexpr int kSolves = 100, kSweeps = 2;  // ASan is ~3-5x slower; its quarantine holds freed memory
+constexpr int kSolves = 100,
+              kSweeps = 2;  // ASan is ~3-5x slower; its quarantine holds freed memory
 #else
 constexpr int kSolves = 500, kSweeps = 4;
 #endif
@@ -27,7 +28,8 @@ constexpr int kWarmUp = 20;
 /// after malloc_trim has handed the arenas' free pages back (long_run.hpp), by the pages
 /// that freed and live chunks share. A leak grows both without bound.
 constexpr long kHeapBoundBytes = 64 * 1024;
-[[maybe_unused]] constexpr long kResidentBoundBytes = 4 * 1024 * 1024;  // not asserted under sanitizers
+[[maybe_unused]] constexpr long kResidentBoundBytes =
+    4 * 1024 * 1024;  // not asserted under sanitizers
 
 Study cheapStudy() {
   Study s = loadStudyFile(paperStudyPath());
@@ -36,16 +38,21 @@ Study cheapStudy() {
   return s;
 }
 
-std::string studyDir() { return std::filesystem::path(paperStudyPath()).parent_path().string(); }
+std::string studyDir() {
+  return std::filesystem::path(paperStudyPath()).parent_path().string();
+}
 
 void report(const char* what, const std::vector<MemorySample>& m, int warm) {
   const MemorySample& a = m[static_cast<size_t>(warm)];
   const MemorySample& b = m.back();
   const double n = static_cast<double>(m.size() - 1 - static_cast<size_t>(warm));
-  std::printf("[          ] %s: after warm-up RSS %.1f MiB, heap %.1f KiB; at the end RSS %.1f MiB, heap %.1f KiB; "
-              "per run %+.1f B RSS, %+.1f B heap\n",
-              what, a.resident_bytes / 1048576.0, a.heap_bytes / 1024.0, b.resident_bytes / 1048576.0,
-              b.heap_bytes / 1024.0, (b.resident_bytes - a.resident_bytes) / n, (b.heap_bytes - a.heap_bytes) / n);
+  std::printf(
+      "[          ] %s: after warm-up RSS %.1f MiB, heap %.1f KiB; at the end RSS %.1f MiB, heap "
+      "%.1f KiB; "
+      "per run %+.1f B RSS, %+.1f B heap\n",
+      what, a.resident_bytes / 1048576.0, a.heap_bytes / 1024.0, b.resident_bytes / 1048576.0,
+      b.heap_bytes / 1024.0, (b.resident_bytes - a.resident_bytes) / n,
+      (b.heap_bytes - a.heap_bytes) / n);
 }
 
 TEST(LongRun, FiveHundredConsecutiveOptimisationsKeepTheHeapFlat) {
@@ -55,7 +62,8 @@ TEST(LongRun, FiveHundredConsecutiveOptimisationsKeepTheHeapFlat) {
   report("consecutive solves", m, kWarmUp);
   const MemorySample& warm = m[kWarmUp];
   long max_heap_growth = 0;
-  for (size_t i = kWarmUp; i < m.size(); ++i) max_heap_growth = std::max(max_heap_growth, m[i].heap_bytes - warm.heap_bytes);
+  for (size_t i = kWarmUp; i < m.size(); ++i)
+    max_heap_growth = std::max(max_heap_growth, m[i].heap_bytes - warm.heap_bytes);
   EXPECT_LE(max_heap_growth, kHeapBoundBytes);
   EXPECT_LE(m.back().heap_bytes - warm.heap_bytes, kHeapBoundBytes);
 #ifndef GAITSTUDIO_SANITIZER_BUILD

@@ -70,7 +70,8 @@ Cost measure(const std::function<void()>& f) {
 void expectWithin(const Cost& c, double max_seconds, double max_MiB) {
   EXPECT_LT(c.seconds, max_seconds) << "took " << c.seconds << " s";
   if (!kSanitizer && c.peak_growth_MiB >= 0.0) {
-    EXPECT_LT(c.peak_growth_MiB, max_MiB) << "peak resident set grew by " << c.peak_growth_MiB << " MiB";
+    EXPECT_LT(c.peak_growth_MiB, max_MiB)
+        << "peak resident set grew by " << c.peak_growth_MiB << " MiB";
   }
   std::cout << "[ cost     ] " << c.seconds << " s, peak RSS +" << c.peak_growth_MiB << " MiB\n";
 }
@@ -136,11 +137,13 @@ class HostileModel : public ::testing::Test {
     }
     return "";
   }
-  void expectRefused(const std::string& name, const std::string& text, const std::vector<std::string>& parts) const {
+  void expectRefused(const std::string& name, const std::string& text,
+                     const std::vector<std::string>& parts) const {
     const std::string msg = refusal(name, text);
     ASSERT_FALSE(msg.empty()) << name << " loaded";
     EXPECT_NE(msg.find((dir_ / name).string()), std::string::npos) << "names no file: " << msg;
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
   }
 
   fs::path dir_;
@@ -170,7 +173,8 @@ TEST_F(HostileModel, HundredThousandLinksLoadWithinBounds) {
     EXPECT_EQ(chain.frames()[chain.frameIndex("x" + std::to_string(kLinks - 1))].body,
               chain.frames()[chain.frameIndex("base_link")].body);
   });
-  EXPECT_EQ(links, static_cast<std::size_t>(kLinks) + Model::loadUrdfFile(spejblUrdf()).links().size());
+  EXPECT_EQ(links,
+            static_cast<std::size_t>(kLinks) + Model::loadUrdfFile(spejblUrdf()).links().size());
   expectWithin(c, 60.0, 1024.0);
 }
 
@@ -193,8 +197,9 @@ TEST_F(HostileModel, HundredThousandDeepChainLoadsWithinBounds) {
   extra.reserve(kDepth * 100);
   for (int i = 0; i < kDepth; ++i) {
     const std::string parent = i == 0 ? std::string("base_link") : name(i - 1);
-    extra += "<link name=\"" + name(i) + "\"/><joint name=\"j" + name(i) + "\" type=\"fixed\"><parent link=\"" +
-             parent + "\"/><child link=\"" + name(i) + "\"/><origin xyz=\"0 0 1e-6\"/></joint>\n";
+    extra += "<link name=\"" + name(i) + "\"/><joint name=\"j" + name(i) +
+             "\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" + name(i) +
+             "\"/><origin xyz=\"0 0 1e-6\"/></joint>\n";
   }
   const std::string path = write("deep.urdf", spejblWith(extra));
   ASSERT_LT(fs::file_size(path), kMaxUrdfFileBytes);
@@ -207,7 +212,8 @@ TEST_F(HostileModel, HundredThousandDeepChainLoadsWithinBounds) {
         ASSERT_GE(tip, 0);
         EXPECT_EQ(chain.frames()[tip].body, chain.frames()[chain.frameIndex("base_link")].body);
         const auto X = m.zeroPosePoses();
-        EXPECT_NEAR(X[m.linkIndex(name(kDepth - 1))].p_AB.z() - X[m.rootLink()].p_AB.z(), kDepth * 1e-6, 1e-9);
+        EXPECT_NEAR(X[m.linkIndex(name(kDepth - 1))].p_AB.z() - X[m.rootLink()].p_AB.z(),
+                    kDepth * 1e-6, 1e-9);
       } catch (const std::exception& e) {
         ADD_FAILURE() << e.what();
       }
@@ -224,8 +230,9 @@ TEST_F(HostileModel, DeepChainWithALoopIsRefusedWithinBounds) {
     const std::string n = std::to_string(i);
     std::string parent = "d";
     parent += std::to_string((i + kDepth - 1) % kDepth);
-    extra += "<link name=\"d" + n + "\"/><joint name=\"dj" + n + "\" type=\"fixed\"><parent link=\"" + parent +
-             "\"/><child link=\"d" + n + "\"/></joint>\n";
+    extra += "<link name=\"d" + n + "\"/><joint name=\"dj" + n +
+             "\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"d" + n +
+             "\"/></joint>\n";
   }
   const std::string text = spejblWith(extra);
   std::string msg;
@@ -241,7 +248,8 @@ TEST_F(HostileModel, DeepXmlNestingIsRefusedAsMalformed) {
   for (int i = 0; i < 100000; ++i) nest += "<g>";
   for (int i = 0; i < 100000; ++i) nest += "</g>";
   std::string msg;
-  const Cost c = measure([&] { msg = refusal("nested.urdf", spejblWith("<link name=\"n\">" + nest + "</link>")); });
+  const Cost c = measure(
+      [&] { msg = refusal("nested.urdf", spejblWith("<link name=\"n\">" + nest + "</link>")); });
   EXPECT_NE(msg.find("nested.urdf: malformed XML at line"), std::string::npos) << msg;
   expectWithin(c, 10.0, 256.0);
 }
@@ -258,8 +266,9 @@ TEST_F(HostileModel, UrdfOverTheSizeLimitIsRefusedBeforeReading) {
       msg = e.what();
     }
   });
-  EXPECT_NE(msg.find(path + ": the URDF file is " + std::to_string(kMaxUrdfFileBytes + 1) + " bytes"),
-            std::string::npos)
+  EXPECT_NE(
+      msg.find(path + ": the URDF file is " + std::to_string(kMaxUrdfFileBytes + 1) + " bytes"),
+      std::string::npos)
       << msg;
   expectWithin(c, 1.0, 16.0);
 }
@@ -267,20 +276,24 @@ TEST_F(HostileModel, UrdfOverTheSizeLimitIsRefusedBeforeReading) {
 // --- names ------------------------------------------------------------------------------------
 
 TEST_F(HostileModel, DuplicateLinkNamesAreRefused) {
-  expectRefused("dup_link.urdf", spejblWith("<link name=\"r_shin\"/>\n"), {"duplicate link name 'r_shin'"});
+  expectRefused("dup_link.urdf", spejblWith("<link name=\"r_shin\"/>\n"),
+                {"duplicate link name 'r_shin'"});
 }
 
 TEST_F(HostileModel, DuplicateJointNamesAreRefused) {
-  expectRefused("dup_joint.urdf",
-                spejblWith("<link name=\"extra\"/><joint name=\"r_knee\" type=\"fixed\"><parent link=\"base_link\"/>"
-                           "<child link=\"extra\"/></joint>\n"),
-                {"duplicate joint name 'r_knee'"});
+  expectRefused(
+      "dup_joint.urdf",
+      spejblWith(
+          "<link name=\"extra\"/><joint name=\"r_knee\" type=\"fixed\"><parent link=\"base_link\"/>"
+          "<child link=\"extra\"/></joint>\n"),
+      {"duplicate joint name 'r_knee'"});
 }
 
 // --- numbers ----------------------------------------------------------------------------------
 
 /// The bundled model with the first `from` at or after `anchor` replaced by `to`.
-std::string editAfter(std::string text, const std::string& anchor, const std::string& from, const std::string& to) {
+std::string editAfter(std::string text, const std::string& anchor, const std::string& from,
+                      const std::string& to) {
   const auto a = text.find(anchor);
   EXPECT_NE(a, std::string::npos) << anchor;
   const auto at = text.find(from, a);
@@ -293,13 +306,15 @@ TEST_F(HostileModel, ZeroLengthAndNonFiniteAxesAreRefused) {
   const std::string knee = "<joint name=\"r_knee\"";
   for (const char* axis : {"0 0 0", "0 1e-12 0", "nan 1 0", "0 inf 0", "0 1e999 0"}) {
     SCOPED_TRACE(axis);
-    const std::string text = editAfter(spejbl_, knee, "<axis xyz=\"0 1 0\"/>", std::string("<axis xyz=\"") + axis + "\"/>");
+    const std::string text = editAfter(spejbl_, knee, "<axis xyz=\"0 1 0\"/>",
+                                       std::string("<axis xyz=\"") + axis + "\"/>");
     const std::string msg = refusal("axis.urdf", text);
     ASSERT_FALSE(msg.empty());
     EXPECT_NE(msg.find("axis.urdf"), std::string::npos) << msg;
     // A zero axis is ours to refuse; a number urdfdom cannot read is refused by urdfdom,
     // whose message names the joint.
-    EXPECT_TRUE(msg.find("joint 'r_knee': axis") != std::string::npos || msg.find("r_knee") != std::string::npos)
+    EXPECT_TRUE(msg.find("joint 'r_knee': axis") != std::string::npos ||
+                msg.find("r_knee") != std::string::npos)
         << msg;
   }
 }
@@ -309,22 +324,23 @@ TEST_F(HostileModel, NonFiniteOriginsAreRefused) {
   for (const char* xyz : {"0 nan -0.12", "inf 0 -0.12", "0 0 -1e999"}) {
     SCOPED_TRACE(xyz);
     const std::string msg =
-        refusal("origin.urdf", editAfter(spejbl_, knee, "<origin xyz=\"0 0 -0.12\"", std::string("<origin xyz=\"") + xyz + "\""));
+        refusal("origin.urdf", editAfter(spejbl_, knee, "<origin xyz=\"0 0 -0.12\"",
+                                         std::string("<origin xyz=\"") + xyz + "\""));
     ASSERT_FALSE(msg.empty());
     EXPECT_NE(msg.find("origin.urdf"), std::string::npos) << msg;
     EXPECT_NE(msg.find("r_knee"), std::string::npos) << msg;
   }
   for (const char* rpy : {"nan 0 0", "0 -inf 0"}) {
     SCOPED_TRACE(rpy);
-    const std::string msg =
-        refusal("rpy.urdf", editAfter(spejbl_, knee, "rpy=\"0 0 0\"", std::string("rpy=\"") + rpy + "\""));
+    const std::string msg = refusal(
+        "rpy.urdf", editAfter(spejbl_, knee, "rpy=\"0 0 0\"", std::string("rpy=\"") + rpy + "\""));
     ASSERT_FALSE(msg.empty());
     EXPECT_NE(msg.find("rpy.urdf"), std::string::npos) << msg;
     EXPECT_NE(msg.find("r_knee"), std::string::npos) << msg;
   }
   // Finite but absurd: 1e300 m parses, and is refused by the chain's extent check.
-  const std::string msg =
-      refusal("far.urdf", editAfter(spejbl_, knee, "<origin xyz=\"0 0 -0.12\"", "<origin xyz=\"0 0 -1e300\""));
+  const std::string msg = refusal("far.urdf", editAfter(spejbl_, knee, "<origin xyz=\"0 0 -0.12\"",
+                                                        "<origin xyz=\"0 0 -1e300\""));
   EXPECT_NE(msg.find("far.urdf"), std::string::npos) << msg;
   EXPECT_NE(msg.find("more than the 1000 m we accept"), std::string::npos) << msg;
 }
@@ -364,8 +380,18 @@ std::string binaryStl(std::uint32_t triangles, std::uint32_t header_count) {
   std::memcpy(s.data(), "binary STL made by test_model_hostile", 37);
   std::memcpy(s.data() + 80, &header_count, 4);
   for (std::uint32_t t = 0; t < triangles; ++t) {
-    float f[12] = {0, 0, 1, 0, 0, 0, 1e-3f * static_cast<float>(t % 1000), 1e-3f * static_cast<float>(t / 1000), 0,
-                   0, 1e-3f, 1e-3f * static_cast<float>(t)};
+    float f[12] = {0,
+                   0,
+                   1,
+                   0,
+                   0,
+                   0,
+                   1e-3f * static_cast<float>(t % 1000),
+                   1e-3f * static_cast<float>(t / 1000),
+                   0,
+                   0,
+                   1e-3f,
+                   1e-3f * static_cast<float>(t)};
     std::memcpy(s.data() + 84 + 50 * static_cast<std::size_t>(t), f, sizeof f);
   }
   return s;
@@ -386,7 +412,8 @@ TEST_F(HostileModel, TwoHundredMegabyteMeshIsRefusedBeforeReading) {
   fs::resize_file(path, 200u << 20);  // sparse
   std::string msg;
   const Cost c = measure([&] { msg = meshRefusal(path); });
-  EXPECT_NE(msg.find(path + ": mesh file is 209715200 bytes, more than the 16777216 we accept"), std::string::npos)
+  EXPECT_NE(msg.find(path + ": mesh file is 209715200 bytes, more than the 16777216 we accept"),
+            std::string::npos)
       << msg;
   expectWithin(c, 1.0, 16.0);
 }
@@ -396,12 +423,15 @@ TEST_F(HostileModel, MeshHeaderClaimingBillionTrianglesIsRefused) {
   const std::string path = write("liar.stl", stl);
   std::string msg;
   const Cost c = measure([&] { msg = meshRefusal(path); });
-  EXPECT_NE(msg.find(path + ": not an STL file: its header counts 1000000000 triangles"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path + ": not an STL file: its header counts 1000000000 triangles"),
+            std::string::npos)
+      << msg;
   expectWithin(c, 1.0, 16.0);
   // The same lie behind a "solid" header (binary STLs often begin so) is no ASCII STL either.
   std::memcpy(stl.data(), "solid", 5);
   const std::string path2 = write("liar_solid.stl", stl);
-  EXPECT_NE(meshRefusal(path2).find(path2 + ": not an ASCII STL file (it has NUL bytes"), std::string::npos)
+  EXPECT_NE(meshRefusal(path2).find(path2 + ": not an ASCII STL file (it has NUL bytes"),
+            std::string::npos)
       << meshRefusal(path2);
 }
 
@@ -410,15 +440,18 @@ TEST_F(HostileModel, LargestBinaryStlLoadsWithinBounds) {
   const auto n = static_cast<std::uint32_t>(kSanitizer ? kMaxMeshTriangles / 5 : kMaxMeshTriangles);
   const std::string path = write("big.stl", binaryStl(n, n));
   std::size_t triangles = 0;
-  const Cost c = measure([&] { triangles = loadMesh(path, Eigen::Vector3d::Ones()).triangleCount(); });
+  const Cost c =
+      measure([&] { triangles = loadMesh(path, Eigen::Vector3d::Ones()).triangleCount(); });
   EXPECT_EQ(triangles, n);
   expectWithin(c, 60.0, 768.0);
   // One triangle more, its header honest, is refused before it is parsed.
-  const std::string over = write("over.stl", binaryStl(static_cast<std::uint32_t>(kMaxMeshTriangles + 1),
-                                                      static_cast<std::uint32_t>(kMaxMeshTriangles + 1)));
+  const std::string over =
+      write("over.stl", binaryStl(static_cast<std::uint32_t>(kMaxMeshTriangles + 1),
+                                  static_cast<std::uint32_t>(kMaxMeshTriangles + 1)));
   std::string msg;
   const Cost c_over = measure([&] { msg = meshRefusal(over); });
-  EXPECT_NE(msg.find(over + ": a binary STL of 250001 triangles, more than the 250000 we accept"), std::string::npos)
+  EXPECT_NE(msg.find(over + ": a binary STL of 250001 triangles, more than the 250000 we accept"),
+            std::string::npos)
       << msg;
   expectWithin(c_over, 5.0, 64.0);
 }
@@ -427,7 +460,8 @@ TEST_F(HostileModel, LargestAsciiStlLoadsWithinBounds) {
   // An ASCII STL at the text size limit (about 1.2e5 facets); a quarter of it under the
   // sanitizers.
   const std::string facet =
-      "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n endloop\nendfacet\n";
+      "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n "
+      "endloop\nendfacet\n";
   const std::size_t limit = kSanitizer ? kMaxTextMeshFileBytes / 4 : kMaxTextMeshFileBytes;
   std::string stl = "solid big\n";
   std::size_t facets = 0;
@@ -438,12 +472,15 @@ TEST_F(HostileModel, LargestAsciiStlLoadsWithinBounds) {
   stl += "endsolid big\n";
   const std::string path = write("big_ascii.stl", stl);
   std::size_t triangles = 0;
-  const Cost c = measure([&] { triangles = loadMesh(path, Eigen::Vector3d::Ones()).triangleCount(); });
+  const Cost c =
+      measure([&] { triangles = loadMesh(path, Eigen::Vector3d::Ones()).triangleCount(); });
   EXPECT_EQ(triangles, facets);
   expectWithin(c, 60.0, 1024.0);
   // Over the size limit: refused before it is read.
-  const std::string big = write("too_big.stl", "solid x\n" + std::string(kMaxTextMeshFileBytes, ' '));
-  EXPECT_NE(meshRefusal(big).find(big + ": mesh file is 16777224 bytes, more than the 16777216 we accept"),
+  const std::string big =
+      write("too_big.stl", "solid x\n" + std::string(kMaxTextMeshFileBytes, ' '));
+  EXPECT_NE(meshRefusal(big).find(
+                big + ": mesh file is 16777224 bytes, more than the 16777216 we accept"),
             std::string::npos)
       << meshRefusal(big);
 }
@@ -454,21 +491,29 @@ TEST_F(HostileModel, NonFiniteVerticesAreRefused) {
   std::memcpy(stl.data() + 84 + 50 + 12, &inf, 4);  // triangle 1, vertex 0, x
   const std::string path = write("inf.stl", stl);
   const std::string msg = meshRefusal(path);
-  EXPECT_EQ(msg, path + ": triangle 2 has a corner at (inf, 0, 0) m after the scale, not a point we can draw (not finite, or beyond float's range)");
+  EXPECT_EQ(msg, path +
+                     ": triangle 2 has a corner at (inf, 0, 0) m after the scale, not a point we "
+                     "can draw (not finite, or beyond float's range)");
 }
 
 TEST_F(HostileModel, OtherMeshFormatsAreRefused) {
   const std::string ply = write("m.ply", "ply\nformat ascii 1.0\nelement vertex 0\nend_header\n");
-  EXPECT_EQ(meshRefusal(ply), ply + ": mesh format '.ply' is not one we read (binary or ASCII .stl, Wavefront .obj, Collada .dae)");
+  EXPECT_EQ(meshRefusal(ply), ply +
+                                  ": mesh format '.ply' is not one we read (binary or ASCII .stl, "
+                                  "Wavefront .obj, Collada .dae)");
   const std::string none = write("m", "solid x\nendsolid x\n");
-  EXPECT_NE(meshRefusal(none).find(none + ": mesh format '(no extension)'"), std::string::npos) << meshRefusal(none);
-  // OBJ and Collada are read (tests/test_mesh_formats.cpp); an empty Collada scene has nothing to draw.
+  EXPECT_NE(meshRefusal(none).find(none + ": mesh format '(no extension)'"), std::string::npos)
+      << meshRefusal(none);
+  // OBJ and Collada are read (tests/test_mesh_formats.cpp); an empty Collada scene has nothing
+  // to draw.
   const std::string dae = write("m.dae", "<?xml version=\"1.0\"?><COLLADA/>");
   EXPECT_EQ(meshRefusal(dae), dae + ": the mesh has no triangles");
   const std::string obj = write("m.OBJ", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_EQ(meshRefusal(obj), "");
-  const std::string garbled = write("garbled.stl", "solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0\n");
-  EXPECT_EQ(meshRefusal(garbled), garbled + ": ASCII STL, line 4: expected a finite number on the same line, found ''");
+  const std::string garbled =
+      write("garbled.stl", "solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0\n");
+  EXPECT_EQ(meshRefusal(garbled),
+            garbled + ": ASCII STL, line 4: expected a finite number on the same line, found ''");
   // Upper-case extensions are the same formats.
   const std::string upper = write("M.STL", binaryStl(3, 3));
   EXPECT_EQ(meshRefusal(upper), "");
@@ -484,7 +529,8 @@ TEST_F(HostileModel, HugeMeshInAModelNamesTheLinkAndTheFile) {
   } catch (const std::invalid_argument& e) {
     msg = e.what();
   }
-  EXPECT_NE(msg.find(path + ": link 'r_foot', mesh 'meshes/r_foot.stl': " + foot.string() + ": mesh file is"),
+  EXPECT_NE(msg.find(path + ": link 'r_foot', mesh 'meshes/r_foot.stl': " + foot.string() +
+                     ": mesh file is"),
             std::string::npos)
       << msg;
 }

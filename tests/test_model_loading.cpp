@@ -26,7 +26,9 @@ std::string readFile(const std::string& path) {
   return s.str();
 }
 
-std::string spejblText() { return readFile(spejblUrdf()); }
+std::string spejblText() {
+  return readFile(spejblUrdf());
+}
 
 /// Replaces exactly one occurrence of `from` (the edit must hit, or the test is wrong).
 std::string replaceOnce(std::string text, const std::string& from, const std::string& to) {
@@ -74,7 +76,8 @@ void expectRefused(const std::string& xml, const std::vector<std::string>& words
   const std::string msg = loadError(xml);
   ASSERT_FALSE(msg.empty()) << "accepted a bad model";
   EXPECT_EQ(msg.rfind("edited.urdf: ", 0), 0u) << msg;  // names the source first
-  for (const auto& w : words) EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
+  for (const auto& w : words)
+    EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
 }
 
 TEST(ModelLoading, BundledSpejblLoads) {
@@ -95,15 +98,17 @@ TEST(ModelLoading, BundledSpejblLoads) {
     }
     // The torso is merged into the pelvis body; the soles into the feet.
     EXPECT_EQ(c.bodies()[6].name, "base_link");
-    EXPECT_NE(std::find(c.bodies()[6].links.begin(), c.bodies()[6].links.end(), "torso"), c.bodies()[6].links.end());
+    EXPECT_NE(std::find(c.bodies()[6].links.begin(), c.bodies()[6].links.end(), "torso"),
+              c.bodies()[6].links.end());
   }
 }
 
 TEST(ModelLoading, ChainOrderRunsFromStanceAnkleToSwingAnkle) {
   const Model m = Model::loadUrdfFile(spejblUrdf());
   const StanceChain r = StanceChain::build(m, "r_sole");
-  const char* expected[12] = {"r_ankle_roll", "r_ankle_pitch", "r_knee", "r_hip_pitch", "r_hip_roll", "r_hip_yaw",
-                              "l_hip_yaw", "l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_roll"};
+  const char* expected[12] = {"r_ankle_roll", "r_ankle_pitch", "r_knee",        "r_hip_pitch",
+                              "r_hip_roll",   "r_hip_yaw",     "l_hip_yaw",     "l_hip_roll",
+                              "l_hip_pitch",  "l_knee",        "l_ankle_pitch", "l_ankle_roll"};
   for (int i = 0; i < 12; ++i) {
     EXPECT_EQ(r.joints()[i].name, expected[i]);
     EXPECT_EQ(r.joints()[i].reversed, i < 6);
@@ -118,7 +123,9 @@ TEST(ModelLoading, MissingFileIsNamed) {
     (void)Model::loadUrdfFile("/nonexistent/robot.urdf");
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf: no such file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf: no such file"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -131,9 +138,10 @@ TEST(ModelLoading, MalformedXmlGivesTheLine) {
 }
 
 TEST(ModelLoading, UnknownSoleFrameIsRefused) {
-  expectRefused(replaceOnce(replaceOnce(spejblText(), "<link name=\"l_sole\"/>", "<link name=\"l_toe\"/>"),
-                            "<child link=\"l_sole\"/>", "<child link=\"l_toe\"/>"),
-                {"no sole frame 'l_sole'"});
+  expectRefused(
+      replaceOnce(replaceOnce(spejblText(), "<link name=\"l_sole\"/>", "<link name=\"l_toe\"/>"),
+                  "<child link=\"l_sole\"/>", "<child link=\"l_toe\"/>"),
+      {"no sole frame 'l_sole'"});
   EXPECT_NE(loadError(spejblText(), "m_sole").find("stance sole 'm_sole'"), std::string::npos);
 }
 
@@ -142,24 +150,35 @@ TEST(ModelLoading, MissingInertialNamesTheLink) {
   auto drop = [](const std::string&) { return std::string(); };
   expectRefused(editInertial(t, "r_shin", drop), {"link 'r_shin'", "joint 'r_knee'", "no mass"});
   // On the swing foot and on the stance foot itself.
-  expectRefused(editInertial(t, "l_foot", drop), {"link 'l_foot'", "joint 'l_ankle_roll'", "no mass"});
+  expectRefused(editInertial(t, "l_foot", drop),
+                {"link 'l_foot'", "joint 'l_ankle_roll'", "no mass"});
   expectRefused(editInertial(t, "r_foot", drop), {"link 'r_foot'", "no mass"});
 }
 
 TEST(ModelLoading, ZeroOrNegativeMassNamesTheLink) {
   const std::string t = spejblText();
-  expectRefused(editInertial(t, "r_thigh", [](const std::string& b) { return replaceOnce(b, "<mass value=\"0.12\"/>", "<mass value=\"0\"/>"); }),
+  expectRefused(editInertial(t, "r_thigh",
+                             [](const std::string& b) {
+                               return replaceOnce(b, "<mass value=\"0.12\"/>",
+                                                  "<mass value=\"0\"/>");
+                             }),
                 {"link 'r_thigh'", "mass 0 kg", "must be positive"});
-  expectRefused(editInertial(t, "r_thigh", [](const std::string& b) { return replaceOnce(b, "<mass value=\"0.12\"/>", "<mass value=\"-0.12\"/>"); }),
+  expectRefused(editInertial(t, "r_thigh",
+                             [](const std::string& b) {
+                               return replaceOnce(b, "<mass value=\"0.12\"/>",
+                                                  "<mass value=\"-0.12\"/>");
+                             }),
                 {"link 'r_thigh'", "mass -0.12 kg"});
 }
 
 TEST(ModelLoading, NonPositiveDefiniteInertiaNamesTheLink) {
   const std::string t = spejblText();
-  expectRefused(editInertial(t, "l_shin", [](const std::string& b) { return setAttribute(b, "ixx", "-1e-5"); }),
+  expectRefused(editInertial(t, "l_shin",
+                             [](const std::string& b) { return setAttribute(b, "ixx", "-1e-5"); }),
                 {"link 'l_shin'", "not positive definite"});
   // Off-diagonal terms can break definiteness with positive diagonals.
-  expectRefused(editInertial(t, "l_shin", [](const std::string& b) { return setAttribute(b, "ixy", "0.01"); }),
+  expectRefused(editInertial(t, "l_shin",
+                             [](const std::string& b) { return setAttribute(b, "ixy", "0.01"); }),
                 {"link 'l_shin'", "not positive definite"});
 }
 
@@ -171,39 +190,52 @@ TEST(ModelLoading, LoopsAreRefused) {
                 {"the joints form a loop through link 'r_", "a URDF must be a tree"});
   // A second joint onto the same child.
   expectRefused(replaceOnce(t, "</robot>",
-                            "  <joint name=\"extra\" type=\"fixed\"><parent link=\"torso\"/><child link=\"r_shin\"/></joint>\n</robot>"),
+                            "  <joint name=\"extra\" type=\"fixed\"><parent link=\"torso\"/><child "
+                            "link=\"r_shin\"/></joint>\n</robot>"),
                 {"link 'r_shin'", "'r_knee'", "'extra'", "loop"});
 }
 
 TEST(ModelLoading, WrongJointCountNamesTheLegAndItsJoints) {
   const std::string t = spejblText();
-  expectRefused(replaceOnce(t, "<joint name=\"r_knee\" type=\"revolute\">", "<joint name=\"r_knee\" type=\"fixed\">"),
-                {"leg from 'base_link' to 'r_sole'", "5 movable joints", "r_hip_pitch", "exactly 6"});
+  expectRefused(
+      replaceOnce(t, "<joint name=\"r_knee\" type=\"revolute\">",
+                  "<joint name=\"r_knee\" type=\"fixed\">"),
+      {"leg from 'base_link' to 'r_sole'", "5 movable joints", "r_hip_pitch", "exactly 6"});
   // A movable joint off the chain (a head).
-  expectRefused(replaceOnce(t, "</robot>",
-                            "  <link name=\"head\"><inertial><mass value=\"0.1\"/><inertia ixx=\"1e-4\" ixy=\"0\" "
-                            "ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial></link>\n"
-                            "  <joint name=\"neck\" type=\"revolute\"><parent link=\"torso\"/><child link=\"head\"/>"
-                            "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>"),
-                {"joint 'neck'", "off the sole-to-sole chain"});
-  expectRefused(replaceOnce(t, "<joint name=\"l_knee\" type=\"revolute\">", "<joint name=\"l_knee\" type=\"prismatic\">"),
+  expectRefused(
+      replaceOnce(
+          t, "</robot>",
+          "  <link name=\"head\"><inertial><mass value=\"0.1\"/><inertia ixx=\"1e-4\" ixy=\"0\" "
+          "ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial></link>\n"
+          "  <joint name=\"neck\" type=\"revolute\"><parent link=\"torso\"/><child link=\"head\"/>"
+          "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+          "velocity=\"1\"/></joint>\n</robot>"),
+      {"joint 'neck'", "off the sole-to-sole chain"});
+  expectRefused(replaceOnce(t, "<joint name=\"l_knee\" type=\"revolute\">",
+                            "<joint name=\"l_knee\" type=\"prismatic\">"),
                 {"joint 'l_knee' is prismatic"});
 }
 
 TEST(ModelLoading, SevenJointLegNamesItsJoints) {
   // Split the right shin with a twist joint: that leg now has 7 movable joints.
-  std::string t = replaceOnce(spejblText(), "<parent link=\"r_shin\"/>", "<parent link=\"r_shin_lower\"/>");
+  std::string t =
+      replaceOnce(spejblText(), "<parent link=\"r_shin\"/>", "<parent link=\"r_shin_lower\"/>");
   t = replaceOnce(t, "</robot>",
-                  "  <link name=\"r_shin_lower\"><inertial><mass value=\"0.01\"/><inertia ixx=\"1e-6\" ixy=\"0\" "
+                  "  <link name=\"r_shin_lower\"><inertial><mass value=\"0.01\"/><inertia "
+                  "ixx=\"1e-6\" ixy=\"0\" "
                   "ixz=\"0\" iyy=\"1e-6\" iyz=\"0\" izz=\"1e-6\"/></inertial></link>\n"
-                  "  <joint name=\"r_shin_twist\" type=\"revolute\"><parent link=\"r_shin\"/><child link=\"r_shin_lower\"/>"
-                  "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>");
-  expectRefused(t, {"the leg from 'base_link' to 'r_sole' has 7 movable joints", "r_shin_twist", "r_hip_yaw"});
+                  "  <joint name=\"r_shin_twist\" type=\"revolute\"><parent "
+                  "link=\"r_shin\"/><child link=\"r_shin_lower\"/>"
+                  "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+                  "velocity=\"1\"/></joint>\n</robot>");
+  expectRefused(t, {"the leg from 'base_link' to 'r_sole' has 7 movable joints", "r_shin_twist",
+                    "r_hip_yaw"});
 }
 
 TEST(ModelLoading, TheLegsMayMeetAtALinkOfAnyName) {
   std::string t = spejblText();
-  for (size_t at; (at = t.find("\"base_link\"")) != std::string::npos;) t.replace(at, 11, "\"pelvis\"");
+  for (size_t at; (at = t.find("\"base_link\"")) != std::string::npos;)
+    t.replace(at, 11, "\"pelvis\"");
   EXPECT_EQ(loadError(t), "");
   const Model m = Model::loadUrdfString(t, "edited.urdf", fs::path(spejblUrdf()).parent_path());
   EXPECT_EQ(StanceChain::build(m, "r_sole").bodies()[6].name, "pelvis");
@@ -220,12 +252,14 @@ TEST(ModelLoading, SoleFramesMustBeZUp) {
 TEST(ModelLoading, UnreadableMassesAndImpossibleInertiasNameTheLink) {
   const std::string t = spejblText();
   for (const char* bad : {"nan", "abc", "inf"}) {
-    expectRefused(editInertial(t, "r_thigh", [&](const std::string& b) { return setAttribute(b, "value", bad); }),
+    expectRefused(editInertial(t, "r_thigh",
+                               [&](const std::string& b) { return setAttribute(b, "value", bad); }),
                   {"urdfdom refused the robot", "mass"});
   }
   // Positive definite, but no rigid body has Izz > Ixx + Iyy.
-  expectRefused(editInertial(t, "l_thigh", [](const std::string& b) { return setAttribute(b, "izz", "1"); }),
-                {"link 'l_thigh'", "triangle inequality"});
+  expectRefused(
+      editInertial(t, "l_thigh", [](const std::string& b) { return setAttribute(b, "izz", "1"); }),
+      {"link 'l_thigh'", "triangle inequality"});
   // A finite but absurd origin that overflows on composition.
   const auto knee = t.find("<joint name=\"l_knee\"");
   std::string huge = t;
@@ -234,7 +268,8 @@ TEST(ModelLoading, UnreadableMassesAndImpossibleInertiasNameTheLink) {
 }
 
 TEST(ModelLoading, OnlyRegularFilesAreRead) {
-  const fs::path dir = fs::temp_directory_path() / ("gaitstudio-files-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("gaitstudio-files-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   auto error = [](const std::string& path) {
     try {
@@ -247,19 +282,27 @@ TEST(ModelLoading, OnlyRegularFilesAreRead) {
   EXPECT_NE(error(dir.string()).find("is a directory"), std::string::npos);
   std::ofstream(dir / "empty.urdf").close();
   EXPECT_NE(error((dir / "empty.urdf").string()).find("the URDF file is empty"), std::string::npos);
-  EXPECT_NE(error("/dev/zero").find("is not a regular file"), std::string::npos);  // would never end
+  EXPECT_NE(error("/dev/zero").find("is not a regular file"),
+            std::string::npos);  // would never end
   fs::remove_all(dir);
 }
 
 TEST(ModelLoading, StructuralErrorsNameTheElement) {
   const std::string t = spejblText();
-  expectRefused(replaceOnce(t, "<link name=\"l_sole\"/>", "<link name=\"l_sole\"/><link name=\"l_sole\"/>"),
-                {"duplicate link name 'l_sole'"});
+  expectRefused(
+      replaceOnce(t, "<link name=\"l_sole\"/>", "<link name=\"l_sole\"/><link name=\"l_sole\"/>"),
+      {"duplicate link name 'l_sole'"});
   expectRefused(replaceOnce(t, "<child link=\"l_shin\"/>", "<child link=\"l_shinbone\"/>"),
                 {"joint 'l_knee'", "child link 'l_shinbone', which does not exist"});
-  expectRefused(replaceOnce(t, "<joint name=\"torso_joint\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n    <child link=\"torso\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n  </joint>\n", ""),
-                {"2 root links", "base_link", "torso"});
-  expectRefused(replaceOnce(t, "<joint name=\"r_knee\" type=\"revolute\">", "<joint name=\"r_hip_pitch\" type=\"revolute\">"),
+  expectRefused(
+      replaceOnce(
+          t,
+          "<joint name=\"torso_joint\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n    "
+          "<child link=\"torso\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n  </joint>\n",
+          ""),
+      {"2 root links", "base_link", "torso"});
+  expectRefused(replaceOnce(t, "<joint name=\"r_knee\" type=\"revolute\">",
+                            "<joint name=\"r_hip_pitch\" type=\"revolute\">"),
                 {"duplicate joint name 'r_hip_pitch'"});
 }
 
@@ -270,7 +313,8 @@ TEST(ModelLoading, BadNumbersNameTheJoint) {
   axis_zero.replace(axis_zero.find("<axis xyz=\"0 1 0\"/>", knee), 19, "<axis xyz=\"0 0 0\"/>");
   expectRefused(axis_zero, {"joint 'l_knee'", "axis (0, 0, 0) has no direction"});
   std::string nan_origin = t;
-  nan_origin.replace(nan_origin.find("<origin xyz=\"0 0 -0.12\"", knee), 23, "<origin xyz=\"0 nan -0.12\"");
+  nan_origin.replace(nan_origin.find("<origin xyz=\"0 0 -0.12\"", knee), 23,
+                     "<origin xyz=\"0 nan -0.12\"");
   const std::string msg = loadError(nan_origin);
   EXPECT_FALSE(msg.empty());
   EXPECT_NE(msg.find("l_knee"), std::string::npos) << msg;
@@ -328,7 +372,8 @@ TEST_F(MeshLoading, PackageUrisResolveAgainstParentFoldersAndRosPackagePath) {
   }
   const Model m = Model::loadUrdfString(text, "ros.urdf", (pkg / "urdf").string());
   EXPECT_EQ(loadModelMeshes(m).size(), 13u);
-  EXPECT_EQ(m.links()[m.linkIndex("torso")].meshes[0].mesh_path, (pkg / "meshes" / "torso.stl").string());
+  EXPECT_EQ(m.links()[m.linkIndex("torso")].meshes[0].mesh_path,
+            (pkg / "meshes" / "torso.stl").string());
   // Elsewhere, only through ROS_PACKAGE_PATH.
   const fs::path other = dir_ / "elsewhere";
   fs::create_directories(other);
@@ -337,7 +382,9 @@ TEST_F(MeshLoading, PackageUrisResolveAgainstParentFoldersAndRosPackagePath) {
     (void)loadModelMeshes(lost);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("package 'spejbl_description' not found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("package 'spejbl_description' not found"),
+              std::string::npos)
+        << e.what();
   }
   ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + dir_.string()).c_str(), 1);
   const Model found = Model::loadUrdfString(text, "ros.urdf", other.string());

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
-#include "run/result.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 #include "run/sweep.hpp"
 #include "test_support.hpp"
 
@@ -23,7 +23,8 @@ class ResultIo : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("gaitstudio-io-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+           ("gaitstudio-io-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
             std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
@@ -35,7 +36,10 @@ class ResultIo : public ::testing::Test {
     s << in.rdbuf();
     return s.str();
   }
-  size_t entries() { return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator())); }
+  size_t entries() {
+    return static_cast<size_t>(
+        std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
   Study paperStudy() {
     Study s = loadStudyFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json");
     s.urdf_path = spejblUrdf();
@@ -47,12 +51,14 @@ class ResultIo : public ::testing::Test {
 TEST_F(ResultIo, GroupWritesAreAllOrNothing) {
   writeFileAtomically((dir_ / "a.txt").string(), "old a");
   // The second file's folder does not exist: nothing is replaced, no temporary is left.
-  EXPECT_THROW(writeFilesAtomically({{(dir_ / "a.txt").string(), "new a"}, {(dir_ / "no" / "b.txt").string(), "b"}}),
+  EXPECT_THROW(writeFilesAtomically(
+                   {{(dir_ / "a.txt").string(), "new a"}, {(dir_ / "no" / "b.txt").string(), "b"}}),
                std::runtime_error);
   EXPECT_EQ(read(dir_ / "a.txt"), "old a");
   EXPECT_EQ(entries(), 1u);
   // Replacing works, and leaves exactly the targets.
-  writeFilesAtomically({{(dir_ / "a.txt").string(), "new a"}, {(dir_ / "b.txt").string(), std::string(1 << 20, 'x')}});
+  writeFilesAtomically({{(dir_ / "a.txt").string(), "new a"},
+                        {(dir_ / "b.txt").string(), std::string(1 << 20, 'x')}});
   EXPECT_EQ(read(dir_ / "a.txt"), "new a");
   EXPECT_EQ(fs::file_size(dir_ / "b.txt"), 1u << 20);
   EXPECT_EQ(entries(), 2u);
@@ -79,8 +85,9 @@ TEST_F(ResultIo, SpeedGrid) {
   EXPECT_EQ(v.front(), 0.10);
   EXPECT_NEAR(v.back(), 0.40, 1e-15);
   EXPECT_EQ(parseSpeedRange("0.3:0.3:0.1").size(), 1u);
-  for (const char* bad : {"", "0.1:0.2", "0.1:0.2:0.1:0.1", "x:0.2:0.1", "0.1:0.2:0", "0.2:0.1:0.1", "0:0.2:0.1",
-                          "0.1:0.2:-0.1", "0.1:nan:0.1", "0.1:0.2:1e-9", "0.1 :0.2:0.1"}) {
+  for (const char* bad :
+       {"", "0.1:0.2", "0.1:0.2:0.1:0.1", "x:0.2:0.1", "0.1:0.2:0", "0.2:0.1:0.1", "0:0.2:0.1",
+        "0.1:0.2:-0.1", "0.1:nan:0.1", "0.1:0.2:1e-9", "0.1 :0.2:0.1"}) {
     EXPECT_THROW(parseSpeedRange(bad), std::invalid_argument) << bad;
   }
 }
@@ -94,7 +101,8 @@ TEST_F(ResultIo, StudyLimitsReachTheSolversBounds) {
   const int n = s.problem.timing.segments;
   EXPECT_EQ(b.upper[12 * (n - 1) + 2], 3.0);  // qd(T_s) of r_knee (chain index 2)
   EXPECT_EQ(b.lower[12 * (n - 1) + 2], -3.0);
-  for (int m = 0; m < n - 1; ++m) EXPECT_EQ(b.upper[12 * m + 8], 0.25);  // l_hip_pitch (chain index 8)
+  for (int m = 0; m < n - 1; ++m)
+    EXPECT_EQ(b.upper[12 * m + 8], 0.25);  // l_hip_pitch (chain index 8)
   EXPECT_EQ(p->limits().velocity_radps[2], 3.0);
   EXPECT_TRUE(fs::path(p->urdfPath()).is_absolute());
 }
@@ -121,25 +129,32 @@ TEST_F(ResultIo, ResultsThatCannotWarmStartAreRefusedByName) {
   refuse("not json", "not valid JSON");
   refuse(R"({"format": "gaitstudio.study", "version": 1})", "$.format");
   refuse(R"({"format": "gaitstudio.result", "version": 2})", "$.version");
-  refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {}})", "$.solution.parameters");
+  refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {}})",
+         "$.solution.parameters");
   refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": [1, "x"]}})",
          "$.solution.parameters[1]");
+  refuse(
+      R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": )" + params +
+          R"(}, "model": {"joints": ["a"], "stance_sole": "r_sole"}, "study": {"timing": {"segments": 3}}})",
+      "$.model.joints");
   refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": )" + params +
-             R"(}, "model": {"joints": ["a"], "stance_sole": "r_sole"}, "study": {"timing": {"segments": 3}}})",
-         "$.model.joints");
-  refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": )" + params + R"(}, "model": {)" +
-             joints + R"(, "stance_sole": "l_sole"}, "study": {"timing": {"segments": 3}}})",
+             R"(}, "model": {)" + joints +
+             R"(, "stance_sole": "l_sole"}, "study": {"timing": {"segments": 3}}})",
          "$.model.stance_sole");
-  refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": )" + params + R"(}, "model": {)" +
-             joints + R"(, "stance_sole": "r_sole"}, "study": {"timing": {"segments": 4}}})",
+  refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": )" + params +
+             R"(}, "model": {)" + joints +
+             R"(, "stance_sole": "r_sole"}, "study": {"timing": {"segments": 4}}})",
          "$.study.timing.segments");
-  refuse(R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": [1, 2]}, "model": {)" + joints +
-             R"(, "stance_sole": "r_sole"}, "study": {"timing": {"segments": 3}}})",
-         "2 parameters");
+  refuse(
+      R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": [1, 2]}, "model": {)" +
+          joints + R"(, "stance_sole": "r_sole"}, "study": {"timing": {"segments": 3}}})",
+      "2 parameters");
   // And the good case: the parameters come back as written.
   const fs::path f = dir_ / "ok.json";
-  std::ofstream(f) << R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": )" + params +
-                          R"(}, "model": {)" + joints + R"(, "stance_sole": "r_sole"}, "study": {"timing": {"segments": 3}}})";
+  std::ofstream(f)
+      << R"({"format": "gaitstudio.result", "version": 1, "solution": {"parameters": )" + params +
+             R"(}, "model": {)" + joints +
+             R"(, "stance_sole": "r_sole"}, "study": {"timing": {"segments": 3}}})";
   const Eigen::VectorXd P = warmStartFromResult(*p, f.string());
   ASSERT_EQ(P.size(), 43);
   EXPECT_EQ(P[42], 0.1);

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 
 #include "model/model.hpp"
 #include "optim/solver.hpp"
@@ -45,7 +45,8 @@ TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
   for (size_t k = 0; k < a.evaluation.ground.size(); ++k) {
     fz_mean += a.evaluation.ground[k].force_S_N.z() / a.evaluation.ground.size();
     const Eigen::Vector2d& cop = a.evaluation.cop_S_m[k];
-    cop_margin = std::min({cop_margin, -cop.x(), cop.x() + c.sole_length_m, c.sole_width_m / 2 - std::abs(cop.y())});
+    cop_margin = std::min(
+        {cop_margin, -cop.x(), cop.x() + c.sole_length_m, c.sole_width_m / 2 - std::abs(cop.y())});
   }
   auto record = [&](const char* key, double v) {
     char buf[32];
@@ -54,7 +55,8 @@ TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
   };
   record("cost_J", a.evaluation.cost_J);
   record("half_step_m", a.evaluation.step.half_step_length_m);
-  record("speed_mps", a.evaluation.step.half_step_length_m / problem_.settings().timing.step_duration_s);
+  record("speed_mps",
+         a.evaluation.step.half_step_length_m / problem_.settings().timing.step_duration_s);
   record("mean_normal_force_N", fz_mean);
   record("min_cop_margin_m", cop_margin);
   record("impulse_z_Ns", a.evaluation.step.impact.impulse_S.z());
@@ -83,41 +85,49 @@ TEST_F(Solver, ALeftStanceFootSolvesTheMirrorImageOfTheRightStanceProblem) {
   const GaitProblem mirrored(model_, left, GaitProblemSettings{}, JointLimitSet::fromChain(left));
   EXPECT_EQ(problem_.lateralSign(), 1.0);
   EXPECT_EQ(mirrored.lateralSign(), -1.0);
-  const SolveResult r = solveGait(chain_, problem_, defaultInitialGuess(chain_, problem_), SolverSettings{});
-  const SolveResult l = solveGait(left, mirrored, defaultInitialGuess(left, mirrored), SolverSettings{});
+  const SolveResult r =
+      solveGait(chain_, problem_, defaultInitialGuess(chain_, problem_), SolverSettings{});
+  const SolveResult l =
+      solveGait(left, mirrored, defaultInitialGuess(left, mirrored), SolverSettings{});
   ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
   ASSERT_EQ(l.status, SolveStatus::Converged) << l.message;
   EXPECT_LE(l.evaluation.maxViolation(), 1e-6);
   EXPECT_NEAR(l.evaluation.cost_J, r.evaluation.cost_J, 1e-6 * r.evaluation.cost_J);
   EXPECT_NEAR(l.evaluation.step.half_step_length_m, r.evaluation.step.half_step_length_m, 1e-6);
-  const int o = 12 * problem_.settings().timing.segments;  // the pose: x, y, yaw of the rear sole; pelvis x, y, z, pitch
+  const int o =
+      12 * problem_.settings()
+               .timing.segments;  // the pose: x, y, yaw of the rear sole; pelvis x, y, z, pitch
   for (int i = 0; i < 7; ++i) {
     const double mirror = (i == 1 || i == 2 || i == 4) ? -1.0 : 1.0;  // y and yaw change sign
     EXPECT_NEAR(l.P[o + i], mirror * r.P[o + i], 1e-5) << "pose entry " << i;
   }
   const ContactSettings& c = mirrored.settings().contact;
-  for (const Eigen::Vector2d& cop : l.evaluation.cop_S_m) EXPECT_LE(std::abs(cop.y()), c.sole_width_m / 2);
+  for (const Eigen::Vector2d& cop : l.evaluation.cop_S_m)
+    EXPECT_LE(std::abs(cop.y()), c.sole_width_m / 2);
 }
 
 TEST_F(Solver, CancelReturnsPromptlyWithTheBestFeasiblePoint) {
   std::atomic<bool> cancel{false};
   std::chrono::steady_clock::time_point requested;
   int seen = 0;
-  const SolveResult r = solveGait(chain_, problem_, defaultInitialGuess(chain_, problem_), SolverSettings{},
-                                  [&](const IterationReport& it) {
-                                    seen = it.evaluation;
-                                    if (it.evaluation >= 20 && !cancel) {
-                                      requested = std::chrono::steady_clock::now();
-                                      cancel = true;
-                                    }
-                                  },
-                                  &cancel);
-  const double latency_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - requested).count();
+  const SolveResult r = solveGait(
+      chain_, problem_, defaultInitialGuess(chain_, problem_), SolverSettings{},
+      [&](const IterationReport& it) {
+        seen = it.evaluation;
+        if (it.evaluation >= 20 && !cancel) {
+          requested = std::chrono::steady_clock::now();
+          cancel = true;
+        }
+      },
+      &cancel);
+  const double latency_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - requested).count();
   EXPECT_EQ(r.status, SolveStatus::Cancelled) << r.message;
   EXPECT_GE(seen, 20);
   EXPECT_LE(seen, 21) << "evaluations went on after the cancel";
 #ifdef GAITSTUDIO_SANITIZER_BUILD
-  const double bound_s = 0.75;  // ASan/TSan run the evaluations up to ~15 times slower (TSan measured 0.073 s)
+  const double bound_s =
+      0.75;  // ASan/TSan run the evaluations up to ~15 times slower (TSan measured 0.073 s)
 #else
   const double bound_s = 0.05;
 #endif
@@ -146,8 +156,10 @@ TEST_F(Solver, AStudyOutOfReachEndsAtALocalMinimumOfTheViolation) {
   });
   EXPECT_EQ(r.status, SolveStatus::Infeasible) << r.message;
   EXPECT_NE(r.message.find("violated: "), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("feasibility phases from its least violated point"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("elastic then pure found no feasible point"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("feasibility phases from its least violated point"), std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("elastic then pure found no feasible point"), std::string::npos)
+      << r.message;
   EXPECT_NE(r.message.find("looks infeasible from this start"), std::string::npos) << r.message;
   EXPECT_GE(r.restarts, 2);
   EXPECT_LT(r.evaluations, settings.max_evaluations / 2) << "infeasibility was not clear early";
@@ -165,15 +177,16 @@ TEST_F(Solver, ACancelDuringAFeasibilityPhaseEndsTheSolve) {
   const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
   std::atomic<bool> cancel{false};
   int seen = 0, at_cancel = 0;
-  const SolveResult r = solveGait(chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{},
-                                  [&](const IterationReport& it) {
-                                    seen = it.evaluation;
-                                    if (it.evaluation >= 60 && !cancel) {
-                                      at_cancel = it.evaluation;
-                                      cancel = true;
-                                    }
-                                  },
-                                  &cancel);
+  const SolveResult r = solveGait(
+      chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{},
+      [&](const IterationReport& it) {
+        seen = it.evaluation;
+        if (it.evaluation >= 60 && !cancel) {
+          at_cancel = it.evaluation;
+          cancel = true;
+        }
+      },
+      &cancel);
   EXPECT_EQ(r.status, SolveStatus::Cancelled) << r.message;
   ASSERT_GT(at_cancel, 0) << "the solve ended before the cancel: " << r.message;
 #ifndef GAITSTUDIO_SANITIZER_BUILD
@@ -199,7 +212,8 @@ TEST_F(Solver, TheFeasibilityPhasesKeepToTheEvaluationLimitAndSayWhenTheyReachIt
     few.max_evaluations = limit;
     const SolveResult r = solveGait(chain_, slow, defaultInitialGuess(chain_, slow), few);
     EXPECT_LE(r.evaluations, limit);
-    EXPECT_TRUE(r.status == SolveStatus::IterationLimit || r.status == SolveStatus::Converged) << r.message;
+    EXPECT_TRUE(r.status == SolveStatus::IterationLimit || r.status == SolveStatus::Converged)
+        << r.message;
     EXPECT_EQ(r.message.find("looks infeasible"), std::string::npos) << r.message;
     if (r.status == SolveStatus::IterationLimit && r.restarts > 0) {
       EXPECT_NE(r.message.find("evaluation limit"), std::string::npos) << r.message;
@@ -219,14 +233,16 @@ TEST_F(Solver, AColdStartThatEndsInfeasibleIsRescuedByTheFeasibilityPhases) {
   GaitProblemSettings s;
   s.imposed_speed_mps = 0.07;
   const GaitProblem slow(model_, chain_, s, JointLimitSet::fromChain(chain_));
-  const SolveResult r = solveGait(chain_, slow, defaultInitialGuess(chain_, slow), SolverSettings{});
+  const SolveResult r =
+      solveGait(chain_, slow, defaultInitialGuess(chain_, slow), SolverSettings{});
   ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
   EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
   EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, 0.07, 1e-6);
   EXPECT_LE(r.evaluations, SolverSettings{}.max_evaluations);
 #ifndef GAITSTUDIO_SANITIZER_BUILD
   EXPECT_GE(r.restarts, 2) << r.message;
-  EXPECT_NE(r.message.find("SLSQP ended infeasible from the start"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("SLSQP ended infeasible from the start"), std::string::npos)
+      << r.message;
   EXPECT_NE(r.message.find("pure led to J"), std::string::npos) << r.message;
   // The kept gait is the cheaper branch's: J 18.7045 against the elastic branch's infeasible end.
   EXPECT_NEAR(r.evaluation.cost_J, 18.7045, 1e-3) << r.message;
@@ -251,7 +267,8 @@ TEST_P(ColdStart, EveryImposedSpeedConvergesFromTheDefaultStart) {
   const GaitProblem p(model_, chain_, s, JointLimitSet::fromChain(chain_));
   const SolveResult r = solveGait(chain_, p, defaultInitialGuess(chain_, p), SolverSettings{});
 #ifdef GAITSTUDIO_SANITIZER_BUILD
-  if (r.status != SolveStatus::Converged) GTEST_SKIP() << "sanitizer build, another path: " << r.message;
+  if (r.status != SolveStatus::Converged)
+    GTEST_SKIP() << "sanitizer build, another path: " << r.message;
 #endif
   ASSERT_EQ(r.status, SolveStatus::Converged) << v << " m/s: " << r.message;
   EXPECT_LE(r.evaluation.maxViolation(), 1e-6);

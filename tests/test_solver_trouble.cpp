@@ -19,10 +19,10 @@
 
 #include <unistd.h>
 
-#include "run/result.hpp"
 #include "model/model.hpp"
 #include "optim/solver.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 #include "run/sweep.hpp"
 #include "test_support.hpp"
 
@@ -39,8 +39,8 @@ class PoisonedProblem : public GaitProblem {
   PoisonedProblem(const GaitProblem& base, int k, Where where, double poison, bool persistent)
       : GaitProblem(base), k_(k), where_(where), poison_(poison), persistent_(persistent) {}
   using GaitProblem::evaluate;
-  void evaluate(const Eigen::VectorXd& P, ChainData& d, const EvaluationOptions& options, GaitEvaluation& ev,
-                GaitGradients* g, const Vector12d* warm) const override {
+  void evaluate(const Eigen::VectorXd& P, ChainData& d, const EvaluationOptions& options,
+                GaitEvaluation& ev, GaitGradients* g, const Vector12d* warm) const override {
     GaitProblem::evaluate(P, d, options, ev, g, warm);
     ++calls_;
     if (calls_ < k_ || (!persistent_ && poisoned_ > 0)) return;
@@ -56,7 +56,8 @@ class PoisonedProblem : public GaitProblem {
     }
   }
   int calls() const { return calls_; }
-  static constexpr Eigen::Index kConstraint = 13;  // sample 0's torque of the second joint (layout order)
+  static constexpr Eigen::Index kConstraint =
+      13;  // sample 0's torque of the second joint (layout order)
 
  private:
   int k_;
@@ -82,8 +83,10 @@ class SolverTrouble : public ::testing::Test {
 
 TEST_F(SolverTrouble, ANonFiniteValueMidSolveEndsItAsFailedNamingTheValue) {
   using W = PoisonedProblem::Where;
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const std::string torque = paper_->problem().constraintLayout()[PoisonedProblem::kConstraint].name;
+  const double nan = std::numeric_limits<double>::quiet_NaN(),
+               inf = std::numeric_limits<double>::infinity();
+  const std::string torque =
+      paper_->problem().constraintLayout()[PoisonedProblem::kConstraint].name;
   struct Case {
     W where;
     double poison;
@@ -107,7 +110,8 @@ TEST_F(SolverTrouble, ANonFiniteValueMidSolveEndsItAsFailedNamingTheValue) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     SCOPED_TRACE(c.expect);
     EXPECT_EQ(r.status, SolveStatus::Failed) << r.message;
-    EXPECT_NE(r.message.find("gave a non-finite value: " + c.expect), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("gave a non-finite value: " + c.expect), std::string::npos)
+        << r.message;
     EXPECT_NE(r.message.find("evaluation "), std::string::npos) << r.message;
     // Stopped at once: no evaluation past the poisoned call (calls also count the start and
     // gradient-only repeats, so the solver's count is below k), and the returned point is
@@ -129,7 +133,8 @@ TEST_F(SolverTrouble, APersistentNanLeavesNothingToWrite) {
   // NaN from the 10th evaluation on: the returned point cannot be re-evaluated finitely either.
   const PoisonedProblem poisoned(problem(), 10, PoisonedProblem::Where::Cost,
                                  std::numeric_limits<double>::quiet_NaN(), true);
-  const SolveResult r = solveGait(paper_->chain(), poisoned, paper_->startingPoint(), paper_->study().solver);
+  const SolveResult r =
+      solveGait(paper_->chain(), poisoned, paper_->startingPoint(), paper_->study().solver);
   EXPECT_EQ(r.status, SolveStatus::Failed);
   EXPECT_NE(r.message.find("the cost J is nan"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("no point could be re-evaluated"), std::string::npos) << r.message;
@@ -137,7 +142,8 @@ TEST_F(SolverTrouble, APersistentNanLeavesNothingToWrite) {
   // From the very first evaluation: the start itself.
   const PoisonedProblem at_start(problem(), 1, PoisonedProblem::Where::Cost,
                                  std::numeric_limits<double>::quiet_NaN(), true);
-  const SolveResult s = solveGait(paper_->chain(), at_start, paper_->startingPoint(), paper_->study().solver);
+  const SolveResult s =
+      solveGait(paper_->chain(), at_start, paper_->startingPoint(), paper_->study().solver);
   EXPECT_EQ(s.status, SolveStatus::Failed);
   EXPECT_EQ(s.message, "the starting point's evaluation is not finite: the cost J is nan");
   EXPECT_TRUE(s.evaluation.step.t_s.empty());
@@ -150,7 +156,8 @@ TEST_F(SolverTrouble, APersistentNanLeavesNothingToWrite) {
 fs::path footVariant(const fs::path& dir, const std::string& mass, const std::string& inertia) {
   fs::create_directories(dir);
   if (!fs::exists(dir / "meshes")) {
-    fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir / "meshes", fs::copy_options::recursive);
+    fs::copy(fs::path(spejblUrdf()).parent_path() / "meshes", dir / "meshes",
+             fs::copy_options::recursive);
   }
   std::ifstream in(spejblUrdf());
   std::stringstream text;
@@ -160,10 +167,11 @@ fs::path footVariant(const fs::path& dir, const std::string& mass, const std::st
     const size_t at = urdf.find(foot);
     const size_t end = urdf.find("</link>", at);
     std::string link = urdf.substr(at, end - at);
-    link = std::regex_replace(link, std::regex("<mass value=\"[^\"]*\"/>"), "<mass value=\"" + mass + "\"/>");
+    link = std::regex_replace(link, std::regex("<mass value=\"[^\"]*\"/>"),
+                              "<mass value=\"" + mass + "\"/>");
     link = std::regex_replace(link, std::regex("<inertia [^/]*/>"),
-                              "<inertia ixx=\"" + inertia + "\" ixy=\"0\" ixz=\"0\" iyy=\"" + inertia +
-                                  "\" iyz=\"0\" izz=\"" + inertia + "\"/>");
+                              "<inertia ixx=\"" + inertia + "\" ixy=\"0\" ixz=\"0\" iyy=\"" +
+                                  inertia + "\" iyz=\"0\" izz=\"" + inertia + "\"/>");
     urdf.replace(at, end - at, link);
   }
   const fs::path file = dir / "feet.urdf";
@@ -189,14 +197,18 @@ TEST_F(SolverTroubleFiles, ASingularInertiaMatrixEndsAsFailedNamingTheJoint) {
   study.urdf_path = footVariant(dir_, "1e-30", "1e-40").string();
   const auto prepared = PreparedStudy::prepare(study, dir_.string());
   const auto t0 = std::chrono::steady_clock::now();
-  const SolveResult r = solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(), study.solver);
+  const SolveResult r =
+      solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(), study.solver);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
   EXPECT_EQ(r.status, SolveStatus::Failed);
-  EXPECT_NE(r.message.find("the starting point cannot be evaluated: impact at touchdown: the inertia matrix D"),
-            std::string::npos)
+  EXPECT_NE(
+      r.message.find(
+          "the starting point cannot be evaluated: impact at touchdown: the inertia matrix D"),
+      std::string::npos)
       << r.message;
   EXPECT_NE(r.message.find("singular"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("joint 'l_ankle_roll' moves the least inertia"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("joint 'l_ankle_roll' moves the least inertia"), std::string::npos)
+      << r.message;
   EXPECT_TRUE(r.evaluation.step.t_s.empty());
   // Feet of zero mass are refused where they enter, naming the link.
   study.urdf_path = footVariant(dir_, "0", "1e-4").string();
@@ -204,7 +216,8 @@ TEST_F(SolverTroubleFiles, ASingularInertiaMatrixEndsAsFailedNamingTheJoint) {
     (void)PreparedStudy::prepare(study, dir_.string());
     FAIL() << "accepted a massless foot";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("link 'l_foot': mass 0 kg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("link 'l_foot': mass 0 kg"), std::string::npos)
+        << e.what();
   }
   // And a zero inertia with a positive mass.
   study.urdf_path = footVariant(dir_, "0.3", "0").string();
@@ -235,7 +248,8 @@ TEST_F(SolverTrouble, AnUnreachableDoubleSupportPoseEndsAsFailedNamingIt) {
   const SolveResult r = solveGait(paper_->chain(), problem(), P0, paper_->study().solver);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
   EXPECT_EQ(r.status, SolveStatus::Failed);
-  EXPECT_NE(r.message.find("the starting point cannot be evaluated: double-support pose unreachable by the"),
+  EXPECT_NE(r.message.find(
+                "the starting point cannot be evaluated: double-support pose unreachable by the"),
             std::string::npos)
       << r.message;
   EXPECT_TRUE(r.evaluation.step.t_s.empty());
@@ -259,7 +273,8 @@ TEST_F(SolverTrouble, AnUnreachableDoubleSupportPoseEndsAsFailedNamingIt) {
   sweep.refine_steps = 0;
   Study study = paper_->study();
   study.initial_guess = std::vector<double>(P0.data(), P0.data() + P0.size());
-  const auto prepared = PreparedStudy::prepare(study, fs::path(paperStudyPath()).parent_path().string());
+  const auto prepared =
+      PreparedStudy::prepare(study, fs::path(paperStudyPath()).parent_path().string());
   const SweepResult sw = runSpeedSweep(*prepared, sweep);
   ASSERT_EQ(sw.points.size(), 2u);
   for (const SweepPoint& p : sw.points) {

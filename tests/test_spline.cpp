@@ -75,8 +75,10 @@ TEST(Spline, RatesAndAccelerationsAreTimeDerivatives) {
     const Eigen::VectorXd d = randomData(3, rng);
     for (double t = 0.01; t < 0.57; t += 0.037) {
       const SplineValue v = evaluateSpline(b, d, t);
-      EXPECT_NEAR(v.qd, (evaluateSpline(b, d, t + h).q - evaluateSpline(b, d, t - h).q) / (2 * h), 1e-7);
-      EXPECT_NEAR(v.qdd, (evaluateSpline(b, d, t + h).qd - evaluateSpline(b, d, t - h).qd) / (2 * h), 1e-6);
+      EXPECT_NEAR(v.qd, (evaluateSpline(b, d, t + h).q - evaluateSpline(b, d, t - h).q) / (2 * h),
+                  1e-7);
+      EXPECT_NEAR(
+          v.qdd, (evaluateSpline(b, d, t + h).qd - evaluateSpline(b, d, t - h).qd) / (2 * h), 1e-6);
     }
   }
 }
@@ -86,7 +88,8 @@ TEST(Spline, BadSettingsAreRefused) {
   EXPECT_THROW(SplineBasis(3, 0.0), std::invalid_argument);
   EXPECT_THROW(SplineBasis(3, -1.0), std::invalid_argument);
   EXPECT_THROW(SplineBasis(3, std::nan("")), std::invalid_argument);
-  EXPECT_THROW(evaluateSpline(SplineBasis(3, 1.0), Eigen::VectorXd::Zero(5), 0.5), std::invalid_argument);
+  EXPECT_THROW(evaluateSpline(SplineBasis(3, 1.0), Eigen::VectorXd::Zero(5), 0.5),
+               std::invalid_argument);
 }
 
 }  // namespace

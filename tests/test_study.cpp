@@ -38,7 +38,8 @@ TEST(Study, SaveAndLoadRoundTrip) {
   s.joints["r_knee"].upper_rad = 1.9;
   s.joints["l_hip_roll"].effort_Nm = 1.5;
   s.initial_guess = std::vector<double>(43, 0.25);
-  const fs::path file = fs::temp_directory_path() / ("gaitstudio-study-" + std::to_string(::getpid()) + ".json");
+  const fs::path file =
+      fs::temp_directory_path() / ("gaitstudio-study-" + std::to_string(::getpid()) + ".json");
   saveStudyFile(s, file.string());
   const Study t = loadStudyFile(file.string());
   EXPECT_EQ(studyToJson(t), studyToJson(s));
@@ -53,7 +54,8 @@ TEST(Study, SaveAndLoadRoundTrip) {
   EXPECT_EQ(l.effort_Nm[6], 2.5);
   // No temporary file is left beside it.
   for (const auto& e : fs::directory_iterator(file.parent_path())) {
-    EXPECT_EQ(e.path().filename().string().rfind(".tmp-" + file.filename().string(), 0), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().rfind(".tmp-" + file.filename().string(), 0),
+              std::string::npos);
   }
   fs::remove(file);
 }
@@ -67,7 +69,8 @@ TEST(Study, SavingIntoAMissingFolderFailsAndWritesNothing) {
 std::string errorWith(const std::string& pointer, const nlohmann::json& value, bool erase = false) {
   nlohmann::json j = nlohmann::json::parse(slurp(paperStudyPath()));
   if (erase) {
-    j.at(nlohmann::json::json_pointer(pointer).parent_pointer()).erase(nlohmann::json::json_pointer(pointer).back());
+    j.at(nlohmann::json::json_pointer(pointer).parent_pointer())
+        .erase(nlohmann::json::json_pointer(pointer).back());
   } else {
     j[nlohmann::json::json_pointer(pointer)] = value;
   }
@@ -87,7 +90,8 @@ TEST(Study, BadValuesAreRefusedWithTheirKeyPath) {
   };
   const Case cases[] = {
       {"/contact/friction_coefficient", 0.0, "$.contact.friction_coefficient: 0 is out of range"},
-      {"/contact/friction_coefficient", -0.7, "$.contact.friction_coefficient: -0.7 is out of range"},
+      {"/contact/friction_coefficient", -0.7,
+       "$.contact.friction_coefficient: -0.7 is out of range"},
       {"/contact/sole_length_m", 0.0, "$.contact.sole_length_m"},
       {"/contact/sole_width_m", "wide", "$.contact.sole_width_m: expected a number, found string"},
       {"/timing/step_duration_s", 0.0, "$.timing.step_duration_s: 0 is out of range"},
@@ -98,9 +102,11 @@ TEST(Study, BadValuesAreRefusedWithTheirKeyPath) {
       {"/timing/segments", 2.5, "$.timing.segments: expected an integer"},
       {"/speed/imposed_mps", -0.3, "$.speed.imposed_mps"},
       {"/geometry/swing_clearance_m", -0.01, "$.geometry.swing_clearance_m"},
-      {"/joints/r_knee", nlohmann::json{{"lower_rad", 1.0}, {"upper_rad", 0.5}}, "$.joints.r_knee: lower_rad is above upper_rad"},
+      {"/joints/r_knee", nlohmann::json{{"lower_rad", 1.0}, {"upper_rad", 0.5}},
+       "$.joints.r_knee: lower_rad is above upper_rad"},
       {"/joints/r_knee", nlohmann::json{{"velocity_radps", 0}}, "$.joints.r_knee.velocity_radps"},
-      {"/joints/r_knee", nlohmann::json{{"stiffness", 3}}, "$.joints.r_knee.stiffness: unknown key"},
+      {"/joints/r_knee", nlohmann::json{{"stiffness", 3}},
+       "$.joints.r_knee.stiffness: unknown key"},
       {"/contact/colour", "red", "$.contact.colour: unknown key"},
       {"/extra", 1, "$.extra: unknown key"},
       {"/model/stance_sole", "m_sole", "$.model.stance_sole"},
@@ -115,13 +121,18 @@ TEST(Study, BadValuesAreRefusedWithTheirKeyPath) {
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.pointer << ": " << msg;
     EXPECT_EQ(msg.rfind("edited.json: ", 0), 0u) << msg;
   }
-  EXPECT_NE(errorWith("/model/urdf", nullptr, true).find("$.model.urdf: missing"), std::string::npos);
+  EXPECT_NE(errorWith("/model/urdf", nullptr, true).find("$.model.urdf: missing"),
+            std::string::npos);
   // NaN is not JSON: a parse error with its key path and place.
   try {
-    (void)parseStudy("{\"format\": \"gaitstudio.study\", \"version\": 1, \"timing\": {\"step_duration_s\": NaN}}", "nan.json");
+    (void)parseStudy(
+        "{\"format\": \"gaitstudio.study\", \"version\": 1, \"timing\": {\"step_duration_s\": "
+        "NaN}}",
+        "nan.json");
     FAIL() << "accepted NaN";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("nan.json: $.timing.step_duration_s: not valid JSON"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("nan.json: $.timing.step_duration_s: not valid JSON"),
+              std::string::npos)
         << e.what();
   }
   // An override for a joint that is not on the chain is caught when limits are built.
@@ -132,7 +143,9 @@ TEST(Study, BadValuesAreRefusedWithTheirKeyPath) {
     (void)s.limits(StanceChain::build(m));
     FAIL() << "accepted r_elbow";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("$.joints.r_elbow: no joint of that name"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("$.joints.r_elbow: no joint of that name"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_NE(errorWith("/timing", "fast").find("$.timing: expected an object"), std::string::npos);
 }

@@ -68,9 +68,21 @@ const Field kFields[] = {
 const char* kNotNumbers[] = {"NaN", "Infinity", "-Infinity", "1e999", "-1e999", "nan", "inf"};
 
 /// Hostile numbers, as JSON text.
-const char* kNumbers[] = {"0",   "-0",  "-1",    "-1e9",      "1e9",         "1e300", "-1e300",
-                          "1e8", "3.5", "100000000", "9007199254740992", "9223372036854775808",
-                          "18446744073709551616",      "2.0",  "1e-320"};
+const char* kNumbers[] = {"0",
+                          "-0",
+                          "-1",
+                          "-1e9",
+                          "1e9",
+                          "1e300",
+                          "-1e300",
+                          "1e8",
+                          "3.5",
+                          "100000000",
+                          "9007199254740992",
+                          "9223372036854775808",
+                          "18446744073709551616",
+                          "2.0",
+                          "1e-320"};
 
 std::string g17(double x) {
   char b[40];
@@ -133,20 +145,24 @@ class StudyLimits : public ::testing::Test {
         P0 = PreparedStudy::prepare(s, ".")->startingPoint();
       } catch (const std::invalid_argument& e) {
         EXPECT_EQ(std::string(e.what()).rfind(std::string(f.path) + ": ", 0), 0u) << e.what();
-        EXPECT_NE(std::string(e.what()).find("outside the parameter box"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("outside the parameter box"), std::string::npos)
+            << e.what();
         return;
       }
     }
     SolverSettings settings = s.solver;
-    settings.max_evaluations = std::min(settings.max_evaluations, 8);  // boundedness, not convergence
+    settings.max_evaluations =
+        std::min(settings.max_evaluations, 8);  // boundedness, not convergence
     const auto t0 = std::chrono::steady_clock::now();
     const SolveResult r = solveGait(chain_, *problem, P0, settings);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_LT(seconds, 20.0);
     EXPECT_EQ(r.message.find("non-finite"), std::string::npos) << r.message;
     EXPECT_EQ(r.message.find("not finite"), std::string::npos) << r.message;
     if (r.status == SolveStatus::Failed) {
-      EXPECT_NE(r.message.find("unreachable"), std::string::npos) << r.message;  // a pose entry at a box corner
+      EXPECT_NE(r.message.find("unreachable"), std::string::npos)
+          << r.message;  // a pose entry at a box corner
     } else {
       ASSERT_FALSE(r.evaluation.step.t_s.empty());
       EXPECT_TRUE(std::isfinite(r.evaluation.cost_J));
@@ -157,13 +173,15 @@ class StudyLimits : public ::testing::Test {
   StanceChain chain_ = StanceChain::build(model_);
 };
 
-TEST_F(StudyLimits, EveryNumericFieldRefusesHostileValuesWithItsKeyPathOrAcceptsThemWithinItsLimit) {
+TEST_F(StudyLimits,
+       EveryNumericFieldRefusesHostileValuesWithItsKeyPathOrAcceptsThemWithinItsLimit) {
   int refused = 0, accepted = 0;
   for (const Field& f : kFields) {
     for (const char* raw : kNotNumbers) {
       const auto msg = refusal(studyWith(f.pointer, raw));
       ASSERT_TRUE(msg) << f.path << " = " << raw << " accepted";
-      EXPECT_EQ(msg->rfind(std::string("edited.json: ") + f.path + ": not valid JSON", 0), 0u) << *msg;
+      EXPECT_EQ(msg->rfind(std::string("edited.json: ") + f.path + ": not valid JSON", 0), 0u)
+          << *msg;
       ++refused;
     }
     std::vector<std::string> values(std::begin(kNumbers), std::end(kNumbers));
@@ -193,26 +211,32 @@ TEST_F(StudyLimits, EveryNumericFieldRefusesHostileValuesWithItsKeyPathOrAccepts
       }
     }
   }
-  std::printf("[          ] %d hostile values refused with their key path, %d accepted and solved\n", refused,
-              accepted);
+  std::printf(
+      "[          ] %d hostile values refused with their key path, %d accepted and solved\n",
+      refused, accepted);
 }
 
 TEST_F(StudyLimits, IntegerMessagesShowTheValueWritten) {
-  EXPECT_NE(refusal(studyWith("/timing/samples", "9223372036854775808"))->find("9223372036854775808 is out of range"),
+  EXPECT_NE(refusal(studyWith("/timing/samples", "9223372036854775808"))
+                ->find("9223372036854775808 is out of range"),
             std::string::npos);
-  EXPECT_NE(refusal(studyWith("/timing/samples", "3.5"))->find("$.timing.samples: expected an integer, found 3.5"),
+  EXPECT_NE(refusal(studyWith("/timing/samples", "3.5"))
+                ->find("$.timing.samples: expected an integer, found 3.5"),
             std::string::npos);
-  EXPECT_NE(refusal(studyWith("/timing/samples", "\"50\""))->find("expected an integer, found string"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(studyWith("/timing/samples", "\"50\""))->find("expected an integer, found string"),
+      std::string::npos);
   Study s;
   EXPECT_FALSE(refusal(studyWith("/timing/samples", "60.0"), &s));
   EXPECT_EQ(s.problem.timing.samples, 60);
   // NaN is named where it is, inside arrays too, with a hint.
   const auto nan = refusal(studyWith("/initial_guess/7", "NaN"));
-  EXPECT_NE(nan->find("edited.json: $.initial_guess[7]: not valid JSON"), std::string::npos) << *nan;
+  EXPECT_NE(nan->find("edited.json: $.initial_guess[7]: not valid JSON"), std::string::npos)
+      << *nan;
   EXPECT_NE(nan->find("JSON has no NaN or infinity"), std::string::npos) << *nan;
   const auto overflow = refusal(studyWith("/contact/sole_width_m", "-1e999"));
-  EXPECT_NE(overflow->find("$.contact.sole_width_m: not valid JSON"), std::string::npos) << *overflow;
+  EXPECT_NE(overflow->find("$.contact.sole_width_m: not valid JSON"), std::string::npos)
+      << *overflow;
   EXPECT_NE(overflow->find("number overflow"), std::string::npos) << *overflow;
   // A truncated file names where it stopped.
   const std::string text = studyWith("/contact/sole_width_m", "0.11");
@@ -230,7 +254,8 @@ TEST_F(StudyLimits, SamplesTimesParametersIsLimitedWithItsReason) {
   j["timing"]["samples"] = 88;
   const auto msg = refusal(j.dump());
   ASSERT_TRUE(msg);
-  EXPECT_NE(msg->find("edited.json: $.timing.samples: 88 samples with 20 segments (247 parameters) is too large"),
+  EXPECT_NE(msg->find("edited.json: $.timing.samples: 88 samples with 20 segments (247 parameters) "
+                      "is too large"),
             std::string::npos)
       << *msg;
   EXPECT_NE(msg->find("at most 87 samples with 20 segments"), std::string::npos) << *msg;
@@ -238,10 +263,12 @@ TEST_F(StudyLimits, SamplesTimesParametersIsLimitedWithItsReason) {
   GaitProblemSettings big;
   big.timing.segments = 20;
   big.timing.samples = 88;
-  EXPECT_THROW(GaitProblem(model_, chain_, big, JointLimitSet::fromChain(chain_)), std::invalid_argument);
+  EXPECT_THROW(GaitProblem(model_, chain_, big, JointLimitSet::fromChain(chain_)),
+               std::invalid_argument);
   big.timing.samples = 50;
   big.timing.step_duration_s = 1e9;
-  EXPECT_THROW(GaitProblem(model_, chain_, big, JointLimitSet::fromChain(chain_)), std::invalid_argument);
+  EXPECT_THROW(GaitProblem(model_, chain_, big, JointLimitSet::fromChain(chain_)),
+               std::invalid_argument);
 }
 
 /// Resident-set peak of this process since the last reset (VmHWM), in bytes; resets it.
@@ -257,8 +284,9 @@ long peakResidentBytes(bool reset) {
 
 TEST_F(StudyLimits, TheLargestAcceptedProblemsSolveInBoundedMemoryAndTime) {
 #ifdef GAITSTUDIO_SANITIZER_BUILD
-  GTEST_SKIP() << "a memory and time measurement; sanitizers multiply both (the code paths are those of the "
-                  "smaller problems above)";
+  GTEST_SKIP()
+      << "a memory and time measurement; sanitizers multiply both (the code paths are those of the "
+         "smaller problems above)";
 #endif
   // The two corners of samples x parameters <= 21,500: many samples (500, n = 3) and many
   // intermediate configurations (87 samples, n = 20). Each is posed, its start evaluated with
@@ -279,19 +307,22 @@ TEST_F(StudyLimits, TheLargestAcceptedProblemsSolveInBoundedMemoryAndTime) {
     GaitGradients g;
     GaitEvaluation ev;
     problem.evaluate(P0, d, EvaluationOptions{}, ev, &g);
-    const double prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double prepare_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_TRUE(std::isfinite(ev.cost_J));
     EXPECT_TRUE(g.dconstraints_dP.allFinite());
     SolverSettings solver;
     solver.max_evaluations = 2;
     const auto t1 = std::chrono::steady_clock::now();
     const SolveResult r = solveGait(chain_, problem, P0, solver);
-    const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    const double solve_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     const long peak = peakResidentBytes(false) - base;
-    std::printf("[          ] %d samples, n = %d (%d parameters, %zu constraints): pose + evaluate %.2f s, "
-                "2 evaluations (%d iterations) %.2f s, peak resident +%.0f MiB\n",
-                samples, segments, problem.parametrization().parameterCount(), problem.constraintLayout().size(),
-                prepare_s, r.iterations, solve_s, peak / 1048576.0);
+    std::printf(
+        "[          ] %d samples, n = %d (%d parameters, %zu constraints): pose + evaluate %.2f s, "
+        "2 evaluations (%d iterations) %.2f s, peak resident +%.0f MiB\n",
+        samples, segments, problem.parametrization().parameterCount(),
+        problem.constraintLayout().size(), prepare_s, r.iterations, solve_s, peak / 1048576.0);
     // Two evaluations prove nothing about convergence; a failure must still name its cause.
     if (r.status == SolveStatus::Failed) {
       EXPECT_NE(r.message.find("NLopt"), std::string::npos) << r.message;

@@ -13,11 +13,15 @@
 
 namespace gs::test {
 
-inline std::string spejblUrdf() { return GAITSTUDIO_SPEJBL_URDF; }
+inline std::string spejblUrdf() {
+  return GAITSTUDIO_SPEJBL_URDF;
+}
 
 #ifdef GAITSTUDIO_RESOURCES_DIR
 /// The paper's study, resources/studies/spejbl-paper.json.
-inline std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
+inline std::string paperStudyPath() {
+  return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json";
+}
 #endif
 
 /// A file's bytes, whole ("" if it cannot be read).
@@ -32,7 +36,8 @@ struct RandomState {
   Vector12d q, qd, qdd;
 };
 
-inline RandomState randomState(const StanceChain& chain, std::mt19937_64& rng, double qdd_max = 30.0) {
+inline RandomState randomState(const StanceChain& chain, std::mt19937_64& rng,
+                               double qdd_max = 30.0) {
   RandomState s;
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < kChainJoints; ++i) {

@@ -40,8 +40,11 @@ TEST(WorkerPool, EveryIndexRunsExactlyOnce) {
   for (int jobs : {1, 2, 3, 8}) {
     for (int n : {0, 1, 2, 7, 100}) {
       const Trace t = trace(n, jobs);
-      for (int i = 0; i < n; ++i) EXPECT_EQ(t.runs[static_cast<size_t>(i)], 1) << "n " << n << ", jobs " << jobs << ", index " << i;
-      EXPECT_LE(static_cast<int>(t.threads.size()), std::max(1, jobs)) << "n " << n << ", jobs " << jobs;
+      for (int i = 0; i < n; ++i)
+        EXPECT_EQ(t.runs[static_cast<size_t>(i)], 1)
+            << "n " << n << ", jobs " << jobs << ", index " << i;
+      EXPECT_LE(static_cast<int>(t.threads.size()), std::max(1, jobs))
+          << "n " << n << ", jobs " << jobs;
     }
   }
 }
@@ -103,7 +106,8 @@ TEST(WorkerPool, ConcurrentCallersEachGetTheirOwnIndices) {
   std::vector<std::thread> callers;
   for (int c = 0; c < kCallers; ++c) {
     callers.emplace_back([&, c] {
-      for (int rep = 0; rep < 5; ++rep) parallelFor(kN / 5, 3, [&](int i) { ++runs[c][static_cast<size_t>(rep * (kN / 5) + i)]; });
+      for (int rep = 0; rep < 5; ++rep)
+        parallelFor(kN / 5, 3, [&](int i) { ++runs[c][static_cast<size_t>(rep * (kN / 5) + i)]; });
     });
   }
   for (auto& t : callers) t.join();

@@ -6,9 +6,9 @@
 
 namespace gs {
 
-inline constexpr int kChainJoints = 12;       ///< movable joints, stance ankle to swing ankle
-inline constexpr int kChainBodies = 13;       ///< stance foot (0) … swing foot (12)
-inline constexpr int kFloatingDofs = 18;      ///< free stance foot (6) + joints (12)
+inline constexpr int kChainJoints = 12;   ///< movable joints, stance ankle to swing ankle
+inline constexpr int kChainBodies = 13;   ///< stance foot (0) … swing foot (12)
+inline constexpr int kFloatingDofs = 18;  ///< free stance foot (6) + joints (12)
 
 using Vector12d = Eigen::Matrix<double, kChainJoints, 1>;
 using Vector18d = Eigen::Matrix<double, kFloatingDofs, 1>;

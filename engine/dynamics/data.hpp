@@ -30,10 +30,10 @@ struct ChainDataT {
 
   // --- Newton–Euler workspace, body k quantities in body k's frame B (Khalil–Dombre).
   std::array<Vec3, 13> w_B_radps;    ///< angular velocity (rad/s)
-  std::array<Vec3, 13> wd_B_radps2;   ///< angular acceleration (rad/s^2)
-  std::array<Vec3, 13> vd_B_mps2;   ///< linear acceleration of the frame origin, minus g (m/s^2)
-  std::array<Vec3, 13> f_B_N;    ///< force of body k-1 on body k (N)
-  std::array<Vec3, 13> n_B_Nm;    ///< moment of body k-1 on body k about k's origin (N m)
+  std::array<Vec3, 13> wd_B_radps2;  ///< angular acceleration (rad/s^2)
+  std::array<Vec3, 13> vd_B_mps2;    ///< linear acceleration of the frame origin, minus g (m/s^2)
+  std::array<Vec3, 13> f_B_N;        ///< force of body k-1 on body k (N)
+  std::array<Vec3, 13> n_B_Nm;       ///< moment of body k-1 on body k about k's origin (N m)
 
   // --- inverseDynamics outputs.
   Eigen::Matrix<S, kChainJoints, 1> torque_Nm =
@@ -45,9 +45,9 @@ struct ChainDataT {
 
   // --- scratch for the inertia matrix (composite bodies, in S).
   std::array<S, 13> comp_mass_kg{};
-  std::array<Vec3, 13> comp_h_S_kgm;                      ///< composite first moment about S origin
-  std::array<Mat3, 13> comp_I_S_kgm2;                     ///< composite inertia about S origin
-  std::array<Eigen::Matrix<S, 6, 1>, 13> motion_S;        ///< joint motion vector [p×a; a] in S
+  std::array<Vec3, 13> comp_h_S_kgm;                ///< composite first moment about S origin
+  std::array<Mat3, 13> comp_I_S_kgm2;               ///< composite inertia about S origin
+  std::array<Eigen::Matrix<S, 6, 1>, 13> motion_S;  ///< joint motion vector [p×a; a] in S
 };
 using ChainData = ChainDataT<double>;
 

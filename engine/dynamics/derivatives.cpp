@@ -21,8 +21,9 @@ DerivativeWorkspace::~DerivativeWorkspace() = default;
 DerivativeWorkspace::DerivativeWorkspace(DerivativeWorkspace&&) noexcept = default;
 DerivativeWorkspace& DerivativeWorkspace::operator=(DerivativeWorkspace&&) noexcept = default;
 
-void inverseDynamicsDerivativesDual(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
-                                    const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out) {
+void inverseDynamicsDerivativesDual(const StanceChain& chain, DerivativeWorkspace& ws,
+                                    const Vector12d& q, const Vector12d& qd, const Vector12d& qdd,
+                                    InverseDynamicsDerivatives& out) {
   detail::requireFinite(chain, q, "q");
   detail::requireFinite(chain, qd, "qd");
   detail::requireFinite(chain, qdd, "qdd");
@@ -40,7 +41,9 @@ void inverseDynamicsDerivativesDual(const StanceChain& chain, DerivativeWorkspac
   const Vector3T<Dual> minus_g = (-chain.g_S_mps2()).cast<Dual>();
   detail::passesT(chain, d, qdD, qddD, zero, zero, minus_g);
   for (int r = 0; r < 18; ++r) {
-    const Dual& v = r < 3 ? d.ground.force_S_N[r] : r < 6 ? d.ground.moment_S_Nm[r - 3] : d.torque_Nm[r - 6];
+    const Dual& v = r < 3   ? d.ground.force_S_N[r]
+                    : r < 6 ? d.ground.moment_S_Nm[r - 3]
+                            : d.torque_Nm[r - 6];
     out.value[r] = v.value();
     out.d_dq.row(r) = v.derivatives().head<kChainJoints>().transpose();
     out.d_dqd.row(r) = v.derivatives().tail<kChainJoints>().transpose();
@@ -73,8 +76,9 @@ void impactDerivativesDual(const StanceChain& chain, DerivativeWorkspace& ws, co
 }
 
 // The analytic versions (derivatives_analytic.cpp) on the workspace's plain ChainData.
-void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
-                                const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out) {
+void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& ws,
+                                const Vector12d& q, const Vector12d& qd, const Vector12d& qdd,
+                                InverseDynamicsDerivatives& out) {
   inverseDynamicsDerivatives(chain, ws.impl().plain, q, qd, qdd, out);
 }
 

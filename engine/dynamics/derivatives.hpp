@@ -27,7 +27,7 @@ struct InverseDynamicsDerivatives {
   Matrix18x12 d_dq;    ///< per rad
   Matrix18x12 d_dqd;   ///< per rad/s
   Matrix18x12 d_dqdd;  ///< per rad/s^2 (= D's joint columns)
-  Vector18d value;                                  ///< [force; moment; torques] at the point
+  Vector18d value;     ///< [force; moment; torques] at the point
 };
 
 /// Workspace for the dual-number oracle (about 100 kB); one per thread, built once. The
@@ -48,8 +48,8 @@ class DerivativeWorkspace {
 /// The impact's outputs and their exact derivatives with respect to the configuration q and
 /// the joint rates qd⁻ just before touchdown.
 struct ImpactDerivatives {
-  Vector18d V_plus;                                        ///< as ImpactResult::V_plus
-  Vector6d impulse_S;                                      ///< as ImpactResult::impulse_S
+  Vector18d V_plus;    ///< as ImpactResult::V_plus
+  Vector6d impulse_S;  ///< as ImpactResult::impulse_S
   Eigen::Matrix<double, 18, kChainJoints> dVplus_dq, dVplus_dqd;
   Eigen::Matrix<double, 6, kChainJoints> dimpulse_dq, dimpulse_dqd;
 };
@@ -59,21 +59,24 @@ struct ImpactDerivatives {
 /// body pose, bit for bit), so a caller needing values, poses and derivatives calls only
 /// this. Throws std::invalid_argument on non-finite input.
 void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& data, const Vector12d& q,
-                                const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out);
+                                const Vector12d& qd, const Vector12d& qdd,
+                                InverseDynamicsDerivatives& out);
 
 /// The same, with the workspace's ChainData as scratch.
-void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
-                                const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out);
+void inverseDynamicsDerivatives(const StanceChain& chain, DerivativeWorkspace& ws,
+                                const Vector12d& q, const Vector12d& qd, const Vector12d& qdd,
+                                InverseDynamicsDerivatives& out);
 
 /// The same numbers by dual numbers (the oracle of the analytic version).
-void inverseDynamicsDerivativesDual(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,
-                                    const Vector12d& qd, const Vector12d& qdd, InverseDynamicsDerivatives& out);
+void inverseDynamicsDerivativesDual(const StanceChain& chain, DerivativeWorkspace& ws,
+                                    const Vector12d& q, const Vector12d& qd, const Vector12d& qdd,
+                                    InverseDynamicsDerivatives& out);
 
 /// The impact at (q, qd⁻) and its derivatives, analytically; V_plus and impulse_S are those
 /// of impact(). `data` is scratch (left at the forward kinematics of q). Throws
 /// std::invalid_argument on non-finite input, std::runtime_error as impact() for a singular D.
-void impactDerivatives(const StanceChain& chain, ChainData& data, const Vector12d& q, const Vector12d& qd_minus,
-                       ImpactDerivatives& out);
+void impactDerivatives(const StanceChain& chain, ChainData& data, const Vector12d& q,
+                       const Vector12d& qd_minus, ImpactDerivatives& out);
 
 /// The same, with the workspace's ChainData as scratch.
 void impactDerivatives(const StanceChain& chain, DerivativeWorkspace& ws, const Vector12d& q,

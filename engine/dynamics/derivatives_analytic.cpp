@@ -14,7 +14,8 @@
 //   ∂F_k/∂q_j  = S_j ×* F_k + M^c_k ψ_j − I^c_k φ_j           (k ≥ j)
 //   ∂F_k/∂qd_j = M^c_k S_j + 2 I^c_k ψ_j                      (k ≥ j)
 // and for τ_i the rotation of S_i cancels S_j ×* F_i, so with r_i = M^cᵀ_i S_i, s_i = I^c_i S_i:
-//   i ≥ j:  ∂τ_i/∂q_j = r_i·ψ_j − s_i·φ_j,   ∂τ_i/∂qd_j = r_i·S_j + 2 s_i·ψ_j,   ∂τ_i/∂qdd_j = s_i·S_j
+//   i ≥ j:  ∂τ_i/∂q_j = r_i·ψ_j − s_i·φ_j,   ∂τ_i/∂qd_j = r_i·S_j + 2 s_i·ψ_j,
+//           ∂τ_i/∂qdd_j = s_i·S_j
 //   i < j:  S_i· (the derivatives of F_j), since bodies i…j−1 do not move with q_j or qd_j;
 //   and ∂W/∂q_j, ∂W/∂qd_j are those of F_j for the same reason.
 // These are the closed forms of Carpentier & Mansard, "Analytical derivatives of rigid body
@@ -48,10 +49,18 @@ struct Spatial {
     return r;
   }
 };
-inline Spatial operator+(const Spatial& x, const Spatial& y) { return {x.lin + y.lin, x.ang + y.ang}; }
-inline Spatial operator-(const Spatial& x, const Spatial& y) { return {x.lin - y.lin, x.ang - y.ang}; }
-inline Spatial operator*(double s, const Spatial& x) { return {s * x.lin, s * x.ang}; }
-inline double dot(const Spatial& x, const Spatial& y) { return x.lin.dot(y.lin) + x.ang.dot(y.ang); }
+inline Spatial operator+(const Spatial& x, const Spatial& y) {
+  return {x.lin + y.lin, x.ang + y.ang};
+}
+inline Spatial operator-(const Spatial& x, const Spatial& y) {
+  return {x.lin - y.lin, x.ang - y.ang};
+}
+inline Spatial operator*(double s, const Spatial& x) {
+  return {s * x.lin, s * x.ang};
+}
+inline double dot(const Spatial& x, const Spatial& y) {
+  return x.lin.dot(y.lin) + x.ang.dot(y.ang);
+}
 
 /// m × n: a motion's cross product with a motion.
 inline Spatial crossMotion(const Spatial& m, const Spatial& n) {
@@ -79,14 +88,16 @@ using JointSoa = double[6][kChainJoints];
 
 /// The torque rows (6–17) of the three row-major 18x12 partial matrices from the per-joint
 /// vectors (JointSoa; i the row's joint, j the column's, both 0-based here):
-///   j ≤ i:  ∂τ_i/∂q_j = r_i·ψ_j − s_i·φ_j,  ∂τ_i/∂qd_j = r_i·S_j + 2 s_i·ψ_j,  ∂τ_i/∂qdd_j = s_i·S_j
+///   j ≤ i:  ∂τ_i/∂q_j = r_i·ψ_j − s_i·φ_j,  ∂τ_i/∂qd_j = r_i·S_j + 2 s_i·ψ_j,
+///           ∂τ_i/∂qdd_j = s_i·S_j
 ///   j > i:  S_i·∂F_j/∂q_j,  S_i·∂F_j/∂qd_j,  S_i·s_j (= s_j·S_i, D is symmetric).
 /// Each row runs over its columns in blocks of four: one formula for a block wholly on one side
 /// of the diagonal, both and a selection for the block that holds it; fixed-length loops that
 /// vectorise (2 or 4 doubles a time, GS_GRADIENT_CLONES).
-GS_GRADIENT_CLONES void torquePartials(const JointSoa& S, const JointSoa& psi, const JointSoa& phi, const JointSoa& r,
-                                       const JointSoa& s, const JointSoa& dFq, const JointSoa& dFqd, double* dq,
-                                       double* dqd, double* dqdd) {
+GS_GRADIENT_CLONES void torquePartials(const JointSoa& S, const JointSoa& psi, const JointSoa& phi,
+                                       const JointSoa& r, const JointSoa& s, const JointSoa& dFq,
+                                       const JointSoa& dFqd, double* dq, double* dqd,
+                                       double* dqdd) {
   using simd::V4;
   for (int i = 0; i < kChainJoints; ++i) {
     double* row_q = dq + kChainJoints * (6 + i);
@@ -159,8 +170,8 @@ struct JointLanes {
 };
 
 // Rows of the composite (k…12) quantities, one lane per body.
-constexpr int kCompM = 0, kCompH = 1, kCompJ = 4, kCompHdot = 10, kCompJdot = 13, kCompMu = 19, kCompF = 25,
-              kCompRows = 31;
+constexpr int kCompM = 0, kCompH = 1, kCompJ = 4, kCompHdot = 10, kCompJdot = 13, kCompMu = 19,
+              kCompF = 25, kCompRows = 31;
 
 /// The recursion of rneaPartials on lanes: the bodies' inertias, momenta, forces and İ four
 /// bodies at a time, their composites, then ψ, φ, r, s, ∂F four joints at a time. The
@@ -185,7 +196,8 @@ GS_GRADIENT_CLONES void rneaLanes(const BodyLanes& in, const double (&a0)[6], Jo
   for (int k = 1; k < kChainBodies; ++k) {
     for (int c = 0; c < 6; ++c) acc[c][k] = acc[c][k - 1] + inc[c][k];
   }
-  // Each body's spatial inertia I_k in S, momentum I_k v_k, force I_k a_k + v_k ×* I_k v_k, and İ_k.
+  // Each body's spatial inertia I_k in S, momentum I_k v_k, force I_k a_k + v_k ×* I_k v_k,
+  // and İ_k.
   double comp[kCompRows][kLanes];
   for (int k = 0; k < kLanes; k += 4) {
     const V3 R0 = load3(in.R, 0, k), R1 = load3(in.R, 3, k), R2 = load3(in.R, 6, k);  // rows of R
@@ -255,7 +267,8 @@ GS_GRADIENT_CLONES void rneaLanes(const BodyLanes& in, const double (&a0)[6], Jo
     storeSp(out.phi, 0, j - 1, phi);
     storeSp(out.s, 0, j - 1, Ic * S);
     storeSp(out.r, 0, j - 1, IdS - muS);  // M^cᵀ S_j: İ is symmetric and μ⊼ skew
-    storeSp(out.dFq, 0, j - 1, crossForce(S, F) + rateTimes(hdot, Jdot, psi) + crossForce(psi, mu) - Ic * phi);
+    storeSp(out.dFq, 0, j - 1,
+            crossForce(S, F) + rateTimes(hdot, Jdot, psi) + crossForce(psi, mu) - Ic * phi);
     storeSp(out.dFqd, 0, j - 1, IdS + muS + 2.0 * (Ic * psi));
   }
 }
@@ -266,8 +279,9 @@ GS_GRADIENT_CLONES void rneaLanes(const BodyLanes& in, const double (&a0)[6], Jo
 struct Partials {
   RowMatrix18x12d &d_dq, &d_dqd, &d_dqdd;
 };
-void rneaPartials(const StanceChain& chain, const ChainData& d, const std::array<Spatial, kChainBodies>& S,
-                  const Vector12d& qd, const Vector12d& qdd, const Spatial& a0, const Partials& out) {
+void rneaPartials(const StanceChain& chain, const ChainData& d,
+                  const std::array<Spatial, kChainBodies>& S, const Vector12d& qd,
+                  const Vector12d& qdd, const Spatial& a0, const Partials& out) {
   BodyLanes in;  // every lane is written below: lanes 13–15 zero, then the bodies
   auto pad = [](auto& rows) {
     for (auto& row : rows) std::fill(row + kChainBodies, row + kLanes, 0.0);
@@ -296,19 +310,22 @@ void rneaPartials(const StanceChain& chain, const ChainData& d, const std::array
       in.qdd[0][k] = qdd[k - 1];
     }
   }
-  const double a0_lanes[6] = {a0.lin.x(), a0.lin.y(), a0.lin.z(), a0.ang.x(), a0.ang.y(), a0.ang.z()};
+  const double a0_lanes[6] = {a0.lin.x(), a0.lin.y(), a0.lin.z(),
+                              a0.ang.x(), a0.ang.y(), a0.ang.z()};
   JointLanes j;
   rneaLanes(in, a0_lanes, j);
   // The wrench rows (0–5) are ∂F_1/∂(q_j, qd_j) and D's s_j: the SoA arrays themselves.
   std::copy(&j.dFq[0][0], &j.dFq[0][0] + 6 * kChainJoints, out.d_dq.data());
   std::copy(&j.dFqd[0][0], &j.dFqd[0][0] + 6 * kChainJoints, out.d_dqd.data());
   std::copy(&j.s[0][0], &j.s[0][0] + 6 * kChainJoints, out.d_dqdd.data());
-  torquePartials(j.S, j.psi, j.phi, j.r, j.s, j.dFq, j.dFqd, out.d_dq.data(), out.d_dqd.data(), out.d_dqdd.data());
+  torquePartials(j.S, j.psi, j.phi, j.r, j.s, j.dFq, j.dFqd, out.d_dq.data(), out.d_dqd.data(),
+                 out.d_dqdd.data());
 }
 }  // namespace
 
-void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& q, const Vector12d& qd,
-                                const Vector12d& qdd, InverseDynamicsDerivatives& out) {
+void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& q,
+                                const Vector12d& qd, const Vector12d& qdd,
+                                InverseDynamicsDerivatives& out) {
   detail::requireFinite(chain, q, "q");
   detail::requireFinite(chain, qd, "qd");
   detail::requireFinite(chain, qdd, "qdd");
@@ -318,8 +335,10 @@ void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& d, const Ve
   detail::passesT<double>(chain, d, qd, qdd, zero, zero, -chain.g_S_mps2());
   detail::forwardKinematicsPassT(chain, d);
   out.value << d.ground.force_S_N, d.ground.moment_S_Nm, d.torque_Nm;
-  const Spatial a0{-chain.g_S_mps2(), zero};  // the fixed stance foot accelerates at −g (gravity folded in)
-  rneaPartials(chain, d, jointMotions(chain, d), qd, qdd, a0, Partials{out.d_dq, out.d_dqd, out.d_dqdd});
+  const Spatial a0{-chain.g_S_mps2(),
+                   zero};  // the fixed stance foot accelerates at −g (gravity folded in)
+  rneaPartials(chain, d, jointMotions(chain, d), qd, qdd, a0,
+               Partials{out.d_dq, out.d_dqd, out.d_dqdd});
 }
 
 // The impact solves D (V⁺ − V⁻) + D_f I = 0 and D_fᵀ V⁺ = 0 (the landing sole stops); I is the
@@ -328,10 +347,11 @@ void inverseDynamicsDerivatives(const StanceChain& chain, ChainData& d, const Ve
 // and for qd⁻ (∂V⁻ = e): ∂I = A⁻¹ D_fᵀ e, ∂V⁺ = e − D⁻¹ D_f ∂I, with A = D_fᵀ D⁻¹ D_f.
 // ∂D x at fixed x = V⁺ − V⁻ is ∂/∂q of the recursion with zero velocity and accelerations x
 // (D x is the inertial wrench and torques of the acceleration x). D_f = J_fᵀ with
-// J_f V = T(p) (V_base + Σ S_k qd_k), p the landing sole's origin, T(p) y = [y_lin − p × y_ang; y_ang];
-// so D_f I = [Ŵ; S_k·Ŵ] with Ŵ = Tᵀ I = [I_lin; I_ang + p × I_lin] (the impulse moved to the origin).
-void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& q, const Vector12d& qd_minus,
-                       ImpactDerivatives& out) {
+// J_f V = T(p) (V_base + Σ S_k qd_k), p the landing sole's origin,
+// T(p) y = [y_lin − p × y_ang; y_ang]; so D_f I = [Ŵ; S_k·Ŵ] with
+// Ŵ = Tᵀ I = [I_lin; I_ang + p × I_lin] (the impulse moved to the origin).
+void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& q,
+                       const Vector12d& qd_minus, ImpactDerivatives& out) {
   detail::requireFinite(chain, q, "q");
   detail::requireFinite(chain, qd_minus, "qd_minus");
   detail::ImpactSystemT<double> sys;
@@ -341,7 +361,8 @@ void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& 
   out.impulse_S = r.impulse_S;
 
   // qd⁻
-  const Eigen::Matrix<double, 6, kChainJoints> dI_dqd = sys.llt_A.solve(sys.D_f.bottomRows<kChainJoints>().transpose());
+  const Eigen::Matrix<double, 6, kChainJoints> dI_dqd =
+      sys.llt_A.solve(sys.D_f.bottomRows<kChainJoints>().transpose());
   out.dVplus_dqd = -sys.Dinv_Df * dI_dqd;
   out.dVplus_dqd.bottomRows<kChainJoints>().diagonal().array() += 1.0;
   out.dimpulse_dqd = -dI_dqd;
@@ -350,12 +371,13 @@ void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& 
   const std::array<Spatial, kChainBodies> S = jointMotions(chain, d);
   const Vector18d dV = r.V_plus - sys.V_minus;
   RowMatrix18x12d dDx_dq, dDx_dqd, dDx_dqdd;  // only the first is used
-  rneaPartials(chain, d, S, Vector12d::Zero(), dV.tail<kChainJoints>(), Spatial{dV.head<3>(), dV.segment<3>(3)},
-               Partials{dDx_dq, dDx_dqd, dDx_dqdd});
+  rneaPartials(chain, d, S, Vector12d::Zero(), dV.tail<kChainJoints>(),
+               Spatial{dV.head<3>(), dV.segment<3>(3)}, Partials{dDx_dq, dDx_dqd, dDx_dqdd});
   const Vector3d I_lin = sys.I_Rf.head<3>();
   const Vector3d p = d.X_S_body[13].p_AB;
   const Spatial W{I_lin, sys.I_Rf.tail<3>() + p.cross(I_lin)};
-  // The landing sole's spatial velocity after impact, joint by joint: prefix[k] = V⁺_base + Σ_{l≤k} S_l qd⁺_l.
+  // The landing sole's spatial velocity after impact, joint by joint:
+  // prefix[k] = V⁺_base + Σ_{l≤k} S_l qd⁺_l.
   std::array<Spatial, kChainBodies> prefix;
   prefix[0] = {r.V_plus.head<3>(), r.V_plus.segment<3>(3)};
   for (int k = 1; k <= kChainJoints; ++k) prefix[k] = prefix[k - 1] + r.V_plus[5 + k] * S[k];
@@ -368,13 +390,15 @@ void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& 
     const Spatial SjW = crossForce(S[j], W);
     Vector18d dDf_I;  // ∂(D_f I)/∂q_j: S_k (k > j) turns with the joint, Ŵ moves with p
     dDf_I.head<6>() = dW.stacked();
-    for (int k = 1; k <= kChainJoints; ++k) dDf_I[5 + k] = dot(S[k], dW) - (k > j ? dot(S[k], SjW) : 0.0);
+    for (int k = 1; k <= kChainJoints; ++k)
+      dDf_I[5 + k] = dot(S[k], dW) - (k > j ? dot(S[k], SjW) : 0.0);
     B.col(j - 1) = -(dDx_dq.col(j - 1) + dDf_I);
     // ∂(J_f V⁺)/∂q_j = ∂T V_s + T ∂V_s, with ∂V_s = S_j × Σ_{k>j} S_k qd⁺_k; C holds its negative.
     const Spatial dVs = crossMotion(S[j], Vs - prefix[j]);
     C.col(j - 1) << pdot.cross(Vs.ang) - dVs.lin + p.cross(dVs.ang), -dVs.ang;
   }
-  const Eigen::Matrix<double, 6, kChainJoints> dI_dq = sys.llt_A.solve(sys.Dinv_Df.transpose() * B - C);
+  const Eigen::Matrix<double, 6, kChainJoints> dI_dq =
+      sys.llt_A.solve(sys.Dinv_Df.transpose() * B - C);
   out.dVplus_dq = sys.llt_D.solve(B) - sys.Dinv_Df * dI_dq;
   out.dimpulse_dq = -dI_dq;
 }

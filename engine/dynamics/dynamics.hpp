@@ -49,9 +49,8 @@ void inverseDynamics(const StanceChain& chain, ChainData& data, const Vector12d&
 /// vd0_S (all in S, with -g already folded into vd0_S by the caller if wanted).
 /// data.ground is then the wrench that must act on the stance foot.
 void inverseDynamicsFloating(const StanceChain& chain, ChainData& data, const Vector12d& q,
-                             const Vector12d& qd, const Vector12d& qdd,
-                             const Eigen::Vector3d& w0_S, const Eigen::Vector3d& wd0_S,
-                             const Eigen::Vector3d& vd0_S);
+                             const Vector12d& qd, const Vector12d& qdd, const Eigen::Vector3d& w0_S,
+                             const Eigen::Vector3d& wd0_S, const Eigen::Vector3d& vd0_S);
 
 /// Centre of pressure (= ZMP) on the sole plane z = 0 of S (paper eqs. 11–12 in REP 103
 /// axes): x = -M_y / F_z, y = M_x / F_z. Empty when the normal force F_z <= 0 (the foot

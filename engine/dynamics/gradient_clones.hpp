@@ -6,8 +6,10 @@
 // where the CPU has them. Only derivatives go through such kernels, never a value: the values
 // of an evaluation are bit-identical on every CPU, the derivatives agree to rounding
 // (docs/performance.md). Other compilers and targets get the one baseline copy.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(GAITSTUDIO_NO_GRADIENT_CLONES)
-#define GS_GRADIENT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default"), optimize("fp-contract=fast")))
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(GAITSTUDIO_NO_GRADIENT_CLONES)
+#define GS_GRADIENT_CLONES \
+  __attribute__((target_clones("arch=x86-64-v3", "default"), optimize("fp-contract=fast")))
 #else
 #define GS_GRADIENT_CLONES
 #endif

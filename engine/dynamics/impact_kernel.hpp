@@ -19,7 +19,8 @@ using Vector6T = Eigen::Matrix<S, 6, 1>;
 /// 6x18 Jacobian of the swing sole with a free stance foot, [v; ω] of its origin in S
 /// (eq. 20 in S), at the poses already in d.
 template <class S>
-Eigen::Matrix<S, 6, kFloatingDofs> swingSoleJacobianFloatingT(const StanceChain& chain, const ChainDataT<S>& d) {
+Eigen::Matrix<S, 6, kFloatingDofs> swingSoleJacobianFloatingT(const StanceChain& chain,
+                                                              const ChainDataT<S>& d) {
   Eigen::Matrix<S, 6, kFloatingDofs> J = Eigen::Matrix<S, 6, kFloatingDofs>::Zero();
   const Vector3T<S>& p = d.X_S_body[13].p_AB;
   // v_sole = v_S + ω_S × p + J_v qd,  ω_sole = ω_S + J_ω qd   (eq. 20)
@@ -33,7 +34,7 @@ Eigen::Matrix<S, 6, kFloatingDofs> swingSoleJacobianFloatingT(const StanceChain&
 template <class S>
 struct ImpactT {
   Vector18T<S> V_plus;
-  Vector6T<S> impulse_S;              ///< ground on the landing sole: [N s; N m s about its origin], in S
+  Vector6T<S> impulse_S;  ///< ground on the landing sole: [N s; N m s about its origin], in S
   Vector6T<S> landing_twist_minus_S;  ///< the landing sole's twist before impact
 };
 
@@ -51,8 +52,8 @@ struct ImpactSystemT {
 
 /// I_Rf = (D_fᵀ D⁻¹ D_f)⁻¹ D_fᵀ V⁻,  V⁺ = V⁻ − D⁻¹ D_f I_Rf;  the impulse on the sole is −I_Rf.
 template <class S>
-ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q, const JointVector<S>& qd_minus,
-                   ImpactSystemT<S>& sys) {
+ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q,
+                   const JointVector<S>& qd_minus, ImpactSystemT<S>& sys) {
   jointRotationsT(chain, d, q);
   forwardKinematicsPassT(chain, d);
   inertiaMatrixPassT(chain, d, sys.D);
@@ -64,13 +65,14 @@ ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector
   ImpactT<S> r;
   r.landing_twist_minus_S = sys.D_f.transpose() * sys.V_minus;
   sys.I_Rf = sys.llt_A.solve(r.landing_twist_minus_S);  // eq. 18
-  r.V_plus = sys.V_minus - sys.Dinv_Df * sys.I_Rf;       // eq. 19
+  r.V_plus = sys.V_minus - sys.Dinv_Df * sys.I_Rf;      // eq. 19
   r.impulse_S = -sys.I_Rf;
   return r;
 }
 
 template <class S>
-ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q, const JointVector<S>& qd_minus) {
+ImpactT<S> impactT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q,
+                   const JointVector<S>& qd_minus) {
   ImpactSystemT<S> sys;
   return impactT(chain, d, q, qd_minus, sys);
 }
@@ -93,14 +95,16 @@ inline void requireSolvableImpact(const StanceChain& chain, const ImpactSystemT<
       if (sys.D(6 + i, 6 + i) < sys.D(6 + j, 6 + j)) j = i;
     }
     m << "impact at touchdown: the inertia matrix D (18 x 18, free stance foot) is singular ("
-      << (sys.llt_D.info() == Eigen::Success ? "reciprocal condition number " + std::to_string(sys.llt_D.rcond())
-                                              : std::string("not positive definite"))
-      << "); joint '" << chain.joints()[j].name << "' moves the least inertia, " << sys.D(6 + j, 6 + j)
-      << " kg m^2: a link with (almost) no mass or inertia?";
+      << (sys.llt_D.info() == Eigen::Success
+              ? "reciprocal condition number " + std::to_string(sys.llt_D.rcond())
+              : std::string("not positive definite"))
+      << "); joint '" << chain.joints()[j].name << "' moves the least inertia, "
+      << sys.D(6 + j, 6 + j) << " kg m^2: a link with (almost) no mass or inertia?";
   } else {
     m << "impact at touchdown: the landing sole's impulse system D_f^T D^-1 D_f is singular ("
-      << (sys.llt_A.info() == Eigen::Success ? "reciprocal condition number " + std::to_string(sys.llt_A.rcond())
-                                              : std::string("not positive definite"))
+      << (sys.llt_A.info() == Eigen::Success
+              ? "reciprocal condition number " + std::to_string(sys.llt_A.rcond())
+              : std::string("not positive definite"))
       << ")";
   }
   throw std::runtime_error(m.str());

@@ -33,7 +33,8 @@ void jointRotationsT(const StanceChain& chain, ChainDataT<S>& d, const JointVect
     const ChainJoint& j = chain.joints()[k - 1];
     const S c = cos(q[k - 1]);
     S s = sin(q[k - 1]);
-    if (j.axis_kind == AxisKind::NegX || j.axis_kind == AxisKind::NegY || j.axis_kind == AxisKind::NegZ) {
+    if (j.axis_kind == AxisKind::NegX || j.axis_kind == AxisKind::NegY ||
+        j.axis_kind == AxisKind::NegZ) {
       s = -s;  // Rot(-e, q) = Rot(e, -q)
     }
     d.cos_q[k] = c;
@@ -52,11 +53,13 @@ void jointRotationsT(const StanceChain& chain, ChainDataT<S>& d, const JointVect
         const Eigen::Vector3d& a = j.axis;
         Eigen::Matrix3d K;
         K << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-        Rj = Eigen::Matrix3d::Identity().cast<S>() + K.cast<S>() * s + (K * K).cast<S>() * (one - c);
+        Rj =
+            Eigen::Matrix3d::Identity().cast<S>() + K.cast<S>() * s + (K * K).cast<S>() * (one - c);
         break;
       }
     }
-    d.R_prev[k] = j.fixed_rotation_is_identity ? Rj : Matrix3T<S>(j.X_prev_zero.R_AB.cast<S>() * Rj);
+    d.R_prev[k] =
+        j.fixed_rotation_is_identity ? Rj : Matrix3T<S>(j.X_prev_zero.R_AB.cast<S>() * Rj);
   }
 }
 
@@ -75,8 +78,9 @@ void forwardKinematicsPassT(const StanceChain& chain, ChainDataT<S>& d) {
 /// Newton–Euler forward and backward passes (paper eqs. 2–10) at the rotations in d, with
 /// base angular velocity w0, angular acceleration wd0, origin acceleration vd0 (in S).
 template <class S>
-void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& qd, const JointVector<S>& qdd,
-             const Vector3T<S>& w0, const Vector3T<S>& wd0, const Vector3T<S>& vd0) {
+void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& qd,
+             const JointVector<S>& qdd, const Vector3T<S>& w0, const Vector3T<S>& wd0,
+             const Vector3T<S>& vd0) {
   using Vec3 = Vector3T<S>;
   const auto& bodies = chain.bodies();
   const auto& joints = chain.joints();
@@ -109,10 +113,13 @@ void passesT(const StanceChain& chain, ChainDataT<S>& d, const JointVector<S>& q
     d.wd_B_radps2[k] = rotT(j, d, k, d.wd_B_radps2[k - 1]) + qdd[k - 1] * a + w_in.cross(qa);
     // V̇_k = R^T (V̇_{k-1} + ω̇_{k-1} × P + ω_{k-1} × (ω_{k-1} × P))        (eq. 5, U P)
     const Vec3& wp = d.w_B_radps[k - 1];
-    d.vd_B_mps2[k] = rotT(j, d, k, Vec3(d.vd_B_mps2[k - 1] + d.wd_B_radps2[k - 1].cross(p) + wp.cross(Vec3(wp.cross(p)))));
+    d.vd_B_mps2[k] = rotT(
+        j, d, k,
+        Vec3(d.vd_B_mps2[k - 1] + d.wd_B_radps2[k - 1].cross(p) + wp.cross(Vec3(wp.cross(p)))));
     inertial(k);
   }
-  // Backward: f_k += R_{k+1} f_{k+1};  n_k += R_{k+1} n_{k+1} + P_{k+1} × R_{k+1} f_{k+1}  (eqs. 7–9)
+  // Backward (eqs. 7–9): f_k += R_{k+1} f_{k+1};
+  //                     n_k += R_{k+1} n_{k+1} + P_{k+1} × R_{k+1} f_{k+1}
   for (int k = kChainJoints; k >= 1; --k) {
     const ChainJoint& j = joints[k - 1];
     d.torque_Nm[k - 1] = d.n_B_Nm[k].dot(as<S>(j.axis));  // Γ_k = n_k · a_k   (eq. 10)
@@ -160,7 +167,8 @@ void inertiaMatrixPassT(const StanceChain& chain, ChainDataT<S>& d, Eigen::Matri
   D.template block<3, 3>(0, 0) = d.comp_mass_kg[0] * I3;
   D.template block<3, 3>(0, 3) = -H;
   D.template block<3, 3>(3, 0) = H;
-  D.template block<3, 3>(3, 3) = S(0.5) * (d.comp_I_S_kgm2[0] + d.comp_I_S_kgm2[0].transpose());  // exact symmetry
+  D.template block<3, 3>(3, 3) =
+      S(0.5) * (d.comp_I_S_kgm2[0] + d.comp_I_S_kgm2[0].transpose());  // exact symmetry
   for (int k = 1; k <= kChainJoints; ++k) {
     const Vec3 a = d.X_S_body[k].R_AB * chain.joints()[k - 1].axis.cast<S>();
     d.motion_S[k] << d.X_S_body[k].p_AB.cross(a), a;  // s_k = [p × a; a]
@@ -184,7 +192,8 @@ void inertiaMatrixPassT(const StanceChain& chain, ChainDataT<S>& d, Eigen::Matri
 
 /// 6x12 swing-sole Jacobian in S at the poses already in d.
 template <class S>
-Eigen::Matrix<S, 6, kChainJoints> swingSoleJacobianT(const StanceChain& chain, const ChainDataT<S>& d) {
+Eigen::Matrix<S, 6, kChainJoints> swingSoleJacobianT(const StanceChain& chain,
+                                                     const ChainDataT<S>& d) {
   Eigen::Matrix<S, 6, kChainJoints> J;
   const Vector3T<S>& p_sole = d.X_S_body[13].p_AB;
   for (int k = 1; k <= kChainJoints; ++k) {

@@ -23,14 +23,24 @@ struct L1 {
   V4 v;
 };
 
-GS_LANES_INLINE V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-GS_LANES_INLINE V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-GS_LANES_INLINE V3 operator*(const L1& s, const V3& a) { return {s.v * a.x, s.v * a.y, s.v * a.z}; }
-GS_LANES_INLINE V3 operator*(double s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
+GS_LANES_INLINE V3 operator+(const V3& a, const V3& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+GS_LANES_INLINE V3 operator-(const V3& a, const V3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+GS_LANES_INLINE V3 operator*(const L1& s, const V3& a) {
+  return {s.v * a.x, s.v * a.y, s.v * a.z};
+}
+GS_LANES_INLINE V3 operator*(double s, const V3& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
 GS_LANES_INLINE V3 cross(const V3& a, const V3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-GS_LANES_INLINE L1 dot(const V3& a, const V3& b) { return {a.x * b.x + a.y * b.y + a.z * b.z}; }
+GS_LANES_INLINE L1 dot(const V3& a, const V3& b) {
+  return {a.x * b.x + a.y * b.y + a.z * b.z};
+}
 
 /// Four symmetric 3x3 matrices: xx, yy, zz, xy, xz, yz.
 struct Sym3 {
@@ -45,10 +55,18 @@ GS_LANES_INLINE V3 operator*(const Sym3& J, const V3& a) {
 struct Sp {
   V3 lin, ang;
 };
-GS_LANES_INLINE Sp operator+(const Sp& a, const Sp& b) { return {a.lin + b.lin, a.ang + b.ang}; }
-GS_LANES_INLINE Sp operator-(const Sp& a, const Sp& b) { return {a.lin - b.lin, a.ang - b.ang}; }
-GS_LANES_INLINE Sp operator*(double s, const Sp& a) { return {s * a.lin, s * a.ang}; }
-GS_LANES_INLINE Sp operator*(const L1& s, const Sp& a) { return {s * a.lin, s * a.ang}; }
+GS_LANES_INLINE Sp operator+(const Sp& a, const Sp& b) {
+  return {a.lin + b.lin, a.ang + b.ang};
+}
+GS_LANES_INLINE Sp operator-(const Sp& a, const Sp& b) {
+  return {a.lin - b.lin, a.ang - b.ang};
+}
+GS_LANES_INLINE Sp operator*(double s, const Sp& a) {
+  return {s * a.lin, s * a.ang};
+}
+GS_LANES_INLINE Sp operator*(const L1& s, const Sp& a) {
+  return {s * a.lin, s * a.ang};
+}
 /// m × n: a motion's cross product with a motion.
 GS_LANES_INLINE Sp crossMotion(const Sp& m, const Sp& n) {
   return {cross(m.ang, n.lin) + cross(m.lin, n.ang), cross(m.ang, n.ang)};
@@ -107,7 +125,8 @@ GS_LANES_INLINE void storeSp(double (*rows)[N], int c, int k, const Sp& o) {
   store3(rows, c + 3, k, o.ang);
 }
 template <int N>
-GS_LANES_INLINE Sym3 loadSym3(const double (*rows)[N], int c, int k) {  // rows c…c+5: xx yy zz xy xz yz
+GS_LANES_INLINE Sym3 loadSym3(const double (*rows)[N], int c,
+                              int k) {  // rows c…c+5: xx yy zz xy xz yz
   const V3 d = load3(rows, c, k), o = load3(rows, c + 3, k);
   return {d.x, d.y, d.z, o.x, o.y, o.z};
 }

@@ -34,7 +34,8 @@ void inverseDynamicsFloating(const StanceChain& chain, ChainData& d, const Vecto
   detail::requireFinite(chain, qd, "qd");
   detail::requireFinite(chain, qdd, "qdd");
   if (!w0_S.allFinite() || !wd0_S.allFinite() || !vd0_S.allFinite()) {
-    throw std::invalid_argument("inverseDynamicsFloating: base velocity or acceleration is not finite");
+    throw std::invalid_argument(
+        "inverseDynamicsFloating: base velocity or acceleration is not finite");
   }
   jointRotations(chain, d, q);
   passes(chain, d, qd, qdd, w0_S, wd0_S, vd0_S);
@@ -47,8 +48,8 @@ Vector18d gravityVector(const StanceChain& chain, ChainData& d, const Vector12d&
   return G;
 }
 
-const Matrix18d& inertiaMatrixWalkerOrin(const StanceChain& chain, ChainData& d,
-                                         const Vector12d& q, Matrix18d& D) {
+const Matrix18d& inertiaMatrixWalkerOrin(const StanceChain& chain, ChainData& d, const Vector12d& q,
+                                         Matrix18d& D) {
   jointRotations(chain, d, q);  // once for all 18 columns
   const Vector12d zero = Vector12d::Zero();
   const Vector3d z3 = Vector3d::Zero();

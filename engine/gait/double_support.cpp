@@ -25,7 +25,8 @@ Vector6d poseError(const Pose& target, const Pose& X) {
 
 /// Jacobian columns [a × (p − p_k); a] of a point p rigidly on the chain beyond joints
 /// first…last (1-based), in S.
-Matrix6d pointJacobian(const StanceChain& c, const ChainData& d, int first, const Eigen::Vector3d& p) {
+Matrix6d pointJacobian(const StanceChain& c, const ChainData& d, int first,
+                       const Eigen::Vector3d& p) {
   Matrix6d J;
   for (int i = 0; i < 6; ++i) {
     const int k = first + i;
@@ -35,7 +36,9 @@ Matrix6d pointJacobian(const StanceChain& c, const ChainData& d, int first, cons
   return J;
 }
 
-int rootLinkFrame(const StanceChain& c) { return c.frameIndex(c.bodies()[6].name); }
+int rootLinkFrame(const StanceChain& c) {
+  return c.frameIndex(c.bodies()[6].name);
+}
 
 }  // namespace
 
@@ -48,14 +51,17 @@ DoubleSupportSolution solveDoubleSupport(const StanceChain& chain, ChainData& d,
   const double vals[7] = {p.swing_sole_x_m, p.swing_sole_y_m, p.swing_sole_yaw_rad, p.pelvis_x_m,
                           p.pelvis_y_m,     p.pelvis_z_m,     p.pelvis_pitch_rad};
   for (double v : vals) {
-    if (!std::isfinite(v)) throw std::invalid_argument("double-support pose: a parameter is not finite");
+    if (!std::isfinite(v))
+      throw std::invalid_argument("double-support pose: a parameter is not finite");
   }
   Pose pelvis_target;
   pelvis_target.p_AB = Eigen::Vector3d(p.pelvis_x_m, p.pelvis_y_m, p.pelvis_z_m);
-  pelvis_target.R_AB = Eigen::AngleAxisd(p.pelvis_pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  pelvis_target.R_AB =
+      Eigen::AngleAxisd(p.pelvis_pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
   Pose sole_target;
   sole_target.p_AB = Eigen::Vector3d(p.swing_sole_x_m, p.swing_sole_y_m, 0.0);
-  sole_target.R_AB = Eigen::AngleAxisd(p.swing_sole_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  sole_target.R_AB =
+      Eigen::AngleAxisd(p.swing_sole_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 
   DoubleSupportSolution s;
   if (warm_start != nullptr) {
@@ -64,8 +70,9 @@ DoubleSupportSolution solveDoubleSupport(const StanceChain& chain, ChainData& d,
     for (int i = 0; i < kChainJoints; ++i) {
       const JointLimits& l = chain.joints()[i].limits;
       // One-sided joints (knees) start a quarter into their range, off the straight singularity.
-      s.q[i] = (l.lower_rad >= 0.0 && l.upper_rad < 1e299) ? l.lower_rad + 0.25 * (l.upper_rad - l.lower_rad)
-                                                           : std::clamp(0.0, l.lower_rad, l.upper_rad);
+      s.q[i] = (l.lower_rad >= 0.0 && l.upper_rad < 1e299)
+                   ? l.lower_rad + 0.25 * (l.upper_rad - l.lower_rad)
+                   : std::clamp(0.0, l.lower_rad, l.upper_rad);
     }
   }
   const Pose X_b6_root = chain.frames()[rootLinkFrame(chain)].X_body_link;
@@ -90,15 +97,18 @@ DoubleSupportSolution solveDoubleSupport(const StanceChain& chain, ChainData& d,
     if (!(err < kTolerance)) {  // NaN too: a target far out (1e300 m) makes Newton's error NaN
       std::ostringstream m;
       m << "double-support pose unreachable by the " << leg << " leg: pose error " << err
-        << " left after Newton (pelvis at (" << p.pelvis_x_m << ", " << p.pelvis_y_m << ", " << p.pelvis_z_m
-        << ") m, pitch " << p.pelvis_pitch_rad << " rad; rear sole at (" << p.swing_sole_x_m << ", "
-        << p.swing_sole_y_m << ") m, yaw " << p.swing_sole_yaw_rad << " rad)";
+        << " left after Newton (pelvis at (" << p.pelvis_x_m << ", " << p.pelvis_y_m << ", "
+        << p.pelvis_z_m << ") m, pitch " << p.pelvis_pitch_rad << " rad; rear sole at ("
+        << p.swing_sole_x_m << ", " << p.swing_sole_y_m << ") m, yaw " << p.swing_sole_yaw_rad
+        << " rad)";
       throw std::runtime_error(m.str());
     }
     s.residual = std::max(s.residual, err);
   };
-  solveLeg(1, pelvis_target, [&] { return d.X_S_body[6] * X_b6_root; }, "stance");
-  solveLeg(7, sole_target, [&] { return d.X_S_body[13]; }, "swing");
+  solveLeg(
+      1, pelvis_target, [&] { return d.X_S_body[6] * X_b6_root; }, "stance");
+  solveLeg(
+      7, sole_target, [&] { return d.X_S_body[13]; }, "swing");
 
   // Sensitivities: J_s dq_s = dT_pelvis/dp,  J_w dq_w = dT_sole/dp − J_ws dq_s.
   forwardKinematics(chain, d, s.q);
@@ -106,9 +116,10 @@ DoubleSupportSolution solveDoubleSupport(const StanceChain& chain, ChainData& d,
   const Eigen::Vector3d p_sole = d.X_S_body[13].p_AB;
   const Matrix6d J_ws = pointJacobian(chain, d, 1, p_sole);
   const Matrix6d J_w = pointJacobian(chain, d, 7, p_sole);
-  Eigen::Matrix<double, 6, 7> dTp = Eigen::Matrix<double, 6, 7>::Zero();  // pelvis target twist per p
+  Eigen::Matrix<double, 6, 7> dTp =
+      Eigen::Matrix<double, 6, 7>::Zero();  // pelvis target twist per p
   dTp(0, 3) = dTp(1, 4) = dTp(2, 5) = 1.0;
-  dTp(4, 6) = 1.0;  // pitch about y
+  dTp(4, 6) = 1.0;                                                        // pitch about y
   Eigen::Matrix<double, 6, 7> dTs = Eigen::Matrix<double, 6, 7>::Zero();  // sole target twist per p
   dTs(0, 0) = dTs(1, 1) = 1.0;
   dTs(5, 2) = 1.0;  // yaw about z

@@ -13,21 +13,22 @@ namespace gs {
 /// of the hip middle), in S (REP 103 axes; the paper's (y, z) in R0 are our (−y, x)).
 /// Pelvis = the root link's origin (the hips' middle); its roll and yaw are zero.
 struct DoubleSupportPose {
-  double swing_sole_x_m = 0.0;       ///< rear sole origin, forward of S (negative: behind)
-  double swing_sole_y_m = 0.0;       ///< rear sole origin, left of S
-  double swing_sole_yaw_rad = 0.0;   ///< rear sole yaw about z
+  double swing_sole_x_m = 0.0;      ///< rear sole origin, forward of S (negative: behind)
+  double swing_sole_y_m = 0.0;      ///< rear sole origin, left of S
+  double swing_sole_yaw_rad = 0.0;  ///< rear sole yaw about z
   double pelvis_x_m = 0.0;
   double pelvis_y_m = 0.0;
   double pelvis_z_m = 0.0;
-  double pelvis_pitch_rad = 0.0;     ///< about y (positive: leaning forward… by the right-hand rule about +y)
+  double pelvis_pitch_rad =
+      0.0;  ///< about y (positive: leaning forward… by the right-hand rule about +y)
 };
 
 struct DoubleSupportSolution {
-  Vector12d q;                   ///< URDF joint positions, chain order
+  Vector12d q;  ///< URDF joint positions, chain order
   /// dq/dp, p = (swing x, y, yaw, pelvis x, y, z, pitch): exact, by the implicit function theorem.
   Eigen::Matrix<double, kChainJoints, 7> dq_dp;
-  int iterations = 0;            ///< Newton iterations, both legs
-  double residual = 0.0;         ///< largest pose error left (m or rad)
+  int iterations = 0;     ///< Newton iterations, both legs
+  double residual = 0.0;  ///< largest pose error left (m or rad)
 };
 
 /// Solves both legs to a pose error below 1e-12 (Newton with the legs' 6x6 Jacobians).

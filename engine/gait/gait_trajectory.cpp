@@ -13,17 +13,20 @@ GaitTiming checked(const GaitTiming& t) {
                                 " s; it must be positive and finite");
   }
   if (t.segments < 1) {
-    throw std::invalid_argument("spline segments n = " + std::to_string(t.segments) + "; at least 1");
+    throw std::invalid_argument("spline segments n = " + std::to_string(t.segments) +
+                                "; at least 1");
   }
   if (t.samples < 2) {
-    throw std::invalid_argument("samples = " + std::to_string(t.samples) + "; at least 2 (both ends)");
+    throw std::invalid_argument("samples = " + std::to_string(t.samples) +
+                                "; at least 2 (both ends)");
   }
   return t;
 }
 
 }  // namespace
 
-GaitParametrization::GaitParametrization(const Model& model, const StanceChain& chain, const GaitTiming& timing)
+GaitParametrization::GaitParametrization(const Model& model, const StanceChain& chain,
+                                         const GaitTiming& timing)
     : chain_(chain),
       timing_(checked(timing)),
       exchange_(LegExchange::build(model, chain)),
@@ -41,22 +44,24 @@ DoubleSupportPose GaitParametrization::poseFromParameters(const Eigen::VectorXd&
   return p;
 }
 
-Eigen::VectorXd GaitParametrization::straightLineParameters(ChainData& d, const DoubleSupportPose& p) const {
+Eigen::VectorXd GaitParametrization::straightLineParameters(ChainData& d,
+                                                            const DoubleSupportPose& p) const {
   const Vector12d q0 = solveDoubleSupport(chain_, d, p).q;
   const Vector12d qT = exchange_.apply(q0);
   const int n = timing_.segments;
   Eigen::VectorXd P(parameterCount());
   for (int m = 0; m < n - 1; ++m) P.segment<12>(12 * m) = q0 + (m + 1.0) / n * (qT - q0);
   P.segment<12>(12 * (n - 1)) = (qT - q0) / timing_.step_duration_s;
-  P.tail<7>() << p.swing_sole_x_m, p.swing_sole_y_m, p.swing_sole_yaw_rad, p.pelvis_x_m, p.pelvis_y_m,
-      p.pelvis_z_m, p.pelvis_pitch_rad;
+  P.tail<7>() << p.swing_sole_x_m, p.swing_sole_y_m, p.swing_sole_yaw_rad, p.pelvis_x_m,
+      p.pelvis_y_m, p.pelvis_z_m, p.pelvis_pitch_rad;
   return P;
 }
 
-HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d, const Vector12d* warm_ik) const {
+HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d,
+                                       const Vector12d* warm_ik) const {
   if (P.size() != parameterCount()) {
-    throw std::invalid_argument("gait parameters: " + std::to_string(P.size()) + " values, expected " +
-                                std::to_string(parameterCount()));
+    throw std::invalid_argument("gait parameters: " + std::to_string(P.size()) +
+                                " values, expected " + std::to_string(parameterCount()));
   }
   for (int i = 0; i < P.size(); ++i) {
     if (!std::isfinite(P[i])) {
@@ -68,9 +73,9 @@ HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d, c
   HalfStep h;
   h.double_support = solveDoubleSupport(chain_, d, poseFromParameters(P, o_pose), warm_ik);
   h.q0 = h.double_support.q;
-  h.qT = exchange_.apply(h.q0);                  // eq. 23
+  h.qT = exchange_.apply(h.q0);  // eq. 23
   h.qdT = P.segment<12>(o_qdT);
-  h.impact = impact(chain_, d, h.qT, h.qdT);     // eqs. 15–19 at t = T_s
+  h.impact = impact(chain_, d, h.qT, h.qdT);            // eqs. 15–19 at t = T_s
   h.qd0 = exchange_.apply(h.impact.V_plus.tail<12>());  // eq. 24
   forwardKinematics(chain_, d, h.qT);
   h.half_step_length_m = d.X_S_body[13].p_AB.x();

@@ -5,7 +5,8 @@
 // is a clamped C2 cubic spline through q(0), n − 1 intermediate configurations and q(T_s).
 //
 // Parameter vector P (size 12 (n − 1) + 12 + 7; 43 for the paper's n = 3), in this order:
-//   P[12 m + i]        intermediate configuration m + 1 (of n − 1), joint i (rad), at t = (m+1) T_s / n
+//   P[12 m + i]        intermediate configuration m + 1 (of n − 1), joint i (rad),
+//                      at t = (m+1) T_s / n
 //   P[12 (n−1) + i]    qd(T_s) of joint i just before the impact (rad/s)
 //   P[12 n + 0 … 6]    the DoubleSupportPose at t = 0: rear sole x, y (m), yaw (rad);
 //                      pelvis x, y, z (m), pitch (rad), all in S
@@ -23,17 +24,17 @@ namespace gs {
 struct GaitTiming {
   double step_duration_s = 0.58;  ///< T_s, the single-support duration
   int segments = 3;               ///< n: spline segments (n − 1 intermediate configurations)
-  int samples = 50;               ///< sample times t_k = k T_s / (samples − 1), both ends included
+  int samples = 50;  ///< sample times t_k = k T_s / (samples − 1), both ends included
 };
 
 /// One evaluated half step.
 struct HalfStep {
-  std::vector<double> t_s;                        ///< sample times
+  std::vector<double> t_s;  ///< sample times
   std::vector<Vector12d> q_rad, qd_radps, qdd_radps2;
-  Vector12d q0, qT, qd0, qdT;                     ///< boundary values of the splines
-  DoubleSupportSolution double_support;           ///< q(0) and dq(0)/dp
-  ImpactResult impact;                            ///< at t = T_s with qd(T_s)
-  double half_step_length_m = 0.0;                ///< forward distance between the soles at t = T_s
+  Vector12d q0, qT, qd0, qdT;            ///< boundary values of the splines
+  DoubleSupportSolution double_support;  ///< q(0) and dq(0)/dp
+  ImpactResult impact;                   ///< at t = T_s with qd(T_s)
+  double half_step_length_m = 0.0;       ///< forward distance between the soles at t = T_s
 };
 
 class GaitParametrization {
@@ -49,13 +50,15 @@ class GaitParametrization {
   /// Sample time t_k of HalfStep sample k (0 … samples − 1).
   /// t_k = k T_s / (samples − 1); the last one is T_s exactly.
   double sampleTime_s(int k) const {
-    return k == timing_.samples - 1 ? timing_.step_duration_s : timing_.step_duration_s * k / (timing_.samples - 1);
+    return k == timing_.samples - 1 ? timing_.step_duration_s
+                                    : timing_.step_duration_s * k / (timing_.samples - 1);
   }
 
   /// Evaluates the half step for P. `warm_ik` seeds the double-support IK (e.g. the previous
   /// evaluation's q0). Throws std::invalid_argument for a wrong size or non-finite P, and
   /// std::runtime_error for an unreachable double-support pose.
-  HalfStep evaluate(const Eigen::VectorXd& P, ChainData& data, const Vector12d* warm_ik = nullptr) const;
+  HalfStep evaluate(const Eigen::VectorXd& P, ChainData& data,
+                    const Vector12d* warm_ik = nullptr) const;
 
   static DoubleSupportPose poseFromParameters(const Eigen::VectorXd& P, int offset);
 

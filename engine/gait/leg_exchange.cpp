@@ -22,10 +22,12 @@ std::string str(const Eigen::Vector3d& v) {
 
 LegExchange LegExchange::build(const Model& model, const StanceChain& chain) {
   const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();  // mirror y -> -y
-  const std::vector<Pose> W = model.zeroPosePoses();                  // in the root frame
+  const std::vector<Pose> W = model.zeroPosePoses();                 // in the root frame
   auto fail = [&](const std::string& what) {
-    throw std::invalid_argument(model.source() + ": not left-right symmetric about the root's y = 0 plane, so the "
-                                "mirrored half step does not apply: " + what);
+    throw std::invalid_argument(model.source() +
+                                ": not left-right symmetric about the root's y = 0 plane, so the "
+                                "mirrored half step does not apply: " +
+                                what);
   };
   LegExchange e;
   for (int i = 0; i < kChainJoints; ++i) {
@@ -33,16 +35,16 @@ LegExchange LegExchange::build(const Model& model, const StanceChain& chain) {
     const Joint& b = model.joints()[chain.joints()[kChainJoints - 1 - i].urdf_joint];
     const Pose Xa = W[a.parent_link] * a.X_parent_joint, Xb = W[b.parent_link] * b.X_parent_joint;
     if ((Xb.p_AB - M * Xa.p_AB).norm() > kGeometryTol) {
-      fail("joint '" + b.name + "' sits at " + str(Xb.p_AB) + ", the mirror of '" + a.name + "' is " +
-           str(M * Xa.p_AB));
+      fail("joint '" + b.name + "' sits at " + str(Xb.p_AB) + ", the mirror of '" + a.name +
+           "' is " + str(M * Xa.p_AB));
     }
     // An axis is a pseudo-vector: its mirror image is −M a.
     const Eigen::Vector3d mirrored = -(M * (Xa.R_AB * a.axis_J));
     const Eigen::Vector3d axis_b = Xb.R_AB * b.axis_J;
     const double s = mirrored.dot(axis_b) >= 0 ? 1.0 : -1.0;
     if ((mirrored - s * axis_b).norm() > kGeometryTol) {
-      fail("joint '" + b.name + "' turns about " + str(axis_b) + ", not about the mirror of '" + a.name +
-           "''s axis " + str(mirrored));
+      fail("joint '" + b.name + "' turns about " + str(axis_b) + ", not about the mirror of '" +
+           a.name + "''s axis " + str(mirrored));
     }
     e.sigma_[i] = s;
     e.E_(i, kChainJoints - 1 - i) = s;
@@ -62,15 +64,17 @@ LegExchange LegExchange::build(const Model& model, const StanceChain& chain) {
            std::to_string(a.mass_kg) + " kg");
     }
     if ((cb - M * ca).norm() > kTol) {
-      fail("the centre of mass of '" + b.name + "' " + str(cb) + " is not the mirror of '" + a.name + "''s " +
-           str(ca));
+      fail("the centre of mass of '" + b.name + "' " + str(cb) + " is not the mirror of '" +
+           a.name + "''s " + str(ca));
     }
     if ((Ib - M * Ia * M).cwiseAbs().maxCoeff() > kTol) {
       fail("the inertia of '" + b.name + "' is not the mirror of '" + a.name + "''s");
     }
   }
-  const Pose Sa = W[model.linkIndex(chain.stanceSole())], Sb = W[model.linkIndex(chain.swingSole())];
-  if ((Sb.p_AB - M * Sa.p_AB).norm() > kGeometryTol || (Sb.R_AB - M * Sa.R_AB * M).cwiseAbs().maxCoeff() > kGeometryTol) {
+  const Pose Sa = W[model.linkIndex(chain.stanceSole())],
+             Sb = W[model.linkIndex(chain.swingSole())];
+  if ((Sb.p_AB - M * Sa.p_AB).norm() > kGeometryTol ||
+      (Sb.R_AB - M * Sa.R_AB * M).cwiseAbs().maxCoeff() > kGeometryTol) {
     fail("sole '" + chain.swingSole() + "' is not the mirror of '" + chain.stanceSole() + "'");
   }
   return e;

@@ -71,8 +71,8 @@ void SplineBasis::weights(double t, Eigen::Ref<Eigen::RowVectorXd> w_q,
 
 SplineValue evaluateSpline(const SplineBasis& basis, const Eigen::VectorXd& data, double t) {
   if (data.size() != basis.dataSize()) {
-    throw std::invalid_argument("spline: " + std::to_string(data.size()) + " data values, expected " +
-                                std::to_string(basis.dataSize()));
+    throw std::invalid_argument("spline: " + std::to_string(data.size()) +
+                                " data values, expected " + std::to_string(basis.dataSize()));
   }
   Eigen::RowVectorXd wq(basis.dataSize()), wqd(basis.dataSize()), wqdd(basis.dataSize());
   basis.weights(t, wq, wqd, wqdd);

@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 /// process writing into the same folder never collide).
 fs::path temporaryFor(const fs::path& target) {
   static std::atomic<unsigned> counter{0};
-  return target.parent_path() / (".tmp-" + target.filename().string() + "-" + std::to_string(::getpid()) + "-" +
-                                 std::to_string(counter.fetch_add(1)));
+  return target.parent_path() /
+         (".tmp-" + target.filename().string() + "-" + std::to_string(::getpid()) + "-" +
+          std::to_string(counter.fetch_add(1)));
 }
 
 /// Writes the whole content and fsyncs it; false with errno set on failure.
@@ -56,9 +57,11 @@ void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>
   // Refuse what would fail or clash half-way through the renames, before writing anything.
   for (size_t i = 0; i < files.size(); ++i) {
     std::error_code ec;
-    if (fs::is_directory(files[i].first, ec)) throw std::runtime_error(files[i].first + ": is a folder, not a file");
+    if (fs::is_directory(files[i].first, ec))
+      throw std::runtime_error(files[i].first + ": is a folder, not a file");
     for (size_t j = 0; j < i; ++j) {
-      if (fs::path(files[j].first).lexically_normal() == fs::path(files[i].first).lexically_normal()) {
+      if (fs::path(files[j].first).lexically_normal() ==
+          fs::path(files[i].first).lexically_normal()) {
         throw std::runtime_error(files[i].first + ": written twice in one group");
       }
     }

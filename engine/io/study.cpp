@@ -4,13 +4,12 @@
 
 #include <cmath>
 #include <cstdint>
-#include <optional>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
-
 
 #include <nlohmann/json.hpp>
 
@@ -25,7 +24,8 @@ constexpr std::uintmax_t kMaxStudyBytes = 4u << 20;
 /// Reads one JSON object strictly: every key read is ticked off, finish() refuses the rest.
 class ObjectReader {
  public:
-  ObjectReader(const json& j, std::string path, const std::string& source) : j_(j), path_(std::move(path)), source_(source) {
+  ObjectReader(const json& j, std::string path, const std::string& source)
+      : j_(j), path_(std::move(path)), source_(source) {
     if (!j_.is_object()) fail(path_, "expected an object");
   }
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
@@ -43,7 +43,8 @@ class ObjectReader {
     return j_.at(k);
   }
   /// A number in [lo, hi] (or (lo, hi] when lo_open); `def` if absent, error if required.
-  double number(const char* k, std::optional<double> def, double lo, double hi, bool lo_open = false) {
+  double number(const char* k, std::optional<double> def, double lo, double hi,
+                bool lo_open = false) {
     if (!has(k)) {
       if (def) return *def;
       fail(key(k), "missing (a number is required)");
@@ -65,11 +66,13 @@ class ObjectReader {
     const json& v = j_.at(k);
     if (!v.is_number()) fail(key(k), std::string("expected an integer, found ") + v.type_name());
     auto outOfRange = [&](const std::string& shown) {
-      fail(key(k), shown + " is out of range: expected " + std::to_string(lo) + " to " + std::to_string(hi));
+      fail(key(k), shown + " is out of range: expected " + std::to_string(lo) + " to " +
+                       std::to_string(hi));
     };
     if (v.is_number_unsigned()) {  // may exceed the signed range (2^63 and above)
       const auto x = v.get<std::uint64_t>();
-      if (x > static_cast<std::uint64_t>(hi) || static_cast<long long>(x) < lo) outOfRange(std::to_string(x));
+      if (x > static_cast<std::uint64_t>(hi) || static_cast<long long>(x) < lo)
+        outOfRange(std::to_string(x));
       return static_cast<int>(x);
     }
     if (v.is_number_integer()) {
@@ -136,8 +139,10 @@ class JsonPathTracker {
   std::string path() const {
     std::string p = "$";
     for (const Frame& f : frames_) {
-      if (f.array) p += "[" + std::to_string(f.count) + "]";
-      else if (f.key) p += "." + *f.key;
+      if (f.array)
+        p += "[" + std::to_string(f.count) + "]";
+      else if (f.key)
+        p += "." + *f.key;
     }
     return p;
   }
@@ -150,8 +155,10 @@ class JsonPathTracker {
   };
   void finishedValue() {
     if (frames_.empty()) return;
-    if (frames_.back().array) ++frames_.back().count;
-    else frames_.back().key.reset();
+    if (frames_.back().array)
+      ++frames_.back().count;
+    else
+      frames_.back().key.reset();
   }
   std::vector<Frame> frames_;
 };
@@ -172,10 +179,12 @@ json parseJson(const std::string& text, const std::string& source) {
     if (at < text.size()) {
       const std::string tail = text.substr(at > 0 && text[at - 1] == '-' ? at - 1 : at, 9);
       for (const char* word : {"NaN", "nan", "Infinity", "-Infinity", "inf", "-inf"}) {
-        if (tail.rfind(word, 0) == 0) hint = " (JSON has no NaN or infinity: every number must be finite)";
+        if (tail.rfind(word, 0) == 0)
+          hint = " (JSON has no NaN or infinity: every number must be finite)";
       }
     }
-    throw std::invalid_argument(source + ": " + where.path() + ": not valid JSON: " + e.what() + hint);
+    throw std::invalid_argument(source + ": " + where.path() + ": not valid JSON: " + e.what() +
+                                hint);
   } catch (const json::exception& e) {  // out_of_range.406: a number too large for a double (1e999)
     throw std::invalid_argument(source + ": " + where.path() + ": not valid JSON: " + e.what() +
                                 " (a number must be finite, within ±1.8e308)");
@@ -206,15 +215,17 @@ JointLimitSet Study::limits(const StanceChain& chain) const {
     int i = 0;
     while (i < kChainJoints && chain.joints()[i].name != name) ++i;
     if (i == kChainJoints) {
-      throw std::invalid_argument("$.joints." + name + ": no joint of that name on the sole-to-sole chain");
+      throw std::invalid_argument("$.joints." + name +
+                                  ": no joint of that name on the sole-to-sole chain");
     }
     if (o.lower_rad) l.lower_rad[i] = *o.lower_rad;
     if (o.upper_rad) l.upper_rad[i] = *o.upper_rad;
     if (o.velocity_radps) l.velocity_radps[i] = *o.velocity_radps;
     if (o.effort_Nm) l.effort_Nm[i] = *o.effort_Nm;
     if (!(l.lower_rad[i] <= l.upper_rad[i])) {
-      throw std::invalid_argument("$.joints." + name + ": lower_rad " + std::to_string(l.lower_rad[i]) +
-                                  " is above upper_rad " + std::to_string(l.upper_rad[i]));
+      throw std::invalid_argument("$.joints." + name + ": lower_rad " +
+                                  std::to_string(l.lower_rad[i]) + " is above upper_rad " +
+                                  std::to_string(l.upper_rad[i]));
     }
   }
   return l;
@@ -226,9 +237,12 @@ std::vector<LimitIssue> Study::unsettledLimits(const std::vector<LimitIssue>& is
     const auto o = joints.find(i.joint);
     bool settled = false;
     if (o != joints.end()) {
-      if (i.field == "range") settled = o->second.lower_rad && o->second.upper_rad;
-      else if (i.field == "velocity_radps") settled = o->second.velocity_radps.has_value();
-      else if (i.field == "effort_Nm") settled = o->second.effort_Nm.has_value();
+      if (i.field == "range")
+        settled = o->second.lower_rad && o->second.upper_rad;
+      else if (i.field == "velocity_radps")
+        settled = o->second.velocity_radps.has_value();
+      else if (i.field == "effort_Nm")
+        settled = o->second.effort_Nm.has_value();
     }
     if (!settled) out.push_back(i);
   }
@@ -240,7 +254,8 @@ std::vector<std::string> Study::unsettledWarnings(const BipedReport& report) con
   for (const std::string& w : report.warnings) {
     bool settled = false;
     for (const LimitIssue& i : report.limit_issues) {
-      settled = settled || (w == "joint '" + i.joint + "': " + i.what && unsettledLimits({i}).empty());
+      settled =
+          settled || (w == "joint '" + i.joint + "': " + i.what && unsettledLimits({i}).empty());
     }
     if (!settled) out.push_back(w);
   }
@@ -249,14 +264,16 @@ std::vector<std::string> Study::unsettledWarnings(const BipedReport& report) con
 
 std::string unsettledLimitsMessage(const std::vector<LimitIssue>& unsettled) {
   std::string m =
-      "the solve bounds each leg joint's torque, speed and range by its limits, and the URDF leaves " +
+      "the solve bounds each leg joint's torque, speed and range by its limits, and the URDF "
+      "leaves " +
       std::string(unsettled.size() == 1 ? "one" : std::to_string(unsettled.size())) +
       " of them out or as a placeholder; set " + (unsettled.size() == 1 ? "it" : "them") +
       " in the study's \"joints\" section: ";
   for (size_t k = 0; k < unsettled.size(); ++k) {
     const LimitIssue& i = unsettled[k];
     const std::string key = i.field == "range" ? "lower_rad and .upper_rad" : i.field;
-    m += (k ? "; '" : "'") + i.joint + "' (" + i.what + ": set $.joints." + i.joint + "." + key + ")";
+    m += (k ? "; '" : "'") + i.joint + "' (" + i.what + ": set $.joints." + i.joint + "." + key +
+         ")";
   }
   return m;
 }
@@ -282,18 +299,23 @@ Study parseStudy(const std::string& text, const std::string& source) {
       if (!pp.is_array()) m.fail("$.model.package_paths", "expected an array of folder paths");
       for (size_t i = 0; i < pp.size(); ++i) {
         if (!pp[i].is_string() || pp[i].get<std::string>().empty()) {
-          m.fail("$.model.package_paths[" + std::to_string(i) + "]", "expected a folder path (a non-empty string)");
+          m.fail("$.model.package_paths[" + std::to_string(i) + "]",
+                 "expected a folder path (a non-empty string)");
         }
         s.package_paths.push_back(pp[i].get<std::string>());
       }
     }
     if (m.has("locked_joints")) {
       const json& lj = m.at("locked_joints");
-      if (!lj.is_object()) m.fail("$.model.locked_joints", "expected an object: joint name -> position in rad or m");
+      if (!lj.is_object())
+        m.fail("$.model.locked_joints", "expected an object: joint name -> position in rad or m");
       for (const auto& [name, v] : lj.items()) {
-        if (!v.is_number()) m.fail("$.model.locked_joints." + name, std::string("expected a number (rad or m), found ") + v.type_name());
+        if (!v.is_number())
+          m.fail("$.model.locked_joints." + name,
+                 std::string("expected a number (rad or m), found ") + v.type_name());
         const double x = v.get<double>();
-        if (!std::isfinite(x) || std::abs(x) > 1e3) m.fail("$.model.locked_joints." + name, "expected a finite position within ±1000");
+        if (!std::isfinite(x) || std::abs(x) > 1e3)
+          m.fail("$.model.locked_joints." + name, "expected a finite position within ±1000");
         s.biped.locked_joints[name] = x;
       }
     }
@@ -310,10 +332,13 @@ Study parseStudy(const std::string& text, const std::string& source) {
           Eigen::Vector3d v = Eigen::Vector3d::Zero();
           if (!o.has(key)) return v;
           const json& a = o.at(key);
-          if (!a.is_array() || a.size() != 3) o.fail(path + "." + key, "expected an array of 3 numbers");
+          if (!a.is_array() || a.size() != 3)
+            o.fail(path + "." + key, "expected an array of 3 numbers");
           for (int i = 0; i < 3; ++i) {
-            if (!a[i].is_number() || !std::isfinite(a[i].get<double>()) || std::abs(a[i].get<double>()) > 1e3) {
-              o.fail(path + "." + key + "[" + std::to_string(i) + "]", "expected a finite number within ±1000");
+            if (!a[i].is_number() || !std::isfinite(a[i].get<double>()) ||
+                std::abs(a[i].get<double>()) > 1e3) {
+              o.fail(path + "." + key + "[" + std::to_string(i) + "]",
+                     "expected a finite number within ±1000");
             }
             v[i] = a[i].get<double>();
           }
@@ -333,8 +358,8 @@ Study parseStudy(const std::string& text, const std::string& source) {
   GaitProblemSettings& p = s.problem;
   if (root.has("timing")) {
     ObjectReader t(root.at("timing"), "$.timing", source);
-    p.timing.step_duration_s =
-        t.number("step_duration_s", p.timing.step_duration_s, kMinStepDuration_s, kMaxStepDuration_s);
+    p.timing.step_duration_s = t.number("step_duration_s", p.timing.step_duration_s,
+                                        kMinStepDuration_s, kMaxStepDuration_s);
     p.timing.segments = t.integer("segments", p.timing.segments, 1, kMaxSegments);
     p.timing.samples = t.integer("samples", p.timing.samples, 2, kMaxSamples);
     t.finish();
@@ -345,12 +370,14 @@ Study parseStudy(const std::string& text, const std::string& source) {
   }
   if (root.has("speed")) {
     ObjectReader v(root.at("speed"), "$.speed", source);
-    p.imposed_speed_mps = v.has("imposed_mps") ? v.number("imposed_mps", std::nullopt, 0.0, 100.0, true) : 0.0;
+    p.imposed_speed_mps =
+        v.has("imposed_mps") ? v.number("imposed_mps", std::nullopt, 0.0, 100.0, true) : 0.0;
     v.finish();
   }
   if (root.has("contact")) {
     ObjectReader c(root.at("contact"), "$.contact", source);
-    p.contact.friction_coefficient = c.number("friction_coefficient", p.contact.friction_coefficient, 0.0, 10.0, true);
+    p.contact.friction_coefficient =
+        c.number("friction_coefficient", p.contact.friction_coefficient, 0.0, 10.0, true);
     p.contact.sole_length_m = c.number("sole_length_m", p.contact.sole_length_m, 0.0, 10.0, true);
     p.contact.sole_width_m = c.number("sole_width_m", p.contact.sole_width_m, 0.0, 10.0, true);
     c.finish();
@@ -359,9 +386,12 @@ Study parseStudy(const std::string& text, const std::string& source) {
     ObjectReader g(root.at("geometry"), "$.geometry", source);
     p.geometry.max_hip_ankle_distance_m =
         g.number("max_hip_ankle_distance_m", p.geometry.max_hip_ankle_distance_m, 0.0, 100.0, true);
-    p.geometry.min_lateral_gap_m = g.number("min_lateral_gap_m", p.geometry.min_lateral_gap_m, 0.0, 10.0);
-    p.geometry.swing_clearance_m = g.number("swing_clearance_m", p.geometry.swing_clearance_m, 0.0, 10.0);
-    p.geometry.min_normal_force_N = g.number("min_normal_force_N", p.geometry.min_normal_force_N, 0.0, 1e6);
+    p.geometry.min_lateral_gap_m =
+        g.number("min_lateral_gap_m", p.geometry.min_lateral_gap_m, 0.0, 10.0);
+    p.geometry.swing_clearance_m =
+        g.number("swing_clearance_m", p.geometry.swing_clearance_m, 0.0, 10.0);
+    p.geometry.min_normal_force_N =
+        g.number("min_normal_force_N", p.geometry.min_normal_force_N, 0.0, 1e6);
     g.finish();
   }
   if (root.has("joints")) {
@@ -372,7 +402,8 @@ Study parseStudy(const std::string& text, const std::string& source) {
       JointLimitOverride ov;
       if (o.has("lower_rad")) ov.lower_rad = o.number("lower_rad", std::nullopt, -1e3, 1e3);
       if (o.has("upper_rad")) ov.upper_rad = o.number("upper_rad", std::nullopt, -1e3, 1e3);
-      if (o.has("velocity_radps")) ov.velocity_radps = o.number("velocity_radps", std::nullopt, 0.0, 1e4, true);
+      if (o.has("velocity_radps"))
+        ov.velocity_radps = o.number("velocity_radps", std::nullopt, 0.0, 1e4, true);
       if (o.has("effort_Nm")) ov.effort_Nm = o.number("effort_Nm", std::nullopt, 0.0, 1e6, true);
       if (ov.lower_rad && ov.upper_rad && *ov.lower_rad > *ov.upper_rad) {
         o.fail("$.joints." + name, "lower_rad is above upper_rad");
@@ -386,12 +417,15 @@ Study parseStudy(const std::string& text, const std::string& source) {
     s.solver.max_evaluations = v.integer("max_evaluations", s.solver.max_evaluations, 1, 100000);
     s.solver.ftol_rel = v.number("ftol_rel", s.solver.ftol_rel, 0.0, 1.0);
     s.solver.xtol_rel = v.number("xtol_rel", s.solver.xtol_rel, 0.0, 1.0);
-    s.solver.feasibility_tolerance = v.number("feasibility_tolerance", s.solver.feasibility_tolerance, 0.0, 1.0, true);
+    s.solver.feasibility_tolerance =
+        v.number("feasibility_tolerance", s.solver.feasibility_tolerance, 0.0, 1.0, true);
     v.finish();
   }
   if (root.has("initial_guess")) {
     const json& g = root.at("initial_guess");
-    if (!g.is_array()) root.fail("$.initial_guess", std::string("expected an array of numbers, found ") + g.type_name());
+    if (!g.is_array())
+      root.fail("$.initial_guess",
+                std::string("expected an array of numbers, found ") + g.type_name());
     std::vector<double> P;
     for (size_t i = 0; i < g.size(); ++i) {
       if (!g[i].is_number() || !std::isfinite(g[i].get<double>())) {
@@ -408,11 +442,13 @@ Study parseStudy(const std::string& text, const std::string& source) {
 Study loadStudyFile(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + (fs::exists(path, ec) ? ": not a regular file" : ": no such study file"));
+    throw std::invalid_argument(
+        path + (fs::exists(path, ec) ? ": not a regular file" : ": no such study file"));
   }
   const auto bytes = fs::file_size(path, ec);
   if (ec || bytes > kMaxStudyBytes) {
-    throw std::invalid_argument(path + ": the study file is unreadable or larger than " + std::to_string(kMaxStudyBytes) + " bytes");
+    throw std::invalid_argument(path + ": the study file is unreadable or larger than " +
+                                std::to_string(kMaxStudyBytes) + " bytes");
   }
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
@@ -429,7 +465,8 @@ std::string studyToJson(const Study& s) {
   j["model"] = {{"urdf", s.urdf_path}, {"stance_sole", s.stance_sole}};
   if (!s.package_paths.empty()) j["model"]["package_paths"] = s.package_paths;
   if (!s.biped.locked_joints.empty()) j["model"]["locked_joints"] = s.biped.locked_joints;
-  for (const auto& [side, sole] : {std::pair{"right", &s.biped.right_sole}, std::pair{"left", &s.biped.left_sole}}) {
+  for (const auto& [side, sole] :
+       {std::pair{"right", &s.biped.right_sole}, std::pair{"left", &s.biped.left_sole}}) {
     if (!*sole) continue;
     const SoleOverride& o = **sole;
     j["model"]["feet"][side] = {{"link", o.link},
@@ -438,8 +475,11 @@ std::string studyToJson(const Study& s) {
                                 {"length_m", o.length_m},
                                 {"width_m", o.width_m}};
   }
-  j["timing"] = {{"step_duration_s", p.timing.step_duration_s}, {"segments", p.timing.segments}, {"samples", p.timing.samples}};
-  j["speed"] = {{"imposed_mps", p.imposed_speed_mps > 0 ? json(p.imposed_speed_mps) : json(nullptr)}};
+  j["timing"] = {{"step_duration_s", p.timing.step_duration_s},
+                 {"segments", p.timing.segments},
+                 {"samples", p.timing.samples}};
+  j["speed"] = {
+      {"imposed_mps", p.imposed_speed_mps > 0 ? json(p.imposed_speed_mps) : json(nullptr)}};
   j["contact"] = {{"friction_coefficient", p.contact.friction_coefficient},
                   {"sole_length_m", p.contact.sole_length_m},
                   {"sole_width_m", p.contact.sole_width_m}};
@@ -464,6 +504,8 @@ std::string studyToJson(const Study& s) {
   return j.dump(2) + "\n";
 }
 
-void saveStudyFile(const Study& s, const std::string& path) { writeFileAtomically(path, studyToJson(s)); }
+void saveStudyFile(const Study& s, const std::string& path) {
+  writeFileAtomically(path, studyToJson(s));
+}
 
 }  // namespace gs

@@ -18,13 +18,13 @@ struct JointLimitOverride {
 };
 
 struct Study {
-  std::string urdf_path;           ///< as written: relative to the study file's folder, or absolute
+  std::string urdf_path;  ///< as written: relative to the study file's folder, or absolute
   std::string stance_sole = "r_sole";
   /// model.locked_joints and model.feet: how the biped is found in the URDF (model/biped.hpp).
   BipedSettings biped;
   /// model.package_paths: folders for package://NAME/… URIs, relative to the study's folder.
   std::vector<std::string> package_paths;
-  GaitProblemSettings problem;     ///< timing, contact, geometry, imposed speed (0 = free)
+  GaitProblemSettings problem;  ///< timing, contact, geometry, imposed speed (0 = free)
   std::map<std::string, JointLimitOverride> joints;  ///< per URDF joint name
   SolverSettings solver;
   std::optional<std::vector<double>> initial_guess;  ///< a parameter vector P, if given

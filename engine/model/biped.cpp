@@ -22,7 +22,9 @@ constexpr double kPi = 3.14159265358979323846;
 /// near half its height.
 constexpr double kFootLevelFraction = 0.15;
 
-[[noreturn]] void fail(const Model& m, const std::string& what) { throw std::invalid_argument(m.source() + ": " + what); }
+[[noreturn]] void fail(const Model& m, const std::string& what) {
+  throw std::invalid_argument(m.source() + ": " + what);
+}
 
 std::string num(double v) {
   std::ostringstream s;
@@ -30,7 +32,9 @@ std::string num(double v) {
   return s.str();
 }
 
-bool isLegType(JointType t) { return t == JointType::Revolute || t == JointType::Continuous; }
+bool isLegType(JointType t) {
+  return t == JointType::Revolute || t == JointType::Continuous;
+}
 bool isMovable(JointType t) {
   return t == JointType::Revolute || t == JointType::Continuous || t == JointType::Prismatic;
 }
@@ -44,9 +48,13 @@ std::string lower(std::string s) {
 int sideFromName(const std::string& name) {
   const std::string n = lower(name);
   auto starts = [&](const std::string& p) { return n.rfind(p, 0) == 0; };
-  auto ends = [&](const std::string& p) { return n.size() >= p.size() && n.compare(n.size() - p.size(), p.size(), p) == 0; };
-  const bool left = n.find("left") != std::string::npos || starts("l_") || ends("_l") || n.find("_l_") != std::string::npos;
-  const bool right = n.find("right") != std::string::npos || starts("r_") || ends("_r") || n.find("_r_") != std::string::npos;
+  auto ends = [&](const std::string& p) {
+    return n.size() >= p.size() && n.compare(n.size() - p.size(), p.size(), p) == 0;
+  };
+  const bool left = n.find("left") != std::string::npos || starts("l_") || ends("_l") ||
+                    n.find("_l_") != std::string::npos;
+  const bool right = n.find("right") != std::string::npos || starts("r_") || ends("_r") ||
+                     n.find("_r_") != std::string::npos;
   if (left == right) return 0;
   return left ? 1 : -1;
 }
@@ -81,13 +89,16 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     const Joint& j = joints[links[root].child_joints[0]];
     const bool free_joint = j.type == JointType::Floating || j.type == JointType::Planar;
     if (links[root].inertial && !free_joint) break;
-    if (!links[root].inertial && isMovable(j.type)) break;  // a massless root moved by a real joint: keep
+    if (!links[root].inertial && isMovable(j.type))
+      break;  // a massless root moved by a real joint: keep
     if (links[root].inertial) {
-      report.warnings.push_back("link '" + links[root].name + "' above the " + toString(j.type) + " joint '" + j.name +
-                                "' has a mass of " + num(links[root].inertial->mass_kg) +
+      report.warnings.push_back("link '" + links[root].name + "' above the " + toString(j.type) +
+                                " joint '" + j.name + "' has a mass of " +
+                                num(links[root].inertial->mass_kg) +
                                 " kg; it is dropped with the free base");
     }
-    dropped.push_back("joint '" + j.name + "' (" + toString(j.type) + ") from '" + links[root].name + "'");
+    dropped.push_back("joint '" + j.name + "' (" + toString(j.type) + ") from '" +
+                      links[root].name + "'");
     root = j.child_link;
   }
   for (const auto& d : dropped) report.free_base += (report.free_base.empty() ? "" : ", ") + d;
@@ -116,22 +127,27 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   // --- Lowest points of each rigid group at the zero posture. -----------------------------
   std::vector<std::vector<Eigen::Vector3d>> points(nl);  // per link, root frame
   std::map<std::string, TriangleMesh> meshes;            // collision meshes read, by path
-  std::map<int, std::pair<bool, std::string>> mesh_error;  // per link: its first unusable collision mesh (found?, why)
-  std::map<std::string, std::string> unreadable;           // mesh path → why it was not read
+  std::map<int, std::pair<bool, std::string>>
+      mesh_error;  // per link: its first unusable collision mesh (found?, why)
+  std::map<std::string, std::string> unreadable;  // mesh path → why it was not read
   auto shapePoints = [&](int l, const CollisionShape& c, std::vector<Eigen::Vector3d>& out) {
     const Pose X = W[l] * c.X_L_shape;
     switch (c.kind) {
       case CollisionShape::Kind::Box:
         for (int k = 0; k < 8; ++k) {
           const Eigen::Vector3d h = 0.5 * c.box_size_m;
-          out.push_back(X * Eigen::Vector3d((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));
+          out.push_back(X * Eigen::Vector3d((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(),
+                                            (k & 4) ? h.z() : -h.z()));
         }
         break;
-      case CollisionShape::Kind::Sphere: out.push_back(X.p_AB - Eigen::Vector3d(0, 0, c.radius_m)); break;
+      case CollisionShape::Kind::Sphere:
+        out.push_back(X.p_AB - Eigen::Vector3d(0, 0, c.radius_m));
+        break;
       case CollisionShape::Kind::Cylinder: {
         const Eigen::Vector3d axis = X.R_AB.col(2);
         // Lowest rim points: the disk direction that points most down, or a ring when vertical.
-        Eigen::Vector3d down = Eigen::Vector3d(0, 0, -1) - axis * axis.dot(Eigen::Vector3d(0, 0, -1));
+        Eigen::Vector3d down =
+            Eigen::Vector3d(0, 0, -1) - axis * axis.dot(Eigen::Vector3d(0, 0, -1));
         for (double e : {-0.5, 0.5}) {
           const Eigen::Vector3d centre = X.p_AB + e * c.length_m * axis;
           if (down.norm() > 1e-9) {
@@ -139,7 +155,8 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
           } else {
             for (int k = 0; k < 16; ++k) {
               const double a = 2 * kPi * k / 16;
-              out.push_back(centre + c.radius_m * (std::cos(a) * X.R_AB.col(0) + std::sin(a) * X.R_AB.col(1)));
+              out.push_back(centre + c.radius_m * (std::cos(a) * X.R_AB.col(0) +
+                                                   std::sin(a) * X.R_AB.col(1)));
             }
           }
         }
@@ -147,8 +164,10 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       }
       case CollisionShape::Kind::Mesh: {
         if (c.mesh_path.empty()) {
-          report.warnings.push_back("link '" + links[l].name + "': collision mesh '" + c.uri + "' not found: " + c.resolve_error);
-          mesh_error.emplace(l, std::make_pair(false, "'" + c.uri + "' not found: " + c.resolve_error));
+          report.warnings.push_back("link '" + links[l].name + "': collision mesh '" + c.uri +
+                                    "' not found: " + c.resolve_error);
+          mesh_error.emplace(
+              l, std::make_pair(false, "'" + c.uri + "' not found: " + c.resolve_error));
           break;
         }
         auto it = meshes.find(c.mesh_path);
@@ -156,13 +175,16 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
           try {
             it = meshes.emplace(c.mesh_path, loadMesh(c.mesh_path, c.scale)).first;
           } catch (const std::invalid_argument& e) {
-            report.warnings.push_back("link '" + links[l].name + "': collision mesh not read (" + e.what() + ")");
+            report.warnings.push_back("link '" + links[l].name + "': collision mesh not read (" +
+                                      e.what() + ")");
             unreadable[c.mesh_path] = e.what();
             it = meshes.emplace(c.mesh_path, TriangleMesh{}).first;
           }
         }
-        if (const auto u = unreadable.find(c.mesh_path); u != unreadable.end()) {  // also for a link sharing it
-          mesh_error.emplace(l, std::make_pair(true, "'" + c.uri + "' could not be read (" + u->second + ")"));
+        if (const auto u = unreadable.find(c.mesh_path);
+            u != unreadable.end()) {  // also for a link sharing it
+          mesh_error.emplace(
+              l, std::make_pair(true, "'" + c.uri + "' could not be read (" + u->second + ")"));
           break;
         }
         for (const Eigen::Vector3f& v : it->second.positions_m) out.push_back(X * v.cast<double>());
@@ -173,7 +195,7 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   for (int l : order) {
     for (const CollisionShape& c : links[l].collisions) shapePoints(l, c, points[l]);
   }
-  std::vector<double> low(nl, 1e300);  // per group
+  std::vector<double> low(nl, 1e300);   // per group
   double top = -1e300, bottom = 1e300;  // of the whole robot
   for (int l : order) {
     double z = W[l].p_AB.z();
@@ -214,9 +236,11 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   for (int e : ends) {
     if (low[e] <= end_bottom + kFootLevelFraction * height) feet.push_back(e);
   }
-  auto movableAbove = [&](int l, int stop) {  // movable joints from link l up to `stop`, nearest first
+  auto movableAbove = [&](int l,
+                          int stop) {  // movable joints from link l up to `stop`, nearest first
     std::vector<int> out;
-    for (int cur = l; cur != stop && links[cur].parent_joint >= 0; cur = joints[links[cur].parent_joint].parent_link) {
+    for (int cur = l; cur != stop && links[cur].parent_joint >= 0;
+         cur = joints[links[cur].parent_joint].parent_link) {
       if (isMovable(joints[links[cur].parent_joint].type)) out.push_back(links[cur].parent_joint);
     }
     return out;
@@ -226,16 +250,19 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     for (int j : js) v.push_back(joints[j].name);
     return v;
   };
-  const std::string why = "the method needs two serial legs of six revolute joints each from the trunk to a foot (a "
-                          "12-joint chain from sole to sole)";
+  const std::string why =
+      "the method needs two serial legs of six revolute joints each from the trunk to a foot (a "
+      "12-joint chain from sole to sole)";
   if (feet.size() != 2) {
     std::string found;
     for (int f : feet) {
-      found += (found.empty() ? "" : "; ") + std::string("'") + links[f].name + "' (lowest point z = " + num(low[f]) +
-               " m, moved by " + joinNames(names(movableAbove(f, root))) + ")";
+      found += (found.empty() ? "" : "; ") + std::string("'") + links[f].name +
+               "' (lowest point z = " + num(low[f]) + " m, moved by " +
+               joinNames(names(movableAbove(f, root))) + ")";
     }
     if (feet.size() > 2) {
-      fail(m, std::to_string(feet.size()) + " feet at the robot's lowest level at the zero posture: " + found +
+      fail(m, std::to_string(feet.size()) +
+                  " feet at the robot's lowest level at the zero posture: " + found +
                   "; a third leg is not a biped: " + why);
     }
     fail(m, (feet.empty() ? std::string("no foot found") : "only one foot found: " + found) +
@@ -251,8 +278,9 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     leg[k] = movableAbove(feet[k], trunk);
     std::reverse(leg[k].begin(), leg[k].end());
     if (leg[k].size() != 6) {
-      fail(m, "the leg from '" + links[trunk].name + "' to the foot '" + links[feet[k]].name + "' has " +
-                  std::to_string(leg[k].size()) + " moving joints (" + joinNames(names(leg[k])) + "); " + why);
+      fail(m, "the leg from '" + links[trunk].name + "' to the foot '" + links[feet[k]].name +
+                  "' has " + std::to_string(leg[k].size()) + " moving joints (" +
+                  joinNames(names(leg[k])) + "); " + why);
     }
     for (int j : leg[k]) {
       if (!isLegType(joints[j].type)) {
@@ -260,8 +288,9 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
                     toString(joints[j].type) + "; " + why);
       }
       if (joints[j].mimic) {
-        fail(m, "joint '" + joints[j].name + "' on the leg to '" + links[feet[k]].name + "' mimics '" +
-                    joints[j].mimic->joint + "': a coupled (parallel or closed-chain) leg; " + why);
+        fail(m, "joint '" + joints[j].name + "' on the leg to '" + links[feet[k]].name +
+                    "' mimics '" + joints[j].mimic->joint +
+                    "': a coupled (parallel or closed-chain) leg; " + why);
       }
     }
   }
@@ -280,16 +309,19 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     for (int k = 0; k < 2; ++k) {
       const int first_child = joints[leg[k][0]].child_link;
       if (isAncestor(first_child, l)) {
-        fail(m, "joint '" + joints[pj].name + "' moves link '" + links[l].name + "', a branch off the leg between '" +
-                    links[trunk].name + "' and '" + links[feet[k]].name + "': a parallel or branched leg; " + why);
+        fail(m, "joint '" + joints[pj].name + "' moves link '" + links[l].name +
+                    "', a branch off the leg between '" + links[trunk].name + "' and '" +
+                    links[feet[k]].name + "': a parallel or branched leg; " + why);
       }
     }
   }
   const Pose W_trunk = W[trunk];
-  const double y0 = (W_trunk.inverse() * W[feet[0]]).p_AB.y(), y1 = (W_trunk.inverse() * W[feet[1]]).p_AB.y();
+  const double y0 = (W_trunk.inverse() * W[feet[0]]).p_AB.y(),
+               y1 = (W_trunk.inverse() * W[feet[1]]).p_AB.y();
   if (!(std::abs(y0 - y1) > 1e-6) || (y0 > 0) == (y1 > 0)) {
-    fail(m, "cannot tell left from right: the feet '" + links[feet[0]].name + "' and '" + links[feet[1]].name +
-                "' lie at y = " + num(y0) + " and " + num(y1) + " m in the trunk '" + links[trunk].name +
+    fail(m, "cannot tell left from right: the feet '" + links[feet[0]].name + "' and '" +
+                links[feet[1]].name + "' lie at y = " + num(y0) + " and " + num(y1) +
+                " m in the trunk '" + links[trunk].name +
                 "' frame at the zero posture (left is y > 0)");
   }
   const int right = y0 < y1 ? 0 : 1;  // index into feet/leg of the right foot
@@ -307,37 +339,46 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       const Joint& uj = joints[j];
       info.joints.push_back(uj.name);
       votes += sideFromName(uj.name);
-      const Eigen::Vector3d a = W_trunk.R_AB.transpose() * (W[uj.parent_link].R_AB * uj.X_parent_joint.R_AB * uj.axis_J);
+      const Eigen::Vector3d a =
+          W_trunk.R_AB.transpose() * (W[uj.parent_link].R_AB * uj.X_parent_joint.R_AB * uj.axis_J);
       info.axes_trunk.push_back(a.normalized());
       info.classes.push_back(axisClass(a));
     }
     if ((s == 0 && votes > 0) || (s == 1 && votes < 0)) {
       report.warnings.push_back("the leg to '" + links[foot[s]].name + "' is the " + info.side +
                                 " leg by the geometry (y " + (s == 0 ? "<" : ">") +
-                                " 0 in the trunk frame), but its names say " + (s == 0 ? "left" : "right"));
+                                " 0 in the trunk frame), but its names say " +
+                                (s == 0 ? "left" : "right"));
     }
   }
   {
     const Joint& hip = joints[legs[0].front()];
     const Joint& ankle = joints[legs[0].back()];
-    report.leg_length_m = ((W[hip.parent_link] * hip.X_parent_joint).p_AB - (W[ankle.parent_link] * ankle.X_parent_joint).p_AB).norm();
+    report.leg_length_m = ((W[hip.parent_link] * hip.X_parent_joint).p_AB -
+                           (W[ankle.parent_link] * ankle.X_parent_joint).p_AB)
+                              .norm();
   }
 
   // --- Locked joints: every other movable joint, at the study's posture. -------------------
   for (const auto& [name, value] : settings.locked_joints) {
     const int j = m.jointIndex(name);
-    if (j < 0) fail(m, "model.locked_joints names '" + name + "', which is not a joint of the URDF");
-    if (leg_joints.count(j)) fail(m, "model.locked_joints names '" + name + "', a leg joint: the legs' 12 joints move");
+    if (j < 0)
+      fail(m, "model.locked_joints names '" + name + "', which is not a joint of the URDF");
+    if (leg_joints.count(j))
+      fail(m, "model.locked_joints names '" + name + "', a leg joint: the legs' 12 joints move");
     if (!isMovable(joints[j].type)) {
-      fail(m, "model.locked_joints names '" + name + "', a " + std::string(toString(joints[j].type)) +
-                  " joint: there is nothing to lock");
+      fail(m, "model.locked_joints names '" + name + "', a " +
+                  std::string(toString(joints[j].type)) + " joint: there is nothing to lock");
     }
-    if (!kept[joints[j].child_link]) fail(m, "model.locked_joints names '" + name + "', which is part of the free base");
-    if (!std::isfinite(value)) fail(m, "model.locked_joints." + name + ": the posture is not finite");
+    if (!kept[joints[j].child_link])
+      fail(m, "model.locked_joints names '" + name + "', which is part of the free base");
+    if (!std::isfinite(value))
+      fail(m, "model.locked_joints." + name + ": the posture is not finite");
     const JointLimits& L = joints[j].limits;
-    if (joints[j].type != JointType::Continuous && (value < L.lower_rad - 1e-12 || value > L.upper_rad + 1e-12)) {
-      fail(m, "model.locked_joints." + name + ": " + num(value) + " is outside the joint's range " + num(L.lower_rad) +
-                  " … " + num(L.upper_rad));
+    if (joints[j].type != JointType::Continuous &&
+        (value < L.lower_rad - 1e-12 || value > L.upper_rad + 1e-12)) {
+      fail(m, "model.locked_joints." + name + ": " + num(value) + " is outside the joint's range " +
+                  num(L.lower_rad) + " … " + num(L.upper_rad));
     }
   }
   std::map<int, double> value_of;
@@ -352,10 +393,12 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       source = "study";
     } else if (uj.mimic && depth < 64 && m.jointIndex(uj.mimic->joint) >= 0 &&
                !leg_joints.count(m.jointIndex(uj.mimic->joint))) {
-      v = uj.mimic->multiplier * posture(m.jointIndex(uj.mimic->joint), depth + 1) + uj.mimic->offset;
+      v = uj.mimic->multiplier * posture(m.jointIndex(uj.mimic->joint), depth + 1) +
+          uj.mimic->offset;
       source = "mimics '" + uj.mimic->joint + "'";
     } else {
-      if (uj.type != JointType::Continuous) v = std::clamp(0.0, uj.limits.lower_rad, uj.limits.upper_rad);
+      if (uj.type != JointType::Continuous)
+        v = std::clamp(0.0, uj.limits.lower_rad, uj.limits.upper_rad);
       source = v == 0.0 ? "default (0)" : "default (0 clamped into the range)";
     }
     value_of[j] = v;
@@ -396,10 +439,11 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     const int j = m.jointIndex(lj.name);
     if (joints[j].type != JointType::Continuous && joints[j].type != JointType::Floating &&
         joints[j].type != JointType::Planar &&
-        (lj.value < joints[j].limits.lower_rad - 1e-9 || lj.value > joints[j].limits.upper_rad + 1e-9)) {
+        (lj.value < joints[j].limits.lower_rad - 1e-9 ||
+         lj.value > joints[j].limits.upper_rad + 1e-9)) {
       fail(m, "joint '" + lj.name + "' (" + lj.source + ") would be locked at " + num(lj.value) +
-                  ", outside its range " + num(joints[j].limits.lower_rad) + " … " + num(joints[j].limits.upper_rad) +
-                  "; set it in model.locked_joints");
+                  ", outside its range " + num(joints[j].limits.lower_rad) + " … " +
+                  num(joints[j].limits.upper_rad) + "; set it in model.locked_joints");
     }
   }
 
@@ -414,10 +458,11 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     const char* key = s == 0 ? "model.feet.right" : "model.feet.left";
     if (over) {
       const int l = m.linkIndex(over->link);
-      if (l < 0 || !kept[l]) fail(m, std::string(key) + ".link: '" + over->link + "' is not a link of the robot");
+      if (l < 0 || !kept[l])
+        fail(m, std::string(key) + ".link: '" + over->link + "' is not a link of the robot");
       if (group[l] != foot[s]) {
-        fail(m, std::string(key) + ".link: '" + over->link + "' is not rigidly on the " + report.legs[s].side +
-                    " foot '" + sole.foot_link + "'");
+        fail(m, std::string(key) + ".link: '" + over->link + "' is not rigidly on the " +
+                    report.legs[s].side + " foot '" + sole.foot_link + "'");
       }
       sole.frame_link = over->link;
       sole.X_link_sole.p_AB = over->xyz_m;
@@ -437,8 +482,9 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     }
     if (existing >= 0) {
       if (!kept[existing] || group[existing] != foot[s]) {
-        fail(m, std::string("link '") + sole_names[s] + "' is not rigidly on the " + report.legs[s].side + " foot '" +
-                    sole.foot_link + "' (found by the geometry: y " + (s == 0 ? "<" : ">") +
+        fail(m, std::string("link '") + sole_names[s] + "' is not rigidly on the " +
+                    report.legs[s].side + " foot '" + sole.foot_link +
+                    "' (found by the geometry: y " + (s == 0 ? "<" : ">") +
                     " 0 in the trunk frame)");
       }
       sole.frame_link = sole_names[s];
@@ -479,11 +525,16 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
         }
       }
       const std::string sole_key = std::string(key) + ": link, xyz, rpy, length_m, width_m";
-      fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link + "' is modelled by a collision mesh, " +
-                  why.second + ", and the URDF has no sole frame '" + sole_names[s] + "': " +
-                  (why.first ? "mend or replace the mesh (STL, OBJ or Collada), or give the sole in the study (" + sole_key + ")"
-                             : "give the mesh's package folder (model.package_paths in the study, or --package-path "
-                               "on the command line) or the sole in the study (" + sole_key + ")"));
+      fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link +
+                  "' is modelled by a collision mesh, " + why.second +
+                  ", and the URDF has no sole frame '" + sole_names[s] + "': " +
+                  (why.first ? "mend or replace the mesh (STL, OBJ or Collada), or give the sole "
+                               "in the study (" +
+                                   sole_key + ")"
+                             : "give the mesh's package folder (model.package_paths in the study, "
+                               "or --package-path "
+                               "on the command line) or the sole in the study (" +
+                                   sole_key + ")"));
     }
     if (pts.empty()) {
       fail(m, "the " + report.legs[s].side + " foot '" + sole.foot_link +
@@ -513,19 +564,23 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       const Eigen::Vector3d abc = A.colPivHouseholderQr().solve(z);
       tilt = std::atan(std::hypot(abc.x(), abc.y()));
     }
-    std::string what = boxes ? "collision box" : spheres ? std::to_string(spheres) + " collision spheres"
-                       : cylinders                    ? "collision cylinder"
-                                                      : "collision mesh";
-    if (boxes + spheres + cylinders + mesh_shapes > 1 && !(spheres && !boxes && !cylinders && !mesh_shapes)) {
+    std::string what = boxes       ? "collision box"
+                       : spheres   ? std::to_string(spheres) + " collision spheres"
+                       : cylinders ? "collision cylinder"
+                                   : "collision mesh";
+    if (boxes + spheres + cylinders + mesh_shapes > 1 &&
+        !(spheres && !boxes && !cylinders && !mesh_shapes)) {
       what = "collision geometry";
     }
     const double length = hi.x() - lo.x(), width = hi.y() - lo.y();
     if (tilt > kMaxSoleTilt_rad || length < 1e-3 || width < 1e-3) {
       std::ostringstream msg;
-      msg << "the " << report.legs[s].side << " foot '" << sole.foot_link << "' is not flat at the zero posture: its "
-          << what << " touches the ground over " << length * 1e3 << " x " << width * 1e3 << " mm";
-      if (tilt > kMaxSoleTilt_rad) msg << ", its lowest face tilted by " << tilt * 180 / kPi << " degrees (at most "
-                                       << kMaxSoleTilt_rad * 180 / kPi << " allowed)";
+      msg << "the " << report.legs[s].side << " foot '" << sole.foot_link
+          << "' is not flat at the zero posture: its " << what << " touches the ground over "
+          << length * 1e3 << " x " << width * 1e3 << " mm";
+      if (tilt > kMaxSoleTilt_rad)
+        msg << ", its lowest face tilted by " << tilt * 180 / kPi << " degrees (at most "
+            << kMaxSoleTilt_rad * 180 / kPi << " allowed)";
       msg << "; give the sole in the study (" << key << ": link, xyz, rpy, length_m, width_m)";
       fail(m, msg.str());
     }
@@ -533,7 +588,8 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     S_trunk.p_AB = Eigen::Vector3d(hi.x(), 0.5 * (lo.y() + hi.y()), zmin);
     sole.frame_link = sole.foot_link;
     sole.X_link_sole = W[foot[s]].inverse() * (W_trunk * S_trunk);
-    if ((sole.X_link_sole.R_AB - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-12) sole.X_link_sole.R_AB.setIdentity();
+    if ((sole.X_link_sole.R_AB - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-12)
+      sole.X_link_sole.R_AB.setIdentity();
     sole.length_m = length;
     sole.width_m = width;
     sole.tilt_rad = tilt;
@@ -547,13 +603,23 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
       const Joint& uj = joints[j];
       const JointLimits& L = uj.limits;
       std::vector<LimitIssue> issues;
-      auto issue = [&](const char* field, std::string what) { issues.push_back({uj.name, field, std::move(what)}); };
+      auto issue = [&](const char* field, std::string what) {
+        issues.push_back({uj.name, field, std::move(what)});
+      };
       const std::string none = uj.has_limits ? "no " : "no <limit>, so no ";
-      if (L.velocity_radps <= 0.0) issue("velocity_radps", none + "velocity limit");
-      else if (L.velocity_radps >= 100.0) issue("velocity_radps", "velocity limit " + num(L.velocity_radps) + " rad/s looks like a placeholder");
-      if (L.effort_Nm <= 0.0) issue("effort_Nm", none + "effort limit");
-      else if (L.effort_Nm >= 1000.0 && report.total_mass_kg < 50.0) issue("effort_Nm", "effort limit " + num(L.effort_Nm) + " N m looks like a placeholder on a robot of " + num(report.total_mass_kg) + " kg");
-      if (uj.type == JointType::Revolute && L.lower_rad == L.upper_rad) issue("range", "lower = upper = " + num(L.lower_rad) + " rad");
+      if (L.velocity_radps <= 0.0)
+        issue("velocity_radps", none + "velocity limit");
+      else if (L.velocity_radps >= 100.0)
+        issue("velocity_radps",
+              "velocity limit " + num(L.velocity_radps) + " rad/s looks like a placeholder");
+      if (L.effort_Nm <= 0.0)
+        issue("effort_Nm", none + "effort limit");
+      else if (L.effort_Nm >= 1000.0 && report.total_mass_kg < 50.0)
+        issue("effort_Nm", "effort limit " + num(L.effort_Nm) +
+                               " N m looks like a placeholder on a robot of " +
+                               num(report.total_mass_kg) + " kg");
+      if (uj.type == JointType::Revolute && L.lower_rad == L.upper_rad)
+        issue("range", "lower = upper = " + num(L.lower_rad) + " rad");
       if (uj.type == JointType::Continuous) issue("range", "continuous (no range)");
       for (const LimitIssue& i : issues) {
         report.warnings.push_back("joint '" + uj.name + "': " + i.what);

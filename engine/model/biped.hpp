@@ -21,7 +21,7 @@ struct SoleOverride {
   std::string link;                                   ///< a link rigidly on the foot
   Eigen::Vector3d xyz_m = Eigen::Vector3d::Zero();    ///< S's origin in that link
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();  ///< S's orientation in that link (URDF rpy)
-  double length_m = 0.0, width_m = 0.0;               ///< 0: the study's contact.sole_length_m / _width_m
+  double length_m = 0.0, width_m = 0.0;  ///< 0: the study's contact.sole_length_m / _width_m
 };
 
 struct BipedSettings {
@@ -37,25 +37,27 @@ inline constexpr double kSoleContactTolerance_m = 5e-4;
 struct LockedJoint {
   std::string name;
   JointType type = JointType::Fixed;
-  double value = 0.0;          ///< rad or m
-  std::string source;          ///< "study", "default (0, clamped into the range)", "mimics 'j'", "free base"
-  std::string hangs_from;      ///< the link its subtree is merged into
-  double merged_mass_kg = 0.0; ///< mass of its subtree
+  double value = 0.0;  ///< rad or m
+  std::string
+      source;  ///< "study", "default (0, clamped into the range)", "mimics 'j'", "free base"
+  std::string hangs_from;       ///< the link its subtree is merged into
+  double merged_mass_kg = 0.0;  ///< mass of its subtree
 };
 
 struct SoleInfo {
-  std::string foot_link;       ///< the leg's last moving link
-  std::string frame_link;      ///< the link S is fixed in (the foot link or one rigid with it)
-  Pose X_link_sole;            ///< S in frame_link
+  std::string foot_link;   ///< the leg's last moving link
+  std::string frame_link;  ///< the link S is fixed in (the foot link or one rigid with it)
+  Pose X_link_sole;        ///< S in frame_link
   double length_m = 0.0, width_m = 0.0;  ///< 0 when unknown (a URDF sole frame: the study's sizes)
-  double tilt_rad = 0.0;       ///< lowest face's tilt at the zero posture (derived soles)
-  std::string source;          ///< "URDF frame 'r_sole'", "study", "collision box of 'r_foot'", …
+  double tilt_rad = 0.0;                 ///< lowest face's tilt at the zero posture (derived soles)
+  std::string source;  ///< "URDF frame 'r_sole'", "study", "collision box of 'r_foot'", …
 };
 
 struct LegInfo {
-  std::string side;                  ///< "right" or "left"
-  std::vector<std::string> joints;   ///< the six, trunk → foot
-  std::vector<std::string> classes;  ///< per joint: yaw, roll, pitch or oblique (axis in the trunk frame)
+  std::string side;                 ///< "right" or "left"
+  std::vector<std::string> joints;  ///< the six, trunk → foot
+  std::vector<std::string>
+      classes;  ///< per joint: yaw, roll, pitch or oblique (axis in the trunk frame)
   std::vector<Eigen::Vector3d> axes_trunk;  ///< unit axes in the trunk frame at the zero posture
 };
 
@@ -65,25 +67,27 @@ struct LegInfo {
 /// set in the study's "joints" section (missingLimits in io/study.hpp).
 struct LimitIssue {
   std::string joint;
-  std::string field;  ///< the study key that settles it: "range" (lower_rad and upper_rad), "velocity_radps", "effort_Nm"
-  std::string what;   ///< e.g. "velocity limit 1000 rad/s looks like a placeholder"
+  /// The study key that settles it: "range" (lower_rad and upper_rad), "velocity_radps",
+  /// "effort_Nm".
+  std::string field;
+  std::string what;  ///< e.g. "velocity limit 1000 rad/s looks like a placeholder"
 };
 
 /// What the analysis found, for `inspect`, `init`, the app and the result file.
 struct BipedReport {
-  std::string trunk;                 ///< the link where the legs meet
-  std::string free_base;             ///< e.g. "joint 'floating_base' (floating) from 'world'"; empty: none
-  std::array<LegInfo, 2> legs;       ///< [0] right, [1] left
-  std::array<SoleInfo, 2> soles;     ///< [0] right (r_sole), [1] left (l_sole)
+  std::string trunk;      ///< the link where the legs meet
+  std::string free_base;  ///< e.g. "joint 'floating_base' (floating) from 'world'"; empty: none
+  std::array<LegInfo, 2> legs;    ///< [0] right, [1] left
+  std::array<SoleInfo, 2> soles;  ///< [0] right (r_sole), [1] left (l_sole)
   std::vector<LockedJoint> locked;
   std::vector<std::string> warnings;
   std::vector<LimitIssue> limit_issues;  ///< also among the warnings
   double total_mass_kg = 0.0;
-  double leg_length_m = 0.0;         ///< hip (first leg joint) to ankle (last), at the zero posture
+  double leg_length_m = 0.0;  ///< hip (first leg joint) to ankle (last), at the zero posture
 };
 
 struct Biped {
-  Model model;          ///< the reduced model: 12 movable joints, links r_sole and l_sole
+  Model model;  ///< the reduced model: 12 movable joints, links r_sole and l_sole
   BipedReport report;
 };
 

@@ -11,12 +11,15 @@ namespace {
   throw std::invalid_argument(m.source() + ": " + what);
 }
 
-bool isMovable(JointType t) { return t != JointType::Fixed; }
+bool isMovable(JointType t) {
+  return t != JointType::Fixed;
+}
 
 /// Joints from `link` up to the root, nearest first.
 std::vector<int> jointsToRoot(const Model& m, int link) {
   std::vector<int> out;
-  for (int j = m.links()[link].parent_joint; j >= 0; j = m.links()[m.joints()[j].parent_link].parent_joint) {
+  for (int j = m.links()[link].parent_joint; j >= 0;
+       j = m.links()[m.joints()[j].parent_link].parent_joint) {
     out.push_back(j);
   }
   return out;
@@ -35,8 +38,14 @@ AxisKind classifyAxis(Eigen::Vector3d& a) {
   const AxisKind neg[3] = {AxisKind::NegX, AxisKind::NegY, AxisKind::NegZ};
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d e = Eigen::Vector3d::Unit(i);
-    if ((a - e).norm() < tol) { a = e; return pos[i]; }
-    if ((a + e).norm() < tol) { a = -e; return neg[i]; }
+    if ((a - e).norm() < tol) {
+      a = e;
+      return pos[i];
+    }
+    if ((a + e).norm() < tol) {
+      a = -e;
+      return neg[i];
+    }
   }
   return AxisKind::General;
 }
@@ -54,7 +63,8 @@ int StanceChain::frameIndex(const std::string& link) const {
   return it == link_names_.end() ? -1 : static_cast<int>(it - link_names_.begin());
 }
 
-StanceChain StanceChain::withMassProperties(const std::array<ChainBody, kChainBodies>& bodies) const {
+StanceChain StanceChain::withMassProperties(
+    const std::array<ChainBody, kChainBodies>& bodies) const {
   StanceChain c = *this;
   c.total_mass_kg_ = 0.0;
   for (int b = 0; b < kChainBodies; ++b) {
@@ -64,7 +74,9 @@ StanceChain StanceChain::withMassProperties(const std::array<ChainBody, kChainBo
     body.I_com_B_kgm2 = 0.5 * (bodies[b].I_com_B_kgm2 + bodies[b].I_com_B_kgm2.transpose());
     const Eigen::Vector3d& p = body.p_B_com_m;
     body.ms_B_kgm = body.mass_kg * p;
-    body.J_B_kgm2 = body.I_com_B_kgm2 + body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
+    body.J_B_kgm2 =
+        body.I_com_B_kgm2 +
+        body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
     c.total_mass_kg_ += body.mass_kg;
   }
   return c;
@@ -76,8 +88,10 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   const int swing = m.linkIndex(swing_sole);
   for (const auto& [name, idx] : {std::pair{stance_sole, stance}, std::pair{swing_sole, swing}}) {
     if (idx < 0) {
-      fail(m, "no sole frame '" + name + "': a biped needs links named 'r_sole' and 'l_sole' "
-              "(fixed to each foot, at the middle of the toe edge, z up; analyseBiped derives them from the feet)");
+      fail(m, "no sole frame '" + name +
+                  "': a biped needs links named 'r_sole' and 'l_sole' "
+                  "(fixed to each foot, at the middle of the toe edge, z up; analyseBiped derives "
+                  "them from the feet)");
     }
   }
 
@@ -87,7 +101,8 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   auto linkAbove = [&](int j) { return m.joints()[j].parent_link; };
   std::vector<int> ancestors_stance{stance};
   for (int j : up_stance) ancestors_stance.push_back(linkAbove(j));
-  std::vector<char> is_stance_ancestor(m.links().size(), 0);  // O(1) lookups: chains may be 10^5 deep
+  std::vector<char> is_stance_ancestor(m.links().size(),
+                                       0);  // O(1) lookups: chains may be 10^5 deep
   for (int l : ancestors_stance) is_stance_ancestor[l] = 1;
   int lca = -1;
   size_t swing_depth = 0;
@@ -104,8 +119,9 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   }
   const size_t stance_depth =
       std::find(ancestors_stance.begin(), ancestors_stance.end(), lca) - ancestors_stance.begin();
-  std::vector<int> leg_stance(up_stance.begin(), up_stance.begin() + stance_depth);  // sole → pelvis
-  std::vector<int> leg_swing(up_swing.begin(), up_swing.begin() + swing_depth);      // sole → pelvis
+  std::vector<int> leg_stance(up_stance.begin(),
+                              up_stance.begin() + stance_depth);                 // sole → pelvis
+  std::vector<int> leg_swing(up_swing.begin(), up_swing.begin() + swing_depth);  // sole → pelvis
   auto movableOnly = [&](const std::vector<int>& v) {
     std::vector<int> out;
     for (int j : v) {
@@ -116,16 +132,17 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   const std::vector<int> mov_stance = movableOnly(leg_stance);
   std::vector<int> mov_swing = movableOnly(leg_swing);
   const std::string pelvis = m.links()[lca].name;
-  for (const auto& [sole, mov] : {std::pair{stance_sole, mov_stance}, std::pair{swing_sole, mov_swing}}) {
+  for (const auto& [sole, mov] :
+       {std::pair{stance_sole, mov_stance}, std::pair{swing_sole, mov_swing}}) {
     if (mov.size() != 6) {
       fail(m, "the leg from '" + pelvis + "' to '" + sole + "' has " + std::to_string(mov.size()) +
-              " movable joints (" + joinNames(m, mov) + "); a biped leg needs exactly 6");
+                  " movable joints (" + joinNames(m, mov) + "); a biped leg needs exactly 6");
     }
     for (int j : mov) {
       const JointType t = m.joints()[j].type;
       if (t != JointType::Revolute && t != JointType::Continuous) {
         fail(m, "joint '" + m.joints()[j].name + "' is " + toString(t) +
-                "; the legs need revolute joints");
+                    "; the legs need revolute joints");
       }
     }
   }
@@ -136,9 +153,9 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
     if (std::find(mov_stance.begin(), mov_stance.end(), ji) == mov_stance.end() &&
         std::find(mov_swing.begin(), mov_swing.end(), ji) == mov_swing.end()) {
       fail(m, "joint '" + m.joints()[j].name + "' (" + toString(m.joints()[j].type) +
-              ") moves link '" + m.links()[m.joints()[j].child_link].name +
-              "', which is off the sole-to-sole chain; only fixed joints may hang off the legs "
-              "and the pelvis");
+                  ") moves link '" + m.links()[m.joints()[j].child_link].name +
+                  "', which is off the sole-to-sole chain; only fixed joints may hang off the legs "
+                  "and the pelvis");
     }
   }
 
@@ -213,7 +230,8 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
     const Eigen::Vector3d p = X_BL * link.inertial->p_L_com_m;
     const Eigen::Matrix3d Ic = X_BL.R_AB * link.inertial->I_com_L_kgm2 * X_BL.R_AB.transpose();
     // J_B = I_com + m ([p]^T [p])   (parallel-axis theorem)
-    body.J_B_kgm2 += Ic + mass * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
+    body.J_B_kgm2 +=
+        Ic + mass * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
     body.ms_B_kgm += mass * p;
     body.mass_kg += mass;
   }
@@ -226,23 +244,28 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
       std::string links;
       for (const auto& n : body.links) links += (links.empty() ? "" : ", ") + n;
       fail(m, "link '" + body.name + "' (" + by + "; with its fixed links: " + links +
-              ") has no mass: every body between two joints needs an <inertial>");
+                  ") has no mass: every body between two joints needs an <inertial>");
     }
     body.p_B_com_m = body.ms_B_kgm / body.mass_kg;
     const Eigen::Vector3d& p = body.p_B_com_m;
-    body.I_com_B_kgm2 = body.J_B_kgm2 - body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                                        p * p.transpose());
+    body.I_com_B_kgm2 =
+        body.J_B_kgm2 -
+        body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
     c.total_mass_kg_ += body.mass_kg;
   }
   // Finite, sane geometry everywhere (an origin of 1e308 parses, then overflows in products).
-  auto tooFar = [&](int l) { return !W[l].p_AB.allFinite() || W[l].p_AB.norm() > kMaxModelExtent_m; };
+  auto tooFar = [&](int l) {
+    return !W[l].p_AB.allFinite() || W[l].p_AB.norm() > kMaxModelExtent_m;
+  };
   for (size_t l = 0; l < nl; ++l) {
     const int pj = m.links()[l].parent_joint;
-    if (tooFar(static_cast<int>(l)) && (pj < 0 || !tooFar(linkAbove(pj)))) {  // name the first one out
+    if (tooFar(static_cast<int>(l)) &&
+        (pj < 0 || !tooFar(linkAbove(pj)))) {  // name the first one out
       std::ostringstream msg;
-      msg << "link '" << m.links()[l].name << "' lies " << W[l].p_AB.norm() << " m from the root at the zero posture"
-          << (pj >= 0 ? " (joint '" + m.joints()[pj].name + "')" : std::string()) << ", more than the "
-          << kMaxModelExtent_m << " m we accept for a robot";
+      msg << "link '" << m.links()[l].name << "' lies " << W[l].p_AB.norm()
+          << " m from the root at the zero posture"
+          << (pj >= 0 ? " (joint '" + m.joints()[pj].name + "')" : std::string())
+          << ", more than the " << kMaxModelExtent_m << " m we accept for a robot";
       fail(m, msg.str());
     }
   }
@@ -261,12 +284,16 @@ StanceChain StanceChain::build(const Model& m, const std::string& stance_sole) {
   for (const int sole : {stance, swing}) {
     const Eigen::Vector3d z = W[sole].R_AB.col(2);
     if (z.z() < 1.0 - 1e-9) {
-      fail(m, "sole frame '" + m.links()[sole].name + "' is not z-up at the zero posture (its z axis is (" +
-              std::to_string(z.x()) + ", " + std::to_string(z.y()) + ", " + std::to_string(z.z()) +
+      fail(
+          m,
+          "sole frame '" + m.links()[sole].name +
+              "' is not z-up at the zero posture (its z axis is (" + std::to_string(z.x()) + ", " +
+              std::to_string(z.y()) + ", " + std::to_string(z.z()) +
               ") in the root frame); a sole frame lies on the sole plane with z out of the ground");
     }
     if (W[sole].p_AB.z() >= W[lca].p_AB.z()) {
-      fail(m, "sole frame '" + m.links()[sole].name + "' is not below the pelvis at the zero posture");
+      fail(m,
+           "sole frame '" + m.links()[sole].name + "' is not below the pelvis at the zero posture");
     }
   }
   c.X_B12_swing_sole_ = c.frames_[swing].X_body_link;

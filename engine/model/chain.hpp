@@ -20,21 +20,21 @@ inline constexpr double kMaxModelExtent_m = 1000.0;
 enum class AxisKind : unsigned char { PosX, NegX, PosY, NegY, PosZ, NegZ, General };
 
 struct ChainJoint {
-  std::string name;        ///< URDF joint name
-  int urdf_joint = -1;     ///< index into Model::joints()
-  bool reversed = false;   ///< true on the stance leg (traversed child → parent)
+  std::string name;       ///< URDF joint name
+  int urdf_joint = -1;    ///< index into Model::joints()
+  bool reversed = false;  ///< true on the stance leg (traversed child → parent)
   /// Pose of body k's frame in body k-1's frame at q_k = 0. The full pose is
   /// X_{k-1,k}(q_k) = X_prev_zero * Rot(axis, q_k).
   Pose X_prev_zero;
   bool fixed_rotation_is_identity = false;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, in body k's frame
   AxisKind axis_kind = AxisKind::General;
-  JointLimits limits;      ///< copied from the URDF joint (positions are URDF positions)
+  JointLimits limits;  ///< copied from the URDF joint (positions are URDF positions)
 };
 
 struct ChainBody {
-  std::string name;                   ///< the URDF link the body frame is attached to
-  std::vector<std::string> links;     ///< every URDF link rigidly merged into this body
+  std::string name;                ///< the URDF link the body frame is attached to
+  std::vector<std::string> links;  ///< every URDF link rigidly merged into this body
   double mass_kg = 0.0;
   Eigen::Vector3d ms_B_kgm = Eigen::Vector3d::Zero();      ///< first moment m·p_com about B origin
   Eigen::Matrix3d J_B_kgm2 = Eigen::Matrix3d::Zero();      ///< inertia about B origin, B axes

@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include <tinyxml2.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <tinyxml2.h>
 
 namespace gs {
 namespace {
@@ -34,7 +34,8 @@ namespace {
 std::string lowerExtension(const std::string& name) {
   std::string ext = std::filesystem::path(name).extension().string();
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -57,25 +58,29 @@ struct Corners {
 
 void checkTriangleCount(std::size_t n, const std::string& name) {
   if (n > kMaxMeshTriangles) {
-    fail(name, "the mesh has more than " + std::to_string(kMaxMeshTriangles) + " triangles, which we do not accept");
+    fail(name, "the mesh has more than " + std::to_string(kMaxMeshTriangles) +
+                   " triangles, which we do not accept");
   }
 }
 
 void checkText(std::string_view bytes, const std::string& name, std::string_view format) {
   if (bytes.size() > kMaxTextMeshFileBytes) {
-    fail(name, std::string(format) + " file of " + std::to_string(bytes.size()) + " bytes, more than the " +
-                   std::to_string(kMaxTextMeshFileBytes) + " we accept");
+    fail(name, std::string(format) + " file of " + std::to_string(bytes.size()) +
+                   " bytes, more than the " + std::to_string(kMaxTextMeshFileBytes) + " we accept");
   }
-  if (bytes.find('\0') != std::string_view::npos) fail(name, "not " + std::string(format) + " file (it has NUL bytes)");
+  if (bytes.find('\0') != std::string_view::npos)
+    fail(name, "not " + std::string(format) + " file (it has NUL bytes)");
 }
 
 /// A decimal number, the whole token ("1", "-2.5e-3", "+4"); nullopt if it is not one or not
 /// finite.
 std::optional<double> parseNumber(std::string_view t) {
-  if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);  // from_chars takes no '+'
+  if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+')
+    t.remove_prefix(1);  // from_chars takes no '+'
   double v = 0.0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) return std::nullopt;
+  if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v))
+    return std::nullopt;
   return v;
 }
 
@@ -89,7 +94,8 @@ void readBinaryStl(std::string_view bytes, std::uint32_t n, Corners& out) {
     const char* rec = bytes.data() + 84 + 50 * static_cast<std::size_t>(t);
     for (int v = 0; v < 3; ++v) {
       float xyz[3];
-      std::memcpy(xyz, rec + 12 + 12 * v, sizeof xyz);  // little-endian on every platform we build for
+      std::memcpy(xyz, rec + 12 + 12 * v,
+                  sizeof xyz);  // little-endian on every platform we build for
       out.p.emplace_back(xyz[0], xyz[1], xyz[2]);
     }
   }
@@ -105,7 +111,10 @@ void readAsciiStl(std::string_view bytes, const std::string& name, Corners& out)
   std::size_t at = 0;
   int line = 1;
   // A line ends at LF, CRLF or a lone CR (old Mac exporters).
-  auto lineEnd = [&](std::size_t i) { return bytes[i] == '\n' || (bytes[i] == '\r' && (i + 1 == bytes.size() || bytes[i + 1] != '\n')); };
+  auto lineEnd = [&](std::size_t i) {
+    return bytes[i] == '\n' ||
+           (bytes[i] == '\r' && (i + 1 == bytes.size() || bytes[i + 1] != '\n'));
+  };
   auto skipSpace = [&] {
     while (at < bytes.size() && space(bytes[at])) {
       if (lineEnd(at)) ++line;
@@ -127,13 +136,14 @@ void readAsciiStl(std::string_view bytes, const std::string& name, Corners& out)
     while (at < bytes.size() && bytes[at] != '\n' && bytes[at] != '\r') ++at;
   };
   auto bad = [&](std::string_view expected, std::string_view found) {
-    fail(name, "ASCII STL, line " + std::to_string(line) + ": expected " + std::string(expected) + ", found '" +
-                   std::string(found.substr(0, 40)) + "'");
+    fail(name, "ASCII STL, line " + std::to_string(line) + ": expected " + std::string(expected) +
+                   ", found '" + std::string(found.substr(0, 40)) + "'");
   };
   auto word = [&](std::string_view w, bool first) {
     const std::string_view t = next(first);
     if (t != w) {
-      std::string quoted(1, '\'');  // appended: GCC 12 warns falsely (-Wrestrict) on "'" + std::string
+      std::string quoted(1,
+                         '\'');  // appended: GCC 12 warns falsely (-Wrestrict) on "'" + std::string
       quoted += w;
       quoted += '\'';
       bad(quoted, t);
@@ -197,8 +207,9 @@ void readStl(std::string_view bytes, const std::string& name, Corners& out) {
     const std::uintmax_t expected = 84 + 50 * static_cast<std::uintmax_t>(n);
     // Binary when the size matches the header's count; also when it has bytes past the last
     // triangle (some exporters pad) and is no text ("solid" with NUL bytes after the header).
-    const bool padded = n > 0 && expected < bytes.size() &&
-                        (!startsWithWord(bytes, "solid") || bytes.find('\0') != std::string_view::npos);
+    const bool padded =
+        n > 0 && expected < bytes.size() &&
+        (!startsWithWord(bytes, "solid") || bytes.find('\0') != std::string_view::npos);
     if (expected == bytes.size() || padded) {
       if (n == 0) fail(name, "a binary STL with no triangles");
       if (n > kMaxMeshTriangles) {
@@ -210,12 +221,14 @@ void readStl(std::string_view bytes, const std::string& name, Corners& out) {
     }
     if (!startsWithWord(withoutBom(bytes), "solid")) {
       fail(name, "not an STL file: its header counts " + std::to_string(n) + " triangles (" +
-                     std::to_string(expected) + " bytes) but the file has " + std::to_string(bytes.size()) +
+                     std::to_string(expected) + " bytes) but the file has " +
+                     std::to_string(bytes.size()) +
                      " bytes, and it does not begin with 'solid' (ASCII STL)");
     }
   } else if (!startsWithWord(withoutBom(bytes), "solid")) {
-    fail(name, "not an STL file: " + std::to_string(bytes.size()) +
-                   " bytes, too short for binary STL, and it does not begin with 'solid' (ASCII STL)");
+    fail(name,
+         "not an STL file: " + std::to_string(bytes.size()) +
+             " bytes, too short for binary STL, and it does not begin with 'solid' (ASCII STL)");
   }
   readAsciiStl(withoutBom(bytes), name, out);
 }
@@ -272,7 +285,8 @@ void readObj(std::string_view file, const std::string& name, Corners& out) {
       }
       break;
     }
-    if (const std::size_t hash = text.find('#'); hash != std::string_view::npos) text = text.substr(0, hash);
+    if (const std::size_t hash = text.find('#'); hash != std::string_view::npos)
+      text = text.substr(0, hash);
     tokens.clear();
     for (std::size_t i = 0; i < text.size();) {
       while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
@@ -283,26 +297,33 @@ void readObj(std::string_view file, const std::string& name, Corners& out) {
     if (tokens.empty()) continue;
     if (tokens[0] == "v") {
       if (tokens.size() < 4 || tokens.size() > 8) {
-        bad(first_line, "a vertex 'v x y z' needs three coordinates, found " + std::to_string(tokens.size() - 1));
+        bad(first_line, "a vertex 'v x y z' needs three coordinates, found " +
+                            std::to_string(tokens.size() - 1));
       }
       Eigen::Vector3d p;
       for (std::size_t i = 1; i < tokens.size(); ++i) {
         const std::optional<double> x = parseNumber(tokens[i]);
-        if (!x) bad(first_line, "vertex coordinate '" + std::string(tokens[i].substr(0, 40)) + "' is not a finite number");
+        if (!x)
+          bad(first_line, "vertex coordinate '" + std::string(tokens[i].substr(0, 40)) +
+                              "' is not a finite number");
         if (i <= 3) p[static_cast<int>(i - 1)] = *x;
       }
       if (vertices.size() >= kMaxMeshVertices) {
-        bad(first_line, "more than " + std::to_string(kMaxMeshVertices) + " vertices, which we do not accept");
+        bad(first_line,
+            "more than " + std::to_string(kMaxMeshVertices) + " vertices, which we do not accept");
       }
       vertices.push_back(p);
     } else if (tokens[0] == "f" || tokens[0] == "fo") {
       if (tokens.size() < 4) {
-        bad(first_line, "a face needs at least three corners, found " + std::to_string(tokens.size() - 1));
+        bad(first_line,
+            "a face needs at least three corners, found " + std::to_string(tokens.size() - 1));
       }
       const Face face{corner_index.size(), tokens.size() - 1, first_line};
-      triangles += face.count - 2;  // checked before the corners are stored: one face may be the whole file
+      triangles +=
+          face.count - 2;  // checked before the corners are stored: one face may be the whole file
       if (triangles > kMaxMeshTriangles) {
-        bad(first_line, "more than " + std::to_string(kMaxMeshTriangles) + " triangles, which we do not accept");
+        bad(first_line, "more than " + std::to_string(kMaxMeshTriangles) +
+                            " triangles, which we do not accept");
       }
       for (std::size_t i = 1; i < tokens.size(); ++i) {
         std::string_view ref = tokens[i].substr(0, tokens[i].find('/'));
@@ -316,7 +337,8 @@ void readObj(std::string_view file, const std::string& name, Corners& out) {
         if (k < 0) {
           const long long resolved = static_cast<long long>(vertices.size()) + k;
           if (resolved < 0) {
-            bad(first_line, "face corner " + std::to_string(k) + " counts back past the first vertex (" +
+            bad(first_line, "face corner " + std::to_string(k) +
+                                " counts back past the first vertex (" +
                                 std::to_string(vertices.size()) + " so far)");
           }
           k = resolved;
@@ -357,10 +379,12 @@ void readObj(std::string_view file, const std::string& name, Corners& out) {
 /// do we. Without a scene, every geometry is taken as it is.
 class ColladaReader {
  public:
-  ColladaReader(std::string_view bytes, const std::string& name, Corners& out) : name_(name), out_(out) {
+  ColladaReader(std::string_view bytes, const std::string& name, Corners& out)
+      : name_(name), out_(out) {
     checkText(bytes, name, "a Collada");
     if (doc_.Parse(bytes.data(), bytes.size()) != tinyxml2::XML_SUCCESS) {
-      fail(name, "Collada, line " + std::to_string(doc_.ErrorLineNum()) + ": not well-formed XML (" +
+      fail(name, "Collada, line " + std::to_string(doc_.ErrorLineNum()) +
+                     ": not well-formed XML (" +
                      std::string(doc_.ErrorStr() ? doc_.ErrorStr() : "") + ")");
     }
   }
@@ -370,9 +394,12 @@ class ColladaReader {
     if (root == nullptr) fail(name_, "not a Collada file (no <COLLADA> element)");
     collectIds(root);
     double metre = 1.0;
-    if (const auto* unit = child(child(root, "asset"), "unit"); unit != nullptr && unit->Attribute("meter") != nullptr) {
+    if (const auto* unit = child(child(root, "asset"), "unit");
+        unit != nullptr && unit->Attribute("meter") != nullptr) {
       const std::optional<double> m = parseNumber(unit->Attribute("meter"));
-      if (!m || !(*m > 0.0)) bad(unit, "<unit meter> must be a positive number, found '" + std::string(unit->Attribute("meter")) + "'");
+      if (!m || !(*m > 0.0))
+        bad(unit, "<unit meter> must be a positive number, found '" +
+                      std::string(unit->Attribute("meter")) + "'");
       metre = *m;
     }
     const Eigen::Matrix4d S = Eigen::Vector4d(metre, metre, metre, 1.0).asDiagonal();
@@ -385,8 +412,11 @@ class ColladaReader {
     if (scene != nullptr) {
       walk(scene, S);
     } else {
-      for (const auto* lib = child(root, "library_geometries"); lib != nullptr; lib = lib->NextSiblingElement("library_geometries")) {
-        for (const auto* g = child(lib, "geometry"); g != nullptr; g = g->NextSiblingElement("geometry")) append(g, S);
+      for (const auto* lib = child(root, "library_geometries"); lib != nullptr;
+           lib = lib->NextSiblingElement("library_geometries")) {
+        for (const auto* g = child(lib, "geometry"); g != nullptr;
+             g = g->NextSiblingElement("geometry"))
+          append(g, S);
       }
     }
   }
@@ -406,15 +436,18 @@ class ColladaReader {
       const tinyxml2::XMLElement* e = stack.back();
       stack.pop_back();
       if (const char* id = e->Attribute("id"); id != nullptr) ids_.emplace(id, e);
-      for (const auto* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) stack.push_back(c);
+      for (const auto* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement())
+        stack.push_back(c);
     }
   }
 
   /// The element a `url` or `source` attribute ("#id") names, which must be a `tag`.
-  const tinyxml2::XMLElement* byUrl(const tinyxml2::XMLElement* e, const char* tag, const char* attribute = "url") const {
+  const tinyxml2::XMLElement* byUrl(const tinyxml2::XMLElement* e, const char* tag,
+                                    const char* attribute = "url") const {
     const char* url = e->Attribute(attribute);
     if (url == nullptr) bad(e, "<" + std::string(e->Name()) + "> without its '" + attribute + "'");
-    if (url[0] != '#') bad(e, "'" + std::string(url) + "' refers to another file, which we do not read");
+    if (url[0] != '#')
+      bad(e, "'" + std::string(url) + "' refers to another file, which we do not read");
     const auto it = ids_.find(url + 1);
     if (it == ids_.end() || std::string_view(it->second->Name()) != tag) {
       bad(e, "'" + std::string(url) + "' names no <" + tag + "> in the file");
@@ -437,15 +470,19 @@ class ColladaReader {
         std::uint32_t k = 0;
         const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), k);
         if (ec != std::errc() || end != t.data() + t.size()) {
-          bad(e, "<" + std::string(e->Name()) + "> holds '" + std::string(t.substr(0, 40)) + "', not an index");
+          bad(e, "<" + std::string(e->Name()) + "> holds '" + std::string(t.substr(0, 40)) +
+                     "', not an index");
         }
         v.push_back(k);
       } else {
         const std::optional<double> x = parseNumber(t);
-        if (!x) bad(e, "<" + std::string(e->Name()) + "> holds '" + std::string(t.substr(0, 40)) + "', not a finite number");
+        if (!x)
+          bad(e, "<" + std::string(e->Name()) + "> holds '" + std::string(t.substr(0, 40)) +
+                     "', not a finite number");
         v.push_back(*x);
       }
-      if (v.size() > 3 * kMaxMeshVertices) bad(e, "<" + std::string(e->Name()) + "> holds more numbers than we accept");
+      if (v.size() > 3 * kMaxMeshVertices)
+        bad(e, "<" + std::string(e->Name()) + "> holds more numbers than we accept");
     }
     return v;
   }
@@ -463,16 +500,20 @@ class ColladaReader {
     const unsigned stride = accessor->UnsignedAttribute("stride", 1);
     const unsigned offset = accessor->UnsignedAttribute("offset", 0);
     const unsigned count = accessor->UnsignedAttribute("count", 0);
-    if (stride < 3) bad(accessor, "positions need a stride of at least 3, found " + std::to_string(stride));
-    if (static_cast<std::uint64_t>(offset) + static_cast<std::uint64_t>(count) * stride > values.size() + (stride - 3)) {
-      bad(accessor, "the accessor reads " + std::to_string(count) + " points of stride " + std::to_string(stride) +
-                        " from " + std::to_string(values.size()) + " numbers");
+    if (stride < 3)
+      bad(accessor, "positions need a stride of at least 3, found " + std::to_string(stride));
+    if (static_cast<std::uint64_t>(offset) + static_cast<std::uint64_t>(count) * stride >
+        values.size() + (stride - 3)) {
+      bad(accessor, "the accessor reads " + std::to_string(count) + " points of stride " +
+                        std::to_string(stride) + " from " + std::to_string(values.size()) +
+                        " numbers");
     }
     // Sources may share one array: a bound on the points taken over all of them keeps the
     // memory within what one mesh may have.
     points_taken_ += count;
     if (points_taken_ > kMaxMeshVertices) {
-      bad(accessor, "the sources read more than " + std::to_string(kMaxMeshVertices) + " points in all, which we do not accept");
+      bad(accessor, "the sources read more than " + std::to_string(kMaxMeshVertices) +
+                        " points in all, which we do not accept");
     }
     std::vector<Eigen::Vector3d> p(count);
     for (unsigned i = 0; i < count; ++i) {
@@ -502,24 +543,30 @@ class ColladaReader {
     std::vector<Eigen::Vector3d> out;
     const tinyxml2::XMLElement* mesh = child(geometry, "mesh");
     if (mesh == nullptr) return out;  // splines and other geometry: nothing to draw or stand on
-    auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c) {
       out.insert(out.end(), {a, b, c});
       checkTriangleCount(out.size() / 3, name_);
     };
-    for (const auto* prim = mesh->FirstChildElement(); prim != nullptr; prim = prim->NextSiblingElement()) {
+    for (const auto* prim = mesh->FirstChildElement(); prim != nullptr;
+         prim = prim->NextSiblingElement()) {
       const std::string_view kind = prim->Name();
-      if (kind != "triangles" && kind != "polylist" && kind != "polygons" && kind != "trifans" && kind != "tristrips") continue;
+      if (kind != "triangles" && kind != "polylist" && kind != "polygons" && kind != "trifans" &&
+          kind != "tristrips")
+        continue;
       // The corner layout: one index per input offset; the VERTEX input's gives the position.
       unsigned stride = 0, vertex_offset = 0;
       const std::vector<Eigen::Vector3d>* pos = nullptr;
-      for (const auto* in = prim->FirstChildElement("input"); in != nullptr; in = in->NextSiblingElement("input")) {
+      for (const auto* in = prim->FirstChildElement("input"); in != nullptr;
+           in = in->NextSiblingElement("input")) {
         const unsigned off = in->UnsignedAttribute("offset", 0);
         if (off > 64) bad(in, "an input offset of " + std::to_string(off));
         stride = std::max(stride, off + 1);
         if (in->Attribute("semantic", "VERTEX")) {
           const tinyxml2::XMLElement* vertices = byUrl(in, "vertices", "source");
           const tinyxml2::XMLElement* position = nullptr;
-          for (const auto* vi = vertices->FirstChildElement("input"); vi != nullptr; vi = vi->NextSiblingElement("input")) {
+          for (const auto* vi = vertices->FirstChildElement("input"); vi != nullptr;
+               vi = vi->NextSiblingElement("input")) {
             if (vi->Attribute("semantic", "POSITION")) position = vi;
           }
           if (position == nullptr) bad(vertices, "<vertices> without a POSITION input");
@@ -528,28 +575,34 @@ class ColladaReader {
         }
       }
       if (pos == nullptr) bad(prim, "<" + std::string(kind) + "> without a VERTEX input");
-      auto at = [&](const std::vector<double>& p, std::size_t k, const tinyxml2::XMLElement* where) -> const Eigen::Vector3d& {
+      auto at = [&](const std::vector<double>& p, std::size_t k,
+                    const tinyxml2::XMLElement* where) -> const Eigen::Vector3d& {
         const auto i = static_cast<std::size_t>(p[k * stride + vertex_offset]);
         if (i >= pos->size()) {
-          bad(where, "corner " + std::to_string(k + 1) + " names position " + std::to_string(i) + " of " + std::to_string(pos->size()));
+          bad(where, "corner " + std::to_string(k + 1) + " names position " + std::to_string(i) +
+                         " of " + std::to_string(pos->size()));
         }
         return (*pos)[i];
       };
       auto corners = [&](const std::vector<double>& p, const tinyxml2::XMLElement* where) {
         if (p.size() % stride != 0) {
-          bad(where, std::to_string(p.size()) + " indices are not whole corners of " + std::to_string(stride));
+          bad(where, std::to_string(p.size()) + " indices are not whole corners of " +
+                         std::to_string(stride));
         }
         return p.size() / stride;
       };
-      auto fan = [&](const std::vector<double>& p, std::size_t first, std::size_t n, const tinyxml2::XMLElement* where) {
-        for (std::size_t i = 1; i + 1 < n; ++i) triangle(at(p, first, where), at(p, first + i, where), at(p, first + i + 1, where));
+      auto fan = [&](const std::vector<double>& p, std::size_t first, std::size_t n,
+                     const tinyxml2::XMLElement* where) {
+        for (std::size_t i = 1; i + 1 < n; ++i)
+          triangle(at(p, first, where), at(p, first + i, where), at(p, first + i + 1, where));
       };
       if (kind == "triangles") {
         if (const auto* pe = child(prim, "p"); pe != nullptr) {
           const std::vector<double> p = numbers(pe, true);
           const std::size_t n = corners(p, pe);
           if (n % 3 != 0) bad(pe, std::to_string(n) + " corners are not whole triangles");
-          for (std::size_t t = 0; t < n; t += 3) triangle(at(p, t, pe), at(p, t + 1, pe), at(p, t + 2, pe));
+          for (std::size_t t = 0; t < n; t += 3)
+            triangle(at(p, t, pe), at(p, t + 1, pe), at(p, t + 2, pe));
         }
       } else if (kind == "polylist") {
         const auto* pe = child(prim, "p");
@@ -561,12 +614,14 @@ class ColladaReader {
         std::size_t first = 0;
         for (double c : counts) {
           const auto k = static_cast<std::size_t>(c);
-          if (first + k > n) bad(vc, "<vcount> counts more corners than <p> has (" + std::to_string(n) + ")");
+          if (first + k > n)
+            bad(vc, "<vcount> counts more corners than <p> has (" + std::to_string(n) + ")");
           fan(p, first, k, pe);
           first += k;
         }
       } else {
-        for (const auto* pe = prim->FirstChildElement("p"); pe != nullptr; pe = pe->NextSiblingElement("p")) {
+        for (const auto* pe = prim->FirstChildElement("p"); pe != nullptr;
+             pe = pe->NextSiblingElement("p")) {
           const std::vector<double> p = numbers(pe, true);
           const std::size_t n = corners(p, pe);
           if (kind == "tristrips") {
@@ -599,33 +654,42 @@ class ColladaReader {
     // linear in what a file of kMaxTextMeshFileBytes can hold (each transform and geometry
     // is parsed once).
     std::size_t visited = 0, elements = 0;
-    for (const auto* n = scene->FirstChildElement("node"); n != nullptr; n = n->NextSiblingElement("node")) {
-      if (++visited > 100000) bad(n, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
+    for (const auto* n = scene->FirstChildElement("node"); n != nullptr;
+         n = n->NextSiblingElement("node")) {
+      if (++visited > 100000)
+        bad(n, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
       stack.push_back({n, S, 1});
     }
     while (!stack.empty()) {
       const Item item = stack.back();
       stack.pop_back();
       Eigen::Matrix4d T = item.T;
-      for (const auto* e = item.node->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
-        if (++elements > 2'000'000) bad(item.node, "the node tree places more elements than we accept (a node instantiated too often?)");
+      for (const auto* e = item.node->FirstChildElement(); e != nullptr;
+           e = e->NextSiblingElement()) {
+        if (++elements > 2'000'000)
+          bad(item.node,
+              "the node tree places more elements than we accept (a node instantiated too often?)");
         const std::string_view tag = e->Name();
         if (tag == "instance_geometry") {
           append(byUrl(e, "geometry"), T);
         } else if (tag == "instance_controller") {
           // A skinned mesh (an armature's export): its geometry in the bind pose.
           const tinyxml2::XMLElement* skin = child(byUrl(e, "controller"), "skin");
-          if (skin == nullptr) bad(e, "<instance_controller> of a controller without a <skin>, which we do not read");
+          if (skin == nullptr)
+            bad(e, "<instance_controller> of a controller without a <skin>, which we do not read");
           Eigen::Matrix4d B = Eigen::Matrix4d::Identity();
-          if (const auto* bind = child(skin, "bind_shape_matrix"); bind != nullptr) B = transform(bind, "matrix");
+          if (const auto* bind = child(skin, "bind_shape_matrix"); bind != nullptr)
+            B = transform(bind, "matrix");
           append(byUrl(skin, "geometry", "source"), T * B);
         } else if (tag == "instance_node" || tag == "node") {
-          // Counted when pushed: a node with millions of children is refused before they are stacked.
+          // Counted when pushed: a node with millions of children is refused before they are
+          // stacked.
           if (++visited > 100000 || item.depth >= 100) {
             bad(e, "the node tree is deeper or larger than we accept (a loop of <instance_node>?)");
           }
           stack.push_back({tag == "node" ? e : byUrl(e, "node"), T, item.depth + 1});
-        } else if (tag == "matrix" || tag == "translate" || tag == "scale" || tag == "rotate" || tag == "lookat" || tag == "skew") {
+        } else if (tag == "matrix" || tag == "translate" || tag == "scale" || tag == "rotate" ||
+                   tag == "lookat" || tag == "skew") {
           T = T * transform(e, tag);
         }
       }
@@ -644,7 +708,8 @@ class ColladaReader {
       }
     } else if (tag == "translate" || tag == "scale") {
       const std::vector<double> v = numbers(e, false);
-      if (v.size() != 3) bad(e, "<" + std::string(tag) + "> needs 3 numbers, found " + std::to_string(v.size()));
+      if (v.size() != 3)
+        bad(e, "<" + std::string(tag) + "> needs 3 numbers, found " + std::to_string(v.size()));
       if (tag == "translate") {
         X.topRightCorner<3, 1>() = Eigen::Vector3d(v[0], v[1], v[2]);
       } else {
@@ -652,9 +717,14 @@ class ColladaReader {
       }
     } else if (tag == "rotate") {
       const std::vector<double> v = numbers(e, false);
-      if (v.size() != 4) bad(e, "<rotate> needs an axis and an angle in degrees, found " + std::to_string(v.size()) + " numbers");
+      if (v.size() != 4)
+        bad(e, "<rotate> needs an axis and an angle in degrees, found " + std::to_string(v.size()) +
+                   " numbers");
       const Eigen::Vector3d axis(v[0], v[1], v[2]);
-      if (axis.norm() > 0.0) X.topLeftCorner<3, 3>() = Eigen::AngleAxisd(v[3] * (3.14159265358979323846 / 180.0), axis.normalized()).toRotationMatrix();
+      if (axis.norm() > 0.0)
+        X.topLeftCorner<3, 3>() =
+            Eigen::AngleAxisd(v[3] * (3.14159265358979323846 / 180.0), axis.normalized())
+                .toRotationMatrix();
     } else {
       bad(e, "<" + std::string(tag) + "> transforms are not read; bake them into the vertices");
     }
@@ -666,9 +736,12 @@ class ColladaReader {
   tinyxml2::XMLDocument doc_;
   std::map<std::string, const tinyxml2::XMLElement*, std::less<>> ids_;
   std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>> points_;
-  std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>> geometries_;  ///< read() of each, in its frame
-  std::map<const tinyxml2::XMLElement*, std::vector<double>> arrays_;               ///< each float_array's numbers
-  std::map<const tinyxml2::XMLElement*, Eigen::Matrix4d> transforms_;               ///< each transform element's matrix
+  std::map<const tinyxml2::XMLElement*, std::vector<Eigen::Vector3d>>
+      geometries_;  ///< read() of each, in its frame
+  std::map<const tinyxml2::XMLElement*, std::vector<double>>
+      arrays_;  ///< each float_array's numbers
+  std::map<const tinyxml2::XMLElement*, Eigen::Matrix4d>
+      transforms_;  ///< each transform element's matrix
   std::size_t points_taken_ = 0;
 };
 
@@ -691,7 +764,8 @@ TriangleMesh finish(const Corners& c, const Eigen::Vector3d& scale, const std::s
         char at[96];
         std::snprintf(at, sizeof at, "(%g, %g, %g)", p[k].x(), p[k].y(), p[k].z());
         fail(name, "triangle " + std::to_string(t + 1) + " has a corner at " + at +
-                       " m after the scale, not a point we can draw (not finite, or beyond float's range)");
+                       " m after the scale, not a point we can draw (not finite, or beyond float's "
+                       "range)");
       }
     }
     if (mirrored) std::swap(p[1], p[2]);
@@ -699,7 +773,8 @@ TriangleMesh finish(const Corners& c, const Eigen::Vector3d& scale, const std::s
     // (found by fuzz_mesh: a non-unit normal came out).
     const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
     const double len = n.norm();
-    const Eigen::Vector3f unit = (std::isfinite(len) && len > 1e-300) ? (n / len).cast<float>() : Eigen::Vector3f(0, 0, 1);
+    const Eigen::Vector3f unit =
+        (std::isfinite(len) && len > 1e-300) ? (n / len).cast<float>() : Eigen::Vector3f(0, 0, 1);
     const auto base = static_cast<std::uint32_t>(out.positions_m.size());
     for (int k = 0; k < 3; ++k) {
       out.positions_m.push_back(p[k].cast<float>());
@@ -712,7 +787,8 @@ TriangleMesh finish(const Corners& c, const Eigen::Vector3d& scale, const std::s
 
 }  // namespace
 
-TriangleMesh loadMeshBytes(std::string_view bytes, const std::string& name, const Eigen::Vector3d& scale) {
+TriangleMesh loadMeshBytes(std::string_view bytes, const std::string& name,
+                           const Eigen::Vector3d& scale) {
   if (!scale.allFinite()) fail(name, "the mesh scale is not finite");
   if (bytes.size() > kMaxMeshFileBytes) {
     fail(name, "mesh file is " + std::to_string(bytes.size()) + " bytes, more than the " +
@@ -789,7 +865,8 @@ std::optional<LinkVisual> inertiaBox(const Model& model, int link) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(in->I_com_L_kgm2);
   const Eigen::Vector3d I = eig.eigenvalues();
   const double k = 6.0 / in->mass_kg;
-  Eigen::Vector3d size(std::sqrt(std::max(0.0, k * (I[1] + I[2] - I[0]))), std::sqrt(std::max(0.0, k * (I[0] + I[2] - I[1]))),
+  Eigen::Vector3d size(std::sqrt(std::max(0.0, k * (I[1] + I[2] - I[0]))),
+                       std::sqrt(std::max(0.0, k * (I[0] + I[2] - I[1]))),
                        std::sqrt(std::max(0.0, k * (I[0] + I[1] - I[2]))));
   size = size.cwiseMax(1e-3);
   Pose X;
@@ -808,10 +885,14 @@ std::vector<LinkVisual> loadModelMeshes(const Model& model, std::vector<std::str
         if (v.mesh_path.empty()) throw std::invalid_argument(v.resolve_error);
         out.push_back({static_cast<int>(l), v.X_L_visual, v.rgba, loadMesh(v.mesh_path, v.scale)});
       } catch (const std::invalid_argument& e) {
-        const std::string what = model.source() + ": link '" + model.links()[l].name + "', mesh '" + v.uri + "': " + e.what();
+        const std::string what = model.source() + ": link '" + model.links()[l].name + "', mesh '" +
+                                 v.uri + "': " + e.what();
         if (warnings == nullptr) throw std::invalid_argument(what);
-        std::optional<LinkVisual> box = substituted ? std::nullopt : inertiaBox(model, static_cast<int>(l));
-        warnings->push_back(what + (box ? "; drawn as its inertia-equivalent box" : substituted ? "" : "; not drawn"));
+        std::optional<LinkVisual> box =
+            substituted ? std::nullopt : inertiaBox(model, static_cast<int>(l));
+        warnings->push_back(what + (box           ? "; drawn as its inertia-equivalent box"
+                                    : substituted ? ""
+                                                  : "; not drawn"));
         if (box) {
           out.push_back(std::move(*box));
           substituted = true;

@@ -45,7 +45,8 @@ inline constexpr std::size_t kMaxMeshVertices = 3 * kMaxMeshTriangles;
 TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale);
 /// The same from the file's bytes; `name` is the file name (its extension picks the format)
 /// and names it in messages. loadMesh reads the file and calls this.
-TriangleMesh loadMeshBytes(std::string_view bytes, const std::string& name, const Eigen::Vector3d& scale);
+TriangleMesh loadMeshBytes(std::string_view bytes, const std::string& name,
+                           const Eigen::Vector3d& scale);
 
 /// One loaded visual: which link, where in the link frame, what colour.
 struct LinkVisual {
@@ -59,7 +60,8 @@ struct LinkVisual {
 /// at fault. With it, a mesh that is missing or unreadable is a line in `warnings` and its
 /// link is drawn as the solid box of the same mass and principal moments of inertia (at
 /// its COM, along its principal axes), never a reason to refuse the model.
-std::vector<LinkVisual> loadModelMeshes(const Model& model, std::vector<std::string>* warnings = nullptr);
+std::vector<LinkVisual> loadModelMeshes(const Model& model,
+                                        std::vector<std::string>* warnings = nullptr);
 
 /// A closed box of the given edge lengths, centred at the origin, with face normals.
 TriangleMesh boxMesh(const Eigen::Vector3d& size_m);

@@ -12,11 +12,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 namespace gs {
 namespace {
@@ -67,8 +67,8 @@ class UrdfdomLogCapture : public console_bridge::OutputHandler {
 void precheckXml(const std::string& xml, const std::string& source) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    fail(source, std::string("malformed XML at line ") + std::to_string(doc.ErrorLineNum()) +
-                     ": " + doc.ErrorStr());
+    fail(source, std::string("malformed XML at line ") + std::to_string(doc.ErrorLineNum()) + ": " +
+                     doc.ErrorStr());
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) fail(source, "no <robot> root element");
@@ -83,12 +83,16 @@ void precheckXml(const std::string& xml, const std::string& source) {
     const tinyxml2::XMLElement* e = stack.back();
     stack.pop_back();
     for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      if (std::strchr(a->Value(), '%') == nullptr || std::strcmp(a->Name(), "filename") == 0) continue;
-      fail(source, "line " + std::to_string(e->GetLineNum()) + ": <" + e->Name() + "> attribute " + a->Name() +
-                       " holds a '%', which no URDF number, vector or name contains (urdfdom would read it "
-                       "as a format directive when it reports the value)");
+      if (std::strchr(a->Value(), '%') == nullptr || std::strcmp(a->Name(), "filename") == 0)
+        continue;
+      fail(source,
+           "line " + std::to_string(e->GetLineNum()) + ": <" + e->Name() + "> attribute " +
+               a->Name() +
+               " holds a '%', which no URDF number, vector or name contains (urdfdom would read it "
+               "as a format directive when it reports the value)");
     }
-    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+      stack.push_back(c);
   }
 
   std::set<std::string> links;
@@ -121,7 +125,8 @@ void precheckXml(const std::string& xml, const std::string& source) {
     };
     const std::string parent = linkAttr("parent");
     const std::string child = linkAttr("child");
-    if (parent == child) fail(source, "joint '" + jn + "' connects link '" + parent + "' to itself");
+    if (parent == child)
+      fail(source, "joint '" + jn + "' connects link '" + parent + "' to itself");
     auto [it, fresh] = parent_joint_of.emplace(child, jn);
     if (!fresh) {
       fail(source, "link '" + child + "' is the child of two joints, '" + it->second + "' and '" +
@@ -153,8 +158,8 @@ void precheckXml(const std::string& xml, const std::string& source) {
     std::set<std::string> seen;  // walking up from an unreached link ends on its cycle
     std::string cur = l;
     while (seen.insert(cur).second) cur = parent_link_of.at(cur);
-    fail(source, "the joints form a loop through link '" + cur + "' (joint '" + parent_joint_of[cur] +
-                     "'); a URDF must be a tree");
+    fail(source, "the joints form a loop through link '" + cur + "' (joint '" +
+                     parent_joint_of[cur] + "'); a URDF must be a tree");
   }
   if (roots.size() != 1) {
     std::string names;
@@ -208,13 +213,16 @@ Inertial checkedInertial(const urdf::Inertial& in, const std::string& source,
   out.I_com_L_kgm2 = X_L_inertial.R_AB * I * X_L_inertial.R_AB.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.I_com_L_kgm2);
   const Eigen::Vector3d ev = eig.eigenvalues();
-  const std::string moments = " (principal moments " + fmtDouble(ev(0)) + ", " + fmtDouble(ev(1)) + ", " +
-                              fmtDouble(ev(2)) + " kg m^2)";
-  if (ev.minCoeff() <= 0.0) fail(source, where + ": inertia tensor is not positive definite" + moments);
+  const std::string moments = " (principal moments " + fmtDouble(ev(0)) + ", " + fmtDouble(ev(1)) +
+                              ", " + fmtDouble(ev(2)) + " kg m^2)";
+  if (ev.minCoeff() <= 0.0)
+    fail(source, where + ": inertia tensor is not positive definite" + moments);
   // Every rigid body has I1 + I2 >= I3 for its principal moments (sorted ascending here);
   // a small relative slack admits tensors rounded when exported.
   if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-6)) {
-    fail(source, where + ": inertia tensor breaks the triangle inequality I1 + I2 >= I3, so no rigid body has it" +
+    fail(source, where +
+                     ": inertia tensor breaks the triangle inequality I1 + I2 >= I3, so no rigid "
+                     "body has it" +
                      moments);
   }
   return out;
@@ -260,8 +268,10 @@ std::string resolveMeshUri(const std::string& uri, const std::string& base_dir,
   for (const fs::path& c : candidates) {
     if (fs::is_directory(c, ec)) return (c / inside).lexically_normal().string();
   }
-  error = "package '" + pkg + "' not found (looked for a folder of that name in the package paths given" +
-          std::string(package_paths.empty() ? " (none)" : "") + ", above the URDF and in ROS_PACKAGE_PATH)";
+  error = "package '" + pkg +
+          "' not found (looked for a folder of that name in the package paths given" +
+          std::string(package_paths.empty() ? " (none)" : "") +
+          ", above the URDF and in ROS_PACKAGE_PATH)";
   return "";
 }
 
@@ -283,14 +293,17 @@ Model Model::loadUrdfFile(const std::string& path, const std::vector<std::string
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw std::invalid_argument(path + ": no such file");
-  if (std::filesystem::is_directory(status)) throw std::invalid_argument(path + ": is a directory, not a URDF file");
-  if (!std::filesystem::is_regular_file(status)) throw std::invalid_argument(path + ": is not a regular file");
+  if (std::filesystem::is_directory(status))
+    throw std::invalid_argument(path + ": is a directory, not a URDF file");
+  if (!std::filesystem::is_regular_file(status))
+    throw std::invalid_argument(path + ": is not a regular file");
   const auto bytes = std::filesystem::file_size(path, ec);
   if (ec) throw std::invalid_argument(path + ": cannot read the URDF file: " + ec.message());
   if (bytes == 0) throw std::invalid_argument(path + ": the URDF file is empty");
   if (bytes > kMaxUrdfFileBytes) {
-    throw std::invalid_argument(path + ": the URDF file is " + std::to_string(bytes) + " bytes, more than the " +
-                                std::to_string(kMaxUrdfFileBytes) + " we accept");
+    throw std::invalid_argument(path + ": the URDF file is " + std::to_string(bytes) +
+                                " bytes, more than the " + std::to_string(kMaxUrdfFileBytes) +
+                                " we accept");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open the URDF file");
@@ -327,7 +340,8 @@ class FlatUrdfRelease {
 }  // namespace
 
 Model Model::loadUrdfString(const std::string& xml, const std::string& source,
-                            const std::string& base_dir, const std::vector<std::string>& package_paths) {
+                            const std::string& base_dir,
+                            const std::vector<std::string>& package_paths) {
   precheckXml(xml, source);
   urdf::ModelInterfaceSharedPtr urdf;
   const FlatUrdfRelease release_flat(urdf);
@@ -362,8 +376,8 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
       if (!vm.scale.allFinite()) fail(source, "link '" + name + "': mesh scale is not finite");
       vm.X_L_visual = toPose(v->origin, source, "link '" + name + "' <visual>");
       if (v->material) {
-        vm.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g,
-                                  v->material->color.b, v->material->color.a);
+        vm.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g, v->material->color.b,
+                                  v->material->color.a);
       }
       link.meshes.push_back(std::move(vm));
     }
@@ -387,7 +401,8 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
           shape.kind = CollisionShape::Kind::Cylinder;
           shape.radius_m = cy.radius;
           shape.length_m = cy.length;
-          if (!std::isfinite(cy.radius) || !std::isfinite(cy.length) || cy.radius < 0.0 || cy.length < 0.0) {
+          if (!std::isfinite(cy.radius) || !std::isfinite(cy.length) || cy.radius < 0.0 ||
+              cy.length < 0.0) {
             fail(source, where + ": cylinder radius and length must be finite and not negative");
           }
           break;
@@ -396,14 +411,16 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
           const auto& sp = static_cast<const urdf::Sphere&>(*c->geometry);
           shape.kind = CollisionShape::Kind::Sphere;
           shape.radius_m = sp.radius;
-          if (!std::isfinite(sp.radius) || sp.radius < 0.0) fail(source, where + ": sphere radius must be finite and not negative");
+          if (!std::isfinite(sp.radius) || sp.radius < 0.0)
+            fail(source, where + ": sphere radius must be finite and not negative");
           break;
         }
         case urdf::Geometry::MESH: {
           const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
           shape.kind = CollisionShape::Kind::Mesh;
           shape.uri = mesh.filename;
-          shape.mesh_path = resolveMeshUri(mesh.filename, base_dir, package_paths, shape.resolve_error);
+          shape.mesh_path =
+              resolveMeshUri(mesh.filename, base_dir, package_paths, shape.resolve_error);
           shape.scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
           if (!shape.scale.allFinite()) fail(source, where + ": mesh scale is not finite");
           break;
@@ -421,14 +438,13 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
     joint.type = toJointType(j->type);
     joint.parent_link = link_index.at(j->parent_link_name);
     joint.child_link = link_index.at(j->child_link_name);
-    joint.X_parent_joint = toPose(j->parent_to_joint_origin_transform, source,
-                                  "joint '" + name + "'");
+    joint.X_parent_joint =
+        toPose(j->parent_to_joint_origin_transform, source, "joint '" + name + "'");
     if (joint.type != JointType::Fixed && joint.type != JointType::Floating) {
       const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
       if (!axis.allFinite() || axis.norm() < 1e-9) {
         fail(source, "joint '" + name + "': axis (" + fmtDouble(axis.x()) + ", " +
-                         fmtDouble(axis.y()) + ", " + fmtDouble(axis.z()) +
-                         ") has no direction");
+                         fmtDouble(axis.y()) + ", " + fmtDouble(axis.z()) + ") has no direction");
       }
       joint.axis_J = axis.normalized();
     }
@@ -459,7 +475,8 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
         fail(source, "joint '" + name + "': <mimic> has a non-finite multiplier or offset");
       }
       if (urdf->joints_.count(mi.joint_name) == 0) {
-        fail(source, "joint '" + name + "': <mimic> names joint '" + mi.joint_name + "', which does not exist");
+        fail(source, "joint '" + name + "': <mimic> names joint '" + mi.joint_name +
+                         "', which does not exist");
       }
       joint.mimic = Joint::Mimic{mi.joint_name, mi.multiplier, mi.offset};
     }

@@ -15,17 +15,17 @@ namespace gs {
 /// Mass properties of one URDF link, in that link's frame L.
 struct Inertial {
   double mass_kg = 0.0;
-  Eigen::Vector3d p_L_com_m = Eigen::Vector3d::Zero();              ///< COM position in L
-  Eigen::Matrix3d I_com_L_kgm2 = Eigen::Matrix3d::Zero();           ///< about the COM, axes of L
+  Eigen::Vector3d p_L_com_m = Eigen::Vector3d::Zero();     ///< COM position in L
+  Eigen::Matrix3d I_com_L_kgm2 = Eigen::Matrix3d::Zero();  ///< about the COM, axes of L
 };
 
 /// One <visual> element that draws a mesh file.
 struct VisualMesh {
-  std::string mesh_path;       ///< absolute path; empty when the URI could not be resolved
-  std::string uri;             ///< as written in the URDF
-  std::string resolve_error;   ///< why mesh_path is empty (unknown package:// name)
+  std::string mesh_path;      ///< absolute path; empty when the URI could not be resolved
+  std::string uri;            ///< as written in the URDF
+  std::string resolve_error;  ///< why mesh_path is empty (unknown package:// name)
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
-  Pose X_L_visual;             ///< visual origin in the link frame L
+  Pose X_L_visual;  ///< visual origin in the link frame L
   Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);
 };
 
@@ -33,14 +33,15 @@ struct VisualMesh {
 struct CollisionShape {
   enum class Kind { Box, Cylinder, Sphere, Mesh };
   Kind kind = Kind::Box;
-  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  ///< Box: edge lengths along the shape's axes
-  double radius_m = 0.0;                                 ///< Cylinder, Sphere
-  double length_m = 0.0;                                 ///< Cylinder: along the shape's z
-  std::string mesh_path;      ///< Mesh: absolute path; empty when the URI could not be resolved
-  std::string uri;            ///< Mesh: as written in the URDF
-  std::string resolve_error;  ///< Mesh: why mesh_path is empty
+  Eigen::Vector3d box_size_m =
+      Eigen::Vector3d::Zero();  ///< Box: edge lengths along the shape's axes
+  double radius_m = 0.0;        ///< Cylinder, Sphere
+  double length_m = 0.0;        ///< Cylinder: along the shape's z
+  std::string mesh_path;        ///< Mesh: absolute path; empty when the URI could not be resolved
+  std::string uri;              ///< Mesh: as written in the URDF
+  std::string resolve_error;    ///< Mesh: why mesh_path is empty
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< Mesh
-  Pose X_L_shape;             ///< the shape's origin in the link frame L
+  Pose X_L_shape;                                   ///< the shape's origin in the link frame L
 };
 
 struct Link {
@@ -48,7 +49,7 @@ struct Link {
   std::optional<Inertial> inertial;  ///< absent: a massless frame (e.g. a sole frame)
   std::vector<VisualMesh> meshes;
   std::vector<CollisionShape> collisions;
-  int parent_joint = -1;             ///< index into Model::joints(), -1 for the root
+  int parent_joint = -1;  ///< index into Model::joints(), -1 for the root
   std::vector<int> child_joints;
 };
 
@@ -91,7 +92,8 @@ class Model {
   /// roots, bad masses or inertias, non-finite numbers or zero-length axes.
   /// `package_paths`: folders searched for package://NAME/… mesh URIs (each folder is NAME
   /// itself or holds a folder NAME), before the URDF's own parent folders and ROS_PACKAGE_PATH.
-  static Model loadUrdfFile(const std::string& path, const std::vector<std::string>& package_paths = {});
+  static Model loadUrdfFile(const std::string& path,
+                            const std::vector<std::string>& package_paths = {});
   /// Same, from text; `source` names it in messages, `base_dir` resolves relative meshes.
   static Model loadUrdfString(const std::string& xml, const std::string& source,
                               const std::string& base_dir,

@@ -43,6 +43,7 @@ struct SymmetryReport {
 /// exchange holds exactly. Throws std::invalid_argument beyond the tolerances, listing the
 /// largest differences (both values) and saying that asymmetric robots need a full-cycle
 /// gait, which GaitStudio does not do yet.
-StanceChain symmetrise(const Model& model, const StanceChain& chain, SymmetryReport* report = nullptr);
+StanceChain symmetrise(const Model& model, const StanceChain& chain,
+                       SymmetryReport* report = nullptr);
 
 }  // namespace gs

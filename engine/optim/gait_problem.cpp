@@ -17,12 +17,14 @@ constexpr int J = kChainJoints;
 
 void requirePositive(double v, const char* what) {
   if (!std::isfinite(v) || v <= 0.0) {
-    throw std::invalid_argument(std::string(what) + " = " + std::to_string(v) + "; it must be positive and finite");
+    throw std::invalid_argument(std::string(what) + " = " + std::to_string(v) +
+                                "; it must be positive and finite");
   }
 }
 void requireNonNegative(double v, const char* what) {
   if (!std::isfinite(v) || v < 0.0) {
-    throw std::invalid_argument(std::string(what) + " = " + std::to_string(v) + "; it must be finite and >= 0");
+    throw std::invalid_argument(std::string(what) + " = " + std::to_string(v) +
+                                "; it must be finite and >= 0");
   }
 }
 
@@ -34,15 +36,19 @@ std::string at(double t) {
 
 /// Corners of a sole of length L and width w in its own frame (origin at the toe middle).
 std::array<Eigen::Vector3d, 4> soleCorners(double L, double w) {
-  return {Eigen::Vector3d(0, w / 2, 0), Eigen::Vector3d(0, -w / 2, 0), Eigen::Vector3d(-L, w / 2, 0),
-          Eigen::Vector3d(-L, -w / 2, 0)};
+  return {Eigen::Vector3d(0, w / 2, 0), Eigen::Vector3d(0, -w / 2, 0),
+          Eigen::Vector3d(-L, w / 2, 0), Eigen::Vector3d(-L, -w / 2, 0)};
 }
 const char* kCornerNames[4] = {"toe left", "toe right", "heel left", "heel right"};
 
-double sgn(double v) { return v >= 0 ? 1.0 : -1.0; }
+double sgn(double v) {
+  return v >= 0 ? 1.0 : -1.0;
+}
 
 /// Swing-sole corners are bounded below by this profile, s = t / T_s.
-double clearanceBound(const GeometricLimits& g, double s) { return g.swing_clearance_m * 4 * s * (1 - s); }
+double clearanceBound(const GeometricLimits& g, double s) {
+  return g.swing_clearance_m * 4 * s * (1 - s);
+}
 
 /// The chain rule at one sample (see evaluate()): rows 0–4 and 6–17 of dY (row-major, np
 /// columns; row 5, M_z, is read by no constraint and not written) from the row-major 18x12
@@ -53,9 +59,10 @@ double clearanceBound(const GeometricLimits& g, double s) { return g.swing_clear
 /// anti-diagonal E, so (m E)_l = σ_{11−l} m_{11−l}.
 GS_GRADIENT_CLONES void chainRuleSample(const double* __restrict A, const double* __restrict B,
                                         const double* __restrict C, const double* __restrict wq,
-                                        const double* __restrict wqd, const double* __restrict wqdd, int n,
-                                        const double* __restrict Vd, const double* __restrict QV,
-                                        const double* __restrict sigma, double* __restrict dY, int np) {
+                                        const double* __restrict wqd, const double* __restrict wqdd,
+                                        int n, const double* __restrict Vd,
+                                        const double* __restrict QV, const double* __restrict sigma,
+                                        double* __restrict dY, int np) {
   using simd::V4;
   for (int row = 0; row < 18; ++row) {
     if (row == 5) continue;
@@ -145,8 +152,9 @@ GS_GRADIENT_CLONES void jointRows(const double* __restrict dY, const double* __r
 /// sample from 5 rows, the cost gradient from the 12 torque rows (evaluate()). Row by row,
 /// each row's coefficients broadcast once.
 template <int kSrc>
-GS_GRADIENT_CLONES void combineRows(const double* __restrict src, int src_stride, const double* __restrict coef,
-                                    int nout, double* __restrict dst, int dst_stride, int np, bool accumulate) {
+GS_GRADIENT_CLONES void combineRows(const double* __restrict src, int src_stride,
+                                    const double* __restrict coef, int nout, double* __restrict dst,
+                                    int dst_stride, int np, bool accumulate) {
   using simd::V4;
   const int np4 = np & ~3;
   for (int o = 0; o < nout; ++o) {
@@ -219,8 +227,8 @@ GS_GRADIENT_CLONES void soleRows(const double* __restrict L, const double* __res
 std::string gaitTimingLimitError(const GaitTiming& t) {
   std::ostringstream m;
   if (!(t.step_duration_s >= kMinStepDuration_s && t.step_duration_s <= kMaxStepDuration_s)) {
-    m << "timing.step_duration_s: " << t.step_duration_s << " s is out of range: expected " << kMinStepDuration_s
-      << " to " << kMaxStepDuration_s << " s";
+    m << "timing.step_duration_s: " << t.step_duration_s << " s is out of range: expected "
+      << kMinStepDuration_s << " to " << kMaxStepDuration_s << " s";
   } else if (t.segments < 1 || t.segments > kMaxSegments) {
     m << "timing.segments: " << t.segments << " is out of range: expected 1 to " << kMaxSegments;
   } else if (t.samples < 2 || t.samples > kMaxSamples) {
@@ -228,9 +236,11 @@ std::string gaitTimingLimitError(const GaitTiming& t) {
   } else {
     const long parameters = 12L * (t.segments - 1) + 19;
     if (t.samples * parameters > kMaxSamplesTimesParameters) {
-      m << "timing.samples: " << t.samples << " samples with " << t.segments << " segments (" << parameters
-        << " parameters) is too large a problem: samples x parameters must be at most " << kMaxSamplesTimesParameters
-        << ", i.e. at most " << kMaxSamplesTimesParameters / parameters << " samples with " << t.segments
+      m << "timing.samples: " << t.samples << " samples with " << t.segments << " segments ("
+        << parameters
+        << " parameters) is too large a problem: samples x parameters must be at most "
+        << kMaxSamplesTimesParameters << ", i.e. at most "
+        << kMaxSamplesTimesParameters / parameters << " samples with " << t.segments
         << " segments (the solver's memory grows with the product; docs/file-formats.md)";
     }
   }
@@ -256,14 +266,16 @@ double GaitEvaluation::maxViolation() const {
     return v;
   }
   const ConstraintLayout& l = *layout;
-  for (Eigen::Index i = 0; i < constraint_values.size(); ++i) v = std::max(v, -l[i].margin(constraint_values[i]));
+  for (Eigen::Index i = 0; i < constraint_values.size(); ++i)
+    v = std::max(v, -l[i].margin(constraint_values[i]));
   return v;
 }
 
 GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const GaitProblemSettings& s,
                          const JointLimitSet& limits)
     : chain_(chain), settings_(s), limits_(limits), param_(model, chain, s.timing) {
-  if (const std::string e = gaitTimingLimitError(s.timing); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = gaitTimingLimitError(s.timing); !e.empty())
+    throw std::invalid_argument(e);
   requirePositive(s.contact.friction_coefficient, "contact.friction_coefficient");
   requirePositive(s.contact.sole_length_m, "contact.sole_length_m");
   requirePositive(s.contact.sole_width_m, "contact.sole_width_m");
@@ -275,8 +287,9 @@ GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const Gai
   for (int i = 0; i < kChainJoints; ++i) {
     const std::string j = chain.joints()[i].name;
     if (!(limits.lower_rad[i] <= limits.upper_rad[i]) || std::isnan(limits.lower_rad[i])) {
-      throw std::invalid_argument("joint '" + j + "': lower limit " + std::to_string(limits.lower_rad[i]) +
-                                  " is not below upper limit " + std::to_string(limits.upper_rad[i]));
+      throw std::invalid_argument(
+          "joint '" + j + "': lower limit " + std::to_string(limits.lower_rad[i]) +
+          " is not below upper limit " + std::to_string(limits.upper_rad[i]));
     }
     requirePositive(limits.velocity_radps[i], ("joint '" + j + "' velocity limit").c_str());
     requirePositive(limits.effort_Nm[i], ("joint '" + j + "' effort limit").c_str());
@@ -290,7 +303,8 @@ GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const Gai
   // The chain rule applies E by its structure (gait/leg_exchange.hpp: anti-diagonal, signs σ).
   Matrix12d anti = Matrix12d::Zero();
   for (int i = 0; i < kChainJoints; ++i) anti(i, 11 - i) = param_.legExchange().signs()[i];
-  if (param_.legExchange().E() != anti) throw std::logic_error("GaitProblem: the leg exchange E is not anti-diagonal");
+  if (param_.legExchange().E() != anti)
+    throw std::logic_error("GaitProblem: the leg exchange E is not anti-diagonal");
   const int N = s.timing.samples, nd = param_.spline().dataSize();
   w_q_.resize(nd, N);
   w_qd_.resize(nd, N);
@@ -321,15 +335,17 @@ std::shared_ptr<const ConstraintLayout> GaitProblem::buildLayout() const {
     const std::string t = at(param_.sampleTime_s(k));
     for (int i = 0; i < kChainJoints; ++i) {
       add("torque", "torque " + jn(i) + t, limits_.effort_Nm[i], Sense::AtMost);  // (25)
-      add("joint_velocity", "velocity " + jn(i) + t, limits_.velocity_radps[i], Sense::AtMost);  // (26)
+      add("joint_velocity", "velocity " + jn(i) + t, limits_.velocity_radps[i],
+          Sense::AtMost);  // (26)
       add("joint_range", "range " + jn(i) + " lower" + t, limits_.lower_rad[i], Sense::AtLeast);
-      add("joint_range", "range " + jn(i) + " upper" + t, limits_.upper_rad[i], Sense::AtMost);  // (27)
+      add("joint_range", "range " + jn(i) + " upper" + t, limits_.upper_rad[i],
+          Sense::AtMost);  // (27)
     }
     add("normal_force", "normal force" + t, g.min_normal_force_N, Sense::AtLeast);  // (34)
-    add("friction_cone", "friction" + t, 0.0, Sense::AtMost);                     // (32)
-    add("cop", "CoP x front" + t, 0.0, Sense::AtMost);                            // (37)
+    add("friction_cone", "friction" + t, 0.0, Sense::AtMost);                       // (32)
+    add("cop", "CoP x front" + t, 0.0, Sense::AtMost);                              // (37)
     add("cop", "CoP x heel" + t, -c.sole_length_m, Sense::AtLeast);
-    add("cop", "CoP y" + t, c.sole_width_m / 2, Sense::AtMost);                   // (36)
+    add("cop", "CoP y" + t, c.sole_width_m / 2, Sense::AtMost);  // (36)
     for (int j = 0; j < 4; ++j) {
       add("lateral_separation", std::string("swing ") + kCornerNames[j] + " y" + t,
           c.sole_width_m / 2 + g.min_lateral_gap_m, Sense::AtLeast);  // (31), all along the swing
@@ -340,32 +356,38 @@ std::shared_ptr<const ConstraintLayout> GaitProblem::buildLayout() const {
     }
   }
   add("half_step_length", "half-step length", 1e-3, Sense::AtLeast);
-  if (settings_.imposed_speed_mps > 0) add("imposed_speed", "speed d/T_s", settings_.imposed_speed_mps, Sense::Equal);
-  add("hip_ankle_distance", "stance hip-ankle distance", g.max_hip_ankle_distance_m, Sense::AtMost);  // (28)
+  if (settings_.imposed_speed_mps > 0)
+    add("imposed_speed", "speed d/T_s", settings_.imposed_speed_mps, Sense::Equal);
+  add("hip_ankle_distance", "stance hip-ankle distance", g.max_hip_ankle_distance_m,
+      Sense::AtMost);  // (28)
   add("hip_ankle_distance", "rear hip-ankle distance", g.max_hip_ankle_distance_m, Sense::AtMost);
-  add("impulse_normal", "impulse normal", 0.0, Sense::AtLeast);      // (35)
+  add("impulse_normal", "impulse normal", 0.0, Sense::AtLeast);     // (35)
   add("impulse_friction", "impulse friction", 0.0, Sense::AtMost);  // (33)
   for (int j = 0; j < 4; ++j) {
-    add("rear_foot_takeoff", std::string("rear ") + kCornerNames[j] + " vz after impact", 0.0, Sense::AtLeast);
+    add("rear_foot_takeoff", std::string("rear ") + kCornerNames[j] + " vz after impact", 0.0,
+        Sense::AtLeast);
   }
   return layout;
 }
 
-GaitEvaluation GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Vector12d* warm_ik) const {
+GaitEvaluation GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d,
+                                     const Vector12d* warm_ik) const {
   GaitEvaluation ev;
   evaluate(P, d, EvaluationOptions{}, ev, nullptr, warm_ik);
   return ev;
 }
 
-GaitEvaluation GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, DerivativeWorkspace& /*ws*/,
-                                     GaitGradients& gradients, const Vector12d* warm_ik) const {
+GaitEvaluation GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d,
+                                     DerivativeWorkspace& /*ws*/, GaitGradients& gradients,
+                                     const Vector12d* warm_ik) const {
   GaitEvaluation ev;
   evaluate(P, d, EvaluationOptions{}, ev, &gradients, warm_ik);
   return ev;
 }
 
-void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const EvaluationOptions& options, GaitEvaluation& ev,
-                           GaitGradients* grads, const Vector12d* warm_ik) const {
+void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const EvaluationOptions& options,
+                           GaitEvaluation& ev, GaitGradients* grads,
+                           const Vector12d* warm_ik) const {
   ev.step = param_.evaluate(P, d, warm_ik);
   const HalfStep& h = ev.step;
   const int N = static_cast<int>(h.t_s.size());
@@ -434,9 +456,11 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
   }
   const Vector12d& sigma = param_.legExchange().signs();
   // Row-major: their rows are copied into gradient rows.
-  Eigen::Matrix<double, 18, Eigen::Dynamic, Eigen::RowMajor> dY(18, want ? np : 0);  // [F; M; τ] per P
-  Eigen::Matrix<double, 5, Eigen::Dynamic, Eigen::RowMajor> dL(5, want ? np : 0);    // swing sole: [v_y; v_z; ω] per P
-  JointBlock bq, bqd;  // of q(t_k) and qd(t_k)
+  Eigen::Matrix<double, 18, Eigen::Dynamic, Eigen::RowMajor> dY(18,
+                                                                want ? np : 0);  // [F; M; τ] per P
+  Eigen::Matrix<double, 5, Eigen::Dynamic, Eigen::RowMajor> dL(
+      5, want ? np : 0);  // swing sole: [v_y; v_z; ω] per P
+  JointBlock bq, bqd;     // of q(t_k) and qd(t_k)
   InverseDynamicsDerivatives id_d;
   Vector12d sgn_tau, sgn_qd;
 
@@ -447,8 +471,8 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
       // Values, poses and partials in one call; the values are inverseDynamics' bit for bit.
       inverseDynamicsDerivatives(chain_, d, h.q_rad[k], h.qd_radps[k], h.qdd_radps2[k], id_d);
       chainRuleSample(id_d.d_dq.data(), id_d.d_dqd.data(), id_d.d_dqdd.data(), w_q_.col(k).data(),
-                      w_qd_.col(k).data(), w_qdd_.col(k).data(), n, Vd_rm.data(), QV.data(), sigma.data(), dY.data(),
-                      np);
+                      w_qd_.col(k).data(), w_qdd_.col(k).data(), n, Vd_rm.data(), QV.data(),
+                      sigma.data(), dY.data(), np);
       jointBlock(w_q_.col(k).data(), bq);
       jointBlock(w_qd_.col(k).data(), bqd);
     } else {
@@ -474,8 +498,8 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
       sgn_qd[i] = sgn(qd_i);
     }
     if (want) {
-      jointRows(dY.data(), sgn_tau.data(), sgn_qd.data(), w_q_.col(k).data(), w_qd_.col(k).data(), n, bq.data(),
-                bqd.data(), G->row(joint_rows).data(), np);
+      jointRows(dY.data(), sgn_tau.data(), sgn_qd.data(), w_q_.col(k).data(), w_qd_.col(k).data(),
+                n, bq.data(), bqd.data(), G->row(joint_rows).data(), np);
     }
     const double fx = w.force_S_N.x(), fy = w.force_S_N.y(), fz = w.force_S_N.z();
     const double mx = w.moment_S_Nm.x(), my = w.moment_S_Nm.y();
@@ -492,7 +516,8 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     value[++row] = std::abs(cop.y());
     ++row;
     if (want) {
-      // Their gradients from the rows F_x, F_y, F_z, M_x, M_y of dY (x = −M_y / F_z, y = M_x / F_z).
+      // Their gradients from the rows F_x, F_y, F_z, M_x, M_y of dY
+      // (x = −M_y / F_z, y = M_x / F_z).
       const double mu = c.friction_coefficient, dfz = fz > 1e-9 ? 1.0 : 0.0;
       const double ux = ft > 0 ? fx / ft : 0.0, uy = ft > 0 ? fy / ft : 0.0;
       const double cx = -(cop.x() * dfz) / fz_safe, sy = sgn(cop.y()) / fz_safe;
@@ -506,7 +531,8 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     // Swing-sole corners: clear of the ground along a profile, and of the stance foot laterally.
     const Pose& X_sole = d.X_S_body[13];
     if (want) {  // dp = (J_v − [R c]× J_ω) dq = dv − (R c) × dw; rows v_y, v_z, ω of J dq
-      const Eigen::Matrix<double, 5, 12, Eigen::RowMajor> L = swingSoleJacobian_S(chain_, d).bottomRows<5>();
+      const Eigen::Matrix<double, 5, 12, Eigen::RowMajor> L =
+          swingSoleJacobian_S(chain_, d).bottomRows<5>();
       soleRows(L.data(), w_q_.col(k).data(), n, bq.data(), dL.data(), np);
     }
     const Eigen::Index corner_rows = row;
@@ -516,8 +542,9 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
       const Eigen::Vector3d rc = X_sole.R_AB * corners[j];
       double* cf = corner_coef[row - corner_rows];
       value[row] = lateral_sign_ * p.y();  // (31), all along the swing, on the swing leg's side
-      if (want) {  // y of v − rc × ω
-        cf[0] = lateral_sign_, cf[1] = 0, cf[2] = -lateral_sign_ * rc.z(), cf[3] = 0, cf[4] = lateral_sign_ * rc.x();
+      if (want) {                          // y of v − rc × ω
+        cf[0] = lateral_sign_, cf[1] = 0, cf[2] = -lateral_sign_ * rc.z(), cf[3] = 0,
+        cf[4] = lateral_sign_ * rc.x();
       }
       ++row;
       if (k > 0 && k < N - 1) {
@@ -542,7 +569,8 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
   ev.torque_integral_N2m2s = integral;
 
   // Rows that depend on P only through the double-support pose and qdT: zero elsewhere.
-  auto sparseRow = [&](const Eigen::Matrix<double, 1, 7>& pose, const Eigen::Matrix<double, 1, 12>* qdT) {
+  auto sparseRow = [&](const Eigen::Matrix<double, 1, 7>& pose,
+                       const Eigen::Matrix<double, 1, 12>* qdT) {
     G->row(row).setZero();
     G->row(row).segment<7>(o_pose) = pose;
     if (qdT) G->row(row).segment<12>(o_qdT) = *qdT;
@@ -557,7 +585,8 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
   ev.cost_J = integral / dclip;
   if (want) {  // J = I / d
     grads->dcost_dP /= dclip;
-    if (dstep > 1e-3) grads->dcost_dP.segment<7>(o_pose) -= integral / (dstep * dstep) * dstep_dpose;
+    if (dstep > 1e-3)
+      grads->dcost_dP.segment<7>(o_pose) -= integral / (dstep * dstep) * dstep_dpose;
   }
   if (settings_.imposed_speed_mps > 0) {
     value[row] = dstep / Ts;
@@ -603,9 +632,11 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
   const double it = std::hypot(I.x(), I.y());
   value[row] = it - c.friction_coefficient * I.z();
   if (want) {
-    const double ux = it > 0 ? I.x() / it : 0.0, uy = it > 0 ? I.y() / it : 0.0, mu = c.friction_coefficient;
-    const Eigen::Matrix<double, 1, 12> qdT =
-        ux * impact_d.dimpulse_dqd.row(0) + uy * impact_d.dimpulse_dqd.row(1) - mu * impact_d.dimpulse_dqd.row(2);
+    const double ux = it > 0 ? I.x() / it : 0.0, uy = it > 0 ? I.y() / it : 0.0,
+                 mu = c.friction_coefficient;
+    const Eigen::Matrix<double, 1, 12> qdT = ux * impact_d.dimpulse_dqd.row(0) +
+                                             uy * impact_d.dimpulse_dqd.row(1) -
+                                             mu * impact_d.dimpulse_dqd.row(2);
     sparseRow(ux * dI_pose.row(0) + uy * dI_pose.row(1) - mu * dI_pose.row(2), &qdT);
   }
   ++row;
@@ -623,7 +654,9 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
     }
     ++row;
   }
-  if (row != nc) throw std::logic_error("GaitProblem: the evaluation wrote a different number of constraints than the layout has");
+  if (row != nc)
+    throw std::logic_error(
+        "GaitProblem: the evaluation wrote a different number of constraints than the layout has");
 
   if (options.named_constraints) {
     ev.constraints.reserve(layout.size());

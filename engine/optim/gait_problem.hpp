@@ -28,8 +28,8 @@ struct GeometricLimits {
   /// Gap between the soles' inner edges: every swing-sole corner keeps y ≥ l_p/2 + gap in S,
   /// the paper's (31) with a = l_p/2 + gap, applied all along the swing (no self-collision).
   double min_lateral_gap_m = 0.01;
-  double swing_clearance_m = 0.01;          ///< peak of the corners' clearance profile (see below)
-  double min_normal_force_N = 0.0;          ///< no take-off (34): F_z ≥ this
+  double swing_clearance_m = 0.01;  ///< peak of the corners' clearance profile (see below)
+  double min_normal_force_N = 0.0;  ///< no take-off (34): F_z ≥ this
 };
 
 /// Per-joint limits in chain order (defaults from the URDF).
@@ -80,11 +80,11 @@ struct EvaluationOptions {
 
 struct GaitEvaluation {
   HalfStep step;
-  double cost_J = 0.0;                     ///< (1/d) ∫ ΓᵀΓ dt, N² m² s / m
-  double torque_integral_N2m2s = 0.0;      ///< ∫ ΓᵀΓ dt (trapezoid rule over the samples)
-  std::vector<Vector12d> torque_Nm;        ///< per sample
-  std::vector<GroundWrench> ground;        ///< per sample, on the stance foot, in S
-  std::vector<Eigen::Vector2d> cop_S_m;    ///< per sample (NaN where F_z ≤ 0)
+  double cost_J = 0.0;                   ///< (1/d) ∫ ΓᵀΓ dt, N² m² s / m
+  double torque_integral_N2m2s = 0.0;    ///< ∫ ΓᵀΓ dt (trapezoid rule over the samples)
+  std::vector<Vector12d> torque_Nm;      ///< per sample
+  std::vector<GroundWrench> ground;      ///< per sample, on the stance foot, in S
+  std::vector<Eigen::Vector2d> cop_S_m;  ///< per sample (NaN where F_z ≤ 0)
   /// Named constraints, in layout order; empty if EvaluationOptions::named_constraints was off.
   std::vector<Constraint> constraints;
   /// Every constraint's value in layout order (always filled; constraints[i].value when named).
@@ -100,8 +100,8 @@ struct GaitEvaluation {
 struct GaitGradients {
   /// Row-major: an evaluation writes one row per constraint, and the solver hands rows on.
   using RowMajorMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Eigen::RowVectorXd dcost_dP;        ///< 1 x |P|
-  RowMajorMatrixXd dconstraints_dP;   ///< one row per constraint, in layout order
+  Eigen::RowVectorXd dcost_dP;       ///< 1 x |P|
+  RowMajorMatrixXd dconstraints_dP;  ///< one row per constraint, in layout order
 };
 
 /// Size limits of a gait problem (docs/file-formats.md, "Limits"). Memory and time grow with
@@ -150,7 +150,8 @@ class GaitProblem {
 
   /// Evaluates cost and constraints at P, named. The swing-sole corners' clearance profile is
   /// z ≥ c · 4 s (1 − s), s = t / T_s (zero at touchdown and lift-off, c at mid-step).
-  GaitEvaluation evaluate(const Eigen::VectorXd& P, ChainData& data, const Vector12d* warm_ik = nullptr) const;
+  GaitEvaluation evaluate(const Eigen::VectorXd& P, ChainData& data,
+                          const Vector12d* warm_ik = nullptr) const;
 
   /// The same, with the exact gradient of the cost and of every constraint value (chain rule
   /// through the splines, the double-support IK sensitivities, the leg exchange and the
@@ -165,8 +166,9 @@ class GaitProblem {
   /// bit-identical whichever options and gradients are asked for.
   /// Every other overload and the solver evaluate through this one; it is virtual only so that
   /// a test can wrap it (tests/test_solver_trouble.cpp makes the k-th evaluation return NaN).
-  virtual void evaluate(const Eigen::VectorXd& P, ChainData& data, const EvaluationOptions& options, GaitEvaluation& out,
-                GaitGradients* gradients = nullptr, const Vector12d* warm_ik = nullptr) const;
+  virtual void evaluate(const Eigen::VectorXd& P, ChainData& data, const EvaluationOptions& options,
+                        GaitEvaluation& out, GaitGradients* gradients = nullptr,
+                        const Vector12d* warm_ik = nullptr) const;
 
  private:
   std::shared_ptr<const ConstraintLayout> buildLayout() const;

@@ -9,7 +9,6 @@
 
 #include <nlopt.hpp>
 
-
 namespace gs {
 
 const char* toString(SolveStatus s) {
@@ -32,8 +31,9 @@ struct ZeroPosture {
 ZeroPosture zeroPosture(const StanceChain& chain) {
   ChainData d;
   forwardKinematics(chain, d, Vector12d::Zero());
-  return {(d.X_S_body[6].p_AB - d.X_S_body[1].p_AB).norm(), (d.X_S_body[7].p_AB - d.X_S_body[6].p_AB).norm(),
-          d.X_S_body[6].p_AB.z(), d.X_S_body[1].p_AB.x()};
+  return {(d.X_S_body[6].p_AB - d.X_S_body[1].p_AB).norm(),
+          (d.X_S_body[7].p_AB - d.X_S_body[6].p_AB).norm(), d.X_S_body[6].p_AB.z(),
+          d.X_S_body[1].p_AB.x()};
 }
 
 }  // namespace
@@ -60,8 +60,20 @@ ParameterBounds ParameterBounds::defaults(const StanceChain& chain, const GaitPr
   // The lateral entries (rear sole y, pelvis y) on the swing leg's side: mirrored for a left
   // stance foot.
   const double s = problem.lateralSign();
-  double lo[7] = {-z.leg_m, 0.5 * z.hip_width_m, -0.3, z.ankle_x_m - z.leg_m, -0.5 * z.hip_width_m, 0.5 * z.hip_height_m, -0.3};
-  double hi[7] = {-0.01, 2.0 * z.hip_width_m, 0.3, z.ankle_x_m + 0.5 * z.leg_m, 1.5 * z.hip_width_m, z.hip_height_m, 0.3};
+  double lo[7] = {-z.leg_m,
+                  0.5 * z.hip_width_m,
+                  -0.3,
+                  z.ankle_x_m - z.leg_m,
+                  -0.5 * z.hip_width_m,
+                  0.5 * z.hip_height_m,
+                  -0.3};
+  double hi[7] = {-0.01,
+                  2.0 * z.hip_width_m,
+                  0.3,
+                  z.ankle_x_m + 0.5 * z.leg_m,
+                  1.5 * z.hip_width_m,
+                  z.hip_height_m,
+                  0.3};
   if (s < 0) {
     for (int i : {1, 4}) {
       const double l = lo[i];
@@ -115,7 +127,8 @@ struct Context {
   double best_cost = std::numeric_limits<double>::infinity();
   double best_violation = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
-  Vector12d best_seed;  // the IK seed best_x was evaluated with (re-evaluating gives the same point)
+  Vector12d
+      best_seed;  // the IK seed best_x was evaluated with (re-evaluating gives the same point)
   bool cancelled = false;
   // A non-finite cost, constraint value or gradient entry stops the solve (status Failed):
   // SLSQP would carry it into its quasi-Newton matrix and every later step.
@@ -148,9 +161,9 @@ struct Context {
   // to its rows.
   struct Row {
     Eigen::Index index = 0;
-    double sign = 1.0;          // one-sided: sign (v − bound) ≤ 0
-    Eigen::Index upper = -1;    // two-sided: the index of the upper bound (index is the lower)
-    double inv_scale = 1.0;     // NLopt sees the row divided by its family's typical magnitude
+    double sign = 1.0;        // one-sided: sign (v − bound) ≤ 0
+    Eigen::Index upper = -1;  // two-sided: the index of the upper bound (index is the lower)
+    double inv_scale = 1.0;   // NLopt sees the row divided by its family's typical magnitude
   };
   std::vector<Row> ineq_rows, eq_rows;
   // NLopt works on x = P / scale (each entry divided by its box width), so that SLSQP's
@@ -172,7 +185,9 @@ bool betterFeasible(double cost, double violation, double best_cost, double best
 
 /// The families whose lower and upper bounds evaluate() writes as consecutive constraints on
 /// one value.
-bool pairedFamily(const std::string& family) { return family == "joint_range" || family == "cop"; }
+bool pairedFamily(const std::string& family) {
+  return family == "joint_range" || family == "cop";
+}
 
 /// The magnitude NLopt's row for a constraint is divided by. SLSQP's QP subproblem and its
 /// line search compare rows in their own units; torques (N m), rates (rad/s), forces (N) and
@@ -189,9 +204,12 @@ struct RowScales {
   double invScale(const ConstraintInfo& info, double upper) const {
     double s = upper != info.bound ? 0.5 * std::abs(upper - info.bound) : std::abs(info.bound);
     if (s <= 1e-3) {
-      if (info.family == "normal_force" || info.family == "friction_cone") s = weight_N;
-      else if (info.family == "impulse_normal" || info.family == "impulse_friction") s = impulse_Ns;
-      else s = 1.0;
+      if (info.family == "normal_force" || info.family == "friction_cone")
+        s = weight_N;
+      else if (info.family == "impulse_normal" || info.family == "impulse_friction")
+        s = impulse_Ns;
+      else
+        s = 1.0;
     }
     return 1.0 / s;
   }
@@ -200,7 +218,8 @@ struct RowScales {
 /// "" if the evaluation (and the gradients, when given) holds only finite numbers; else what
 /// is not finite, by name: the cost, a constraint ("constraint 'torque r_knee t=0.116s' is
 /// nan"), or a gradient row.
-std::string nonFiniteEntry(const GaitEvaluation& ev, const GaitGradients* g, const ConstraintLayout& layout) {
+std::string nonFiniteEntry(const GaitEvaluation& ev, const GaitGradients* g,
+                           const ConstraintLayout& layout) {
   std::ostringstream m;
   if (!std::isfinite(ev.cost_J)) {
     m << "the cost J is " << ev.cost_J;
@@ -208,7 +227,8 @@ std::string nonFiniteEntry(const GaitEvaluation& ev, const GaitGradients* g, con
   }
   for (Eigen::Index i = 0; i < ev.constraint_values.size(); ++i) {
     if (!std::isfinite(ev.constraint_values[i])) {
-      m << "constraint '" << layout[static_cast<size_t>(i)].name << "' is " << ev.constraint_values[i];
+      m << "constraint '" << layout[static_cast<size_t>(i)].name << "' is "
+        << ev.constraint_values[i];
       return m.str();
     }
   }
@@ -217,7 +237,8 @@ std::string nonFiniteEntry(const GaitEvaluation& ev, const GaitGradients* g, con
   if (!g->dconstraints_dP.allFinite()) {
     for (Eigen::Index i = 0; i < g->dconstraints_dP.rows(); ++i) {
       if (!g->dconstraints_dP.row(i).allFinite()) {
-        return "the gradient of constraint '" + layout[static_cast<size_t>(i)].name + "' has a non-finite entry";
+        return "the gradient of constraint '" + layout[static_cast<size_t>(i)].name +
+               "' has a non-finite entry";
       }
     }
   }
@@ -227,7 +248,8 @@ std::string nonFiniteEntry(const GaitEvaluation& ev, const GaitGradients* g, con
 /// Marks the point just evaluated as invalid when something in it is not finite, and stops
 /// NLopt; returns whether it was finite.
 bool checkFinite(Context& c, bool with_gradients) {
-  const std::string what = nonFiniteEntry(c.ev, with_gradients ? &c.grad : nullptr, c.problem->constraintLayout());
+  const std::string what =
+      nonFiniteEntry(c.ev, with_gradients ? &c.grad : nullptr, c.problem->constraintLayout());
   if (what.empty()) return true;
   c.valid = false;
   c.nonfinite = true;
@@ -259,7 +281,8 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
   ++c.evaluations;
   c.warm_used = c.warm;
   try {
-    c.problem->evaluate(c.x, c.data, unnamed, c.ev, want_gradients ? &c.grad : nullptr, &c.warm_used);
+    c.problem->evaluate(c.x, c.data, unnamed, c.ev, want_gradients ? &c.grad : nullptr,
+                        &c.warm_used);
     c.valid = true;
     c.have_gradients = want_gradients;
     if (checkFinite(c, want_gradients)) {
@@ -273,7 +296,8 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
   }
   if (c.valid) {
     const double viol = c.ev.maxViolation();
-    if (viol <= c.settings->feasibility_tolerance && betterFeasible(c.ev.cost_J, viol, c.best_cost, c.best_violation)) {
+    if (viol <= c.settings->feasibility_tolerance &&
+        betterFeasible(c.ev.cost_J, viol, c.best_cost, c.best_violation)) {
       c.best_cost = c.ev.cost_J;
       c.best_violation = viol;
       c.best_x = c.x;
@@ -284,7 +308,8 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
       c.least_violation_x = c.x;
       c.least_violation_seed = c.warm_used;
     }
-    if (c.phase1 && c.phase1_cost_weight == 0 && viol <= c.settings->feasibility_tolerance && !c.phase1_reached) {
+    if (c.phase1 && c.phase1_cost_weight == 0 && viol <= c.settings->feasibility_tolerance &&
+        !c.phase1_reached) {
       c.phase1_reached = true;  // the pure phase has done its work
       c.phase1_point = c.x;
       c.phase1_seed = c.warm_used;
@@ -303,9 +328,10 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
 void iterationDone(Context& c, bool ok) {
   ++c.iterations;
   if (*c.progress) {
-    (*c.progress)({c.iterations, c.evaluations, ok ? c.ev.cost_J : std::nan(""),
-                   ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
+    (*c.progress)(
+        {c.iterations, c.evaluations, ok ? c.ev.cost_J : std::nan(""),
+         ok ? c.ev.maxViolation() : std::numeric_limits<double>::infinity(),
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count()});
   }
   if (c.cancel != nullptr && c.cancel->load()) {
     c.cancelled = true;
@@ -321,20 +347,23 @@ double objective(unsigned n, const double* x, double* grad, void* p) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return 1e10;  // outside the reachable set: steer the line search back
   }
-  if (grad) Eigen::Map<Eigen::RowVectorXd>(grad, n) = c.grad.dcost_dP.cwiseProduct(c.scale.transpose());
+  if (grad)
+    Eigen::Map<Eigen::RowVectorXd>(grad, n) = c.grad.dcost_dP.cwiseProduct(c.scale.transpose());
   return c.ev.cost_J;
 }
 
 /// One NLopt row, scaled, at the point evaluated last: its value into *result and, when
 /// `grad` is given, its gradient with respect to NLopt's first n_x variables.
-void rowValue(const Context& c, const Context::Row& row, double* result, double* grad, unsigned n_x) {
+void rowValue(const Context& c, const Context::Row& row, double* result, double* grad,
+              unsigned n_x) {
   const ConstraintLayout& layout = c.problem->constraintLayout();
   const double v = c.ev.constraint_values[row.index];
   double sign = row.sign;
   if (row.upper < 0) {
     *result = sign * (v - layout[static_cast<size_t>(row.index)].bound);
   } else {
-    const double lo = layout[static_cast<size_t>(row.index)].bound, hi = layout[static_cast<size_t>(row.upper)].bound;
+    const double lo = layout[static_cast<size_t>(row.index)].bound,
+                 hi = layout[static_cast<size_t>(row.upper)].bound;
     const double mid = 0.5 * (lo + hi);
     sign = v >= mid ? 1.0 : -1.0;
     *result = std::abs(v - mid) - 0.5 * (hi - lo);
@@ -342,7 +371,8 @@ void rowValue(const Context& c, const Context::Row& row, double* result, double*
   *result *= row.inv_scale;
   sign *= row.inv_scale;
   if (grad) {
-    Eigen::Map<Eigen::RowVectorXd>(grad, n_x) = sign * c.grad.dconstraints_dP.row(row.index).cwiseProduct(c.scale.transpose());
+    Eigen::Map<Eigen::RowVectorXd>(grad, n_x) =
+        sign * c.grad.dconstraints_dP.row(row.index).cwiseProduct(c.scale.transpose());
   }
 }
 
@@ -357,7 +387,8 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
     return;
   }
   const std::vector<Context::Row>& rows = equality ? c.eq_rows : c.ineq_rows;
-  for (unsigned r = 0; r < m; ++r) rowValue(c, rows[r], result + r, grad ? grad + static_cast<size_t>(r) * n : nullptr, n);
+  for (unsigned r = 0; r < m; ++r)
+    rowValue(c, rows[r], result + r, grad ? grad + static_cast<size_t>(r) * n : nullptr, n);
 }
 
 constexpr double kStallFraction = 0.01;
@@ -378,20 +409,23 @@ double phase1Objective(unsigned n, const double* x, double* grad, void* p) {
       if (viol < (1.0 - kStallFraction) * c.phase1_least_violation) {
         c.phase1_least_violation = viol;
         c.phase1_stalled_iterations = 0;
-      } else if (viol > c.settings->feasibility_tolerance && ++c.phase1_stalled_iterations >= kStallIterations) {
+      } else if (viol > c.settings->feasibility_tolerance &&
+                 ++c.phase1_stalled_iterations >= kStallIterations) {
         c.opt->force_stop();
       }
     }
     std::fill(grad, grad + n, 0.0);
     if (ok && c.phase1_cost_weight > 0)
-      Eigen::Map<Eigen::RowVectorXd>(grad, n - 1) = c.phase1_cost_weight * c.grad.dcost_dP.cwiseProduct(c.scale.transpose());
+      Eigen::Map<Eigen::RowVectorXd>(grad, n - 1) =
+          c.phase1_cost_weight * c.grad.dcost_dP.cwiseProduct(c.scale.transpose());
     grad[n - 1] = 1.0;
   }
   return ok ? x[n - 1] + c.phase1_cost_weight * c.ev.cost_J : 1e10;
 }
 
 /// Phase 1's rows: every inequality row c ≤ t, every equality row as −t ≤ h ≤ t.
-void phase1Constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* p) {
+void phase1Constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                       void* p) {
   Context& c = *static_cast<Context*>(p);
   const unsigned n_x = n - 1;
   if (!evaluateAt(c, x, n_x, grad != nullptr)) {
@@ -423,8 +457,9 @@ void phase1Constraints(unsigned m, double* result, unsigned n, const double* x, 
 
 }  // namespace
 
-SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
-                      const SolverSettings& settings, const std::function<void(const IterationReport&)>& progress,
+SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
+                      const Eigen::VectorXd& P0, const SolverSettings& settings,
+                      const std::function<void(const IterationReport&)>& progress,
                       const std::atomic<bool>* cancel) {
   const int np = problem.parametrization().parameterCount();
   SolveResult out;
@@ -437,7 +472,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   auto finish = [&](SolveStatus status, const std::string& message) {
     out.status = status;
     out.message = message;
-    out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
+    out.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
     return out;
   };
   if (P0.size() != np) {
@@ -456,11 +492,14 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   unnamed.named_constraints = false;
   try {
     problem.evaluate(P0, c.data, unnamed, c.ev);
-  } catch (const std::exception& e) {  // e.g. an unreachable double-support pose, a singular inertia matrix
+  } catch (const std::exception&
+               e) {  // e.g. an unreachable double-support pose, a singular inertia matrix
     out.P = P0;
-    return finish(SolveStatus::Failed, std::string("the starting point cannot be evaluated: ") + e.what());
+    return finish(SolveStatus::Failed,
+                  std::string("the starting point cannot be evaluated: ") + e.what());
   }
-  if (const std::string what = nonFiniteEntry(c.ev, nullptr, problem.constraintLayout()); !what.empty()) {
+  if (const std::string what = nonFiniteEntry(c.ev, nullptr, problem.constraintLayout());
+      !what.empty()) {
     out.P = P0;
     return finish(SolveStatus::Failed, "the starting point's evaluation is not finite: " + what);
   }
@@ -479,24 +518,31 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     // A lower and an upper bound on the same value, next to each other (same family, equal
     // values here at the start as at every point: evaluate() writes one value twice), are one
     // row.
-    if (i + 1 < layout.size() && pairedFamily(layout[i].family) && layout[i + 1].family == layout[i].family &&
+    if (i + 1 < layout.size() && pairedFamily(layout[i].family) &&
+        layout[i + 1].family == layout[i].family &&
         c.ev.constraint_values[index] == c.ev.constraint_values[index + 1]) {
       const Sense next = layout[i + 1].sense;
-      if ((sense == Sense::AtLeast && next == Sense::AtMost) || (sense == Sense::AtMost && next == Sense::AtLeast)) {
-        const Eigen::Index lo = sense == Sense::AtLeast ? index : index + 1, hi = lo == index ? index + 1 : index;
+      if ((sense == Sense::AtLeast && next == Sense::AtMost) ||
+          (sense == Sense::AtMost && next == Sense::AtLeast)) {
+        const Eigen::Index lo = sense == Sense::AtLeast ? index : index + 1,
+                           hi = lo == index ? index + 1 : index;
         // Only a true interval: |v − mid| ≤ 0 (a locked joint) would be a kink at its own
         // active point, so equal bounds stay two one-sided rows.
         if (layout[static_cast<size_t>(lo)].bound < layout[static_cast<size_t>(hi)].bound) {
-          c.ineq_rows.push_back({lo, 1.0, hi, scales.invScale(layout[static_cast<size_t>(lo)], layout[static_cast<size_t>(hi)].bound)});
+          c.ineq_rows.push_back({lo, 1.0, hi,
+                                 scales.invScale(layout[static_cast<size_t>(lo)],
+                                                 layout[static_cast<size_t>(hi)].bound)});
           ++i;
           continue;
         }
       }
     }
     const double sign = sense == Sense::AtLeast ? -1.0 : 1.0;  // value ≥ b  ⇔  b − value ≤ 0
-    (sense == Sense::Equal ? c.eq_rows : c.ineq_rows).push_back({index, sign, -1, scales.invScale(layout[i], layout[i].bound)});
+    (sense == Sense::Equal ? c.eq_rows : c.ineq_rows)
+        .push_back({index, sign, -1, scales.invScale(layout[i], layout[i].bound)});
   }
-  const auto n_eq = static_cast<unsigned>(c.eq_rows.size()), n_ineq = static_cast<unsigned>(c.ineq_rows.size());
+  const auto n_eq = static_cast<unsigned>(c.eq_rows.size()),
+             n_ineq = static_cast<unsigned>(c.ineq_rows.size());
 
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
   c.opt = &opt;
@@ -506,7 +552,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + np));
   opt.set_min_objective(objective, &c);
   opt.add_inequality_mconstraint(constraints<false>, &c, std::vector<double>(n_ineq, 1e-9));
-  if (n_eq > 0) opt.add_equality_mconstraint(constraints<true>, &c, std::vector<double>(n_eq, 1e-9));
+  if (n_eq > 0)
+    opt.add_equality_mconstraint(constraints<true>, &c, std::vector<double>(n_eq, 1e-9));
   opt.set_ftol_rel(settings.ftol_rel);
   opt.set_xtol_rel(settings.xtol_rel);
 
@@ -519,8 +566,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   // end of the iteration. An error in the first run fails the solve (nlopt_error); one in a
   // restart (NLopt's SLSQP can report an internal failure from a badly infeasible point) ends
   // the iteration with the points found so far.
-  std::string restart_error;  // an error in a restart's SLSQP: the points found so far stand
-  bool phase1_failed = false;  // a phase 1 ended without a feasible point
+  std::string restart_error;         // an error in a restart's SLSQP: the points found so far stand
+  bool phase1_failed = false;        // a phase 1 ended without a feasible point
   bool no_converged_branch = false;  // a phase found a feasible point, SLSQP converged from none
   bool limit_hit = false;  // a run stopped at the evaluation limit, or none was left to start one
   auto run = [&](nlopt::opt& o, std::vector<double>& xs, double& fs) {
@@ -576,9 +623,9 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   constexpr double kElasticRho = 10.0;
   int phases = 0;
   std::vector<std::string> branch_notes;
-  if (settings.feasibility_phases && settings.max_evaluations - c.evaluations > 0 && nlopt_error.empty() && !c.cancelled &&
-      res != nlopt::FORCED_STOP && res != nlopt::MAXEVAL_REACHED && c.best_x.size() != np &&
-      c.least_violation_x.size() == np) {
+  if (settings.feasibility_phases && settings.max_evaluations - c.evaluations > 0 &&
+      nlopt_error.empty() && !c.cancelled && res != nlopt::FORCED_STOP &&
+      res != nlopt::MAXEVAL_REACHED && c.best_x.size() != np && c.least_violation_x.size() == np) {
     const Eigen::VectorXd from = c.least_violation_x;
     const Vector12d from_seed = c.least_violation_seed;
     // The cost and max violation at P (evaluated from the IK seed), or none if P cannot be
@@ -608,8 +655,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       c.warm = seed;
       std::vector<double> rows0(n_ineq + 2 * n_eq);
       y[np] = 0.0;  // t's start: the largest scaled row at P (evaluated with t = 0)
-      phase1Constraints(static_cast<unsigned>(rows0.size()), rows0.data(), static_cast<unsigned>(np + 1), y.data(),
-                        nullptr, &c);
+      phase1Constraints(static_cast<unsigned>(rows0.size()), rows0.data(),
+                        static_cast<unsigned>(np + 1), y.data(), nullptr, &c);
       if (!c.valid) return false;
       // A start that is feasible already (the elastic phase passed through a feasible point
       // and ended elsewhere) needs no phase.
@@ -633,7 +680,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       p1.add_inequality_mconstraint(phase1Constraints, &c, std::vector<double>(rows0.size(), 1e-9));
       p1.set_ftol_rel(settings.ftol_rel);
       p1.set_xtol_rel(settings.xtol_rel);
-      c.phase1_cost_weight = elastic ? 1.0 / (kElasticRho * std::max(1e-9, std::abs(c.ev.cost_J))) : 0.0;
+      c.phase1_cost_weight =
+          elastic ? 1.0 / (kElasticRho * std::max(1e-9, std::abs(c.ev.cost_J))) : 0.0;
       c.phase1 = true;
       c.phase1_reached = false;
       c.phase1_least_violation = std::numeric_limits<double>::infinity();
@@ -642,7 +690,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       double t = 0;
       const nlopt::result r1 = run(p1, y, t);
       c.phase1 = false;
-      if (r1 == nlopt::MAXEVAL_REACHED && !c.phase1_reached) return false;  // cut short, not a local minimum
+      if (r1 == nlopt::MAXEVAL_REACHED && !c.phase1_reached)
+        return false;  // cut short, not a local minimum
       if (c.cancelled || !restart_error.empty()) return false;
       if (elastic) {
         // Its end, where t has come down to 0 if the phase succeeded.
@@ -685,15 +734,16 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       ++out.restarts;
       e.res = run(opt, e.x, f);
       e.seed = c.warm;
-      if (const std::optional<Measure> m =
-              measure(Eigen::Map<const Eigen::VectorXd>(e.x.data(), np).cwiseProduct(c.scale), e.seed)) {
+      if (const std::optional<Measure> m = measure(
+              Eigen::Map<const Eigen::VectorXd>(e.x.data(), np).cwiseProduct(c.scale), e.seed)) {
         e.cost = m->cost;
         e.violation = m->violation;
       }
       return e;
     };
     auto stop = [&] {
-      return c.cancelled || !restart_error.empty() || limit_hit || settings.max_evaluations - c.evaluations <= 0;
+      return c.cancelled || !restart_error.empty() || limit_hit ||
+             settings.max_evaluations - c.evaluations <= 0;
     };
     std::vector<End> ends;
     for (const bool elastic : {true, false}) {
@@ -701,7 +751,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
       // (the least violated point seen) and found no feasible point: a second pure phase
       // is not tried (at 2 m/s it took another 130 evaluations to fail).
       if (stop() || (!elastic && ends.empty())) {
-        if (!elastic && !ends.empty() && limit_hit) branch_notes.push_back("pure not tried: the evaluation limit was reached");
+        if (!elastic && !ends.empty() && limit_hit)
+          branch_notes.push_back("pure not tried: the evaluation limit was reached");
         break;
       }
       Eigen::VectorXd P = from;
@@ -720,8 +771,9 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
         if (e.violation > settings.feasibility_tolerance) {
           note << " led to a feasible point, and SLSQP from there to max violation " << e.violation;
         } else if (!e.converged()) {
-          note << " led to J " << e.cost << (e.res == nlopt::MAXEVAL_REACHED ? " when the evaluation limit was reached"
-                                                                              : " when SLSQP stopped with an error");
+          note << " led to J " << e.cost
+               << (e.res == nlopt::MAXEVAL_REACHED ? " when the evaluation limit was reached"
+                                                   : " when SLSQP stopped with an error");
         } else {
           note << " led to J " << e.cost;
         }
@@ -788,9 +840,9 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     if (!have) out.evaluation = GaitEvaluation{};
     std::ostringstream msg;
     msg << c.error << "; stopped after " << c.evaluations << " evaluations, "
-        << (!have ? "and no point could be re-evaluated"
-                  : feasible_seen ? "returning the best feasible point seen"
-                                  : "returning the last point with finite values (not feasible)");
+        << (!have           ? "and no point could be re-evaluated"
+            : feasible_seen ? "returning the best feasible point seen"
+                            : "returning the last point with finite values (not feasible)");
     return finish(SolveStatus::Failed, msg.str());
   }
   if (c.best_x.size() != np && c.least_violation_x.size() == np) {
@@ -812,26 +864,29 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
   // by rounding than a later one well inside it).
   if (c.best_x.size() == np &&
       (!have || out.evaluation.maxViolation() > settings.feasibility_tolerance ||
-       betterFeasible(c.best_cost, c.best_violation, out.evaluation.cost_J, out.evaluation.maxViolation()))) {
+       betterFeasible(c.best_cost, c.best_violation, out.evaluation.cost_J,
+                      out.evaluation.maxViolation()))) {
     out.P = c.best_x;
     evaluateReturned(&c.best_seed);  // not expected to fail: this point was evaluated before
   }
   if (!have) out.evaluation = GaitEvaluation{};  // nothing half-valid reaches a result file
-  const double viol = have ? out.evaluation.maxViolation() : std::numeric_limits<double>::infinity();
+  const double viol =
+      have ? out.evaluation.maxViolation() : std::numeric_limits<double>::infinity();
   std::ostringstream msg;
   if (c.cancelled || res == nlopt::FORCED_STOP) {
     out.status = SolveStatus::Cancelled;
     msg << "cancelled after " << c.evaluations << " evaluations";
   } else if (!nlopt_error.empty()) {
     out.status = SolveStatus::Failed;
-    msg << "NLopt's SLSQP stopped with an error after " << c.evaluations << " evaluations (NLopt: " << nlopt_error
-        << ")";
+    msg << "NLopt's SLSQP stopped with an error after " << c.evaluations
+        << " evaluations (NLopt: " << nlopt_error << ")";
     if (have) msg << "; the returned point has max violation " << viol;
   } else if (!have) {
     out.status = SolveStatus::Failed;
     msg << "the point SLSQP returned cannot be evaluated: " << final_error;
   } else if (viol > settings.feasibility_tolerance) {
-    out.status = res == nlopt::MAXEVAL_REACHED ? SolveStatus::IterationLimit : SolveStatus::Infeasible;
+    out.status =
+        res == nlopt::MAXEVAL_REACHED ? SolveStatus::IterationLimit : SolveStatus::Infeasible;
     msg << "max violation " << viol << "; violated:";
     int listed = 0;
     for (const Constraint& k : out.evaluation.constraints) {
@@ -842,7 +897,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     msg << "feasible, but the evaluation limit " << settings.max_evaluations << " was reached";
   } else if (no_converged_branch) {
     out.status = SolveStatus::Failed;
-    msg << "SLSQP did not converge from the feasible points the feasibility phases found; returning the best "
+    msg << "SLSQP did not converge from the feasible points the feasibility phases found; "
+           "returning the best "
            "feasible point seen, which is not an optimum";
   } else if (res > 0) {
     out.status = SolveStatus::Converged;
@@ -855,15 +911,19 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, cons
     msg << "NLopt result " << static_cast<int>(res);
   }
   if (phases > 0) {
-    msg << " (SLSQP ended infeasible from the start; " << phases << (phases == 1 ? " feasibility phase" : " feasibility phases")
+    msg << " (SLSQP ended infeasible from the start; " << phases
+        << (phases == 1 ? " feasibility phase" : " feasibility phases")
         << " from its least violated point:";
     for (size_t k = 0; k < branch_notes.size(); ++k) msg << (k ? ", " : " ") << branch_notes[k];
-    if (phase1_failed) msg << "; the violation has a local minimum there, so the study looks infeasible from this start";
+    if (phase1_failed)
+      msg << "; the violation has a local minimum there, so the study looks infeasible from this "
+             "start";
     if (!restart_error.empty()) msg << "; a restart stopped with NLopt's error: " << restart_error;
     msg << ")";
   }
   out.message = msg.str();
-  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
+  out.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
   return out;
 }
 

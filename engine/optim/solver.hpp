@@ -52,12 +52,12 @@ Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem&
 
 struct SolveResult {
   SolveStatus status = SolveStatus::Failed;
-  std::string message;                 ///< NLopt's reason, or the violated constraints
-  Eigen::VectorXd P;                   ///< the returned point (best feasible one seen, if any)
-  GaitEvaluation evaluation;           ///< at P
-  int iterations = 0;                  ///< SLSQP iterations (gradient evaluations)
-  int evaluations = 0;                 ///< evaluations of cost and constraints (distinct points)
-  int restarts = 0;                    ///< SLSQP restarts after an infeasible end (solver.cpp)
+  std::string message;        ///< NLopt's reason, or the violated constraints
+  Eigen::VectorXd P;          ///< the returned point (best feasible one seen, if any)
+  GaitEvaluation evaluation;  ///< at P
+  int iterations = 0;         ///< SLSQP iterations (gradient evaluations)
+  int evaluations = 0;        ///< evaluations of cost and constraints (distinct points)
+  int restarts = 0;           ///< SLSQP restarts after an infeasible end (solver.cpp)
   double wall_time_s = 0.0;
 };
 
@@ -80,8 +80,8 @@ struct SolveResult {
 ///   - NLopt reports an internal error: its text, with the evaluation count.
 /// A line-search trial point that cannot be evaluated (an unreachable pose) is not trouble:
 /// SLSQP is steered back from it.
-SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem, const Eigen::VectorXd& P0,
-                      const SolverSettings& settings,
+SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
+                      const Eigen::VectorXd& P0, const SolverSettings& settings,
                       const std::function<void(const IterationReport&)>& progress = {},
                       const std::atomic<bool>* cancel = nullptr);
 

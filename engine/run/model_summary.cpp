@@ -11,7 +11,8 @@ ModelSummary summarize(const Model& model, const StanceChain& chain,
   ModelSummary s;
   s.robot_name = model.name();
   s.urdf_path = model.source();
-  for (const Link& l : model.links()) s.links.push_back({l.name, l.inertial ? l.inertial->mass_kg : 0.0});
+  for (const Link& l : model.links())
+    s.links.push_back({l.name, l.inertial ? l.inertial->mass_kg : 0.0});
   s.total_mass_kg = chain.totalMass_kg();
   s.gravity_mps2 = -chain.g_S_mps2().z();
   s.stance_sole = chain.stanceSole();

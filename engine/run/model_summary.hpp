@@ -17,7 +17,8 @@ struct ModelSummary {
   };
   struct ChainJointInfo {
     std::string name;
-    Eigen::Vector3d axis_S;  ///< chain axis in S at the zero posture (stance leg: URDF axis reversed)
+    Eigen::Vector3d
+        axis_S;  ///< chain axis in S at the zero posture (stance leg: URDF axis reversed)
     Eigen::Vector3d axis_urdf;
     bool reversed;
     JointLimits limits;
@@ -30,10 +31,10 @@ struct ModelSummary {
   std::string stance_sole, swing_sole;
   std::vector<std::string> bodies;  ///< chain bodies, stance foot first
   std::vector<ChainJointInfo> chain;
-  double stance_leg_length_m = 0.0;   ///< hip joint centre to ankle joint centre
+  double stance_leg_length_m = 0.0;  ///< hip joint centre to ankle joint centre
   double swing_leg_length_m = 0.0;
-  double hip_height_m = 0.0;          ///< hip joint centre above the stance sole plane
-  double hip_width_m = 0.0;           ///< between the two hip joint centres
+  double hip_height_m = 0.0;  ///< hip joint centre above the stance sole plane
+  double hip_width_m = 0.0;   ///< between the two hip joint centres
   Eigen::Vector3d p_S_swingsole_m = Eigen::Vector3d::Zero();  ///< swing sole origin in S
   /// From the stance foot's visual meshes, projected on the sole plane (absent without meshes).
   std::optional<double> sole_length_m, sole_width_m;

@@ -12,7 +12,8 @@ namespace gs {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const std::string& study_dir,
+std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study,
+                                                      const std::string& study_dir,
                                                       Purpose purpose) {
   std::unique_ptr<PreparedStudy> p(new PreparedStudy());
   p->study_ = study;
@@ -24,13 +25,15 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
   Biped biped = analyseBiped(urdf_model, study.biped);
   // Placeholder or missing leg limits would bound the solve by nothing (or by zero).
   const std::vector<LimitIssue> unsettled = study.unsettledLimits(biped.report.limit_issues);
-  if (!unsettled.empty() && purpose == Purpose::Solve) throw std::invalid_argument(unsettledLimitsMessage(unsettled));
+  if (!unsettled.empty() && purpose == Purpose::Solve)
+    throw std::invalid_argument(unsettledLimitsMessage(unsettled));
   auto model = std::make_shared<const Model>(std::move(biped.model));
   // A placeholder limit the study sets is settled: no longer worth a warning.
   p->warnings_ = study.unsettledWarnings(biped.report);
   if (!unsettled.empty()) {
     p->unsettled_ = unsettled;
-    p->warnings_.push_back("a solve is refused until they are set: " + unsettledLimitsMessage(unsettled));
+    p->warnings_.push_back("a solve is refused until they are set: " +
+                           unsettledLimitsMessage(unsettled));
   }
   p->biped_ = std::make_shared<const BipedReport>(std::move(biped.report));
   // A missing or unreadable visual mesh is a warning (drawn as a box), never a refusal.
@@ -49,9 +52,9 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study, const 
   return p;
 }
 
-std::unique_ptr<PreparedStudy> PreparedStudy::loadFile(const std::string& study_path,
-                                                       const std::vector<std::string>& extra_package_paths,
-                                                       Purpose purpose) {
+std::unique_ptr<PreparedStudy> PreparedStudy::loadFile(
+    const std::string& study_path, const std::vector<std::string>& extra_package_paths,
+    Purpose purpose) {
   Study s = loadStudyFile(study_path);
   for (const std::string& d : extra_package_paths) {
     std::error_code ec;
@@ -71,34 +74,39 @@ Eigen::VectorXd PreparedStudy::startingPoint(const std::optional<Eigen::VectorXd
   const int np = parameterCount();
   auto check = [&](const Eigen::VectorXd& P, const std::string& source) {
     if (P.size() != np) {
-      throw std::invalid_argument(source + ": " + std::to_string(P.size()) + " parameters, but this study has " +
-                                  std::to_string(np) + " (12 (n - 1) + 12 + 7 with n = " +
-                                  std::to_string(study_.problem.timing.segments) + ")");
+      throw std::invalid_argument(
+          source + ": " + std::to_string(P.size()) + " parameters, but this study has " +
+          std::to_string(np) +
+          " (12 (n - 1) + 12 + 7 with n = " + std::to_string(study_.problem.timing.segments) + ")");
     }
     for (int i = 0; i < np; ++i) {
-      if (!std::isfinite(P[i])) throw std::invalid_argument(source + ": entry " + std::to_string(i) + " is not finite");
+      if (!std::isfinite(P[i]))
+        throw std::invalid_argument(source + ": entry " + std::to_string(i) + " is not finite");
     }
     return P;
   };
   if (warm) return check(*warm, warm_source);
   if (study_.initial_guess) {
-    const Eigen::VectorXd P = check(Eigen::Map<const Eigen::VectorXd>(study_.initial_guess->data(),
-                                                                      static_cast<Eigen::Index>(study_.initial_guess->size())),
-                                    "$.initial_guess");
+    const Eigen::VectorXd P = check(
+        Eigen::Map<const Eigen::VectorXd>(study_.initial_guess->data(),
+                                          static_cast<Eigen::Index>(study_.initial_guess->size())),
+        "$.initial_guess");
     // The study's own start must lie in the parameter box (docs/parameters.md): an entry
     // outside it is a mistake in the study (1e300 rad would make the first evaluation
     // overflow), refused naming the entry and what it is.
     const ParameterBounds b = ParameterBounds::defaults(*chain_, *problem_);
     const int n = study_.problem.timing.segments;
-    static const char* kPose[7] = {"rear sole x, m", "rear sole y, m", "rear sole yaw, rad", "pelvis x, m",
-                                   "pelvis y, m",    "pelvis z, m",    "pelvis pitch, rad"};
+    static const char* kPose[7] = {"rear sole x, m",   "rear sole y, m", "rear sole yaw, rad",
+                                   "pelvis x, m",      "pelvis y, m",    "pelvis z, m",
+                                   "pelvis pitch, rad"};
     for (int i = 0; i < np; ++i) {
       if (P[i] >= b.lower[i] && P[i] <= b.upper[i]) continue;
       std::ostringstream m;
-      m << "$.initial_guess[" << i << "]: " << P[i] << " is outside the parameter box: expected " << b.lower[i]
-        << " to " << b.upper[i] << " (";
+      m << "$.initial_guess[" << i << "]: " << P[i] << " is outside the parameter box: expected "
+        << b.lower[i] << " to " << b.upper[i] << " (";
       if (i < 12 * (n - 1)) {
-        m << "intermediate configuration " << i / 12 + 1 << ", joint '" << chain_->joints()[i % 12].name << "', rad";
+        m << "intermediate configuration " << i / 12 + 1 << ", joint '"
+          << chain_->joints()[i % 12].name << "', rad";
       } else if (i < 12 * n) {
         m << "qd(T_s) of joint '" << chain_->joints()[i % 12].name << "', rad/s";
       } else {
@@ -125,7 +133,8 @@ std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps)
   p->unsettled_ = unsettled_;
   p->chain_ = chain_;
   p->limits_ = limits_;
-  p->problem_ = std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);
+  p->problem_ =
+      std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);
   return p;
 }
 

@@ -29,9 +29,9 @@ class PreparedStudy {
   /// loadStudyFile + prepare; messages name the study file. `extra_package_paths` (the
   /// CLI's --package-path, relative to the working folder) come after the study's own
   /// model.package_paths and are recorded, absolute, in study().
-  static std::unique_ptr<PreparedStudy> loadFile(const std::string& study_path,
-                                                 const std::vector<std::string>& extra_package_paths = {},
-                                                 Purpose purpose = Purpose::Solve);
+  static std::unique_ptr<PreparedStudy> loadFile(
+      const std::string& study_path, const std::vector<std::string>& extra_package_paths = {},
+      Purpose purpose = Purpose::Solve);
 
   const Study& study() const { return study_; }
   const std::string& urdfPath() const { return urdf_abs_; }  ///< absolute path of the URDF loaded
@@ -74,7 +74,7 @@ class PreparedStudy {
   Study study_;
   std::string study_dir_;
   std::string urdf_abs_;
-  std::shared_ptr<const Model> model_;         // shared by withImposedSpeed copies
+  std::shared_ptr<const Model> model_;  // shared by withImposedSpeed copies
   std::shared_ptr<const BipedReport> biped_;
   SymmetryReport symmetry_;
   std::vector<std::string> warnings_;

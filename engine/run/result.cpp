@@ -19,7 +19,9 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 
 /// JSON has no NaN: a value that is not finite is written as null.
-json num(double x) { return std::isfinite(x) ? json(x + 0.0) : json(nullptr); }
+json num(double x) {
+  return std::isfinite(x) ? json(x + 0.0) : json(nullptr);
+}
 
 template <class V>
 json arr(const V& v) {
@@ -43,13 +45,15 @@ const char* senseName(Sense s) {
   }
 }
 
-
 /// URDF rpy (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation.
 Eigen::Vector3d rpyOf(const Eigen::Matrix3d& R) {
-  return {std::atan2(R(2, 1), R(2, 2)), std::atan2(-R(2, 0), std::hypot(R(2, 1), R(2, 2))), std::atan2(R(1, 0), R(0, 0))};
+  return {std::atan2(R(2, 1), R(2, 2)), std::atan2(-R(2, 0), std::hypot(R(2, 1), R(2, 2))),
+          std::atan2(R(1, 0), R(0, 0))};
 }
 
-json vec3(const Eigen::Vector3d& v) { return json::array({num(v.x()), num(v.y()), num(v.z())}); }
+json vec3(const Eigen::Vector3d& v) {
+  return json::array({num(v.x()), num(v.y()), num(v.z())});
+}
 
 /// What the gait used of the URDF, so that an independent tool can rebuild the reduced model
 /// from the URDF alone: the locked joints' values, the soles, the symmetry, the joint classes.
@@ -58,7 +62,8 @@ void describeReduction(const PreparedStudy& prep, json& model) {
   const StanceChain& chain = prep.chain();
   json locked = json::object();
   for (const LockedJoint& l : b.locked) {
-    if (l.type == JointType::Floating || l.type == JointType::Planar) continue;  // the free base is dropped
+    if (l.type == JointType::Floating || l.type == JointType::Planar)
+      continue;  // the free base is dropped
     locked[l.name] = num(l.value);
   }
   model["locked_joints"] = locked;
@@ -96,7 +101,11 @@ void describeReduction(const PreparedStudy& prep, json& model) {
   model["symmetrised"] = sym.symmetrised;
   json largest = json::array();
   for (const Asymmetry& a : sym.largest) {
-    largest.push_back({{"where", a.where}, {"quantity", a.quantity}, {"a", a.a}, {"b", a.b}, {"relative", num(a.relative)}});
+    largest.push_back({{"where", a.where},
+                       {"quantity", a.quantity},
+                       {"a", a.a},
+                       {"b", a.b},
+                       {"relative", num(a.relative)}});
   }
   model["largest_asymmetry"] = {{"summary", sym.summary()},
                                 {"mass_relative", num(sym.largest_mass_relative)},
@@ -122,7 +131,8 @@ ResultSummary summarizeResult(const PreparedStudy& prep, const GaitEvaluation& e
   const double m = prep.chain().totalMass_kg(), g = -prep.chain().g_S_mps2().z();
   double fz_integral = 0.0;
   for (size_t k = 0; k + 1 < h.t_s.size(); ++k) {
-    fz_integral += 0.5 * (ev.ground[k].force_S_N.z() + ev.ground[k + 1].force_S_N.z()) * (h.t_s[k + 1] - h.t_s[k]);
+    fz_integral += 0.5 * (ev.ground[k].force_S_N.z() + ev.ground[k + 1].force_S_N.z()) *
+                   (h.t_s[k + 1] - h.t_s[k]);
   }
   s.mean_ground_force_z_N = fz_integral / Ts;
   s.weight_N = m * g;
@@ -131,10 +141,14 @@ ResultSummary summarizeResult(const PreparedStudy& prep, const GaitEvaluation& e
   s.min_cop_margin_m = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < ev.cop_S_m.size(); ++k) {
     const Eigen::Vector2d& p = ev.cop_S_m[k];  // the rectangle −L ≤ x ≤ 0, |y| ≤ l/2
-    const double margin = std::min({-p.x(), p.x() + c.sole_length_m, c.sole_width_m / 2 - std::abs(p.y())});
-    s.min_cop_margin_m = std::min(s.min_cop_margin_m, std::isfinite(margin) ? margin : -std::numeric_limits<double>::infinity());
+    const double margin =
+        std::min({-p.x(), p.x() + c.sole_length_m, c.sole_width_m / 2 - std::abs(p.y())});
+    s.min_cop_margin_m =
+        std::min(s.min_cop_margin_m,
+                 std::isfinite(margin) ? margin : -std::numeric_limits<double>::infinity());
     s.max_abs_torque_Nm = std::max(s.max_abs_torque_Nm, ev.torque_Nm[k].cwiseAbs().maxCoeff());
-    s.max_abs_joint_rate_radps = std::max(s.max_abs_joint_rate_radps, h.qd_radps[k].cwiseAbs().maxCoeff());
+    s.max_abs_joint_rate_radps =
+        std::max(s.max_abs_joint_rate_radps, h.qd_radps[k].cwiseAbs().maxCoeff());
   }
   return s;
 }
@@ -233,9 +247,11 @@ std::string samplesToCsv(const PreparedStudy& prep, const SolveResult& r) {
   const HalfStep& h = ev.step;
   std::ostringstream out;
   out << "t_s";
-  const char* kinds[4][2] = {{"q_", "_rad"}, {"qd_", "_radps"}, {"qdd_", "_radps2"}, {"torque_", "_Nm"}};
+  const char* kinds[4][2] = {
+      {"q_", "_rad"}, {"qd_", "_radps"}, {"qdd_", "_radps2"}, {"torque_", "_Nm"}};
   for (const auto& k : kinds) {
-    for (const ChainJoint& cj : prep.chain().joints()) out << ',' << csvField(k[0] + cj.name + k[1]);
+    for (const ChainJoint& cj : prep.chain().joints())
+      out << ',' << csvField(k[0] + cj.name + k[1]);
   }
   out << ",ground_force_x_N,ground_force_y_N,ground_force_z_N"
          ",ground_moment_x_Nm,ground_moment_y_Nm,ground_moment_z_Nm,cop_x_m,cop_y_m\n";
@@ -258,7 +274,8 @@ void writeResultFiles(const PreparedStudy& prep, const SolveResult& r, const std
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
-    throw std::runtime_error(dir + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
+    throw std::runtime_error(dir + ": cannot create the output folder" +
+                             (ec ? " (" + ec.message() + ")" : ""));
   }
   writeFilesAtomically({{(fs::path(dir) / "result.json").string(), result},
                         {(fs::path(dir) / "samples.csv").string(), samples}});
@@ -267,9 +284,11 @@ void writeResultFiles(const PreparedStudy& prep, const SolveResult& r, const std
 ResultParameters readResultParameters(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + (fs::exists(path, ec) ? ": not a regular file" : ": no such result file"));
+    throw std::invalid_argument(
+        path + (fs::exists(path, ec) ? ": not a regular file" : ": no such result file"));
   }
-  if (fs::file_size(path, ec) > (256u << 20)) throw std::invalid_argument(path + ": larger than 256 MiB");
+  if (fs::file_size(path, ec) > (256u << 20))
+    throw std::invalid_argument(path + ": larger than 256 MiB");
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
@@ -287,14 +306,16 @@ ResultParameters parseResultParameters(const std::string& text, const std::strin
   auto fail = [&](const std::string& key, const std::string& what) {
     throw std::invalid_argument(path + ": " + key + ": " + what);
   };
-  if (!j.is_object() || j.value("format", json()) != "gaitstudio.result") fail("$.format", "expected \"gaitstudio.result\"");
+  if (!j.is_object() || j.value("format", json()) != "gaitstudio.result")
+    fail("$.format", "expected \"gaitstudio.result\"");
   if (j.value("version", json()) != 1) fail("$.version", "expected 1");
   ResultParameters out;
   const json* params = nullptr;
   if (j.contains("solution") && j["solution"].is_object() && j["solution"].contains("parameters")) {
     params = &j["solution"]["parameters"];
   }
-  if (params == nullptr || !params->is_array()) fail("$.solution.parameters", "missing (an array of numbers)");
+  if (params == nullptr || !params->is_array())
+    fail("$.solution.parameters", "missing (an array of numbers)");
   out.parameters.resize(static_cast<Eigen::Index>(params->size()));
   for (size_t i = 0; i < params->size(); ++i) {
     const json& v = (*params)[i];
@@ -304,12 +325,14 @@ ResultParameters parseResultParameters(const std::string& text, const std::strin
     out.parameters[static_cast<Eigen::Index>(i)] = v.get<double>();
   }
   const json model = j.value("model", json::object());
-  if (!model.contains("joints") || !model["joints"].is_array()) fail("$.model.joints", "missing (an array of names)");
+  if (!model.contains("joints") || !model["joints"].is_array())
+    fail("$.model.joints", "missing (an array of names)");
   for (const json& n : model["joints"]) {
     if (!n.is_string()) fail("$.model.joints", "expected joint names");
     out.joints.push_back(n.get<std::string>());
   }
-  if (!model.contains("stance_sole") || !model["stance_sole"].is_string()) fail("$.model.stance_sole", "missing");
+  if (!model.contains("stance_sole") || !model["stance_sole"].is_string())
+    fail("$.model.stance_sole", "missing");
   out.stance_sole = model["stance_sole"].get<std::string>();
   // Read as a double first: json's get<int>() of 1e300 or 2^40 is an out-of-range cast.
   const json* segments = nullptr;
@@ -317,7 +340,8 @@ ResultParameters parseResultParameters(const std::string& text, const std::strin
       j["study"]["timing"].is_object() && j["study"]["timing"].contains("segments")) {
     segments = &j["study"]["timing"]["segments"];
   }
-  if (segments == nullptr || !segments->is_number()) fail("$.study.timing.segments", "missing (an integer)");
+  if (segments == nullptr || !segments->is_number())
+    fail("$.study.timing.segments", "missing (an integer)");
   const double n = segments->get<double>();
   if (std::floor(n) != n || n < 1 || n > std::numeric_limits<int>::max()) {
     std::ostringstream shown;
@@ -332,17 +356,20 @@ Eigen::VectorXd warmStartFromResult(const PreparedStudy& prep, const std::string
   return warmStartFromParameters(prep, readResultParameters(path), path);
 }
 
-Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prep, const ResultParameters& r, const std::string& path) {
+Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prep, const ResultParameters& r,
+                                        const std::string& path) {
   std::vector<std::string> names;
   for (const ChainJoint& cj : prep.chain().joints()) names.push_back(cj.name);
-  if (r.joints != names) throw std::invalid_argument(path + ": $.model.joints: not this study's chain");
+  if (r.joints != names)
+    throw std::invalid_argument(path + ": $.model.joints: not this study's chain");
   if (r.stance_sole != prep.chain().stanceSole()) {
-    throw std::invalid_argument(path + ": $.model.stance_sole: '" + r.stance_sole + "', the study stands on '" +
-                                prep.chain().stanceSole() + "'");
+    throw std::invalid_argument(path + ": $.model.stance_sole: '" + r.stance_sole +
+                                "', the study stands on '" + prep.chain().stanceSole() + "'");
   }
   if (r.segments != prep.study().problem.timing.segments) {
     throw std::invalid_argument(path + ": $.study.timing.segments: " + std::to_string(r.segments) +
-                                ", the study has " + std::to_string(prep.study().problem.timing.segments));
+                                ", the study has " +
+                                std::to_string(prep.study().problem.timing.segments));
   }
   return prep.startingPoint(r.parameters, path + ": $.solution.parameters");
 }

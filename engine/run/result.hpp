@@ -14,13 +14,14 @@ namespace gs {
 /// what `optimize` prints): how the ground carries the robot and how far the CoP stays from
 /// the sole's edges.
 struct ResultSummary {
-  double mean_ground_force_z_N = 0.0;   ///< (1/T_s) ∫ F_z dt (trapezoid rule)
-  double weight_N = 0.0;                ///< m g
-  double impulse_z_N_s = 0.0;           ///< vertical impact impulse on the landing sole
+  double mean_ground_force_z_N = 0.0;  ///< (1/T_s) ∫ F_z dt (trapezoid rule)
+  double weight_N = 0.0;               ///< m g
+  double impulse_z_N_s = 0.0;          ///< vertical impact impulse on the landing sole
   /// (∫ F_z dt + impulse_z) / (m g T_s): 1 for a periodic gait (vertical momentum balance).
   double vertical_momentum_balance = 0.0;
-  double min_cop_margin_m = 0.0;        ///< smallest distance from the CoP to a sole edge, over the samples
-  double max_abs_torque_Nm = 0.0;       ///< over joints and samples
+  double min_cop_margin_m =
+      0.0;  ///< smallest distance from the CoP to a sole edge, over the samples
+  double max_abs_torque_Nm = 0.0;  ///< over joints and samples
   double max_abs_joint_rate_radps = 0.0;
 };
 ResultSummary summarizeResult(const PreparedStudy& prepared, const GaitEvaluation& evaluation);
@@ -38,7 +39,8 @@ std::string samplesToCsv(const PreparedStudy& prepared, const SolveResult& resul
 std::string csvNumber(double x, int significant = 17);
 
 /// Writes `dir`/result.json and `dir`/samples.csv (the folder is created if missing).
-void writeResultFiles(const PreparedStudy& prepared, const SolveResult& result, const std::string& dir);
+void writeResultFiles(const PreparedStudy& prepared, const SolveResult& result,
+                      const std::string& dir);
 
 /// What a warm start needs from a result file: its parameter vector and the model it was
 /// solved for. Throws std::invalid_argument naming the file and the key at fault.
@@ -57,7 +59,8 @@ ResultParameters parseResultParameters(const std::string& text, const std::strin
 /// same stance sole, same n); returns the parameter vector.
 Eigen::VectorXd warmStartFromResult(const PreparedStudy& prepared, const std::string& path);
 /// The same check on parameters already read; `source` names the result in messages.
-Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prepared, const ResultParameters& parameters,
+Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prepared,
+                                        const ResultParameters& parameters,
                                         const std::string& source);
 
 }  // namespace gs

@@ -13,7 +13,8 @@ namespace gs {
 namespace {
 
 bool isFeasible(const SolveResult& r, double tol) {
-  return !r.evaluation.step.t_s.empty() && r.status != SolveStatus::Failed && r.evaluation.maxViolation() <= tol;
+  return !r.evaluation.step.t_s.empty() && r.status != SolveStatus::Failed &&
+         r.evaluation.maxViolation() <= tol;
 }
 
 /// `a` better than `b`: feasible where b is not, or both feasible and a's J lower by more
@@ -41,11 +42,13 @@ std::vector<double> parseSpeedRange(const std::string& text) {
       used = 0;
     }
     if (used != part.size() || part.empty() || !std::isfinite(x)) {
-      throw std::invalid_argument("--speeds '" + text + "': '" + part + "' is not a number (expected FROM:TO:STEP in m/s)");
+      throw std::invalid_argument("--speeds '" + text + "': '" + part +
+                                  "' is not a number (expected FROM:TO:STEP in m/s)");
     }
     v.push_back(x);
   }
-  if (v.size() != 3) throw std::invalid_argument("--speeds '" + text + "': expected FROM:TO:STEP in m/s");
+  if (v.size() != 3)
+    throw std::invalid_argument("--speeds '" + text + "': expected FROM:TO:STEP in m/s");
   const double from = v[0], to = v[1], step = v[2];
   if (!(from > 0)) throw std::invalid_argument("--speeds '" + text + "': FROM must be > 0 m/s");
   if (!(to >= from)) throw std::invalid_argument("--speeds '" + text + "': TO must be >= FROM");
@@ -57,18 +60,20 @@ std::vector<double> parseSpeedRange(const std::string& text) {
   return speeds;
 }
 
-SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, const SweepProgress& progress,
-                          const std::atomic<bool>* cancel) {
+SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s,
+                          const SweepProgress& progress, const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
   const int K = static_cast<int>(s.speeds_mps.size());
   if (K == 0) throw std::invalid_argument("the sweep has no speeds");
   for (int i = 0; i < K; ++i) {
-    if (!(s.speeds_mps[i] > 0) || !std::isfinite(s.speeds_mps[i]) || (i > 0 && !(s.speeds_mps[i] > s.speeds_mps[i - 1]))) {
+    if (!(s.speeds_mps[i] > 0) || !std::isfinite(s.speeds_mps[i]) ||
+        (i > 0 && !(s.speeds_mps[i] > s.speeds_mps[i - 1]))) {
       throw std::invalid_argument("sweep speeds must be finite, > 0 and increasing");
     }
   }
   if (s.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
-  if (!study.unsettledLimits().empty()) throw std::invalid_argument(unsettledLimitsMessage(study.unsettledLimits()));
+  if (!study.unsettledLimits().empty())
+    throw std::invalid_argument(unsettledLimitsMessage(study.unsettledLimits()));
   const double tol = study.study().solver.feasibility_tolerance;
   std::vector<std::unique_ptr<PreparedStudy>> problems(K);
   for (int i = 0; i < K; ++i) problems[i] = study.withImposedSpeed(s.speeds_mps[i]);
@@ -82,8 +87,8 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
   };
   std::atomic<int> solves{0};
   std::atomic<long> evaluations{0};
-  auto solve = [&](const PreparedStudy& prob, double speed, const Eigen::VectorXd& from, int round, int warm_from,
-                   double warm_from_speed, bool phases = true) {
+  auto solve = [&](const PreparedStudy& prob, double speed, const Eigen::VectorXd& from, int round,
+                   int warm_from, double warm_from_speed, bool phases = true) {
     SweepPoint p;
     p.speed_mps = speed;
     p.round = round;
@@ -102,7 +107,8 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
   SweepResult out;
   out.points.resize(K);
   parallelFor(K, s.jobs, [&](int i) {
-    out.points[i] = solve(*problems[i], s.speeds_mps[i], P0, 0, -1, std::numeric_limits<double>::quiet_NaN());
+    out.points[i] =
+        solve(*problems[i], s.speeds_mps[i], P0, 0, -1, std::numeric_limits<double>::quiet_NaN());
     report(out.points[i], true, "start");
   });
   std::vector<char> changed(K, 1);
@@ -114,8 +120,8 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s, co
       for (int j : {i - 1, i + 1}) {
         if (j < 0 || j >= K || !changed[j] || !prev[j].feasible || cancelled()) continue;
         // A speed with a feasible gait only looks for a cheaper one: no feasibility phases.
-        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j, s.speeds_mps[j],
-                             !out.points[i].feasible);
+        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j,
+                             s.speeds_mps[j], !out.points[i].feasible);
         const bool keep = p.result.status != SolveStatus::Cancelled && better(p, out.points[i]);
         report(p, keep, "warm");
         if (keep) {

@@ -30,25 +30,26 @@ struct SweepSettings {
 
 struct SweepPoint {
   double speed_mps = 0.0;
-  int round = 0;                   ///< the round that produced the kept result
-  int warm_from = -1;              ///< grid index of the neighbour it was warm-started from; −1: none on the grid
+  int round = 0;  ///< the round that produced the kept result
+  int warm_from =
+      -1;  ///< grid index of the neighbour it was warm-started from; −1: none on the grid
   /// Speed of the solution it was warm-started from (a grid neighbour or, in the bisection,
   /// the last feasible speed); NaN: the study's start.
   double warm_from_speed_mps = std::numeric_limits<double>::quiet_NaN();
-  bool feasible = false;           ///< every constraint within the solver's feasibility tolerance
+  bool feasible = false;  ///< every constraint within the solver's feasibility tolerance
   SolveResult result;
 };
 
 struct SweepResult {
-  std::vector<SweepPoint> points;  ///< one per grid speed, in grid order
+  std::vector<SweepPoint> points;      ///< one per grid speed, in grid order
   std::vector<SweepPoint> refinement;  ///< the bisection's solves, in order
   /// Largest speed with a feasible solution (grid and refinement); NaN if none.
   double largest_feasible_speed_mps = 0.0;
   /// Smallest speed above it found infeasible (NaN if the grid's last speed is feasible).
   double smallest_infeasible_speed_mps = 0.0;
   int rounds = 0;
-  int solves = 0;                  ///< every solve run, kept or not (grid, warm starts, bisection)
-  long evaluations = 0;            ///< their evaluations of cost and constraints, summed
+  int solves = 0;        ///< every solve run, kept or not (grid, warm starts, bisection)
+  long evaluations = 0;  ///< their evaluations of cost and constraints, summed
   double wall_time_s = 0.0;
   bool cancelled = false;
 };
@@ -61,6 +62,7 @@ std::vector<double> parseSpeedRange(const std::string& text);
 using SweepProgress = std::function<void(const SweepPoint& point, bool kept, const char* phase)>;
 
 SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& settings,
-                          const SweepProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+                          const SweepProgress& progress = {},
+                          const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace gs

@@ -129,6 +129,8 @@ void parallelFor(int n, int jobs, const std::function<void(int)>& task) {
   if (error) std::rethrow_exception(error);
 }
 
-int workerPoolThreads() { return WorkerPool::instance().threads(); }
+int workerPoolThreads() {
+  return WorkerPool::instance().threads();
+}
 
 }  // namespace gs

@@ -25,9 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     gs::fuzz::check(m.normals.size() == m.positions_m.size(), "one normal per vertex");
     gs::fuzz::check(m.positions_m.size() <= gs::kMaxMeshVertices, "vertex limit");
     gs::fuzz::check(m.triangleCount() <= gs::kMaxMeshTriangles, "triangle limit");
-    for (std::uint32_t i : m.indices) gs::fuzz::check(i < m.positions_m.size(), "index out of range");
+    for (std::uint32_t i : m.indices)
+      gs::fuzz::check(i < m.positions_m.size(), "index out of range");
     for (const auto& p : m.positions_m) gs::fuzz::check(p.allFinite(), "non-finite vertex");
-    for (const auto& n : m.normals) gs::fuzz::check(std::abs(n.norm() - 1.0f) < 1e-3f, "normal not unit");
+    for (const auto& n : m.normals)
+      gs::fuzz::check(std::abs(n.norm() - 1.0f) < 1e-3f, "normal not unit");
   } catch (const std::invalid_argument&) {
   }
   return 0;

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "run/result.hpp"
 #include "io/study.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 
 namespace {
 const gs::PreparedStudy& paperStudy() {

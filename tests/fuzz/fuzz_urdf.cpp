@@ -14,10 +14,13 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string xml(reinterpret_cast<const char*>(data), size);
   try {
-    const gs::Model model = gs::Model::loadUrdfString(xml, "fuzz.urdf", GAITSTUDIO_MODELS_DIR "/spejbl");
-    gs::fuzz::check(model.rootLink() >= 0 && model.rootLink() < static_cast<int>(model.links().size()),
-                    "root link out of range");
-    gs::fuzz::check(model.joints().size() + 1 == model.links().size(), "a tree has one joint fewer than links");
+    const gs::Model model =
+        gs::Model::loadUrdfString(xml, "fuzz.urdf", GAITSTUDIO_MODELS_DIR "/spejbl");
+    gs::fuzz::check(
+        model.rootLink() >= 0 && model.rootLink() < static_cast<int>(model.links().size()),
+        "root link out of range");
+    gs::fuzz::check(model.joints().size() + 1 == model.links().size(),
+                    "a tree has one joint fewer than links");
     gs::fuzz::check(model.zeroPosePoses().size() == model.links().size(), "zero posture size");
     for (const char* sole : {"r_sole", "l_sole"}) {
       const gs::StanceChain chain = gs::StanceChain::build(model, sole);

@@ -28,13 +28,16 @@ namespace {
 /// Pixels that differ between two images of the same size (any channel by more than 8).
 int differingPixels(const QImage& a, const QImage& b) {
   if (a.size() != b.size()) return -1;
-  const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
+  const QImage x = a.convertToFormat(QImage::Format_RGB32),
+               y = b.convertToFormat(QImage::Format_RGB32);
   int n = 0;
   for (int r = 0; r < x.height(); ++r) {
     const QRgb* p = reinterpret_cast<const QRgb*>(x.constScanLine(r));
     const QRgb* q = reinterpret_cast<const QRgb*>(y.constScanLine(r));
     for (int c = 0; c < x.width(); ++c) {
-      if (std::abs(qRed(p[c]) - qRed(q[c])) > 8 || std::abs(qGreen(p[c]) - qGreen(q[c])) > 8 || std::abs(qBlue(p[c]) - qBlue(q[c])) > 8) ++n;
+      if (std::abs(qRed(p[c]) - qRed(q[c])) > 8 || std::abs(qGreen(p[c]) - qGreen(q[c])) > 8 ||
+          std::abs(qBlue(p[c]) - qBlue(q[c])) > 8)
+        ++n;
     }
   }
   return n;
@@ -60,7 +63,8 @@ class TestAppGl : public QObject {
     QVERIFY(tmp_.isValid());
     isolateSettings(tmp_);
     QDir().mkpath(GAITSTUDIO_TEST_OUTPUT_DIR);
-    QVERIFY2(ResultViews::openGlAvailable(), "no OpenGL 3.3 on this platform: run under xvfb-run with QT_QPA_PLATFORM=xcb");
+    QVERIFY2(ResultViews::openGlAvailable(),
+             "no OpenGL 3.3 on this platform: run under xvfb-run with QT_QPA_PLATFORM=xcb");
   }
 
   void solvesAndPlaysTheGaitIn3dWithScreenshots() {

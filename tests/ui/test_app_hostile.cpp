@@ -22,8 +22,8 @@
 
 #include <algorithm>
 
-#include "run/result.hpp"
 #include "io/study.hpp"
+#include "run/result.hpp"
 #include "ui/widgets/engine_runner.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/progress_panel.hpp"
@@ -48,10 +48,13 @@ constexpr int kSlowdown = 1;
 
 /// Waits for the `count`-th runFinished and for the runner to be idle again.
 bool waitForRuns(MainWindow& w, QSignalSpy& done, int count, int timeout_ms = 120000 * kSlowdown) {
-  return QTest::qWaitFor([&] { return done.count() >= count && !w.runner()->isRunning(); }, timeout_ms);
+  return QTest::qWaitFor([&] { return done.count() >= count && !w.runner()->isRunning(); },
+                         timeout_ms);
 }
 
-SolveOutcome outcomeAt(const QSignalSpy& done, int i) { return done.at(i).first().value<SolveOutcome>(); }
+SolveOutcome outcomeAt(const QSignalSpy& done, int i) {
+  return done.at(i).first().value<SolveOutcome>();
+}
 
 /// The paper study with a finer grid: a solve of several seconds, long enough to be caught
 /// in flight by a few dialogs (it is cancelled, never run to its end).
@@ -66,7 +69,9 @@ QByteArray slurp(const QString& path) {
   return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
-qint64 pageRounded(qint64 bytes) { return (bytes + 4095) / 4096 * 4096; }
+qint64 pageRounded(qint64 bytes) {
+  return (bytes + 4095) / 4096 * 4096;
+}
 
 }  // namespace
 
@@ -82,9 +87,11 @@ class TestAppHostile : public QObject {
     QVERIFY(tmp_.isValid());
     isolateSettings(tmp_);
     fast_study_ = writeStudy(tmp_.filePath("fast.json"), fastStudyJson());
-    std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::loadFile(fast_study_.toStdString());
-    auto result = std::make_shared<SolveResult>(
-        solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(), prepared->study().solver));
+    std::shared_ptr<const PreparedStudy> prepared =
+        PreparedStudy::loadFile(fast_study_.toStdString());
+    auto result = std::make_shared<SolveResult>(solveGait(prepared->chain(), prepared->problem(),
+                                                          prepared->startingPoint(),
+                                                          prepared->study().solver));
     QCOMPARE(result->status, SolveStatus::Converged);
     fast_.view = GaitViewData::from(*prepared, *result);
     fast_.prepared = prepared;
@@ -114,15 +121,16 @@ class TestAppHostile : public QObject {
     t.start();
     QVERIFY(w->close());
     const qint64 close_ms = t.elapsed();
-    qInfo("close during a sweep (16 speeds, %d threads) returned after %lld ms", QThread::idealThreadCount(),
-          static_cast<long long>(close_ms));
+    qInfo("close during a sweep (16 speeds, %d threads) returned after %lld ms",
+          QThread::idealThreadCount(), static_cast<long long>(close_ms));
     // close() cancelled the sweep, joined its worker (and the worker's own pool) and handed
     // the cancelled sweep to its dialog before it returned.
     QVERIFY(!w->runner()->isRunning());
     QCOMPARE(finished.count(), 1);
     QVERIFY(dlg->outcome());
     QVERIFY(dlg->outcome()->result->cancelled);
-    QVERIFY2(close_ms < 2000 * kSlowdown, qPrintable(QStringLiteral("close took %1 ms").arg(close_ms)));
+    QVERIFY2(close_ms < 2000 * kSlowdown,
+             qPrintable(QStringLiteral("close took %1 ms").arg(close_ms)));
     QCOMPARE(folderListing(dir), before);  // nothing written next to the study, nothing partial
     {
       QSettings s;
@@ -166,7 +174,8 @@ class TestAppHostile : public QObject {
     // Back to idle.
     QVERIFY(w.action("actionRun")->isEnabled());
     QVERIFY(!w.action("actionCancel")->isEnabled());
-    QVERIFY2(w.progressPanel()->status().startsWith("Cancelled"), qPrintable(w.progressPanel()->status()));
+    QVERIFY2(w.progressPanel()->status().startsWith("Cancelled"),
+             qPrintable(w.progressPanel()->status()));
     QCOMPARE(w.lastOutcome()->result->status, SolveStatus::Cancelled);
     // The presses are spent: the next run is not cancelled by any of them.
     for (int i = 0; i < 10; ++i) w.action("actionCancel")->trigger();
@@ -196,13 +205,15 @@ class TestAppHostile : public QObject {
       QTest::mouseClick(cancel, Qt::LeftButton);  // a click on the disabled button does nothing
       QCoreApplication::processEvents();
     }
-    QVERIFY(QTest::qWaitFor([&] { return finished.count() >= 1 && !w.runner()->isRunning(); }, 30000 * kSlowdown));
+    QVERIFY(QTest::qWaitFor([&] { return finished.count() >= 1 && !w.runner()->isRunning(); },
+                            30000 * kSlowdown));
     QTest::qWait(50);
     QCOMPARE(finished.count(), 1);
     QCOMPARE(ended.count(), 1);
     QCOMPARE(idle.count(), 1);
     QVERIFY(dlg->outcome()->result->cancelled);
-    QVERIFY2(dlg->statusLabel()->text().startsWith("Cancelled"), qPrintable(dlg->statusLabel()->text()));
+    QVERIFY2(dlg->statusLabel()->text().startsWith("Cancelled"),
+             qPrintable(dlg->statusLabel()->text()));
     QVERIFY(!cancel->isEnabled());
     QVERIFY(run->isEnabled());
     QVERIFY(w.action("actionRun")->isEnabled());
@@ -229,7 +240,8 @@ class TestAppHostile : public QObject {
     QVERIFY(worker);
     QElapsedTimer t;
     t.start();
-    while (!worker->isFinished() && t.elapsed() < 120000 * kSlowdown) QThread::msleep(1);  // no event processing
+    while (!worker->isFinished() && t.elapsed() < 120000 * kSlowdown)
+      QThread::msleep(1);  // no event processing
     QVERIFY(worker->isFinished());
     QVERIFY(w.runner()->isRunning());
     QVERIFY(w.action("actionCancel")->isEnabled());
@@ -266,7 +278,8 @@ class TestAppHostile : public QObject {
     constexpr int kRuns = 16;
     for (int i = 1; i <= kRuns; ++i) {
       QVERIFY(w.startOptimise());
-      const qint64 at_ms = length_ms * (i - 1) * 5 / (4 * (kRuns - 1));  // 0 … 1.25 × the run's length
+      const qint64 at_ms =
+          length_ms * (i - 1) * 5 / (4 * (kRuns - 1));  // 0 … 1.25 × the run's length
       t.restart();
       while (t.elapsed() < at_ms) QCoreApplication::processEvents();
       w.action("actionCancel")->trigger();
@@ -319,7 +332,8 @@ class TestAppHostile : public QObject {
     QCOMPARE(keep.titles.size(), 4);
     for (int i = 0; i < 4; ++i) {
       QCOMPARE(keep.titles[i], QStringLiteral("A run is in progress"));
-      QVERIFY2(keep.texts[i].contains(i < 3 ? "other-during-run.json" : "spejbl.urdf"), qPrintable(keep.texts[i]));
+      QVERIFY2(keep.texts[i].contains(i < 3 ? "other-during-run.json" : "spejbl.urdf"),
+               qPrintable(keep.texts[i]));
     }
     // Declined: the study, its model and the run are untouched.
     QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
@@ -425,7 +439,8 @@ class TestAppHostile : public QObject {
     QTest::addColumn<QString>("what");
     QTest::addColumn<bool>("full");
     for (const char* what : {"csv", "json", "png", "svg", "pdf", "report", "save-as", "save"}) {
-      QTest::newRow(qPrintable(QStringLiteral("%1, read-only").arg(what))) << QString(what) << false;
+      QTest::newRow(qPrintable(QStringLiteral("%1, read-only").arg(what)))
+          << QString(what) << false;
       QTest::newRow(qPrintable(QStringLiteral("%1, full disk").arg(what))) << QString(what) << true;
     }
   }
@@ -440,7 +455,8 @@ class TestAppHostile : public QObject {
     const bool save = what == "save" || what == "save-as";
     // "save" writes the study over its own file, so it lives on the mount (written there
     // before the file system turns read-only or full).
-    const QString study = what == "save" ? writeStudy(dir + "/study.json", fastStudyJson()) : fast_study_;
+    const QString study =
+        what == "save" ? writeStudy(dir + "/study.json", fastStudyJson()) : fast_study_;
     MainWindow w(fresh(study));
     w.showOutcome(fast_);
     QVERIFY(w.action("actionExportCsv")->isEnabled());
@@ -482,7 +498,8 @@ class TestAppHostile : public QObject {
       const QStringList files = folderListing(probe);
       QVERIFY(!files.isEmpty());
       // The charts are written in chartNames() order.
-      const QString first = files.size() == 1 ? files.first() : ResultViews::chartNames().first() + "." + what;
+      const QString first =
+          files.size() == 1 ? files.first() : ResultViews::chartNames().first() + "." + what;
       QVERIFY2(files.contains(first), qPrintable(files.join(", ")));
       first_file = QFileInfo(probe + "/" + first).size();
       for (const QString& f : files) total += QFileInfo(probe + "/" + f).size();
@@ -496,7 +513,8 @@ class TestAppHostile : public QObject {
       // group's clean-up must remove both.
       const bool charts = what == "png" || what == "svg" || what == "pdf";
       const qint64 leave = charts ? pageRounded(first_file) + 4096 : (total > 4096 ? 4096 : 0);
-      QVERIFY2(total > leave, qPrintable(QStringLiteral("%1 bytes fit into %2").arg(total).arg(leave)));
+      QVERIFY2(total > leave,
+               qPrintable(QStringLiteral("%1 bytes fit into %2").arg(total).arg(leave)));
       QVERIFY(mount.fillLeaving(leave));
       reason = QString::fromLocal8Bit(std::strerror(ENOSPC));  // "No space left on device"
     } else {
@@ -560,7 +578,8 @@ class TestAppHostile : public QObject {
     auto reasonOf = [](const SolveOutcome& o) {
       return o.result ? QString::fromStdString(o.result->message) : o.error;
     };
-    for (int attempt = 1; attempt <= 2; ++attempt) {  // a second run after an edit fails the same way
+    for (int attempt = 1; attempt <= 2;
+         ++attempt) {  // a second run after an edit fails the same way
       if (attempt == 2) typeInto(w.editor()->field("$.contact.friction_coefficient"), "0.6");
       QVERIFY(w.startOptimise());
       QVERIFY(waitForRuns(w, done, attempt));
@@ -573,7 +592,8 @@ class TestAppHostile : public QObject {
       QVERIFY(QTest::qWaitFor([&] { return answer.texts.size() >= attempt; }, 5000));
       QVERIFY2(answer.titles.last().contains("fail"), qPrintable(answer.titles.last()));
       QVERIFY2(answer.texts.last().contains(reason), qPrintable(answer.texts.last()));
-      QVERIFY2(w.progressPanel()->status().contains(reason), qPrintable(w.progressPanel()->status()));
+      QVERIFY2(w.progressPanel()->status().contains(reason),
+               qPrintable(w.progressPanel()->status()));
       QVERIFY(!w.runner()->isRunning());
       QVERIFY(w.action("actionRun")->isEnabled());
       QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
@@ -587,8 +607,10 @@ class TestAppHostile : public QObject {
     QVERIFY(w.startOptimise());
     QVERIFY(waitForRuns(w, done, 3));
     QVERIFY(w.lastOutcome());
-    QVERIFY2(w.lastOutcome()->result->status != SolveStatus::Failed, w.lastOutcome()->result->message.c_str());
-    QVERIFY2(w.exportTrajectoriesCsv(tmp_.filePath("after-failure.csv")), qPrintable(w.lastError()));
+    QVERIFY2(w.lastOutcome()->result->status != SolveStatus::Failed,
+             w.lastOutcome()->result->message.c_str());
+    QVERIFY2(w.exportTrajectoriesCsv(tmp_.filePath("after-failure.csv")),
+             qPrintable(w.lastError()));
     QVERIFY(QFileInfo(tmp_.filePath("after-failure.csv")).size() > 0);
   }
 };

@@ -7,29 +7,29 @@
 
 #include <QAction>
 #include <QCheckBox>
-#include <QDockWidget>
 #include <QDir>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMimeData>
 #include <QPushButton>
-#include <QTableWidget>
 #include <QStatusBar>
+#include <QTableWidget>
 #include <QTextBrowser>
 #include <QUndoStack>
 
 #include <algorithm>
 #include <fstream>
 
-#include "io/study.hpp"
-#include "model/biped.hpp"
-#include "run/study_defaults.hpp"
 #include <QChartView>
 #include <QImage>
 #include <QLineSeries>
 #include <QListWidget>
 #include <QXmlStreamReader>
+#include "io/study.hpp"
+#include "model/biped.hpp"
+#include "run/study_defaults.hpp"
 
 #include "ui/charts/cop_view.hpp"
 #include "ui/charts/ground_charts.hpp"
@@ -96,14 +96,18 @@ class TestMainWindow : public QObject {
     QLineEdit* mu = ed->field("$.contact.friction_coefficient");
     typeInto(mu, "-0.7");
     QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->isVisibleTo(ed));
-    QVERIFY2(ed->messageLabel("$.contact.friction_coefficient")->text().contains("$.contact.friction_coefficient"),
+    QVERIFY2(ed->messageLabel("$.contact.friction_coefficient")
+                 ->text()
+                 .contains("$.contact.friction_coefficient"),
              qPrintable(ed->messageLabel("$.contact.friction_coefficient")->text()));
     QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->text().contains("out of range"));
     QVERIFY(!w.action("actionRun")->isEnabled());
     QVERIFY(!w.action("actionSave")->isEnabled());
-    QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.7);  // refused: unchanged
+    QCOMPARE(w.document()->study().problem.contact.friction_coefficient,
+             0.7);  // refused: unchanged
     typeInto(mu, "abc");
-    QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->text().contains("not a finite number"));
+    QVERIFY(
+        ed->messageLabel("$.contact.friction_coefficient")->text().contains("not a finite number"));
     QVERIFY(!w.action("actionRun")->isEnabled());
     typeInto(mu, "0.5");
     QVERIFY(!ed->messageLabel("$.contact.friction_coefficient")->isVisibleTo(ed));
@@ -113,7 +117,8 @@ class TestMainWindow : public QObject {
     QVERIFY(w.isWindowModified());
     // T_s ≤ 0 and an integer field given a fraction.
     typeInto(ed->field("$.timing.step_duration_s"), "0");
-    QVERIFY(ed->messageLabel("$.timing.step_duration_s")->text().contains("$.timing.step_duration_s"));
+    QVERIFY(
+        ed->messageLabel("$.timing.step_duration_s")->text().contains("$.timing.step_duration_s"));
     typeInto(ed->field("$.timing.step_duration_s"), "0.58");
     typeInto(ed->field("$.timing.samples"), "2.5");
     QVERIFY(ed->messageLabel("$.timing.samples")->text().contains("whole number"));
@@ -212,19 +217,25 @@ class TestMainWindow : public QObject {
     const SolveOutcome* o = w.lastOutcome();
     QVERIFY(o);
     QCOMPARE(o->result->status, SolveStatus::Converged);
-    QCOMPARE(w.progressPanel()->iterationsShown(), o->result->iterations);  // one progress point per iteration
-    QVERIFY(w.resultViews()->summary()->toPlainText().contains(QString::number(o->view.cost_J, 'g', 7)));
+    QCOMPARE(w.progressPanel()->iterationsShown(),
+             o->result->iterations);  // one progress point per iteration
+    QVERIFY(w.resultViews()->summary()->toPlainText().contains(
+        QString::number(o->view.cost_J, 'g', 7)));
     QVERIFY(w.action("actionExportCsv")->isEnabled());
     QVERIFY(w.action("actionRun")->isEnabled());
-    QVERIFY2(gaps_ms.size() >= 20, qPrintable(QStringLiteral("only %1 timer gaps").arg(gaps_ms.size())));
+    QVERIFY2(gaps_ms.size() >= 20,
+             qPrintable(QStringLiteral("only %1 timer gaps").arg(gaps_ms.size())));
     std::sort(gaps_ms.begin(), gaps_ms.end());
     const double p99 = gaps_ms[static_cast<std::size_t>(0.99 * (gaps_ms.size() - 1))];
     const double worst = gaps_ms.back();
     std::sort(wall_gaps_ms.begin(), wall_gaps_ms.end());
-    qInfo("event-loop gaps during the solve (5 ms timer): %zu samples, p99 %.1f ms, max %.1f ms less run-queue waits; "
-          "wall clock p99 %.1f ms, max %.1f ms",
-          gaps_ms.size(), p99, worst, wall_gaps_ms[static_cast<std::size_t>(0.99 * (wall_gaps_ms.size() - 1))],
-          wall_gaps_ms.back());
+    qInfo(
+        "event-loop gaps during the solve (5 ms timer): %zu samples, p99 %.1f ms, max %.1f ms less "
+        "run-queue waits; "
+        "wall clock p99 %.1f ms, max %.1f ms",
+        gaps_ms.size(), p99, worst,
+        wall_gaps_ms[static_cast<std::size_t>(0.99 * (wall_gaps_ms.size() - 1))],
+        wall_gaps_ms.back());
 #ifndef GAITSTUDIO_SANITIZER_BUILD
     // The target (issue #4): under 50 ms. Sanitizer builds run everything several times
     // slower, so there the figure is only recorded.
@@ -233,7 +244,8 @@ class TestMainWindow : public QObject {
     QElapsedTimer rebuild;
     rebuild.start();
     w.showOutcome(*o);
-    qInfo("showing a result (summary, 5 charts, CoP view) took %lld ms", static_cast<long long>(rebuild.elapsed()));
+    qInfo("showing a result (summary, 5 charts, CoP view) took %lld ms",
+          static_cast<long long>(rebuild.elapsed()));
   }
 
   void cancelStopsTheWorkerAndTheAppStaysUsable() {
@@ -371,7 +383,6 @@ class TestMainWindow : public QObject {
     QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
   }
 
-
   void chartsHoldTheResultAndExportEveryFormat() {
     const QString study = writeStudy(tmp_.filePath("charts.json"), fastStudyJson());
     MainWindow w(fresh(study));
@@ -388,7 +399,9 @@ class TestMainWindow : public QObject {
         QLineSeries* series = c->jointSeries(i);
         QCOMPARE(series->count(), static_cast<int>(v.t_s.size()));
         for (int k = 0; k < series->count(); ++k) {
-          const Vector12d& row = quantity == 0 ? v.q_rad[k] : quantity == 1 ? v.qd_radps[k] : v.torque_Nm[k];
+          const Vector12d& row = quantity == 0   ? v.q_rad[k]
+                                 : quantity == 1 ? v.qd_radps[k]
+                                                 : v.torque_Nm[k];
           QCOMPARE(series->at(k).x(), v.t_s[k]);
           QCOMPARE(series->at(k).y(), row[i]);
         }
@@ -400,12 +413,14 @@ class TestMainWindow : public QObject {
     QCOMPARE(rv->forceChart()->weightSeries()->at(0).y(), v.weight_N);
     QCOMPARE(rv->frictionChart()->frictionCoefficientSeries()->at(0).y(), v.friction_coefficient);
     QCOMPARE(rv->copView()->data().cop_S_m.size(), v.cop_S_m.size());
-    for (std::size_t k = 0; k < v.cop_S_m.size(); ++k) QCOMPARE(rv->copView()->data().cop_S_m[k], w.lastOutcome()->result->evaluation.cop_S_m[k]);
+    for (std::size_t k = 0; k < v.cop_S_m.size(); ++k)
+      QCOMPARE(rv->copView()->data().cop_S_m[k], w.lastOutcome()->result->evaluation.cop_S_m[k]);
     QCOMPARE(rv->copView()->data().sole_length_m, 0.18);
     // The checklist hides a joint in all three charts.
     rv->jointList()->item(4)->setCheckState(Qt::Unchecked);
     QVERIFY(!rv->jointsShown()[4]);
-    for (int quantity = 0; quantity < 3; ++quantity) QVERIFY(!rv->jointChart(quantity)->jointSeries(4)->isVisible());
+    for (int quantity = 0; quantity < 3; ++quantity)
+      QVERIFY(!rv->jointChart(quantity)->jointSeries(4)->isVisible());
     QVERIFY(rv->jointChart(0)->jointSeries(5)->isVisible());
     // One playback time for every chart, folded into the half step.
     rv->setTime(v.step_duration_s + 0.1);
@@ -413,7 +428,8 @@ class TestMainWindow : public QObject {
     QVERIFY(std::abs(rv->forceChart()->cursorTime_s() - 0.1) < 1e-12);
     QVERIFY(std::abs(rv->copView()->cursorTime_s() - 0.1) < 1e-12);
     // Every chart in every format, and the report.
-    for (const QString& fmt : {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
+    for (const QString& fmt :
+         {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
       const QString dir = tmp_.filePath("charts-" + fmt);
       QDir().mkpath(dir);
       QVERIFY2(w.exportCharts(dir, fmt), qPrintable(w.lastError()));
@@ -435,7 +451,9 @@ class TestMainWindow : public QObject {
           QXmlStreamReader xml(bytes);
           int paths = 0;
           while (!xml.atEnd()) {
-            if (xml.readNext() == QXmlStreamReader::StartElement && (xml.name() == QStringLiteral("path") || xml.name() == QStringLiteral("polyline"))) ++paths;
+            if (xml.readNext() == QXmlStreamReader::StartElement &&
+                (xml.name() == QStringLiteral("path") || xml.name() == QStringLiteral("polyline")))
+              ++paths;
           }
           QVERIFY2(!xml.hasError(), qPrintable(xml.errorString()));
           QVERIFY2(paths > 3, qPrintable(file));
@@ -451,7 +469,8 @@ class TestMainWindow : public QObject {
     const QByteArray pdf = r.readAll();
     QVERIFY(pdf.startsWith("%PDF"));
     QVERIFY(pdf.size() > 20000);  // text and four vector plots
-    QCOMPARE(pdf.count("/Type /Page\n") + pdf.count("/Type /Page\r") + pdf.count("/Type /Page "), 1);  // one page
+    QCOMPARE(pdf.count("/Type /Page\n") + pdf.count("/Type /Page\r") + pdf.count("/Type /Page "),
+             1);  // one page
     // Into a folder that does not exist: a dialog naming it, nothing written.
     DialogAnswerer answer;
     QVERIFY(!w.exportCharts(tmp_.filePath("nowhere"), "svg"));
@@ -483,7 +502,6 @@ class TestMainWindow : public QObject {
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.32) < 1e-6);
   }
 
-
   // Every runner signal is emitted on the GUI thread, whichever thread (the worker, the
   // sweep's pool) produced it: a direct connection or a QSignalSpy never runs on a worker.
   // The progress of a run arrives before its outcome, also when wait() hands it over.
@@ -506,10 +524,18 @@ class TestMainWindow : public QObject {
       ++outcomes;
       ended = true;
     };
-    connect(&runner, &EngineRunner::solveProgress, &runner, [&](const IterationReport&) { tick(); }, Qt::DirectConnection);
-    connect(&runner, &EngineRunner::sweepProgress, &runner, [&](const SweepTick&) { tick(); }, Qt::DirectConnection);
-    connect(&runner, &EngineRunner::solveFinished, &runner, [&](const SolveOutcome&) { outcome(); }, Qt::DirectConnection);
-    connect(&runner, &EngineRunner::sweepFinished, &runner, [&](const SweepOutcome&) { outcome(); }, Qt::DirectConnection);
+    connect(
+        &runner, &EngineRunner::solveProgress, &runner, [&](const IterationReport&) { tick(); },
+        Qt::DirectConnection);
+    connect(
+        &runner, &EngineRunner::sweepProgress, &runner, [&](const SweepTick&) { tick(); },
+        Qt::DirectConnection);
+    connect(
+        &runner, &EngineRunner::solveFinished, &runner, [&](const SolveOutcome&) { outcome(); },
+        Qt::DirectConnection);
+    connect(
+        &runner, &EngineRunner::sweepFinished, &runner, [&](const SweepOutcome&) { outcome(); },
+        Qt::DirectConnection);
     connect(&runner, &EngineRunner::started, &runner, check, Qt::DirectConnection);
     connect(&runner, &EngineRunner::idle, &runner, check, Qt::DirectConnection);
 
@@ -544,9 +570,10 @@ class TestMainWindow : public QObject {
     QSignalSpy ticks(w.runner(), &EngineRunner::sweepProgress);
     QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
     QVERIFY(dlg->start());
-    QVERIFY(!w.action("actionRun")->isEnabled());  // one run at a time: Optimise waits for the sweep
+    QVERIFY(
+        !w.action("actionRun")->isEnabled());  // one run at a time: Optimise waits for the sweep
     QVERIFY(w.action("actionCancel")->isEnabled());
-    QVERIFY(ticks.wait(60000));  // at least one speed solved
+    QVERIFY(ticks.wait(60000));                                   // at least one speed solved
     QVERIFY(dlg->statusLabel()->text().contains("solves done"));  // per-speed progress shown
     dlg->cancel();
     QVERIFY(finished.wait(30000));
@@ -577,7 +604,8 @@ class TestMainWindow : public QObject {
   // study where the user chooses and opens it. Cancel, or a URDF the analysis refuses, keeps
   // the current study and writes nothing.
   void aDroppedUrdfBecomesANewStudyAfterTheAnalysis() {
-    const QString urdf = QStringLiteral(GAITSTUDIO_MODELS_DIR) + "/humanoids/atlas10_description/urdf/atlas10.urdf";
+    const QString urdf =
+        QStringLiteral(GAITSTUDIO_MODELS_DIR) + "/humanoids/atlas10_description/urdf/atlas10.urdf";
     MainWindow w(fresh());
     w.show();
     const QString first = w.document()->path();
@@ -585,7 +613,8 @@ class TestMainWindow : public QObject {
       ButtonBoxAnswerer cancel("newStudyDialog", QDialogButtonBox::Cancel);
       dropFile(w, urdf);
       QCOMPARE(cancel.summaries.size(), 1);
-      QVERIFY2(cancel.summaries.value(0).startsWith("<b>atlas10</b>: two six-joint legs from 'pelvis', 11 other joints locked"),
+      QVERIFY2(cancel.summaries.value(0).startsWith(
+                   "<b>atlas10</b>: two six-joint legs from 'pelvis', 11 other joints locked"),
                qPrintable(cancel.summaries.value(0)));
       QCOMPARE(w.document()->path(), first);
     }
@@ -609,12 +638,14 @@ class TestMainWindow : public QObject {
     QCOMPARE(QString::fromStdString(written["model"]["urdf"].get<std::string>()),
              QDir(tmp_.filePath("made")).relativeFilePath(urdf));
     const NewStudy made = newStudyForUrdf(urdf.toStdString());
-    QCOMPARE(w.document()->study().problem.timing.step_duration_s, made.scaled.study.problem.timing.step_duration_s);
+    QCOMPARE(w.document()->study().problem.timing.step_duration_s,
+             made.scaled.study.problem.timing.step_duration_s);
     QVERIFY(w.document()->study().biped.locked_joints == made.scaled.study.biped.locked_joints);
     QCOMPARE(w.document()->study().biped.locked_joints.size(), std::size_t{11});
     // A URDF the analysis refuses: the message, and nothing changes or is written.
     const QString bad = tmp_.filePath("made/three_joints.urdf");
-    writeText(bad, R"(<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute">
+    writeText(bad,
+              R"(<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute">
       <parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)");
     {
       DialogAnswerer ok;
@@ -623,7 +654,8 @@ class TestMainWindow : public QObject {
       QVERIFY2(ok.texts.value(0).contains("three_joints.urdf"), qPrintable(ok.texts.value(0)));
     }
     QCOMPARE(w.document()->path(), QFileInfo(target).absoluteFilePath());
-    QCOMPARE(QDir(tmp_.filePath("made")).entryList(QDir::Files).size(), 2);  // the study and the bad URDF
+    QCOMPARE(QDir(tmp_.filePath("made")).entryList(QDir::Files).size(),
+             2);  // the study and the bad URDF
   }
 
   // The locked joints' postures are edited in the study editor: the model is prepared again
@@ -653,7 +685,8 @@ class TestMainWindow : public QObject {
     // The head nods forward: on the mid-plane, so the robot stays symmetric.
     QVERIFY(row("head_pitch") >= 0);
     t->item(row("head_pitch"), 0)->setText("0.4");
-    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    QVERIFY2(w.editor()->isValid(),
+             qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
     QCOMPARE(w.document()->study().biped.locked_joints.at("head_pitch"), 0.4);
     QCOMPARE(posture("head_pitch"), 0.4);
     QVERIFY((trunkCom() - com0).norm() > 1e-4);
@@ -666,20 +699,23 @@ class TestMainWindow : public QObject {
     t->item(row("waist_yaw"), 0)->setText("2");
     QVERIFY(!w.editor()->isValid());
     const QString why = w.editor()->errors().value("$.model.locked_joints.waist_yaw");
-    QVERIFY2(why.contains("model.locked_joints.waist_yaw: 2 is outside the joint's range"), qPrintable(why));
+    QVERIFY2(why.contains("model.locked_joints.waist_yaw: 2 is outside the joint's range"),
+             qPrintable(why));
     QVERIFY(!w.document()->study().biped.locked_joints.count("waist_yaw"));
     t->item(row("waist_yaw"), 0)->setText("0");
     QVERIFY(w.editor()->isValid());
     // The left arm forward: the right one follows, one undo step for both.
     const int undo_steps = w.document()->undoStack()->count();
     t->item(row("l_shoulder_pitch"), 0)->setText("-0.5");
-    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    QVERIFY2(w.editor()->isValid(),
+             qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
     QCOMPARE(posture("l_shoulder_pitch"), -0.5);
     QCOMPARE(posture("r_shoulder_pitch"), -0.5);  // a pitch axis (y) mirrors to itself
     QCOMPARE(t->item(row("r_shoulder_pitch"), 0)->text(), QStringLiteral("-0.5"));
     QCOMPARE(w.document()->undoStack()->count(), undo_steps + 1);
     t->item(row("l_shoulder_roll"), 0)->setText("0.3");  // a roll axis (x) mirrors to minus
-    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    QVERIFY2(w.editor()->isValid(),
+             qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
     QCOMPARE(posture("r_shoulder_roll"), -0.3);
     QVERIFY(w.action("actionRun")->isEnabled());
   }
@@ -695,29 +731,35 @@ class TestMainWindow : public QObject {
     const QString dir = tmp_.filePath("placeholder");
     QDir().mkpath(dir);
     writeText(dir + "/atlas10.urdf", urdf.toStdString());
-    json j = json::parse(std::ifstream(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json"));
+    json j =
+        json::parse(std::ifstream(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json"));
     j["model"]["urdf"] = "atlas10.urdf";
     j["model"]["package_paths"] = json::array({models.toStdString()});
     const QString study = writeStudy(dir + "/study.json", j);
     MainWindow w(fresh(study));
     QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());  // opened, not refused
     QCOMPARE(w.document()->prepared().unsettledLimits().size(), std::size_t{2});
-    QVERIFY2(w.statusBar()->currentMessage().contains("before a run, set the limits"), qPrintable(w.statusBar()->currentMessage()));
+    QVERIFY2(w.statusBar()->currentMessage().contains("before a run, set the limits"),
+             qPrintable(w.statusBar()->currentMessage()));
     QVERIFY(w.statusBar()->currentMessage().contains("l_knee"));
     DialogAnswerer answer;
     QSignalSpy done(&w, &MainWindow::runFinished);
     QVERIFY(w.startOptimise());
     QVERIFY(waitForRun(w, done));
     QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 5000));
-    QVERIFY2(answer.texts.last().contains("set $.joints.r_knee.velocity_radps"), qPrintable(answer.texts.last()));
+    QVERIFY2(answer.texts.last().contains("set $.joints.r_knee.velocity_radps"),
+             qPrintable(answer.texts.last()));
     QVERIFY(!w.lastOutcome());
     // Set in the study (the editor's joint table edits these keys), the study prepares to solve.
     for (const char* knee : {"l_knee", "r_knee"}) {
-      QCOMPARE(w.document()->edit(QStringLiteral("$.joints.%1.velocity_radps").arg(knee), "velocity",
-                                  [&](Study& s) { s.joints[knee].velocity_radps = 10.0; }),
-               QString());
+      QCOMPARE(
+          w.document()->edit(QStringLiteral("$.joints.%1.velocity_radps").arg(knee), "velocity",
+                             [&](Study& s) { s.joints[knee].velocity_radps = 10.0; }),
+          QString());
     }
-    QVERIFY(PreparedStudy::prepare(w.document()->study(), dir.toStdString())->unsettledLimits().empty());
+    QVERIFY(PreparedStudy::prepare(w.document()->study(), dir.toStdString())
+                ->unsettledLimits()
+                .empty());
   }
 
   void aStudyWhoseModelVanishedFailsToRunWithADialog() {
@@ -726,7 +768,8 @@ class TestMainWindow : public QObject {
     QDir().mkpath(dir + "/meshes");
     const QString src = QFileInfo(GAITSTUDIO_SPEJBL_URDF).absolutePath();
     QVERIFY(QFile::copy(GAITSTUDIO_SPEJBL_URDF, dir + "/spejbl.urdf"));
-    for (const QString& m : QDir(src + "/meshes").entryList(QDir::Files)) QVERIFY(QFile::copy(src + "/meshes/" + m, dir + "/meshes/" + m));
+    for (const QString& m : QDir(src + "/meshes").entryList(QDir::Files))
+      QVERIFY(QFile::copy(src + "/meshes/" + m, dir + "/meshes/" + m));
     json j = fastStudyJson();
     j["model"]["urdf"] = "spejbl.urdf";
     const QString study = writeStudy(dir + "/study.json", j);
@@ -743,7 +786,6 @@ class TestMainWindow : public QObject {
     QCOMPARE(w.document()->path(), QFileInfo(study).absoluteFilePath());
     QVERIFY(w.action("actionRun")->isEnabled());
   }
-
 
   void openingAnotherStudyAsksBeforeDroppingEdits() {
     const QString other = writeStudy(tmp_.filePath("other.json"), fastStudyJson());
@@ -775,9 +817,11 @@ class TestMainWindow : public QObject {
     w.action("actionUndo")->trigger();
     QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.7);
     QVERIFY(w.editor()->isValid());
-    QVERIFY(QFileInfo::exists(QString::fromStdString(w.document()->study().resolvedUrdf(w.document()->studyDir().toStdString()))));
+    QVERIFY(QFileInfo::exists(QString::fromStdString(
+        w.document()->study().resolvedUrdf(w.document()->studyDir().toStdString()))));
     QVERIFY(w.saveStudy());
-    MainWindow w2(fresh(tmp_.filePath("deep/er/s.json")));  // the file opens: its model path is right
+    MainWindow w2(
+        fresh(tmp_.filePath("deep/er/s.json")));  // the file opens: its model path is right
     QCOMPARE(w2.document()->prepared().urdfPath(), w.document()->prepared().urdfPath());
   }
 
@@ -788,12 +832,12 @@ class TestMainWindow : public QObject {
     t->item(3, 0)->setText(QString::number(upper + 0.2));  // lower above upper: refused
     QVERIFY(!w.editor()->isValid());
     t->item(3, 1)->setText(QString::number(upper + 0.5));  // raise upper: lower now fits
-    QVERIFY2(w.editor()->isValid(), qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
+    QVERIFY2(w.editor()->isValid(),
+             qPrintable(QStringList(w.editor()->errors().values()).join("; ")));
     const std::string joint = w.document()->prepared().chain().joints()[3].name;
     QCOMPARE(*w.document()->study().joints.at(joint).lower_rad, upper + 0.2);
     QVERIFY(w.action("actionRun")->isEnabled());
   }
-
 
   void shortcutsAreTheOnesTheMenusPromise() {
     MainWindow w(fresh());
@@ -819,7 +863,8 @@ class TestMainWindow : public QObject {
     // File ▸ Open URDF… makes it the study's model (an undoable edit): here the same model
     // by another path, so the overrides are cleared and the study still runs.
     QVERIFY(w.openUrdf(GAITSTUDIO_SPEJBL_URDF));
-    QCOMPARE(QString::fromStdString(w.document()->study().urdf_path), QFileInfo(GAITSTUDIO_SPEJBL_URDF).absoluteFilePath());
+    QCOMPARE(QString::fromStdString(w.document()->study().urdf_path),
+             QFileInfo(GAITSTUDIO_SPEJBL_URDF).absoluteFilePath());
     QVERIFY(w.document()->study().joints.empty());
     w.action("actionUndo")->trigger();  // back to the override
     QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
@@ -857,17 +902,21 @@ class TestMainWindow : public QObject {
     // An unreadable study file (a folder where the file should be), invalid JSON, a wrong value.
     QDir(tmp_.path()).mkpath("folder.json");
     expectRefused(w.openStudy(tmp_.filePath("folder.json")), "not a regular file");
-    expectRefused(w.openStudy(writeText(tmp_.filePath("broken.json"), "{ not json")), "not valid JSON");
+    expectRefused(w.openStudy(writeText(tmp_.filePath("broken.json"), "{ not json")),
+                  "not valid JSON");
     json j = paperStudyJson();
     j["contact"]["friction_coefficient"] = -0.7;
-    expectRefused(w.openStudy(writeStudy(tmp_.filePath("negative-mu.json"), j)), "$.contact.friction_coefficient");
+    expectRefused(w.openStudy(writeStudy(tmp_.filePath("negative-mu.json"), j)),
+                  "$.contact.friction_coefficient");
     expectRefused(w.openStudy(tmp_.filePath("missing.json")), "missing.json");
     // A study naming a URDF that does not exist.
     j = paperStudyJson();
     j["model"]["urdf"] = "no-such-model.urdf";
     expectRefused(w.openStudy(writeStudy(tmp_.filePath("no-model.json"), j)), "no-such-model.urdf");
     // A malformed URDF.
-    expectRefused(w.openUrdf(writeText(tmp_.filePath("broken.urdf"), "<robot name='x'><link name=")), "broken.urdf");
+    expectRefused(
+        w.openUrdf(writeText(tmp_.filePath("broken.urdf"), "<robot name='x'><link name=")),
+        "broken.urdf");
     QVERIFY(answer.texts.size() >= 6);  // every refusal was a dialog
     // (A URDF whose visual meshes are missing is taken since issue #13: loadModelMeshes
     // substitutes inertia-equivalent boxes and the 3D view says so.)

@@ -39,7 +39,8 @@ std::pair<int, double> inkOf(const QImage& image) {
       ink += c != qRgb(255, 255, 255) ? 1 : 0;
     }
   }
-  return {static_cast<int>(colours.size()), double(ink) / (double(image.width() / 2) * (image.height() / 2))};
+  return {static_cast<int>(colours.size()),
+          double(ink) / (double(image.width() / 2) * (image.height() / 2))};
 }
 
 struct SvgStats {
@@ -49,7 +50,9 @@ struct SvgStats {
   /// Every vertex of the lines, by the stroke colour of their group, in the SVG's coordinates
   /// (the groups' translations applied).
   QHash<QString, QList<QPointF>> vertices;
-  int verticesOf(const QColor& c) const { return static_cast<int>(vertices.value(c.name()).size()); }
+  int verticesOf(const QColor& c) const {
+    return static_cast<int>(vertices.value(c.name()).size());
+  }
 };
 
 /// Parses the SVG that QSvgGenerator writes: <g> groups carry stroke and a translation
@@ -78,7 +81,8 @@ SvgStats parseSvg(const QByteArray& bytes) {
   };
   while (!xml.atEnd()) {
     const auto token = xml.readNext();
-    if (token == QXmlStreamReader::EndElement && xml.name() == QStringLiteral("g")) groups.removeLast();
+    if (token == QXmlStreamReader::EndElement && xml.name() == QStringLiteral("g"))
+      groups.removeLast();
     if (token != QXmlStreamReader::StartElement) continue;
     if (!root) {
       root = true;
@@ -90,7 +94,8 @@ SvgStats parseSvg(const QByteArray& bytes) {
     const auto a = xml.attributes();
     if (xml.name() == QStringLiteral("g")) {
       Group g = groups.last();
-      if (a.hasAttribute(QStringLiteral("stroke"))) g.stroke = a.value(QStringLiteral("stroke")).toString();
+      if (a.hasAttribute(QStringLiteral("stroke")))
+        g.stroke = a.value(QStringLiteral("stroke")).toString();
       const QString t = a.value(QStringLiteral("transform")).toString();
       if (t.startsWith(QStringLiteral("matrix("))) {
         const QList<double> m = numbers(t.mid(7));
@@ -100,12 +105,18 @@ SvgStats parseSvg(const QByteArray& bytes) {
       continue;
     }
     QList<double> xy;
-    if (xml.name() == QStringLiteral("polyline")) xy = numbers(a.value(QStringLiteral("points")).toString());
-    else if (xml.name() == QStringLiteral("path")) xy = numbers(a.value(QStringLiteral("d")).toString());
-    else continue;
+    if (xml.name() == QStringLiteral("polyline"))
+      xy = numbers(a.value(QStringLiteral("points")).toString());
+    else if (xml.name() == QStringLiteral("path"))
+      xy = numbers(a.value(QStringLiteral("d")).toString());
+    else
+      continue;
     ++s.lines;
-    const QString stroke = a.hasAttribute(QStringLiteral("stroke")) ? a.value(QStringLiteral("stroke")).toString() : groups.last().stroke;
-    for (qsizetype i = 0; i + 1 < xy.size(); i += 2) s.vertices[stroke].append(QPointF(xy[i], xy[i + 1]) + groups.last().offset);
+    const QString stroke = a.hasAttribute(QStringLiteral("stroke"))
+                               ? a.value(QStringLiteral("stroke")).toString()
+                               : groups.last().stroke;
+    for (qsizetype i = 0; i + 1 < xy.size(); i += 2)
+      s.vertices[stroke].append(QPointF(xy[i], xy[i + 1]) + groups.last().offset);
   }
   s.well_formed = !xml.hasError() && root;
   if (xml.hasError()) s.error = xml.errorString();
@@ -113,7 +124,8 @@ SvgStats parseSvg(const QByteArray& bytes) {
 }
 
 bool containsNear(const QList<QPointF>& points, QPointF p, double tol) {
-  return std::any_of(points.begin(), points.end(), [&](const QPointF& q) { return (q - p).manhattanLength() < tol; });
+  return std::any_of(points.begin(), points.end(),
+                     [&](const QPointF& q) { return (q - p).manhattanLength() < tol; });
 }
 
 QString outputDir() {
@@ -160,7 +172,8 @@ class TestChartExport : public QObject {
       for (int y = 0; y < image.height() && !found; ++y) {
         for (int x = 0; x < image.width() && !found; ++x) found = image.pixel(x, y) == want;
       }
-      QVERIFY2(found, qPrintable(QString::fromStdString(v.joint_names[static_cast<std::size_t>(i)])));
+      QVERIFY2(found,
+               qPrintable(QString::fromStdString(v.joint_names[static_cast<std::size_t>(i)])));
     }
     // The chart is the caller's again, sceneless, and renders the same a second time.
     QVERIFY(chart.scene() == nullptr);
@@ -202,10 +215,13 @@ class TestChartExport : public QObject {
     // them (the chart keeps the export's geometry); a hidden joint's colour is not drawn.
     for (int i : {2, 9}) {
       const QList<QPointF> drawn = s.vertices.value(chart_style::jointColour(i).name());
-      QVERIFY2(drawn.size() >= static_cast<int>(v.t_s.size()), qPrintable(QString::number(drawn.size())));
+      QVERIFY2(drawn.size() >= static_cast<int>(v.t_s.size()),
+               qPrintable(QString::number(drawn.size())));
       for (std::size_t k = 0; k < v.t_s.size(); ++k) {
-        const QPointF at = chart.mapToPosition(QPointF(v.t_s[k], v.q_rad[k](i)), chart.jointSeries(i));
-        QVERIFY2(containsNear(drawn, at, 0.05), qPrintable(QStringLiteral("joint %1 sample %2").arg(i).arg(k)));
+        const QPointF at =
+            chart.mapToPosition(QPointF(v.t_s[k], v.q_rad[k](i)), chart.jointSeries(i));
+        QVERIFY2(containsNear(drawn, at, 0.05),
+                 qPrintable(QStringLiteral("joint %1 sample %2").arg(i).arg(k)));
       }
     }
     QCOMPARE(s.verticesOf(chart_style::jointColour(0)), 0);
@@ -222,7 +238,8 @@ class TestChartExport : public QObject {
     // An unloaded sample is no vertex: the path skips it.
     GaitViewData u = v;
     u.cop_S_m[7].setConstant(std::nan(""));
-    const QList<QPointF> split = parseSvg(renderCopView(u, 0.2, ExportFormat::Svg, o)).vertices.value(QStringLiteral("#1f77b4"));
+    const QList<QPointF> split = parseSvg(renderCopView(u, 0.2, ExportFormat::Svg, o))
+                                     .vertices.value(QStringLiteral("#1f77b4"));
     QVERIFY(!containsNear(split, g.toDevice(v.cop_S_m[7]), 0.05));
     QVERIFY(containsNear(split, g.toDevice(v.cop_S_m[8]), 0.05));
   }
@@ -245,7 +262,8 @@ class TestChartExport : public QObject {
     fs::create_directories(dir);
     FrictionChart chart(v);
     chart.setCursorTime(0.29);
-    for (const char* name : {"friction.png", "friction.svg", "friction.pdf"}) exportChart(chart, (dir / name).string());
+    for (const char* name : {"friction.png", "friction.svg", "friction.pdf"})
+      exportChart(chart, (dir / name).string());
     exportCopView(v, 0.29, (dir / "cop.pdf").string());
     QCOMPARE(QImage((dir / "friction.png").c_str()).size(), QSize(1920, 1200));
     QVERIFY(parseSvg(QByteArray::fromStdString(slurp(dir / "friction.svg"))).well_formed);
@@ -264,19 +282,22 @@ class TestChartExport : public QObject {
     JointChart chart(v, JointQuantity::Position);
     // (The tests may run as root, for whom a read-only folder is writable: a missing folder
     // and a folder that is a file are refused for everyone.)
-    for (const fs::path& path : {dir / "missing" / "q.png", dir / "a-file" / "q.svg", dir / "is-a-folder.pdf"}) {
+    for (const fs::path& path :
+         {dir / "missing" / "q.png", dir / "a-file" / "q.svg", dir / "is-a-folder.pdf"}) {
       if (path.filename() == "is-a-folder.pdf") fs::create_directories(path);
       try {
         exportChart(chart, path.string());
         QFAIL(qPrintable(QString::fromStdString(path.string())));
       } catch (const std::runtime_error& e) {
-        QVERIFY2(QString::fromUtf8(e.what()).contains(QString::fromStdString(path.string())), e.what());
+        QVERIFY2(QString::fromUtf8(e.what()).contains(QString::fromStdString(path.string())),
+                 e.what());
       }
       try {
         exportCopView(v, 0.1, path.string());
         QFAIL(qPrintable(QString::fromStdString(path.string())));
       } catch (const std::runtime_error& e) {
-        QVERIFY2(QString::fromUtf8(e.what()).contains(QString::fromStdString(path.string())), e.what());
+        QVERIFY2(QString::fromUtf8(e.what()).contains(QString::fromStdString(path.string())),
+                 e.what());
       }
     }
     QVERIFY(!fs::exists(dir / "missing"));
@@ -326,12 +347,15 @@ class TestChartExport : public QObject {
       writePlots(v, blocked.string());
       QFAIL("no exception");
     } catch (const std::runtime_error& e) {
-      QVERIFY2(QString::fromUtf8(e.what()).contains(QString::fromStdString((blocked / "plot-cop.svg").string())), e.what());
+      QVERIFY2(QString::fromUtf8(e.what()).contains(
+                   QString::fromStdString((blocked / "plot-cop.svg").string())),
+               e.what());
     }
     QCOMPARE(std::distance(fs::directory_iterator(blocked), fs::directory_iterator()), 1);
     // A folder below a file cannot be made: refused, naming it.
     std::ofstream(blocked / "file") << "x";
-    QVERIFY_THROWS_EXCEPTION(std::runtime_error, writePlots(v, (blocked / "file" / "sub").string()));
+    QVERIFY_THROWS_EXCEPTION(std::runtime_error,
+                             writePlots(v, (blocked / "file" / "sub").string()));
     QCOMPARE(std::distance(fs::directory_iterator(blocked), fs::directory_iterator()), 2);
   }
 

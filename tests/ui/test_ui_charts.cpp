@@ -49,8 +49,9 @@ SweepResult syntheticSweep() {
     }
     return p;
   };
-  sw.points = {point(0.10, 5.0, true, true), point(0.15, 5.5, true, true), point(0.20, 6.5, true, true),
-               point(0.25, 9.0, false, true), point(0.30, 0.0, false, false)};
+  sw.points = {point(0.10, 5.0, true, true), point(0.15, 5.5, true, true),
+               point(0.20, 6.5, true, true), point(0.25, 9.0, false, true),
+               point(0.30, 0.0, false, false)};
   sw.refinement = {point(0.225, 7.2, true, true), point(0.2375, 8.4, false, true)};
   sw.largest_feasible_speed_mps = 0.225;
   sw.smallest_infeasible_speed_mps = 0.2375;
@@ -64,16 +65,18 @@ class TestCharts : public QObject {
  private Q_SLOTS:
   void jointChartsHoldTheSamplesAndLimits() {
     const GaitViewData& v = test::solvedPaper().view;
-    for (JointQuantity qty : {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque}) {
+    for (JointQuantity qty :
+         {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque}) {
       JointChart chart(v, qty);
       const std::vector<Vector12d>& values = qty == JointQuantity::Position   ? v.q_rad
                                              : qty == JointQuantity::Velocity ? v.qd_radps
                                                                               : v.torque_Nm;
       QCOMPARE(chart.jointsShown().count(), std::size_t(12));
       QVERIFY(chart.timeAxis()->titleText().contains(QStringLiteral("(s)")));
-      QVERIFY(chart.valueAxis()->titleText().contains(qty == JointQuantity::Position   ? QStringLiteral("(rad)")
-                                                      : qty == JointQuantity::Velocity ? QStringLiteral("(rad/s)")
-                                                                                       : QStringLiteral("(N m)")));
+      QVERIFY(chart.valueAxis()->titleText().contains(
+          qty == JointQuantity::Position   ? QStringLiteral("(rad)")
+          : qty == JointQuantity::Velocity ? QStringLiteral("(rad/s)")
+                                           : QStringLiteral("(N m)")));
       QCOMPARE(chart.timeAxis()->min(), 0.0);
       QCOMPARE(chart.timeAxis()->max(), v.step_duration_s);
       for (int i = 0; i < 12; ++i) {
@@ -93,7 +96,8 @@ class TestCharts : public QObject {
                                                            : v.limits.effort_Nm(i);
         // SPEJBL's URDF sets every limit, so each is drawn: two points across the half step,
         // dashed, not in the legend, in the joint's colour unless another joint shares the value.
-        for (auto [line, at] : {std::pair{chart.lowerLimitSeries(i), lo}, std::pair{chart.upperLimitSeries(i), hi}}) {
+        for (auto [line, at] :
+             {std::pair{chart.lowerLimitSeries(i), lo}, std::pair{chart.upperLimitSeries(i), hi}}) {
           QVERIFY(line != nullptr);
           QCOMPARE(line->count(), 2);
           QCOMPARE(line->at(0), QPointF(0.0, at));
@@ -101,9 +105,11 @@ class TestCharts : public QObject {
           QCOMPARE(line->pen().style(), Qt::DashLine);
           int sharing = 0;
           for (int o = 0; o < 12; ++o) {
-            for (QLineSeries* l : {chart.lowerLimitSeries(o), chart.upperLimitSeries(o)}) sharing += l->at(0).y() == at ? 1 : 0;
+            for (QLineSeries* l : {chart.lowerLimitSeries(o), chart.upperLimitSeries(o)})
+              sharing += l->at(0).y() == at ? 1 : 0;
           }
-          QCOMPARE(line->pen().color(), sharing > 1 ? chart_style::sharedLimitColour() : s->pen().color());
+          QCOMPARE(line->pen().color(),
+                   sharing > 1 ? chart_style::sharedLimitColour() : s->pen().color());
           // Drawn, by this line or by the one visible line at that value (shared limits once).
           int visible_at = 0;
           for (int o = 0; o < 12; ++o) {
@@ -147,7 +153,8 @@ class TestCharts : public QObject {
     for (int i = 0; i < 12; ++i) {
       const bool shown = knees[static_cast<std::size_t>(i)];
       QCOMPARE(chart.jointSeries(i)->isVisible(), shown);
-      if (!shown) QVERIFY(!chart.lowerLimitSeries(i)->isVisible() && !chart.upperLimitSeries(i)->isVisible());
+      if (!shown)
+        QVERIFY(!chart.lowerLimitSeries(i)->isVisible() && !chart.upperLimitSeries(i)->isVisible());
       QCOMPARE(markerVisible(chart, chart.jointSeries(i)), shown);
       if (shown) {
         lo = std::min(lo, -v.limits.effort_Nm(i));
@@ -227,7 +234,8 @@ class TestCharts : public QObject {
     QCOMPARE(chart.ratioSeries().size(), std::size_t(1));  // the paper's foot is loaded throughout
     QLineSeries* s = chart.ratioSeries().front();
     QCOMPARE(s->count(), static_cast<int>(v.t_s.size()));
-    for (std::size_t k = 0; k < v.t_s.size(); ++k) QCOMPARE(s->at(static_cast<int>(k)), QPointF(v.t_s[k], v.frictionRatio(k)));
+    for (std::size_t k = 0; k < v.t_s.size(); ++k)
+      QCOMPARE(s->at(static_cast<int>(k)), QPointF(v.t_s[k], v.frictionRatio(k)));
     QLineSeries* mu = chart.frictionCoefficientSeries();
     QCOMPARE(mu->at(0), QPointF(0.0, v.friction_coefficient));
     QCOMPARE(mu->at(1), QPointF(v.step_duration_s, v.friction_coefficient));
@@ -253,7 +261,8 @@ class TestCharts : public QObject {
     const QRectF target(0, 0, 520, 720);
     const CopViewGeometry g = copViewGeometry(v, target);
     QVERIFY(target.contains(g.sole_px));
-    QVERIFY(std::abs(g.sole_px.width() / g.sole_px.height() - v.sole_width_m / v.sole_length_m) < 1e-9);
+    QVERIFY(std::abs(g.sole_px.width() / g.sole_px.height() - v.sole_width_m / v.sole_length_m) <
+            1e-9);
     QVERIFY(std::abs(g.sole_px.height() - v.sole_length_m * g.px_per_m) < 1e-9);
     // S's corners land on the rectangle's: toe at the top, y to the left.
     QCOMPARE(g.toDevice({0.0, v.sole_width_m / 2}), g.sole_px.topLeft());
@@ -274,7 +283,8 @@ class TestCharts : public QObject {
     auto near = [&](QPointF at, auto pred) {
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dy = -1; dy <= 1; ++dy) {
-          if (pred(image.pixel(static_cast<int>(at.x()) + dx, static_cast<int>(at.y()) + dy))) return true;
+          if (pred(image.pixel(static_cast<int>(at.x()) + dx, static_cast<int>(at.y()) + dy)))
+            return true;
         }
       }
       return false;
@@ -345,8 +355,10 @@ class TestCharts : public QObject {
   void sweepChartSortsItsPointsAndReportsClicks() {
     const SweepResult sw = syntheticSweep();
     SweepChart chart(sw);
-    QCOMPARE(chart.feasibleGridSeries()->points(), (QList<QPointF>{{0.10, 5.0}, {0.15, 5.5}, {0.20, 6.5}}));
-    QCOMPARE(chart.infeasibleGridSeries()->points(), (QList<QPointF>{{0.25, 9.0}}));  // 0.30 has no J
+    QCOMPARE(chart.feasibleGridSeries()->points(),
+             (QList<QPointF>{{0.10, 5.0}, {0.15, 5.5}, {0.20, 6.5}}));
+    QCOMPARE(chart.infeasibleGridSeries()->points(),
+             (QList<QPointF>{{0.25, 9.0}}));  // 0.30 has no J
     QCOMPARE(chart.feasibleRefinementSeries()->points(), (QList<QPointF>{{0.225, 7.2}}));
     QCOMPARE(chart.infeasibleRefinementSeries()->points(), (QList<QPointF>{{0.2375, 8.4}}));
     QCOMPARE(chart.feasibleLine()->points(), chart.feasibleGridSeries()->points());
@@ -355,8 +367,10 @@ class TestCharts : public QObject {
     // Filled against hollow markers.
     QVERIFY(chart.feasibleGridSeries()->color() != chart.infeasibleGridSeries()->color());
     QCOMPARE(chart.infeasibleGridSeries()->color(), QColor(Qt::white));
-    QCOMPARE(chart.feasibleGridSeries()->borderColor(), chart.infeasibleGridSeries()->borderColor());
-    QVERIFY(chart.feasibleRefinementSeries()->markerShape() != chart.feasibleGridSeries()->markerShape());
+    QCOMPARE(chart.feasibleGridSeries()->borderColor(),
+             chart.infeasibleGridSeries()->borderColor());
+    QVERIFY(chart.feasibleRefinementSeries()->markerShape() !=
+            chart.feasibleGridSeries()->markerShape());
     QVERIFY(chart.speedAxis()->titleText().contains(QStringLiteral("(m/s)")));
     QVERIFY(chart.costAxis()->titleText().contains(QStringLiteral("(N² m s)")));
 
@@ -391,7 +405,8 @@ class TestCharts : public QObject {
     // A click on empty plot area reports nothing.
     spy.clear();
     QTest::mouseClick(view.viewport(), Qt::LeftButton, {},
-                      view.mapFromScene(shown->mapToScene(shown->mapToPosition(QPointF(0.12, 8.5), shown->feasibleGridSeries()))));
+                      view.mapFromScene(shown->mapToScene(
+                          shown->mapToPosition(QPointF(0.12, 8.5), shown->feasibleGridSeries()))));
     QCOMPARE(spy.count(), 0);
   }
 };

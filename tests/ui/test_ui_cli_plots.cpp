@@ -42,7 +42,8 @@ bool wellFormedSvg(const std::string& text) {
   QXmlStreamReader xml(QByteArray::fromStdString(text));
   bool svg = false;
   while (!xml.atEnd()) {
-    if (xml.readNext() == QXmlStreamReader::StartElement && !svg) svg = xml.name() == QStringLiteral("svg");
+    if (xml.readNext() == QXmlStreamReader::StartElement && !svg)
+      svg = xml.name() == QStringLiteral("svg");
   }
   return svg && !xml.hasError();
 }
@@ -65,12 +66,14 @@ class TestCliPlots : public QObject {
     p.setWorkingDirectory(scratch_.path());
     p.start(QStringLiteral(GAITSTUDIO_CLI), args);
     if (!p.waitForFinished(300000)) return {};
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromLocal8Bit(p.readAllStandardOutput()),
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
+            QString::fromLocal8Bit(p.readAllStandardOutput()),
             QString::fromLocal8Bit(p.readAllStandardError())};
   }
 
   json paperStudy() const {
-    json j = json::parse(slurp(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"));
+    json j =
+        json::parse(slurp(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"));
     j["model"]["urdf"] = GAITSTUDIO_SPEJBL_URDF;
     return j;
   }
@@ -113,13 +116,17 @@ class TestCliPlots : public QObject {
   void sweepWritesItsPlot() {
     json j = paperStudy();
     j["timing"]["samples"] = 30;  // a coarser grid keeps the test short
-    const Run r = cli({"sweep", "--speeds", "0.28:0.30:0.02", "--refine", "0", "--jobs", "1", "--plots", "--quiet",
-                       "--out", "sw", "--study", writeStudy("coarse.json", j)});
+    const Run r =
+        cli({"sweep", "--speeds", "0.28:0.30:0.02", "--refine", "0", "--jobs", "1", "--plots",
+             "--quiet", "--out", "sw", "--study", writeStudy("coarse.json", j)});
     QVERIFY2(r.status == 0, qPrintable(r.err + r.out));
     QCOMPARE(r.err, QString());
-    for (const std::string& n : gs::ui::sweepPlotFileNames()) QVERIFY2(fs::exists(dir() / "sw" / n), n.c_str());
-    QCOMPARE(QImage::fromData(QByteArray::fromStdString(slurp(dir() / "sw" / "plot-sweep.png")), "PNG").size(),
-             QSize(1920, 1200));
+    for (const std::string& n : gs::ui::sweepPlotFileNames())
+      QVERIFY2(fs::exists(dir() / "sw" / n), n.c_str());
+    QCOMPARE(
+        QImage::fromData(QByteArray::fromStdString(slurp(dir() / "sw" / "plot-sweep.png")), "PNG")
+            .size(),
+        QSize(1920, 1200));
     QVERIFY(wellFormedSvg(slurp(dir() / "sw" / "plot-sweep.svg")));
     QVERIFY(fs::exists(dir() / "sw" / "sweep.csv"));
   }
@@ -140,7 +147,9 @@ class TestCliPlots : public QObject {
       const Run r = cli(args);
       QVERIFY2(r.status == 2, qPrintable(args.join(' ') + ": " + r.err));
       QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
-      if (args.contains(bad)) QVERIFY2(r.err.contains(QStringLiteral("$.contact.friction_coefficient")), qPrintable(r.err));
+      if (args.contains(bad))
+        QVERIFY2(r.err.contains(QStringLiteral("$.contact.friction_coefficient")),
+                 qPrintable(r.err));
       QCOMPARE(namesIn(dir() / "keep"), std::vector<std::string>{"result.json"});
       QCOMPARE(slurp(dir() / "keep" / "result.json"), std::string("earlier result"));
       QVERIFY(!fs::exists(dir() / "new"));

@@ -11,9 +11,9 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "render_fixtures.hpp"
 #include "ui/render/gait_gl_view.hpp"
 #include "ui/render/offscreen.hpp"
-#include "render_fixtures.hpp"
 #include "ui_fixtures.hpp"
 
 using namespace gs;
@@ -110,7 +110,8 @@ class TestRender : public QObject {
     QVERIFY(robot.save(outputPath("render-paper-t0.20.png")));
     FrameState with_stick = frameAt(0.2);
     with_stick.show_stick_figure = true;
-    QVERIFY(r_->render(framedCamera(), with_stick).save(outputPath("render-paper-t0.20-stick.png")));
+    QVERIFY(
+        r_->render(framedCamera(), with_stick).save(outputPath("render-paper-t0.20-stick.png")));
   }
 
   // Feet (orange) lower in the image than the torso (blue): the head side is up, from the
@@ -126,7 +127,8 @@ class TestRender : public QObject {
       int n_foot = 0, n_torso = 0;
       const double y_foot = meanRowOfHue(img, 28, 12, &n_foot);
       const double y_torso = meanRowOfHue(img, 218, 12, &n_torso);
-      qInfo("yaw %.2f: feet at row %.1f (%d px), torso at row %.1f (%d px)", yaw, y_foot, n_foot, y_torso, n_torso);
+      qInfo("yaw %.2f: feet at row %.1f (%d px), torso at row %.1f (%d px)", yaw, y_foot, n_foot,
+            y_torso, n_torso);
       QVERIFY(n_foot > 50);
       QVERIFY(n_torso > 50);
       QVERIFY(y_foot > y_torso + 0.15 * kSize.height());
@@ -175,7 +177,8 @@ class TestRender : public QObject {
   }
 
   void oneShotRenderOffscreen() {
-    const QImage img = renderOffscreen(paperScene().visuals(), QSize(160, 120), framedCamera(), frameAt(0.0), 0);
+    const QImage img =
+        renderOffscreen(paperScene().visuals(), QSize(160, 120), framedCamera(), frameAt(0.0), 0);
     QCOMPARE(img.size(), QSize(160, 120));
     QVERIFY(img.pixel(0, 0) != img.pixel(80, 60) || img.pixel(80, 40) != img.pixel(0, 0));
   }
@@ -217,8 +220,8 @@ class TestRender : public QObject {
     // Mouse: orbit and zoom change the camera.
     const Camera before = view->camera();
     QTest::mousePress(view, Qt::LeftButton, {}, QPoint(100, 100));
-    QMouseEvent move(QEvent::MouseMove, QPointF(160, 120), view->mapToGlobal(QPointF(160, 120)), Qt::LeftButton,
-                     Qt::LeftButton, Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, QPointF(160, 120), view->mapToGlobal(QPointF(160, 120)),
+                     Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(view, &move);
     QTest::mouseRelease(view, Qt::LeftButton, {}, QPoint(160, 120));
     QVERIFY(view->camera().yaw_rad != before.yaw_rad);

@@ -24,7 +24,8 @@ namespace {
 const QSize kSize(360, 480);
 
 std::string humanoidUrdf(const std::string& name) {
-  return std::string(GAITSTUDIO_MODELS_DIR) + "/humanoids/" + name + "_description/urdf/" + name + ".urdf";
+  return std::string(GAITSTUDIO_MODELS_DIR) + "/humanoids/" + name + "_description/urdf/" + name +
+         ".urdf";
 }
 
 /// Rows and count of the pixels that differ from `background` by more than a few levels.
@@ -36,7 +37,10 @@ Coverage coverage(const QImage& img, const QImage& background) {
   for (int y = 0; y < img.height(); ++y) {
     for (int x = 0; x < img.width(); ++x) {
       const QRgb p = img.pixel(x, y), q = background.pixel(x, y);
-      if (std::abs(qRed(p) - qRed(q)) + std::abs(qGreen(p) - qGreen(q)) + std::abs(qBlue(p) - qBlue(q)) <= 24) continue;
+      if (std::abs(qRed(p) - qRed(q)) + std::abs(qGreen(p) - qGreen(q)) +
+              std::abs(qBlue(p) - qBlue(q)) <=
+          24)
+        continue;
       ++c.pixels;
       if (c.top < 0) c.top = y;
       c.bottom = y;
@@ -60,8 +64,8 @@ class TestRenderHumanoids : public QObject {
     // The study `init` writes (the bundled atlas10 and cad10 studies are that study).
     const NewStudy made = newStudyForUrdf(humanoidUrdf(robot.toStdString()));
     const auto prepared = PreparedStudy::prepare(made.scaled.study, ".");
-    const SolveResult solved = solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(),
-                                         prepared->study().solver);
+    const SolveResult solved = solveGait(prepared->chain(), prepared->problem(),
+                                         prepared->startingPoint(), prepared->study().solver);
 #ifndef GAITSTUDIO_SANITIZER_BUILD
     // (The sanitizer builds round differently and may take another path: there the returned
     // point is drawn whatever its status; OwnRobotSolve checks convergence.)
@@ -95,15 +99,16 @@ class TestRenderHumanoids : public QObject {
     const QImage early = frame(0.0, true), late = frame(0.5 * view.step_duration_s, true);
     // Saved first: the picture is what to look at when a check below fails.
     QDir().mkpath(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR));
-    QVERIFY(early.save(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR) + "/render-" + robot + "-gait.png"));
+    QVERIFY(
+        early.save(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR) + "/render-" + robot + "-gait.png"));
     const Coverage c = coverage(early, empty);
-    qInfo("%s: %zu meshes, %d of %d pixels, rows %d to %d", qPrintable(robot), urdf_meshes, c.pixels,
-          kSize.width() * kSize.height(), c.top, c.bottom);
+    qInfo("%s: %zu meshes, %d of %d pixels, rows %d to %d", qPrintable(robot), urdf_meshes,
+          c.pixels, kSize.width() * kSize.height(), c.top, c.bottom);
     // Framed with the whole cycle's travel in view (a stride of 0.8 to 1.3 m): it stands tall
     // in the picture (measured: rows 123 to 362 of 480, 4.8 to 5.2 % of the pixels).
     QVERIFY(c.pixels > 0.03 * kSize.width() * kSize.height());
     QVERIFY(c.bottom - c.top > 0.4 * kSize.height());
-    QVERIFY(coverage(late, early).pixels > 300);      // and it moves
+    QVERIFY(coverage(late, early).pixels > 300);  // and it moves
     QCOMPARE(r.firstGlError(), 0u);
   }
 
@@ -118,8 +123,10 @@ class TestRenderHumanoids : public QObject {
       return RobotScene::load(prepared->model());
     };
     const RobotScene down = scene(0.0), forward = scene(-1.2);
-    const Eigen::AlignedBox3d b_down = down.bounds(down.poseAt(0.0)), b_fwd = forward.bounds(forward.poseAt(0.0));
-    qInfo("front of the robot at x %.3f m with the arms down, %.3f m raised", b_down.max().x(), b_fwd.max().x());
+    const Eigen::AlignedBox3d b_down = down.bounds(down.poseAt(0.0)),
+                              b_fwd = forward.bounds(forward.poseAt(0.0));
+    qInfo("front of the robot at x %.3f m with the arms down, %.3f m raised", b_down.max().x(),
+          b_fwd.max().x());
     QVERIFY(b_fwd.max().x() > b_down.max().x() + 0.1);
   }
 };

@@ -9,10 +9,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "render_fixtures.hpp"
 #include "ui/render/camera.hpp"
 #include "ui/render/gait_playback.hpp"
 #include "ui/render/robot_scene.hpp"
-#include "render_fixtures.hpp"
 #include "ui_fixtures.hpp"
 
 using namespace gs;
@@ -51,10 +51,12 @@ class TestRobotScene : public QObject {
       QCOMPARE(pose.X_W_visual.size(), scene.visuals().size());
       for (std::size_t i = 0; i < scene.visuals().size(); ++i) {
         const LinkVisual& v = scene.visuals()[i];
-        const Pose X = framePose_S(chain, data, chain.frameIndex(model.links()[v.link].name)) * v.X_L_visual;
+        const Pose X =
+            framePose_S(chain, data, chain.frameIndex(model.links()[v.link].name)) * v.X_L_visual;
         QVERIFY2(poseDistance(pose.X_W_visual[i], X) < 1e-12, model.links()[v.link].name.c_str());
       }
-      for (int k = 0; k <= kChainBodies; ++k) QVERIFY((pose.p_W_chain_m[k] - data.X_S_body[k].p_AB).norm() < 1e-12);
+      for (int k = 0; k <= kChainBodies; ++k)
+        QVERIFY((pose.p_W_chain_m[k] - data.X_S_body[k].p_AB).norm() < 1e-12);
       QVERIFY((pose.p_W_com_m - centerOfMass_S(chain, data)).norm() < 1e-12);
       QVERIFY(poseDistance(pose.X_W_stance_sole, Pose{}) == 0.0);
     }
@@ -76,8 +78,9 @@ class TestRobotScene : public QObject {
       QVERIFY(std::abs(start.X_W_stance_sole.p_AB.z()) < 1e-6);
       QVERIFY((start.X_W_stance_sole.R_AB.col(2) - Eigen::Vector3d::UnitZ()).norm() < 1e-6);
       // … the old stance sole is the new swing sole, still where it stood …
-      QVERIFY2(poseDistance(start.X_W_swing_sole, end.X_W_stance_sole) < 1e-6,
-               qPrintable(QString::number(poseDistance(start.X_W_swing_sole, end.X_W_stance_sole))));
+      QVERIFY2(
+          poseDistance(start.X_W_swing_sole, end.X_W_stance_sole) < 1e-6,
+          qPrintable(QString::number(poseDistance(start.X_W_swing_sole, end.X_W_stance_sole))));
       // … and every link is where it was: one posture, re-rooted.
       for (std::size_t i = 0; i < end.X_W_visual.size(); ++i) {
         QVERIFY(poseDistance(end.X_W_visual[i], start.X_W_visual[i]) < 1e-6);
@@ -88,7 +91,8 @@ class TestRobotScene : public QObject {
     ChainData data;
     forwardKinematics(scene.chain(false), data, p.view.leg_exchange * p.view.qAt(0.0));
     const Pose naive_swing = scene.X_W_stanceSole(1) * data.X_S_body[kChainBodies];
-    const double naive_miss_m = (naive_swing.p_AB - scene.poseInStep(0, T).X_W_stance_sole.p_AB).norm();
+    const double naive_miss_m =
+        (naive_swing.p_AB - scene.poseInStep(0, T).X_W_stance_sole.p_AB).norm();
     qInfo("E q used directly as the other chain's q puts the swing sole %.4f m off", naive_miss_m);
     QVERIFY(naive_miss_m > 1e-3);
   }
@@ -105,7 +109,7 @@ class TestRobotScene : public QObject {
         const std::string mirror = mirrorName(model.links()[scene.visuals()[i].link].name);
         std::size_t j = 0;
         while (model.links()[scene.visuals()[j].link].name != mirror) ++j;
-        const Eigen::Vector3d p_a = a.X_W_visual[i].p_AB;           // S of half step 0 = W
+        const Eigen::Vector3d p_a = a.X_W_visual[i].p_AB;              // S of half step 0 = W
         const Eigen::Vector3d p_b = (S_b_inv * b.X_W_visual[j]).p_AB;  // in S of half step 1
         QVERIFY2((p_b - M * p_a).norm() < 1e-9, mirror.c_str());
       }
@@ -117,7 +121,8 @@ class TestRobotScene : public QObject {
   // full steps repeat by translation.
   void fullStepsRepeatByTranslation() {
     const RobotScene& scene = paperScene();
-    const Pose S1 = scene.X_W_stanceSole(1), S2 = scene.X_W_stanceSole(2), S4 = scene.X_W_stanceSole(4);
+    const Pose S1 = scene.X_W_stanceSole(1), S2 = scene.X_W_stanceSole(2),
+               S4 = scene.X_W_stanceSole(4);
     const Pose S6 = scene.X_W_stanceSole(6);
     QVERIFY(S1.p_AB.x() > 0.01);
     QVERIFY(S1.p_AB.y() > 0.0);  // the left sole lands left of the right one
@@ -125,10 +130,12 @@ class TestRobotScene : public QObject {
     QVERIFY((S4.p_AB - 2 * S2.p_AB).norm() < 1e-9);
     QVERIFY((S6.p_AB - 3 * S2.p_AB).norm() < 1e-9);
     QVERIFY(S2.p_AB.x() > 1.5 * S1.p_AB.x());
-    qInfo("half step: the left sole lands at (%.4f, %.4f) m, turned %.4f rad about z; full step: (%.4f, %.4f) m "
-          "(view data: half step length %.4f m)",
-          S1.p_AB.x(), S1.p_AB.y(), std::atan2(S1.R_AB(1, 0), S1.R_AB(0, 0)), S2.p_AB.x(), S2.p_AB.y(),
-          test::solvedPaper().view.half_step_length_m);
+    qInfo(
+        "half step: the left sole lands at (%.4f, %.4f) m, turned %.4f rad about z; full step: "
+        "(%.4f, %.4f) m "
+        "(view data: half step length %.4f m)",
+        S1.p_AB.x(), S1.p_AB.y(), std::atan2(S1.R_AB(1, 0), S1.R_AB(0, 0)), S2.p_AB.x(),
+        S2.p_AB.y(), test::solvedPaper().view.half_step_length_m);
   }
 
   void playbackTimeSelectsTheHalfStep() {
@@ -144,7 +151,7 @@ class TestRobotScene : public QObject {
     const Eigen::AlignedBox3d box = scene.playbackBounds(1);
     QVERIFY(!box.isEmpty());
     QVERIFY(box.sizes().z() > 0.2 && box.sizes().z() < 1.0);  // a robot of a few decimetres
-    QVERIFY(box.min().z() > -1e-3);                             // nothing under the ground
+    QVERIFY(box.min().z() > -1e-3);                           // nothing under the ground
   }
 
   void withoutAGaitShowsTheZeroPosture() {
@@ -170,7 +177,8 @@ class TestRobotScene : public QObject {
     std::string xml = ss.str();
     const std::string from = "meshes/r_shin.stl";
     xml.replace(xml.find(from), from.size(), "meshes/no_such_shin.stl");
-    const std::string dir = std::string(GAITSTUDIO_SPEJBL_URDF).substr(0, std::string(GAITSTUDIO_SPEJBL_URDF).rfind('/'));
+    const std::string dir = std::string(GAITSTUDIO_SPEJBL_URDF)
+                                .substr(0, std::string(GAITSTUDIO_SPEJBL_URDF).rfind('/'));
     const Model model = Model::loadUrdfString(xml, "broken.urdf", dir);
     try {
       (void)RobotScene::load(model);
@@ -200,7 +208,8 @@ class TestRobotScene : public QObject {
             const Eigen::Vector3d p = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
             const QVector4D q = vp.map(QVector4D(float(p.x()), float(p.y()), float(p.z()), 1.0f));
             QVERIFY(q.w() > 0.0f);
-            extent = std::max({extent, double(std::abs(q.x() / q.w())), double(std::abs(q.y() / q.w()))});
+            extent = std::max(
+                {extent, double(std::abs(q.x() / q.w())), double(std::abs(q.y() / q.w()))});
             QVERIFY(q.z() / q.w() > -1.0f && q.z() / q.w() < 1.0f);
           }
           QVERIFY2(extent < 1.0 && extent > 0.3, qPrintable(QString::number(extent)));

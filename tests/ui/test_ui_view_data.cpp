@@ -26,7 +26,8 @@ class TestViewData : public QObject {
     QCOMPARE(v.sole_length_m, 0.18);
     QCOMPARE(v.sole_width_m, 0.11);
     QCOMPARE(v.friction_coefficient, 0.7);
-    QCOMPARE(QString::fromStdString(v.joint_names[0]), QString::fromStdString(p.prepared->chain().joints()[0].name));
+    QCOMPARE(QString::fromStdString(v.joint_names[0]),
+             QString::fromStdString(p.prepared->chain().joints()[0].name));
     for (std::size_t k = 0; k < v.t_s.size(); ++k) {
       QCOMPARE(v.torque_Nm[k], p.result.evaluation.torque_Nm[k]);
       QCOMPARE(v.force_S_N[k], p.result.evaluation.ground[k].force_S_N);

@@ -12,7 +12,9 @@
 
 namespace gs::ui::test {
 
-inline std::string paperStudyPath() { return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json"; }
+inline std::string paperStudyPath() {
+  return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json";
+}
 
 struct SolvedPaper {
   std::unique_ptr<PreparedStudy> prepared;

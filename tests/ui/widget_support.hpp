@@ -7,22 +7,22 @@
 #include <QApplication>
 #include <QDialog>
 #include <QDialogButtonBox>
-#include <QLabel>
-#include <QPushButton>
+#include <QDir>
 #include <QDragEnterEvent>
 #include <QDropEvent>
-#include <QDir>
 #include <QFile>
 #include <QFileDialog>
+#include <QLabel>
+#include <QLineEdit>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QUrl>
+#include <QPushButton>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTemporaryDir>
-#include <QLineEdit>
 #include <QTest>
 #include <QTimer>
+#include <QUrl>
 
 #include <nlohmann/json.hpp>
 
@@ -96,11 +96,14 @@ inline json fastStudyJson() {
 
 inline QString writeText(const QString& path, const std::string& text) {
   QFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate)) qFatal("cannot write %s", qPrintable(path));
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate))
+    qFatal("cannot write %s", qPrintable(path));
   f.write(text.data(), static_cast<qint64>(text.size()));
   return path;
 }
-inline QString writeStudy(const QString& path, const json& j) { return writeText(path, j.dump(2)); }
+inline QString writeStudy(const QString& path, const json& j) {
+  return writeText(path, j.dump(2));
+}
 
 /// Opens the main window's sweep dialog, sets the range and starts the sweep; null on failure.
 template <class Window, class Dialog>
@@ -117,13 +120,16 @@ Dialog* startSweep(Window& w, double from_mps, double to_mps, double step_mps) {
 /// for every box after that).
 class DialogAnswerer : public QObject {
  public:
-  explicit DialogAnswerer(QMessageBox::StandardButton button = QMessageBox::Ok) : DialogAnswerer(QList{button}) {}
-  explicit DialogAnswerer(QList<QMessageBox::StandardButton> buttons) : buttons_(std::move(buttons)) {
+  explicit DialogAnswerer(QMessageBox::StandardButton button = QMessageBox::Ok)
+      : DialogAnswerer(QList{button}) {}
+  explicit DialogAnswerer(QList<QMessageBox::StandardButton> buttons)
+      : buttons_(std::move(buttons)) {
     timer_.setInterval(5);
     QObject::connect(&timer_, &QTimer::timeout, this, [this] {
       auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
       if (!box) return;
-      const QMessageBox::StandardButton button = buttons_.value(std::min<qsizetype>(titles.size(), buttons_.size() - 1));
+      const QMessageBox::StandardButton button =
+          buttons_.value(std::min<qsizetype>(titles.size(), buttons_.size() - 1));
       titles << box->windowTitle();
       texts << box->text();
       QAbstractButton* b = box->button(button);
@@ -146,7 +152,8 @@ class DialogAnswerer : public QObject {
 /// in its QDialogButtonBox; records the text of its QLabel named "summary".
 class ButtonBoxAnswerer : public QObject {
  public:
-  ButtonBoxAnswerer(QString name, QDialogButtonBox::StandardButton button) : name_(std::move(name)), button_(button) {
+  ButtonBoxAnswerer(QString name, QDialogButtonBox::StandardButton button)
+      : name_(std::move(name)), button_(button) {
     timer_.setInterval(5);
     QObject::connect(&timer_, &QTimer::timeout, this, [this] {
       auto* dlg = qobject_cast<QDialog*>(QApplication::activeModalWidget());
@@ -194,7 +201,8 @@ class FileDialogAnswerer : public QObject {
 
 /// The entries of `dir`, hidden ones included (a leftover temporary file starts with a dot).
 inline QStringList folderListing(const QString& dir) {
-  return QDir(dir).entryList(QDir::AllEntries | QDir::Hidden | QDir::System | QDir::NoDotAndDotDot, QDir::Name);
+  return QDir(dir).entryList(QDir::AllEntries | QDir::Hidden | QDir::System | QDir::NoDotAndDotDot,
+                             QDir::Name);
 }
 
 /// A small tmpfs mounted on a folder for the lifetime of this object: a read-only folder
@@ -210,13 +218,16 @@ class TmpfsMount {
       return;
     }
     if (::geteuid() != 0) {
-      why_ = QStringLiteral("mounting a tmpfs needs root (this test runs as uid %1)").arg(::geteuid());
+      why_ =
+          QStringLiteral("mounting a tmpfs needs root (this test runs as uid %1)").arg(::geteuid());
       return;
     }
     const QByteArray options = "size=" + size.toLatin1() + ",mode=0755";
-    if (::mount("tmpfs", QFile::encodeName(dir_).constData(), "tmpfs", MS_NOSUID | MS_NODEV, options.constData()) != 0) {
+    if (::mount("tmpfs", QFile::encodeName(dir_).constData(), "tmpfs", MS_NOSUID | MS_NODEV,
+                options.constData()) != 0) {
       why_ = QStringLiteral("mount -t tmpfs -o %1 tmpfs %2 failed: %3 (needs CAP_SYS_ADMIN)")
-                 .arg(QString::fromLatin1(options), dir_, QString::fromLocal8Bit(std::strerror(errno)));
+                 .arg(QString::fromLatin1(options), dir_,
+                      QString::fromLocal8Bit(std::strerror(errno)));
       return;
     }
     mounted_ = true;
@@ -224,7 +235,8 @@ class TmpfsMount {
   ~TmpfsMount() {
     if (!mounted_) return;
     const QByteArray d = QFile::encodeName(dir_);
-    if (::umount2(d.constData(), 0) != 0) ::umount2(d.constData(), MNT_DETACH);  // busy: detach lazily
+    if (::umount2(d.constData(), 0) != 0)
+      ::umount2(d.constData(), MNT_DETACH);  // busy: detach lazily
   }
   TmpfsMount(const TmpfsMount&) = delete;
   TmpfsMount& operator=(const TmpfsMount&) = delete;
@@ -235,8 +247,10 @@ class TmpfsMount {
 
   /// Remounts the file system read-only (what is on it stays readable).
   bool remountReadOnly() {
-    if (::mount("tmpfs", QFile::encodeName(dir_).constData(), "tmpfs", MS_REMOUNT | MS_RDONLY | MS_NOSUID | MS_NODEV, nullptr) != 0) {
-      why_ = QStringLiteral("remounting %1 read-only failed: %2").arg(dir_, QString::fromLocal8Bit(std::strerror(errno)));
+    if (::mount("tmpfs", QFile::encodeName(dir_).constData(), "tmpfs",
+                MS_REMOUNT | MS_RDONLY | MS_NOSUID | MS_NODEV, nullptr) != 0) {
+      why_ = QStringLiteral("remounting %1 read-only failed: %2")
+                 .arg(dir_, QString::fromLocal8Bit(std::strerror(errno)));
       return false;
     }
     return true;

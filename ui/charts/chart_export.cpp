@@ -25,19 +25,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string toStd(const QByteArray& bytes) { return std::string(bytes.constData(), static_cast<std::size_t>(bytes.size())); }
+std::string toStd(const QByteArray& bytes) {
+  return std::string(bytes.constData(), static_cast<std::size_t>(bytes.size()));
+}
 
 void checkSize(const ExportOptions& o) {
-  if (o.size_px.width() < 1 || o.size_px.height() < 1 || o.size_px.width() > 20000 || o.size_px.height() > 20000) {
-    throw std::invalid_argument("export size " + std::to_string(o.size_px.width()) + "x" + std::to_string(o.size_px.height()) +
+  if (o.size_px.width() < 1 || o.size_px.height() < 1 || o.size_px.width() > 20000 ||
+      o.size_px.height() > 20000) {
+    throw std::invalid_argument("export size " + std::to_string(o.size_px.width()) + "x" +
+                                std::to_string(o.size_px.height()) +
                                 ": expected 1 … 20000 logical pixels each way");
   }
   if (!(o.png_scale > 0 && o.png_scale <= 8)) {
-    throw std::invalid_argument("export png_scale " + std::to_string(o.png_scale) + ": expected (0, 8]");
+    throw std::invalid_argument("export png_scale " + std::to_string(o.png_scale) +
+                                ": expected (0, 8]");
   }
 }
 
-void writeBytes(const std::string& path, const QByteArray& bytes) { writeFileAtomically(path, toStd(bytes)); }
+void writeBytes(const std::string& path, const QByteArray& bytes) {
+  writeFileAtomically(path, toStd(bytes));
+}
 
 const ExportOptions kChartOptions{QSize(960, 600), 2.0, QString()};
 const ExportOptions kCopOptions{QSize(520, 720), 2.0, QString()};
@@ -46,11 +53,13 @@ const ExportOptions kCopOptions{QSize(520, 720), 2.0, QString()};
 
 ExportFormat exportFormatFromPath(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".png") return ExportFormat::Png;
   if (ext == ".svg") return ExportFormat::Svg;
   if (ext == ".pdf") return ExportFormat::Pdf;
-  throw std::invalid_argument(path + ": unknown export format '" + ext + "' (expected .png, .svg or .pdf)");
+  throw std::invalid_argument(path + ": unknown export format '" + ext +
+                              "' (expected .png, .svg or .pdf)");
 }
 
 const char* fileSuffix(ExportFormat f) {
@@ -76,7 +85,8 @@ QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const 
       image.fill(Qt::white);
       {
         QPainter p(&image);
-        p.setRenderHints(QPainter::Antialiasing | QPainter::TextAntialiasing | QPainter::SmoothPixmapTransform);
+        p.setRenderHints(QPainter::Antialiasing | QPainter::TextAntialiasing |
+                         QPainter::SmoothPixmapTransform);
         p.scale(o.png_scale, o.png_scale);
         paint(p, target);
       }
@@ -103,7 +113,8 @@ QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const 
       pdf.setCreator(QStringLiteral("GaitStudio"));
       pdf.setTitle(o.title);
       pdf.setResolution(96);  // one device unit per logical pixel
-      pdf.setPageSize(QPageSize(QSizeF(o.size_px) * (72.0 / 96.0), QPageSize::Point, QString(), QPageSize::ExactMatch));
+      pdf.setPageSize(QPageSize(QSizeF(o.size_px) * (72.0 / 96.0), QPageSize::Point, QString(),
+                                QPageSize::ExactMatch));
       pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
       QPainter p;
       if (!p.begin(&pdf)) throw std::runtime_error("cannot start the PDF painter");
@@ -117,7 +128,8 @@ QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const 
     }
   }
   buffer.close();
-  if (bytes.isEmpty()) throw std::runtime_error(std::string("rendering produced no ") + fileSuffix(format) + " data");
+  if (bytes.isEmpty())
+    throw std::runtime_error(std::string("rendering produced no ") + fileSuffix(format) + " data");
   return bytes;
 }
 
@@ -139,20 +151,27 @@ QByteArray renderChart(QChart& chart, ExportFormat format, const ExportOptions& 
   const QRectF source = chart.sceneBoundingRect();
   QByteArray bytes;
   try {
-    bytes = renderToBytes([&](QPainter& p, const QRectF& target) { scene->render(&p, target, source); }, format, o);
+    bytes = renderToBytes(
+        [&](QPainter& p, const QRectF& target) { scene->render(&p, target, source); }, format, o);
   } catch (...) {
-    if (scratch) scratch->removeItem(&chart);
-    else chart.setGeometry(old_geometry);
+    if (scratch)
+      scratch->removeItem(&chart);
+    else
+      chart.setGeometry(old_geometry);
     throw;
   }
-  if (scratch) scratch->removeItem(&chart);  // the caller keeps the chart
-  else chart.setGeometry(old_geometry);
+  if (scratch)
+    scratch->removeItem(&chart);  // the caller keeps the chart
+  else
+    chart.setGeometry(old_geometry);
   return bytes;
 }
 
-QByteArray renderCopView(const GaitViewData& data, double cursor_t_s, ExportFormat format, const ExportOptions& o) {
-  return renderToBytes([&](QPainter& p, const QRectF& target) { paintCopView(p, target, data, cursor_t_s); }, format,
-                       o);
+QByteArray renderCopView(const GaitViewData& data, double cursor_t_s, ExportFormat format,
+                         const ExportOptions& o) {
+  return renderToBytes(
+      [&](QPainter& p, const QRectF& target) { paintCopView(p, target, data, cursor_t_s); }, format,
+      o);
 }
 
 void exportChart(QChart& chart, const std::string& path, const ExportOptions& o) {
@@ -166,7 +185,8 @@ void exportChart(QChart& chart, const std::string& path, const ExportOptions& o)
   writeBytes(path, bytes);
 }
 
-void exportCopView(const GaitViewData& data, double cursor_t_s, const std::string& path, const ExportOptions& o) {
+void exportCopView(const GaitViewData& data, double cursor_t_s, const std::string& path,
+                   const ExportOptions& o) {
   const ExportFormat f = exportFormatFromPath(path);
   QByteArray bytes;
   try {
@@ -179,16 +199,19 @@ void exportCopView(const GaitViewData& data, double cursor_t_s, const std::strin
 
 std::vector<std::string> plotFileNames() {
   std::vector<std::string> names;
-  for (const char* stem : {"plot-joint-angles", "plot-joint-velocities", "plot-joint-torques", "plot-ground-force",
-                           "plot-friction-ratio", "plot-cop"}) {
+  for (const char* stem : {"plot-joint-angles", "plot-joint-velocities", "plot-joint-torques",
+                           "plot-ground-force", "plot-friction-ratio", "plot-cop"}) {
     for (const char* ext : {".png", ".svg"}) names.push_back(std::string(stem) + ext);
   }
   return names;
 }
 
-std::vector<std::string> sweepPlotFileNames() { return {"plot-sweep.png", "plot-sweep.svg"}; }
+std::vector<std::string> sweepPlotFileNames() {
+  return {"plot-sweep.png", "plot-sweep.svg"};
+}
 
-std::vector<std::pair<std::string, std::string>> renderPlots(const GaitViewData& d, const std::string& dir) {
+std::vector<std::pair<std::string, std::string>> renderPlots(const GaitViewData& d,
+                                                             const std::string& dir) {
   if (d.empty()) throw std::invalid_argument("plots: the result has no samples");
   std::vector<std::pair<std::string, std::string>> files;
   auto both = [&](const std::string& stem, const std::function<QByteArray(ExportFormat)>& render) {
@@ -201,7 +224,8 @@ std::vector<std::pair<std::string, std::string>> renderPlots(const GaitViewData&
     o.title = c.title();
     both(stem, [&](ExportFormat f) { return renderChart(c, f, o); });
   };
-  JointChart q(d, JointQuantity::Position), qd(d, JointQuantity::Velocity), torque(d, JointQuantity::Torque);
+  JointChart q(d, JointQuantity::Position), qd(d, JointQuantity::Velocity),
+      torque(d, JointQuantity::Torque);
   GroundForceChart force(d);
   FrictionChart friction(d);
   chart("plot-joint-angles", q);
@@ -217,29 +241,37 @@ std::vector<std::pair<std::string, std::string>> renderPlots(const GaitViewData&
   return files;
 }
 
-std::vector<std::pair<std::string, std::string>> renderSweepPlots(const SweepResult& sw, const std::string& dir) {
+std::vector<std::pair<std::string, std::string>> renderSweepPlots(const SweepResult& sw,
+                                                                  const std::string& dir) {
   SweepChart chart(sw);
   ExportOptions o = kChartOptions;
   o.title = chart.title();
   std::vector<std::pair<std::string, std::string>> files;
   for (ExportFormat f : {ExportFormat::Png, ExportFormat::Svg}) {
-    files.push_back({(fs::path(dir) / (std::string("plot-sweep") + fileSuffix(f))).string(), toStd(renderChart(chart, f, o))});
+    files.push_back({(fs::path(dir) / (std::string("plot-sweep") + fileSuffix(f))).string(),
+                     toStd(renderChart(chart, f, o))});
   }
   return files;
 }
 
 namespace {
-void writeGroup(const std::vector<std::pair<std::string, std::string>>& files, const std::string& dir) {
+void writeGroup(const std::vector<std::pair<std::string, std::string>>& files,
+                const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir, ec)) {
-    throw std::runtime_error(dir + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
+    throw std::runtime_error(dir + ": cannot create the output folder" +
+                             (ec ? " (" + ec.message() + ")" : ""));
   }
   writeFilesAtomically(files);
 }
 }  // namespace
 
-void writePlots(const GaitViewData& d, const std::string& dir) { writeGroup(renderPlots(d, dir), dir); }
-void writeSweepPlots(const SweepResult& sw, const std::string& dir) { writeGroup(renderSweepPlots(sw, dir), dir); }
+void writePlots(const GaitViewData& d, const std::string& dir) {
+  writeGroup(renderPlots(d, dir), dir);
+}
+void writeSweepPlots(const SweepResult& sw, const std::string& dir) {
+  writeGroup(renderSweepPlots(sw, dir), dir);
+}
 
 }  // namespace gs::ui

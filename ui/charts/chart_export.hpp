@@ -7,10 +7,10 @@
 // of that size (at 96 dpi), a PNG that size times png_scale device pixels (text stays legible
 // at 2x on a report page).
 
-#include <QtCharts/QChart>
 #include <QByteArray>
 #include <QPainter>
 #include <QSize>
+#include <QtCharts/QChart>
 
 #include <functional>
 #include <string>
@@ -39,7 +39,8 @@ const char* fileSuffix(ExportFormat format);
 /// Paints with `paint(painter, target)` into a file's bytes; throws std::runtime_error if the
 /// painter cannot be opened (e.g. an empty size).
 using PaintFunction = std::function<void(QPainter& painter, const QRectF& target)>;
-QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format, const ExportOptions& options = {});
+QByteArray renderToBytes(const PaintFunction& paint, ExportFormat format,
+                         const ExportOptions& options = {});
 
 /// The chart's picture at options.size_px. A chart without a scene is laid out in a scratch one;
 /// a chart on show (in a QChartView) is resized for the rendering and given its size back.
@@ -58,9 +59,11 @@ void exportCopView(const GaitViewData& data, double cursor_t_s, const std::strin
 /// The main set for a solved half step, as (path in `dir`, bytes) pairs, PNG and SVG each:
 ///   plot-joint-angles, plot-joint-velocities, plot-joint-torques, plot-ground-force,
 ///   plot-friction-ratio, plot-cop (docs/file-formats.md). Writes nothing.
-std::vector<std::pair<std::string, std::string>> renderPlots(const GaitViewData& data, const std::string& dir);
+std::vector<std::pair<std::string, std::string>> renderPlots(const GaitViewData& data,
+                                                             const std::string& dir);
 /// The sweep's J-against-speed chart: plot-sweep.png and plot-sweep.svg in `dir`.
-std::vector<std::pair<std::string, std::string>> renderSweepPlots(const SweepResult& sweep, const std::string& dir);
+std::vector<std::pair<std::string, std::string>> renderSweepPlots(const SweepResult& sweep,
+                                                                  const std::string& dir);
 /// The file names renderPlots / renderSweepPlots write, in their order.
 std::vector<std::string> plotFileNames();
 std::vector<std::string> sweepPlotFileNames();

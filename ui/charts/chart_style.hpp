@@ -17,7 +17,8 @@ inline void applyChartStyle(QChart& chart, const QString& title, Qt::Alignment l
   chart.setBackgroundRoundness(0);
   chart.setAnimationOptions(QChart::NoAnimation);
   chart.legend()->setAlignment(legend_alignment);
-  chart.legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);  // lines as lines, hollow markers hollow
+  chart.legend()->setMarkerShape(
+      QLegend::MarkerShapeFromSeries);  // lines as lines, hollow markers hollow
 }
 
 }  // namespace gs::ui

@@ -13,16 +13,20 @@ namespace {
 constexpr double kTitleLines = 4.4, kFooterLines = 4.8, kSideLines = 3.0;
 
 /// The same line height as copViewGeometry uses, whatever the device.
-double lineHeight(const QPainter&) { return QFontMetricsF(QFont()).height(); }
+double lineHeight(const QPainter&) {
+  return QFontMetricsF(QFont()).height();
+}
 
 }  // namespace
 
 CopViewGeometry copViewGeometry(const GaitViewData& d, const QRectF& target) {
   // The text bands scale with the default font; geometry does not depend on the painter.
   const double line = QFontMetricsF(QFont()).height();
-  const QRectF avail = target.adjusted(kSideLines * line, kTitleLines * line, -kSideLines * line, -kFooterLines * line);
+  const QRectF avail = target.adjusted(kSideLines * line, kTitleLines * line, -kSideLines * line,
+                                       -kFooterLines * line);
   CopViewGeometry g;
-  const double L = d.sole_length_m > 0 ? d.sole_length_m : 1.0, w = d.sole_width_m > 0 ? d.sole_width_m : 1.0;
+  const double L = d.sole_length_m > 0 ? d.sole_length_m : 1.0,
+               w = d.sole_width_m > 0 ? d.sole_width_m : 1.0;
   g.px_per_m = std::max(0.0, std::min(avail.width() / w, avail.height() / L));
   const QSizeF sole(w * g.px_per_m, L * g.px_per_m);
   g.sole_px = QRectF(avail.center() - QPointF(sole.width() / 2, sole.height() / 2), sole);
@@ -45,8 +49,10 @@ void paintCopView(QPainter& p, const QRectF& target, const GaitViewData& d, doub
   bold.setPointSizeF(bold.pointSizeF() * 1.25);
   p.setFont(bold);
   p.setPen(Qt::black);
-  const QString sole_name = d.stance_sole.empty() ? QStringLiteral("S") : QString::fromStdString(d.stance_sole);
-  p.drawText(QRectF(target.left(), target.top() + 0.3 * line, target.width(), 1.6 * line), Qt::AlignCenter,
+  const QString sole_name =
+      d.stance_sole.empty() ? QStringLiteral("S") : QString::fromStdString(d.stance_sole);
+  p.drawText(QRectF(target.left(), target.top() + 0.3 * line, target.width(), 1.6 * line),
+             Qt::AlignCenter,
              QStringLiteral("Centre of pressure on the stance sole (%1)").arg(sole_name));
   p.setFont(QFont());
 
@@ -61,7 +67,8 @@ void paintCopView(QPainter& p, const QRectF& target, const GaitViewData& d, doub
     p.drawLine(g.toDevice({-i * 0.01, -hw}), g.toDevice({-i * 0.01, hw}));
   }
   for (int i = -static_cast<int>(hw / 0.01); i * 0.01 <= hw + 1e-9; ++i) {
-    if (std::abs(i * 0.01) < hw - 1e-9) p.drawLine(g.toDevice({0, i * 0.01}), g.toDevice({-L, i * 0.01}));
+    if (std::abs(i * 0.01) < hw - 1e-9)
+      p.drawLine(g.toDevice({0, i * 0.01}), g.toDevice({-L, i * 0.01}));
   }
   QPen outline(QColor("#333333"), 1.5);
   p.setPen(outline);
@@ -86,15 +93,16 @@ void paintCopView(QPainter& p, const QRectF& target, const GaitViewData& d, doub
   p.setBrush(QColor("#333333"));
   drawArrow(g.origin_px, g.origin_px - QPointF(0, arrow), QStringLiteral("x (forward)"),
             Qt::AlignLeft | Qt::AlignVCenter);
-  drawArrow(g.origin_px, g.origin_px - QPointF(arrow, 0), QStringLiteral("y (left)"), Qt::AlignRight | Qt::AlignVCenter);
-  p.drawText(QRectF(g.origin_px.x() + 0.3 * line, g.origin_px.y() - 1.1 * line, 4 * line, line), Qt::AlignLeft,
-             QStringLiteral("S"));
+  drawArrow(g.origin_px, g.origin_px - QPointF(arrow, 0), QStringLiteral("y (left)"),
+            Qt::AlignRight | Qt::AlignVCenter);
+  p.drawText(QRectF(g.origin_px.x() + 0.3 * line, g.origin_px.y() - 1.1 * line, 4 * line, line),
+             Qt::AlignLeft, QStringLiteral("S"));
   p.setBrush(Qt::NoBrush);
 
   // The sole's dimensions, below and beside it.
   p.setPen(QColor("#333333"));
-  p.drawText(QRectF(g.sole_px.left(), g.sole_px.bottom() + 0.1 * line, g.sole_px.width(), line), Qt::AlignCenter,
-             QStringLiteral("%1 mm").arg(d.sole_width_m * 1e3, 0, 'f', 0));
+  p.drawText(QRectF(g.sole_px.left(), g.sole_px.bottom() + 0.1 * line, g.sole_px.width(), line),
+             Qt::AlignCenter, QStringLiteral("%1 mm").arg(d.sole_width_m * 1e3, 0, 'f', 0));
   p.save();
   p.translate(g.sole_px.right() + 0.2 * line, g.sole_px.center().y());
   p.rotate(90);
@@ -114,8 +122,10 @@ void paintCopView(QPainter& p, const QRectF& target, const GaitViewData& d, doub
       continue;
     }
     const QPointF q = g.toDevice(c);
-    if (open) path.lineTo(q);
-    else path.moveTo(q);
+    if (open)
+      path.lineTo(q);
+    else
+      path.moveTo(q);
     open = true;
     dots.push_back(q);
   }
@@ -143,7 +153,8 @@ void paintCopView(QPainter& p, const QRectF& target, const GaitViewData& d, doub
   if (const Eigen::Vector2d* c = firstFinite(true)) {
     p.setBrush(QColor("#000000"));
     const QPointF q = g.toDevice(*c);
-    p.drawPolygon(QPolygonF{q + QPointF(0, -1.3 * mark), q + QPointF(1.2 * mark, mark), q + QPointF(-1.2 * mark, mark)});
+    p.drawPolygon(QPolygonF{q + QPointF(0, -1.3 * mark), q + QPointF(1.2 * mark, mark),
+                            q + QPointF(-1.2 * mark, mark)});
   }
 
   // The cursor's sample.
@@ -176,8 +187,11 @@ void paintCopView(QPainter& p, const QRectF& target, const GaitViewData& d, doub
   p.drawText(QRectF(target.left(), g.sole_px.bottom() + 1.2 * line, target.width(), 2.4 * line),
              Qt::AlignHCenter | Qt::AlignTop, footer);
   p.setPen(QColor("#555555"));
-  p.drawText(QRectF(target.left(), g.sole_px.bottom() + 3.6 * line, target.width(), 1.2 * line), Qt::AlignCenter,
-             QStringLiteral("blue: CoP path, a dot per sample   green ■ t = 0   black ▲ t = T_s   red ● cursor"));
+  p.drawText(
+      QRectF(target.left(), g.sole_px.bottom() + 3.6 * line, target.width(), 1.2 * line),
+      Qt::AlignCenter,
+      QStringLiteral(
+          "blue: CoP path, a dot per sample   green ■ t = 0   black ▲ t = T_s   red ● cursor"));
   p.restore();
 }
 
@@ -185,7 +199,9 @@ CopView::CopView(QWidget* parent) : QWidget(parent) {
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
 }
 
-CopView::CopView(const GaitViewData& data, QWidget* parent) : CopView(parent) { setData(data); }
+CopView::CopView(const GaitViewData& data, QWidget* parent) : CopView(parent) {
+  setData(data);
+}
 
 void CopView::setData(const GaitViewData& data) {
   data_ = data;

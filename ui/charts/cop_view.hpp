@@ -19,9 +19,9 @@ namespace gs::ui {
 /// Where paintCopView puts things in `target` (device coordinates of the painter): a uniform
 /// scale (the aspect ratio kept), the sole centred below a title band.
 struct CopViewGeometry {
-  QRectF sole_px;          ///< the sole rectangle
-  double px_per_m = 0.0;   ///< the scale, equal in both directions
-  QPointF origin_px;       ///< S's origin (the toe's middle)
+  QRectF sole_px;         ///< the sole rectangle
+  double px_per_m = 0.0;  ///< the scale, equal in both directions
+  QPointF origin_px;      ///< S's origin (the toe's middle)
   /// A point (x, y) in S (m) in device coordinates: x upwards, y leftwards.
   QPointF toDevice(const Eigen::Vector2d& p_S_m) const {
     return {origin_px.x() - p_S_m.y() * px_per_m, origin_px.y() - p_S_m.x() * px_per_m};

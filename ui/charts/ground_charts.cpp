@@ -19,7 +19,8 @@ QList<QPointF> component(const GaitViewData& d, int axis) {
 
 GroundForceChart::GroundForceChart(const GaitViewData& d, QGraphicsItem* parent)
     : TimeChart(QStringLiteral("Ground reaction force on the stance foot (in %1)")
-                    .arg(d.stance_sole.empty() ? QStringLiteral("S") : QString::fromStdString(d.stance_sole)),
+                    .arg(d.stance_sole.empty() ? QStringLiteral("S")
+                                               : QString::fromStdString(d.stance_sole)),
                 QStringLiteral("force (N)"), d.step_duration_s, parent) {
   fx_ = addLine(QStringLiteral("F_x (forward)"), chart_style::solid(QColor("#2ca02c"), 1.2));
   fy_ = addLine(QStringLiteral("F_y (left)"), chart_style::solid(QColor("#ff7f0e"), 1.2));
@@ -39,8 +40,8 @@ GroundForceChart::GroundForceChart(const GaitViewData& d, QGraphicsItem* parent)
 }
 
 FrictionChart::FrictionChart(const GaitViewData& d, QGraphicsItem* parent)
-    : TimeChart(QStringLiteral("Friction ratio |F_t| / F_n"), QStringLiteral("|F_t| / F_n (1)"), d.step_duration_s,
-                parent) {
+    : TimeChart(QStringLiteral("Friction ratio |F_t| / F_n"), QStringLiteral("|F_t| / F_n (1)"),
+                d.step_duration_s, parent) {
   std::vector<double> ratio(d.force_S_N.size());
   for (std::size_t k = 0; k < ratio.size(); ++k) ratio[k] = d.frictionRatio(k);
   double hi = d.friction_coefficient;
@@ -51,8 +52,9 @@ FrictionChart::FrictionChart(const GaitViewData& d, QGraphicsItem* parent)
     for (const QPointF& p : run) hi = std::max(hi, p.y());
     ratio_.push_back(s);
   }
-  mu_ = addLevel(QStringLiteral("friction coefficient μ = %1").arg(d.friction_coefficient, 0, 'g', 3),
-                 d.friction_coefficient, chart_style::dashed(QColor("#d62728"), 1.4));
+  mu_ =
+      addLevel(QStringLiteral("friction coefficient μ = %1").arg(d.friction_coefficient, 0, 'g', 3),
+               d.friction_coefficient, chart_style::dashed(QColor("#d62728"), 1.4));
   setValueRange(0.0, hi, false);  // the ratio is ≥ 0: the axis starts at 0
 }
 

@@ -8,14 +8,18 @@ namespace gs::ui {
 namespace {
 
 /// A limit worth drawing: finite and not the URDF's "none" (±1e300 ranges, 0 rates).
-bool drawable(double v) { return std::isfinite(v) && std::abs(v) < 1e6; }
+bool drawable(double v) {
+  return std::isfinite(v) && std::abs(v) < 1e6;
+}
 
 }  // namespace
 
 JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, QGraphicsItem* parent)
-    : TimeChart(quantity == JointQuantity::Position   ? QStringLiteral("Joint angles q (dashed: joint range)")
-                : quantity == JointQuantity::Velocity ? QStringLiteral("Joint velocities dq/dt (dashed: ±velocity limit)")
-                                                      : QStringLiteral("Joint torques Γ (dashed: ±effort limit)"),
+    : TimeChart(quantity == JointQuantity::Position
+                    ? QStringLiteral("Joint angles q (dashed: joint range)")
+                : quantity == JointQuantity::Velocity
+                    ? QStringLiteral("Joint velocities dq/dt (dashed: ±velocity limit)")
+                    : QStringLiteral("Joint torques Γ (dashed: ±effort limit)"),
                 quantity == JointQuantity::Position   ? QStringLiteral("q (rad)")
                 : quantity == JointQuantity::Velocity ? QStringLiteral("dq/dt (rad/s)")
                                                       : QStringLiteral("Γ (N m)"),
@@ -44,8 +48,12 @@ JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, QGraphicsI
     }
     // Rates and efforts of 0 mean "none given" (URDF).
     const bool rate = quantity != JointQuantity::Position;
-    if (drawable(lo) && (!rate || hi > 0)) lower_[ui] = addLevel(name + QStringLiteral(" lower limit"), lo, chart_style::dashed(colour), false);
-    if (drawable(hi) && (!rate || hi > 0)) upper_[ui] = addLevel(name + QStringLiteral(" upper limit"), hi, chart_style::dashed(colour), false);
+    if (drawable(lo) && (!rate || hi > 0))
+      lower_[ui] =
+          addLevel(name + QStringLiteral(" lower limit"), lo, chart_style::dashed(colour), false);
+    if (drawable(hi) && (!rate || hi > 0))
+      upper_[ui] =
+          addLevel(name + QStringLiteral(" upper limit"), hi, chart_style::dashed(colour), false);
   }
   setJointsShown(std::bitset<12>().set());
 }
@@ -66,7 +74,9 @@ void JointChart::setJointsShown(std::bitset<12> shown) {
 
 void JointChart::colourLimits() {
   // Shown limit lines at one value coincide: the first is drawn, grey, the others hidden.
-  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(a)); };
+  auto same = [](double a, double b) {
+    return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(a));
+  };
   std::vector<std::pair<double, QLineSeries*>> drawn;  // (value, the line drawn for it)
   std::vector<QLineSeries*> shown_lines;
   for (std::size_t i = 0; i < 12; ++i) {
@@ -78,12 +88,15 @@ void JointChart::colourLimits() {
     for (QLineSeries* s : {lower_[i], upper_[i]}) {
       if (s == nullptr || !shown_[i]) continue;
       const double y = s->at(0).y();
-      const auto sharing = std::count_if(shown_lines.begin(), shown_lines.end(),
-                                         [&](const QLineSeries* o) { return same(o->at(0).y(), y); });
-      const bool first = std::none_of(drawn.begin(), drawn.end(), [&](const auto& d) { return same(d.first, y); });
+      const auto sharing =
+          std::count_if(shown_lines.begin(), shown_lines.end(),
+                        [&](const QLineSeries* o) { return same(o->at(0).y(), y); });
+      const bool first =
+          std::none_of(drawn.begin(), drawn.end(), [&](const auto& d) { return same(d.first, y); });
       if (first) drawn.emplace_back(y, s);
       QPen pen = s->pen();
-      pen.setColor(sharing > 1 ? chart_style::sharedLimitColour() : chart_style::jointColour(static_cast<int>(i)));
+      pen.setColor(sharing > 1 ? chart_style::sharedLimitColour()
+                               : chart_style::jointColour(static_cast<int>(i)));
       s->setPen(pen);
       s->setVisible(first);
       for (QLegendMarker* m : legend()->markers(s)) m->setVisible(false);

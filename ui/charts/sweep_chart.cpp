@@ -16,13 +16,15 @@ namespace gs::ui {
 const SweepPoint& SweepChart::pointAt(const SweepResult& sw, int index) {
   const auto n = static_cast<int>(sw.points.size()), m = static_cast<int>(sw.refinement.size());
   if (index < 0 || index >= n + m) {
-    throw std::out_of_range("sweep point index " + std::to_string(index) + ": expected 0 … " + std::to_string(n + m - 1));
+    throw std::out_of_range("sweep point index " + std::to_string(index) + ": expected 0 … " +
+                            std::to_string(n + m - 1));
   }
-  return index < n ? sw.points[static_cast<std::size_t>(index)] : sw.refinement[static_cast<std::size_t>(index - n)];
+  return index < n ? sw.points[static_cast<std::size_t>(index)]
+                   : sw.refinement[static_cast<std::size_t>(index - n)];
 }
 
-QScatterSeries* SweepChart::addScatter(const QString& name, QScatterSeries::MarkerShape shape, const QColor& colour,
-                                       bool filled) {
+QScatterSeries* SweepChart::addScatter(const QString& name, QScatterSeries::MarkerShape shape,
+                                       const QColor& colour, bool filled) {
   auto* s = new QScatterSeries(this);
   s->setName(name);
   s->setMarkerShape(shape);
@@ -61,24 +63,28 @@ SweepChart::SweepChart(const SweepResult& sw, QGraphicsItem* parent) : QChart(pa
   // Lines go in before the markers: an item added later is on top and takes the clicks.
   if (std::isfinite(sw.largest_feasible_speed_mps)) {
     largest_ = new QLineSeries(this);
-    largest_->setName(QStringLiteral("largest feasible speed %1 m/s").arg(sw.largest_feasible_speed_mps, 0, 'f', 4));
+    largest_->setName(QStringLiteral("largest feasible speed %1 m/s")
+                          .arg(sw.largest_feasible_speed_mps, 0, 'f', 4));
     largest_->setPen(chart_style::dashed(QColor("#555555"), 1.4));
     addSeries(largest_);
     largest_->attachAxis(speed_axis_);
     largest_->attachAxis(cost_axis_);
   }
-  grid_ok_ = addScatter(QStringLiteral("grid, feasible"), QScatterSeries::MarkerShapeCircle, grid_colour, true);
-  grid_bad_ = addScatter(QStringLiteral("grid, infeasible"), QScatterSeries::MarkerShapeCircle, grid_colour, false);
-  refine_ok_ = addScatter(QStringLiteral("bisection, feasible"), QScatterSeries::MarkerShapeRotatedRectangle,
-                          refine_colour, true);
-  refine_bad_ = addScatter(QStringLiteral("bisection, infeasible"), QScatterSeries::MarkerShapeRotatedRectangle,
-                           refine_colour, false);
+  grid_ok_ = addScatter(QStringLiteral("grid, feasible"), QScatterSeries::MarkerShapeCircle,
+                        grid_colour, true);
+  grid_bad_ = addScatter(QStringLiteral("grid, infeasible"), QScatterSeries::MarkerShapeCircle,
+                         grid_colour, false);
+  refine_ok_ = addScatter(QStringLiteral("bisection, feasible"),
+                          QScatterSeries::MarkerShapeRotatedRectangle, refine_colour, true);
+  refine_bad_ = addScatter(QStringLiteral("bisection, infeasible"),
+                           QScatterSeries::MarkerShapeRotatedRectangle, refine_colour, false);
 
   double v_lo = std::numeric_limits<double>::infinity(), v_hi = -v_lo, j_lo = v_lo, j_hi = -v_lo;
   auto add = [&](const SweepPoint& p, int index, bool refinement) {
     const GaitEvaluation& ev = p.result.evaluation;
     if (ev.step.t_s.empty() || !std::isfinite(ev.cost_J) || !std::isfinite(p.speed_mps)) return;
-    QScatterSeries* s = refinement ? (p.feasible ? refine_ok_ : refine_bad_) : (p.feasible ? grid_ok_ : grid_bad_);
+    QScatterSeries* s =
+        refinement ? (p.feasible ? refine_ok_ : refine_bad_) : (p.feasible ? grid_ok_ : grid_bad_);
     s->append(p.speed_mps, ev.cost_J);
     for (auto& [series, idx] : indices_) {
       if (series == s) idx.push_back(index);
@@ -92,7 +98,8 @@ SweepChart::SweepChart(const SweepResult& sw, QGraphicsItem* parent) : QChart(pa
   for (const SweepPoint& p : sw.refinement) add(p, index++, true);
   // The grid is in speed order; the line must be too.
   QList<QPointF> line = line_->points();
-  std::sort(line.begin(), line.end(), [](const QPointF& a, const QPointF& b) { return a.x() < b.x(); });
+  std::sort(line.begin(), line.end(),
+            [](const QPointF& a, const QPointF& b) { return a.x() < b.x(); });
   line_->replace(line);
 
   if (!(v_lo <= v_hi)) v_lo = 0, v_hi = 1, j_lo = 0, j_hi = 1;

@@ -44,11 +44,13 @@ class SweepChart : public QChart {
   void pointClicked(int index);
 
  private:
-  QScatterSeries* addScatter(const QString& name, QScatterSeries::MarkerShape shape, const QColor& colour, bool filled);
+  QScatterSeries* addScatter(const QString& name, QScatterSeries::MarkerShape shape,
+                             const QColor& colour, bool filled);
   void onClicked(QScatterSeries* series, const QPointF& point);
 
   QValueAxis *speed_axis_ = nullptr, *cost_axis_ = nullptr;
-  QScatterSeries *grid_ok_ = nullptr, *grid_bad_ = nullptr, *refine_ok_ = nullptr, *refine_bad_ = nullptr;
+  QScatterSeries *grid_ok_ = nullptr, *grid_bad_ = nullptr, *refine_ok_ = nullptr,
+                 *refine_bad_ = nullptr;
   QLineSeries *line_ = nullptr, *largest_ = nullptr;
   /// For each scatter series (by pointer), the sweep index of each of its points.
   std::vector<std::pair<const QScatterSeries*, std::vector<int>>> indices_;

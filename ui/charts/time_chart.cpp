@@ -21,13 +21,19 @@ QPen dashed(const QColor& colour, double width_px) {
 QColor jointColour(int i) {
   // Tableau 10's first six hues (dark) and their lighter partners from Tableau 20, a bit
   // darkened so that they still read on white.
-  static const char* const kDark[6] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
-  static const char* const kLight[6] = {"#6fa8dc", "#f6b26b", "#7fc97f", "#ea7b7b", "#b39ddb", "#c49c94"};
+  static const char* const kDark[6] = {"#1f77b4", "#ff7f0e", "#2ca02c",
+                                       "#d62728", "#9467bd", "#8c564b"};
+  static const char* const kLight[6] = {"#6fa8dc", "#f6b26b", "#7fc97f",
+                                        "#ea7b7b", "#b39ddb", "#c49c94"};
   const int kind = std::min(i, 11 - i);  // chain order: i and 11 − i are the same joint kind
   return QColor(i < 6 ? kDark[kind] : kLight[kind]);
 }
-QColor cursorColour() { return QColor("#444444"); }
-QColor sharedLimitColour() { return QColor("#666666"); }
+QColor cursorColour() {
+  return QColor("#444444");
+}
+QColor sharedLimitColour() {
+  return QColor("#666666");
+}
 }  // namespace chart_style
 
 std::vector<QList<QPointF>> finiteRuns(const std::vector<double>& x, const std::vector<double>& y) {
@@ -45,7 +51,8 @@ std::vector<QList<QPointF>> finiteRuns(const std::vector<double>& x, const std::
   return runs;
 }
 
-TimeChart::TimeChart(const QString& title, const QString& value_title, double step_duration_s, QGraphicsItem* parent)
+TimeChart::TimeChart(const QString& title, const QString& value_title, double step_duration_s,
+                     QGraphicsItem* parent)
     : QChart(parent), step_duration_s_(step_duration_s) {
   applyChartStyle(*this, title, Qt::AlignRight);
   legend()->setShowToolTips(true);
@@ -64,7 +71,8 @@ TimeChart::TimeChart(const QString& title, const QString& value_title, double st
   value_axis_->setLabelFormat(QStringLiteral("%.3g"));
   addAxis(value_axis_, Qt::AlignLeft);
 
-  cursor_ = addLine(QStringLiteral("time cursor"), chart_style::solid(chart_style::cursorColour(), 1.2), false);
+  cursor_ = addLine(QStringLiteral("time cursor"),
+                    chart_style::solid(chart_style::cursorColour(), 1.2), false);
   cursor_->setVisible(false);
   connect(value_axis_, &QValueAxis::rangeChanged, this, [this] { updateCursor(); });
 }
@@ -82,7 +90,8 @@ QLineSeries* TimeChart::addLine(const QString& name, const QPen& pen, bool in_le
   return s;
 }
 
-QLineSeries* TimeChart::addLevel(const QString& name, double value, const QPen& pen, bool in_legend) {
+QLineSeries* TimeChart::addLevel(const QString& name, double value, const QPen& pen,
+                                 bool in_legend) {
   QLineSeries* s = addLine(name, pen, in_legend);
   s->append(0.0, value);
   s->append(step_duration_s_, value);
@@ -108,7 +117,8 @@ void TimeChart::updateCursor() {
     cursor_->setVisible(false);
     return;
   }
-  cursor_->replace(QList<QPointF>{{cursor_t_s_, value_axis_->min()}, {cursor_t_s_, value_axis_->max()}});
+  cursor_->replace(
+      QList<QPointF>{{cursor_t_s_, value_axis_->min()}, {cursor_t_s_, value_axis_->max()}});
   cursor_->setVisible(true);
   // A series shown again gets its legend marker back; the cursor has none.
   for (QLegendMarker* m : legend()->markers(cursor_)) m->setVisible(false);

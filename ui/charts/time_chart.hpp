@@ -28,7 +28,8 @@ class TimeChart : public QChart {
 
  protected:
   /// `value_title` names the quantity with its unit, e.g. "q (rad)".
-  TimeChart(const QString& title, const QString& value_title, double step_duration_s, QGraphicsItem* parent = nullptr);
+  TimeChart(const QString& title, const QString& value_title, double step_duration_s,
+            QGraphicsItem* parent = nullptr);
 
   /// A line series attached to both axes, added to the chart.
   QLineSeries* addLine(const QString& name, const QPen& pen, bool in_legend = true);

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "run/result.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 
 namespace gs::ui {
 
@@ -56,7 +56,8 @@ GaitViewData GaitViewData::from(const PreparedStudy& prep, const SolveResult& r)
   v.model_name = prep.model().name();
   v.stance_sole = prep.chain().stanceSole();
   v.swing_sole = prep.chain().swingSole();
-  for (int i = 0; i < 12; ++i) v.joint_names[static_cast<std::size_t>(i)] = prep.chain().joints()[i].name;
+  for (int i = 0; i < 12; ++i)
+    v.joint_names[static_cast<std::size_t>(i)] = prep.chain().joints()[i].name;
   v.limits = prep.limits();
   v.weight_N = prep.chain().totalMass_kg() * prep.chain().g_S_mps2().norm();
   v.friction_coefficient = study.problem.contact.friction_coefficient;
@@ -75,7 +76,8 @@ GaitViewData GaitViewData::from(const PreparedStudy& prep, const SolveResult& r)
     v.moment_S_Nm.push_back(w.moment_S_Nm);
   }
   v.cop_S_m = ev.cop_S_m;
-  v.min_cop_margin_m = v.t_s.empty() ? std::numeric_limits<double>::quiet_NaN() : summarizeResult(prep, ev).min_cop_margin_m;
+  v.min_cop_margin_m = v.t_s.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                     : summarizeResult(prep, ev).min_cop_margin_m;
   if (std::isinf(v.min_cop_margin_m)) v.min_cop_margin_m = std::numeric_limits<double>::quiet_NaN();
   return v;
 }

@@ -20,9 +20,9 @@ namespace gs::ui {
 
 struct GaitViewData {
   // --- The solve
-  std::string status;                 ///< "converged", "infeasible", … (gs::toString)
-  std::string message;                ///< the solver's reason
-  double cost_J = 0.0;                ///< (1/d) ∫ ΓᵀΓ dt
+  std::string status;   ///< "converged", "infeasible", … (gs::toString)
+  std::string message;  ///< the solver's reason
+  double cost_J = 0.0;  ///< (1/d) ∫ ΓᵀΓ dt
   double half_step_length_m = 0.0;
   double speed_mps = 0.0;
   double max_violation = 0.0;
@@ -47,10 +47,11 @@ struct GaitViewData {
   // --- Per sample k (t_s[k] from 0 to T_s, both included)
   std::vector<double> t_s;
   std::vector<Vector12d> q_rad, qd_radps, qdd_radps2, torque_Nm;  ///< chain order
-  std::vector<Eigen::Vector3d> force_S_N;     ///< ground on the stance foot, in S
-  std::vector<Eigen::Vector3d> moment_S_Nm;   ///< about the S origin, in S
-  std::vector<Eigen::Vector2d> cop_S_m;       ///< (x, y) in S; NaN where F_z ≤ 0
-  double min_cop_margin_m = 0.0;              ///< smallest CoP distance to a sole edge (NaN if unloaded somewhere)
+  std::vector<Eigen::Vector3d> force_S_N;    ///< ground on the stance foot, in S
+  std::vector<Eigen::Vector3d> moment_S_Nm;  ///< about the S origin, in S
+  std::vector<Eigen::Vector2d> cop_S_m;      ///< (x, y) in S; NaN where F_z ≤ 0
+  double min_cop_margin_m =
+      0.0;  ///< smallest CoP distance to a sole edge (NaN if unloaded somewhere)
 
   bool empty() const { return t_s.empty(); }
   /// |F_t| / F_n at sample k (NaN where F_n ≤ 0).

@@ -7,14 +7,17 @@
 namespace gs::ui {
 namespace {
 
-QVector3D toQ(const Eigen::Vector3d& v) { return QVector3D(float(v.x()), float(v.y()), float(v.z())); }
+QVector3D toQ(const Eigen::Vector3d& v) {
+  return QVector3D(float(v.x()), float(v.y()), float(v.z()));
+}
 constexpr double kMaxPitch_rad = std::numbers::pi / 2 - 0.01;
 
 }  // namespace
 
 Eigen::Vector3d Camera::eye_W_m() const {
   const double cp = std::cos(pitch_rad);
-  return target_W_m + distance_m * Eigen::Vector3d(cp * std::cos(yaw_rad), cp * std::sin(yaw_rad), std::sin(pitch_rad));
+  return target_W_m + distance_m * Eigen::Vector3d(cp * std::cos(yaw_rad), cp * std::sin(yaw_rad),
+                                                   std::sin(pitch_rad));
 }
 
 QMatrix4x4 Camera::view() const {
@@ -27,7 +30,8 @@ QMatrix4x4 Camera::projection(QSize size_px) const {
   QMatrix4x4 m;
   const double aspect = size_px.height() > 0 ? double(size_px.width()) / size_px.height() : 1.0;
   // The near plane follows the distance so the depth buffer keeps its precision near the robot.
-  m.perspective(float(fov_y_deg), float(aspect), float(distance_m * 0.01), float(distance_m * 100.0));
+  m.perspective(float(fov_y_deg), float(aspect), float(distance_m * 0.01),
+                float(distance_m * 100.0));
   return m;
 }
 
@@ -46,7 +50,9 @@ void Camera::pan(double dx_px, double dy_px, int height_px) {
   target_W_m += m_per_px * (-dx_px * right + dy_px * up);
 }
 
-void Camera::zoom(double steps) { distance_m = std::clamp(distance_m * std::pow(0.85, steps), 1e-3, 1e3); }
+void Camera::zoom(double steps) {
+  distance_m = std::clamp(distance_m * std::pow(0.85, steps), 1e-3, 1e3);
+}
 
 void Camera::frame(const Eigen::AlignedBox3d& box, double aspect) {
   if (box.isEmpty()) return;

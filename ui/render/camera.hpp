@@ -12,7 +12,8 @@
 namespace gs::ui {
 
 struct Camera {
-  double yaw_rad = -1.1;    ///< eye azimuth about W's z, from +x (−1.1: front right of a robot walking along +x)
+  double yaw_rad =
+      -1.1;  ///< eye azimuth about W's z, from +x (−1.1: front right of a robot walking along +x)
   double pitch_rad = 0.35;  ///< eye elevation above the ground plane, clamped to ±(π/2 − 0.01)
   double distance_m = 1.0;  ///< eye to target
   Eigen::Vector3d target_W_m = Eigen::Vector3d::Zero();

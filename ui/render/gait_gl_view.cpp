@@ -165,7 +165,8 @@ void GaitGlView::fail(const QString& message) {
 void GaitGlView::initializeGL() {
   // A new context (first show, or the widget moved to another window): upload again.
   meshes_dirty_ = true;
-  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &GaitGlView::releaseGl, Qt::UniqueConnection);
+  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &GaitGlView::releaseGl,
+          Qt::UniqueConnection);
 }
 
 void GaitGlView::paintGL() {
@@ -175,7 +176,8 @@ void GaitGlView::paintGL() {
       renderer_.initialize(scene_ ? scene_->visuals() : std::vector<LinkVisual>{});
       meshes_dirty_ = false;
     }
-    const QSize size_px(int(std::lround(width() * devicePixelRatioF())), int(std::lround(height() * devicePixelRatioF())));
+    const QSize size_px(int(std::lround(width() * devicePixelRatioF())),
+                        int(std::lround(height() * devicePixelRatioF())));
     renderer_.render(size_px, effectiveCamera(), frameState());
   } catch (const std::exception& e) {
     fail(QString::fromStdString(e.what()));
@@ -209,7 +211,9 @@ void GaitGlView::mouseMoveEvent(QMouseEvent* e) {
   update();
 }
 
-void GaitGlView::mouseReleaseEvent(QMouseEvent* e) { e->accept(); }
+void GaitGlView::mouseReleaseEvent(QMouseEvent* e) {
+  e->accept();
+}
 
 void GaitGlView::mouseDoubleClickEvent(QMouseEvent* e) {
   resetCamera();
@@ -243,12 +247,15 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
   slider_->setRange(0, 1000);
   slider_->setToolTip(tr("Playback time"));
   time_label_ = new QLabel(this);
-  time_label_->setMinimumWidth(time_label_->fontMetrics().horizontalAdvance(QStringLiteral("00.000 s / 00.000 s")));
+  time_label_->setMinimumWidth(
+      time_label_->fontMetrics().horizontalAdvance(QStringLiteral("00.000 s / 00.000 s")));
   meshes_ = new QCheckBox(tr("Meshes"), this);
   stick_ = new QCheckBox(tr("Stick figure"), this);
-  for (QWidget* w : std::initializer_list<QWidget*>{play_, speed_, loop_, steps_}) row->addWidget(w);
+  for (QWidget* w : std::initializer_list<QWidget*>{play_, speed_, loop_, steps_})
+    row->addWidget(w);
   row->addWidget(slider_, 1);
-  for (QWidget* w : std::initializer_list<QWidget*>{time_label_, meshes_, stick_}) row->addWidget(w);
+  for (QWidget* w : std::initializer_list<QWidget*>{time_label_, meshes_, stick_})
+    row->addWidget(w);
 
   GaitPlayback* pb = view_->playback();
   connect(play_, &QToolButton::clicked, pb, &GaitPlayback::togglePlaying);
@@ -256,7 +263,8 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
           [this, pb](int i) { pb->setSpeed(speed_->itemData(i).toDouble()); });
   connect(loop_, &QCheckBox::toggled, pb, &GaitPlayback::setLoop);
   connect(steps_, &QSpinBox::valueChanged, pb, &GaitPlayback::setHalfSteps);
-  connect(slider_, &QSlider::valueChanged, this, [pb](int v) { pb->setTime(pb->duration_s() * v / 1000.0); });
+  connect(slider_, &QSlider::valueChanged, this,
+          [pb](int v) { pb->setTime(pb->duration_s() * v / 1000.0); });
   connect(meshes_, &QCheckBox::toggled, view_, &GaitGlView::setShowMeshes);
   connect(stick_, &QCheckBox::toggled, view_, &GaitGlView::setShowStickFigure);
 
@@ -270,7 +278,8 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
 void GaitPlaybackBar::syncFromPlayback() {
   const GaitPlayback* pb = view_->playback();
   const QSignalBlocker b1(speed_), b2(loop_), b3(steps_), b4(meshes_), b5(stick_);
-  play_->setIcon(style()->standardIcon(pb->isPlaying() ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+  play_->setIcon(
+      style()->standardIcon(pb->isPlaying() ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
   play_->setEnabled(pb->duration_s() > 0.0);
   int best = 0;
   for (int i = 0; i < speed_->count(); ++i) {

@@ -109,7 +109,8 @@ class GaitGlView : public QOpenGLWidget {
   Camera camera_;
   bool camera_user_set_ = false;  ///< moved by the mouse or setCamera: no automatic framing
   bool meshes_dirty_ = true;
-  bool show_meshes_ = true, show_stick_ = false, show_grid_ = true, show_support_ = true, follow_ = true;
+  bool show_meshes_ = true, show_stick_ = false, show_grid_ = true, show_support_ = true,
+       follow_ = true;
   QPoint last_mouse_;
   QString error_;
   mutable int extent_half_steps_ = -1;  ///< playbackBounds cache key (-1: stale)

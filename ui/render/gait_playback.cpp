@@ -12,7 +12,8 @@ GaitPlayback::GaitPlayback(QObject* parent) : QObject(parent) {
 }
 
 void GaitPlayback::setStepDuration(double step_duration_s) {
-  step_duration_s_ = (std::isfinite(step_duration_s) && step_duration_s > 0.0) ? step_duration_s : 0.0;
+  step_duration_s_ =
+      (std::isfinite(step_duration_s) && step_duration_s > 0.0) ? step_duration_s : 0.0;
   if (step_duration_s_ == 0.0) pause();
   Q_EMIT settingsChanged();
   setTime(t_s_);
@@ -32,8 +33,12 @@ void GaitPlayback::pause() {
   Q_EMIT playingChanged(false);
 }
 
-void GaitPlayback::setPlaying(bool playing) { playing ? play() : pause(); }
-void GaitPlayback::togglePlaying() { setPlaying(!isPlaying()); }
+void GaitPlayback::setPlaying(bool playing) {
+  playing ? play() : pause();
+}
+void GaitPlayback::togglePlaying() {
+  setPlaying(!isPlaying());
+}
 
 void GaitPlayback::setTime(double t_s) {
   const double t = std::clamp(std::isfinite(t_s) ? t_s : 0.0, 0.0, duration_s());

@@ -26,7 +26,7 @@ class GaitPlayback : public QObject {
   void setStepDuration(double step_duration_s);
 
  public Q_SLOTS:
-  void play();   ///< from the start if at the end and not looping
+  void play();  ///< from the start if at the end and not looping
   void pause();
   void setPlaying(bool playing);
   void togglePlaying();

@@ -145,8 +145,8 @@ void buildProgram(QOpenGLShaderProgram& p, const char* vs, const char* fs, const
   if (!p.addShaderFromSourceCode(QOpenGLShader::Vertex, vs) ||
       (gs && !p.addShaderFromSourceCode(QOpenGLShader::Geometry, gs)) ||
       !p.addShaderFromSourceCode(QOpenGLShader::Fragment, fs) || !p.link()) {
-    throw std::runtime_error(std::string("GaitRenderer: the ") + name + " shader program does not build: " +
-                             p.log().toStdString());
+    throw std::runtime_error(std::string("GaitRenderer: the ") + name +
+                             " shader program does not build: " + p.log().toStdString());
   }
 }
 
@@ -174,9 +174,13 @@ GaitRenderer::~GaitRenderer() {
   if (gl_ && QOpenGLContext::currentContext() == gl_->context) release();
 }
 
-bool GaitRenderer::isInitialized() const { return gl_ != nullptr; }
+bool GaitRenderer::isInitialized() const {
+  return gl_ != nullptr;
+}
 
-QString GaitRenderer::glDescription() const { return gl_ ? gl_->description : QString(); }
+QString GaitRenderer::glDescription() const {
+  return gl_ ? gl_->description : QString();
+}
 
 void GaitRenderer::release() {
   if (!gl_) return;
@@ -195,7 +199,8 @@ void GaitRenderer::initialize(const std::vector<LinkVisual>& visuals) {
   if (ctx->isOpenGLES() || f.version() < qMakePair(3, 3)) {
     throw std::runtime_error("GaitRenderer::initialize: needs OpenGL 3.3 core; the context is " +
                              std::string(ctx->isOpenGLES() ? "OpenGL ES " : "OpenGL ") +
-                             std::to_string(f.majorVersion()) + "." + std::to_string(f.minorVersion()));
+                             std::to_string(f.majorVersion()) + "." +
+                             std::to_string(f.minorVersion()));
   }
   release();
   auto gl = std::make_unique<Gl>();
@@ -220,8 +225,8 @@ void GaitRenderer::initialize(const std::vector<LinkVisual>& visuals) {
     const bool has_normals = m.normals.size() == m.positions_m.size();
     for (std::size_t i = 0; i < m.positions_m.size(); ++i) {
       const Eigen::Vector3f n = has_normals ? m.normals[i] : Eigen::Vector3f::Zero();
-      vertices.insert(vertices.end(), {m.positions_m[i].x(), m.positions_m[i].y(), m.positions_m[i].z(), n.x(),
-                                       n.y(), n.z()});
+      vertices.insert(vertices.end(), {m.positions_m[i].x(), m.positions_m[i].y(),
+                                       m.positions_m[i].z(), n.x(), n.y(), n.z()});
     }
     Gl::Draw d;
     d.first_index = indices.size();
@@ -281,35 +286,43 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
   const QMatrix4x4 view_projection = camera.projection(viewport_px) * camera.view();
   const Eigen::Vector3d eye = camera.eye_W_m();
 
-  // --- Line geometry of this frame: [grid | support fill | support outline | stick lines | stick points]
+  // --- Line geometry of this frame:
+  //     [grid | support fill | support outline | stick lines | stick points]
   std::vector<LineVertex> v;
   std::size_t grid_end = 0, fill_end = 0, outline_end = 0, stick_end = 0, points_end = 0;
   if (frame.show_grid) {
     Eigen::AlignedBox3d box = frame.ground_extent_W_m;
-    if (box.isEmpty()) box = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, 0), Eigen::Vector3d(1, 1, 0));
+    if (box.isEmpty())
+      box = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, 0), Eigen::Vector3d(1, 1, 0));
     constexpr double kCell_m = 0.05;
     const double margin = std::max(0.25, 0.5 * box.sizes().head<2>().maxCoeff());
-    const int ix0 = int(std::floor((box.min().x() - margin) / kCell_m)), ix1 = int(std::ceil((box.max().x() + margin) / kCell_m));
-    const int iy0 = int(std::floor((box.min().y() - margin) / kCell_m)), iy1 = int(std::ceil((box.max().y() + margin) / kCell_m));
+    const int ix0 = int(std::floor((box.min().x() - margin) / kCell_m)),
+              ix1 = int(std::ceil((box.max().x() + margin) / kCell_m));
+    const int iy0 = int(std::floor((box.min().y() - margin) / kCell_m)),
+              iy1 = int(std::ceil((box.max().y() + margin) / kCell_m));
     const Rgba minor{0.55f, 0.58f, 0.63f, 0.35f}, major{0.40f, 0.43f, 0.48f, 0.6f};
     for (int i = ix0; i <= ix1; ++i) {
-      const Rgba c = i == 0 ? Rgba{0.55f, 0.60f, 0.25f, 0.9f} : (i % 5 == 0 ? major : minor);  // x = 0: the y axis
+      const Rgba c = i == 0 ? Rgba{0.55f, 0.60f, 0.25f, 0.9f}
+                            : (i % 5 == 0 ? major : minor);  // x = 0: the y axis
       push(v, {i * kCell_m, iy0 * kCell_m, 0.0}, c);
       push(v, {i * kCell_m, iy1 * kCell_m, 0.0}, c);
     }
     for (int j = iy0; j <= iy1; ++j) {
-      const Rgba c = j == 0 ? Rgba{0.80f, 0.30f, 0.25f, 0.9f} : (j % 5 == 0 ? major : minor);  // y = 0: the x axis
+      const Rgba c = j == 0 ? Rgba{0.80f, 0.30f, 0.25f, 0.9f}
+                            : (j % 5 == 0 ? major : minor);  // y = 0: the x axis
       push(v, {ix0 * kCell_m, j * kCell_m, 0.0}, c);
       push(v, {ix1 * kCell_m, j * kCell_m, 0.0}, c);
     }
   }
   grid_end = v.size();
-  const bool support = frame.show_support_polygon && frame.sole_length_m > 0.0 && frame.sole_width_m > 0.0;
+  const bool support =
+      frame.show_support_polygon && frame.sole_length_m > 0.0 && frame.sole_width_m > 0.0;
   if (support) {
     const Pose& X = frame.pose.X_W_stance_sole;
     const double L = frame.sole_length_m, hw = 0.5 * frame.sole_width_m, lift = 5e-4;
-    const Eigen::Vector3d c[4] = {X * Eigen::Vector3d(0, -hw, lift), X * Eigen::Vector3d(0, hw, lift),
-                                  X * Eigen::Vector3d(-L, hw, lift), X * Eigen::Vector3d(-L, -hw, lift)};
+    const Eigen::Vector3d c[4] = {
+        X * Eigen::Vector3d(0, -hw, lift), X * Eigen::Vector3d(0, hw, lift),
+        X * Eigen::Vector3d(-L, hw, lift), X * Eigen::Vector3d(-L, -hw, lift)};
     const Rgba fill{0.15f, 0.65f, 0.35f, 0.30f}, edge{0.05f, 0.50f, 0.20f, 1.0f};
     for (int i : {0, 1, 2, 0, 2, 3}) push(v, c[i], fill);
     fill_end = v.size();
@@ -349,7 +362,8 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
     gl_->line_vbo.release();
   }
   // Lines wider than 1 px go through the geometry shader; the grid stays 1 px native lines.
-  auto drawLines = [&](GLenum mode, std::size_t first, std::size_t end, float width_px, float point_px) {
+  auto drawLines = [&](GLenum mode, std::size_t first, std::size_t end, float width_px,
+                       float point_px) {
     if (end <= first) return;
     const bool wide = mode == GL_LINES && width_px > 1.0f;
     QOpenGLShaderProgram& lp = wide ? gl_->wide_line_program : gl_->line_program;
@@ -357,7 +371,8 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
     lp.setUniformValue("u_view_projection", view_projection);
     lp.setUniformValue("u_point_size_px", point_px);
     if (wide) {
-      lp.setUniformValue("u_viewport_px", QVector2D(float(viewport_px.width()), float(viewport_px.height())));
+      lp.setUniformValue("u_viewport_px",
+                         QVector2D(float(viewport_px.width()), float(viewport_px.height())));
       lp.setUniformValue("u_line_width_px", width_px);
     } else {
       lp.setUniformValue("u_round_points", mode == GL_POINTS);
@@ -408,6 +423,8 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
   }
 }
 
-unsigned GaitRenderer::firstGlError() const { return gl_ ? gl_->first_error : 0u; }
+unsigned GaitRenderer::firstGlError() const {
+  return gl_ ? gl_->first_error : 0u;
+}
 
 }  // namespace gs::ui

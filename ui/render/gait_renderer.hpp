@@ -29,13 +29,13 @@ namespace gs::ui {
 
 /// Everything one frame needs besides the camera.
 struct FrameState {
-  RobotPose pose;                 ///< from RobotScene::poseAt
+  RobotPose pose;  ///< from RobotScene::poseAt
   bool show_meshes = true;
   bool show_stick_figure = true;
   bool show_grid = true;
   bool show_support_polygon = true;
-  double sole_length_m = 0.0;     ///< L of the support polygon (0: not drawn)
-  double sole_width_m = 0.0;      ///< w
+  double sole_length_m = 0.0;  ///< L of the support polygon (0: not drawn)
+  double sole_width_m = 0.0;   ///< w
   /// The grid covers this box's ground footprint (W, m) plus a margin; empty: 1 m around 0.
   Eigen::AlignedBox3d ground_extent_W_m;
   QColor background = QColor(236, 239, 243);

@@ -26,28 +26,33 @@ struct OffscreenRenderer::Impl {
   GaitRenderer renderer;
 
   void makeCurrent() {
-    if (!context.makeCurrent(&surface)) throw std::runtime_error("OffscreenRenderer: cannot make the context current");
+    if (!context.makeCurrent(&surface))
+      throw std::runtime_error("OffscreenRenderer: cannot make the context current");
   }
 };
 
-OffscreenRenderer::OffscreenRenderer(const std::vector<LinkVisual>& visuals, QSize size_px, int samples)
+OffscreenRenderer::OffscreenRenderer(const std::vector<LinkVisual>& visuals, QSize size_px,
+                                     int samples)
     : d_(std::make_unique<Impl>()), size_(size_px) {
   if (size_px.isEmpty()) throw std::invalid_argument("OffscreenRenderer: the image size is empty");
   const QSurfaceFormat format = gaitSurfaceFormat(0);
   d_->context.setFormat(format);
   if (!d_->context.create()) {
-    throw std::runtime_error("OffscreenRenderer: cannot create an OpenGL 3.3 core context (is the Qt platform one "
-                             "with OpenGL, e.g. xcb under xvfb-run, not 'offscreen'?)");
+    throw std::runtime_error(
+        "OffscreenRenderer: cannot create an OpenGL 3.3 core context (is the Qt platform one "
+        "with OpenGL, e.g. xcb under xvfb-run, not 'offscreen'?)");
   }
   d_->surface.setFormat(d_->context.format());
   d_->surface.create();
-  if (!d_->surface.isValid()) throw std::runtime_error("OffscreenRenderer: cannot create an offscreen surface");
+  if (!d_->surface.isValid())
+    throw std::runtime_error("OffscreenRenderer: cannot create an offscreen surface");
   d_->makeCurrent();
   QOpenGLFramebufferObjectFormat fbo_format;
   fbo_format.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
   fbo_format.setSamples(samples);
   d_->fbo = std::make_unique<QOpenGLFramebufferObject>(size_px, fbo_format);
-  if (!d_->fbo->isValid()) throw std::runtime_error("OffscreenRenderer: cannot create the framebuffer");
+  if (!d_->fbo->isValid())
+    throw std::runtime_error("OffscreenRenderer: cannot create the framebuffer");
   d_->renderer.initialize(visuals);
 }
 
@@ -59,8 +64,12 @@ OffscreenRenderer::~OffscreenRenderer() {
   }
 }
 
-QString OffscreenRenderer::glDescription() const { return d_->renderer.glDescription(); }
-unsigned OffscreenRenderer::firstGlError() const { return d_->renderer.firstGlError(); }
+QString OffscreenRenderer::glDescription() const {
+  return d_->renderer.glDescription();
+}
+unsigned OffscreenRenderer::firstGlError() const {
+  return d_->renderer.firstGlError();
+}
 
 QImage OffscreenRenderer::render(const Camera& camera, const FrameState& frame) {
   d_->makeCurrent();

@@ -10,9 +10,10 @@ RobotScene::RobotScene(const Model& model, std::vector<LinkVisual> visuals)
     : model_(model), visuals_(std::move(visuals)) {
   for (const LinkVisual& v : visuals_) {
     if (v.link < 0 || v.link >= static_cast<int>(model_.links().size())) {
-      throw std::invalid_argument("RobotScene: visual of mesh '" + v.mesh.path + "' names link index " +
-                                  std::to_string(v.link) + "; the model '" + model_.name() + "' has " +
-                                  std::to_string(model_.links().size()) + " links");
+      throw std::invalid_argument("RobotScene: visual of mesh '" + v.mesh.path +
+                                  "' names link index " + std::to_string(v.link) + "; the model '" +
+                                  model_.name() + "' has " + std::to_string(model_.links().size()) +
+                                  " links");
     }
   }
   root_frame_ = model_.rootLink();
@@ -34,7 +35,8 @@ void RobotScene::rebuildChains(const std::string& stance_sole) {
     }
     if (found < 0) {
       throw std::invalid_argument("RobotScene: joint '" + chain_b_.joints()[i].name + "' of the " +
-                                  chain_b_.stanceSole() + " chain is not on the " + stance_sole + " chain");
+                                  chain_b_.stanceSole() + " chain is not on the " + stance_sole +
+                                  " chain");
     }
     perm_b_from_a_[i] = found;
   }
@@ -50,15 +52,17 @@ void RobotScene::setGait(const GaitViewData& gait) {
     return;
   }
   if (!(gait.step_duration_s > 0.0) || !std::isfinite(gait.step_duration_s)) {
-    throw std::invalid_argument("RobotScene::setGait: step_duration_s is " + std::to_string(gait.step_duration_s) +
+    throw std::invalid_argument("RobotScene::setGait: step_duration_s is " +
+                                std::to_string(gait.step_duration_s) +
                                 "; expected a finite T_s > 0");
   }
   rebuildChains(gait.stance_sole);
   for (int i = 0; i < kChainJoints; ++i) {
     if (gait.joint_names[i] != chain_a_.joints()[i].name) {
-      throw std::invalid_argument("RobotScene::setGait: joint " + std::to_string(i) + " of the gait is '" +
-                                  gait.joint_names[i] + "', the model '" + model_.name() + "' has '" +
-                                  chain_a_.joints()[i].name + "' there (another model?)");
+      throw std::invalid_argument("RobotScene::setGait: joint " + std::to_string(i) +
+                                  " of the gait is '" + gait.joint_names[i] + "', the model '" +
+                                  model_.name() + "' has '" + chain_a_.joints()[i].name +
+                                  "' there (another model?)");
     }
   }
   gait_ = gait;
@@ -112,14 +116,16 @@ RobotPose RobotScene::poseInStep(int half_step, double t_in_step_s) const {
   p.X_W_swing_sole = X_W_S * data.X_S_body[kChainBodies];
 
   p.X_W_visual.reserve(visuals_.size());
-  for (const LinkVisual& v : visuals_) p.X_W_visual.push_back(X_W_S * framePose_S(chain, data, v.link) * v.X_L_visual);
+  for (const LinkVisual& v : visuals_)
+    p.X_W_visual.push_back(X_W_S * framePose_S(chain, data, v.link) * v.X_L_visual);
 
   p.p_W_chain_m.reserve(kChainBodies + 1);
   for (int k = 0; k <= kChainBodies; ++k) p.p_W_chain_m.push_back(X_W_S * data.X_S_body[k].p_AB);
 
   const ChainFrame& root = chain.frames()[root_frame_];
   const Pose X_W_root = X_W_S * data.X_S_body[root.body] * root.X_body_link;
-  const Eigen::Vector3d p_W_trunk_com = X_W_S * data.X_S_body[root.body] * chain.bodies()[root.body].p_B_com_m;
+  const Eigen::Vector3d p_W_trunk_com =
+      X_W_S * data.X_S_body[root.body] * chain.bodies()[root.body].p_B_com_m;
   p.p_W_trunk_m = {X_W_root.p_AB, X_W_root.p_AB + 2.0 * (p_W_trunk_com - X_W_root.p_AB)};
   p.p_W_com_m = X_W_S * centerOfMass_S(chain, data);
   return p;
@@ -142,7 +148,8 @@ Eigen::AlignedBox3d RobotScene::playbackBounds(int half_steps) const {
   Eigen::AlignedBox3d box;
   constexpr int kPerStep = 8;
   for (int m = 0; m < half_steps; ++m) {
-    for (int k = 0; k <= kPerStep; ++k) box.extend(bounds(poseInStep(m, step_duration_s_ * k / kPerStep)));
+    for (int k = 0; k <= kPerStep; ++k)
+      box.extend(bounds(poseInStep(m, step_duration_s_ * k / kPerStep)));
   }
   return box;
 }

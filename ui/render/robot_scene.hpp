@@ -30,11 +30,12 @@ namespace gs::ui {
 
 /// The robot at one instant, in the world frame W (m).
 struct RobotPose {
-  int half_step = 0;          ///< m, 0-based
-  double t_in_step_s = 0.0;   ///< time inside half step m, in [0, T_s]
-  bool stance_is_first_sole = true;  ///< m even: stance on the study's stance sole
+  int half_step = 0;                    ///< m, 0-based
+  double t_in_step_s = 0.0;             ///< time inside half step m, in [0, T_s]
+  bool stance_is_first_sole = true;     ///< m even: stance on the study's stance sole
   Vector12d q_rad = Vector12d::Zero();  ///< joint values in the current stance chain's order
-  /// Pose of every visual, indexed like RobotScene::visuals(): X_W_visual = X_W_S · X_S_link · X_L_visual.
+  /// Pose of every visual, indexed like RobotScene::visuals():
+  /// X_W_visual = X_W_S · X_S_link · X_L_visual.
   std::vector<Pose> X_W_visual;
   /// Stick figure, one polyline in chain order: the stance sole origin, the 12 joint origins
   /// (stance ankle roll … swing ankle roll), the swing sole origin. 14 points in W (m).
@@ -43,7 +44,7 @@ struct RobotPose {
   /// doubled (about the top of the torso). 2 points in W (m).
   std::vector<Eigen::Vector3d> p_W_trunk_m;
   Eigen::Vector3d p_W_com_m = Eigen::Vector3d::Zero();  ///< the whole robot's centre of mass
-  Pose X_W_stance_sole;  ///< S of half step m in W
+  Pose X_W_stance_sole;                                 ///< S of half step m in W
   Pose X_W_swing_sole;
 };
 
@@ -96,7 +97,7 @@ class RobotScene {
   StanceChain chain_a_, chain_b_;
   /// perm_b_from_a_[i] = index in chain A's order of chain B's joint i (the same URDF joint).
   std::array<int, kChainJoints> perm_b_from_a_{};
-  int root_frame_ = -1;     ///< the model's root link (the pelvis)
+  int root_frame_ = -1;  ///< the model's root link (the pelvis)
   bool has_gait_ = false;
   GaitViewData gait_;
   double step_duration_s_ = 0.0;

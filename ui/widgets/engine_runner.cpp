@@ -73,12 +73,14 @@ void EngineRunner::startJob(Body body) {
   // QThread::finished comes from the worker thread as it ends; queued to this (the GUI)
   // thread, it hands the outcome over after the join, so isRunning() is already false in
   // the handlers.
-  connect(thread, &QThread::finished, this, [this, job] { finish(job); }, Qt::QueuedConnection);
+  connect(
+      thread, &QThread::finished, this, [this, job] { finish(job); }, Qt::QueuedConnection);
   thread->start();
   Q_EMIT started();
 }
 
-bool EngineRunner::startSolve(const Study& study, const QString& study_dir, std::optional<Eigen::VectorXd> warm) {
+bool EngineRunner::startSolve(const Study& study, const QString& study_dir,
+                              std::optional<Eigen::VectorXd> warm) {
   if (thread_) return false;
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   auto cancel = cancel_;
@@ -89,14 +91,16 @@ bool EngineRunner::startSolve(const Study& study, const QString& study_dir, std:
     const Eigen::VectorXd P0 = prepared->startingPoint(warm, "warm start");
     auto result = std::make_shared<SolveResult>(solveGait(
         prepared->chain(), prepared->problem(), P0, prepared->study().solver,
-        [this](const IterationReport& r) { post([this, r] { Q_EMIT solveProgress(r); }); }, cancel.get()));
+        [this](const IterationReport& r) { post([this, r] { Q_EMIT solveProgress(r); }); },
+        cancel.get()));
     out.view = GaitViewData::from(*prepared, *result);
     out.result = std::move(result);
   });
   return true;
 }
 
-bool EngineRunner::startSweep(const Study& study, const QString& study_dir, const SweepSettings& settings) {
+bool EngineRunner::startSweep(const Study& study, const QString& study_dir,
+                              const SweepSettings& settings) {
   if (thread_) return false;
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   auto cancel = cancel_;

@@ -30,7 +30,7 @@ struct SolveOutcome {
   std::shared_ptr<const PreparedStudy> prepared;  ///< null if the study could not be prepared
   std::shared_ptr<const SolveResult> result;      ///< null if preparing or solving threw
   GaitViewData view;
-  QString error;                                  ///< set when result is null
+  QString error;  ///< set when result is null
 };
 
 /// One finished solve of a sweep, as reported while it runs.
@@ -39,7 +39,7 @@ struct SweepTick {
   bool feasible = false;
   bool kept = false;
   double cost_J = 0.0;
-  QString phase;   ///< "grid", "warm", "refine"
+  QString phase;  ///< "grid", "warm", "refine"
   int solves_done = 0;
 };
 
@@ -58,7 +58,8 @@ class EngineRunner : public QObject {
   bool isRunning() const { return thread_ != nullptr; }
   /// Starts solving `study` (relative model paths resolved against `study_dir`); false if a
   /// run is already in flight. `warm`: the solver's start (else the study's).
-  bool startSolve(const Study& study, const QString& study_dir, std::optional<Eigen::VectorXd> warm = std::nullopt);
+  bool startSolve(const Study& study, const QString& study_dir,
+                  std::optional<Eigen::VectorXd> warm = std::nullopt);
   /// Starts a speed sweep of `study` over `settings`.
   bool startSweep(const Study& study, const QString& study_dir, const SweepSettings& settings);
   /// Asks the run in flight to stop at its next evaluation (idempotent).
@@ -86,13 +87,15 @@ class EngineRunner : public QObject {
   void finish(unsigned job);
   /// Runs `f` on the runner's thread from any thread (a queued call; dropped with the runner).
   template <class F>
-  void post(F f) { QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection); }
+  void post(F f) {
+    QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection);
+  }
   void emitOutcome(const SolveOutcome& o) { Q_EMIT solveFinished(o); }
   void emitOutcome(const SweepOutcome& o) { Q_EMIT sweepFinished(o); }
 
   QThread* thread_ = nullptr;
-  unsigned job_ = 0;                        ///< the current job's number (stale finish events carry older ones)
-  std::function<void()> hand_over_;         ///< emits the current job's outcome (GUI thread)
+  unsigned job_ = 0;  ///< the current job's number (stale finish events carry older ones)
+  std::function<void()> hand_over_;  ///< emits the current job's outcome (GUI thread)
   std::shared_ptr<std::atomic<bool>> cancel_;
 };
 

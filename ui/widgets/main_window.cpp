@@ -47,14 +47,21 @@ namespace {
 
 constexpr int kMaxRecent = 8;
 
-bool isStudyFile(const QString& path) { return path.endsWith(".json", Qt::CaseInsensitive); }
-bool isUrdfFile(const QString& path) { return path.endsWith(".urdf", Qt::CaseInsensitive); }
+bool isStudyFile(const QString& path) {
+  return path.endsWith(".json", Qt::CaseInsensitive);
+}
+bool isUrdfFile(const QString& path) {
+  return path.endsWith(".urdf", Qt::CaseInsensitive);
+}
 
 }  // namespace
 
-QString MainWindow::bundledStudyPath() { return QStringLiteral(GAITSTUDIO_RESOURCES_DIR "/studies/spejbl-paper.json"); }
+QString MainWindow::bundledStudyPath() {
+  return QStringLiteral(GAITSTUDIO_RESOURCES_DIR "/studies/spejbl-paper.json");
+}
 
-MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(parent), restore_settings_(options.restore_settings) {
+MainWindow::MainWindow(const Options& options, QWidget* parent)
+    : QMainWindow(parent), restore_settings_(options.restore_settings) {
   setObjectName("MainWindow");
   setAcceptDrops(true);
   doc_ = new StudyDocument(this);
@@ -63,7 +70,8 @@ MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(pa
   QSettings settings;
   if (restore_settings_) recent_ = settings.value("recentFiles").toStringList();
 
-  // A study must be loaded before the editor exists: the requested one, the last one, the bundled one.
+  // A study must be loaded before the editor exists: the requested one, the last one, the
+  // bundled one.
   QStringList candidates;
   if (!options.study_path.isEmpty()) candidates << options.study_path;
   if (restore_settings_ && options.study_path.isEmpty()) {
@@ -80,7 +88,8 @@ MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(pa
       if (load_error.isEmpty()) load_error = QString::fromStdString(e.what());
     }
   }
-  if (doc_->path().isEmpty()) throw std::runtime_error("cannot open the bundled study: " + load_error.toStdString());
+  if (doc_->path().isEmpty())
+    throw std::runtime_error("cannot open the bundled study: " + load_error.toStdString());
 
   editor_ = new StudyEditor(doc_, this);
   auto* editor_dock = new QDockWidget(tr("Study"), this);
@@ -131,7 +140,8 @@ MainWindow::MainWindow(const Options& options, QWidget* parent) : QMainWindow(pa
   updateActions();
   updateTitle();
   showOpened();
-  if (!load_error.isEmpty() && !options.study_path.isEmpty() && doc_->path() != QFileInfo(options.study_path).absoluteFilePath()) {
+  if (!load_error.isEmpty() && !options.study_path.isEmpty() &&
+      doc_->path() != QFileInfo(options.study_path).absoluteFilePath()) {
     last_error_ = load_error;
     statusBar()->showMessage(tr("Could not open %1: %2").arg(options.study_path, load_error));
   }
@@ -148,7 +158,9 @@ MainWindow::~MainWindow() {
   QObject::disconnect(editor_, nullptr, this, nullptr);
 }
 
-QAction* MainWindow::action(const QString& name) const { return findChild<QAction*>(name); }
+QAction* MainWindow::action(const QString& name) const {
+  return findChild<QAction*>(name);
+}
 
 void MainWindow::buildActions() {
   auto make = [this](const QString& name, const QString& text, const QKeySequence& key = {}) {
@@ -157,33 +169,44 @@ void MainWindow::buildActions() {
     if (!key.isEmpty()) a->setShortcut(key);
     return a;
   };
-  connect(make("actionOpenStudy", tr("Open &Study…"), QKeySequence::Open), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open study"), doc_->studyDir(), tr("Studies (*.json);;All files (*)"));
-    if (!p.isEmpty()) openStudy(p);
-  });
-  connect(make("actionNewStudyFromUrdf", tr("&New Study from URDF…"), QKeySequence::New), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("New study from URDF"), doc_->studyDir(), tr("URDF (*.urdf);;All files (*)"));
-    if (!p.isEmpty()) newStudyFromUrdf(p);
-  });
+  connect(make("actionOpenStudy", tr("Open &Study…"), QKeySequence::Open), &QAction::triggered,
+          this, [this] {
+            const QString p = QFileDialog::getOpenFileName(this, tr("Open study"), doc_->studyDir(),
+                                                           tr("Studies (*.json);;All files (*)"));
+            if (!p.isEmpty()) openStudy(p);
+          });
+  connect(make("actionNewStudyFromUrdf", tr("&New Study from URDF…"), QKeySequence::New),
+          &QAction::triggered, this, [this] {
+            const QString p =
+                QFileDialog::getOpenFileName(this, tr("New study from URDF"), doc_->studyDir(),
+                                             tr("URDF (*.urdf);;All files (*)"));
+            if (!p.isEmpty()) newStudyFromUrdf(p);
+          });
   connect(make("actionOpenUrdf", tr("Open &URDF…")), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open URDF"), doc_->studyDir(), tr("URDF (*.urdf);;All files (*)"));
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open URDF"), doc_->studyDir(),
+                                                   tr("URDF (*.urdf);;All files (*)"));
     if (!p.isEmpty()) openUrdf(p);
   });
-  connect(make("actionSave", tr("&Save Study"), QKeySequence::Save), &QAction::triggered, this, [this] { saveStudy(); });
-  connect(make("actionSaveAs", tr("Save Study &As…"), QKeySequence::SaveAs), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Save study as"), doc_->path(), tr("Studies (*.json)"));
-    if (!p.isEmpty()) saveStudyAs(p);
-  });
-  connect(make("actionQuit", tr("&Quit"), QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);
+  connect(make("actionSave", tr("&Save Study"), QKeySequence::Save), &QAction::triggered, this,
+          [this] { saveStudy(); });
+  connect(make("actionSaveAs", tr("Save Study &As…"), QKeySequence::SaveAs), &QAction::triggered,
+          this, [this] {
+            const QString p = QFileDialog::getSaveFileName(this, tr("Save study as"), doc_->path(),
+                                                           tr("Studies (*.json)"));
+            if (!p.isEmpty()) saveStudyAs(p);
+          });
+  connect(make("actionQuit", tr("&Quit"), QKeySequence::Quit), &QAction::triggered, this,
+          &QWidget::close);
   QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
   undo->setObjectName("actionUndo");
   undo->setShortcut(QKeySequence::Undo);
   QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
   redo->setObjectName("actionRedo");
   redo->setShortcut(QKeySequence::Redo);
-  connect(make("actionRun", tr("&Optimise"), QKeySequence(Qt::CTRL | Qt::Key_R)), &QAction::triggered, this,
-          [this] { startOptimise(); });
-  connect(make("actionCancel", tr("&Cancel"), QKeySequence(Qt::Key_Escape)), &QAction::triggered, this, &MainWindow::cancelRun);
+  connect(make("actionRun", tr("&Optimise"), QKeySequence(Qt::CTRL | Qt::Key_R)),
+          &QAction::triggered, this, [this] { startOptimise(); });
+  connect(make("actionCancel", tr("&Cancel"), QKeySequence(Qt::Key_Escape)), &QAction::triggered,
+          this, &MainWindow::cancelRun);
   connect(make("actionSweep", tr("Velocity &sweep…")), &QAction::triggered, this, [this] {
     if (!sweep_) {
       sweep_ = new SweepDialog(doc_, runner_, this);
@@ -193,21 +216,27 @@ void MainWindow::buildActions() {
     sweep_->raise();
   });
   connect(make("actionExportCsv", tr("Trajectories as &CSV…")), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Export samples"), doc_->studyDir() + "/samples.csv", tr("CSV (*.csv)"));
+    const QString p = QFileDialog::getSaveFileName(
+        this, tr("Export samples"), doc_->studyDir() + "/samples.csv", tr("CSV (*.csv)"));
     if (!p.isEmpty()) exportTrajectoriesCsv(p);
   });
-  connect(make("actionExportJson", tr("Trajectories as &JSON (result file)…")), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Export result"), doc_->studyDir() + "/result.json", tr("JSON (*.json)"));
-    if (!p.isEmpty()) exportTrajectoriesJson(p);
-  });
+  connect(make("actionExportJson", tr("Trajectories as &JSON (result file)…")), &QAction::triggered,
+          this, [this] {
+            const QString p = QFileDialog::getSaveFileName(
+                this, tr("Export result"), doc_->studyDir() + "/result.json", tr("JSON (*.json)"));
+            if (!p.isEmpty()) exportTrajectoriesJson(p);
+          });
   for (const QString& fmt : {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
-    connect(make("actionExportCharts_" + fmt, tr("Every chart as %1…").arg(fmt.toUpper())), &QAction::triggered, this, [this, fmt] {
-      const QString d = QFileDialog::getExistingDirectory(this, tr("Export charts into"), doc_->studyDir());
-      if (!d.isEmpty()) exportCharts(d, fmt);
-    });
+    connect(make("actionExportCharts_" + fmt, tr("Every chart as %1…").arg(fmt.toUpper())),
+            &QAction::triggered, this, [this, fmt] {
+              const QString d = QFileDialog::getExistingDirectory(this, tr("Export charts into"),
+                                                                  doc_->studyDir());
+              if (!d.isEmpty()) exportCharts(d, fmt);
+            });
   }
   connect(make("actionExportReport", tr("&Report (PDF)…")), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Export report"), doc_->studyDir() + "/report.pdf", tr("PDF (*.pdf)"));
+    const QString p = QFileDialog::getSaveFileName(
+        this, tr("Export report"), doc_->studyDir() + "/report.pdf", tr("PDF (*.pdf)"));
     if (!p.isEmpty()) exportReport(p);
   });
 }
@@ -250,15 +279,16 @@ void MainWindow::updateActions() {
   const bool running = runner_->isRunning();
   const bool valid = editor_->isValid();
   action("actionRun")->setEnabled(valid && !running);
-  action("actionRun")->setToolTip(valid ? tr("Optimise the study (Ctrl+R)") : tr("The study has invalid fields"));
+  action("actionRun")
+      ->setToolTip(valid ? tr("Optimise the study (Ctrl+R)") : tr("The study has invalid fields"));
   action("actionCancel")->setEnabled(running);
   action("actionSweep")->setEnabled(valid);
   action("actionSave")->setEnabled(valid);
   action("actionSaveAs")->setEnabled(valid);
   // Open stays enabled during a run: it asks whether to stop the run first.
   const bool have = last_.result != nullptr;
-  for (const char* n : {"actionExportCsv", "actionExportJson", "actionExportCharts_png", "actionExportCharts_svg",
-                        "actionExportCharts_pdf", "actionExportReport"}) {
+  for (const char* n : {"actionExportCsv", "actionExportJson", "actionExportCharts_png",
+                        "actionExportCharts_svg", "actionExportCharts_pdf", "actionExportReport"}) {
     action(n)->setEnabled(have);
   }
   run_label_->setText(running ? tr("running…") : QString());
@@ -282,7 +312,8 @@ void MainWindow::rebuildRecentMenu() {
   if (!recent_menu_) return;
   recent_menu_->clear();
   for (const QString& p : recent_) {
-    QAction* a = recent_menu_->addAction(QFileInfo(p).fileName() + "  —  " + QDir::toNativeSeparators(QFileInfo(p).absolutePath()));
+    QAction* a = recent_menu_->addAction(QFileInfo(p).fileName() + "  —  " +
+                                         QDir::toNativeSeparators(QFileInfo(p).absolutePath()));
     connect(a, &QAction::triggered, this, [this, p] { openDroppedOrChosen(p); });
   }
   recent_menu_->setEnabled(!recent_.isEmpty());
@@ -326,7 +357,8 @@ bool MainWindow::maybeSave() {
 bool MainWindow::stopRunBeforeOpening(const QString& what, const QString& consequence) {
   if (!runner_->isRunning()) return true;
   QMessageBox box(QMessageBox::Question, tr("A run is in progress"),
-                  tr("A run of %1 is in progress. Stop it and open %2?").arg(QFileInfo(doc_->path()).fileName(), what),
+                  tr("A run of %1 is in progress. Stop it and open %2?")
+                      .arg(QFileInfo(doc_->path()).fileName(), what),
                   QMessageBox::Yes | QMessageBox::No, this);
   box.setObjectName("runInProgressDialog");
   box.setInformativeText(consequence);
@@ -354,10 +386,12 @@ void MainWindow::showOpened() {
     // Opened so that they can be set: a run refuses until then, naming them.
     QStringList joints;
     for (const LimitIssue& i : doc_->prepared().unsettledLimits()) {
-      if (!joints.contains(QString::fromStdString(i.joint))) joints << QString::fromStdString(i.joint);
+      if (!joints.contains(QString::fromStdString(i.joint)))
+        joints << QString::fromStdString(i.joint);
     }
-    statusBar()->showMessage(tr("Opened %1; before a run, set the limits the URDF leaves out or as placeholders: %2")
-                                 .arg(QDir::toNativeSeparators(doc_->path()), joints.join(", ")));
+    statusBar()->showMessage(
+        tr("Opened %1; before a run, set the limits the URDF leaves out or as placeholders: %2")
+            .arg(QDir::toNativeSeparators(doc_->path()), joints.join(", ")));
   } else {
     statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(doc_->path())));
   }
@@ -367,9 +401,10 @@ bool MainWindow::openStudy(const QString& path) {
   // Never swap the document under a running worker: the run is stopped first, or the open
   // does not happen. (The worker holds its own copy of the study, but its outcome would land
   // on the new study's views.)
-  if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
-                            tr("The run's best point so far belongs to the current study; the study you open starts "
-                               "without a result."))) {
+  if (!stopRunBeforeOpening(
+          QFileInfo(path).fileName(),
+          tr("The run's best point so far belongs to the current study; the study you open starts "
+             "without a result."))) {
     return false;
   }
   if (!maybeSave()) return false;
@@ -387,12 +422,15 @@ bool MainWindow::loadStudy(const QString& path) {
 bool MainWindow::newStudyFromUrdf(const QString& urdf_path) {
   // A run in progress is asked about first, as for any open: declined, nothing else happens.
   if (!stopRunBeforeOpening(QFileInfo(urdf_path).fileName(),
-                            tr("The run's best point so far belongs to the current study; the new study starts without a "
+                            tr("The run's best point so far belongs to the current study; the new "
+                               "study starts without a "
                                "result."))) {
     return false;
   }
   NewStudy made;
-  if (!attempt(tr("Cannot make a study for the URDF"), [&] { made = newStudyForUrdf(urdf_path.toStdString()); })) return false;
+  if (!attempt(tr("Cannot make a study for the URDF"),
+               [&] { made = newStudyForUrdf(urdf_path.toStdString()); }))
+    return false;
   // What was found, as init prints it; the details hold the whole analysis.
   QStringList legs;
   for (const auto& leg : made.report.legs) legs << QString::fromStdString(leg.side);
@@ -402,15 +440,18 @@ bool MainWindow::newStudyFromUrdf(const QString& urdf_path) {
   } else {
     QStringList joints;
     for (const LimitIssue& i : made.unsettled) {
-      if (!joints.contains(QString::fromStdString(i.joint))) joints << QString::fromStdString(i.joint);
+      if (!joints.contains(QString::fromStdString(i.joint)))
+        joints << QString::fromStdString(i.joint);
     }
-    ready = tr("Before a run, set the limits the URDF leaves out or as placeholders: %1.").arg(joints.join(", "));
+    ready = tr("Before a run, set the limits the URDF leaves out or as placeholders: %1.")
+                .arg(joints.join(", "));
   }
   // What was found: a summary line, and the whole analysis in columns as init prints it.
   QDialog box(this);
   box.setObjectName("newStudyDialog");
   box.setWindowTitle(tr("New study from URDF"));
-  auto* summary = new QLabel(tr("<b>%1</b>: two six-joint legs from '%2', %3 other joints locked, %4 warnings. Leg length %5 m; "
+  auto* summary = new QLabel(tr("<b>%1</b>: two six-joint legs from '%2', %3 other joints locked, "
+                                "%4 warnings. Leg length %5 m; "
                                 "the paper's study scaled by %6.<br>%7 Save the study to open it.")
                                  .arg(QString::fromStdString(made.robot_name).toHtmlEscaped(),
                                       QString::fromStdString(made.report.trunk).toHtmlEscaped())
@@ -438,34 +479,44 @@ bool MainWindow::newStudyFromUrdf(const QString& urdf_path) {
   box.resize(920, 560);
   if (box.exec() != QDialog::Accepted) return false;
   const QString dir = doc_->path().isEmpty() ? QDir::currentPath() : doc_->studyDir();
-  const QString path = QFileDialog::getSaveFileName(this, tr("Save the new study as"),
-                                                    dir + "/" + QString::fromStdString(made.defaultFileName()), tr("Studies (*.json)"));
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Save the new study as"), dir + "/" + QString::fromStdString(made.defaultFileName()),
+      tr("Studies (*.json)"));
   if (path.isEmpty()) return false;
   if (!maybeSave()) return false;
   // Written with its paths relative to its own folder, as init writes it.
   Study s = made.scaled.study;
   const QDir study_dir = QFileInfo(path).absoluteDir();
   s.urdf_path = study_dir.relativeFilePath(QString::fromStdString(s.urdf_path)).toStdString();
-  for (std::string& d : s.package_paths) d = study_dir.relativeFilePath(QString::fromStdString(d)).toStdString();
-  if (!attempt(tr("Cannot save the study"), [&] { saveStudyFile(s, QFileInfo(path).absoluteFilePath().toStdString()); })) return false;
+  for (std::string& d : s.package_paths)
+    d = study_dir.relativeFilePath(QString::fromStdString(d)).toStdString();
+  if (!attempt(tr("Cannot save the study"),
+               [&] { saveStudyFile(s, QFileInfo(path).absoluteFilePath().toStdString()); }))
+    return false;
   return loadStudy(path);
 }
 
 bool MainWindow::openUrdf(const QString& path) {
   if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
-                            tr("The run's best point so far stays shown, as a cancelled run of the current model."))) {
+                            tr("The run's best point so far stays shown, as a cancelled run of the "
+                               "current model."))) {
     return false;
   }
   if (!attempt(tr("Cannot open the URDF"), [&] { doc_->replaceModel(path); })) return false;
-  statusBar()->showMessage(tr("Model %1 loaded (joint overrides and the initial guess were cleared)").arg(QDir::toNativeSeparators(path)));
+  statusBar()->showMessage(
+      tr("Model %1 loaded (joint overrides and the initial guess were cleared)")
+          .arg(QDir::toNativeSeparators(path)));
   return true;
 }
 
-bool MainWindow::saveStudy() { return saveStudyAs(doc_->path()); }
+bool MainWindow::saveStudy() {
+  return saveStudyAs(doc_->path());
+}
 
 bool MainWindow::saveStudyAs(const QString& path) {
   if (!editor_->isValid()) {
-    showError(tr("Cannot save the study"), tr("Some fields are invalid: %1").arg(editor_->errors().keys().join(", ")));
+    showError(tr("Cannot save the study"),
+              tr("Some fields are invalid: %1").arg(editor_->errors().keys().join(", ")));
     return false;
   }
   if (!attempt(tr("Cannot save the study"), [&] { doc_->save(path); })) return false;
@@ -501,9 +552,12 @@ QString MainWindow::describe(const SolveOutcome& o) const {
                               .arg(v.wall_time_s, 0, 'f', 2);
   switch (o.result->status) {
     case SolveStatus::Converged: return tr("Converged: %1").arg(figures);
-    case SolveStatus::Infeasible: return tr("Infeasible (%1)").arg(QString::fromStdString(v.message));
-    case SolveStatus::IterationLimit: return tr("Iteration limit (%1)").arg(QString::fromStdString(v.message));
-    case SolveStatus::Cancelled: return tr("Cancelled; showing the best point so far: %1").arg(figures);
+    case SolveStatus::Infeasible:
+      return tr("Infeasible (%1)").arg(QString::fromStdString(v.message));
+    case SolveStatus::IterationLimit:
+      return tr("Iteration limit (%1)").arg(QString::fromStdString(v.message));
+    case SolveStatus::Cancelled:
+      return tr("Cancelled; showing the best point so far: %1").arg(figures);
     case SolveStatus::Failed: return tr("Failed: %1").arg(QString::fromStdString(v.message));
   }
   return {};
@@ -546,8 +600,9 @@ void MainWindow::showOutcome(const SolveOutcome& outcome) {
 bool MainWindow::exportTrajectoriesCsv(const QString& path) {
   if (!last_.result) return false;
   const SolveOutcome o = last_;  // a copy: a run may end while this runs
-  if (!attempt(tr("Cannot export the samples"),
-               [&] { writeFileAtomically(path.toStdString(), samplesToCsv(*o.prepared, *o.result)); })) {
+  if (!attempt(tr("Cannot export the samples"), [&] {
+        writeFileAtomically(path.toStdString(), samplesToCsv(*o.prepared, *o.result));
+      })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
@@ -557,8 +612,9 @@ bool MainWindow::exportTrajectoriesCsv(const QString& path) {
 bool MainWindow::exportTrajectoriesJson(const QString& path) {
   if (!last_.result) return false;
   const SolveOutcome o = last_;
-  if (!attempt(tr("Cannot export the result"),
-               [&] { writeFileAtomically(path.toStdString(), resultToJson(*o.prepared, *o.result)); })) {
+  if (!attempt(tr("Cannot export the result"), [&] {
+        writeFileAtomically(path.toStdString(), resultToJson(*o.prepared, *o.result));
+      })) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
@@ -569,14 +625,17 @@ bool MainWindow::exportCharts(const QString& dir, const QString& format) {
   if (!last_.result) return false;
   return attempt(tr("Cannot export the charts"), [&] {
     const QStringList files = views_->exportCharts(dir, format);
-    statusBar()->showMessage(tr("Wrote %1 charts into %2").arg(files.size()).arg(QDir::toNativeSeparators(dir)));
+    statusBar()->showMessage(
+        tr("Wrote %1 charts into %2").arg(files.size()).arg(QDir::toNativeSeparators(dir)));
   });
 }
 
 bool MainWindow::exportReport(const QString& path) {
   if (!last_.result) return false;
   const SolveOutcome o = last_;
-  if (!attempt(tr("Cannot export the report"), [&] { views_->exportReport(path, *o.prepared, o.view); })) return false;
+  if (!attempt(tr("Cannot export the report"),
+               [&] { views_->exportReport(path, *o.prepared, o.view); }))
+    return false;
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
   return true;
 }
@@ -601,7 +660,8 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
   const QList<QUrl> urls = event->mimeData()->urls();
-  if (urls.size() == 1 && urls[0].isLocalFile() && (isStudyFile(urls[0].toLocalFile()) || isUrdfFile(urls[0].toLocalFile()))) {
+  if (urls.size() == 1 && urls[0].isLocalFile() &&
+      (isStudyFile(urls[0].toLocalFile()) || isUrdfFile(urls[0].toLocalFile()))) {
     event->acceptProposedAction();
   }
 }

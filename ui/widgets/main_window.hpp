@@ -30,7 +30,8 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   struct Options {
-    QString study_path;         ///< study to open; empty: the last one (QSettings), else the bundled paper study
+    /// Study to open; empty: the last one (QSettings), else the bundled paper study.
+    QString study_path;
     bool restore_settings = true;
   };
   explicit MainWindow(const Options& options, QWidget* parent = nullptr);

@@ -2,12 +2,12 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QLineSeries>
 #include <QLogValueAxis>
-#include <QValueAxis>
-#include <QHBoxLayout>
 #include <QVBoxLayout>
+#include <QValueAxis>
 
 #include <algorithm>
 #include <cmath>
@@ -48,7 +48,8 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   y_violation_ = new QLogValueAxis(chart);
   y_violation_->setTitleText(tr("max violation"));
   y_violation_->setLabelFormat("%g");
-  y_violation_->setBase(1000);  // a label every three decades: one per decade crowds a dock-sized axis
+  y_violation_->setBase(
+      1000);  // a label every three decades: one per decade crowds a dock-sized axis
   chart->addAxis(x_, Qt::AlignBottom);
   chart->addAxis(y_cost_, Qt::AlignLeft);
   chart->addAxis(y_violation_, Qt::AlignRight);
@@ -85,7 +86,9 @@ void ProgressPanel::clear() {
   status_->clear();
 }
 
-int ProgressPanel::iterationsShown() const { return reports_; }
+int ProgressPanel::iterationsShown() const {
+  return reports_;
+}
 
 void ProgressPanel::addIteration(const IterationReport& r) {
   ++reports_;
@@ -119,7 +122,8 @@ void ProgressPanel::flush() {
   if (!violation.isEmpty()) {
     violation_->append(violation);
     // Whole powers of 1000 (the axis's base), so that both ends carry a label.
-    const double lo = 3 * std::floor(std::log10(viol_min_) / 3), hi = 3 * std::ceil(std::log10(viol_max_) / 3 + 1e-9);
+    const double lo = 3 * std::floor(std::log10(viol_min_) / 3),
+                 hi = 3 * std::ceil(std::log10(viol_max_) / 3 + 1e-9);
     y_violation_->setRange(std::pow(10.0, lo), std::pow(10.0, std::max(hi, lo + 3)));
   }
   const IterationReport& r = pending_.back();
@@ -138,6 +142,8 @@ void ProgressPanel::setStatus(const QString& status) {
   status_->setText(status);
 }
 
-QString ProgressPanel::status() const { return status_->text(); }
+QString ProgressPanel::status() const {
+  return status_->text();
+}
 
 }  // namespace gs::ui

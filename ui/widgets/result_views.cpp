@@ -54,10 +54,13 @@ ExportFormat formatFromName(const QString& format) {
   if (f == "png") return ExportFormat::Png;
   if (f == "svg") return ExportFormat::Svg;
   if (f == "pdf") return ExportFormat::Pdf;
-  throw std::invalid_argument("unknown chart format '" + format.toStdString() + "' (png, svg or pdf)");
+  throw std::invalid_argument("unknown chart format '" + format.toStdString() +
+                              "' (png, svg or pdf)");
 }
 
-std::string toStd(const QByteArray& b) { return std::string(b.constData(), static_cast<std::size_t>(b.size())); }
+std::string toStd(const QByteArray& b) {
+  return std::string(b.constData(), static_cast<std::size_t>(b.size()));
+}
 
 }  // namespace
 
@@ -85,7 +88,8 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   addTab(joints, tr("Joint curves"));
   connect(joint_list_, &QListWidget::itemChanged, this, [this] {
     std::bitset<12> s;
-    for (int i = 0; i < joint_list_->count() && i < 12; ++i) s[static_cast<std::size_t>(i)] = joint_list_->item(i)->checkState() == Qt::Checked;
+    for (int i = 0; i < joint_list_->count() && i < 12; ++i)
+      s[static_cast<std::size_t>(i)] = joint_list_->item(i)->checkState() == Qt::Checked;
     if (s != shown_) setJointsShown(s);
   });
 
@@ -114,8 +118,9 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   gl_message_->setWordWrap(true);
   gl_message_->setAlignment(Qt::AlignCenter);
   if (!gl_) {
-    gl_message_->setText(tr("The 3D view needs OpenGL 3.3, which the '%1' platform does not provide.")
-                             .arg(QGuiApplication::platformName()));
+    gl_message_->setText(
+        tr("The 3D view needs OpenGL 3.3, which the '%1' platform does not provide.")
+            .arg(QGuiApplication::platformName()));
   }
   gl_message_->setVisible(!gl_);
   tl->addWidget(gl_message_);
@@ -124,7 +129,8 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
 
 bool ResultViews::openGlAvailable() {
   static const bool available = [] {
-    if (QGuiApplication::platformName() == QLatin1String("offscreen") || QGuiApplication::platformName() == QLatin1String("minimal")) {
+    if (QGuiApplication::platformName() == QLatin1String("offscreen") ||
+        QGuiApplication::platformName() == QLatin1String("minimal")) {
       return false;  // QOpenGLWidget cannot work there (no GL integration)
     }
     QOpenGLContext ctx;
@@ -137,7 +143,8 @@ bool ResultViews::openGlAvailable() {
 void ResultViews::setModel(const PreparedStudy& prepared) {
   // The scene depends on the URDF and on the postures its locked joints are held at.
   std::string key = prepared.urdfPath();
-  for (const LockedJoint& l : prepared.biped().locked) key += "|" + l.name + "=" + std::to_string(l.value);
+  for (const LockedJoint& l : prepared.biped().locked)
+    key += "|" + l.name + "=" + std::to_string(l.value);
   if (!gl_ || key == scene_urdf_) return;
   try {
     std::vector<std::string> warnings;
@@ -146,9 +153,10 @@ void ResultViews::setModel(const PreparedStudy& prepared) {
     if (warnings.empty()) {
       gl_message_->hide();
     } else {
-      gl_message_->setText(tr("%n visual mesh(es) could not be read; drawn as inertia-equivalent boxes: %1", "",
-                              static_cast<int>(warnings.size()))
-                               .arg(QString::fromStdString(warnings.front())));
+      gl_message_->setText(
+          tr("%n visual mesh(es) could not be read; drawn as inertia-equivalent boxes: %1", "",
+             static_cast<int>(warnings.size()))
+              .arg(QString::fromStdString(warnings.front())));
       gl_message_->show();
     }
   } catch (const std::exception& e) {
@@ -179,7 +187,9 @@ void ResultViews::clearResult() {
   rebuildCharts();
 }
 
-QString ResultViews::noResultHtml() { return tr("<p>No result yet: press <b>Optimise</b> (Ctrl+R).</p>"); }
+QString ResultViews::noResultHtml() {
+  return tr("<p>No result yet: press <b>Optimise</b> (Ctrl+R).</p>");
+}
 
 void ResultViews::rebuildCharts() {
   if (view_.empty()) {  // nothing evaluated: no stale charts of an earlier result
@@ -197,7 +207,8 @@ void ResultViews::rebuildCharts() {
     joint_list_->clear();
     return;
   }
-  const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque};
+  const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity,
+                              JointQuantity::Torque};
   for (int i = 0; i < 3; ++i) {
     joint_charts_[i] = new JointChart(view_, q[i]);
     joint_charts_[i]->setJointsShown(shown_);
@@ -221,7 +232,8 @@ void ResultViews::rebuildCharts() {
   const QSignalBlocker block(joint_list_);
   joint_list_->clear();
   for (int i = 0; i < 12; ++i) {
-    auto* item = new QListWidgetItem(QString::fromStdString(view_.joint_names[static_cast<std::size_t>(i)]), joint_list_);
+    auto* item = new QListWidgetItem(
+        QString::fromStdString(view_.joint_names[static_cast<std::size_t>(i)]), joint_list_);
     item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
     item->setCheckState(shown_[static_cast<std::size_t>(i)] ? Qt::Checked : Qt::Unchecked);
     QPixmap swatch(12, 12);
@@ -238,7 +250,8 @@ void ResultViews::setJointsShown(std::bitset<12> shown) {
   }
   const QSignalBlocker block(joint_list_);
   for (int i = 0; i < joint_list_->count() && i < 12; ++i) {
-    joint_list_->item(i)->setCheckState(shown[static_cast<std::size_t>(i)] ? Qt::Checked : Qt::Unchecked);
+    joint_list_->item(i)->setCheckState(shown[static_cast<std::size_t>(i)] ? Qt::Checked
+                                                                           : Qt::Unchecked);
   }
 }
 
@@ -259,8 +272,11 @@ void ResultViews::setTime(double t_s) {
 QString ResultViews::summaryHtml() const {
   const GaitViewData& v = view_;
   if (v.empty()) return {};
-  auto row = [](const QString& k, const QString& val) { return QStringLiteral("<tr><td>%1</td><td><b>%2</b></td></tr>").arg(k, val); };
-  QString html = tr("<h3>%1 — %2</h3>").arg(QString::fromStdString(v.model_name), QString::fromStdString(v.status));
+  auto row = [](const QString& k, const QString& val) {
+    return QStringLiteral("<tr><td>%1</td><td><b>%2</b></td></tr>").arg(k, val);
+  };
+  QString html = tr("<h3>%1 — %2</h3>")
+                     .arg(QString::fromStdString(v.model_name), QString::fromStdString(v.status));
   html += "<table cellspacing=4>";
   html += row(tr("cost J_Γ = (1/d) ∫ΓᵀΓ dt"), QString::number(v.cost_J, 'g', 7) + " N² m s");
   html += row(tr("half-step length d"), QString::number(v.half_step_length_m, 'f', 4) + " m");
@@ -268,21 +284,26 @@ QString ResultViews::summaryHtml() const {
   html += row(tr("T_s"), QString::number(v.step_duration_s, 'g', 6) + " s");
   html += row(tr("max constraint violation"), QString::number(v.max_violation, 'e', 2));
   html += row(tr("smallest CoP margin to the sole edges"),
-              std::isfinite(v.min_cop_margin_m) ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm" : tr("foot unloaded"));
+              std::isfinite(v.min_cop_margin_m)
+                  ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm"
+                  : tr("foot unloaded"));
   html += row(tr("weight m g"), QString::number(v.weight_N, 'f', 2) + " N");
-  html += row(tr("SLSQP iterations / evaluations"), QStringLiteral("%1 / %2").arg(v.iterations).arg(v.evaluations));
+  html += row(tr("SLSQP iterations / evaluations"),
+              QStringLiteral("%1 / %2").arg(v.iterations).arg(v.evaluations));
   html += row(tr("wall time"), QString::number(v.wall_time_s, 'f', 2) + " s");
   html += "</table>";
   html += tr("<p>%1</p>").arg(QString::fromStdString(v.message).toHtmlEscaped());
   html += tr("<p><b>Active constraints</b> (%1):<br>").arg(v.active_constraints.size());
   QStringList names;
-  for (const std::string& n : v.active_constraints) names << QString::fromStdString(n).toHtmlEscaped();
+  for (const std::string& n : v.active_constraints)
+    names << QString::fromStdString(n).toHtmlEscaped();
   html += names.join(", ") + "</p>";
   return html;
 }
 
 QStringList ResultViews::chartNames() {
-  return {"joint-angles", "joint-velocities", "joint-torques", "ground-force", "friction-ratio", "cop"};
+  return {"joint-angles", "joint-velocities", "joint-torques",
+          "ground-force", "friction-ratio",   "cop"};
 }
 
 QStringList ResultViews::exportCharts(const QString& dir, const QString& format) const {
@@ -307,7 +328,8 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
     o.title = c.title();
     add(name, renderChart(c, f, o));
   };
-  const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity, JointQuantity::Torque};
+  const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity,
+                              JointQuantity::Torque};
   for (int i = 0; i < 3; ++i) {
     JointChart c(v, q[i]);
     c.setJointsShown(shown);
@@ -326,7 +348,8 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
   return paths;
 }
 
-void ResultViews::exportReport(const QString& path, const PreparedStudy& prepared, const GaitViewData& v) const {
+void ResultViews::exportReport(const QString& path, const PreparedStudy& prepared,
+                               const GaitViewData& v) const {
   if (v.empty()) throw std::runtime_error("there is no result to report");
   QBuffer buffer;
   buffer.open(QIODevice::WriteOnly);
@@ -335,7 +358,9 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
     pdf.setPageSize(QPageSize(QPageSize::A4));
     pdf.setPageMargins(QMarginsF(12, 12, 12, 12), QPageLayout::Millimeter);
     pdf.setResolution(144);
-    pdf.setTitle(tr("GaitStudio report: %1").arg(QFileInfo(QString::fromStdString(prepared.study().urdf_path)).fileName()));
+    pdf.setTitle(
+        tr("GaitStudio report: %1")
+            .arg(QFileInfo(QString::fromStdString(prepared.study().urdf_path)).fileName()));
     pdf.setCreator("GaitStudio");
     QPainter p;
     if (!p.begin(&pdf)) throw std::runtime_error(path.toStdString() + ": cannot start the PDF");
@@ -344,17 +369,30 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
     const Study& s = prepared.study();
     auto fmt = [](double x, int d = 4) { return QString::number(x, 'g', d); };
     QString inputs = tr("<h2>GaitStudio — %1</h2>").arg(QString::fromStdString(v.model_name));
-    inputs += tr("<p><b>Model</b> %1 (%2 kg), stance on %3<br>").arg(QString::fromStdString(prepared.urdfPath()).toHtmlEscaped(),
-                                                                     fmt(prepared.chain().totalMass_kg()), QString::fromStdString(s.stance_sole));
-    inputs += tr("<b>Timing</b> T_s %1 s, n %2, %3 samples<br>").arg(fmt(s.problem.timing.step_duration_s)).arg(s.problem.timing.segments).arg(s.problem.timing.samples);
-    inputs += s.problem.imposed_speed_mps > 0 ? tr("<b>Speed</b> imposed %1 m/s<br>").arg(fmt(s.problem.imposed_speed_mps)) : tr("<b>Speed</b> free<br>");
-    inputs += tr("<b>Contact</b> μ %1, sole %2 × %3 m<br>").arg(fmt(s.problem.contact.friction_coefficient), fmt(s.problem.contact.sole_length_m), fmt(s.problem.contact.sole_width_m));
-    inputs += tr("<b>Geometry</b> hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, F_z ≥ %4 N<br>")
-                  .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m), fmt(s.problem.geometry.min_lateral_gap_m),
-                       fmt(s.problem.geometry.swing_clearance_m), fmt(s.problem.geometry.min_normal_force_N));
-    inputs += tr("<b>Solver</b> SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility tolerance %4<br>")
+    inputs += tr("<p><b>Model</b> %1 (%2 kg), stance on %3<br>")
+                  .arg(QString::fromStdString(prepared.urdfPath()).toHtmlEscaped(),
+                       fmt(prepared.chain().totalMass_kg()), QString::fromStdString(s.stance_sole));
+    inputs += tr("<b>Timing</b> T_s %1 s, n %2, %3 samples<br>")
+                  .arg(fmt(s.problem.timing.step_duration_s))
+                  .arg(s.problem.timing.segments)
+                  .arg(s.problem.timing.samples);
+    inputs += s.problem.imposed_speed_mps > 0
+                  ? tr("<b>Speed</b> imposed %1 m/s<br>").arg(fmt(s.problem.imposed_speed_mps))
+                  : tr("<b>Speed</b> free<br>");
+    inputs += tr("<b>Contact</b> μ %1, sole %2 × %3 m<br>")
+                  .arg(fmt(s.problem.contact.friction_coefficient),
+                       fmt(s.problem.contact.sole_length_m), fmt(s.problem.contact.sole_width_m));
+    inputs +=
+        tr("<b>Geometry</b> hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, F_z ≥ %4 N<br>")
+            .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m),
+                 fmt(s.problem.geometry.min_lateral_gap_m),
+                 fmt(s.problem.geometry.swing_clearance_m),
+                 fmt(s.problem.geometry.min_normal_force_N));
+    inputs += tr("<b>Solver</b> SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility "
+                 "tolerance %4<br>")
                   .arg(s.solver.max_evaluations)
-                  .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel), fmt(s.solver.feasibility_tolerance));
+                  .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
+                       fmt(s.solver.feasibility_tolerance));
     QStringList overrides;
     for (const auto& [joint, o] : s.joints) {
       QStringList parts;
@@ -362,16 +400,23 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
       if (o.upper_rad) parts << tr("upper %1 rad").arg(fmt(*o.upper_rad));
       if (o.velocity_radps) parts << tr("velocity %1 rad/s").arg(fmt(*o.velocity_radps));
       if (o.effort_Nm) parts << tr("effort %1 N m").arg(fmt(*o.effort_Nm));
-      if (!parts.isEmpty()) overrides << QString::fromStdString(joint) + " (" + parts.join(", ") + ")";
+      if (!parts.isEmpty())
+        overrides << QString::fromStdString(joint) + " (" + parts.join(", ") + ")";
     }
-    inputs += tr("<b>Joint limit overrides</b> %1</p>").arg(overrides.isEmpty() ? tr("none (the URDF's limits)") : overrides.join("; ").toHtmlEscaped());
-    QString figures = tr("<p><b>%1</b>: J_Γ %2 N² m s, half step %3 m, speed %4 m/s, max violation %5, "
-                         "smallest CoP margin %6 mm, %7 iterations, %8 s</p>")
-                          .arg(QString::fromStdString(v.status), fmt(v.cost_J, 7), QString::number(v.half_step_length_m, 'f', 4),
-                               QString::number(v.speed_mps, 'f', 4), QString::number(v.max_violation, 'e', 1),
-                               std::isfinite(v.min_cop_margin_m) ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) : QStringLiteral("—"))
-                          .arg(v.iterations)
-                          .arg(v.wall_time_s, 0, 'f', 2);
+    inputs += tr("<b>Joint limit overrides</b> %1</p>")
+                  .arg(overrides.isEmpty() ? tr("none (the URDF's limits)")
+                                           : overrides.join("; ").toHtmlEscaped());
+    QString figures =
+        tr("<p><b>%1</b>: J_Γ %2 N² m s, half step %3 m, speed %4 m/s, max violation %5, "
+           "smallest CoP margin %6 mm, %7 iterations, %8 s</p>")
+            .arg(QString::fromStdString(v.status), fmt(v.cost_J, 7),
+                 QString::number(v.half_step_length_m, 'f', 4),
+                 QString::number(v.speed_mps, 'f', 4), QString::number(v.max_violation, 'e', 1),
+                 std::isfinite(v.min_cop_margin_m)
+                     ? QString::number(1000 * v.min_cop_margin_m, 'f', 1)
+                     : QStringLiteral("—"))
+            .arg(v.iterations)
+            .arg(v.wall_time_s, 0, 'f', 2);
     QTextDocument doc;
     doc.setDefaultFont(QFont("DejaVu Sans", 8));
     doc.setTextWidth(page.width());
@@ -394,7 +439,8 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
     draw(renderChart(force, ExportFormat::Svg, o), QRectF(0, top + h, w, h));
     ExportOptions cop;
     cop.size_px = QSize(520, 720);
-    draw(renderCopView(v, std::numeric_limits<double>::quiet_NaN(), ExportFormat::Svg, cop), QRectF(w, top + h, w, h));
+    draw(renderCopView(v, std::numeric_limits<double>::quiet_NaN(), ExportFormat::Svg, cop),
+         QRectF(w, top + h, w, h));
     p.end();
   }
   writeFileAtomically(path.toStdString(), toStd(buffer.data()));  // throws naming the path

@@ -68,7 +68,8 @@ class ResultViews : public QTabWidget {
   QStringList exportCharts(const QString& dir, const QString& format) const;
   /// A one-page PDF report: the study's inputs, the result's figures, the four main plots
   /// (joint angles, joint torques, ground reaction, CoP). Throws naming the path.
-  void exportReport(const QString& path, const PreparedStudy& prepared, const GaitViewData& view) const;
+  void exportReport(const QString& path, const PreparedStudy& prepared,
+                    const GaitViewData& view) const;
 
  Q_SIGNALS:
   void timeChanged(double t_s);

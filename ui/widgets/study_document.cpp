@@ -15,7 +15,11 @@ namespace {
 class StudyEdit : public QUndoCommand {
  public:
   StudyEdit(StudyDocument* doc, Study before, Study after, const QString& text, int id)
-      : QUndoCommand(text), doc_(doc), before_(std::move(before)), after_(std::move(after)), id_(id) {}
+      : QUndoCommand(text),
+        doc_(doc),
+        before_(std::move(before)),
+        after_(std::move(after)),
+        id_(id) {}
   void undo() override { doc_->setStudyFromUndo(before_); }
   void redo() override { doc_->setStudyFromUndo(after_); }
   int id() const override { return id_; }
@@ -38,11 +42,12 @@ class StudyEdit : public QUndoCommand {
 bool modelInputsDiffer(const Study& a, const Study& b) {
   auto soles = [](const std::optional<SoleOverride>& x, const std::optional<SoleOverride>& y) {
     if (x.has_value() != y.has_value()) return false;
-    return !x || (x->link == y->link && x->xyz_m == y->xyz_m && x->rpy_rad == y->rpy_rad && x->length_m == y->length_m &&
-                  x->width_m == y->width_m);
+    return !x || (x->link == y->link && x->xyz_m == y->xyz_m && x->rpy_rad == y->rpy_rad &&
+                  x->length_m == y->length_m && x->width_m == y->width_m);
   };
-  return a.urdf_path != b.urdf_path || a.package_paths != b.package_paths || a.stance_sole != b.stance_sole ||
-         a.biped.locked_joints != b.biped.locked_joints || !soles(a.biped.right_sole, b.biped.right_sole) ||
+  return a.urdf_path != b.urdf_path || a.package_paths != b.package_paths ||
+         a.stance_sole != b.stance_sole || a.biped.locked_joints != b.biped.locked_joints ||
+         !soles(a.biped.right_sole, b.biped.right_sole) ||
          !soles(a.biped.left_sole, b.biped.left_sole);
 }
 
@@ -56,7 +61,8 @@ QString withoutSource(const std::string& what, const std::string& source) {
 }  // namespace
 
 StudyDocument::StudyDocument(QObject* parent) : QObject(parent) {
-  connect(&undo_, &QUndoStack::cleanChanged, this, [this](bool clean) { Q_EMIT modifiedChanged(!clean); });
+  connect(&undo_, &QUndoStack::cleanChanged, this,
+          [this](bool clean) { Q_EMIT modifiedChanged(!clean); });
 }
 
 StudyDocument::~StudyDocument() = default;
@@ -67,7 +73,8 @@ QString StudyDocument::studyDir() const {
 
 void StudyDocument::load(const QString& study_path) {
   const std::string p = QFileInfo(study_path).absoluteFilePath().toStdString();
-  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::loadFile(p, {}, PreparedStudy::Purpose::Edit);  // throws, naming the file
+  std::shared_ptr<const PreparedStudy> prepared =
+      PreparedStudy::loadFile(p, {}, PreparedStudy::Purpose::Edit);  // throws, naming the file
   study_ = prepared->study();
   // In memory the model path is absolute (what the study resolved it to): undo steps and the
   // runs then never depend on which folder the study is saved in. save() writes it relative.
@@ -103,26 +110,32 @@ void StudyDocument::replaceModel(const QString& urdf_path) {
   // from its own URDF limits.
   s.joints.clear();
   s.initial_guess.reset();
-  std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(s, studyDir().toStdString(), PreparedStudy::Purpose::Edit);  // throws
+  std::shared_ptr<const PreparedStudy> prepared =
+      PreparedStudy::prepare(s, studyDir().toStdString(), PreparedStudy::Purpose::Edit);  // throws
   prepared_ = std::move(prepared);
-  undo_.push(new StudyEdit(this, study_, s, tr("Open URDF %1").arg(QFileInfo(urdf_path).fileName()), -1));
+  undo_.push(
+      new StudyEdit(this, study_, s, tr("Open URDF %1").arg(QFileInfo(urdf_path).fileName()), -1));
 }
 
 QString StudyDocument::check(const Study& candidate) const {
   const std::string source = "study";
   try {
-    if (candidate.problem.imposed_speed_mps < 0 || !std::isfinite(candidate.problem.imposed_speed_mps)) {
-      return tr("$.speed.imposed_mps: %1 is out of range: expected > 0").arg(candidate.problem.imposed_speed_mps);
+    if (candidate.problem.imposed_speed_mps < 0 ||
+        !std::isfinite(candidate.problem.imposed_speed_mps)) {
+      return tr("$.speed.imposed_mps: %1 is out of range: expected > 0")
+          .arg(candidate.problem.imposed_speed_mps);
     }
     const Study reparsed = parseStudy(studyToJson(candidate), source);
     if (!prepared_) return {};
     // A change of the model itself (a locked posture, …) is checked by preparing it, files
     // and all, as a run will.
     std::shared_ptr<const PreparedStudy> p = prepared_;
-    if (modelInputsDiffer(candidate, study_)) p = PreparedStudy::prepare(candidate, studyDir().toStdString(), PreparedStudy::Purpose::Edit);
+    if (modelInputsDiffer(candidate, study_))
+      p = PreparedStudy::prepare(candidate, studyDir().toStdString(), PreparedStudy::Purpose::Edit);
     const JointLimitSet limits = reparsed.limits(p->chain());
     const GaitProblem problem(p->model(), p->chain(), reparsed.problem, limits);
-    if (candidate.initial_guess && static_cast<int>(candidate.initial_guess->size()) != problem.parametrization().parameterCount()) {
+    if (candidate.initial_guess && static_cast<int>(candidate.initial_guess->size()) !=
+                                       problem.parametrization().parameterCount()) {
       return tr("$.initial_guess: %1 numbers, expected %2 for this timing")
           .arg(candidate.initial_guess->size())
           .arg(problem.parametrization().parameterCount());
@@ -133,13 +146,15 @@ QString StudyDocument::check(const Study& candidate) const {
   return {};
 }
 
-QString StudyDocument::edit(const QString& key, const QString& description, const std::function<void(Study&)>& change) {
+QString StudyDocument::edit(const QString& key, const QString& description,
+                            const std::function<void(Study&)>& change) {
   Study after = study_;
   change(after);
   const QString error = check(after);
   if (!error.isEmpty()) return error;
   if (studyToJson(after) == studyToJson(study_)) return {};  // no change: no undo step
-  undo_.push(new StudyEdit(this, study_, std::move(after), description, static_cast<int>(qHash(key) & 0x3fffffff)));
+  undo_.push(new StudyEdit(this, study_, std::move(after), description,
+                           static_cast<int>(qHash(key) & 0x3fffffff)));
   return {};
 }
 
@@ -148,7 +163,8 @@ void StudyDocument::setStudyFromUndo(const Study& s) {
   study_ = s;
   if (model_changed) {
     try {
-      prepared_ = PreparedStudy::prepare(study_, studyDir().toStdString(), PreparedStudy::Purpose::Edit);
+      prepared_ =
+          PreparedStudy::prepare(study_, studyDir().toStdString(), PreparedStudy::Purpose::Edit);
     } catch (const std::exception& e) {
       // The model was loadable when this state was current; its files changed since. The
       // next run fails with the same message.

@@ -53,13 +53,14 @@ class StudyDocument : public QObject {
   /// Applies `change` to a copy of the study; if the engine accepts the copy, pushes it as an
   /// undoable edit (consecutive edits with the same `key` merge into one undo step) and
   /// returns an empty string; otherwise returns the engine's message and changes nothing.
-  QString edit(const QString& key, const QString& description, const std::function<void(Study&)>& change);
+  QString edit(const QString& key, const QString& description,
+               const std::function<void(Study&)>& change);
 
   /// Replaces the study outright (used by undo/redo).
   void setStudyFromUndo(const Study& s);
 
  Q_SIGNALS:
-  void studyChanged();             ///< any change: edit, undo, redo, load, model replaced
+  void studyChanged();  ///< any change: edit, undo, redo, load, model replaced
   void pathChanged(const QString& path);
   void modifiedChanged(bool modified);
   /// Undo or redo went back to a model that can no longer be loaded (its files changed).

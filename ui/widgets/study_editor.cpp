@@ -25,7 +25,8 @@ namespace gs::ui {
 namespace {
 
 QString formatNumber(double v, bool integer) {
-  return integer ? QString::number(static_cast<long long>(std::llround(v))) : QLocale::c().toString(v, 'g', 12);
+  return integer ? QString::number(static_cast<long long>(std::llround(v)))
+                 : QLocale::c().toString(v, 'g', 12);
 }
 
 /// Parses a field's text: C locale ("0.58", "1e-6"), finite; integers for integer fields.
@@ -79,15 +80,16 @@ double urdfLimit(const JointLimits& l, int column) {
 /// The other side's joint by the usual name patterns (l_/r_, left/Left/right/Right, L_/R_,
 /// _l/_r), among `names`; empty if none.
 std::string mirrorJoint(const std::string& name, const std::vector<std::string>& names) {
-  static const std::pair<const char*, const char*> kPairs[] = {{"l_", "r_"},     {"L_", "R_"},   {"left", "right"},
-                                                             {"Left", "Right"}, {"_l", "_r"},   {"_L", "_R"}};
+  static const std::pair<const char*, const char*> kPairs[] = {
+      {"l_", "r_"}, {"L_", "R_"}, {"left", "right"}, {"Left", "Right"}, {"_l", "_r"}, {"_L", "_R"}};
   for (const auto& [a, b] : kPairs) {
     for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
       const std::size_t at = name.find(from);
       if (at == std::string::npos) continue;
       std::string other = name;
       other.replace(at, std::string_view(from).size(), to);
-      if (other != name && std::find(names.begin(), names.end(), other) != names.end()) return other;
+      if (other != name && std::find(names.begin(), names.end(), other) != names.end())
+        return other;
     }
   }
   return {};
@@ -119,26 +121,35 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   };
 
   QFormLayout* timing = group(tr("Timing"));
-  addField(timing, "$.timing.step_duration_s", tr("T_s"), tr("s"), false,
-           [](const Study& s) { return s.problem.timing.step_duration_s; },
-           [](Study& s, double v) { s.problem.timing.step_duration_s = v; }, tr("Duration of the single support (the half step)"));
-  addField(timing, "$.timing.segments", tr("Spline segments n"), {}, true,
-           [](const Study& s) { return s.problem.timing.segments; },
-           [](Study& s, double v) {
-             s.problem.timing.segments = static_cast<int>(v);
-             s.initial_guess.reset();  // its size depends on n
-           },
-           tr("n − 1 intermediate configurations; the parameter vector has 12 (n − 1) + 19 entries"));
-  addField(timing, "$.timing.samples", tr("Samples"), {}, true, [](const Study& s) { return s.problem.timing.samples; },
-           [](Study& s, double v) { s.problem.timing.samples = static_cast<int>(v); },
-           tr("Sample times for the cost integral and the constraints, both ends included"));
+  addField(
+      timing, "$.timing.step_duration_s", tr("T_s"), tr("s"), false,
+      [](const Study& s) { return s.problem.timing.step_duration_s; },
+      [](Study& s, double v) { s.problem.timing.step_duration_s = v; },
+      tr("Duration of the single support (the half step)"));
+  addField(
+      timing, "$.timing.segments", tr("Spline segments n"), {}, true,
+      [](const Study& s) { return s.problem.timing.segments; },
+      [](Study& s, double v) {
+        s.problem.timing.segments = static_cast<int>(v);
+        s.initial_guess.reset();  // its size depends on n
+      },
+      tr("n − 1 intermediate configurations; the parameter vector has 12 (n − 1) + 19 entries"));
+  addField(
+      timing, "$.timing.samples", tr("Samples"), {}, true,
+      [](const Study& s) { return s.problem.timing.samples; },
+      [](Study& s, double v) { s.problem.timing.samples = static_cast<int>(v); },
+      tr("Sample times for the cost integral and the constraints, both ends included"));
 
   QFormLayout* speed = group(tr("Speed"));
   imposed_check_ = new QCheckBox(tr("Impose the speed d / T_s"), body);
   speed->addRow(imposed_check_);
-  addField(speed, "$.speed.imposed_mps", tr("Imposed speed"), tr("m/s"), false,
-           [](const Study& s) { return s.problem.imposed_speed_mps > 0 ? s.problem.imposed_speed_mps : 0.3; },
-           [](Study& s, double v) { s.problem.imposed_speed_mps = v; }, tr("The Fig. 8 problem: the half step length is d = v T_s"));
+  addField(
+      speed, "$.speed.imposed_mps", tr("Imposed speed"), tr("m/s"), false,
+      [](const Study& s) {
+        return s.problem.imposed_speed_mps > 0 ? s.problem.imposed_speed_mps : 0.3;
+      },
+      [](Study& s, double v) { s.problem.imposed_speed_mps = v; },
+      tr("The Fig. 8 problem: the half step length is d = v T_s"));
   connect(imposed_check_, &QCheckBox::toggled, this, [this](bool on) {
     if (refreshing_) return;
     Field& f = fields_["$.speed.imposed_mps"];
@@ -152,46 +163,62 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   });
 
   QFormLayout* contact = group(tr("Contact"));
-  addField(contact, "$.contact.friction_coefficient", tr("Friction μ"), {}, false,
-           [](const Study& s) { return s.problem.contact.friction_coefficient; },
-           [](Study& s, double v) { s.problem.contact.friction_coefficient = v; });
-  addField(contact, "$.contact.sole_length_m", tr("Sole length"), tr("m"), false,
-           [](const Study& s) { return s.problem.contact.sole_length_m; },
-           [](Study& s, double v) { s.problem.contact.sole_length_m = v; }, tr("The CoP must stay within −L ≤ x ≤ 0 in the sole frame"));
-  addField(contact, "$.contact.sole_width_m", tr("Sole width"), tr("m"), false,
-           [](const Study& s) { return s.problem.contact.sole_width_m; },
-           [](Study& s, double v) { s.problem.contact.sole_width_m = v; }, tr("The CoP must stay within |y| ≤ w/2 in the sole frame"));
+  addField(
+      contact, "$.contact.friction_coefficient", tr("Friction μ"), {}, false,
+      [](const Study& s) { return s.problem.contact.friction_coefficient; },
+      [](Study& s, double v) { s.problem.contact.friction_coefficient = v; });
+  addField(
+      contact, "$.contact.sole_length_m", tr("Sole length"), tr("m"), false,
+      [](const Study& s) { return s.problem.contact.sole_length_m; },
+      [](Study& s, double v) { s.problem.contact.sole_length_m = v; },
+      tr("The CoP must stay within −L ≤ x ≤ 0 in the sole frame"));
+  addField(
+      contact, "$.contact.sole_width_m", tr("Sole width"), tr("m"), false,
+      [](const Study& s) { return s.problem.contact.sole_width_m; },
+      [](Study& s, double v) { s.problem.contact.sole_width_m = v; },
+      tr("The CoP must stay within |y| ≤ w/2 in the sole frame"));
 
   QFormLayout* geometry = group(tr("Geometric limits"));
-  addField(geometry, "$.geometry.max_hip_ankle_distance_m", tr("Max hip–ankle distance"), tr("m"), false,
-           [](const Study& s) { return s.problem.geometry.max_hip_ankle_distance_m; },
-           [](Study& s, double v) { s.problem.geometry.max_hip_ankle_distance_m = v; });
-  addField(geometry, "$.geometry.min_lateral_gap_m", tr("Min lateral gap"), tr("m"), false,
-           [](const Study& s) { return s.problem.geometry.min_lateral_gap_m; },
-           [](Study& s, double v) { s.problem.geometry.min_lateral_gap_m = v; });
-  addField(geometry, "$.geometry.swing_clearance_m", tr("Swing clearance"), tr("m"), false,
-           [](const Study& s) { return s.problem.geometry.swing_clearance_m; },
-           [](Study& s, double v) { s.problem.geometry.swing_clearance_m = v; });
-  addField(geometry, "$.geometry.min_normal_force_N", tr("Min normal force"), tr("N"), false,
-           [](const Study& s) { return s.problem.geometry.min_normal_force_N; },
-           [](Study& s, double v) { s.problem.geometry.min_normal_force_N = v; });
+  addField(
+      geometry, "$.geometry.max_hip_ankle_distance_m", tr("Max hip–ankle distance"), tr("m"), false,
+      [](const Study& s) { return s.problem.geometry.max_hip_ankle_distance_m; },
+      [](Study& s, double v) { s.problem.geometry.max_hip_ankle_distance_m = v; });
+  addField(
+      geometry, "$.geometry.min_lateral_gap_m", tr("Min lateral gap"), tr("m"), false,
+      [](const Study& s) { return s.problem.geometry.min_lateral_gap_m; },
+      [](Study& s, double v) { s.problem.geometry.min_lateral_gap_m = v; });
+  addField(
+      geometry, "$.geometry.swing_clearance_m", tr("Swing clearance"), tr("m"), false,
+      [](const Study& s) { return s.problem.geometry.swing_clearance_m; },
+      [](Study& s, double v) { s.problem.geometry.swing_clearance_m = v; });
+  addField(
+      geometry, "$.geometry.min_normal_force_N", tr("Min normal force"), tr("N"), false,
+      [](const Study& s) { return s.problem.geometry.min_normal_force_N; },
+      [](Study& s, double v) { s.problem.geometry.min_normal_force_N = v; });
 
   QFormLayout* solver = group(tr("Solver (SLSQP)"));
-  addField(solver, "$.solver.max_evaluations", tr("Max evaluations"), {}, true,
-           [](const Study& s) { return s.solver.max_evaluations; },
-           [](Study& s, double v) { s.solver.max_evaluations = static_cast<int>(v); });
-  addField(solver, "$.solver.ftol_rel", tr("ftol_rel"), {}, false, [](const Study& s) { return s.solver.ftol_rel; },
-           [](Study& s, double v) { s.solver.ftol_rel = v; });
-  addField(solver, "$.solver.xtol_rel", tr("xtol_rel"), {}, false, [](const Study& s) { return s.solver.xtol_rel; },
-           [](Study& s, double v) { s.solver.xtol_rel = v; });
-  addField(solver, "$.solver.feasibility_tolerance", tr("Feasibility tolerance"), {}, false,
-           [](const Study& s) { return s.solver.feasibility_tolerance; },
-           [](Study& s, double v) { s.solver.feasibility_tolerance = v; });
+  addField(
+      solver, "$.solver.max_evaluations", tr("Max evaluations"), {}, true,
+      [](const Study& s) { return s.solver.max_evaluations; },
+      [](Study& s, double v) { s.solver.max_evaluations = static_cast<int>(v); });
+  addField(
+      solver, "$.solver.ftol_rel", tr("ftol_rel"), {}, false,
+      [](const Study& s) { return s.solver.ftol_rel; },
+      [](Study& s, double v) { s.solver.ftol_rel = v; });
+  addField(
+      solver, "$.solver.xtol_rel", tr("xtol_rel"), {}, false,
+      [](const Study& s) { return s.solver.xtol_rel; },
+      [](Study& s, double v) { s.solver.xtol_rel = v; });
+  addField(
+      solver, "$.solver.feasibility_tolerance", tr("Feasibility tolerance"), {}, false,
+      [](const Study& s) { return s.solver.feasibility_tolerance; },
+      [](Study& s, double v) { s.solver.feasibility_tolerance = v; });
 
   auto* jbox = new QGroupBox(tr("Joint limits (URDF defaults; overrides in bold)"), body);
   auto* jl = new QVBoxLayout(jbox);
   joints_ = new QTableWidget(12, kColumns, jbox);
-  joints_->setHorizontalHeaderLabels({tr("lower (rad)"), tr("upper (rad)"), tr("velocity (rad/s)"), tr("effort (N m)"), QString()});
+  joints_->setHorizontalHeaderLabels({tr("lower (rad)"), tr("upper (rad)"), tr("velocity (rad/s)"),
+                                      tr("effort (N m)"), QString()});
   joints_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   joints_->setMinimumHeight(12 * 26 + 30);
   jl->addWidget(joints_);
@@ -227,9 +254,10 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   refresh();
 }
 
-void StudyEditor::addField(QFormLayout* form, const QString& key, const QString& label, const QString& unit, bool integer,
-                           std::function<double(const Study&)> get, std::function<void(Study&, double)> set,
-                           const QString& tooltip) {
+void StudyEditor::addField(QFormLayout* form, const QString& key, const QString& label,
+                           const QString& unit, bool integer,
+                           std::function<double(const Study&)> get,
+                           std::function<void(Study&, double)> set, const QString& tooltip) {
   Field f;
   f.integer = integer;
   f.get = std::move(get);
@@ -278,11 +306,15 @@ void StudyEditor::setError(const QString& key, const QString& message) {
   if (it != fields_.end()) {
     it->message->setText(message);
     it->message->setVisible(!message.isEmpty());
-    it->edit->setStyleSheet(message.isEmpty() ? QString() : QStringLiteral("QLineEdit { border: 1px solid #b00020; background: #fff0f0; }"));
+    it->edit->setStyleSheet(
+        message.isEmpty()
+            ? QString()
+            : QStringLiteral("QLineEdit { border: 1px solid #b00020; background: #fff0f0; }"));
   }
   // A table's messages, under it: every refused cell of that table, one a line.
-  for (const auto& [prefix, label] : {std::pair{QStringLiteral("$.model.locked_joints."), locked_message_},
-                                      std::pair{QStringLiteral("$.joints."), joint_message_}}) {
+  for (const auto& [prefix, label] :
+       {std::pair{QStringLiteral("$.model.locked_joints."), locked_message_},
+        std::pair{QStringLiteral("$.joints."), joint_message_}}) {
     if (!key.startsWith(prefix)) continue;
     QStringList lines;
     for (auto e = errors_.cbegin(); e != errors_.cend(); ++e) {
@@ -309,7 +341,8 @@ void StudyEditor::onFieldEdited(const QString& key) {
     return;
   }
   refreshing_ = true;
-  const QString error = doc_->edit(key, tr("Edit %1").arg(key.mid(2)), [&](Study& s) { f.set(s, v); });
+  const QString error =
+      doc_->edit(key, tr("Edit %1").arg(key.mid(2)), [&](Study& s) { f.set(s, v); });
   refreshing_ = false;
   setError(key, error);
   if (error.isEmpty()) retryRefused(key);
@@ -336,7 +369,8 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
   if (refreshing_ || item->column() >= kReset) return;
   const int row = item->row(), col = item->column();
   const std::string joint = doc_->prepared().chain().joints()[row].name;
-  const QString key = QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), kJointKeys[col]);
+  const QString key =
+      QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), kJointKeys[col]);
   double v = 0;
   QString why;
   auto mark = [&](const QString& message) {
@@ -344,7 +378,9 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
     item->setBackground(message.isEmpty() ? QBrush() : QBrush(QColor(255, 230, 230)));
     item->setToolTip(message);
     refreshing_ = false;
-    setError(key, message.isEmpty() ? QString() : QString::fromStdString(joint) + " " + kJointKeys[col] + ": " + message);
+    setError(key, message.isEmpty()
+                      ? QString()
+                      : QString::fromStdString(joint) + " " + kJointKeys[col] + ": " + message);
   };
   if (!parseNumber(item->text(), false, v, why)) {
     mark(why);
@@ -352,13 +388,15 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
     return;
   }
   refreshing_ = true;
-  const QString error = doc_->edit(key, tr("Edit %1 %2").arg(QString::fromStdString(joint), kJointKeys[col]),
-                                   [&](Study& s) { overrideField(s.joints[joint], col) = v; });
+  const QString error =
+      doc_->edit(key, tr("Edit %1 %2").arg(QString::fromStdString(joint), kJointKeys[col]),
+                 [&](Study& s) { overrideField(s.joints[joint], col) = v; });
   refreshing_ = false;
   mark(error);
   if (error.isEmpty()) {
     refused_cells_.remove(key);
-    retryRefused(key);  // before the refresh, which would put the study's values back in those cells
+    retryRefused(
+        key);  // before the refresh, which would put the study's values back in those cells
     refreshJoints();
   } else {
     refused_cells_.insert(key, item);
@@ -385,8 +423,9 @@ void StudyEditor::onLockedChanged(QTableWidgetItem* item) {
   refreshing_ = true;
   // The model is prepared again with the new posture (its merged inertias change): refused
   // postures (outside the joint's range) keep the study as it was.
-  QString error = doc_->edit(key, tr("Set the locked posture of %1").arg(QString::fromStdString(joint)),
-                             [&](Study& s) { s.biped.locked_joints[joint] = v; });
+  QString error =
+      doc_->edit(key, tr("Set the locked posture of %1").arg(QString::fromStdString(joint)),
+                 [&](Study& s) { s.biped.locked_joints[joint] = v; });
   // The half step needs the robot to be its own mirror image, so one arm moved alone is
   // refused; its mirror joint moves with it, by the value (+v or −v, as the axes mirror) that
   // the engine's symmetry check accepts.
@@ -396,12 +435,14 @@ void StudyEditor::onLockedChanged(QTableWidgetItem* item) {
     const std::string other = mirrorJoint(joint, names);
     for (double sign : {1.0, -1.0}) {
       if (other.empty()) break;
-      const QString paired = doc_->edit(key, tr("Set the locked posture of %1 and of its mirror %2")
-                                                 .arg(QString::fromStdString(joint), QString::fromStdString(other)),
-                                        [&](Study& s) {
-                                          s.biped.locked_joints[joint] = v;
-                                          s.biped.locked_joints[other] = sign * v;
-                                        });
+      const QString paired =
+          doc_->edit(key,
+                     tr("Set the locked posture of %1 and of its mirror %2")
+                         .arg(QString::fromStdString(joint), QString::fromStdString(other)),
+                     [&](Study& s) {
+                       s.biped.locked_joints[joint] = v;
+                       s.biped.locked_joints[other] = sign * v;
+                     });
       if (paired.isEmpty()) {
         error.clear();
         break;
@@ -422,7 +463,8 @@ void StudyEditor::refreshLocked() {
   for (int i = 0; i < static_cast<int>(locked.size()); ++i) {
     const LockedJoint& l = locked[static_cast<std::size_t>(i)];
     names << QString::fromStdString(l.name);
-    const QString key = QStringLiteral("$.model.locked_joints.%1").arg(QString::fromStdString(l.name));
+    const QString key =
+        QStringLiteral("$.model.locked_joints.%1").arg(QString::fromStdString(l.name));
     auto cell = [&](int c) {
       QTableWidgetItem* item = locked_->item(i, c);
       if (!item) {
@@ -434,8 +476,10 @@ void StudyEditor::refreshLocked() {
     QTableWidgetItem* posture = cell(kPosture);
     posture->setData(Qt::UserRole, QString::fromStdString(l.name));
     // A mimic joint follows its leader and the free base is not a posture: shown, not edited.
-    const bool editable = l.source.rfind("mimics", 0) != 0 && l.type != JointType::Floating && l.type != JointType::Planar;
-    posture->setFlags(editable ? (Qt::ItemIsSelectable | Qt::ItemIsEnabled | Qt::ItemIsEditable) : Qt::ItemIsEnabled);
+    const bool editable = l.source.rfind("mimics", 0) != 0 && l.type != JointType::Floating &&
+                          l.type != JointType::Planar;
+    posture->setFlags(editable ? (Qt::ItemIsSelectable | Qt::ItemIsEnabled | Qt::ItemIsEditable)
+                               : Qt::ItemIsEnabled);
     if (!errors_.contains(key)) {
       posture->setText(formatNumber(l.value, false));
       posture->setBackground(QBrush());
@@ -444,7 +488,8 @@ void StudyEditor::refreshLocked() {
     QFont f = posture->font();
     f.setBold(set);
     posture->setFont(f);
-    posture->setToolTip((l.type == JointType::Prismatic ? tr("m") : tr("rad")) + ", " + QString::fromStdString(l.source));
+    posture->setToolTip((l.type == JointType::Prismatic ? tr("m") : tr("rad")) + ", " +
+                        QString::fromStdString(l.source));
     QTableWidgetItem* mass = cell(kMerged);
     mass->setText(QString::number(l.merged_mass_kg, 'f', 3));
     mass->setFlags(Qt::ItemIsEnabled);
@@ -460,15 +505,17 @@ void StudyEditor::refreshLocked() {
 void StudyEditor::resetJoint(int row) {
   const std::string joint = doc_->prepared().chain().joints()[row].name;
   if (!doc_->study().joints.count(joint)) return;
-  const QString error = doc_->edit(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)),
-                                   tr("Reset %1 to its URDF limits").arg(QString::fromStdString(joint)),
-                                   [&](Study& s) { s.joints.erase(joint); });
+  const QString error =
+      doc_->edit(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)),
+                 tr("Reset %1 to its URDF limits").arg(QString::fromStdString(joint)),
+                 [&](Study& s) { s.joints.erase(joint); });
   for (const char* k : kJointKeys) {
     const QString key = QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), k);
     setError(key, {});
     refused_cells_.remove(key);
   }
-  if (!error.isEmpty()) setError(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)), error);
+  if (!error.isEmpty())
+    setError(QStringLiteral("$.joints.%1.reset").arg(QString::fromStdString(joint)), error);
 }
 
 void StudyEditor::refresh() {
@@ -477,13 +524,15 @@ void StudyEditor::refresh() {
   const QStringList keys = errors_.keys();
   for (const QString& k : keys) setError(k, {});
   refused_cells_.clear();
-  for (auto it = fields_.begin(); it != fields_.end(); ++it) it->edit->setText(formatNumber(it->get(s), it->integer));
+  for (auto it = fields_.begin(); it != fields_.end(); ++it)
+    it->edit->setText(formatNumber(it->get(s), it->integer));
   imposed_check_->setChecked(s.problem.imposed_speed_mps > 0);
   fields_["$.speed.imposed_mps"].edit->setEnabled(s.problem.imposed_speed_mps > 0);
   const QString urdf = QString::fromStdString(doc_->prepared().urdfPath());
   model_label_->setText(tr("<b>%1</b> — %2, stance on %3, %4 kg<br><small>%5</small>")
                             .arg(QString::fromStdString(doc_->prepared().model().name()),
-                                 QFileInfo(doc_->path()).fileName(), QString::fromStdString(s.stance_sole))
+                                 QFileInfo(doc_->path()).fileName(),
+                                 QString::fromStdString(s.stance_sole))
                             .arg(doc_->prepared().chain().totalMass_kg(), 0, 'f', 3)
                             .arg(urdf.toHtmlEscaped()));
   refreshing_ = false;
@@ -500,7 +549,8 @@ void StudyEditor::refreshJoints() {
   joints_->setVerticalHeaderLabels(names);
   for (int i = 0; i < 12; ++i) {
     const std::string& name = chain.joints()[i].name;
-    const JointLimits& urdf = doc_->prepared().model().joints()[chain.joints()[i].urdf_joint].limits;
+    const JointLimits& urdf =
+        doc_->prepared().model().joints()[chain.joints()[i].urdf_joint].limits;
     const auto ov = s.joints.find(name);
     for (int c = 0; c < kReset; ++c) {
       std::optional<double> o;
@@ -510,14 +560,16 @@ void StudyEditor::refreshJoints() {
         item = new QTableWidgetItem;
         joints_->setItem(i, c, item);
       }
-      const QString key = QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(name), kJointKeys[c]);
+      const QString key =
+          QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(name), kJointKeys[c]);
       if (refused_cells_.contains(key)) continue;  // keeps what was typed, marked, until it fits
       item->setText(formatNumber(o ? *o : urdfLimit(urdf, c), false));
       QFont f = item->font();
       f.setBold(o.has_value());
       item->setFont(f);
       item->setBackground(o ? QBrush(QColor(255, 248, 200)) : QBrush());
-      item->setToolTip(o ? tr("override (URDF: %1)").arg(formatNumber(urdfLimit(urdf, c), false)) : tr("URDF default"));
+      item->setToolTip(o ? tr("override (URDF: %1)").arg(formatNumber(urdfLimit(urdf, c), false))
+                         : tr("URDF default"));
     }
     if (!joints_->cellWidget(i, kReset)) {
       auto* reset = new QPushButton(tr("Reset"), joints_);

@@ -1,8 +1,9 @@
 #pragma once
 // The study editor (a dock): timing, speed, contact, geometry, solver settings, a per-joint
-// table of limits and the locked joints' postures. Every field validates as it is typed: a value the engine accepts becomes an
-// undoable edit of the StudyDocument; one it refuses stays in the field, marked, with the
-// engine's reason next to it, and the editor reports itself invalid (the app disables Run).
+// table of limits and the locked joints' postures. Every field validates as it is typed: a
+// value the engine accepts becomes an undoable edit of the StudyDocument; one it refuses stays
+// in the field, marked, with the engine's reason next to it, and the editor reports itself
+// invalid (the app disables Run).
 
 #include <QHash>
 #include <QWidget>
@@ -55,9 +56,9 @@ class StudyEditor : public QWidget {
     std::function<double(const Study&)> get;
     std::function<void(Study&, double)> set;
   };
-  void addField(QFormLayout* form, const QString& key, const QString& label, const QString& unit, bool integer,
-                std::function<double(const Study&)> get, std::function<void(Study&, double)> set,
-                const QString& tooltip = {});
+  void addField(QFormLayout* form, const QString& key, const QString& label, const QString& unit,
+                bool integer, std::function<double(const Study&)> get,
+                std::function<void(Study&, double)> set, const QString& tooltip = {});
   void onFieldEdited(const QString& key);
   void onCellChanged(QTableWidgetItem* item);
   void onLockedChanged(QTableWidgetItem* item);

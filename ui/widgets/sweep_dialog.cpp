@@ -28,7 +28,8 @@ SweepDialog::SweepDialog(StudyDocument* doc, EngineRunner* runner, QWidget* pare
   resize(900, 650);
   auto* layout = new QVBoxLayout(this);
   auto* form = new QFormLayout;
-  auto spin = [this](double lo, double hi, double value, double step, int decimals, const QString& suffix) {
+  auto spin = [this](double lo, double hi, double value, double step, int decimals,
+                     const QString& suffix) {
     auto* s = new QDoubleSpinBox(this);
     s->setRange(lo, hi);
     s->setDecimals(decimals);
@@ -69,13 +70,15 @@ SweepDialog::SweepDialog(StudyDocument* doc, EngineRunner* runner, QWidget* pare
   chart_area_ = new QVBoxLayout;
   layout->addLayout(chart_area_, 2);
   table_ = new QTableWidget(0, 5, this);
-  table_->setHorizontalHeaderLabels({tr("speed (m/s)"), tr("status"), tr("J_Γ"), tr("d (m)"), tr("max violation")});
+  table_->setHorizontalHeaderLabels(
+      {tr("speed (m/s)"), tr("status"), tr("J_Γ"), tr("d (m)"), tr("max violation")});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setToolTip(tr("Double-click a speed to open its gait"));
   layout->addWidget(table_, 1);
-  connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) { openGridPoint(row); });
+  connect(table_, &QTableWidget::cellDoubleClicked, this,
+          [this](int row, int) { openGridPoint(row); });
   connect(run_, &QPushButton::clicked, this, [this] { start(); });
   connect(cancel_, &QPushButton::clicked, this, &SweepDialog::cancel);
   connect(runner_, &EngineRunner::sweepProgress, this, &SweepDialog::onTick);
@@ -114,7 +117,11 @@ bool SweepDialog::start() {
   }
   SweepSettings s;
   try {
-    s.speeds_mps = parseSpeedRange(QStringLiteral("%1:%2:%3").arg(from_->value(), 0, 'g', 10).arg(to_->value(), 0, 'g', 10).arg(step_->value(), 0, 'g', 10).toStdString());
+    s.speeds_mps = parseSpeedRange(QStringLiteral("%1:%2:%3")
+                                       .arg(from_->value(), 0, 'g', 10)
+                                       .arg(to_->value(), 0, 'g', 10)
+                                       .arg(step_->value(), 0, 'g', 10)
+                                       .toStdString());
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
     return false;
@@ -166,9 +173,10 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
   for (int i = 0; i < static_cast<int>(r.points.size()); ++i) {
     const SweepPoint& p = r.points[static_cast<std::size_t>(i)];
     const GaitEvaluation& ev = p.result.evaluation;
-    const QStringList cells = {QString::number(p.speed_mps, 'f', 4), QString::fromLatin1(toString(p.result.status)),
-                               QString::number(ev.cost_J, 'g', 7), QString::number(ev.step.half_step_length_m, 'f', 4),
-                               QString::number(ev.maxViolation(), 'e', 2)};
+    const QStringList cells = {
+        QString::number(p.speed_mps, 'f', 4), QString::fromLatin1(toString(p.result.status)),
+        QString::number(ev.cost_J, 'g', 7), QString::number(ev.step.half_step_length_m, 'f', 4),
+        QString::number(ev.maxViolation(), 'e', 2)};
     for (int c = 0; c < cells.size(); ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
       if (!p.feasible) item->setForeground(QColor(160, 0, 0));
@@ -184,7 +192,9 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
   } else if (std::isfinite(r.largest_feasible_speed_mps)) {
     text += tr(" (the top of the grid: it may be higher)");
   }
-  text += tr("; %1 solves, %2 s. Double-click a speed to open its gait.").arg(r.solves).arg(r.wall_time_s, 0, 'f', 1);
+  text += tr("; %1 solves, %2 s. Double-click a speed to open its gait.")
+              .arg(r.solves)
+              .arg(r.wall_time_s, 0, 'f', 1);
   status_->setText(text);
   // J against speed (Fig. 8); clicking a point opens its gait.
   auto* chart = new SweepChart(r);
@@ -202,7 +212,8 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
 }
 
 bool SweepDialog::openGridPoint(int index) {
-  if (!outcome_.result || index < 0 || index >= static_cast<int>(outcome_.result->points.size())) return false;
+  if (!outcome_.result || index < 0 || index >= static_cast<int>(outcome_.result->points.size()))
+    return false;
   return openPoint(index);
 }
 
@@ -221,7 +232,9 @@ bool SweepDialog::openPoint(int index) {
     o.result = std::make_shared<SolveResult>(p.result);
     o.view = GaitViewData::from(*o.prepared, *o.result);
   } catch (const std::exception& e) {
-    status_->setText(tr("Cannot open %1 m/s: %2").arg(p.speed_mps, 0, 'f', 4).arg(QString::fromStdString(e.what())));
+    status_->setText(tr("Cannot open %1 m/s: %2")
+                         .arg(p.speed_mps, 0, 'f', 4)
+                         .arg(QString::fromStdString(e.what())));
     return false;
   }
   Q_EMIT pointOpened(o);
