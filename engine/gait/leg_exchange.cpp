@@ -71,8 +71,8 @@ LegExchange LegExchange::build(const Model& model, const StanceChain& chain) {
       fail("the inertia of '" + b.name + "' is not the mirror of '" + a.name + "''s");
     }
   }
-  const Pose Sa = W[model.linkIndex(chain.stanceSole())],
-             Sb = W[model.linkIndex(chain.swingSole())];
+  const Pose& Sa = W[model.linkIndex(chain.stanceSole())];
+  const Pose& Sb = W[model.linkIndex(chain.swingSole())];
   if ((Sb.p_AB - M * Sa.p_AB).norm() > kGeometryTol ||
       (Sb.R_AB - M * Sa.R_AB * M).cwiseAbs().maxCoeff() > kGeometryTol) {
     fail("sole '" + chain.swingSole() + "' is not the mirror of '" + chain.stanceSole() + "'");

@@ -247,6 +247,7 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
   };
   auto names = [&](const std::vector<int>& js) {
     std::vector<std::string> v;
+    v.reserve(js.size());
     for (int j : js) v.push_back(joints[j].name);
     return v;
   };

@@ -704,7 +704,8 @@ class ColladaReader {
       const std::vector<double> m = numbers(e, false);
       if (m.size() != 16) bad(e, "<matrix> needs 16 numbers, found " + std::to_string(m.size()));
       for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) X(r, c) = m[static_cast<std::size_t>(4 * r + c)];
+        for (int c = 0; c < 4; ++c)
+          X(r, c) = m[4 * static_cast<std::size_t>(r) + static_cast<std::size_t>(c)];
       }
     } else if (tag == "translate" || tag == "scale") {
       const std::vector<double> v = numbers(e, false);
@@ -863,7 +864,7 @@ std::optional<LinkVisual> inertiaBox(const Model& model, int link) {
   if (!in || !(in->mass_kg > 0)) return std::nullopt;
   // A solid box with the same mass and principal moments: I_x = m (b² + c²) / 12, …
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(in->I_com_L_kgm2);
-  const Eigen::Vector3d I = eig.eigenvalues();
+  const Eigen::Vector3d& I = eig.eigenvalues();
   const double k = 6.0 / in->mass_kg;
   Eigen::Vector3d size(std::sqrt(std::max(0.0, k * (I[1] + I[2] - I[0]))),
                        std::sqrt(std::max(0.0, k * (I[0] + I[2] - I[1]))),

@@ -212,7 +212,7 @@ Inertial checkedInertial(const urdf::Inertial& in, const std::string& source,
   out.p_L_com_m = X_L_inertial.p_AB;
   out.I_com_L_kgm2 = X_L_inertial.R_AB * I * X_L_inertial.R_AB.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.I_com_L_kgm2);
-  const Eigen::Vector3d ev = eig.eigenvalues();
+  const Eigen::Vector3d& ev = eig.eigenvalues();
   const std::string moments = " (principal moments " + fmtDouble(ev(0)) + ", " + fmtDouble(ev(1)) +
                               ", " + fmtDouble(ev(2)) + " kg m^2)";
   if (ev.minCoeff() <= 0.0)

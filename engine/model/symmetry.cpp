@@ -64,8 +64,8 @@ StanceChain symmetrise(const Model& model, const StanceChain& chain, SymmetryRep
          str(Xa.R_AB * a.axis_J, ""), str(axis_b, ""));
   }
   {
-    const Pose Sa = W[model.linkIndex(chain.stanceSole())],
-               Sb = W[model.linkIndex(chain.swingSole())];
+    const Pose& Sa = W[model.linkIndex(chain.stanceSole())];
+    const Pose& Sb = W[model.linkIndex(chain.swingSole())];
     const double d =
         std::max((Sb.p_AB - M * Sa.p_AB).norm(), (Sb.R_AB - M * Sa.R_AB * M).cwiseAbs().maxCoeff());
     note(geometry_diffs, d, "soles '" + chain.stanceSole() + "' / '" + chain.swingSole() + "'",

@@ -326,7 +326,7 @@ std::shared_ptr<const ConstraintLayout> GaitProblem::buildLayout() const {
   const double Ts = settings_.timing.step_duration_s;
   const ContactSettings& c = settings_.contact;
   const GeometricLimits& g = settings_.geometry;
-  out.reserve(static_cast<size_t>(61 * N + 20));
+  out.reserve(61 * static_cast<size_t>(N) + 20);
   auto add = [&](const char* family, std::string name, double bound, Sense sense) {
     out.push_back({family, std::move(name), bound, sense});
   };

@@ -87,7 +87,7 @@ Eigen::VectorXd PreparedStudy::startingPoint(const std::optional<Eigen::VectorXd
   };
   if (warm) return check(*warm, warm_source);
   if (study_.initial_guess) {
-    const Eigen::VectorXd P = check(
+    Eigen::VectorXd P = check(
         Eigen::Map<const Eigen::VectorXd>(study_.initial_guess->data(),
                                           static_cast<Eigen::Index>(study_.initial_guess->size())),
         "$.initial_guess");

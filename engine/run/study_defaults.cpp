@@ -145,6 +145,7 @@ NewStudy newStudyForUrdf(const std::string& urdf_path,
   namespace fs = std::filesystem;
   std::error_code ec;
   std::vector<std::string> packages;
+  packages.reserve(package_paths.size());
   for (const std::string& d : package_paths)
     packages.push_back(fs::absolute(d, ec).lexically_normal().string());
   const std::string urdf = fs::absolute(urdf_path, ec).lexically_normal().string();

@@ -56,6 +56,7 @@ std::vector<double> parseSpeedRange(const std::string& text) {
   const double count = std::floor((to - from) / step + 1e-9) + 1;
   if (count > 1000) throw std::invalid_argument("--speeds '" + text + "': more than 1000 speeds");
   std::vector<double> speeds;
+  speeds.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < static_cast<int>(count); ++i) speeds.push_back(from + i * step);
   return speeds;
 }
