@@ -5,7 +5,7 @@
 // GCC's target_clones). So the default build still runs on any x86-64 and uses wider vectors
 // where the CPU has them. Only derivatives go through such kernels, never a value: the values
 // of an evaluation are bit-identical on every CPU, the derivatives agree to rounding
-// (docs/performance.md). Other compilers and targets get the one baseline copy.
+// (docs/performance-history.md). Other compilers and targets get the one baseline copy.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     !defined(GAITSTUDIO_NO_GRADIENT_CLONES)
 #define GS_GRADIENT_CLONES \
