@@ -48,7 +48,7 @@ TEST_F(DoubleSupport, ReachesThePoseTo1e12) {
     const Pose pelvis = pelvisPose_S(chain_, d_);
     EXPECT_LT((pelvis.p_AB - Eigen::Vector3d(p.pelvis_x_m, p.pelvis_y_m, p.pelvis_z_m)).norm(),
               1e-12);
-    const Pose sole = d_.X_S_body[13];
+    const Pose sole = d_.X_S_body[kSwingSoleFrame];
     EXPECT_NEAR(sole.p_AB.z(), 0.0, 1e-12);
     EXPECT_NEAR(sole.R_AB(2, 2), 1.0, 1e-12);  // flat
     EXPECT_NEAR(std::atan2(sole.R_AB(1, 0), sole.R_AB(0, 0)), p.swing_sole_yaw_rad, 1e-12);

@@ -101,7 +101,7 @@ TEST_P(KdlOracleTest, ChainForwardKinematicsMatchesPlainTreeWalk) {
     const Pose tree_swing = fromKdl(T_base_stance.Inverse() * T_base_swing);
     const Pose kdl_chain_swing = fromKdl(T_chain);
     forwardKinematics(*chain_, data_, st.q);
-    const Pose ours_swing = data_.X_S_body[13];
+    const Pose ours_swing = data_.X_S_body[kSwingSoleFrame];
     const Pose ours_torso = framePose_S(*chain_, data_, chain_->frameIndex("torso"));
     const Pose tree_torso = fromKdl(T_base_stance.Inverse() * T_base_torso);
     // The oracle's chain against the tree walk, then ours against both.

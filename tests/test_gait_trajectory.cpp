@@ -30,10 +30,10 @@ TEST_F(GaitTrajectory, HalfStepIsCyclic) {
     EXPECT_LT((h.impact.V_minus.tail<12>() - h.qd_radps.back()).cwiseAbs().maxCoeff(), 1e-12);
     // Both feet flat on the ground at t = 0 and t = T_s; the rear foot 0.10 m behind.
     forwardKinematics(chain_, d_, h.q_rad.front());
-    EXPECT_NEAR(d_.X_S_body[13].p_AB.x(), -0.10, 1e-12);
-    EXPECT_NEAR(d_.X_S_body[13].p_AB.z(), 0.0, 1e-12);
+    EXPECT_NEAR(d_.X_S_body[kSwingSoleFrame].p_AB.x(), -0.10, 1e-12);
+    EXPECT_NEAR(d_.X_S_body[kSwingSoleFrame].p_AB.z(), 0.0, 1e-12);
     forwardKinematics(chain_, d_, h.q_rad.back());
-    EXPECT_NEAR(d_.X_S_body[13].p_AB.z(), 0.0, 1e-12);
+    EXPECT_NEAR(d_.X_S_body[kSwingSoleFrame].p_AB.z(), 0.0, 1e-12);
     EXPECT_NEAR(h.half_step_length_m, 0.10, 1e-12);
   }
 }

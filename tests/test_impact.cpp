@@ -49,7 +49,7 @@ TEST(Impact, LandingSoleStopsAndImpulseIsTheMomentumChange) {
       const RandomState st = randomState(chain, rng);
       const ImpactResult r = impact(chain, d, st.q, st.qd);
       forwardKinematics(chain, d, st.q);
-      const Eigen::Vector3d p_landing = d.X_S_body[13].p_AB;
+      const Eigen::Vector3d p_landing = d.X_S_body[kSwingSoleFrame].p_AB;
       const auto J = swingSoleJacobianFloating_S(chain, d);
       EXPECT_LT((J * r.V_plus).cwiseAbs().maxCoeff(), 1e-10) << "landing sole still moves";
       EXPECT_EQ(r.V_minus.head<6>(), Vector6d::Zero());

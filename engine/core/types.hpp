@@ -10,6 +10,18 @@ inline constexpr int kChainJoints = 12;   ///< movable joints, stance ankle to s
 inline constexpr int kChainBodies = 13;   ///< stance foot (0) … swing foot (12)
 inline constexpr int kFloatingDofs = 18;  ///< free stance foot (6) + joints (12)
 
+// The chain's numbering (model/chain.hpp): joints 1…12 run from the stance ankle to the swing
+// ankle, whatever the leg's joint order; body k is the link after joint k, its origin on joint
+// k's axis; ChainData::X_S_body has one more frame, the swing sole.
+inline constexpr int kStanceAnkleJoint = 1;  ///< the stance leg's first joint (at its foot)
+inline constexpr int kSwingHipJoint = 7;     ///< the swing leg's first joint (at the trunk)
+inline constexpr int kStanceAnkleBody = 1;   ///< origin at the stance ankle joint
+inline constexpr int kTrunkBody = 6;         ///< the trunk; origin at the stance hip joint
+inline constexpr int kSwingHipBody = 7;      ///< origin at the swing hip joint
+inline constexpr int kSwingFootBody = 12;    ///< the swing foot; origin at the swing ankle joint
+inline constexpr int kSwingSoleFrame = 13;   ///< the swing sole, fixed to the swing foot
+inline constexpr int kChainFrames = 14;      ///< bodies 0…12 and the swing sole
+
 using Vector12d = Eigen::Matrix<double, kChainJoints, 1>;
 using Vector18d = Eigen::Matrix<double, kFloatingDofs, 1>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;

@@ -24,30 +24,31 @@ struct ChainDataT {
   using Vec3 = Vector3T<S>;
   using Mat3 = Matrix3T<S>;
   // --- jointRotations(q): R_{k-1,k}(q_k) for k = 1…12 (index 0 unused), and sin/cos once.
-  std::array<Mat3, 13> R_prev;
-  std::array<S, 13> cos_q{};
-  std::array<S, 13> sin_q{};  ///< sin of the signed angle (negative axes flip it)
+  std::array<Mat3, kChainBodies> R_prev;
+  std::array<S, kChainBodies> cos_q{};
+  std::array<S, kChainBodies> sin_q{};  ///< sin of the signed angle (negative axes flip it)
 
   // --- Newton–Euler workspace, body k quantities in body k's frame B (Khalil–Dombre).
-  std::array<Vec3, 13> w_B_radps;    ///< angular velocity (rad/s)
-  std::array<Vec3, 13> wd_B_radps2;  ///< angular acceleration (rad/s^2)
-  std::array<Vec3, 13> vd_B_mps2;    ///< linear acceleration of the frame origin, minus g (m/s^2)
-  std::array<Vec3, 13> f_B_N;        ///< force of body k-1 on body k (N)
-  std::array<Vec3, 13> n_B_Nm;       ///< moment of body k-1 on body k about k's origin (N m)
+  std::array<Vec3, kChainBodies> w_B_radps;    ///< angular velocity (rad/s)
+  std::array<Vec3, kChainBodies> wd_B_radps2;  ///< angular acceleration (rad/s^2)
+  std::array<Vec3, kChainBodies>
+      vd_B_mps2;  ///< linear acceleration of the frame origin, minus g (m/s^2)
+  std::array<Vec3, kChainBodies> f_B_N;   ///< force of body k-1 on body k (N)
+  std::array<Vec3, kChainBodies> n_B_Nm;  ///< moment of body k-1 on body k about k's origin (N m)
 
   // --- inverseDynamics outputs.
   Eigen::Matrix<S, kChainJoints, 1> torque_Nm =
       Eigen::Matrix<S, kChainJoints, 1>::Constant(S(std::numeric_limits<double>::quiet_NaN()));
   GroundWrenchT<S> ground;
 
-  // --- forwardKinematics(q) outputs: X_S_body[k] for bodies 0…12, [13] = swing sole.
-  std::array<PoseT<S>, 14> X_S_body;
+  // --- forwardKinematics(q) outputs: X_S_body[k] for bodies 0…12, [kSwingSoleFrame] = swing sole.
+  std::array<PoseT<S>, kChainFrames> X_S_body;
 
   // --- scratch for the inertia matrix (composite bodies, in S).
-  std::array<S, 13> comp_mass_kg{};
-  std::array<Vec3, 13> comp_h_S_kgm;                ///< composite first moment about S origin
-  std::array<Mat3, 13> comp_I_S_kgm2;               ///< composite inertia about S origin
-  std::array<Eigen::Matrix<S, 6, 1>, 13> motion_S;  ///< joint motion vector [p×a; a] in S
+  std::array<S, kChainBodies> comp_mass_kg{};
+  std::array<Vec3, kChainBodies> comp_h_S_kgm;   ///< composite first moment about S origin
+  std::array<Mat3, kChainBodies> comp_I_S_kgm2;  ///< composite inertia about S origin
+  std::array<Eigen::Matrix<S, 6, 1>, kChainBodies> motion_S;  ///< joint motion vector [p×a; a] in S
 };
 using ChainData = ChainDataT<double>;
 

@@ -374,7 +374,7 @@ void impactDerivatives(const StanceChain& chain, ChainData& d, const Vector12d& 
   rneaPartials(chain, d, S, Vector12d::Zero(), dV.tail<kChainJoints>(),
                Spatial{dV.head<3>(), dV.segment<3>(3)}, Partials{dDx_dq, dDx_dqd, dDx_dqdd});
   const Vector3d I_lin = sys.I_Rf.head<3>();
-  const Vector3d p = d.X_S_body[13].p_AB;
+  const Vector3d p = d.X_S_body[kSwingSoleFrame].p_AB;
   const Spatial W{I_lin, sys.I_Rf.tail<3>() + p.cross(I_lin)};
   // The landing sole's spatial velocity after impact, joint by joint:
   // prefix[k] = V⁺_base + Σ_{l≤k} S_l qd⁺_l.

@@ -22,7 +22,7 @@ template <class S>
 Eigen::Matrix<S, 6, kFloatingDofs> swingSoleJacobianFloatingT(const StanceChain& chain,
                                                               const ChainDataT<S>& d) {
   Eigen::Matrix<S, 6, kFloatingDofs> J = Eigen::Matrix<S, 6, kFloatingDofs>::Zero();
-  const Vector3T<S>& p = d.X_S_body[13].p_AB;
+  const Vector3T<S>& p = d.X_S_body[kSwingSoleFrame].p_AB;
   // v_sole = v_S + ω_S × p + J_v qd,  ω_sole = ω_S + J_ω qd   (eq. 20)
   J.template block<3, 3>(0, 0).setIdentity();
   J.template block<3, 3>(0, 3) = -skewT<S>(p);

@@ -72,7 +72,8 @@ void forwardKinematicsPassT(const StanceChain& chain, ChainDataT<S>& d) {
     d.X_S_body[k] = d.X_S_body[k - 1] * X_prev_k;
   }
   const Pose& X = chain.X_swingfoot_swingsole();
-  d.X_S_body[13] = d.X_S_body[12] * PoseT<S>{X.R_AB.cast<S>(), X.p_AB.cast<S>()};
+  d.X_S_body[kSwingSoleFrame] =
+      d.X_S_body[kSwingFootBody] * PoseT<S>{X.R_AB.cast<S>(), X.p_AB.cast<S>()};
 }
 
 /// Newton–Euler forward and backward passes (paper eqs. 2–10) at the rotations in d, with
@@ -195,7 +196,7 @@ template <class S>
 Eigen::Matrix<S, 6, kChainJoints> swingSoleJacobianT(const StanceChain& chain,
                                                      const ChainDataT<S>& d) {
   Eigen::Matrix<S, 6, kChainJoints> J;
-  const Vector3T<S>& p_sole = d.X_S_body[13].p_AB;
+  const Vector3T<S>& p_sole = d.X_S_body[kSwingSoleFrame].p_AB;
   for (int k = 1; k <= kChainJoints; ++k) {
     const Vector3T<S> a_S = d.X_S_body[k].R_AB * chain.joints()[k - 1].axis.cast<S>();
     J.col(k - 1) << a_S.cross(Vector3T<S>(p_sole - d.X_S_body[k].p_AB)), a_S;

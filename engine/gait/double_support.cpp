@@ -37,7 +37,7 @@ Matrix6d pointJacobian(const StanceChain& c, const ChainData& d, int first,
 }
 
 int rootLinkFrame(const StanceChain& c) {
-  return c.frameIndex(c.bodies()[6].name);
+  return c.frameIndex(c.bodies()[kTrunkBody].name);
 }
 
 }  // namespace
@@ -106,16 +106,18 @@ DoubleSupportSolution solveDoubleSupport(const StanceChain& chain, ChainData& d,
     s.residual = std::max(s.residual, err);
   };
   solveLeg(
-      1, pelvis_target, [&] { return d.X_S_body[6] * X_b6_root; }, "stance");
+      kStanceAnkleJoint, pelvis_target, [&] { return d.X_S_body[kTrunkBody] * X_b6_root; },
+      "stance");
   solveLeg(
-      7, sole_target, [&] { return d.X_S_body[13]; }, "swing");
+      kSwingHipJoint, sole_target, [&] { return d.X_S_body[kSwingSoleFrame]; }, "swing");
 
   // Sensitivities: J_s dq_s = dT_pelvis/dp,  J_w dq_w = dT_sole/dp − J_ws dq_s.
   forwardKinematics(chain, d, s.q);
-  const Matrix6d J_s = pointJacobian(chain, d, 1, (d.X_S_body[6] * X_b6_root).p_AB);
-  const Eigen::Vector3d p_sole = d.X_S_body[13].p_AB;
-  const Matrix6d J_ws = pointJacobian(chain, d, 1, p_sole);
-  const Matrix6d J_w = pointJacobian(chain, d, 7, p_sole);
+  const Matrix6d J_s =
+      pointJacobian(chain, d, kStanceAnkleJoint, (d.X_S_body[kTrunkBody] * X_b6_root).p_AB);
+  const Eigen::Vector3d p_sole = d.X_S_body[kSwingSoleFrame].p_AB;
+  const Matrix6d J_ws = pointJacobian(chain, d, kStanceAnkleJoint, p_sole);
+  const Matrix6d J_w = pointJacobian(chain, d, kSwingHipJoint, p_sole);
   Eigen::Matrix<double, 6, 7> dTp =
       Eigen::Matrix<double, 6, 7>::Zero();  // pelvis target twist per p
   dTp(0, 3) = dTp(1, 4) = dTp(2, 5) = 1.0;

@@ -78,7 +78,7 @@ HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d,
   h.impact = impact(chain_, d, h.qT, h.qdT);            // eqs. 15–19 at t = T_s
   h.qd0 = exchange_.apply(h.impact.V_plus.tail<12>());  // eq. 24
   forwardKinematics(chain_, d, h.qT);
-  h.half_step_length_m = d.X_S_body[13].p_AB.x();
+  h.half_step_length_m = d.X_S_body[kSwingSoleFrame].p_AB.x();
 
   // Spline data per joint: [q0, q_int1 … q_int(n−1), qT, qd0, qdT].
   Eigen::Matrix<double, Eigen::Dynamic, 12> data(n + 3, 12);

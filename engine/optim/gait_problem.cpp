@@ -298,7 +298,7 @@ GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const Gai
   {
     ChainData d;
     forwardKinematics(chain, d, Vector12d::Zero());
-    lateral_sign_ = d.X_S_body[13].p_AB.y() >= 0.0 ? 1.0 : -1.0;
+    lateral_sign_ = d.X_S_body[kSwingSoleFrame].p_AB.y() >= 0.0 ? 1.0 : -1.0;
   }
   // The chain rule applies E by its structure (gait/leg_exchange.hpp: anti-diagonal, signs σ).
   Matrix12d anti = Matrix12d::Zero();
@@ -529,7 +529,7 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
       combineRows<5>(dY.data(), np, &coef[0][0], 5, G->row(force_rows).data(), np, np, false);
     }
     // Swing-sole corners: clear of the ground along a profile, and of the stance foot laterally.
-    const Pose& X_sole = d.X_S_body[13];
+    const Pose& X_sole = d.X_S_body[kSwingSoleFrame];
     if (want) {  // dp = (J_v − [R c]× J_ω) dq = dv − (R c) × dw; rows v_y, v_z, ω of J dq
       const Eigen::Matrix<double, 5, 12, Eigen::RowMajor> L =
           swingSoleJacobian_S(chain_, d).bottomRows<5>();

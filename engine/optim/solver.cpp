@@ -31,9 +31,9 @@ struct ZeroPosture {
 ZeroPosture zeroPosture(const StanceChain& chain) {
   ChainData d;
   forwardKinematics(chain, d, Vector12d::Zero());
-  return {(d.X_S_body[6].p_AB - d.X_S_body[1].p_AB).norm(),
-          (d.X_S_body[7].p_AB - d.X_S_body[6].p_AB).norm(), d.X_S_body[6].p_AB.z(),
-          d.X_S_body[1].p_AB.x()};
+  return {(d.X_S_body[kTrunkBody].p_AB - d.X_S_body[kStanceAnkleBody].p_AB).norm(),
+          (d.X_S_body[kSwingHipBody].p_AB - d.X_S_body[kTrunkBody].p_AB).norm(),
+          d.X_S_body[kTrunkBody].p_AB.z(), d.X_S_body[kStanceAnkleBody].p_AB.x()};
 }
 
 }  // namespace

@@ -27,13 +27,15 @@ ModelSummary summarize(const Model& model, const StanceChain& chain,
                        j.reversed, j.limits});
   }
   // Joint k's centre is body k's origin: ankle = joint 1 (12), hip = joint 6 (7).
-  const Eigen::Vector3d stance_ankle = d.X_S_body[1].p_AB, stance_hip = d.X_S_body[6].p_AB;
-  const Eigen::Vector3d swing_hip = d.X_S_body[7].p_AB, swing_ankle = d.X_S_body[12].p_AB;
+  const Eigen::Vector3d stance_ankle = d.X_S_body[kStanceAnkleBody].p_AB,
+                        stance_hip = d.X_S_body[kTrunkBody].p_AB;
+  const Eigen::Vector3d swing_hip = d.X_S_body[kSwingHipBody].p_AB,
+                        swing_ankle = d.X_S_body[kSwingFootBody].p_AB;
   s.stance_leg_length_m = (stance_hip - stance_ankle).norm();
   s.swing_leg_length_m = (swing_hip - swing_ankle).norm();
   s.hip_height_m = stance_hip.z();
   s.hip_width_m = (swing_hip - stance_hip).norm();
-  s.p_S_swingsole_m = d.X_S_body[13].p_AB;
+  s.p_S_swingsole_m = d.X_S_body[kSwingSoleFrame].p_AB;
 
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
