@@ -53,7 +53,7 @@ gaitstudio_warnings(bench_sweep)
 
 # Long runs in one process (issue #5): N consecutive solves and speed sweeps with resident
 # memory and heap in use sampled; the full-size counterpart of tests/test_long_run.cpp, to run
-# under valgrind and heaptrack (docs/performance.md, "Long runs").
+# under valgrind and heaptrack (docs/performance.md and docs/performance-history.md, "Long runs").
 add_executable(bench_long_run long_run.cpp)
 target_link_libraries(bench_long_run PRIVATE gaitstudio_engine)
 target_include_directories(bench_long_run PRIVATE ${PROJECT_SOURCE_DIR}/tests)

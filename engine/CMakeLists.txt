@@ -9,7 +9,7 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge)
 
 # One static library per layer, each linking only the layers below it:
 #   core < model < dynamics < gait < optim < io < run
-# (docs/architecture.md). gaitstudio_engine is all of them. An include of a higher layer's
+# (README, "Layout"). gaitstudio_engine is all of them. An include of a higher layer's
 # header is refused by the test engine.layering (scripts/check-layers); a call into a higher
 # layer fails to link the layer's link check below.
 set(GAITSTUDIO_LAYERS core model dynamics gait optim io run)
@@ -61,6 +61,9 @@ function(gaitstudio_add_native_engine target)
   gaitstudio_warnings(${target})
   target_compile_options(${target} PUBLIC -march=native)
   gaitstudio_native_warning_workaround(${target})
+  # The same sources as the layers: kept out of compile_commands.json, so that clang-tidy
+  # (style.clang_tidy_engine) checks each engine file once.
+  set_target_properties(${target} PROPERTIES EXPORT_COMPILE_COMMANDS OFF)
 endfunction()
 
 # GCC 12.0-12.2 with AVX-512 enabled warns "'__Y' may be used uninitialized" inside its own

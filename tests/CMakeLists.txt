@@ -95,16 +95,19 @@ add_test(NAME engine.layering_check_refuses_an_upward_include
          COMMAND ${CMAKE_COMMAND} -DENGINE=${CMAKE_CURRENT_SOURCE_DIR}/data/layering-violation
                  -P ${PROJECT_SOURCE_DIR}/scripts/check-layers.cmake)
 set_tests_properties(engine.layering_check_refuses_an_upward_include PROPERTIES
-  PASS_REGULAR_EXPRESSION "model/upward.hpp:5: #include \"run/sweep.hpp\": model may not include run")
+  PASS_REGULAR_EXPRESSION "model/upward.hpp:6: #include \"run/sweep.hpp\": model may not include run")
 
 # The style checks (label "style"; scripts/setup installs both tools): every C++ file formatted
 # by .clang-format (scripts/check-format.cmake; scripts/format rewrites them), and clang-tidy
-# with .clang-tidy on every engine source of this build's compile_commands.json (about 11 min
-# of CPU; scripts/tidy runs the same by hand). `ctest -LE style` leaves them out.
+# with .clang-tidy on every engine source of this build's compile_commands.json (each file
+# once; scripts/tidy runs the same by hand). Release build only. `ctest -LE style` leaves them
+# out.
 find_program(GAITSTUDIO_CLANG_FORMAT NAMES clang-format-14)
 find_program(GAITSTUDIO_CLANG_TIDY NAMES clang-tidy-14)
 find_program(GAITSTUDIO_RUN_CLANG_TIDY NAMES run-clang-tidy-14)
-if(GAITSTUDIO_CLANG_FORMAT AND GAITSTUDIO_CLANG_TIDY AND GAITSTUDIO_RUN_CLANG_TIDY)
+if(GAITSTUDIO_SANITIZE OR GAITSTUDIO_TSAN)
+  # The same sources as the release build's checks: not run again under the sanitizers.
+elseif(GAITSTUDIO_CLANG_FORMAT AND GAITSTUDIO_CLANG_TIDY AND GAITSTUDIO_RUN_CLANG_TIDY)
   add_test(NAME style.clang_format
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${GAITSTUDIO_CLANG_FORMAT}
                    -P ${PROJECT_SOURCE_DIR}/scripts/check-format.cmake)
@@ -112,7 +115,7 @@ if(GAITSTUDIO_CLANG_FORMAT AND GAITSTUDIO_CLANG_TIDY AND GAITSTUDIO_RUN_CLANG_TI
   add_test(NAME style.clang_tidy_engine
            COMMAND ${GAITSTUDIO_RUN_CLANG_TIDY} -p ${PROJECT_BINARY_DIR} -quiet
                    -clang-tidy-binary ${GAITSTUDIO_CLANG_TIDY} -extra-arg=-Wno-unknown-warning-option
-                   -j 2 "${PROJECT_SOURCE_DIR}/engine/.*\\.cpp")
+                   -j 2 "/engine/(model|dynamics|gait|optim|io|run)/[a-z_]+\\.cpp$")
   set_tests_properties(style.clang_format style.clang_tidy_engine PROPERTIES LABELS style)
   set_tests_properties(style.clang_tidy_engine PROPERTIES PROCESSORS 2 TIMEOUT 2400)
 else()

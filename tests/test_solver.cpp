@@ -224,7 +224,7 @@ TEST_F(Solver, TheFeasibilityPhasesKeepToTheEvaluationLimitAndSayWhenTheyReachIt
 TEST_F(Solver, AColdStartThatEndsInfeasibleIsRescuedByTheFeasibilityPhases) {
   // At 0.07 m/s imposed, from the default start, the first SLSQP run ends infeasible
   // (release build, GCC: max violation 19.9 after 59 evaluations before the phases existed;
-  // docs/performance.md, "Cold starts"). The elastic phase ends with t > 0 and a pure phase
+  // docs/performance-history.md, "Cold starts"). The elastic phase ends with t > 0 and a pure phase
   // from its least violated point reaches a feasible point, from which SLSQP diverges; the
   // pure phase from the first run's least violated point leads to J 18.7045, which is kept.
   // The sanitizer

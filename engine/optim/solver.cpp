@@ -192,7 +192,7 @@ bool pairedFamily(const std::string& family) {
 /// The magnitude NLopt's row for a constraint is divided by. SLSQP's QP subproblem and its
 /// line search compare rows in their own units; torques (N m), rates (rad/s), forces (N) and
 /// lengths (m) differ by up to three orders of magnitude, and unscaled rows cost the QP more
-/// work per iteration (docs/performance.md, "Solve"). Feasibility is still judged on the
+/// work per iteration (docs/performance-history.md, "The paper solve"). Feasibility is still judged on the
 /// unscaled values (GaitEvaluation::maxViolation).
 ///   - two-sided rows: their half width (a joint's half range, half the sole length);
 ///   - one-sided rows with a non-zero bound: |bound| (effort, velocity limit, sole half
@@ -615,7 +615,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   //     not tried when the elastic branch found no feasible point.
   // Each feasible end is handed to SLSQP on the gait problem with a fresh quasi-Newton matrix
   // (phase 2), and the better of the two gaits is kept. Neither dominates (measured from cold
-  // starts, docs/performance.md "Cold starts"): on valkyrie35 the pure phase lands among
+  // starts, docs/performance-history.md "Cold starts"): on valkyrie35 the pure phase lands among
   // gaits ten times as costly, on SPEJBL at some imposed speeds the elastic one does. A
   // phase that ends without a feasible point has found a local minimum of the violation:
   // the study is infeasible from this start, and the solve ends instead of spending the
