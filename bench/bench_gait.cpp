@@ -104,13 +104,17 @@ void BM_Gait_EvaluateNamed(benchmark::State& state) {
 }
 BENCHMARK(BM_Gait_EvaluateNamed)->Unit(benchmark::kMicrosecond);
 
-// The paper solve of tests/test_solver.cpp: SLSQP from defaultInitialGuess, default settings.
+// The paper solve of tests/test_solver.cpp: SLSQP from defaultInitialGuess, default settings
+// (rows:0, every row in SLSQP's subproblem: the baseline) and with the subproblem rows of
+// SolverSettings::subproblem_rows (rows:250), side by side.
 void BM_Gait_SolvePaper(benchmark::State& state) {
   const Fixture& f = fixture();
   const Eigen::VectorXd P0 = defaultInitialGuess(f.chain, f.problem);
+  SolverSettings settings;
+  settings.subproblem_rows = static_cast<int>(state.range(0));
   SolveResult r;
   for (auto _ : state) {
-    r = solveGait(f.chain, f.problem, P0, SolverSettings{});
+    r = solveGait(f.chain, f.problem, P0, settings);
     // Not r.evaluation.cost_J: with GCC 12 and benchmark 1.7.1 its "+m,r" asm garbled that
     // double here (the counter below read 4.6e-310).
     benchmark::DoNotOptimize(r.P.data());
@@ -120,28 +124,40 @@ void BM_Gait_SolvePaper(benchmark::State& state) {
   state.counters["evaluations"] = r.evaluations;
   state.counters["iterations"] = r.iterations;
   state.counters["cost_J"] = r.evaluation.cost_J;
+  state.counters["max_violation"] = r.evaluation.maxViolation();
 }
-BENCHMARK(BM_Gait_SolvePaper)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Gait_SolvePaper)
+    ->ArgName("rows")
+    ->Arg(0)
+    ->Arg(250)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
 
 // Issue #14, part 4: every imposed speed 0.05, 0.06, ..., 0.46 m/s solved from the default
-// start (no warm start), with the feasibility phases (arg 1) and without them (arg 0: the
-// first SLSQP run's end is the answer). Counters: how many of the 42
-// converge, and the evaluations they took in all. One pass of the grid per iteration.
+// start (no warm start), with the feasibility phases (phases:1) and without them (phases:0: the
+// first SLSQP run's end is the answer), with every row in SLSQP's subproblem (rows:0) or 250
+// (SolverSettings::subproblem_rows). Counters: how many of the 42 converge, the evaluations
+// they took in all, and the mean J of the converged ones (a path that lands on costlier local
+// optima shows there). One pass of the grid per iteration.
 void BM_Gait_ColdStartGrid(benchmark::State& state) {
   const Fixture& f = fixture();
   SolverSettings settings;
   settings.feasibility_phases = state.range(0) != 0;
+  settings.subproblem_rows = static_cast<int>(state.range(1));
   int converged = 0;
   long evaluations = 0;
+  double cost_sum = 0;
   for (auto _ : state) {
     converged = 0;
     evaluations = 0;
+    cost_sum = 0;
     for (int k = 0; k < 42; ++k) {
       GaitProblemSettings s;
       s.imposed_speed_mps = 0.05 + 0.01 * k;
       const GaitProblem p(f.model, f.chain, s, JointLimitSet::fromChain(f.chain));
       const SolveResult r = solveGait(f.chain, p, defaultInitialGuess(f.chain, p), settings);
       converged += r.status == SolveStatus::Converged;
+      if (r.status == SolveStatus::Converged) cost_sum += r.evaluation.cost_J;
       evaluations += r.evaluations;
       benchmark::DoNotOptimize(r.P.data());
     }
@@ -149,11 +165,13 @@ void BM_Gait_ColdStartGrid(benchmark::State& state) {
   state.counters["speeds"] = 42;
   state.counters["converged"] = converged;
   state.counters["evaluations"] = static_cast<double>(evaluations);
+  state.counters["mean_cost_J"] = converged > 0 ? cost_sum / converged : 0.0;
 }
 BENCHMARK(BM_Gait_ColdStartGrid)
-    ->ArgName("phases")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"phases", "rows"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 250})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

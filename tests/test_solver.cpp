@@ -23,6 +23,31 @@ class Solver : public ::testing::Test {
   GaitProblem problem_{model_, chain_, GaitProblemSettings{}, JointLimitSet::fromChain(chain_)};
 };
 
+// SolverSettings::subproblem_rows: SLSQP's subproblem sees 250 of the 2,038 inequality rows
+// (the most nearly active, re-chosen every iteration), and the paper solve still ends at the
+// baseline's optimum with every row feasible (checked on the full evaluation, not the rows
+// SLSQP saw), deterministically. Asking for more rows than there are is the baseline.
+TEST_F(Solver, SubproblemRowsReachThePaperOptimumWithEveryRowFeasible) {
+  const Eigen::VectorXd P0 = defaultInitialGuess(chain_, problem_);
+  const SolveResult base = solveGait(chain_, problem_, P0, SolverSettings{});
+  ASSERT_EQ(base.status, SolveStatus::Converged) << base.message;
+  SolverSettings rows;
+  rows.subproblem_rows = 250;
+  const SolveResult a = solveGait(chain_, problem_, P0, rows);
+  ASSERT_EQ(a.status, SolveStatus::Converged) << a.message;
+  EXPECT_EQ(a.evaluation.constraints.size(), base.evaluation.constraints.size());
+  EXPECT_LE(a.evaluation.maxViolation(), rows.feasibility_tolerance);
+  EXPECT_NEAR(a.evaluation.cost_J, base.evaluation.cost_J, 1e-6 * base.evaluation.cost_J);
+  const SolveResult b = solveGait(chain_, problem_, P0, rows);
+  EXPECT_EQ(a.P, b.P) << "not bit-identical";
+  EXPECT_EQ(a.iterations, b.iterations);
+  SolverSettings all;
+  all.subproblem_rows = kMaxSubproblemRows;
+  const SolveResult c = solveGait(chain_, problem_, P0, all);
+  EXPECT_EQ(c.P, base.P) << "more rows than the problem has is not the baseline";
+  EXPECT_EQ(c.iterations, base.iterations);
+}
+
 TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
   const Eigen::VectorXd P0 = defaultInitialGuess(chain_, problem_);
   const SolveResult a = solveGait(chain_, problem_, P0, SolverSettings{});

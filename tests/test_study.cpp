@@ -38,12 +38,16 @@ TEST(Study, SaveAndLoadRoundTrip) {
   s.joints["r_knee"].upper_rad = 1.9;
   s.joints["l_hip_roll"].effort_Nm = 1.5;
   s.initial_guess = std::vector<double>(43, 0.25);
+  s.solver.subproblem_rows = 250;
+  EXPECT_EQ(studyToJson(loadStudyFile(paperStudyPath())).find("subproblem_rows"), std::string::npos)
+      << "an unset key is written: files written before it would change";
   const fs::path file =
       fs::temp_directory_path() / ("gaitstudio-study-" + std::to_string(::getpid()) + ".json");
   saveStudyFile(s, file.string());
   const Study t = loadStudyFile(file.string());
   EXPECT_EQ(studyToJson(t), studyToJson(s));
   EXPECT_EQ(t.joints.at("r_knee").upper_rad, 1.9);
+  EXPECT_EQ(t.solver.subproblem_rows, 250);
   EXPECT_FALSE(t.joints.at("r_knee").lower_rad.has_value());
   // Limits: URDF defaults with the overrides applied, by chain index.
   const Model m = Model::loadUrdfFile(spejblUrdf());

@@ -58,6 +58,7 @@ const Field kFields[] = {
     {"/solver/ftol_rel", "$.solver.ftol_rel", 0, 1},
     {"/solver/xtol_rel", "$.solver.xtol_rel", 0, 1},
     {"/solver/feasibility_tolerance", "$.solver.feasibility_tolerance", 0, 1, true},
+    {"/solver/subproblem_rows", "$.solver.subproblem_rows", 0, 1000000, false, true},
     // Initial guess entries: any finite number (clamped into the parameter box). Entry 5 is an
     // intermediate configuration's joint, 41 the pelvis height of the double-support pose.
     {"/initial_guess/5", "$.initial_guess[5]", -1.7e308, 1.7e308},

@@ -419,6 +419,8 @@ Study parseStudy(const std::string& text, const std::string& source) {
     s.solver.xtol_rel = v.number("xtol_rel", s.solver.xtol_rel, 0.0, 1.0);
     s.solver.feasibility_tolerance =
         v.number("feasibility_tolerance", s.solver.feasibility_tolerance, 0.0, 1.0, true);
+    s.solver.subproblem_rows =
+        v.integer("subproblem_rows", s.solver.subproblem_rows, 0, kMaxSubproblemRows);
     v.finish();
   }
   if (root.has("initial_guess")) {
@@ -500,6 +502,8 @@ std::string studyToJson(const Study& s) {
                  {"ftol_rel", s.solver.ftol_rel},
                  {"xtol_rel", s.solver.xtol_rel},
                  {"feasibility_tolerance", s.solver.feasibility_tolerance}};
+  // Written only when set, so that the studies and results written before it are unchanged.
+  if (s.solver.subproblem_rows > 0) j["solver"]["subproblem_rows"] = s.solver.subproblem_rows;
   j["initial_guess"] = s.initial_guess ? json(*s.initial_guess) : json(nullptr);
   return j.dump(2) + "\n";
 }

@@ -166,6 +166,16 @@ struct Context {
     double inv_scale = 1.0;   // NLopt sees the row divided by its family's typical magnitude
   };
   std::vector<Row> ineq_rows, eq_rows;
+  // Subproblem rows (SolverSettings::subproblem_rows = R > 0): NLopt's inequality rows are
+  // the R slots of work_rows, each holding one row of ineq_rows (slots[k] its index). At every
+  // iteration (refillSlots) they hold the R rows with the largest scaled values; a slot keeps
+  // its row while that row stays among them, so that the row SLSQP's multiplier and merit
+  // weight for a slot belong to does not change near an optimum. Line-search trial points see
+  // the rows of the iteration they start from. Without R, work_rows is ineq_rows.
+  std::vector<Row> work_rows;
+  std::vector<int> slots;
+  std::vector<std::pair<double, int>> ranked;  // scratch of refillSlots: (−value, row)
+  std::vector<char> kept, taken;               // scratch of refillSlots
   // NLopt works on x = P / scale (each entry divided by its box width), so that SLSQP's
   // first quasi-Newton steps are not dominated by the entries with the widest ranges.
   Eigen::VectorXd scale;
@@ -258,6 +268,48 @@ bool checkFinite(Context& c, bool with_gradients) {
   return false;
 }
 
+void rowValue(const Context& c, const Context::Row& row, double* result, double* grad,
+              unsigned n_x);
+
+/// Subproblem rows, at an iterate (c.ev): the slots get the R rows of largest scaled value
+/// (ties to the earlier row). A slot whose row is still among them keeps it; the others take
+/// the rows that entered, largest first.
+void refillSlots(Context& c) {
+  const size_t R = c.slots.size();
+  if (R == 0) return;
+  c.ranked.clear();
+  for (size_t r = 0; r < c.ineq_rows.size(); ++r) {
+    double v = 0;
+    rowValue(c, c.ineq_rows[r], &v, nullptr, 0);
+    c.ranked.emplace_back(-v, static_cast<int>(r));
+  }
+  std::partial_sort(c.ranked.begin(), c.ranked.begin() + static_cast<std::ptrdiff_t>(R),
+                    c.ranked.end());
+  c.ranked.resize(R);
+  if (c.slots.front() < 0) {  // the first fill
+    for (size_t k = 0; k < R; ++k) c.slots[k] = c.ranked[k].second;
+  } else {
+    // Marked by row rather than searched (R² comparisons).
+    c.kept.assign(c.ineq_rows.size(), 0);  // row is in the new top R
+    for (const auto& e : c.ranked) c.kept[static_cast<size_t>(e.second)] = 1;
+    c.taken.assign(c.ineq_rows.size(), 0);  // row keeps its slot
+    for (int& r : c.slots) {
+      if (c.kept[static_cast<size_t>(r)]) {
+        c.taken[static_cast<size_t>(r)] = 1;
+      } else {
+        r = -1;
+      }
+    }
+    size_t j = 0;
+    for (int& r : c.slots) {
+      if (r >= 0) continue;
+      while (c.taken[static_cast<size_t>(c.ranked[j].second)]) ++j;
+      r = c.ranked[j++].second;
+    }
+  }
+  for (size_t k = 0; k < R; ++k) c.work_rows[k] = c.ineq_rows[static_cast<size_t>(c.slots[k])];
+}
+
 /// Evaluates at x (with gradients if `want_gradients`) unless it is the point evaluated last.
 bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
   if (c.nonfinite) return false;  // stopping: NLopt may still ask for the constraints of this point
@@ -270,7 +322,7 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
     try {
       c.problem->evaluate(c.x, c.data, unnamed, c.ev, &c.grad, &c.warm_used);
       c.have_gradients = true;
-      checkFinite(c, true);
+      if (checkFinite(c, true)) refillSlots(c);  // an iterate
     } catch (const std::exception& e) {  // not expected: the same evaluation succeeded before
       c.valid = false;
       c.error = e.what();
@@ -289,6 +341,7 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
       c.warm = c.ev.step.q0;
       c.last_finite_x = c.x;
       c.last_finite_seed = c.warm_used;
+      if (want_gradients) refillSlots(c);  // an iterate
     }
   } catch (const std::exception& e) {  // e.g. an unreachable double-support pose mid-line-search
     c.valid = false;
@@ -386,7 +439,7 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
     if (grad) std::fill(grad, grad + static_cast<size_t>(m) * n, 0.0);
     return;
   }
-  const std::vector<Context::Row>& rows = equality ? c.eq_rows : c.ineq_rows;
+  const std::vector<Context::Row>& rows = equality ? c.eq_rows : c.work_rows;
   for (unsigned r = 0; r < m; ++r)
     rowValue(c, rows[r], result + r, grad ? grad + static_cast<size_t>(r) * n : nullptr, n);
 }
@@ -543,6 +596,14 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   }
   const auto n_eq = static_cast<unsigned>(c.eq_rows.size()),
              n_ineq = static_cast<unsigned>(c.ineq_rows.size());
+  if (settings.subproblem_rows > 0 && static_cast<size_t>(settings.subproblem_rows) < n_ineq) {
+    c.slots.assign(static_cast<size_t>(settings.subproblem_rows), -1);
+    c.work_rows.resize(c.slots.size());
+    refillSlots(c);  // c.ev is the start's evaluation
+  } else {
+    c.work_rows = c.ineq_rows;
+  }
+  const auto n_work = static_cast<unsigned>(c.work_rows.size());
 
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
   c.opt = &opt;
@@ -551,7 +612,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + np));
   opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + np));
   opt.set_min_objective(objective, &c);
-  opt.add_inequality_mconstraint(constraints<false>, &c, std::vector<double>(n_ineq, 1e-9));
+  opt.add_inequality_mconstraint(constraints<false>, &c, std::vector<double>(n_work, 1e-9));
   if (n_eq > 0)
     opt.add_equality_mconstraint(constraints<true>, &c, std::vector<double>(n_eq, 1e-9));
   opt.set_ftol_rel(settings.ftol_rel);

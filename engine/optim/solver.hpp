@@ -35,7 +35,17 @@ struct SolverSettings {
   /// starts at speeds that already have a feasible gait, where an infeasible end only means
   /// that the neighbour's gait was not a better start.
   bool feasibility_phases = true;
+  /// How many inequality rows SLSQP's subproblem sees. 0: every row (the default, and the
+  /// baseline of bench_gait). R > 0: R slots, re-filled at every SLSQP iteration with the rows
+  /// of largest scaled value (the most nearly active or most violated); a slot keeps its row
+  /// while that row stays among the R largest (solver.cpp, "Subproblem rows"). Feasibility is
+  /// still judged on every row. Faster per iteration (the subproblem costs in proportion to
+  /// its rows) but, from a cold start, a different path: docs/performance.md.
+  int subproblem_rows = 0;
 };
+/// The largest SolverSettings::subproblem_rows a study may ask for (more than any problem has:
+/// every row is then handed on).
+inline constexpr int kMaxSubproblemRows = 1000000;
 
 /// Box bounds on P (see docs/parameters.md): joint values inside the joint ranges, rates
 /// inside the velocity limits, the double-support pose in a box around the model's size.
