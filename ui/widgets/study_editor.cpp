@@ -213,6 +213,13 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
       solver, "$.solver.feasibility_tolerance", tr("Feasibility tolerance"), {}, false,
       [](const Study& s) { return s.solver.feasibility_tolerance; },
       [](Study& s, double v) { s.solver.feasibility_tolerance = v; });
+  addField(
+      solver, "$.solver.subproblem_rows", tr("Subproblem rows"), {}, true,
+      [](const Study& s) { return s.solver.subproblem_rows; },
+      [](Study& s, double v) { s.solver.subproblem_rows = static_cast<int>(v); },
+      tr("How many constraint rows SLSQP's subproblem sees, the most nearly active ones, "
+         "re-chosen every iteration; 0: every row.\nFaster (250: the paper solve about 6x), "
+         "but from a cold start it can end at another local optimum."));
 
   auto* jbox = new QGroupBox(tr("Joint limits (URDF defaults; overrides in bold)"), body);
   auto* jl = new QVBoxLayout(jbox);
