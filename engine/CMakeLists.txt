@@ -17,7 +17,7 @@ set(GAITSTUDIO_model_SOURCES model/model.cpp model/chain.cpp model/mesh.cpp mode
 set(GAITSTUDIO_dynamics_SOURCES
   dynamics/kinematics.cpp dynamics/rnea.cpp dynamics/inertia_matrix.cpp dynamics/coriolis.cpp
   dynamics/impact.cpp dynamics/derivatives.cpp dynamics/derivatives_analytic.cpp)
-set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_support.cpp gait/gait_trajectory.cpp)
+set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_support.cpp gait/gait_trajectory.cpp gait/gait_start.cpp)
 set(GAITSTUDIO_optim_SOURCES optim/gait_problem.cpp optim/solver.cpp)
 set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp)
 set(GAITSTUDIO_run_SOURCES

@@ -477,7 +477,7 @@ TEST_F(CliOptimize, SolverTroubleExitsOneAndWritesNothingOrAFailedResult) {
   //    nothing; a sweep exits 1 and writes its table, every speed failed, no result files.
   const auto prepared = PreparedStudy::loadFile(paperStudyPath());
   Eigen::VectorXd P = prepared->startingPoint();
-  const ParameterBounds bounds = ParameterBounds::defaults(prepared->chain(), prepared->problem());
+  const ParameterBounds bounds = defaultParameterBounds(prepared->chain(), prepared->problem());
   const Eigen::Index o = P.size() - 7;
   P[o] = bounds.lower[o];
   P[o + 1] = bounds.upper[o + 1];

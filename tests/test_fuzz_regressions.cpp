@@ -77,7 +77,7 @@ TEST(FuzzRegression, LeftStanceStudyStartsOnTheRightSide) {
   ASSERT_EQ(P.size(), prepared->parameterCount());
   const int o = 12 * study.problem.timing.segments;
   EXPECT_LT(P[o + 1], 0.0) << "the right (swing) sole starts on the left stance sole's -y side";
-  const ParameterBounds b = ParameterBounds::defaults(prepared->chain(), prepared->problem());
+  const ParameterBounds b = defaultParameterBounds(prepared->chain(), prepared->problem());
   EXPECT_TRUE(((P.array() >= b.lower.array()) && (P.array() <= b.upper.array())).all());
   ChainData data;
   GaitEvaluation ev;

@@ -97,7 +97,7 @@ TEST_F(ResultIo, StudyLimitsReachTheSolversBounds) {
   s.joints["r_knee"].velocity_radps = 3.0;
   s.joints["l_hip_pitch"].upper_rad = 0.25;
   const auto p = PreparedStudy::prepare(s, dir_.string());
-  const ParameterBounds b = ParameterBounds::defaults(p->chain(), p->problem());
+  const ParameterBounds b = defaultParameterBounds(p->chain(), p->problem());
   const int n = s.problem.timing.segments;
   EXPECT_EQ(b.upper[12 * (n - 1) + 2], 3.0);  // qd(T_s) of r_knee (chain index 2)
   EXPECT_EQ(b.lower[12 * (n - 1) + 2], -3.0);

@@ -23,7 +23,7 @@ class Solver : public ::testing::Test {
   GaitProblem problem_{model_, chain_, GaitProblemSettings{}, JointLimitSet::fromChain(chain_)};
 };
 
-// SolverSettings::subproblem_rows: SLSQP's subproblem sees 250 of the 2,038 inequality rows
+// SolverSettings::subproblem_rows: SLSQP's subproblem sees 250 of the 2,401 inequality rows
 // (the most nearly active, re-chosen every iteration), and the paper solve still ends at the
 // baseline's optimum with every row feasible (checked on the full evaluation, not the rows
 // SLSQP saw), deterministically. Asking for more rows than there are is the baseline.
@@ -35,6 +35,11 @@ TEST_F(Solver, SubproblemRowsReachThePaperOptimumWithEveryRowFeasible) {
   rows.subproblem_rows = 250;
   const SolveResult a = solveGait(chain_, problem_, P0, rows);
   ASSERT_EQ(a.status, SolveStatus::Converged) << a.message;
+  EXPECT_EQ(a.subproblem_rows, 250);
+  EXPECT_EQ(base.subproblem_rows, 2401) << "every inequality row (two-sided ones as one)";
+  // The optimum is the baseline's on this path; the path itself reacts to rounding
+  // (docs/performance.md, "Subproblem rows"), so a compiler that lands elsewhere fails here
+  // and the tolerance is not the thing to widen.
   EXPECT_EQ(a.evaluation.constraints.size(), base.evaluation.constraints.size());
   EXPECT_LE(a.evaluation.maxViolation(), rows.feasibility_tolerance);
   EXPECT_NEAR(a.evaluation.cost_J, base.evaluation.cost_J, 1e-6 * base.evaluation.cost_J);
@@ -46,6 +51,7 @@ TEST_F(Solver, SubproblemRowsReachThePaperOptimumWithEveryRowFeasible) {
   const SolveResult c = solveGait(chain_, problem_, P0, all);
   EXPECT_EQ(c.P, base.P) << "more rows than the problem has is not the baseline";
   EXPECT_EQ(c.iterations, base.iterations);
+  EXPECT_EQ(c.subproblem_rows, base.subproblem_rows);
 }
 
 TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {

@@ -233,7 +233,7 @@ TEST_F(SolverTroubleFiles, ASingularInertiaMatrixEndsAsFailedNamingTheJoint) {
 /// rear sole a leg length behind, the pelvis half a leg length ahead, at full height.
 Eigen::VectorXd unreachableStart(const PreparedStudy& p) {
   Eigen::VectorXd P = p.startingPoint();
-  const ParameterBounds b = ParameterBounds::defaults(p.chain(), p.problem());
+  const ParameterBounds b = defaultParameterBounds(p.chain(), p.problem());
   const Eigen::Index o = P.size() - 7;
   P[o + 0] = b.lower[o + 0];  // rear sole x
   P[o + 1] = b.upper[o + 1];  // rear sole y

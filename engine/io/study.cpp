@@ -502,8 +502,9 @@ std::string studyToJson(const Study& s) {
                  {"ftol_rel", s.solver.ftol_rel},
                  {"xtol_rel", s.solver.xtol_rel},
                  {"feasibility_tolerance", s.solver.feasibility_tolerance}};
-  // Written only when set, so that the studies and results written before it are unchanged.
-  if (s.solver.subproblem_rows > 0) j["solver"]["subproblem_rows"] = s.solver.subproblem_rows;
+  // Written only when set, so that the studies and results written before it are unchanged
+  // (a negative value set in memory is written too: reading it back then refuses it).
+  if (s.solver.subproblem_rows != 0) j["solver"]["subproblem_rows"] = s.solver.subproblem_rows;
   j["initial_guess"] = s.initial_guess ? json(*s.initial_guess) : json(nullptr);
   return j.dump(2) + "\n";
 }

@@ -247,18 +247,6 @@ std::string gaitTimingLimitError(const GaitTiming& t) {
   return m.str();
 }
 
-JointLimitSet JointLimitSet::fromChain(const StanceChain& chain) {
-  JointLimitSet s;
-  for (int i = 0; i < kChainJoints; ++i) {
-    const JointLimits& l = chain.joints()[i].limits;
-    s.lower_rad[i] = l.lower_rad;
-    s.upper_rad[i] = l.upper_rad;
-    s.velocity_radps[i] = l.velocity_radps;
-    s.effort_Nm[i] = l.effort_Nm;
-  }
-  return s;
-}
-
 double GaitEvaluation::maxViolation() const {
   double v = 0.0;
   if (!constraints.empty() || layout == nullptr) {
@@ -295,11 +283,7 @@ GaitProblem::GaitProblem(const Model& model, const StanceChain& chain, const Gai
     requirePositive(limits.effort_Nm[i], ("joint '" + j + "' effort limit").c_str());
   }
   layout_ = buildLayout();
-  {
-    ChainData d;
-    forwardKinematics(chain, d, Vector12d::Zero());
-    lateral_sign_ = d.X_S_body[kSwingSoleFrame].p_AB.y() >= 0.0 ? 1.0 : -1.0;
-  }
+  lateral_sign_ = swingSideSign(chain);
   // The chain rule applies E by its structure (gait/leg_exchange.hpp: anti-diagonal, signs σ).
   Matrix12d anti = Matrix12d::Zero();
   for (int i = 0; i < kChainJoints; ++i) anti(i, 11 - i) = param_.legExchange().signs()[i];

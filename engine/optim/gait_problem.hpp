@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dynamics/derivatives.hpp"
+#include "gait/gait_start.hpp"
 #include "gait/gait_trajectory.hpp"
 
 namespace gs {
@@ -30,12 +31,6 @@ struct GeometricLimits {
   double min_lateral_gap_m = 0.01;
   double swing_clearance_m = 0.01;  ///< peak of the corners' clearance profile (see below)
   double min_normal_force_N = 0.0;  ///< no take-off (34): F_z ≥ this
-};
-
-/// Per-joint limits in chain order (defaults from the URDF).
-struct JointLimitSet {
-  Vector12d lower_rad, upper_rad, velocity_radps, effort_Nm;
-  static JointLimitSet fromChain(const StanceChain& chain);
 };
 
 enum class Sense { AtMost, AtLeast, Equal };
@@ -142,10 +137,8 @@ class GaitProblem {
   const JointLimitSet& limits() const { return limits_; }
   /// Family, name, bound and sense of every constraint, in evaluation order.
   const ConstraintLayout& constraintLayout() const { return *layout_; }
-  /// The side of the stance sole the swing leg is on, along S's y: +1 when it is on the +y
-  /// (left) side, so the stance foot is the right one (REP 103), −1 for a left stance foot.
-  /// Read from the model at the zero posture. Constraint (31) and the pose's bounds and
-  /// default start are mirrored by it.
+  /// swingSideSign(chain) (gait/gait_start.hpp): +1 when the swing leg is on the stance
+  /// sole's +y side. Constraint (31) is mirrored by it.
   double lateralSign() const { return lateral_sign_; }
 
   /// Evaluates cost and constraints at P, named. The swing-sole corners' clearance profile is
@@ -182,5 +175,15 @@ class GaitProblem {
   /// chain rule.
   Eigen::MatrixXd w_q_, w_qd_, w_qdd_;
 };
+
+/// The parameter box and the default start of `problem` (gait/gait_start.hpp), with its
+/// parametrization and joint limits (the study's overrides included).
+inline ParameterBounds defaultParameterBounds(const StanceChain& chain,
+                                              const GaitProblem& problem) {
+  return ParameterBounds::defaults(chain, problem.parametrization(), problem.limits());
+}
+inline Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem& problem) {
+  return defaultInitialGuess(chain, problem.parametrization());
+}
 
 }  // namespace gs

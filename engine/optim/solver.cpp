@@ -24,85 +24,6 @@ const char* toString(SolveStatus s) {
 
 namespace {
 
-struct ZeroPosture {
-  double leg_m, hip_width_m, hip_height_m, ankle_x_m;
-};
-
-ZeroPosture zeroPosture(const StanceChain& chain) {
-  ChainData d;
-  forwardKinematics(chain, d, Vector12d::Zero());
-  return {(d.X_S_body[kTrunkBody].p_AB - d.X_S_body[kStanceAnkleBody].p_AB).norm(),
-          (d.X_S_body[kSwingHipBody].p_AB - d.X_S_body[kTrunkBody].p_AB).norm(),
-          d.X_S_body[kTrunkBody].p_AB.z(), d.X_S_body[kStanceAnkleBody].p_AB.x()};
-}
-
-}  // namespace
-
-ParameterBounds ParameterBounds::defaults(const StanceChain& chain, const GaitProblem& problem) {
-  const int n = problem.settings().timing.segments;
-  const int np = problem.parametrization().parameterCount();
-  ParameterBounds b;
-  b.lower.resize(np);
-  b.upper.resize(np);
-  for (int m = 0; m < n - 1; ++m) {
-    for (int i = 0; i < 12; ++i) {
-      b.lower[12 * m + i] = problem.limits().lower_rad[i];
-      b.upper[12 * m + i] = problem.limits().upper_rad[i];
-    }
-  }
-  for (int i = 0; i < 12; ++i) {
-    const double v = problem.limits().velocity_radps[i];
-    b.lower[12 * (n - 1) + i] = -v;
-    b.upper[12 * (n - 1) + i] = v;
-  }
-  const ZeroPosture z = zeroPosture(chain);
-  const int o = 12 * n;
-  // The lateral entries (rear sole y, pelvis y) on the swing leg's side: mirrored for a left
-  // stance foot.
-  const double s = problem.lateralSign();
-  double lo[7] = {-z.leg_m,
-                  0.5 * z.hip_width_m,
-                  -0.3,
-                  z.ankle_x_m - z.leg_m,
-                  -0.5 * z.hip_width_m,
-                  0.5 * z.hip_height_m,
-                  -0.3};
-  double hi[7] = {-0.01,
-                  2.0 * z.hip_width_m,
-                  0.3,
-                  z.ankle_x_m + 0.5 * z.leg_m,
-                  1.5 * z.hip_width_m,
-                  z.hip_height_m,
-                  0.3};
-  if (s < 0) {
-    for (int i : {1, 4}) {
-      const double l = lo[i];
-      lo[i] = -hi[i];
-      hi[i] = -l;
-    }
-  }
-  for (int i = 0; i < 7; ++i) {
-    b.lower[o + i] = lo[i];
-    b.upper[o + i] = hi[i];
-  }
-  return b;
-}
-
-Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem& problem) {
-  const ZeroPosture z = zeroPosture(chain);
-  DoubleSupportPose p;
-  p.swing_sole_x_m = -0.4 * z.leg_m;
-  const double s = problem.lateralSign();  // the swing leg's side of the stance sole
-  p.swing_sole_y_m = s * z.hip_width_m;
-  p.pelvis_x_m = z.ankle_x_m + 0.5 * p.swing_sole_x_m;
-  p.pelvis_y_m = s * 0.5 * z.hip_width_m;
-  p.pelvis_z_m = 0.89 * z.hip_height_m;
-  ChainData d;
-  return problem.parametrization().straightLineParameters(d, p);
-}
-
-namespace {
-
 struct Context {
   const GaitProblem* problem;
   const SolverSettings* settings;
@@ -170,8 +91,11 @@ struct Context {
   // the R slots of work_rows, each holding one row of ineq_rows (slots[k] its index). At every
   // iteration (refillSlots) they hold the R rows with the largest scaled values; a slot keeps
   // its row while that row stays among them, so that the row SLSQP's multiplier and merit
-  // weight for a slot belong to does not change near an optimum. Line-search trial points see
-  // the rows of the iteration they start from. Without R, work_rows is ineq_rows.
+  // weight for a slot belong to does not change near an optimum. The slots are re-filled
+  // wherever NLopt asks for gradients: at each iterate and at the first trial point of each
+  // line search (NLopt evaluates it with gradients, so that an accepted full step needs no
+  // second call); later trial points of a line search see the rows of the last such point.
+  // Without R, work_rows is ineq_rows.
   std::vector<Row> work_rows;
   std::vector<int> slots;
   std::vector<std::pair<double, int>> ranked;  // scratch of refillSlots: (−value, row)
@@ -271,8 +195,8 @@ bool checkFinite(Context& c, bool with_gradients) {
 void rowValue(const Context& c, const Context::Row& row, double* result, double* grad,
               unsigned n_x);
 
-/// Subproblem rows, at an iterate (c.ev): the slots get the R rows of largest scaled value
-/// (ties to the earlier row). A slot whose row is still among them keeps it; the others take
+/// Subproblem rows, where NLopt asks for gradients (c.ev): the slots get the R rows of largest
+/// scaled value (ties to the earlier row). A slot whose row is still among them keeps it; the others take
 /// the rows that entered, largest first.
 void refillSlots(Context& c) {
   const size_t R = c.slots.size();
@@ -533,7 +457,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
     throw std::invalid_argument("solveGait: the starting point has " + std::to_string(P0.size()) +
                                 " parameters, the problem " + std::to_string(np));
   }
-  ParameterBounds b = ParameterBounds::defaults(chain, problem);
+  ParameterBounds b = defaultParameterBounds(chain, problem);
   // A box narrower than 1e-9 (a joint range or velocity limit of 1e-320) is a fixed value:
   // NLopt's bound check fails on such widths once divided by the scale below.
   for (int i = 0; i < np; ++i) {
@@ -604,6 +528,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
     c.work_rows = c.ineq_rows;
   }
   const auto n_work = static_cast<unsigned>(c.work_rows.size());
+  out.subproblem_rows = static_cast<int>(n_work);
 
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
   c.opt = &opt;

@@ -47,18 +47,8 @@ struct SolverSettings {
 /// every row is then handed on).
 inline constexpr int kMaxSubproblemRows = 1000000;
 
-/// Box bounds on P (see docs/parameters.md): joint values inside the joint ranges, rates
-/// inside the velocity limits, the double-support pose in a box around the model's size.
-struct ParameterBounds {
-  Eigen::VectorXd lower, upper;
-  static ParameterBounds defaults(const StanceChain& chain, const GaitProblem& problem);
-};
-
-/// A documented default start: the rear sole 0.4 leg lengths behind, one hip width to the
-/// side; the pelvis midway between the ankles, half a hip width to the side, at 0.89 of the
-/// standing hip height; intermediate configurations on the straight line from q(0) to
-/// E q(0) and qd(T_s) its mean rate. Throws if the model cannot reach it.
-Eigen::VectorXd defaultInitialGuess(const StanceChain& chain, const GaitProblem& problem);
+// The parameter box and the default start: gait/gait_start.hpp (ParameterBounds,
+// defaultInitialGuess) and their forms for a GaitProblem in optim/gait_problem.hpp.
 
 struct SolveResult {
   SolveStatus status = SolveStatus::Failed;
@@ -68,10 +58,12 @@ struct SolveResult {
   int iterations = 0;         ///< SLSQP iterations (gradient evaluations)
   int evaluations = 0;        ///< evaluations of cost and constraints (distinct points)
   int restarts = 0;           ///< SLSQP restarts after an infeasible end (solver.cpp)
+  /// The inequality rows SLSQP's subproblem had: SolverSettings::subproblem_rows, or every row.
+  int subproblem_rows = 0;
   double wall_time_s = 0.0;
 };
 
-/// Minimises J from P0 (clamped into ParameterBounds::defaults). `progress` is called once
+/// Minimises J from P0 (clamped into defaultParameterBounds). `progress` is called once
 /// per iteration; setting `*cancel` stops the solve at the next evaluation (status
 /// Cancelled, best feasible point so far). Inside NLopt's loop the problem is evaluated
 /// unnamed, with gradients only where NLopt asks for them; SolveResult::evaluation is the

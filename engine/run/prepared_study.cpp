@@ -94,7 +94,7 @@ Eigen::VectorXd PreparedStudy::startingPoint(const std::optional<Eigen::VectorXd
     // The study's own start must lie in the parameter box (docs/parameters.md): an entry
     // outside it is a mistake in the study (1e300 rad would make the first evaluation
     // overflow), refused naming the entry and what it is.
-    const ParameterBounds b = ParameterBounds::defaults(*chain_, *problem_);
+    const ParameterBounds b = defaultParameterBounds(*chain_, *problem_);
     const int n = study_.problem.timing.segments;
     static const char* kPose[7] = {"rear sole x, m",   "rear sole y, m", "rear sole yaw, rad",
                                    "pelvis x, m",      "pelvis y, m",    "pelvis z, m",

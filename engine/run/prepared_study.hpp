@@ -57,7 +57,7 @@ class PreparedStudy {
   /// Where the solver starts: `warm` if given, else the study's initial guess, else the
   /// default guess (defaultInitialGuess). Throws std::invalid_argument for a wrong size or a
   /// non-finite entry, naming where the vector came from (`warm_source`), and for a study
-  /// initial guess with an entry outside the parameter box (ParameterBounds::defaults),
+  /// initial guess with an entry outside the parameter box (defaultParameterBounds),
   /// naming it ("$.initial_guess[41]: 5 is outside the parameter box: …"). A warm start
   /// outside the box is not refused: the solver clamps it.
   Eigen::VectorXd startingPoint(const std::optional<Eigen::VectorXd>& warm = std::nullopt,

@@ -124,6 +124,21 @@ class TestMainWindow : public QObject {
     QVERIFY(ed->messageLabel("$.timing.samples")->text().contains("whole number"));
     typeInto(ed->field("$.timing.samples"), "50");
     QVERIFY(ed->isValid());
+    // An integer beyond int's range, and a negative row count, are refused with the key (the
+    // study keeps the last value typed that was valid: keystrokes are edits).
+    const QString rows = "$.solver.subproblem_rows";
+    typeInto(ed->field(rows), "3000000000");
+    QVERIFY2(ed->messageLabel(rows)->text().contains("out of range"),
+             qPrintable(ed->messageLabel(rows)->text()));
+    QVERIFY(w.document()->study().solver.subproblem_rows <= kMaxSubproblemRows);
+    typeInto(ed->field(rows), "-5");
+    QVERIFY2(ed->messageLabel(rows)->text().contains(rows),
+             qPrintable(ed->messageLabel(rows)->text()));
+    QVERIFY(w.document()->study().solver.subproblem_rows >= 0);
+    typeInto(ed->field(rows), "250");
+    QVERIFY(ed->isValid());
+    QCOMPARE(w.document()->study().solver.subproblem_rows, 250);
+    typeInto(ed->field(rows), "0");
     // Undo the μ edit (typing "0.5" was one undo step), then redo it.
     w.action("actionUndo")->trigger();
     QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.7);

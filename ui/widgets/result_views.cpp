@@ -393,6 +393,10 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
                   .arg(s.solver.max_evaluations)
                   .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
                        fmt(s.solver.feasibility_tolerance));
+    if (s.solver.subproblem_rows > 0) {
+      inputs.chop(4);  // the <br>
+      inputs += tr(", %1 subproblem rows<br>").arg(s.solver.subproblem_rows);
+    }
     QStringList overrides;
     for (const auto& [joint, o] : s.joints) {
       QStringList parts;

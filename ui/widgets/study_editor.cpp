@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "model/biped.hpp"
@@ -41,6 +42,11 @@ bool parseNumber(const QString& text, bool integer, double& out, QString& why) {
     const qlonglong v = QLocale::c().toLongLong(t, &ok);
     if (!ok) {
       why = QObject::tr("'%1' is not a whole number").arg(t);
+      return false;
+    }
+    // Every integer setting is an int: a larger number would not survive the cast.
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+      why = QObject::tr("'%1' is out of range").arg(t);
       return false;
     }
     out = static_cast<double>(v);
