@@ -5,7 +5,8 @@
 //   gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR]
 //                           [--warm-start RESULT] [--plots] [--quiet]
 //   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]...
-//                           [--jobs N] [--out DIR] [--refine K] [--plots] [--quiet]
+//                           [--jobs N] [--out DIR] [--refine K] [--refine-points P] [--plots]
+//                           [--quiet]
 // Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage; init: 0 the
 // study is ready to solve, 1 it was written but needs leg limits set, 2 bad input).
 
@@ -97,10 +98,13 @@ const char* kUsage =
     "                               [--plots] [--quiet]\n"
     "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... "
     "[--jobs N] [--out DIR]\n"
-    "                            [--refine K] [--plots] [--quiet]\n"
+    "                            [--refine K] [--refine-points P] [--plots] [--quiet]\n"
     "  --package-path  a folder where package://NAME/... mesh URIs are looked for (NAME itself or "
     "its\n"
     "                  parent), after the study's model.package_paths; repeatable\n"
+    "  --refine K, --refine-points P  past the last feasible grid speed, K rounds (default 4) "
+    "each\n"
+    "           solving P speeds (default 2) side by side; P = 1 is bisection\n"
     "  --plots  also write the charts as PNG and SVG next to the results (plot-*.png, plot-*.svg;\n"
     "           docs/file-formats.md); draws offscreen, no display needed";
 

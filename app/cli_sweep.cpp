@@ -33,7 +33,7 @@ std::string g12(double x) {
 }
 
 /// Grid points: result-v<speed>.json with 4 decimals, or as many as the grid step needs to
-/// tell its speeds apart; bisection points: result-refine<k>-v<speed>.json with 8 decimals.
+/// tell its speeds apart; refinement solves: result-refine<k>-v<speed>.json with 8 decimals.
 /// Names never collide (writeFilesAtomically refuses duplicate targets anyway).
 std::string gridResultName(double speed_mps, int decimals) {
   return "result-v" + fixed(speed_mps, decimals) + ".json";
@@ -67,6 +67,8 @@ int sweep(const std::vector<std::string>& args) {
     else if (args[i] == "--refine") {
       const std::string& v = optionValue(args, i);
       settings.refine_steps = v == "0" ? 0 : positiveInt("--refine", v);
+    } else if (args[i] == "--refine-points") {
+      settings.refine_points = positiveInt("--refine-points", optionValue(args, i));
     } else if (args[i] == "--quiet")
       quiet = true;
     else

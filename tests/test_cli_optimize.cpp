@@ -318,7 +318,8 @@ TEST_F(CliOptimize, BadStudiesAreRefusedWithTheirKeyAndWriteNothing) {
   for (const char* args :
        {"optimize --bogus", "optimize --study", "sweep", "sweep --speeds 0.3:0.2:0.1",
         "sweep --speeds 0.1:0.2:0", "sweep --speeds a:b:c", "sweep --speeds 0.1:0.2:0.1 --jobs 0",
-        "sweep --speeds -0.1:0.2:0.1"}) {
+        "sweep --speeds -0.1:0.2:0.1", "sweep --speeds 0.1:0.2:0.1 --refine-points 0",
+        "sweep --speeds 0.1:0.2:0.1 --refine-points"}) {
     const CliRun r = run(args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;

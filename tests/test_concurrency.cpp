@@ -119,5 +119,54 @@ TEST(Concurrency, SweepOnTwoThreadsGivesTheOneThreadAnswer) {
   }
 }
 
+TEST(Concurrency, RefinementSolvesItsSpeedsSideBySideWithTheOneThreadAnswer) {
+  // Past the last feasible grid speed, each refinement round solves refine_points speeds
+  // evenly inside the bracket (side by side on the threads) and keeps the largest feasible one
+  // as its lower end: the bracket shrinks by refine_points + 1 a round, and the speeds solved
+  // do not depend on the thread count. A small problem (12 samples); 0.30 m/s is feasible,
+  // 0.70 m/s is not.
+  Study study = loadStudyFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json");
+  study.urdf_path = spejblUrdf();
+  study.problem.timing.samples = 12;
+  const auto prepared = PreparedStudy::prepare(study, ".");
+  SweepSettings s;
+  s.speeds_mps = {0.30, 0.70};
+  s.refine_steps = 2;
+  s.refine_points = 2;
+  s.jobs = 1;
+  const SweepResult one = runSpeedSweep(*prepared, s);
+  s.jobs = 2;
+  const SweepResult two = runSpeedSweep(*prepared, s);
+  ASSERT_TRUE(one.points[0].feasible) << one.points[0].result.message;
+  ASSERT_FALSE(one.points[1].feasible);
+  ASSERT_EQ(one.refinement.size(), 4u);
+  ASSERT_EQ(two.refinement.size(), 4u);
+  // Round 1: a third and two thirds of the way from 0.30 to 0.70.
+  EXPECT_DOUBLE_EQ(one.refinement[0].speed_mps, 0.30 + 0.40 / 3);
+  EXPECT_DOUBLE_EQ(one.refinement[1].speed_mps, 0.30 + 0.80 / 3);
+  // The bracket is a ninth of the grid step, its lower end feasible, its upper end not.
+  EXPECT_NEAR(one.smallest_infeasible_speed_mps - one.largest_feasible_speed_mps, 0.40 / 9, 1e-12);
+  bool lo_feasible = one.largest_feasible_speed_mps == 0.30;
+  bool hi_infeasible = one.smallest_infeasible_speed_mps == 0.70;
+  for (const SweepPoint& p : one.refinement) {
+    if (p.speed_mps == one.largest_feasible_speed_mps) lo_feasible = p.feasible;
+    if (p.speed_mps == one.smallest_infeasible_speed_mps) hi_infeasible = !p.feasible;
+    if (p.feasible) {
+      EXPECT_LE(p.speed_mps, one.largest_feasible_speed_mps)
+          << "a faster feasible speed was dropped";
+    }
+  }
+  EXPECT_TRUE(lo_feasible);
+  EXPECT_TRUE(hi_infeasible);
+  // The same speeds, solutions and bracket with two threads.
+  EXPECT_EQ(one.largest_feasible_speed_mps, two.largest_feasible_speed_mps);
+  EXPECT_EQ(one.smallest_infeasible_speed_mps, two.smallest_infeasible_speed_mps);
+  for (size_t k = 0; k < one.refinement.size(); ++k) {
+    EXPECT_EQ(one.refinement[k].speed_mps, two.refinement[k].speed_mps) << k;
+    EXPECT_EQ(one.refinement[k].result.P, two.refinement[k].result.P) << k;
+    EXPECT_EQ(one.refinement[k].feasible, two.refinement[k].feasible) << k;
+  }
+}
+
 }  // namespace
 }  // namespace gs::test

@@ -282,7 +282,7 @@ TEST_F(Solver, AColdStartThatEndsInfeasibleIsRescuedByTheFeasibilityPhases) {
 
 /// Issue #14, part 4: a user who types an imposed speed and presses Run gets a converged gait
 /// from the study's own start, without a sweep's warm start, at every speed from 0.05 to
-/// 0.46 m/s (0.4619 m/s is the largest feasible one, docs/paper-comparison.md). Before the
+/// 0.46 m/s (about 0.462 m/s is the largest feasible one, docs/paper-comparison.md). Before the
 /// feasibility phases, 8 of these 42 ended infeasible.
 class ColdStart : public Solver, public ::testing::WithParamInterface<int> {};
 

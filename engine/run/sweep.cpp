@@ -73,6 +73,7 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s,
     }
   }
   if (s.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
+  if (s.refine_points < 1) throw std::invalid_argument("refine_points must be >= 1");
   if (!study.unsettledLimits().empty())
     throw std::invalid_argument(unsettledLimitsMessage(study.unsettledLimits()));
   const double tol = study.study().solver.feasibility_tolerance;
@@ -138,7 +139,7 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s,
     if (!any) break;
   }
 
-  // The largest feasible speed: bisect between the last feasible grid speed and the next.
+  // The largest feasible speed: k-section between the last feasible grid speed and the next.
   const double nan = std::numeric_limits<double>::quiet_NaN();
   int last = -1;
   for (int i = 0; i < K; ++i) {
@@ -150,20 +151,34 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s,
     double lo = s.speeds_mps[last], hi = s.speeds_mps[last + 1];
     Eigen::VectorXd from = out.points[last].result.P;
     double from_speed = s.speeds_mps[last];
+    const int m = s.refine_points;
     for (int step = 0; step < s.refine_steps && !cancelled(); ++step) {
-      const double mid = 0.5 * (lo + hi);
-      const auto prob = study.withImposedSpeed(mid);
-      SweepPoint p = solve(*prob, mid, from, out.rounds + 1 + step, -1, from_speed);
-      report(p, true, "refine");
-      if (p.result.status == SolveStatus::Cancelled) break;
-      if (p.feasible) {
-        lo = mid;
-        from = p.result.P;
-        from_speed = mid;
-      } else {
-        hi = mid;
+      std::vector<SweepPoint> round(static_cast<size_t>(m));
+      parallelFor(m, s.jobs, [&](int k) {
+        const double v = lo + (hi - lo) * (k + 1) / (m + 1);
+        const auto prob = study.withImposedSpeed(v);
+        round[static_cast<size_t>(k)] =
+            solve(*prob, v, from, out.rounds + 1 + step, -1, from_speed);
+      });
+      bool stop = false;
+      int best = -1;  // the largest feasible speed of the round
+      for (int k = 0; k < m; ++k) {
+        const SweepPoint& p = round[static_cast<size_t>(k)];
+        report(p, true, "refine");
+        if (p.result.status == SolveStatus::Cancelled) stop = true;
+        if (p.feasible) best = k;
       }
-      out.refinement.push_back(std::move(p));
+      if (stop) break;
+      // The bracket: above the largest feasible speed, the next speed solved (infeasible, or hi).
+      const int above = best + 1;
+      const double next_hi = above < m ? round[static_cast<size_t>(above)].speed_mps : hi;
+      if (best >= 0) {
+        lo = round[static_cast<size_t>(best)].speed_mps;
+        from = round[static_cast<size_t>(best)].result.P;
+        from_speed = lo;
+      }
+      hi = next_hi;
+      for (SweepPoint& p : round) out.refinement.push_back(std::move(p));
     }
     out.largest_feasible_speed_mps = lo;
     out.smallest_infeasible_speed_mps = hi;

@@ -1,7 +1,7 @@
 #pragma once
 // The paper's Fig. 8 study: the optimal J against an imposed speed v = d / T_s, over a grid
 // of speeds, solved on several threads, each speed warm-started from its neighbours, and
-// the largest feasible speed found by bisection past the grid's last feasible speed.
+// the largest feasible speed found by k-section past the grid's last feasible speed.
 //
 // The schedule is deterministic whatever the thread count: round 0 solves every speed from
 // the study's starting point; each later round re-solves speed i from the round-before
@@ -10,6 +10,12 @@
 // more than a relative 1e-6).
 // Rounds stop when nothing changes (or after `max_rounds`). Every solve reads only the
 // previous round's results, so --jobs changes the wall time, never the answer.
+//
+// Past the last feasible grid speed lo (and below the next grid speed hi), each refinement
+// round solves `refine_points` speeds evenly inside (lo, hi) side by side, each warm-started
+// from lo's solution; the largest feasible one becomes lo and the speed above it hi. The
+// number of speeds per round is a setting, not the thread count, so that the answer does not
+// depend on --jobs either.
 
 #include <atomic>
 #include <functional>
@@ -25,7 +31,11 @@ struct SweepSettings {
   std::vector<double> speeds_mps;  ///< the grid, increasing, each > 0
   int jobs = 1;                    ///< worker threads (≥ 1)
   int max_rounds = 0;              ///< warm-start rounds after round 0; 0: as many as speeds
-  int refine_steps = 6;            ///< bisection steps past the last feasible grid speed; 0: none
+  /// Refinement rounds past the last feasible grid speed; 0: none. Each divides the bracket
+  /// by refine_points + 1: 4 rounds of 2 bracket it to 1/81 of the grid step, finer than
+  /// 6 bisection steps (1/64) in 4 solve times on 2 threads instead of 6.
+  int refine_steps = 4;
+  int refine_points = 2;  ///< speeds solved side by side in a refinement round (≥ 1)
 };
 
 struct SweepPoint {
@@ -33,7 +43,7 @@ struct SweepPoint {
   int round = 0;  ///< the round that produced the kept result
   int warm_from =
       -1;  ///< grid index of the neighbour it was warm-started from; −1: none on the grid
-  /// Speed of the solution it was warm-started from (a grid neighbour or, in the bisection,
+  /// Speed of the solution it was warm-started from (a grid neighbour or, in the refinement,
   /// the last feasible speed); NaN: the study's start.
   double warm_from_speed_mps = std::numeric_limits<double>::quiet_NaN();
   bool feasible = false;  ///< every constraint within the solver's feasibility tolerance
@@ -42,13 +52,13 @@ struct SweepPoint {
 
 struct SweepResult {
   std::vector<SweepPoint> points;      ///< one per grid speed, in grid order
-  std::vector<SweepPoint> refinement;  ///< the bisection's solves, in order
+  std::vector<SweepPoint> refinement;  ///< the refinement's solves: by round, then by speed
   /// Largest speed with a feasible solution (grid and refinement); NaN if none.
   double largest_feasible_speed_mps = 0.0;
   /// Smallest speed above it found infeasible (NaN if the grid's last speed is feasible).
   double smallest_infeasible_speed_mps = 0.0;
   int rounds = 0;
-  int solves = 0;        ///< every solve run, kept or not (grid, warm starts, bisection)
+  int solves = 0;        ///< every solve run, kept or not (grid, warm starts, refinement)
   long evaluations = 0;  ///< their evaluations of cost and constraints, summed
   double wall_time_s = 0.0;
   bool cancelled = false;

@@ -74,9 +74,9 @@ SweepChart::SweepChart(const SweepResult& sw, QGraphicsItem* parent) : QChart(pa
                         grid_colour, true);
   grid_bad_ = addScatter(QStringLiteral("grid, infeasible"), QScatterSeries::MarkerShapeCircle,
                          grid_colour, false);
-  refine_ok_ = addScatter(QStringLiteral("bisection, feasible"),
+  refine_ok_ = addScatter(QStringLiteral("refinement, feasible"),
                           QScatterSeries::MarkerShapeRotatedRectangle, refine_colour, true);
-  refine_bad_ = addScatter(QStringLiteral("bisection, infeasible"),
+  refine_bad_ = addScatter(QStringLiteral("refinement, infeasible"),
                            QScatterSeries::MarkerShapeRotatedRectangle, refine_colour, false);
 
   double v_lo = std::numeric_limits<double>::infinity(), v_hi = -v_lo, j_lo = v_lo, j_hi = -v_lo;

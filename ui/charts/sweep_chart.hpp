@@ -1,7 +1,7 @@
 #pragma once
 // The paper's Fig. 8: the optimal cost J (N² m s) against the imposed speed v (m/s) of a
 // speed sweep. Grid points feasible (filled circles, joined by a line) or not (hollow
-// circles); the bisection's points past the last feasible speed feasible (filled diamonds) or
+// circles); the refinement's points past the last feasible speed feasible (filled diamonds) or
 // not (hollow diamonds); the largest feasible speed as a dashed vertical line. Points without
 // an evaluated solution (no J) are not drawn. Clicking a point emits its index.
 

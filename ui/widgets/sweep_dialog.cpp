@@ -46,12 +46,17 @@ SweepDialog::SweepDialog(StudyDocument* doc, EngineRunner* runner, QWidget* pare
   jobs_->setValue(std::max(1, QThread::idealThreadCount()));
   refine_ = new QSpinBox(this);
   refine_->setRange(0, 20);
-  refine_->setValue(6);
+  refine_->setValue(SweepSettings{}.refine_steps);
   form->addRow(tr("From"), from_);
   form->addRow(tr("To"), to_);
   form->addRow(tr("Step"), step_);
   form->addRow(tr("Threads"), jobs_);
-  form->addRow(tr("Bisection steps past the last feasible speed"), refine_);
+  form->addRow(tr("Refinement rounds past the last feasible speed"), refine_);
+  refine_->setToolTip(
+      tr("Each round solves %1 speeds side by side between the largest feasible speed and the "
+         "next one, and narrows that bracket to 1/%2.")
+          .arg(SweepSettings{}.refine_points)
+          .arg(SweepSettings{}.refine_points + 1));
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout;
   run_ = new QPushButton(tr("Run sweep"), this);
