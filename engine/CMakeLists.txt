@@ -18,7 +18,15 @@ set(GAITSTUDIO_dynamics_SOURCES
   dynamics/kinematics.cpp dynamics/rnea.cpp dynamics/inertia_matrix.cpp dynamics/coriolis.cpp
   dynamics/impact.cpp dynamics/derivatives.cpp dynamics/derivatives_analytic.cpp)
 set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_support.cpp gait/gait_trajectory.cpp gait/gait_start.cpp)
-set(GAITSTUDIO_optim_SOURCES optim/gait_problem.cpp optim/solver.cpp)
+set(GAITSTUDIO_optim_SOURCES
+  optim/gait_problem.cpp optim/solver.cpp
+  optim/constraints/registry.cpp optim/constraints/gradient_rows.cpp
+  optim/constraints/torque.cpp optim/constraints/joint_velocity.cpp optim/constraints/joint_range.cpp
+  optim/constraints/normal_force.cpp optim/constraints/friction_cone.cpp optim/constraints/cop.cpp
+  optim/constraints/lateral_separation.cpp optim/constraints/swing_clearance.cpp
+  optim/constraints/half_step_length.cpp optim/constraints/imposed_speed.cpp
+  optim/constraints/hip_ankle_distance.cpp optim/constraints/impulse_normal.cpp
+  optim/constraints/impulse_friction.cpp optim/constraints/rear_foot_takeoff.cpp)
 set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp)
 set(GAITSTUDIO_run_SOURCES
   run/prepared_study.cpp run/study_defaults.cpp run/model_summary.cpp run/sweep.cpp run/worker_pool.cpp

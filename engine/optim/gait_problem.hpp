@@ -3,68 +3,20 @@
 // J = (1/d) ∫ ΓᵀΓ dt and every constraint (25)–(37) of a half step, each with a name, a value,
 // its bound and the margin, and optionally their exact gradients (issue #3).
 //
-// The constraints' names, bounds and senses depend only on the settings, so a problem builds
-// that layout once; an evaluation then writes values (and gradient rows) into preallocated
-// storage, and builds the named list only when asked (reports), not in the solver's loop.
+// The constraints are the registry's families (optim/constraint_family.hpp). Their names,
+// bounds, senses and scales depend only on the settings, so a problem builds that layout
+// once; an evaluation computes the kinematics and dynamics of each sample once, lets every
+// family write its values (and gradient rows) into preallocated storage, and builds the named
+// list only when asked (reports), not in the solver's loop.
 
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "dynamics/derivatives.hpp"
-#include "gait/gait_start.hpp"
-#include "gait/gait_trajectory.hpp"
+#include "optim/constraint_family.hpp"
 
 namespace gs {
-
-struct ContactSettings {
-  double friction_coefficient = 0.7;  ///< μ of the friction cones (32), (33)
-  double sole_length_m = 0.18;        ///< L_p: the CoP rectangle −L_p ≤ x ≤ 0 in S (37)
-  double sole_width_m = 0.11;         ///< l_p: |y| ≤ l_p/2 in S (36)
-};
-
-struct GeometricLimits {
-  double max_hip_ankle_distance_m = 0.235;  ///< l_hip of (28), each leg, in double support
-  /// Gap between the soles' inner edges: every swing-sole corner keeps y ≥ l_p/2 + gap in S,
-  /// the paper's (31) with a = l_p/2 + gap, applied all along the swing (no self-collision).
-  double min_lateral_gap_m = 0.01;
-  double swing_clearance_m = 0.01;  ///< peak of the corners' clearance profile (see below)
-  double min_normal_force_N = 0.0;  ///< no take-off (34): F_z ≥ this
-};
-
-enum class Sense { AtMost, AtLeast, Equal };
-
-/// Distance of `value` to `bound` on the feasible side (negative: violated).
-inline double constraintMargin(double value, double bound, Sense sense) {
-  switch (sense) {
-    case Sense::AtMost: return bound - value;
-    case Sense::AtLeast: return value - bound;
-    default: return -std::abs(value - bound);
-  }
-}
-
-/// One scalar constraint: value ≤ bound, value ≥ bound, or value = bound.
-struct Constraint {
-  std::string family;  ///< "torque", "joint_velocity", "joint_range", "hip_ankle_distance", …
-  std::string name;    ///< e.g. "torque r_knee t=0.116s"
-  double value = 0.0;
-  double bound = 0.0;
-  Sense sense = Sense::AtMost;
-  /// Distance to the bound on the feasible side (negative: violated).
-  double margin() const { return constraintMargin(value, bound, sense); }
-};
-
-/// Everything about one constraint but its value: the problem's constraint layout, built
-/// once (it depends on the settings and limits, not on P).
-struct ConstraintInfo {
-  std::string family;
-  std::string name;
-  double bound = 0.0;
-  Sense sense = Sense::AtMost;
-  double margin(double value) const { return constraintMargin(value, bound, sense); }
-};
-using ConstraintLayout = std::vector<ConstraintInfo>;
 
 /// What an evaluation fills besides the cost, the per-sample outputs and constraint_values.
 struct EvaluationOptions {
@@ -115,28 +67,26 @@ inline constexpr double kMaxStepDuration_s = 100.0;
 /// ("timing.samples: …") without the "$." prefix.
 std::string gaitTimingLimitError(const GaitTiming& timing);
 
-struct GaitProblemSettings {
-  GaitTiming timing;
-  ContactSettings contact;
-  GeometricLimits geometry;
-  /// If > 0, the imposed speed d / T_s = v (m/s), an equality constraint (the Fig. 8 study).
-  double imposed_speed_mps = 0.0;
-};
-
 class GaitProblem {
  public:
   /// Throws std::invalid_argument naming the setting at fault (μ ≤ 0, sole size ≤ 0, NaN, a
-  /// timing beyond the limits above, …).
+  /// timing beyond the limits above, …). The constraints are `families` in that order, the
+  /// registry's (constraintFamilies()) by default.
   GaitProblem(const Model& model, const StanceChain& chain, const GaitProblemSettings& settings,
-              const JointLimitSet& limits);
+              const JointLimitSet& limits,
+              const ConstraintFamilies& families = constraintFamilies());
   virtual ~GaitProblem() = default;
   GaitProblem(const GaitProblem&) = default;
 
   const GaitParametrization& parametrization() const { return param_; }
   const GaitProblemSettings& settings() const { return settings_; }
   const JointLimitSet& limits() const { return limits_; }
-  /// Family, name, bound and sense of every constraint, in evaluation order.
+  /// Family, name, bound, sense and scale of every constraint, in evaluation order.
   const ConstraintLayout& constraintLayout() const { return *layout_; }
+  /// The families the layout is built from, in order.
+  const ConstraintFamilies& families() const { return families_; }
+  /// What the families declare and compute their rows from (references into this problem).
+  FamilyContext familyContext() const;
   /// swingSideSign(chain) (gait/gait_start.hpp): +1 when the swing leg is on the stance
   /// sole's +y side. Constraint (31) is mirrored by it.
   double lateralSign() const { return lateral_sign_; }
@@ -164,13 +114,23 @@ class GaitProblem {
                         const Vector12d* warm_ik = nullptr) const;
 
  private:
-  std::shared_ptr<const ConstraintLayout> buildLayout() const;
+  void buildLayout();
   const StanceChain& chain_;
   GaitProblemSettings settings_;
   JointLimitSet limits_;
   GaitParametrization param_;
+  ConstraintFamilies families_;
   std::shared_ptr<const ConstraintLayout> layout_;
   double lateral_sign_ = 1.0;
+  double weight_N_ = 1.0, impulse_Ns_ = 1.0;  // FamilyContext's reference scales
+  /// Where family f's rows of sample k are (k = samples: the Step rows), at k · F + f.
+  struct Placement {
+    Eigen::Index first = 0;  ///< the row of item 0's first row
+    int stride = 0;          ///< rows from one item to the next (JointSample, CornerSample)
+    int count = 0;           ///< rows per item; 0: none at this sample
+  };
+  std::vector<Placement> placements_;
+  std::vector<int> by_scope_[4];  ///< family indices of each FamilyScope, in registry order
   /// Spline weights at every sample time, one column per sample ((n + 3) x samples), for the
   /// chain rule.
   Eigen::MatrixXd w_q_, w_qd_, w_qdd_;

@@ -117,38 +117,6 @@ bool betterFeasible(double cost, double violation, double best_cost, double best
   return cost <= best_cost + margin && violation < best_violation;
 }
 
-/// The families whose lower and upper bounds evaluate() writes as consecutive constraints on
-/// one value.
-bool pairedFamily(const std::string& family) {
-  return family == "joint_range" || family == "cop";
-}
-
-/// The magnitude NLopt's row for a constraint is divided by. SLSQP's QP subproblem and its
-/// line search compare rows in their own units; torques (N m), rates (rad/s), forces (N) and
-/// lengths (m) differ by up to three orders of magnitude, and unscaled rows cost the QP more
-/// work per iteration (docs/performance-history.md, "The paper solve"). Feasibility is still judged on the
-/// unscaled values (GaitEvaluation::maxViolation).
-///   - two-sided rows: their half width (a joint's half range, half the sole length);
-///   - one-sided rows with a non-zero bound: |bound| (effort, velocity limit, sole half
-///     width, clearance, hip-ankle distance);
-///   - rows bounded by zero: the family's reference, the weight m g for forces, the weight
-///     over one sample interval m g T_s/(N−1) for impulses, 1 for everything else (m/s, m).
-struct RowScales {
-  double weight_N = 1.0, impulse_Ns = 1.0;
-  double invScale(const ConstraintInfo& info, double upper) const {
-    double s = upper != info.bound ? 0.5 * std::abs(upper - info.bound) : std::abs(info.bound);
-    if (s <= 1e-3) {
-      if (info.family == "normal_force" || info.family == "friction_cone")
-        s = weight_N;
-      else if (info.family == "impulse_normal" || info.family == "impulse_friction")
-        s = impulse_Ns;
-      else
-        s = 1.0;
-    }
-    return 1.0 / s;
-  }
-};
-
 /// "" if the evaluation (and the gradients, when given) holds only finite numbers; else what
 /// is not finite, by name: the cost, a constraint ("constraint 'torque r_knee t=0.116s' is
 /// nan"), or a gradient row.
@@ -485,38 +453,27 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   c.last_finite_x = P0;
   c.last_finite_seed = c.warm;
   const ConstraintLayout& layout = problem.constraintLayout();
-  RowScales scales;
-  const GaitTiming& timing = problem.settings().timing;
-  scales.weight_N = std::max(1e-9, chain.totalMass_kg() * chain.g_S_mps2().norm());
-  scales.impulse_Ns = scales.weight_N * timing.step_duration_s / std::max(1, timing.samples - 1);
+  // Each row divided by its scale (ConstraintInfo::scale, declared by its family): SLSQP's QP
+  // subproblem and its line search compare rows in their own units, and torques (N m), rates
+  // (rad/s), forces (N) and lengths (m) differ by up to three orders of magnitude; unscaled
+  // rows cost the QP more work per iteration (docs/performance-history.md, "The paper
+  // solve"). Feasibility is still judged on the unscaled values
+  // (GaitEvaluation::maxViolation).
   for (size_t i = 0; i < layout.size(); ++i) {
     const Sense sense = layout[i].sense;
     const auto index = static_cast<Eigen::Index>(i);
-    // A lower and an upper bound on the same value, next to each other (same family, equal
-    // values here at the start as at every point: evaluate() writes one value twice), are one
-    // row.
-    if (i + 1 < layout.size() && pairedFamily(layout[i].family) &&
-        layout[i + 1].family == layout[i].family &&
-        c.ev.constraint_values[index] == c.ev.constraint_values[index + 1]) {
-      const Sense next = layout[i + 1].sense;
-      if ((sense == Sense::AtLeast && next == Sense::AtMost) ||
-          (sense == Sense::AtMost && next == Sense::AtLeast)) {
-        const Eigen::Index lo = sense == Sense::AtLeast ? index : index + 1,
-                           hi = lo == index ? index + 1 : index;
-        // Only a true interval: |v − mid| ≤ 0 (a locked joint) would be a kink at its own
-        // active point, so equal bounds stay two one-sided rows.
-        if (layout[static_cast<size_t>(lo)].bound < layout[static_cast<size_t>(hi)].bound) {
-          c.ineq_rows.push_back({lo, 1.0, hi,
-                                 scales.invScale(layout[static_cast<size_t>(lo)],
-                                                 layout[static_cast<size_t>(hi)].bound)});
-          ++i;
-          continue;
-        }
-      }
+    // A lower and an upper bound on one value that its family declared as a pair are one
+    // row (RowDeclarations::interval).
+    if (layout[i].pairs_with_next && i + 1 < layout.size()) {
+      const Eigen::Index lo = sense == Sense::AtLeast ? index : index + 1,
+                         hi = lo == index ? index + 1 : index;
+      c.ineq_rows.push_back({lo, 1.0, hi, 1.0 / layout[static_cast<size_t>(lo)].scale});
+      ++i;
+      continue;
     }
     const double sign = sense == Sense::AtLeast ? -1.0 : 1.0;  // value ≥ b  ⇔  b − value ≤ 0
     (sense == Sense::Equal ? c.eq_rows : c.ineq_rows)
-        .push_back({index, sign, -1, scales.invScale(layout[i], layout[i].bound)});
+        .push_back({index, sign, -1, 1.0 / layout[i].scale});
   }
   const auto n_eq = static_cast<unsigned>(c.eq_rows.size()),
              n_ineq = static_cast<unsigned>(c.ineq_rows.size());
