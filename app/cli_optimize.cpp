@@ -9,6 +9,7 @@
 #include "cli.hpp"
 #include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
+#include "optim/limits.hpp"
 #include "run/prepared_study.hpp"
 #include "run/result.hpp"
 
@@ -106,6 +107,15 @@ int optimize(const std::vector<std::string>& args) {
       r.evaluations, r.wall_time_s, (fs::path(dir) / "result.json").c_str(),
       (fs::path(dir) / "samples.csv").c_str());
   if (plot_session) std::printf("  and the plots %s/plot-*.png, .svg\n", dir.c_str());
+  // What limits the gait: the binding and violated constraints by family and joint.
+  const std::vector<LimitingGroup> limits = limitingConstraints(
+      r.evaluation, prepared->study().solver.feasibility_tolerance, prepared->problem().families());
+  constexpr size_t kShown = 12;
+  std::printf("what limits it (%zu families and joints at or over a bound%s):\n", limits.size(),
+              limits.size() > kShown ? "; all in result.json, solution.limits" : "");
+  for (size_t i = 0; i < limits.size() && i < kShown; ++i)
+    std::printf("  %s\n", describeLimit(limits[i]).c_str());
+  if (limits.size() > kShown) std::printf("  … and %zu more\n", limits.size() - kShown);
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
   return r.status == SolveStatus::Converged ? 0 : kExitNotConverged;

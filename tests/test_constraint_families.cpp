@@ -32,6 +32,8 @@ TEST_F(ConstraintFamilies, TheRegistryNamesEachOfThePapersConstraints) {
     ASSERT_TRUE(f);
     EXPECT_TRUE(names.insert(std::string(f->name())).second) << "two families named " << f->name();
     EXPECT_FALSE(f->source().empty()) << f->name();
+    EXPECT_FALSE(f->label().empty()) << f->name();
+    EXPECT_FALSE(f->unit().empty()) << f->name();
     sources += std::string(f->source()) + " ";
   }
   EXPECT_EQ(names.size(), 14u);
@@ -86,6 +88,64 @@ TEST_F(ConstraintFamilies, TheLayoutAndItsScalesComeFromTheFamilies) {
   EXPECT_EQ(layout[2].family, "joint_range");
   EXPECT_EQ(layout[4].family, "torque");
   EXPECT_NE(layout[4].name.find(chain_.joints()[1].name), std::string::npos);
+  // Each row knows its subject and sample: a joint's, a corner's, or the half step's.
+  EXPECT_EQ(layout[4].subject, chain_.joints()[1].name);
+  EXPECT_EQ(layout[4].sample, 0);
+  for (const ConstraintInfo& c : layout) {
+    if (c.family == "lateral_separation" && c.name.find("heel right") != std::string::npos) {
+      EXPECT_EQ(c.subject, "heel right") << c.name;
+    }
+    if (c.family == "hip_ankle_distance") {
+      EXPECT_EQ(c.sample, -1);
+      EXPECT_EQ(c.subject, c.name.rfind("stance", 0) == 0 ? "stance leg" : "rear leg");
+    }
+    if (c.name.find("t=0.580s") != std::string::npos) {
+      EXPECT_EQ(c.sample, N - 1) << c.name;
+    }
+  }
+}
+
+// The row order is part of the solver's path (docs/constraints.md, "The layout"): the rows
+// of sample 0 (no clearance rows at the ends), of sample 1, and of the half step, by name.
+TEST_F(ConstraintFamilies, TheRowsComeInTheDocumentedOrder) {
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 0.3;
+  const GaitProblem problem(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  const ConstraintLayout& layout = problem.constraintLayout();
+  const char* corners[4] = {"toe left", "toe right", "heel left", "heel right"};
+  std::vector<std::string> expected;
+  for (int k = 0; k < 2; ++k) {
+    char t[32];
+    std::snprintf(t, sizeof t, " t=%.3fs", problem.parametrization().sampleTime_s(k));
+    for (const ChainJoint& j : chain_.joints()) {
+      expected.push_back("torque " + j.name + t);
+      expected.push_back("velocity " + j.name + t);
+      expected.push_back("range " + j.name + " lower" + t);
+      expected.push_back("range " + j.name + " upper" + t);
+    }
+    for (const char* n : {"normal force", "friction", "CoP x front", "CoP x heel", "CoP y"})
+      expected.push_back(n + std::string(t));
+    for (const char* c : corners) {
+      expected.push_back(std::string("swing ") + c + " y" + t);
+      if (k > 0) expected.push_back(std::string("swing ") + c + " z" + t);
+    }
+  }
+  const std::vector<std::string> tail = {"half-step length",
+                                         "speed d/T_s",
+                                         "stance hip-ankle distance",
+                                         "rear hip-ankle distance",
+                                         "impulse normal",
+                                         "impulse friction",
+                                         "rear toe left vz after impact",
+                                         "rear toe right vz after impact",
+                                         "rear heel left vz after impact",
+                                         "rear heel right vz after impact"};
+  ASSERT_GT(layout.size(), expected.size() + tail.size());
+  for (size_t r = 0; r < expected.size(); ++r)
+    ASSERT_EQ(layout[r].name, expected[r]) << "row " << r;
+  for (size_t r = 0; r < tail.size(); ++r)
+    ASSERT_EQ(layout[layout.size() - tail.size() + r].name, tail[r]);
+  EXPECT_EQ(layout.size(), 61u * 50 - 8 + 10) << "61 rows per sample, 8 fewer at the ends, 10 more";
 }
 
 // A family that forgot a row would leave the previous evaluation's number there: every value
@@ -118,6 +178,8 @@ class DeratedTorque final : public ConstraintFamily {
   explicit DeratedTorque(double fraction) : fraction_(fraction) {}
   std::string_view name() const override { return "derated_torque"; }
   std::string_view source() const override { return "a test's own family"; }
+  std::string_view label() const override { return "derated torque"; }
+  std::string_view unit() const override { return "N·m"; }
   FamilyScope scope() const override { return FamilyScope::JointSample; }
   void declare(const FamilyContext& c, int k, int i, RowDeclarations& rows) const override {
     rows.oneSided("derated torque " + c.chain.joints()[i].name + " k=" + std::to_string(k),

@@ -5,8 +5,9 @@
 // and computes their values and exact gradient rows from the kinematics and dynamics that
 // GaitProblem computes once per sample (SampleData) or once per half step (StepData).
 //
-// GaitProblem (optim/gait_problem.hpp) holds the registry, constraintFamilies(), and builds
-// everything else from it: the constraint layout, the solver's bounds, scales and two-sided
+// The registry, constraintFamilies() (optim/constraints/registry.cpp), is the list a
+// GaitProblem (optim/gait_problem.hpp) is built from by default, and everything else follows
+// from the families' declarations: the constraint layout, the solver's bounds, scales and two-sided
 // rows, the result file's constraints[] and the app's lists. Adding a family is one file in
 // optim/constraints/ and one line in optim/constraints/registry.cpp (docs/constraints.md).
 //
@@ -20,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,7 +43,8 @@ struct GeometricLimits {
   /// Gap between the soles' inner edges: every swing-sole corner keeps y ≥ l_p/2 + gap in S,
   /// the paper's (31) with a = l_p/2 + gap, applied all along the swing (no self-collision).
   double min_lateral_gap_m = 0.01;
-  double swing_clearance_m = 0.01;  ///< peak of the corners' clearance profile (see below)
+  double swing_clearance_m =
+      0.01;  ///< peak of the corners' clearance profile (constraints/swing_clearance.cpp)
   double min_normal_force_N = 0.0;  ///< no take-off (34): F_z ≥ this
 };
 
@@ -83,8 +86,13 @@ struct ConstraintInfo {
   double bound = 0.0;
   Sense sense = Sense::AtMost;
   /// The value's typical magnitude, in the row's unit: the solver hands NLopt the row
-  /// divided by it (solver.cpp, "scales"). Positive.
+  /// divided by it (docs/constraints.md, "Scales"). Positive.
   double scale = 1.0;
+  /// What the row is about: the joint of a JointSample row, the corner of a CornerSample row,
+  /// what a family names ("stance", "rear", a corner) or "" (constraint_family.hpp).
+  std::string subject;
+  /// The sample the row belongs to; −1 for the half step's rows (scope Step).
+  int sample = -1;
   /// This row and the next one bound the same value from opposite sides (a joint's range,
   /// the CoP's front and heel), with this row's bound ≠ the next one's: the solver passes them
   /// as one two-sided row. Both rows carry the pair's scale.
@@ -116,8 +124,12 @@ struct FamilyContext {
 /// 1e-3 (a bound of zero), the family's `reference` magnitude in the row's unit.
 class RowDeclarations {
  public:
-  explicit RowDeclarations(std::string_view family, ConstraintLayout& out)
-      : family_(family), out_(out) {}
+  /// `subject`: every row's ConstraintInfo::subject until setSubject; `sample` its sample.
+  RowDeclarations(std::string_view family, ConstraintLayout& out, std::string subject = {},
+                  int sample = -1)
+      : family_(family), out_(out), subject_(std::move(subject)), sample_(sample) {}
+  /// The subject of the rows declared next (a Step family naming its rows' leg or corner).
+  void setSubject(std::string subject) { subject_ = std::move(subject); }
   /// value ≤ bound, value ≥ bound or value = bound.
   void oneSided(std::string name, double bound, Sense sense, double reference = 1.0);
   /// One value bounded from both sides, as two rows in the order given (one AtLeast and one
@@ -130,24 +142,40 @@ class RowDeclarations {
   int count() const { return count_; }
 
  private:
+  void push(std::string name, double bound, Sense sense, double scale, bool pairs);
   std::string_view family_;
   ConstraintLayout& out_;
+  std::string subject_;
+  int sample_ = -1;
   int count_ = 0;
 };
 
 /// Where a family writes its values (and gradient rows) for one sample or for the half step:
 /// its row r of item i is at offset i · stride + r from `value` (and `gradient` rows, `np`
 /// doubles each, row-major). `gradient` is null for an evaluation without gradients.
+/// at() and gradientRow() refuse a row outside the family's own (std::logic_error): a family
+/// that wrote more rows than it declared would overwrite another family's.
 struct RowBlock {
   double* value = nullptr;
   double* gradient = nullptr;
   int stride = 0;
   int np = 0;
-  double& at(int item, int r) const { return value[item * stride + r]; }
+  int items = 1;  ///< joints (12), corners (4) or 1
+  int count = 0;  ///< rows per item the family declared here
+  double& at(int item, int r) const {
+    check(item, r);
+    return value[item * stride + r];
+  }
   double* gradientRow(int item, int r) const {
+    check(item, r);
     return gradient + static_cast<std::ptrdiff_t>(item * stride + r) * np;
   }
-  /// Doubles between the gradient rows of one item and the next.
+  void check(int item, int r) const {
+    if (item < 0 || item >= items || r < 0 || r >= count) [[unlikely]]
+      throw std::logic_error("a constraint family wrote outside the rows it declared");
+  }
+  /// Doubles between the gradient rows of one item and the next (for a kernel writing every
+  /// item's rows at once; it must stay within items × count rows).
   int gradientItemStride() const { return stride * np; }
 };
 
@@ -176,8 +204,7 @@ struct SampleData {
 struct StepData {
   const HalfStep* step = nullptr;
   const ChainData* at_q0 = nullptr;  ///< forward kinematics at q(0) (double support)
-  // With gradients (want), each with respect to the pose (7) and qd(T_s) (12) only:
-  bool want = false;
+  // With gradients (null otherwise), each with respect to the pose (7) and qd(T_s) (12) only:
   int np = 0;
   int o_qdT = 0, o_pose = 0;                                 ///< offsets of qdT and the pose in P
   const Eigen::Matrix<double, 12, 7>* Q0 = nullptr;          ///< dq0/dpose
@@ -204,6 +231,10 @@ class ConstraintFamily {
   virtual std::string_view name() const = 0;
   /// Where the paper states it ("(25)"), or what it is when the paper has no number.
   virtual std::string_view source() const = 0;
+  /// What a person reads: "joint velocity", "CoP".
+  virtual std::string_view label() const = 0;
+  /// The unit of its rows' values, bounds and margins: "N·m", "rad/s", "m", …
+  virtual std::string_view unit() const = 0;
   virtual FamilyScope scope() const = 0;
   /// Declares the rows of sample k (−1 for scope Step) and item (joint or corner; 0 for the
   /// other scopes). Every item of one sample must declare the same number of rows.

@@ -1,9 +1,7 @@
 #include "optim/gait_problem.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -229,7 +227,9 @@ FamilyContext GaitProblem::familyContext() const {
 
 // The layout of constraint_family.hpp: sample by sample, the JointSample families joint by
 // joint, the Sample families, the CornerSample families corner by corner; then the Step
-// families. evaluate() writes through placements_ and checks that every row was placed.
+// families. evaluate() hands each family its rows through placements_; the families write
+// exactly the rows they declared (ConstraintFamilies.EveryDeclaredRowIsWritten, and RowBlock's
+// bounds check in builds without NDEBUG).
 void GaitProblem::buildLayout() {
   for (auto& v : by_scope_) v.clear();
   for (size_t f = 0; f < families_.size(); ++f) {
@@ -246,13 +246,13 @@ void GaitProblem::buildLayout() {
     return placements_[static_cast<size_t>(k) * F + f];
   };
   // Rows per item, item by item (joints, corners): every item of a sample declares as many.
-  auto itemGroup = [&](int k, const std::vector<int>& group, int items) {
+  auto itemGroup = [&](int k, const std::vector<int>& group, int items, auto subject) {
     const auto first = static_cast<Eigen::Index>(out.size());
     int stride = 0;
     for (int i = 0; i < items; ++i) {
       int offset = 0;
       for (int f : group) {
-        RowDeclarations rows(families_[f]->name(), out);
+        RowDeclarations rows(families_[f]->name(), out, subject(i), k);
         families_[f]->declare(ctx, k, i, rows);
         Placement& p = place(k, f);
         if (i == 0) {
@@ -270,21 +270,19 @@ void GaitProblem::buildLayout() {
   };
   // One item: sample k's rows (k = −1: the Step rows, placed at slot N).
   auto single = [&](int k, int f) {
-    RowDeclarations rows(families_[f]->name(), out);
+    RowDeclarations rows(families_[f]->name(), out, std::string(), k);
     const auto first = static_cast<Eigen::Index>(out.size());
     families_[f]->declare(ctx, k, 0, rows);
     place(k < 0 ? N : k, f) = {first, rows.count(), rows.count()};
   };
   for (int k = 0; k < N; ++k) {
-    itemGroup(k, by_scope_[static_cast<int>(FamilyScope::JointSample)], kChainJoints);
+    itemGroup(k, by_scope_[static_cast<int>(FamilyScope::JointSample)], kChainJoints,
+              [&](int i) { return chain_.joints()[i].name; });
     for (int f : by_scope_[static_cast<int>(FamilyScope::Sample)]) single(k, f);
-    itemGroup(k, by_scope_[static_cast<int>(FamilyScope::CornerSample)], 4);
+    itemGroup(k, by_scope_[static_cast<int>(FamilyScope::CornerSample)], 4,
+              [](int j) { return std::string(kSoleCornerNames[j]); });
   }
   for (int f : by_scope_[static_cast<int>(FamilyScope::Step)]) single(-1, f);
-  for (size_t r = 0; r + 1 < out.size(); ++r) {
-    if (out[r].pairs_with_next && out[r + 1].family != out[r].family)
-      throw std::logic_error("GaitProblem: a two-sided constraint row has no partner");
-  }
   layout_ = std::move(layout);
 }
 
@@ -335,7 +333,12 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
   // Where family f writes at slot k (a sample, or N for the Step rows).
   auto block = [&](int k, int f) {
     const Placement& p = placements_[static_cast<size_t>(k) * F + f];
-    return RowBlock{value + p.first, want ? G->row(p.first).data() : nullptr, p.stride, np};
+    const FamilyScope scope = families_[f]->scope();
+    const int items = scope == FamilyScope::JointSample    ? kChainJoints
+                      : scope == FamilyScope::CornerSample ? 4
+                                                           : 1;
+    return RowBlock{value + p.first, want ? G->row(p.first).data() : nullptr, p.stride, np, items,
+                    p.count};
   };
 
   // --- Derivatives of the spline data [q0, q_int1 … q_int(n−1), qT, qd0, qdT] with respect to
@@ -472,7 +475,6 @@ void GaitProblem::evaluate(const Eigen::VectorXd& P, ChainData& d, const Evaluat
   StepData step;
   step.step = &h;
   step.at_q0 = &d;
-  step.want = want;
   step.np = np;
   step.o_qdT = o_qdT;
   step.o_pose = o_pose;

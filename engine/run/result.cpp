@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.hpp"
+#include "optim/limits.hpp"
 
 namespace gs {
 namespace {
@@ -153,6 +154,31 @@ ResultSummary summarizeResult(const PreparedStudy& prep, const GaitEvaluation& e
   return s;
 }
 
+namespace {
+/// solution.limits: what limits the gait (optim/limits.hpp), most severe first.
+json limitsToJson(const PreparedStudy& prep, const GaitEvaluation& ev) {
+  json out = json::array();
+  for (const LimitingGroup& g : limitingConstraints(ev, prep.study().solver.feasibility_tolerance,
+                                                    prep.problem().families())) {
+    out.push_back({{"family", g.family},
+                   {"label", g.label},
+                   {"subject", g.subject},
+                   {"unit", g.unit},
+                   {"sense", senseName(g.sense)},
+                   {"margin", num(g.margin)},
+                   {"value", num(g.value)},
+                   {"bound", num(g.bound)},
+                   {"time_s", num(g.time_s)},
+                   {"rows_binding", g.rows_binding},
+                   {"rows_violated", g.rows_violated},
+                   {"samples", g.samples},
+                   {"constraint", g.constraint},
+                   {"text", describeLimit(g)}});
+  }
+  return out;
+}
+}  // namespace
+
 std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
   const StanceChain& chain = prep.chain();
   const GaitEvaluation& ev = r.evaluation;
@@ -198,7 +224,8 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                    {"wall_time_s", r.wall_time_s},
                    {"max_constraint_violation", num(ev.maxViolation())},
                    {"parameters", arr(r.P)},
-                   {"active_constraints", active}};
+                   {"active_constraints", active},
+                   {"limits", limitsToJson(prep, ev)}};
 
   std::vector<Eigen::Vector3d> force, moment;
   for (const GroundWrench& w : ev.ground) {

@@ -15,6 +15,8 @@ class CenterOfPressure final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "cop"; }
   std::string_view source() const override { return "(36), (37)"; }
+  std::string_view label() const override { return "CoP"; }
+  std::string_view unit() const override { return "m"; }
   FamilyScope scope() const override { return FamilyScope::Sample; }
   void declare(const FamilyContext& c, int k, int /*item*/, RowDeclarations& rows) const override {
     const std::string t = atTime(c.parametrization.sampleTime_s(k));

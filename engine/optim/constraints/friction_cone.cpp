@@ -12,6 +12,8 @@ class FrictionCone final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "friction_cone"; }
   std::string_view source() const override { return "(32)"; }
+  std::string_view label() const override { return "friction cone"; }
+  std::string_view unit() const override { return "N"; }
   FamilyScope scope() const override { return FamilyScope::Sample; }
   void declare(const FamilyContext& c, int k, int /*item*/, RowDeclarations& rows) const override {
     rows.oneSided("friction" + atTime(c.parametrization.sampleTime_s(k)), 0.0, Sense::AtMost,

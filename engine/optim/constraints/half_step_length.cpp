@@ -10,6 +10,8 @@ class HalfStepLength final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "half_step_length"; }
   std::string_view source() const override { return "the cost (44) divides by d"; }
+  std::string_view label() const override { return "half-step length"; }
+  std::string_view unit() const override { return "m"; }
   FamilyScope scope() const override { return FamilyScope::Step; }
   void declare(const FamilyContext& /*c*/, int /*k*/, int /*item*/,
                RowDeclarations& rows) const override {

@@ -11,11 +11,15 @@ class HipAnkleDistance final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "hip_ankle_distance"; }
   std::string_view source() const override { return "(28)"; }
+  std::string_view label() const override { return "hip-ankle distance"; }
+  std::string_view unit() const override { return "m"; }
   FamilyScope scope() const override { return FamilyScope::Step; }
   void declare(const FamilyContext& c, int /*k*/, int /*item*/,
                RowDeclarations& rows) const override {
     const double l = c.settings.geometry.max_hip_ankle_distance_m;
+    rows.setSubject("stance leg");
     rows.oneSided("stance hip-ankle distance", l, Sense::AtMost);
+    rows.setSubject("rear leg");
     rows.oneSided("rear hip-ankle distance", l, Sense::AtMost);
   }
   void evaluateStep(const FamilyContext& c, const StepData& s,

@@ -10,6 +10,8 @@ class ImposedSpeed final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "imposed_speed"; }
   std::string_view source() const override { return "section 6, Fig. 8"; }
+  std::string_view label() const override { return "imposed speed"; }
+  std::string_view unit() const override { return "m/s"; }
   FamilyScope scope() const override { return FamilyScope::Step; }
   void declare(const FamilyContext& c, int /*k*/, int /*item*/,
                RowDeclarations& rows) const override {

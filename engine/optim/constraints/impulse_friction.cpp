@@ -11,6 +11,8 @@ class ImpulseFriction final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "impulse_friction"; }
   std::string_view source() const override { return "(33)"; }
+  std::string_view label() const override { return "impulse friction cone"; }
+  std::string_view unit() const override { return "N·s"; }
   FamilyScope scope() const override { return FamilyScope::Step; }
   void declare(const FamilyContext& c, int /*k*/, int /*item*/,
                RowDeclarations& rows) const override {

@@ -9,6 +9,8 @@ class ImpulseNormal final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "impulse_normal"; }
   std::string_view source() const override { return "(35)"; }
+  std::string_view label() const override { return "impulse normal"; }
+  std::string_view unit() const override { return "N·s"; }
   FamilyScope scope() const override { return FamilyScope::Step; }
   void declare(const FamilyContext& c, int /*k*/, int /*item*/,
                RowDeclarations& rows) const override {

@@ -27,6 +27,8 @@ class JointRange final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "joint_range"; }
   std::string_view source() const override { return "(27)"; }
+  std::string_view label() const override { return "joint range"; }
+  std::string_view unit() const override { return "rad"; }
   FamilyScope scope() const override { return FamilyScope::JointSample; }
   void declare(const FamilyContext& c, int k, int i, RowDeclarations& rows) const override {
     const std::string j = c.chain.joints()[i].name, t = atTime(c.parametrization.sampleTime_s(k));

@@ -28,6 +28,8 @@ class JointVelocity final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "joint_velocity"; }
   std::string_view source() const override { return "(26)"; }
+  std::string_view label() const override { return "joint velocity"; }
+  std::string_view unit() const override { return "rad/s"; }
   FamilyScope scope() const override { return FamilyScope::JointSample; }
   void declare(const FamilyContext& c, int k, int i, RowDeclarations& rows) const override {
     rows.oneSided(

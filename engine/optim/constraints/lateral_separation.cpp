@@ -11,6 +11,8 @@ class LateralSeparation final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "lateral_separation"; }
   std::string_view source() const override { return "(31)"; }
+  std::string_view label() const override { return "lateral separation"; }
+  std::string_view unit() const override { return "m"; }
   FamilyScope scope() const override { return FamilyScope::CornerSample; }
   void declare(const FamilyContext& c, int k, int j, RowDeclarations& rows) const override {
     rows.oneSided(std::string("swing ") + kSoleCornerNames[j] + " y" +

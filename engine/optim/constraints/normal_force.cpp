@@ -10,6 +10,8 @@ class NormalForce final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "normal_force"; }
   std::string_view source() const override { return "(34)"; }
+  std::string_view label() const override { return "normal force"; }
+  std::string_view unit() const override { return "N"; }
   FamilyScope scope() const override { return FamilyScope::Sample; }
   void declare(const FamilyContext& c, int k, int /*item*/, RowDeclarations& rows) const override {
     rows.oneSided("normal force" + atTime(c.parametrization.sampleTime_s(k)),

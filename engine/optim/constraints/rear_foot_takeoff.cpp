@@ -11,12 +11,16 @@ class RearFootTakeoff final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "rear_foot_takeoff"; }
   std::string_view source() const override { return "section 3.3, instantaneous double support"; }
+  std::string_view label() const override { return "rear-foot take-off"; }
+  std::string_view unit() const override { return "m/s"; }
   FamilyScope scope() const override { return FamilyScope::Step; }
   void declare(const FamilyContext& /*c*/, int /*k*/, int /*item*/,
                RowDeclarations& rows) const override {
-    for (int j = 0; j < 4; ++j)
+    for (int j = 0; j < 4; ++j) {
+      rows.setSubject(kSoleCornerNames[j]);
       rows.oneSided(std::string("rear ") + kSoleCornerNames[j] + " vz after impact", 0.0,
                     Sense::AtLeast);
+    }
   }
   void evaluateStep(const FamilyContext& c, const StepData& s,
                     const RowBlock& rows) const override {

@@ -45,10 +45,22 @@ double scaleOf(double magnitude, double reference) {
 }
 }  // namespace
 
-void RowDeclarations::oneSided(std::string name, double bound, Sense sense, double reference) {
-  out_.push_back({std::string(family_), std::move(name), bound, sense,
-                  scaleOf(std::abs(bound), reference), false});
+void RowDeclarations::push(std::string name, double bound, Sense sense, double scale, bool pairs) {
+  ConstraintInfo info;
+  info.family = std::string(family_);
+  info.name = std::move(name);
+  info.bound = bound;
+  info.sense = sense;
+  info.scale = scale;
+  info.subject = subject_;
+  info.sample = sample_;
+  info.pairs_with_next = pairs;
+  out_.push_back(std::move(info));
   ++count_;
+}
+
+void RowDeclarations::oneSided(std::string name, double bound, Sense sense, double reference) {
+  push(std::move(name), bound, sense, scaleOf(std::abs(bound), reference), false);
 }
 
 void RowDeclarations::interval(std::string first_name, double first_bound, Sense first_sense,
@@ -64,11 +76,8 @@ void RowDeclarations::interval(std::string first_name, double first_bound, Sense
     return;
   }
   const double scale = scaleOf(0.5 * std::abs(upper - lower), reference);
-  out_.push_back(
-      {std::string(family_), std::move(first_name), first_bound, first_sense, scale, true});
-  out_.push_back(
-      {std::string(family_), std::move(second_name), second_bound, second_sense, scale, false});
-  count_ += 2;
+  push(std::move(first_name), first_bound, first_sense, scale, true);
+  push(std::move(second_name), second_bound, second_sense, scale, false);
 }
 
 void StepData::sparseRow(double* row, const Eigen::Matrix<double, 1, 7>& pose,

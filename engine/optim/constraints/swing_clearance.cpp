@@ -12,6 +12,8 @@ class SwingClearance final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "swing_clearance"; }
   std::string_view source() const override { return "section 3.3, swing-foot corners"; }
+  std::string_view label() const override { return "swing clearance"; }
+  std::string_view unit() const override { return "m"; }
   FamilyScope scope() const override { return FamilyScope::CornerSample; }
   void declare(const FamilyContext& c, int k, int j, RowDeclarations& rows) const override {
     const int N = c.settings.timing.samples;

@@ -23,6 +23,8 @@ class Torque final : public ConstraintFamily {
  public:
   std::string_view name() const override { return "torque"; }
   std::string_view source() const override { return "(25)"; }
+  std::string_view label() const override { return "torque"; }
+  std::string_view unit() const override { return "N·m"; }
   FamilyScope scope() const override { return FamilyScope::JointSample; }
   void declare(const FamilyContext& c, int k, int i, RowDeclarations& rows) const override {
     rows.oneSided("torque " + c.chain.joints()[i].name + atTime(c.parametrization.sampleTime_s(k)),

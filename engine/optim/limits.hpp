@@ -1,0 +1,49 @@
+#pragma once
+// What limits a gait (issue #15, part 1): the constraints that bind or are violated at an
+// evaluation, grouped by family and subject (a joint, a sole corner, a leg), each group with
+// its worst row's margin in the family's unit and the time where it is, sorted by severity.
+
+#include <string>
+#include <vector>
+
+#include "optim/gait_problem.hpp"
+
+namespace gs {
+
+struct LimitingGroup {
+  std::string family;   ///< ConstraintInfo::family, "joint_velocity"
+  std::string label;    ///< ConstraintFamily::label, "joint velocity"
+  std::string subject;  ///< "r_hip_pitch", "toe left", "stance leg" or ""
+  std::string unit;     ///< of margin, value and bound: "rad/s"
+  /// The worst row's distance to its bound on the feasible side: negative where violated
+  /// (by −margin), about 0 where it binds.
+  double margin = 0.0;
+  double value = 0.0, bound = 0.0;
+  Sense sense = Sense::AtMost;
+  /// The worst row's sample time (s); NaN for the half step's rows (impact, double support).
+  double time_s = 0.0;
+  int sample = -1;        ///< its sample index; −1 for the half step's rows
+  int rows_binding = 0;   ///< rows at their bound within the tolerance
+  int rows_violated = 0;  ///< rows beyond it by more than the tolerance
+  /// Samples with a violated row (with a binding row when none is violated); 0 for the half
+  /// step's rows.
+  int samples = 0;
+  std::string constraint;  ///< the worst row's name
+  /// −margin / scale of the worst row (ConstraintInfo::scale): comparable across units.
+  double severity = 0.0;
+};
+
+/// The groups of rows with margin ≤ `tolerance` (result.json's "active" rows), the worst row
+/// of each by severity, violated groups first (most severe first), then binding ones in
+/// layout order. Reads the evaluation's own layout; labels and units come from `families`
+/// (a family not among them is labelled by its name, without a unit).
+std::vector<LimitingGroup> limitingConstraints(
+    const GaitEvaluation& evaluation, double tolerance,
+    const ConstraintFamilies& families = constraintFamilies());
+
+/// One line a person reads: "joint velocity r_hip_pitch: 1.94 rad/s over its limit 4 rad/s at
+/// t = 0.212 s (3 samples)", "CoP: at its lower bound -180 mm at t = 0.000 s", "impulse
+/// friction cone: at its limit 0 N·s (half step)". Lengths in mm.
+std::string describeLimit(const LimitingGroup& group);
+
+}  // namespace gs

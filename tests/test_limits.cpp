@@ -1,0 +1,159 @@
+// What limits a gait (optim/limits.hpp): the binding and violated constraints grouped by
+// family and joint, margins in the family's unit, sorted by severity, with the time of the
+// worst row; on hand-set values, on the paper optimum and on an infeasible imposed speed.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "gait_test_fixture.hpp"
+#include "optim/limits.hpp"
+#include "optim/solver.hpp"
+#include "run/prepared_study.hpp"
+#include "run/result.hpp"
+
+namespace gs::test {
+namespace {
+
+using Limits = GaitTestFixture;
+
+/// Every row of `problem` one scale inside its bound (equalities at it).
+Eigen::VectorXd comfortable(const GaitProblem& problem) {
+  const ConstraintLayout& layout = problem.constraintLayout();
+  Eigen::VectorXd v(static_cast<Eigen::Index>(layout.size()));
+  for (size_t r = 0; r < layout.size(); ++r) {
+    const ConstraintInfo& c = layout[r];
+    v[static_cast<Eigen::Index>(r)] = c.sense == Sense::AtMost    ? c.bound - c.scale
+                                      : c.sense == Sense::AtLeast ? c.bound + c.scale
+                                                                  : c.bound;
+  }
+  // A two-sided row's value sits between its bounds: the middle.
+  for (size_t r = 0; r + 1 < layout.size(); ++r) {
+    if (!layout[r].pairs_with_next) continue;
+    const double mid = 0.5 * (layout[r].bound + layout[r + 1].bound);
+    v[static_cast<Eigen::Index>(r)] = v[static_cast<Eigen::Index>(r + 1)] = mid;
+    ++r;
+  }
+  return v;
+}
+
+Eigen::Index rowNamed(const GaitProblem& problem, const std::string& name) {
+  const ConstraintLayout& layout = problem.constraintLayout();
+  for (size_t r = 0; r < layout.size(); ++r)
+    if (layout[r].name == name) return static_cast<Eigen::Index>(r);
+  ADD_FAILURE() << "no row " << name;
+  return 0;
+}
+
+TEST_F(Limits, GroupsByFamilyAndJointWithTheWorstRowInItsUnitMostSevereFirst) {
+  GaitProblemSettings s;
+  const GaitProblem problem(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  GaitEvaluation ev = problem.evaluate(plausibleParameters(problem.parametrization()), d_);
+  ev.constraint_values = comfortable(problem);
+  EXPECT_TRUE(limitingConstraints(ev, 1e-6).empty());
+  auto set = [&](const std::string& name, double v) {
+    ev.constraint_values[rowNamed(problem, name)] = v;
+  };
+  // r_knee's torque 0.30 and 0.10 N·m over its 2.5 N·m limit at two samples; l_hip_pitch's
+  // rate at its limit; the rear hip-ankle distance at its bound; the CoP 2 mm behind the heel.
+  char t10[32], t11[32], t20[32];
+  std::snprintf(t10, sizeof t10, " t=%.3fs", problem.parametrization().sampleTime_s(10));
+  std::snprintf(t11, sizeof t11, " t=%.3fs", problem.parametrization().sampleTime_s(11));
+  std::snprintf(t20, sizeof t20, " t=%.3fs", problem.parametrization().sampleTime_s(20));
+  const JointLimitSet limits = problem.limits();
+  set(std::string("torque r_knee") + t10, 2.5 + 0.30);
+  set(std::string("torque r_knee") + t11, 2.5 + 0.10);
+  set(std::string("velocity l_hip_pitch") + t20, limits.velocity_radps[9]);
+  set("rear hip-ankle distance", s.geometry.max_hip_ankle_distance_m);
+  const Eigen::Index heel = rowNamed(problem, std::string("CoP x heel") + t20);
+  ev.constraint_values[heel] = ev.constraint_values[heel - 1] = -s.contact.sole_length_m - 0.002;
+
+  const std::vector<LimitingGroup> g = limitingConstraints(ev, 1e-6);
+  ASSERT_EQ(g.size(), 4u);
+  // Violated first by severity: the torque is 0.30 / 2.5 = 12 % of its scale over, the CoP
+  // 2 mm / 90 mm = 2.2 %.
+  EXPECT_EQ(g[0].family, "torque");
+  EXPECT_EQ(g[0].subject, "r_knee");
+  EXPECT_EQ(g[0].unit, "N·m");
+  EXPECT_NEAR(g[0].margin, -0.30, 1e-12);
+  EXPECT_EQ(g[0].rows_violated, 2);
+  EXPECT_EQ(g[0].samples, 2);
+  EXPECT_EQ(g[0].sample, 10);
+  EXPECT_NEAR(g[0].time_s, problem.parametrization().sampleTime_s(10), 1e-15);
+  EXPECT_EQ(describeLimit(g[0]),
+            "torque r_knee: 0.3 N·m over its limit 2.5 N·m at t = 0.118 s (2 samples)");
+  EXPECT_EQ(g[1].family, "cop");
+  EXPECT_EQ(g[1].rows_violated, 1);
+  EXPECT_EQ(describeLimit(g[1]), "CoP: 2 mm under its lower bound -180 mm at t = 0.237 s");
+  // Then the binding ones in layout order: samples first, the half step last.
+  EXPECT_EQ(g[2].family, "joint_velocity");
+  EXPECT_EQ(g[2].subject, "l_hip_pitch");
+  EXPECT_EQ(g[2].rows_binding, 1);
+  EXPECT_EQ(g[3].family, "hip_ankle_distance");
+  EXPECT_EQ(g[3].subject, "rear leg");
+  EXPECT_TRUE(std::isnan(g[3].time_s));
+  EXPECT_EQ(describeLimit(g[3]), "hip-ankle distance rear leg: at its limit 235 mm (half step)");
+}
+
+// The paper optimum: every group binds (none violated), and the result file carries them.
+TEST(LimitsOfSolves, ThePaperOptimumIsLimitedByBindingConstraintsOnly) {
+  const auto prepared = PreparedStudy::loadFile(paperStudyPath());
+  const SolveResult r = solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(),
+                                  prepared->study().solver);
+  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+  const double tol = prepared->study().solver.feasibility_tolerance;
+  const std::vector<LimitingGroup> g = limitingConstraints(r.evaluation, tol);
+  ASSERT_FALSE(g.empty());
+  int rows = 0;
+  for (const LimitingGroup& x : g) {
+    EXPECT_EQ(x.rows_violated, 0) << describeLimit(x);
+    EXPECT_GT(x.rows_binding, 0);
+    rows += x.rows_binding;
+  }
+  const nlohmann::json j = nlohmann::json::parse(resultToJson(*prepared, r));
+  EXPECT_EQ(static_cast<int>(j["solution"]["active_constraints"].size()), rows)
+      << "the groups hold exactly the active rows";
+  ASSERT_EQ(j["solution"]["limits"].size(), g.size());
+  EXPECT_EQ(j["solution"]["limits"][0]["text"], describeLimit(g[0]));
+}
+
+// An imposed speed the robot cannot reach (0.5 m/s): the solver ends at its least violated
+// point, where the violation is spread over several families. Every violated group comes
+// before every binding one, the most severe (violation over scale) first, and the lines say
+// by how much.
+TEST(LimitsOfSolves, AnInfeasibleSpeedListsTheViolatedGroupsFirstBySeverity) {
+  const auto base = PreparedStudy::loadFile(paperStudyPath());
+  const auto prepared = base->withImposedSpeed(0.5);
+  const SolveResult r = solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(),
+                                  prepared->study().solver);
+  ASSERT_NE(r.status, SolveStatus::Converged);
+  const double tol = prepared->study().solver.feasibility_tolerance;
+  const std::vector<LimitingGroup> g = limitingConstraints(r.evaluation, tol);
+  ASSERT_FALSE(g.empty());
+  ASSERT_GT(g[0].rows_violated, 0);
+  bool binding_seen = false;
+  double worst_in_unit = 0;
+  for (size_t i = 0; i < g.size(); ++i) {
+    const std::string line = describeLimit(g[i]);
+    if (g[i].rows_violated > 0) {
+      EXPECT_FALSE(binding_seen) << line << ": a violated group after a binding one";
+      EXPECT_LT(g[i].margin, -tol) << line;
+      if (i > 0 && g[i - 1].rows_violated > 0) {
+        EXPECT_LE(g[i].severity, g[i - 1].severity) << line;
+      }
+      EXPECT_TRUE(line.find(" over its ") != std::string::npos ||
+                  line.find(" under its ") != std::string::npos ||
+                  line.find(" off its ") != std::string::npos)
+          << line;
+      worst_in_unit = std::max(worst_in_unit, -g[i].margin);
+    } else {
+      binding_seen = true;
+    }
+  }
+  EXPECT_LE(worst_in_unit, r.evaluation.maxViolation());
+  EXPECT_GT(worst_in_unit, 0.1 * r.evaluation.maxViolation());
+}
+
+}  // namespace
+}  // namespace gs::test
