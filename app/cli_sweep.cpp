@@ -13,6 +13,7 @@
 #include "cli.hpp"
 #include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
+#include "optim/limits.hpp"
 #include "run/result.hpp"
 #include "run/sweep.hpp"
 
@@ -124,6 +125,13 @@ int sweep(const std::vector<std::string>& args) {
       settings.speeds_mps.size() > 1 ? settings.speeds_mps[1] - settings.speeds_mps[0] : 1.0;
   const int decimals = std::max(4, static_cast<int>(std::ceil(-std::log10(step) + 1e-9)) + 1);
   int refine_k = 0;
+  const double tol = prepared->study().solver.feasibility_tolerance;
+  // What limits the point most (optim/limits.hpp): its first group, as a line.
+  auto topLimit = [&](const SweepPoint& p) {
+    const std::vector<LimitingGroup> g =
+        limitingConstraints(p.result.evaluation, tol, prepared->problem().families());
+    return g.empty() ? nlohmann::json(nullptr) : nlohmann::json(describeLimit(g[0]));
+  };
   auto row = [&](const SweepPoint& p, const char* phase) {
     const GaitEvaluation& ev = p.result.evaluation;
     const bool have = !ev.step.t_s.empty();
@@ -149,6 +157,7 @@ int sweep(const std::vector<std::string>& args) {
          {"status", toString(p.result.status)},
          {"feasible", p.feasible},
          {"cost_J", have ? nlohmann::json(ev.cost_J) : nlohmann::json(nullptr)},
+         {"limit", have ? topLimit(p) : nlohmann::json(nullptr)},
          {"result_file", file}});
   };
   for (const SweepPoint& p : sw.points) row(p, "grid");
@@ -184,6 +193,18 @@ int sweep(const std::vector<std::string>& args) {
     std::printf("largest feasible speed %.4f m/s", sw.largest_feasible_speed_mps);
     if (std::isfinite(sw.smallest_infeasible_speed_mps)) {
       std::printf(" (none found at %.4f m/s)", sw.smallest_infeasible_speed_mps);
+      // The solve that found none: what it ended most over (the first of its limits).
+      const SweepPoint* stop = nullptr;
+      for (const std::vector<SweepPoint>* list : {&sw.refinement, &sw.points}) {
+        for (const SweepPoint& p : *list) {
+          if (!stop && !p.feasible && p.speed_mps == sw.smallest_infeasible_speed_mps) stop = &p;
+        }
+      }
+      if (stop) {
+        const nlohmann::json top = topLimit(*stop);
+        if (top.is_string())
+          std::printf("\n  at %.4f m/s: %s", stop->speed_mps, top.get<std::string>().c_str());
+      }
     } else {
       std::printf(" (the top of the grid; it may be higher)");
     }
