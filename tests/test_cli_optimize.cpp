@@ -147,6 +147,18 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
     if (mg <= 1e-6) active.insert(c["name"].get<std::string>());
   }
   EXPECT_EQ(active, s["active_constraints"].get<std::set<std::string>>());
+  // What limits it: every active row in one group, each group's line printed (up to 12).
+  int grouped = 0;
+  ASSERT_FALSE(s["limits"].empty());
+  for (const json& g : s["limits"]) {
+    grouped += g["rows_binding"].get<int>() + g["rows_violated"].get<int>();
+    EXPECT_EQ(g["rows_violated"], 0) << g;
+    EXPECT_FALSE(g["unit"].get<std::string>().empty()) << g;
+  }
+  EXPECT_EQ(grouped, static_cast<int>(active.size()));
+  EXPECT_NE(r.out.find("what limits it ("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  " + s["limits"][0]["text"].get<std::string>() + "\n"), std::string::npos)
+      << r.out;
 
   // samples.csv: a header naming every column with its unit, then one row per sample that
   // repeats result.json's numbers exactly.
@@ -386,6 +398,8 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
     EXPECT_EQ(r["format"], "gaitstudio.result");
     EXPECT_NEAR(r["solution"]["speed_mps"].get<double>(), p["speed_mps"].get<double>(), 1e-6);
     EXPECT_EQ(r["study"]["speed"]["imposed_mps"], p["speed_mps"]);
+    ASSERT_FALSE(r["solution"]["limits"].empty());
+    EXPECT_EQ(p["limit"], r["solution"]["limits"][0]["text"]) << "the point's first limit";
   }
   EXPECT_NEAR(summary["largest_feasible_speed_mps"].get<double>(), 0.32, 1e-12);
 }
