@@ -398,6 +398,39 @@ class TestMainWindow : public QObject {
     QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
   }
 
+  // #15 part 1: the summary says what limits the gait, one line per family and joint, and a
+  // click on a line moves the time cursor (charts, CoP, 3D) to where it is worst.
+  void theSummarySaysWhatLimitsTheGaitAndALineMovesTheCursor() {
+    const QString study = writeStudy(tmp_.filePath("limits.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    w.show();
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    const GaitViewData& v = w.lastOutcome()->view;
+    QVERIFY(!v.what_limits.empty());
+    ResultViews* rv = w.resultViews();
+    const QString text = rv->summary()->toPlainText();
+    QVERIFY(text.contains("What limits it"));
+    for (const GaitViewData::Limit& l : v.what_limits)
+      QVERIFY2(text.contains(QString::fromStdString(l.text)), l.text.c_str());
+    QVERIFY(!text.contains("Active constraints"));
+    // The last line with a time: a click (the browser's anchor) moves the cursor there.
+    int k = -1;
+    for (std::size_t i = 0; i < v.what_limits.size(); ++i)
+      if (std::isfinite(v.what_limits[i].time_s) && v.what_limits[i].time_s > 0)
+        k = static_cast<int>(i);
+    QVERIFY(k >= 0);
+    rv->setTime(0.0);
+    QSignalSpy moved(rv, &ResultViews::timeChanged);
+    Q_EMIT rv->summary()->anchorClicked(QUrl(QStringLiteral("limit:%1").arg(k)));
+    QCOMPARE(rv->time_s(), v.what_limits[static_cast<std::size_t>(k)].time_s);
+    QCOMPARE(moved.count(), 1);
+    Q_EMIT rv->summary()->anchorClicked(QUrl(QStringLiteral("limit:999")));  // ignored
+    Q_EMIT rv->summary()->anchorClicked(QUrl(QStringLiteral("https://example.org")));
+    QCOMPARE(rv->time_s(), v.what_limits[static_cast<std::size_t>(k)].time_s);
+  }
+
   void chartsHoldTheResultAndExportEveryFormat() {
     const QString study = writeStudy(tmp_.filePath("charts.json"), fastStudyJson());
     MainWindow w(fresh(study));

@@ -35,6 +35,12 @@ class TestViewData : public QObject {
     QVERIFY(v.min_cop_margin_m > 0.0);
     QVERIFY(v.weight_N > 20.0 && v.weight_N < 21.0);
     QVERIFY(!v.active_constraints.empty());
+    // What limits it: the engine's groups as lines (optim/limits.hpp), binding only here.
+    QVERIFY(!v.what_limits.empty());
+    for (const GaitViewData::Limit& l : v.what_limits) {
+      QVERIFY(!l.violated);
+      QVERIFY(!l.text.empty());
+    }
   }
   void interpolatesBetweenSamples() {
     const GaitViewData& v = test::solvedPaper().view;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "optim/limits.hpp"
 #include "run/prepared_study.hpp"
 #include "run/result.hpp"
 
@@ -53,6 +54,8 @@ GaitViewData GaitViewData::from(const PreparedStudy& prep, const SolveResult& r)
   for (const Constraint& c : ev.constraints) {
     if (c.margin() <= tol) v.active_constraints.push_back(c.name);
   }
+  for (const LimitingGroup& g : limitingConstraints(ev, tol, prep.problem().families()))
+    v.what_limits.push_back({describeLimit(g), g.time_s, g.rows_violated > 0});
   v.model_name = prep.model().name();
   v.stance_sole = prep.chain().stanceSole();
   v.swing_sole = prep.chain().swingSole();

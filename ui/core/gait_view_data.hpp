@@ -30,6 +30,14 @@ struct GaitViewData {
   int evaluations = 0;
   double wall_time_s = 0.0;
   std::vector<std::string> active_constraints;
+  /// What limits the gait (engine/optim/limits.hpp), most severe first: one line per family
+  /// and joint, with where it is worst (NaN: the half step's double support or impact).
+  struct Limit {
+    std::string text;  ///< describeLimit's line
+    double time_s = 0.0;
+    bool violated = false;
+  };
+  std::vector<Limit> what_limits;
 
   // --- The model and the study
   std::string model_name;

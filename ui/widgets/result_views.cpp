@@ -14,6 +14,7 @@
 #include <QSvgRenderer>
 #include <QTextBrowser>
 #include <QTextDocument>
+#include <QUrl>
 
 #include <cmath>
 #include <stdexcept>
@@ -70,6 +71,17 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   summary_ = new QTextBrowser(this);
   summary_->setObjectName("summary");
   summary_->setHtml(noResultHtml());
+  summary_->setOpenLinks(false);  // "limit:i" links move the time cursor (summaryHtml)
+  summary_->document()->setDefaultStyleSheet(
+      QStringLiteral("a { color: #1a4f8b; text-decoration: none; }"));
+  connect(summary_, &QTextBrowser::anchorClicked, this, [this](const QUrl& url) {
+    if (url.scheme() != QLatin1String("limit")) return;
+    bool ok = false;
+    const int i = url.path().toInt(&ok);
+    if (ok && i >= 0 && static_cast<std::size_t>(i) < view_.what_limits.size() &&
+        std::isfinite(view_.what_limits[static_cast<std::size_t>(i)].time_s))
+      setTime(view_.what_limits[static_cast<std::size_t>(i)].time_s);
+  });
   addTab(summary_, tr("Summary"));
 
   auto* joints = new QWidget(this);
@@ -293,11 +305,21 @@ QString ResultViews::summaryHtml() const {
   html += row(tr("wall time"), QString::number(v.wall_time_s, 'f', 2) + " s");
   html += "</table>";
   html += tr("<p>%1</p>").arg(QString::fromStdString(v.message).toHtmlEscaped());
-  html += tr("<p><b>Active constraints</b> (%1):<br>").arg(v.active_constraints.size());
-  QStringList names;
-  for (const std::string& n : v.active_constraints)
-    names << QString::fromStdString(n).toHtmlEscaped();
-  html += names.join(", ") + "</p>";
+  // What limits it: one line per family and joint, the violated ones first and in red; a
+  // click on a line moves the time cursor to where it is worst.
+  html += tr("<p><b>What limits it</b> (%1 constraint rows at or beyond their bound, by family "
+             "and joint; click a line to see where):</p>")
+              .arg(v.active_constraints.size());
+  html += "<table cellspacing=2>";
+  for (std::size_t i = 0; i < v.what_limits.size(); ++i) {
+    const GaitViewData::Limit& l = v.what_limits[i];
+    QString text = QString::fromStdString(l.text).toHtmlEscaped();
+    if (std::isfinite(l.time_s))
+      text = QStringLiteral("<a href=\"limit:%1\">%2</a>").arg(i).arg(text);
+    html += l.violated ? QStringLiteral("<tr><td style=\"color:#b3261e\">✗ %1</td></tr>").arg(text)
+                       : QStringLiteral("<tr><td>%1</td></tr>").arg(text);
+  }
+  html += "</table>";
   return html;
 }
 
@@ -421,10 +443,23 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
                      : QStringLiteral("—"))
             .arg(v.iterations)
             .arg(v.wall_time_s, 0, 'f', 2);
+    // What limits it: the first lines of the summary's list (the rest are in result.json).
+    constexpr std::size_t kReportLimits = 10;
+    QString limits = tr("<p><b>What limits it</b> (%1 constraint rows at or beyond their bound): ")
+                         .arg(v.active_constraints.size());
+    QStringList lines;
+    for (std::size_t i = 0; i < v.what_limits.size() && i < kReportLimits; ++i) {
+      const GaitViewData::Limit& l = v.what_limits[i];
+      lines << (l.violated ? QStringLiteral("✗ ") : QString()) +
+                   QString::fromStdString(l.text).toHtmlEscaped();
+    }
+    if (v.what_limits.size() > kReportLimits)
+      lines << tr("… and %1 more").arg(v.what_limits.size() - kReportLimits);
+    limits += lines.join("; ") + "</p>";
     QTextDocument doc;
     doc.setDefaultFont(QFont("DejaVu Sans", 8));
     doc.setTextWidth(page.width());
-    doc.setHtml(inputs + figures);
+    doc.setHtml(inputs + figures + limits);
     doc.drawContents(&p);
     const double top = doc.size().height() + 10;
     // The four main plots, 2 x 2, as vectors (each rendered to SVG, then drawn).
