@@ -29,6 +29,7 @@
 #include <QXmlStreamReader>
 #include "io/study.hpp"
 #include "model/biped.hpp"
+#include "optim/limits.hpp"
 #include "run/study_defaults.hpp"
 
 #include "ui/charts/cop_view.hpp"
@@ -536,6 +537,15 @@ class TestMainWindow : public QObject {
     QVERIFY(dlg->outcome());
     QCOMPARE(dlg->table()->rowCount(), 3);
     QVERIFY(dlg->statusLabel()->text().contains("feasible"));
+    // Each speed says what limits it most: its result's first limit line.
+    QCOMPARE(dlg->table()->columnCount(), 6);
+    for (int row = 0; row < 3; ++row) {
+      const SweepPoint& p = dlg->outcome()->result->points[static_cast<std::size_t>(row)];
+      const std::vector<LimitingGroup> g = limitingConstraints(
+          p.result.evaluation, dlg->outcome()->prepared->study().solver.feasibility_tolerance);
+      QVERIFY(!g.empty());
+      QCOMPARE(dlg->table()->item(row, 5)->text(), QString::fromStdString(describeLimit(g[0])));
+    }
     QVERIFY(dlg->openGridPoint(1));
     QVERIFY(w.lastOutcome());
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.30) < 1e-6);

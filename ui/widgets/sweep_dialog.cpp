@@ -12,8 +12,10 @@
 #include <QThread>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
+#include "optim/limits.hpp"
 #include "ui/charts/sweep_chart.hpp"
 #include "ui/widgets/study_document.hpp"
 
@@ -74,10 +76,14 @@ SweepDialog::SweepDialog(StudyDocument* doc, EngineRunner* runner, QWidget* pare
   layout->addWidget(status_);
   chart_area_ = new QVBoxLayout;
   layout->addLayout(chart_area_, 2);
-  table_ = new QTableWidget(0, 5, this);
-  table_->setHorizontalHeaderLabels(
-      {tr("speed (m/s)"), tr("status"), tr("J_Γ"), tr("d (m)"), tr("max violation")});
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_ = new QTableWidget(0, 6, this);
+  table_->setHorizontalHeaderLabels({tr("speed (m/s)"), tr("status"), tr("J_Γ"), tr("d (m)"),
+                                     tr("max violation"), tr("what limits it")});
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->horizontalHeaderItem(5)->setToolTip(
+      tr("The first of the speed's limits: its most violated constraint group, or, when none is "
+         "violated, its first binding one (open the speed for all of them)"));
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setToolTip(tr("Double-click a speed to open its gait"));
@@ -174,14 +180,24 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
   }
   const SweepResult& r = *o.result;
   bar_->setValue(bar_->maximum());
+  // What limits each point most: the first line of its limits (engine/optim/limits.hpp).
+  const double tol = o.prepared ? o.prepared->study().solver.feasibility_tolerance : 1e-6;
+  auto topLimit = [&](const SweepPoint& p) {
+    const std::vector<LimitingGroup> g =
+        limitingConstraints(p.result.evaluation, tol,
+                            o.prepared ? o.prepared->problem().families() : constraintFamilies());
+    return g.empty() ? QString() : QString::fromStdString(describeLimit(g.front()));
+  };
   table_->setRowCount(static_cast<int>(r.points.size()));
   for (int i = 0; i < static_cast<int>(r.points.size()); ++i) {
     const SweepPoint& p = r.points[static_cast<std::size_t>(i)];
     const GaitEvaluation& ev = p.result.evaluation;
-    const QStringList cells = {
-        QString::number(p.speed_mps, 'f', 4), QString::fromLatin1(toString(p.result.status)),
-        QString::number(ev.cost_J, 'g', 7), QString::number(ev.step.half_step_length_m, 'f', 4),
-        QString::number(ev.maxViolation(), 'e', 2)};
+    const QStringList cells = {QString::number(p.speed_mps, 'f', 4),
+                               QString::fromLatin1(toString(p.result.status)),
+                               QString::number(ev.cost_J, 'g', 7),
+                               QString::number(ev.step.half_step_length_m, 'f', 4),
+                               QString::number(ev.maxViolation(), 'e', 2),
+                               topLimit(p)};
     for (int c = 0; c < cells.size(); ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
       if (!p.feasible) item->setForeground(QColor(160, 0, 0));
@@ -194,6 +210,14 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
               : tr("No feasible speed found");
   if (std::isfinite(r.smallest_infeasible_speed_mps)) {
     text += tr(" (none found at %1 m/s)").arg(r.smallest_infeasible_speed_mps, 0, 'f', 4);
+    for (const std::vector<SweepPoint>* list : {&r.refinement, &r.points}) {
+      const auto at = std::find_if(list->begin(), list->end(), [&](const SweepPoint& p) {
+        return !p.feasible && p.speed_mps == r.smallest_infeasible_speed_mps;
+      });
+      if (at == list->end()) continue;
+      if (const QString top = topLimit(*at); !top.isEmpty()) text += tr(", where %1").arg(top);
+      break;
+    }
   } else if (std::isfinite(r.largest_feasible_speed_mps)) {
     text += tr(" (the top of the grid: it may be higher)");
   }
