@@ -108,8 +108,7 @@ int optimize(const std::vector<std::string>& args) {
       (fs::path(dir) / "samples.csv").c_str());
   if (plot_session) std::printf("  and the plots %s/plot-*.png, .svg\n", dir.c_str());
   // What limits the gait: the binding and violated constraints by family and joint.
-  const std::vector<LimitingGroup> limits = limitingConstraints(
-      r.evaluation, prepared->study().solver.feasibility_tolerance, prepared->problem().families());
+  const std::vector<LimitingGroup> limits = limitsOfSolve(*prepared, r);
   constexpr size_t kShown = 12;
   std::printf("what limits it (%zu families and joints at or over a bound%s):\n", limits.size(),
               limits.size() > kShown ? "; all in result.json, solution.limits" : "");

@@ -125,11 +125,10 @@ int sweep(const std::vector<std::string>& args) {
       settings.speeds_mps.size() > 1 ? settings.speeds_mps[1] - settings.speeds_mps[0] : 1.0;
   const int decimals = std::max(4, static_cast<int>(std::ceil(-std::log10(step) + 1e-9)) + 1);
   int refine_k = 0;
-  const double tol = prepared->study().solver.feasibility_tolerance;
-  // What limits the point most (optim/limits.hpp): its first group, as a line.
+  // What limits the point most (optim/limits.hpp): the first line of its result's limits.
   auto topLimit = [&](const SweepPoint& p) {
     const std::vector<LimitingGroup> g =
-        limitingConstraints(p.result.evaluation, tol, prepared->problem().families());
+        limitsOfSolve(*prepared->withImposedSpeed(p.speed_mps), p.result);
     return g.empty() ? nlohmann::json(nullptr) : nlohmann::json(describeLimit(g[0]));
   };
   auto row = [&](const SweepPoint& p, const char* phase) {

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "gait_test_fixture.hpp"
+#include "io/study.hpp"
 #include "optim/limits.hpp"
 #include "optim/solver.hpp"
 #include "run/prepared_study.hpp"
@@ -102,8 +105,7 @@ TEST(LimitsOfSolves, ThePaperOptimumIsLimitedByBindingConstraintsOnly) {
   const SolveResult r = solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(),
                                   prepared->study().solver);
   ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
-  const double tol = prepared->study().solver.feasibility_tolerance;
-  const std::vector<LimitingGroup> g = limitingConstraints(r.evaluation, tol);
+  const std::vector<LimitingGroup> g = limitsOfSolve(*prepared, r);
   ASSERT_FALSE(g.empty());
   int rows = 0;
   for (const LimitingGroup& x : g) {
@@ -116,6 +118,58 @@ TEST(LimitsOfSolves, ThePaperOptimumIsLimitedByBindingConstraintsOnly) {
       << "the groups hold exactly the active rows";
   ASSERT_EQ(j["solution"]["limits"].size(), g.size());
   EXPECT_EQ(j["solution"]["limits"][0]["text"], describeLimit(g[0]));
+}
+
+// The multipliers say how much each binding group holds J up. The oracle: relax the study
+// setting behind a group by 0.1 %, solve again from the optimum, and compare the fall of J
+// with the first-order prediction (a tenth of the group's 1 % figure). Three families of three
+// scopes: the stance hip-ankle distance (half step), l_knee's velocity limit (joint and
+// sample), the lateral gap (sole corners; every lateral group moves with it).
+TEST(LimitsOfSolves, TheMultipliersPredictWhatRelaxingABoundSaves) {
+  const auto prepared = PreparedStudy::loadFile(paperStudyPath());
+  const SolverSettings settings = prepared->study().solver;
+  const SolveResult r =
+      solveGait(prepared->chain(), prepared->problem(), prepared->startingPoint(), settings);
+  ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
+  const double tol = settings.feasibility_tolerance;
+  const Eigen::VectorXd lambda = boundMultipliers(prepared->chain(), prepared->problem(), r.P, tol);
+  const std::vector<LimitingGroup> g =
+      limitingConstraints(r.evaluation, tol, constraintFamilies(), &lambda);
+  for (size_t i = 1; i < g.size(); ++i)
+    EXPECT_GE(g[i - 1].cost_drop_percent, g[i].cost_drop_percent) << "sorted by what they save";
+  auto predicted = [&](const std::string& family, const std::string& subject) {
+    double sum = 0;
+    for (const LimitingGroup& x : g)
+      if (x.family == family && (subject.empty() || x.subject == subject))
+        sum += x.cost_drop_percent;
+    return sum / 10;  // 0.1 % of the bound
+  };
+  const std::string dir = std::filesystem::path(paperStudyPath()).parent_path().string();
+  auto measured = [&](const std::function<void(Study&)>& relax) {
+    Study s = prepared->study();
+    relax(s);
+    const auto p = PreparedStudy::prepare(s, dir);
+    const SolveResult q = solveGait(p->chain(), p->problem(), r.P, settings);
+    EXPECT_EQ(q.status, SolveStatus::Converged) << q.message;
+    return 100 * (r.evaluation.cost_J - q.evaluation.cost_J) / r.evaluation.cost_J;
+  };
+  const double hip = predicted("hip_ankle_distance", "");
+  const double knee = predicted("joint_velocity", "l_knee");
+  const double gap = predicted("lateral_separation", "");
+  EXPECT_GT(hip, 0.05);
+  EXPECT_GT(knee, 0.005);
+  EXPECT_GT(gap, 0.01);
+  EXPECT_NEAR(measured([](Study& s) { s.problem.geometry.max_hip_ankle_distance_m *= 1.001; }), hip,
+              0.1 * hip);
+  EXPECT_NEAR(measured([](Study& s) { s.joints["l_knee"].velocity_radps = 5.24 * 1.001; }), knee,
+              0.1 * knee);
+  // The lateral bound l_p / 2 + gap moves by 0.1 % of itself when the gap shrinks by as much.
+  EXPECT_NEAR(measured([&](Study& s) {
+                const double bound =
+                    s.problem.contact.sole_width_m / 2 + s.problem.geometry.min_lateral_gap_m;
+                s.problem.geometry.min_lateral_gap_m -= 0.001 * bound;
+              }),
+              gap, 0.1 * gap);
 }
 
 // An imposed speed the robot cannot reach (0.5 m/s): the solver ends at its least violated

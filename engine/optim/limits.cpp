@@ -7,10 +7,67 @@
 #include <map>
 #include <stdexcept>
 
+#include <Eigen/QR>
+
 namespace gs {
+namespace {
+/// 1 % of a row's bound (so that a group's rows move together, as when the study's setting
+/// behind them grows by 1 %), or 1 % of its scale where the bound is 0.
+double relaxStep(const ConstraintInfo& c) {
+  return 0.01 * (c.bound != 0 ? std::abs(c.bound) : c.scale);
+}
+}  // namespace
+
+Eigen::VectorXd boundMultipliers(const StanceChain& chain, const GaitProblem& problem,
+                                 const Eigen::VectorXd& P, double tolerance) {
+  ChainData d;
+  GaitEvaluation ev;
+  GaitGradients g;
+  problem.evaluate(P, d, EvaluationOptions{false}, ev, &g);
+  const ConstraintLayout& layout = problem.constraintLayout();
+  std::vector<Eigen::Index> active;
+  for (size_t r = 0; r < layout.size(); ++r) {
+    const double m = layout[r].margin(ev.constraint_values[static_cast<Eigen::Index>(r)]);
+    if (m <= tolerance) active.push_back(static_cast<Eigen::Index>(r));
+  }
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(layout.size()));
+  if (active.empty()) return lambda;
+  // The parameters strictly inside the box: at a box bound, the box's own multiplier takes
+  // up that component of ∇J.
+  const ParameterBounds box = defaultParameterBounds(chain, problem);
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index j = 0; j < P.size(); ++j) {
+    const double eps = 1e-9 * std::max(1.0, box.upper[j] - box.lower[j]);
+    if (P[j] > box.lower[j] + eps && P[j] < box.upper[j] - eps) free.push_back(j);
+  }
+  if (free.empty()) return lambda;
+  const auto nf = static_cast<Eigen::Index>(free.size());
+  const auto na = static_cast<Eigen::Index>(active.size());
+  Eigen::MatrixXd A(nf, na);
+  Eigen::VectorXd b(nf);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    b[f] = -g.dcost_dP[free[static_cast<size_t>(f)]];
+    for (Eigen::Index a = 0; a < na; ++a) {
+      const Eigen::Index r = active[static_cast<size_t>(a)];
+      const double sign = layout[static_cast<size_t>(r)].sense == Sense::AtLeast ? -1.0 : 1.0;
+      A(f, a) = sign * g.dconstraints_dP(r, free[static_cast<size_t>(f)]);
+    }
+  }
+  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
+  for (Eigen::Index a = 0; a < na; ++a) {
+    const Eigen::Index r = active[static_cast<size_t>(a)];
+    const bool equality = layout[static_cast<size_t>(r)].sense == Sense::Equal;
+    lambda[r] = equality || !(x[a] < 0) ? x[a] : 0.0;
+    if (!std::isfinite(lambda[r])) lambda[r] = 0.0;
+  }
+  return lambda;
+}
 
 std::vector<LimitingGroup> limitingConstraints(const GaitEvaluation& evaluation, double tolerance,
-                                               const ConstraintFamilies& known) {
+                                               const ConstraintFamilies& known,
+                                               const Eigen::VectorXd* multipliers) {
+  if (multipliers && multipliers->size() != evaluation.constraint_values.size())
+    throw std::invalid_argument("limitingConstraints: the multipliers do not follow the layout");
   if (!evaluation.layout) return {};  // nothing evaluated
   const ConstraintLayout& layout = *evaluation.layout;
   const Eigen::VectorXd& values = evaluation.constraint_values;
@@ -58,6 +115,11 @@ std::vector<LimitingGroup> limitingConstraints(const GaitEvaluation& evaluation,
       last = c.sample;
       ++(violated ? samples_violated[gi] : samples_binding[gi]);
     }
+    if (multipliers) {  // J falls by λ δ when this row's bound is relaxed by δ (1 %)
+      const double step = relaxStep(c);
+      if (std::isnan(g.cost_drop_percent)) g.cost_drop_percent = 0.0;
+      g.cost_drop_percent += (*multipliers)[static_cast<Eigen::Index>(r)] * step;
+    }
     const double severity = -m / c.scale;
     if (severity > g.severity) {
       g.severity = severity;
@@ -69,10 +131,15 @@ std::vector<LimitingGroup> limitingConstraints(const GaitEvaluation& evaluation,
       g.time_s = c.sample >= 0 && static_cast<size_t>(c.sample) < t_s.size() ? t_s[c.sample]
                                                                              : std::nan("");
       g.constraint = c.name;
+      g.relax_step = relaxStep(c);
     }
   }
-  for (size_t i = 0; i < groups.size(); ++i)
+  for (size_t i = 0; i < groups.size(); ++i) {
     groups[i].samples = groups[i].rows_violated > 0 ? samples_violated[i] : samples_binding[i];
+    // λ δ summed in J's units: as a percentage of J.
+    if (multipliers && evaluation.cost_J > 0)
+      groups[i].cost_drop_percent *= 100.0 / evaluation.cost_J;
+  }
   std::vector<size_t> order(groups.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
@@ -81,6 +148,9 @@ std::vector<LimitingGroup> limitingConstraints(const GaitEvaluation& evaluation,
     if (va != vb) return va;
     if (va && groups[a].severity != groups[b].severity)
       return groups[a].severity > groups[b].severity;
+    // Binding: by how much relaxing them would lower J, when that is known.
+    if (!va && multipliers && groups[a].cost_drop_percent != groups[b].cost_drop_percent)
+      return groups[a].cost_drop_percent > groups[b].cost_drop_percent;
     return first_row[a] < first_row[b];
   });
   std::vector<LimitingGroup> sorted;
@@ -119,6 +189,12 @@ std::string describeLimit(const LimitingGroup& g) {
     s += " (half step)";
   }
   if (g.samples > 1) s += " (" + std::to_string(g.samples) + " samples)";
+  if (g.rows_violated == 0 && std::isfinite(g.cost_drop_percent)) {
+    char c[96];
+    std::snprintf(c, sizeof c, "; 1 %% more (%s %s) lowers J by about %.2f %%",
+                  number(g.relax_step * k).c_str(), unit.c_str(), g.cost_drop_percent);
+    s += c;
+  }
   return s;
 }
 

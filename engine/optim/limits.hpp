@@ -3,6 +3,7 @@
 // evaluation, grouped by family and subject (a joint, a sole corner, a leg), each group with
 // its worst row's margin in the family's unit and the time where it is, sorted by severity.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,19 +32,39 @@ struct LimitingGroup {
   std::string constraint;  ///< the worst row's name
   /// −margin / scale of the worst row (ConstraintInfo::scale): comparable across units.
   double severity = 0.0;
+  /// With multipliers (boundMultipliers): how much the optimal J falls, in % of J, to first
+  /// order, when every row of the group has its bound relaxed by 1 % (relax_step each);
+  /// NaN without.
+  double cost_drop_percent = std::numeric_limits<double>::quiet_NaN();
+  /// The worst row's 1 %, in `unit`: 0.01 |bound|, or 0.01 scale where the bound is 0.
+  double relax_step = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// How much each row at its bound holds the cost up: the KKT multipliers λ_i of
+/// ∇J + Σ λ_i ∇g_i = 0 over the rows with margin ≤ `tolerance` (g_i ≤ 0 the row as the solver
+/// sees it: v − bound for an upper bound, bound − v for a lower one), estimated by least
+/// squares from the exact gradients at P, on the parameters not at a bound of the parameter
+/// box. Relaxing row i's bound by δ lowers the optimal J by about λ_i δ (first order; a
+/// violated row's number is not a sensitivity). Inequality multipliers below 0 (rounding, or
+/// a degenerate set) read 0; 0 for the other rows. Meaningful at a converged solve.
+Eigen::VectorXd boundMultipliers(const StanceChain& chain, const GaitProblem& problem,
+                                 const Eigen::VectorXd& P, double tolerance);
 
 /// The groups of rows with margin ≤ `tolerance` (result.json's "active" rows), the worst row
 /// of each by severity, violated groups first (most severe first), then binding ones in
 /// layout order. Reads the evaluation's own layout; labels and units come from `families`
 /// (a family not among them is labelled by its name, without a unit).
+/// With `multipliers` (boundMultipliers at the evaluation's P), each group's cost_drop_percent
+/// is filled and the binding groups come by it, largest first, instead of in layout order.
 std::vector<LimitingGroup> limitingConstraints(
     const GaitEvaluation& evaluation, double tolerance,
-    const ConstraintFamilies& families = constraintFamilies());
+    const ConstraintFamilies& families = constraintFamilies(),
+    const Eigen::VectorXd* multipliers = nullptr);
 
 /// One line a person reads: "joint velocity r_hip_pitch: 1.94 rad/s over its limit 4 rad/s at
 /// t = 0.212 s (3 samples)", "CoP: at its lower bound -180 mm at t = 0.000 s", "impulse
-/// friction cone: at its limit 0 N·s (half step)". Lengths in mm.
+/// friction cone: at its limit 0 N·s (half step)". Lengths in mm. With cost_drop_percent:
+/// "…; 1 % more (0.0524 rad/s) lowers J by about 0.16 %".
 std::string describeLimit(const LimitingGroup& group);
 
 }  // namespace gs

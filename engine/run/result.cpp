@@ -1,5 +1,6 @@
 #include "run/result.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -156,10 +157,9 @@ ResultSummary summarizeResult(const PreparedStudy& prep, const GaitEvaluation& e
 
 namespace {
 /// solution.limits: what limits the gait (optim/limits.hpp), most severe first.
-json limitsToJson(const PreparedStudy& prep, const GaitEvaluation& ev) {
+json limitsToJson(const PreparedStudy& prep, const SolveResult& r) {
   json out = json::array();
-  for (const LimitingGroup& g : limitingConstraints(ev, prep.study().solver.feasibility_tolerance,
-                                                    prep.problem().families())) {
+  for (const LimitingGroup& g : limitsOfSolve(prep, r)) {
     out.push_back({{"family", g.family},
                    {"label", g.label},
                    {"subject", g.subject},
@@ -173,11 +173,34 @@ json limitsToJson(const PreparedStudy& prep, const GaitEvaluation& ev) {
                    {"rows_violated", g.rows_violated},
                    {"samples", g.samples},
                    {"constraint", g.constraint},
+                   {"cost_drop_percent", num(g.cost_drop_percent)},
+                   {"relax_step", num(g.relax_step)},
                    {"text", describeLimit(g)}});
   }
   return out;
 }
 }  // namespace
+
+std::vector<LimitingGroup> limitsOfSolve(const PreparedStudy& prep, const SolveResult& r) {
+  const double tol = prep.study().solver.feasibility_tolerance;
+  // Sensitivities only at an optimum: elsewhere the multipliers mean nothing.
+  // And only with this problem's rows: a result of another problem (a study's copy with
+  // another speed is the same problem; a list of families of one's own is not) gets none.
+  const ConstraintLayout& mine = prep.problem().constraintLayout();
+  const bool same_rows =
+      r.evaluation.layout &&
+      (r.evaluation.layout.get() == &mine ||
+       std::equal(mine.begin(), mine.end(), r.evaluation.layout->begin(),
+                  r.evaluation.layout->end(), [](const ConstraintInfo& a, const ConstraintInfo& b) {
+                    return a.family == b.family && a.name == b.name && a.bound == b.bound &&
+                           a.sense == b.sense;
+                  }));
+  Eigen::VectorXd lambda;
+  if (r.status == SolveStatus::Converged && same_rows)
+    lambda = boundMultipliers(prep.chain(), prep.problem(), r.P, tol);
+  return limitingConstraints(r.evaluation, tol, prep.problem().families(),
+                             lambda.size() ? &lambda : nullptr);
+}
 
 std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
   const StanceChain& chain = prep.chain();
@@ -225,7 +248,7 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                    {"max_constraint_violation", num(ev.maxViolation())},
                    {"parameters", arr(r.P)},
                    {"active_constraints", active},
-                   {"limits", limitsToJson(prep, ev)}};
+                   {"limits", limitsToJson(prep, r)}};
 
   std::vector<Eigen::Vector3d> force, moment;
   for (const GroundWrench& w : ev.ground) {

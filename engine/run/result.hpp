@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "optim/limits.hpp"
 #include "run/prepared_study.hpp"
 
 namespace gs {
@@ -25,6 +26,11 @@ struct ResultSummary {
   double max_abs_joint_rate_radps = 0.0;
 };
 ResultSummary summarizeResult(const PreparedStudy& prepared, const GaitEvaluation& evaluation);
+
+/// What limits `result`, a solve of `prepared`'s problem (optim/limits.hpp): its groups, with
+/// the multipliers' cost_drop_percent when the solve converged. The one list result.json,
+/// optimize, sweep.json and the app show.
+std::vector<LimitingGroup> limitsOfSolve(const PreparedStudy& prepared, const SolveResult& result);
 
 /// result.json's text for `result`, a solve of `prepared`'s problem.
 std::string resultToJson(const PreparedStudy& prepared, const SolveResult& result);

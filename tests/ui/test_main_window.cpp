@@ -29,7 +29,7 @@
 #include <QXmlStreamReader>
 #include "io/study.hpp"
 #include "model/biped.hpp"
-#include "optim/limits.hpp"
+#include "run/result.hpp"
 #include "run/study_defaults.hpp"
 
 #include "ui/charts/cop_view.hpp"
@@ -541,8 +541,8 @@ class TestMainWindow : public QObject {
     QCOMPARE(dlg->table()->columnCount(), 6);
     for (int row = 0; row < 3; ++row) {
       const SweepPoint& p = dlg->outcome()->result->points[static_cast<std::size_t>(row)];
-      const std::vector<LimitingGroup> g = limitingConstraints(
-          p.result.evaluation, dlg->outcome()->prepared->study().solver.feasibility_tolerance);
+      const std::vector<LimitingGroup> g =
+          limitsOfSolve(*dlg->outcome()->prepared->withImposedSpeed(p.speed_mps), p.result);
       QVERIFY(!g.empty());
       QCOMPARE(dlg->table()->item(row, 5)->text(), QString::fromStdString(describeLimit(g[0])));
     }

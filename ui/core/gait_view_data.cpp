@@ -54,7 +54,7 @@ GaitViewData GaitViewData::from(const PreparedStudy& prep, const SolveResult& r)
   for (const Constraint& c : ev.constraints) {
     if (c.margin() <= tol) v.active_constraints.push_back(c.name);
   }
-  for (const LimitingGroup& g : limitingConstraints(ev, tol, prep.problem().families()))
+  for (const LimitingGroup& g : limitsOfSolve(prep, r))
     v.what_limits.push_back({describeLimit(g), g.time_s, g.rows_violated > 0});
   v.model_name = prep.model().name();
   v.stance_sole = prep.chain().stanceSole();

@@ -15,7 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "optim/limits.hpp"
+#include "run/result.hpp"
 #include "ui/charts/sweep_chart.hpp"
 #include "ui/widgets/study_document.hpp"
 
@@ -181,11 +181,11 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
   const SweepResult& r = *o.result;
   bar_->setValue(bar_->maximum());
   // What limits each point most: the first line of its limits (engine/optim/limits.hpp).
-  const double tol = o.prepared ? o.prepared->study().solver.feasibility_tolerance : 1e-6;
+  // (limitsOfSolve: the list the speed's gait shows when opened, and its result file).
   auto topLimit = [&](const SweepPoint& p) {
+    if (!o.prepared) return QString();
     const std::vector<LimitingGroup> g =
-        limitingConstraints(p.result.evaluation, tol,
-                            o.prepared ? o.prepared->problem().families() : constraintFamilies());
+        limitsOfSolve(*o.prepared->withImposedSpeed(p.speed_mps), p.result);
     return g.empty() ? QString() : QString::fromStdString(describeLimit(g.front()));
   };
   table_->setRowCount(static_cast<int>(r.points.size()));
