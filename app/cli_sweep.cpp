@@ -126,10 +126,12 @@ int sweep(const std::vector<std::string>& args) {
   const int decimals = std::max(4, static_cast<int>(std::ceil(-std::log10(step) + 1e-9)) + 1);
   int refine_k = 0;
   // What limits the point most (optim/limits.hpp): the first line of its result's limits.
-  auto topLimit = [&](const SweepPoint& p) {
-    const std::vector<LimitingGroup> g =
-        limitsOfSolve(*prepared->withImposedSpeed(p.speed_mps), p.result);
+  auto topLimitAt = [](const PreparedStudy& at_speed, const SweepPoint& p) {
+    const std::vector<LimitingGroup> g = limitsOfSolve(at_speed, p.result);
     return g.empty() ? nlohmann::json(nullptr) : nlohmann::json(describeLimit(g[0]));
+  };
+  auto topLimit = [&](const SweepPoint& p) {
+    return topLimitAt(*prepared->withImposedSpeed(p.speed_mps), p);
   };
   auto row = [&](const SweepPoint& p, const char* phase) {
     const GaitEvaluation& ev = p.result.evaluation;
@@ -146,9 +148,11 @@ int sweep(const std::vector<std::string>& args) {
         << (have ? csvNumber(ev.maxViolation()) : "") << ',' << (p.feasible ? "true" : "false")
         << ',' << phase << ',' << p.round << ',' << g12(warm) << ',' << p.result.iterations << ','
         << p.result.evaluations << ',' << csvNumber(p.result.wall_time_s) << ',' << file << '\n';
+    nlohmann::json limit = nullptr;  // what limits the point most, from its result
     if (have) {
       const auto at_speed = prepared->withImposedSpeed(p.speed_mps);
       files.push_back({(fs::path(dir) / file).string(), resultToJson(*at_speed, p.result)});
+      limit = topLimitAt(*at_speed, p);
     }
     summary["points"].push_back(
         {{"speed_mps", p.speed_mps},
@@ -156,7 +160,7 @@ int sweep(const std::vector<std::string>& args) {
          {"status", toString(p.result.status)},
          {"feasible", p.feasible},
          {"cost_J", have ? nlohmann::json(ev.cost_J) : nlohmann::json(nullptr)},
-         {"limit", have ? topLimit(p) : nlohmann::json(nullptr)},
+         {"limit", limit},
          {"result_file", file}});
   };
   for (const SweepPoint& p : sw.points) row(p, "grid");

@@ -99,6 +99,69 @@ TEST_F(Limits, GroupsByFamilyAndJointWithTheWorstRowInItsUnitMostSevereFirst) {
   EXPECT_EQ(describeLimit(g[3]), "hip-ankle distance rear leg: at its limit 235 mm (half step)");
 }
 
+// Multipliers given by hand: a group's figure is Σ λ δ over its rows in % of J, "at least" when
+// one of its rows has no multiplier (NaN: the parameter box's), none for an equality or when
+// J is not positive; the binding groups come by their figure, the unknown ones last. And a
+// violated group names a violated row even where a binding one has the larger −margin / scale.
+TEST_F(Limits, FiguresFromMultipliersAndTheWorstRowOfAViolatedGroup) {
+  GaitProblemSettings s;
+  s.imposed_speed_mps = 0.3;
+  const GaitProblem problem(model_, chain_, s, JointLimitSet::fromChain(chain_));
+  GaitEvaluation ev = problem.evaluate(plausibleParameters(problem.parametrization()), d_);
+  ev.constraint_values = comfortable(problem);
+  ev.cost_J = 10.0;
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(ev.constraint_values.size());
+  auto at = [&](const std::string& name, double v, double l) {
+    const Eigen::Index r = rowNamed(problem, name);
+    ev.constraint_values[r] = v;
+    lambda[r] = l;
+  };
+  char t1[32], t2[32], t24[32];
+  std::snprintf(t1, sizeof t1, " t=%.3fs", problem.parametrization().sampleTime_s(1));
+  std::snprintf(t2, sizeof t2, " t=%.3fs", problem.parametrization().sampleTime_s(2));
+  std::snprintf(t24, sizeof t24, " t=%.3fs", problem.parametrization().sampleTime_s(24));
+  const JointLimitSet lim = problem.limits();
+  // r_knee's velocity binds at two samples, λ 2 and NaN: at least 2 · 0.01 · v / J.
+  at(std::string("velocity r_knee") + t1, lim.velocity_radps[2], 2.0);
+  at(std::string("velocity r_knee") + t2, lim.velocity_radps[2], std::nan(""));
+  // The stance hip-ankle distance binds with λ 40: 40 · 0.01 · l_hip / J.
+  at("stance hip-ankle distance", s.geometry.max_hip_ankle_distance_m, 40.0);
+  // The imposed speed, an equality, at its target with a multiplier of either sign: no figure.
+  at("speed d/T_s", 0.3, -3.0);
+  // The toe-left clearance: 2e-6 m under its tiny bound at sample 1 (scale 1 m), and binding
+  // within the tolerance at mid-step (scale = its 9.9 mm bound).
+  const double tol = 1e-6;
+  const Eigen::Index early = rowNamed(problem, std::string("swing toe left z") + t1);
+  const Eigen::Index mid = rowNamed(problem, std::string("swing toe left z") + t24);
+  ev.constraint_values[early] = problem.constraintLayout()[early].bound - 2e-6;
+  ev.constraint_values[mid] = problem.constraintLayout()[mid].bound - 0.9e-6;
+
+  const std::vector<LimitingGroup> g = limitingConstraints(ev, tol, constraintFamilies(), &lambda);
+  ASSERT_EQ(g.size(), 4u);
+  EXPECT_EQ(g[0].family, "swing_clearance");
+  EXPECT_TRUE(g[0].worst_violated);
+  EXPECT_EQ(g[0].sample, 1) << "the violated row, not the binding one with the larger severity";
+  EXPECT_NEAR(g[0].margin, -2e-6, 1e-12);
+  EXPECT_EQ(g[1].family, "joint_velocity");  // 1.05 % (at least) before 0.94 %
+  EXPECT_NEAR(g[1].cost_drop_percent, 100 * 2 * 0.01 * lim.velocity_radps[2] / 10, 1e-12);
+  EXPECT_TRUE(g[1].cost_partial);
+  EXPECT_NE(describeLimit(g[1]).find("lowers J by at least about 1.05 %"), std::string::npos)
+      << describeLimit(g[1]);
+  EXPECT_EQ(g[2].family, "hip_ankle_distance");
+  EXPECT_NEAR(g[2].cost_drop_percent, 100 * 40 * 0.01 * 0.235 / 10, 1e-12);
+  EXPECT_FALSE(g[2].cost_partial);
+  EXPECT_EQ(g[3].family, "imposed_speed");
+  EXPECT_TRUE(std::isnan(g[3].cost_drop_percent));
+  EXPECT_EQ(describeLimit(g[3]).find("lowers J"), std::string::npos) << describeLimit(g[3]);
+  EXPECT_EQ(describeLimit(g[2]),
+            "hip-ankle distance stance leg: at its limit 235 mm (half step); 1 % more (2.35 mm) "
+            "lowers J by about 0.94 %");
+  // J not positive: no percentages.
+  ev.cost_J = 0.0;
+  for (const LimitingGroup& x : limitingConstraints(ev, tol, constraintFamilies(), &lambda))
+    EXPECT_TRUE(std::isnan(x.cost_drop_percent)) << describeLimit(x);
+}
+
 // The paper optimum: every group binds (none violated), and the result file carries them.
 TEST(LimitsOfSolves, ThePaperOptimumIsLimitedByBindingConstraintsOnly) {
   const auto prepared = PreparedStudy::loadFile(paperStudyPath());
@@ -135,8 +198,13 @@ TEST(LimitsOfSolves, TheMultipliersPredictWhatRelaxingABoundSaves) {
   const Eigen::VectorXd lambda = boundMultipliers(prepared->chain(), prepared->problem(), r.P, tol);
   const std::vector<LimitingGroup> g =
       limitingConstraints(r.evaluation, tol, constraintFamilies(), &lambda);
-  for (size_t i = 1; i < g.size(); ++i)
-    EXPECT_GE(g[i - 1].cost_drop_percent, g[i].cost_drop_percent) << "sorted by what they save";
+  // Sorted by what they save; the groups whose rows all bind only through a parameter at its
+  // box bound (qd(T_s) at ± its velocity limit) have no figure and come last.
+  for (size_t i = 1; i < g.size(); ++i) {
+    if (std::isnan(g[i].cost_drop_percent)) continue;
+    EXPECT_FALSE(std::isnan(g[i - 1].cost_drop_percent)) << describeLimit(g[i]);
+    EXPECT_GE(g[i - 1].cost_drop_percent, g[i].cost_drop_percent) << describeLimit(g[i]);
+  }
   auto predicted = [&](const std::string& family, const std::string& subject) {
     double sum = 0;
     for (const LimitingGroup& x : g)

@@ -16,6 +16,8 @@ namespace {
 double relaxStep(const ConstraintInfo& c) {
   return 0.01 * (c.bound != 0 ? std::abs(c.bound) : c.scale);
 }
+/// ‖A λ − b‖ / ‖b‖ above this: not a KKT point, no multipliers.
+constexpr double kMaxKktResidual = 1e-3;
 }  // namespace
 
 Eigen::VectorXd boundMultipliers(const StanceChain& chain, const GaitProblem& problem,
@@ -54,11 +56,22 @@ Eigen::VectorXd boundMultipliers(const StanceChain& chain, const GaitProblem& pr
     }
   }
   const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
+  // Not a KKT point (a solve that stopped on its step size away from an optimum, or rows
+  // that do not span ∇J): no figures rather than wrong ones.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!((A * x - b).norm() <= kMaxKktResidual * b.norm()))
+    return Eigen::VectorXd::Constant(lambda.size(), nan);
   for (Eigen::Index a = 0; a < na; ++a) {
     const Eigen::Index r = active[static_cast<size_t>(a)];
+    // A row that depends only on parameters at their box bound (qd(T_s) at ± its velocity
+    // limit binds the velocity row at T_s) has its multiplier in the box's: not estimated.
+    if (!(A.col(a).norm() > 1e-12 * g.dconstraints_dP.row(r).norm())) {
+      lambda[r] = nan;
+      continue;
+    }
     const bool equality = layout[static_cast<size_t>(r)].sense == Sense::Equal;
     lambda[r] = equality || !(x[a] < 0) ? x[a] : 0.0;
-    if (!std::isfinite(lambda[r])) lambda[r] = 0.0;
+    if (!std::isfinite(lambda[r])) lambda[r] = nan;
   }
   return lambda;
 }
@@ -115,13 +128,21 @@ std::vector<LimitingGroup> limitingConstraints(const GaitEvaluation& evaluation,
       last = c.sample;
       ++(violated ? samples_violated[gi] : samples_binding[gi]);
     }
-    if (multipliers) {  // J falls by λ δ when this row's bound is relaxed by δ (1 %)
-      const double step = relaxStep(c);
-      if (std::isnan(g.cost_drop_percent)) g.cost_drop_percent = 0.0;
-      g.cost_drop_percent += (*multipliers)[static_cast<Eigen::Index>(r)] * step;
+    if (multipliers && c.sense != Sense::Equal) {  // J falls by λ δ, the bound relaxed by δ
+      const double lambda = (*multipliers)[static_cast<Eigen::Index>(r)];
+      if (std::isnan(lambda)) {
+        g.cost_partial = true;  // a row whose multiplier is the parameter box's
+      } else {
+        if (std::isnan(g.cost_drop_percent)) g.cost_drop_percent = 0.0;
+        g.cost_drop_percent += lambda * relaxStep(c);
+      }
     }
+    // The worst row: a violated one before any binding one (scales differ within a group),
+    // then the largest −margin / scale.
     const double severity = -m / c.scale;
-    if (severity > g.severity) {
+    const bool worse = violated != g.worst_violated ? violated : severity > g.severity;
+    if (worse) {
+      g.worst_violated = violated;
       g.severity = severity;
       g.margin = m;
       g.value = v;
@@ -137,8 +158,12 @@ std::vector<LimitingGroup> limitingConstraints(const GaitEvaluation& evaluation,
   for (size_t i = 0; i < groups.size(); ++i) {
     groups[i].samples = groups[i].rows_violated > 0 ? samples_violated[i] : samples_binding[i];
     // λ δ summed in J's units: as a percentage of J.
-    if (multipliers && evaluation.cost_J > 0)
+    if (evaluation.cost_J > 0 && std::isfinite(evaluation.cost_J)) {
       groups[i].cost_drop_percent *= 100.0 / evaluation.cost_J;
+    } else {
+      groups[i].cost_drop_percent = std::numeric_limits<double>::quiet_NaN();
+    }
+    if (std::isnan(groups[i].cost_drop_percent)) groups[i].cost_partial = false;
   }
   std::vector<size_t> order(groups.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -148,9 +173,10 @@ std::vector<LimitingGroup> limitingConstraints(const GaitEvaluation& evaluation,
     if (va != vb) return va;
     if (va && groups[a].severity != groups[b].severity)
       return groups[a].severity > groups[b].severity;
-    // Binding: by how much relaxing them would lower J, when that is known.
-    if (!va && multipliers && groups[a].cost_drop_percent != groups[b].cost_drop_percent)
-      return groups[a].cost_drop_percent > groups[b].cost_drop_percent;
+    // Binding: by how much relaxing them would lower J, where that is known (known first).
+    const double ca = groups[a].cost_drop_percent, cb = groups[b].cost_drop_percent;
+    if (!va && std::isnan(ca) != std::isnan(cb)) return !std::isnan(ca);
+    if (!va && !std::isnan(ca) && ca != cb) return ca > cb;
     return first_row[a] < first_row[b];
   });
   std::vector<LimitingGroup> sorted;
@@ -190,9 +216,10 @@ std::string describeLimit(const LimitingGroup& g) {
   }
   if (g.samples > 1) s += " (" + std::to_string(g.samples) + " samples)";
   if (g.rows_violated == 0 && std::isfinite(g.cost_drop_percent)) {
-    char c[96];
-    std::snprintf(c, sizeof c, "; 1 %% more (%s %s) lowers J by about %.2f %%",
-                  number(g.relax_step * k).c_str(), unit.c_str(), g.cost_drop_percent);
+    char c[112];
+    std::snprintf(c, sizeof c, "; 1 %% more (%s %s) lowers J by %s %.2f %%",
+                  number(g.relax_step * k).c_str(), unit.c_str(),
+                  g.cost_partial ? "at least about" : "about", g.cost_drop_percent);
     s += c;
   }
   return s;

@@ -36,17 +36,24 @@ struct LimitingGroup {
   /// order, when every row of the group has its bound relaxed by 1 % (relax_step each);
   /// NaN without.
   double cost_drop_percent = std::numeric_limits<double>::quiet_NaN();
+  /// Some rows' multipliers are the parameter box's (not estimated): cost_drop_percent is a
+  /// lower bound.
+  bool cost_partial = false;
+  /// The worst row is violated (rows_violated > 0 and it is one of them).
+  bool worst_violated = false;
   /// The worst row's 1 %, in `unit`: 0.01 |bound|, or 0.01 scale where the bound is 0.
   double relax_step = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// How much each row at its bound holds the cost up: the KKT multipliers λ_i of
 /// ∇J + Σ λ_i ∇g_i = 0 over the rows with margin ≤ `tolerance` (g_i ≤ 0 the row as the solver
-/// sees it: v − bound for an upper bound, bound − v for a lower one), estimated by least
-/// squares from the exact gradients at P, on the parameters not at a bound of the parameter
-/// box. Relaxing row i's bound by δ lowers the optimal J by about λ_i δ (first order; a
-/// violated row's number is not a sensitivity). Inequality multipliers below 0 (rounding, or
-/// a degenerate set) read 0; 0 for the other rows. Meaningful at a converged solve.
+/// sees it: v − bound for an upper bound, bound − v for a lower one; an equality's λ has
+/// either sign), estimated by least squares from the exact gradients at P, on the parameters
+/// not at a bound of the parameter box. Relaxing row i's bound by δ lowers the optimal J by
+/// about λ_i δ (first order). Inequality multipliers below 0 (rounding, or a degenerate set)
+/// read 0; NaN for a row that depends only on parameters at their box bound (its multiplier is
+/// the box's, not estimated); all NaN when the fit leaves a residual over 1e-3 of |∇J| (not a
+/// KKT point); 0 for the other rows. Meaningful at a converged solve.
 Eigen::VectorXd boundMultipliers(const StanceChain& chain, const GaitProblem& problem,
                                  const Eigen::VectorXd& P, double tolerance);
 
@@ -64,7 +71,7 @@ std::vector<LimitingGroup> limitingConstraints(
 /// One line a person reads: "joint velocity r_hip_pitch: 1.94 rad/s over its limit 4 rad/s at
 /// t = 0.212 s (3 samples)", "CoP: at its lower bound -180 mm at t = 0.000 s", "impulse
 /// friction cone: at its limit 0 N·s (half step)". Lengths in mm. With cost_drop_percent:
-/// "…; 1 % more (0.0524 rad/s) lowers J by about 0.16 %".
+/// "…; 1 % more (0.0524 rad/s) lowers J by about 0.16 %" ("at least about" when partial).
 std::string describeLimit(const LimitingGroup& group);
 
 }  // namespace gs

@@ -184,8 +184,9 @@ json limitsToJson(const PreparedStudy& prep, const SolveResult& r) {
 std::vector<LimitingGroup> limitsOfSolve(const PreparedStudy& prep, const SolveResult& r) {
   const double tol = prep.study().solver.feasibility_tolerance;
   // Sensitivities only at an optimum: elsewhere the multipliers mean nothing.
-  // And only with this problem's rows: a result of another problem (a study's copy with
-  // another speed is the same problem; a list of families of one's own is not) gets none.
+  // And only with this problem's rows (the same families, names, bounds and senses): a result
+  // of a problem with other rows (another imposed speed, a list of families of one's own)
+  // gets none. Settings that change values but no bound (μ, masses) are not told apart.
   const ConstraintLayout& mine = prep.problem().constraintLayout();
   const bool same_rows =
       r.evaluation.layout &&

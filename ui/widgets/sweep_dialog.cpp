@@ -184,9 +184,13 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
   // (limitsOfSolve: the list the speed's gait shows when opened, and its result file).
   auto topLimit = [&](const SweepPoint& p) {
     if (!o.prepared) return QString();
-    const std::vector<LimitingGroup> g =
-        limitsOfSolve(*o.prepared->withImposedSpeed(p.speed_mps), p.result);
-    return g.empty() ? QString() : QString::fromStdString(describeLimit(g.front()));
+    try {
+      const std::vector<LimitingGroup> g =
+          limitsOfSolve(*o.prepared->withImposedSpeed(p.speed_mps), p.result);
+      return g.empty() ? QString() : QString::fromStdString(describeLimit(g.front()));
+    } catch (const std::exception& e) {  // the table still shows the point
+      return tr("(cannot tell: %1)").arg(QString::fromUtf8(e.what()));
+    }
   };
   table_->setRowCount(static_cast<int>(r.points.size()));
   for (int i = 0; i < static_cast<int>(r.points.size()); ++i) {
