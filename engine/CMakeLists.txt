@@ -77,10 +77,16 @@ endfunction()
 # GCC 12.0-12.2 with AVX-512 enabled warns "'__Y' may be used uninitialized" inside its own
 # avx512fintrin.h when Eigen's AVX-512 kernels are inlined (a false positive: the
 # _mm*_undefined_* intrinsics; https://gcc.gnu.org/bugzilla/show_bug.cgi?id=105593, fixed in
-# 12.3). Only the -march=native builds enable AVX-512; every other target keeps -Werror whole.
+# 12.3). On an AVX2 machine without AVX-512 (seen on an AMD EPYC), GCC 12.2 instead warns
+# "array subscript '__m256d_u[0]' is partly outside array bounds" where Eigen loads a 3-vector
+# temporary (a cross product) with a 4-wide packet to assign it into a block of a fixed 6x12
+# matrix (dynamics/kernels.hpp, swingSoleJacobianT): a false positive, since Eigen takes that
+# packet path only for a block of 4 or more rows at run time and this one has 3. Only the
+# -march=native builds get these; every other target keeps -Werror whole.
 function(gaitstudio_native_warning_workaround target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
-    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized
+                                             -Wno-array-bounds)
   endif()
 endfunction()
 
