@@ -2,9 +2,14 @@
 // gaitstudio-cli's commands, one file each, over the engine.
 
 #include <atomic>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace gs {
 struct BipedReport;
@@ -19,7 +24,8 @@ namespace gs::cli {
 inline constexpr int kExitNotConverged = 1;
 inline constexpr int kExitBadInput = 2;
 
-/// A mistake in the command line; main prints it with the usage.
+/// A mistake in the command line found after parsing (a bad --speeds range, say); main prints
+/// it on one line with where the command's help is, and exits 2.
 struct UsageError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
@@ -37,18 +43,27 @@ void installInterruptHandler();
 /// it, or its nearest existing ancestor, must be a writable folder. Creates nothing.
 void checkOutputFolder(const std::string& dir);
 
-/// The value after option args[i] (advancing i); throws UsageError if there is none.
-const std::string& optionValue(const std::vector<std::string>& args, size_t& i);
-/// A positive integer option value.
-int positiveInt(const std::string& option, const std::string& text);
+/// `--package-path DIR`, one folder per occurrence, repeatable, appended to `into`.
+void addPackagePathOption(CLI::App& command, std::vector<std::string>& into);
 
 /// The biped analysis as text (inspect, init): trunk, free base, legs with each joint's
 /// class and axis, soles, locked joints, symmetry, warnings.
 void printBiped(const gs::BipedReport& b, const gs::SymmetryReport& sym);
 
-int inspect(const std::vector<std::string>& args);
-int init(const std::vector<std::string>& args);
-int optimize(const std::vector<std::string>& args);
-int sweep(const std::vector<std::string>& args);
+/// A subcommand: each add* registers it and its options on `cli` (CLI11: generated --help,
+/// checks, one error style) and returns it with what runs it once the command line has
+/// parsed. The parsed options live in `run`, which must outlive the parse.
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+Command addInspect(CLI::App& cli);
+Command addInit(CLI::App& cli);
+Command addOptimize(CLI::App& cli);
+Command addSweep(CLI::App& cli);
+
+/// "wrote N files to DIR:" and their names (relative to DIR), wrapped, on stdout: every file
+/// a command wrote, named at its end.
+void printWritten(const std::string& dir, const std::vector<std::string>& paths);
 
 }  // namespace gs::cli

@@ -4,8 +4,11 @@
 
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
+
+#include <CLI/CLI.hpp>
 
 #include "cli.hpp"
 #include "io/study.hpp"
@@ -26,31 +29,19 @@ std::string relativeTo(const fs::path& p, const fs::path& base) {
   return rel.empty() ? abs.string() : rel.string();
 }
 
-}  // namespace
-
-int init(const std::vector<std::string>& args) {
-  std::optional<std::string> urdf, out;
+struct InitOptions {
+  std::string urdf;
+  std::string out;  // empty: ROBOT.json here
   std::vector<std::string> package_paths;
   bool force = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--urdf")
-      urdf = optionValue(args, i);
-    else if (args[i] == "--package-path")
-      package_paths.push_back(optionValue(args, i));
-    else if (args[i] == "--out")
-      out = optionValue(args, i);
-    else if (args[i] == "--force")
-      force = true;
-    else
-      throw UsageError("unknown option '" + args[i] + "' for init");
-  }
-  if (!urdf) throw UsageError("init needs --urdf PATH (the robot's URDF)");
+};
 
+int init(const InitOptions& o) {
   // The analysis, as a solve does it; anything refused here is bad input and writes nothing.
-  NewStudy made = newStudyForUrdf(*urdf, package_paths);
-  const fs::path out_path = out ? fs::path(*out) : fs::path(made.defaultFileName());
+  NewStudy made = newStudyForUrdf(o.urdf, o.package_paths);
+  const fs::path out_path = !o.out.empty() ? fs::path(o.out) : fs::path(made.defaultFileName());
   std::error_code ec;
-  if (fs::exists(out_path, ec) && !force) {
+  if (fs::exists(out_path, ec) && !o.force) {
     throw std::invalid_argument(out_path.string() +
                                 " exists; init does not replace a study unless --force is given");
   }
@@ -73,6 +64,24 @@ int init(const std::vector<std::string>& args) {
   std::cout.flush();
   if (!std::cout) throw std::runtime_error("cannot write the report to standard output");
   return made.unsettled.empty() ? 0 : kExitNotConverged;
+}
+
+}  // namespace
+
+Command addInit(CLI::App& cli) {
+  auto o = std::make_shared<InitOptions>();
+  CLI::App* c =
+      cli.add_subcommand("init", "Write a study for a robot's URDF, scaled from the paper's");
+  c->footer(
+      "The paper's study scaled to the robot: its legs, soles and locked joints found as a\n"
+      "solve finds them, the limits the URDF leaves out listed (docs/own-robot.md). Exit 0:\n"
+      "ready to solve; 1: written, leg limits still to set; 2: bad input, nothing written.\n");
+  c->add_option("--urdf", o->urdf, "The robot's URDF")->type_name("PATH")->required();
+  addPackagePathOption(*c, o->package_paths);
+  c->add_option("--out", o->out, "The study file to write (default: ROBOT.json here)")
+      ->type_name("STUDY.json");
+  c->add_flag("--force", o->force, "Replace an existing study file");
+  return {c, [o] { return init(*o); }};
 }
 
 }  // namespace gs::cli

@@ -3,9 +3,11 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -170,35 +172,21 @@ void printText(const gs::ModelSummary& s) {
             << " triangles)\n";
 }
 
-}  // namespace
-
-int inspect(const std::vector<std::string>& args) {
-  std::optional<std::string> urdf_arg, study_path, stance_arg;
+struct InspectOptions {
+  std::string urdf, study, stance;  // empty: not given
   std::vector<std::string> package_paths;
   bool json = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--urdf")
-      urdf_arg = value();
-    else if (args[i] == "--study")
-      study_path = value();
-    else if (args[i] == "--package-path")
-      package_paths.push_back(value());
-    else if (args[i] == "--stance")
-      stance_arg = value();
-    else if (args[i] == "--json")
-      json = true;
-    else
-      throw UsageError("unknown option '" + args[i] + "' for inspect");
-  }
-  if (urdf_arg && study_path)
-    throw UsageError("--urdf and --study: give one (a study names its URDF)");
-  if (stance_arg && *stance_arg != "r_sole" && *stance_arg != "l_sole") {
-    throw UsageError("--stance '" + *stance_arg + "': expected r_sole or l_sole");
-  }
+};
+
+int inspect(const InspectOptions& o) {
+  const std::optional<std::string> urdf_arg =
+      o.urdf.empty() ? std::nullopt : std::optional<std::string>(o.urdf);
+  const std::optional<std::string> study_path =
+      o.study.empty() ? std::nullopt : std::optional<std::string>(o.study);
+  const std::optional<std::string> stance_arg =
+      o.stance.empty() ? std::nullopt : std::optional<std::string>(o.stance);
+  std::vector<std::string> package_paths = o.package_paths;
+  const bool json = o.json;
   // With a study, the model is found as its solve finds it: the study's URDF, package
   // paths, locked joints and soles; and the limits a solve still waits for are listed.
   std::string urdf = urdf_arg.value_or(defaultUrdf());
@@ -269,6 +257,27 @@ int inspect(const std::vector<std::string>& args) {
   std::cout.flush();
   if (!std::cout) throw std::runtime_error("cannot write the summary to standard output");
   return 0;
+}
+
+}  // namespace
+
+Command addInspect(CLI::App& cli) {
+  auto o = std::make_shared<InspectOptions>();
+  CLI::App* c = cli.add_subcommand("inspect", "Show the robot as a solve sees it (URDF or study)");
+  c->footer(
+      "Trunk, free base, legs with each joint's class and axis, soles, locked joints, symmetry,\n"
+      "mass and lengths; with --study, the robot as that study's solve finds it, and the leg\n"
+      "limits a solve still waits for.\n");
+  CLI::Option* urdf =
+      c->add_option("--urdf", o->urdf, "A URDF (default: the bundled SPEJBL)")->type_name("PATH");
+  c->add_option("--study", o->study, "A study: its URDF, package paths, locked joints and soles")
+      ->type_name("FILE")
+      ->excludes(urdf);
+  addPackagePathOption(*c, o->package_paths);
+  c->add_option("--stance", o->stance, "The stance sole (default: the study's, else r_sole)")
+      ->check(CLI::IsMember({"r_sole", "l_sole"}));
+  c->add_flag("--json", o->json, "The summary as JSON (format gaitstudio.model-summary)");
+  return {c, [o] { return inspect(*o); }};
 }
 
 }  // namespace gs::cli

@@ -1,21 +1,18 @@
-// gaitstudio-cli: the headless front end over the engine.
-//   gaitstudio-cli init     --urdf PATH [--package-path DIR]... [--out STUDY.json] [--force]
-//   gaitstudio-cli inspect  [--urdf PATH | --study FILE] [--package-path DIR]...
-//                           [--stance r_sole|l_sole] [--json]
-//   gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR]
-//                           [--warm-start RESULT] [--plots] [--quiet]
-//   gaitstudio-cli sweep    --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]...
-//                           [--jobs N] [--out DIR] [--refine K] [--refine-points P] [--plots]
-//                           [--quiet]
-// Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or usage; init: 0 the
-// study is ready to solve, 1 it was written but needs leg limits set, 2 bad input).
+// gaitstudio-cli: the headless front end over the engine. Subcommands init, inspect, optimize,
+// sweep; `gaitstudio-cli --help` and `gaitstudio-cli COMMAND --help` list their options
+// (parsed by CLI11). Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or
+// usage; init: 0 the study is ready to solve, 1 it was written but needs leg limits set, 2 bad
+// input).
 
 #include <csignal>
 #include <filesystem>
+#include <sstream>
 
 #include <unistd.h>
 #include <cstdlib>
 #include <iostream>
+
+#include <CLI/CLI.hpp>
 
 #include "cli.hpp"
 
@@ -66,47 +63,36 @@ void checkOutputFolder(const std::string& dir) {
     throw std::invalid_argument("--out " + dir + ": " + p.string() + " is not writable");
 }
 
-const std::string& optionValue(const std::vector<std::string>& args, size_t& i) {
-  if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
-  return args[++i];
+void addPackagePathOption(CLI::App& command, std::vector<std::string>& into) {
+  command
+      .add_option("--package-path", into,
+                  "Where package://NAME/... meshes are looked for (NAME or its parent), after "
+                  "the study's package_paths; repeatable")
+      ->type_name("DIR")
+      ->expected(1)
+      ->allow_extra_args(false)  // `--package-path a b`: b is not a second folder
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
-int positiveInt(const std::string& option, const std::string& text) {
-  size_t used = 0;
-  long v = 0;
-  try {
-    v = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+void printWritten(const std::string& dir, const std::vector<std::string>& paths) {
+  namespace fs = std::filesystem;
+  std::printf("wrote %zu file%s to %s:\n", paths.size(), paths.size() == 1 ? "" : "s", dir.c_str());
+  std::string line = " ";
+  for (const std::string& p : paths) {
+    const std::string name = fs::path(p).lexically_relative(dir).string();
+    const std::string shown = name.empty() || name.rfind("..", 0) == 0 ? p : name;
+    if (line.size() > 1 && line.size() + 1 + shown.size() > 96) {
+      std::printf("%s\n", line.c_str());
+      line = " ";
+    }
+    line += " " + shown;
   }
-  if (used != text.size() || v < 1 || v > 100000)
-    throw UsageError(option + " '" + text + "': expected a positive integer");
-  return static_cast<int>(v);
+  if (line.size() > 1) std::printf("%s\n", line.c_str());
 }
 
 }  // namespace gs::cli
 
 namespace {
-
-const char* kUsage =
-    "usage: gaitstudio-cli init --urdf PATH [--package-path DIR]... [--out STUDY.json] [--force]\n"
-    "       gaitstudio-cli inspect [--urdf PATH | --study FILE] [--package-path DIR]... [--stance "
-    "r_sole|l_sole]\n"
-    "                              [--json]\n"
-    "       gaitstudio-cli optimize [--study FILE] [--package-path DIR]... [--out DIR] "
-    "[--warm-start RESULT.json]\n"
-    "                               [--plots] [--quiet]\n"
-    "       gaitstudio-cli sweep --speeds FROM:TO:STEP [--study FILE] [--package-path DIR]... "
-    "[--jobs N] [--out DIR]\n"
-    "                            [--refine K] [--refine-points P] [--plots] [--quiet]\n"
-    "  --package-path  a folder where package://NAME/... mesh URIs are looked for (NAME itself or "
-    "its\n"
-    "                  parent), after the study's model.package_paths; repeatable\n"
-    "  --refine K, --refine-points P  past the last feasible grid speed, K rounds (default 4) "
-    "each\n"
-    "           solving P speeds (default 2) side by side; P = 1 is bisection\n"
-    "  --plots  also write the charts as PNG and SVG next to the results (plot-*.png, plot-*.svg;\n"
-    "           docs/file-formats.md); draws offscreen, no display needed";
 
 /// One line, whatever the message holds.
 std::string oneLine(std::string s) {
@@ -120,21 +106,40 @@ std::string oneLine(std::string s) {
 
 int main(int argc, char** argv) {
   using namespace gs::cli;
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  try {
-    if (args.empty()) throw UsageError("no command given");
-    if (args[0] == "--help" || args[0] == "-h") {
-      std::cout << kUsage << "\n";
-      return 0;
+  CLI::App cli{"Optimal walking gaits of 3D bipeds, headless: the engine of the GaitStudio app.",
+               "gaitstudio-cli"};
+  cli.set_version_flag("--version", std::string("gaitstudio-cli ") + GAITSTUDIO_VERSION);
+  cli.require_subcommand(1, 1);
+  cli.get_formatter()->column_width(28);
+  const std::vector<Command> commands = {addInit(cli), addInspect(cli), addOptimize(cli),
+                                         addSweep(cli)};
+  // After the subcommands: they would inherit it.
+  cli.footer(
+      "Run 'gaitstudio-cli COMMAND --help' for a command's options.\n"
+      "Exit status: 0 success (optimize: converged; init: ready to solve), 1 solved but not\n"
+      "converged (init: written but leg limits still to set), 2 bad input or usage, or a failed\n"
+      "write (one line on stderr, nothing written). README.md, \"Using the CLI\", has more.\n");
+  // Where a mistake's help is: the command's own when one was named.
+  auto seeHelp = [&] {
+    for (const Command& c : commands) {
+      if (c.app->parsed()) return " (see gaitstudio-cli " + c.app->get_name() + " --help)";
     }
-    const std::vector<std::string> rest(args.begin() + 1, args.end());
-    if (args[0] == "inspect") return inspect(rest);
-    if (args[0] == "init") return init(rest);
-    if (args[0] == "optimize") return optimize(rest);
-    if (args[0] == "sweep") return sweep(rest);
-    throw UsageError("unknown command '" + args[0] + "'");
+    return std::string(" (see gaitstudio-cli --help)");
+  };
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return cli.exit(e);  // --help, --version: on stdout, status 0
+    std::cerr << "gaitstudio-cli: " << oneLine(e.what()) << seeHelp() << "\n";
+    return kExitBadInput;
+  }
+  try {
+    for (const Command& c : commands) {
+      if (c.app->parsed()) return c.run();
+    }
+    throw UsageError("no command given");
   } catch (const UsageError& e) {
-    std::cerr << "gaitstudio-cli: " << oneLine(e.what()) << " (see gaitstudio-cli --help)\n";
+    std::cerr << "gaitstudio-cli: " << oneLine(e.what()) << seeHelp() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "gaitstudio-cli: error: " << oneLine(e.what()) << "\n";

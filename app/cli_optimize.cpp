@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
+
+#include <CLI/CLI.hpp>
 
 #include "cli.hpp"
 #include "cli_plots.hpp"
@@ -17,27 +20,23 @@ namespace gs::cli {
 
 namespace fs = std::filesystem;
 
-int optimize(const std::vector<std::string>& args) {
-  std::string study_path = defaultStudy();
+namespace {
+
+struct OptimizeOptions {
+  std::string study = defaultStudy();
   std::vector<std::string> package_paths;
-  std::optional<std::string> out_dir, warm_path;
+  std::string out, warm_start;  // empty: not given
   bool quiet = false, plots = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--study")
-      study_path = optionValue(args, i);
-    else if (args[i] == "--package-path")
-      package_paths.push_back(optionValue(args, i));
-    else if (args[i] == "--plots")
-      plots = true;
-    else if (args[i] == "--out")
-      out_dir = optionValue(args, i);
-    else if (args[i] == "--warm-start")
-      warm_path = optionValue(args, i);
-    else if (args[i] == "--quiet")
-      quiet = true;
-    else
-      throw UsageError("unknown option '" + args[i] + "' for optimize");
-  }
+};
+
+int optimize(const OptimizeOptions& o) {
+  const std::string& study_path = o.study;
+  const std::vector<std::string>& package_paths = o.package_paths;
+  const std::optional<std::string> out_dir =
+      o.out.empty() ? std::nullopt : std::optional<std::string>(o.out);
+  const std::optional<std::string> warm_path =
+      o.warm_start.empty() ? std::nullopt : std::optional<std::string>(o.warm_start);
+  const bool quiet = o.quiet, plots = o.plots;
   // Everything that can be refused is checked before the solve, and nothing is written
   // until the solve is over.
   const auto prepared = PreparedStudy::loadFile(study_path, package_paths);
@@ -78,35 +77,30 @@ int optimize(const std::vector<std::string>& args) {
     std::fprintf(stderr, "gaitstudio-cli: %s: %s\n", toString(r.status), r.message.c_str());
     return kExitNotConverged;
   }
+  // Every text and picture in memory first, then one group write: result files and plots
+  // appear together or not at all.
+  std::vector<std::pair<std::string, std::string>> files = {
+      {(fs::path(dir) / "result.json").string(), resultToJson(*prepared, r)},
+      {(fs::path(dir) / "samples.csv").string(), samplesToCsv(*prepared, r)}};
   if (plot_session) {
-    // Every text and picture in memory first, then one group write: result files and plots
-    // appear together or not at all.
-    std::vector<std::pair<std::string, std::string>> files = {
-        {(fs::path(dir) / "result.json").string(), resultToJson(*prepared, r)},
-        {(fs::path(dir) / "samples.csv").string(), samplesToCsv(*prepared, r)}};
     for (auto& f : plot_session->resultPlots(*prepared, r, dir)) files.push_back(std::move(f));
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir, ec))
-      throw std::runtime_error(dir + ": cannot create the output folder");
-    writeFilesAtomically(files);
-  } else {
-    writeResultFiles(*prepared, r, dir);
   }
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec))
+    throw std::runtime_error(dir + ": cannot create the output folder");
+  writeFilesAtomically(files);
   const HalfStep& h = r.evaluation.step;
   const ResultSummary sum = summarizeResult(*prepared, r.evaluation);
   std::printf(
       "%s: %s\n  J %.6f   half step %.4f m   speed %.4f m/s   max violation %.2e\n"
       "  mean F_z %.3f N (weight %.3f N, impact impulse %.4f N s; momentum balance %.4f)\n"
       "  smallest CoP margin to the sole edges %.4f m; max |torque| %.3f N m; max |qd| %.3f rad/s\n"
-      "  %d iterations, %d evaluations, %.2f s\n  wrote %s and %s\n",
+      "  %d iterations, %d evaluations, %.2f s\n",
       toString(r.status), r.message.c_str(), r.evaluation.cost_J, h.half_step_length_m,
       h.half_step_length_m / t.step_duration_s, r.evaluation.maxViolation(),
       sum.mean_ground_force_z_N, sum.weight_N, sum.impulse_z_N_s, sum.vertical_momentum_balance,
       sum.min_cop_margin_m, sum.max_abs_torque_Nm, sum.max_abs_joint_rate_radps, r.iterations,
-      r.evaluations, r.wall_time_s, (fs::path(dir) / "result.json").c_str(),
-      (fs::path(dir) / "samples.csv").c_str());
-  if (plot_session) std::printf("  and the plots %s/plot-*.png, .svg\n", dir.c_str());
+      r.evaluations, r.wall_time_s);
   // What limits the gait: the binding and violated constraints by family and joint.
   const std::vector<LimitingGroup> limits = limitsOfSolve(*prepared, r);
   constexpr size_t kShown = 12;
@@ -115,9 +109,37 @@ int optimize(const std::vector<std::string>& args) {
   for (size_t i = 0; i < limits.size() && i < kShown; ++i)
     std::printf("  %s\n", describeLimit(limits[i]).c_str());
   if (limits.size() > kShown) std::printf("  … and %zu more\n", limits.size() - kShown);
+  std::vector<std::string> written;
+  for (const auto& f : files) written.push_back(f.first);
+  printWritten(dir, written);
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
   return r.status == SolveStatus::Converged ? 0 : kExitNotConverged;
+}
+
+}  // namespace
+
+Command addOptimize(CLI::App& cli) {
+  auto o = std::make_shared<OptimizeOptions>();
+  CLI::App* c =
+      cli.add_subcommand("optimize", "Solve one study; write result.json and samples.csv");
+  c->footer(
+      "One progress line per SLSQP iteration, then the figures, what limits the gait (by\n"
+      "family and joint, with what each costs) and the files written. Exit 0: converged;\n"
+      "1: not converged (results written if any point could be evaluated); 2: bad input.\n");
+  c->add_option("--study", o->study, "The study to solve")
+      ->type_name("FILE")
+      ->capture_default_str();
+  addPackagePathOption(*c, o->package_paths);
+  c->add_option("--out", o->out, "The output folder (default: results/STUDY-NAME)")
+      ->type_name("DIR");
+  c->add_option("--warm-start", o->warm_start,
+                "Start from a result file's parameters instead of the study's start")
+      ->type_name("RESULT.json");
+  c->add_flag("--plots", o->plots,
+              "Also write the charts, plot-*.png and plot-*.svg (drawn offscreen)");
+  c->add_flag("--quiet", o->quiet, "No progress lines");
+  return {c, [o] { return optimize(*o); }};
 }
 
 }  // namespace gs::cli

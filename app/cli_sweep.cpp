@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <thread>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -43,41 +45,26 @@ std::string refineResultName(int k, double speed_mps) {
   return "result-refine" + std::to_string(k) + "-v" + fixed(speed_mps, 8) + ".json";
 }
 
-}  // namespace
-
-int sweep(const std::vector<std::string>& args) {
-  std::string study_path = defaultStudy();
+struct SweepOptions {
+  std::string study = defaultStudy();
   std::vector<std::string> package_paths;
-  std::optional<std::string> speeds_text, out_dir;
+  std::string speeds, out;  // out empty: results/STUDY-NAME-sweep
   SweepSettings settings;
-  settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool quiet = false, plots = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--speeds")
-      speeds_text = optionValue(args, i);
-    else if (args[i] == "--plots")
-      plots = true;
-    else if (args[i] == "--study")
-      study_path = optionValue(args, i);
-    else if (args[i] == "--package-path")
-      package_paths.push_back(optionValue(args, i));
-    else if (args[i] == "--out")
-      out_dir = optionValue(args, i);
-    else if (args[i] == "--jobs")
-      settings.jobs = positiveInt("--jobs", optionValue(args, i));
-    else if (args[i] == "--refine") {
-      const std::string& v = optionValue(args, i);
-      settings.refine_steps = v == "0" ? 0 : positiveInt("--refine", v);
-    } else if (args[i] == "--refine-points") {
-      settings.refine_points = positiveInt("--refine-points", optionValue(args, i));
-    } else if (args[i] == "--quiet")
-      quiet = true;
-    else
-      throw UsageError("unknown option '" + args[i] + "' for sweep");
+  SweepOptions() {
+    settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
-  if (!speeds_text) throw UsageError("sweep needs --speeds FROM:TO:STEP (m/s)");
+};
+
+int sweep(const SweepOptions& o) {
+  const std::string& study_path = o.study;
+  const std::vector<std::string>& package_paths = o.package_paths;
+  const std::optional<std::string> out_dir =
+      o.out.empty() ? std::nullopt : std::optional<std::string>(o.out);
+  SweepSettings settings = o.settings;
+  const bool quiet = o.quiet, plots = o.plots;
   try {
-    settings.speeds_mps = parseSpeedRange(*speeds_text);
+    settings.speeds_mps = parseSpeedRange(o.speeds);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -215,12 +202,51 @@ int sweep(const std::vector<std::string>& args) {
   } else {
     std::printf("no feasible speed found\n");
   }
-  std::printf("wrote %s\n", (fs::path(dir) / "sweep.csv").c_str());
-  if (plot_session) std::printf("wrote %s\n", (fs::path(dir) / "plot-sweep.png").c_str());
+  std::vector<std::string> written;
+  for (const auto& f : files) written.push_back(f.first);
+  printWritten(dir, written);
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
   if (sw.cancelled) return kExitNotConverged;
   return feasible > 0 ? 0 : kExitNotConverged;
+}
+
+}  // namespace
+
+Command addSweep(CLI::App& cli) {
+  auto o = std::make_shared<SweepOptions>();
+  CLI::App* c =
+      cli.add_subcommand("sweep", "J against imposed speed (the paper's Fig. 8), on N threads");
+  c->footer(
+      "Every grid speed is solved warm-started from its neighbours; past the last feasible\n"
+      "one, --refine rounds bracket the largest feasible speed. Writes sweep.csv, sweep.json\n"
+      "and one result file per solved point; the answer does not depend on --jobs. Exit 0:\n"
+      "at least one speed feasible; 1: none (or cancelled); 2: bad input.\n");
+  c->add_option("--speeds", o->speeds, "The grid of imposed speeds, in m/s, FROM to TO inclusive")
+      ->type_name("FROM:TO:STEP")
+      ->required();
+  c->add_option("--study", o->study, "The base study")->type_name("FILE")->capture_default_str();
+  addPackagePathOption(*c, o->package_paths);
+  c->add_option("--jobs", o->settings.jobs,
+                "Worker threads (the answer does not depend on it; default: the cores)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 100000));
+  c->add_option("--out", o->out, "The output folder (default: results/STUDY-NAME-sweep)")
+      ->type_name("DIR");
+  c->add_option("--refine", o->settings.refine_steps,
+                "Past the last feasible grid speed, K rounds of refinement (0: none)")
+      ->type_name("K")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  c->add_option("--refine-points", o->settings.refine_points,
+                "Speeds solved side by side in each refinement round (1: bisection)")
+      ->type_name("P")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  c->add_flag("--plots", o->plots,
+              "Also write the chart of J against speed as PNG and SVG; drawn offscreen");
+  c->add_flag("--quiet", o->quiet, "No progress lines");
+  return {c, [o] { return sweep(*o); }};
 }
 
 }  // namespace gs::cli

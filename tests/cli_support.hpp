@@ -44,9 +44,11 @@ class CliTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   /// Runs `gaitstudio-cli ARGS` (ARGS as shell words) in the scratch folder.
-  CliRun run(const std::string& args) {
-    const std::string cmd = "cd " + quoted(dir_.string()) + " && " + quoted(GAITSTUDIO_CLI) + " " +
-                            args + " >" + quoted((dir_ / ".out").string()) + " 2>" +
+  CliRun run(const std::string& args) { return runProgram(quoted(GAITSTUDIO_CLI) + " " + args); }
+  /// Runs a shell command line in the scratch folder.
+  CliRun runProgram(const std::string& command_line) {
+    const std::string cmd = "cd " + quoted(dir_.string()) + " && " + command_line + " >" +
+                            quoted((dir_ / ".out").string()) + " 2>" +
                             quoted((dir_ / ".err").string());
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir_ / ".out"), slurp(dir_ / ".err")};

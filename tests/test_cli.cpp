@@ -10,6 +10,8 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -103,6 +105,79 @@ TEST_F(Cli, UsageErrorsExitTwo) {
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
   }
 }
+
+TEST_F(Cli, HelpForEveryCommandAndVersionExitZero) {
+  const CliRun top = run("--help");
+  EXPECT_EQ(top.status, 0) << top.err;
+  for (const char* command : {"init", "inspect", "optimize", "sweep"})
+    EXPECT_NE(top.out.find(command), std::string::npos) << top.out;
+  EXPECT_NE(top.out.find("Exit status"), std::string::npos) << top.out;
+  // Each command's help names its own options, and only its own.
+  const std::map<std::string, std::vector<std::string>> options = {
+      {"init", {"--urdf", "--package-path", "--out", "--force"}},
+      {"inspect", {"--urdf", "--study", "--package-path", "--stance", "--json"}},
+      {"optimize", {"--study", "--package-path", "--out", "--warm-start", "--plots", "--quiet"}},
+      {"sweep",
+       {"--speeds", "--study", "--jobs", "--out", "--refine", "--refine-points", "--plots"}}};
+  for (const auto& [command, names] : options) {
+    for (const char* h : {" --help", " -h"}) {
+      const CliRun r = run(command + h);
+      EXPECT_EQ(r.status, 0) << command << h << ": " << r.err;
+      EXPECT_TRUE(r.err.empty()) << r.err;
+      for (const std::string& n : names) EXPECT_NE(r.out.find(n), std::string::npos) << r.out;
+    }
+  }
+  EXPECT_EQ(run("sweep --help").out.find("--force"), std::string::npos);
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_EQ(v.out, "gaitstudio-cli " GAITSTUDIO_VERSION "\n");
+  EXPECT_FALSE(fs::exists(dir_ / "results"));  // asking for help writes nothing
+}
+
+TEST_F(Cli, UsageMistakesNameTheOptionAndTheCommandsHelp) {
+  const CliRun bogus = run("optimize --bogus");
+  EXPECT_EQ(bogus.status, 2);
+  EXPECT_NE(bogus.err.find("--bogus"), std::string::npos) << bogus.err;
+  EXPECT_NE(bogus.err.find("gaitstudio-cli optimize --help"), std::string::npos) << bogus.err;
+  const CliRun jobs = run("sweep --speeds 0.1:0.2:0.1 --jobs 0");
+  EXPECT_EQ(jobs.status, 2);
+  EXPECT_NE(jobs.err.find("--jobs"), std::string::npos) << jobs.err;
+  const CliRun stance = run("inspect --stance m_sole");
+  EXPECT_NE(stance.err.find("m_sole"), std::string::npos) << stance.err;
+  const CliRun both = run("inspect --urdf a.urdf --study b.json");
+  EXPECT_NE(both.err.find("--urdf"), std::string::npos) << both.err;
+  EXPECT_NE(both.err.find("--study"), std::string::npos) << both.err;
+  const CliRun none = run("");
+  EXPECT_NE(none.err.find("gaitstudio-cli --help"), std::string::npos) << none.err;
+  // Repeated --package-path: one folder each, not a list after one flag.
+  const CliRun two = run("inspect --package-path a b");
+  EXPECT_EQ(two.status, 2) << two.out;
+  EXPECT_NE(two.err.find("b"), std::string::npos) << two.err;
+}
+
+#ifdef GAITSTUDIO_APP
+// The app reads its command line before Qt's GUI starts: help, version and mistakes work on a
+// machine without a display, and without one it says so instead of Qt's platform-plugin abort.
+TEST_F(Cli, TheAppsHelpAndVersionWorkWithoutADisplay) {
+  const std::string app =
+      "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM " + quoted(GAITSTUDIO_APP);
+  const CliRun help = runProgram(app + " --help");
+  EXPECT_EQ(help.status, 0) << help.err;
+  EXPECT_NE(help.out.find("--fresh"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("study"), std::string::npos) << help.out;
+  const CliRun version = runProgram(app + " --version");
+  EXPECT_EQ(version.status, 0) << version.err;
+  EXPECT_EQ(version.out, "gaitstudio " GAITSTUDIO_VERSION "\n");
+  const CliRun bogus = runProgram(app + " --bogus");
+  EXPECT_EQ(bogus.status, 2);
+  EXPECT_NE(bogus.err.find("bogus"), std::string::npos) << bogus.err;
+  EXPECT_EQ(bogus.err.find('\n'), bogus.err.size() - 1) << bogus.err;
+  const CliRun headless = runProgram(app);
+  EXPECT_EQ(headless.status, 2);
+  EXPECT_NE(headless.err.find("no display"), std::string::npos) << headless.err;
+  EXPECT_NE(headless.err.find("gaitstudio-cli"), std::string::npos) << headless.err;
+}
+#endif
 
 TEST_F(Cli, AFailedWriteIsAnError) {
   const std::string cmd =

@@ -62,6 +62,8 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   EXPECT_EQ(r.err, "");
   EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrote 2 files to res:\n  result.json samples.csv\n"), std::string::npos)
+      << r.out;
   ASSERT_TRUE(fs::exists(dir_ / "res" / "result.json"));
   const json j = json::parse(slurp(dir_ / "res" / "result.json"));
 
@@ -402,6 +404,14 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
     EXPECT_EQ(p["limit"], r["solution"]["limits"][0]["text"]) << "the point's first limit";
   }
   EXPECT_NEAR(summary["largest_feasible_speed_mps"].get<double>(), 0.32, 1e-12);
+  // The last lines name every file written: sweep.csv, sweep.json and the result files.
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "two")) {
+    ++files;
+    EXPECT_NE(b.out.find(" " + e.path().filename().string()), std::string::npos) << b.out;
+  }
+  EXPECT_EQ(files, 5u);
+  EXPECT_NE(b.out.find("wrote 5 files to two:"), std::string::npos) << b.out;
 }
 
 TEST_F(CliOptimize, HostileNumbersAreRefusedWithTheirKeyAndWriteNothing) {

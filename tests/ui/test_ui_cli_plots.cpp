@@ -94,6 +94,11 @@ class TestCliPlots : public QObject {
     expected.push_back("samples.csv");
     std::sort(expected.begin(), expected.end());
     QCOMPARE(namesIn(dir() / "res"), expected);
+    // The command names every file it wrote at its end.
+    QVERIFY2(r.out.contains(QString("wrote %1 files to res:").arg(expected.size())),
+             qPrintable(r.out));
+    for (const std::string& n : expected)
+      QVERIFY2(r.out.contains(QString::fromStdString(" " + n)), n.c_str());
     for (const std::string& n : gs::ui::plotFileNames()) {
       const std::string bytes = slurp(dir() / "res" / n);
       if (n.ends_with(".png")) {
@@ -129,6 +134,11 @@ class TestCliPlots : public QObject {
         QSize(1920, 1200));
     QVERIFY(wellFormedSvg(slurp(dir() / "sw" / "plot-sweep.svg")));
     QVERIFY(fs::exists(dir() / "sw" / "sweep.csv"));
+    const std::vector<std::string> written = namesIn(dir() / "sw");
+    QVERIFY2(r.out.contains(QString("wrote %1 files to sw:").arg(written.size())),
+             qPrintable(r.out));
+    for (const std::string& n : written)
+      QVERIFY2(r.out.contains(QString::fromStdString(" " + n)), n.c_str());
   }
 
   void badInputExitsTwoAndWritesNothing() {
