@@ -13,6 +13,8 @@
 
 #include "cli_support.hpp"
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
+#include "run/sweep_file.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -412,6 +414,86 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
   }
   EXPECT_EQ(files, 5u);
   EXPECT_NE(b.out.find("wrote 5 files to two:"), std::string::npos) << b.out;
+}
+
+// The app's File ▸ Open reads the CLI's files back: a result file becomes the solve it was
+// (same parameters, J and status; re-evaluated), a sweep file the sweep it was; broken ones
+// are refused naming the file and the key.
+TEST_F(CliOptimize, ResultAndSweepFilesReadBackAsTheSolvesTheyWere) {
+  json j = paperStudy();
+  j["timing"]["samples"] = 30;
+  const std::string study = quoted(writeStudy("coarse.json", j));
+  const CliRun r =
+      run("sweep --speeds 0.28:0.30:0.02 --refine 0 --jobs 2 --quiet --out sw --study " + study);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const json written = json::parse(slurp(dir_ / "sw" / "sweep.json"));
+  const OpenedSweep sweep = openSweepFile((dir_ / "sw" / "sweep.json").string());
+  ASSERT_TRUE(sweep.prepared);
+  ASSERT_EQ(sweep.result.points.size(), 2u);
+  EXPECT_TRUE(sweep.result.refinement.empty());
+  for (std::size_t i = 0; i < 2; ++i) {
+    const json& w = written["points"][i];
+    const SweepPoint& p = sweep.result.points[i];
+    EXPECT_EQ(p.speed_mps, w["speed_mps"].get<double>());
+    EXPECT_EQ(p.feasible, w["feasible"].get<bool>());
+    EXPECT_EQ(toString(p.result.status), w["status"].get<std::string>());
+    EXPECT_NEAR(p.result.evaluation.cost_J, w["cost_J"].get<double>(),
+                1e-9 * std::abs(w["cost_J"].get<double>()));
+    // The result file alone gives the same solve, with its own study at that speed.
+    const json rf = json::parse(slurp(dir_ / "sw" / w["result_file"].get<std::string>()));
+    const OpenedResult one =
+        openResultFile((dir_ / "sw" / w["result_file"].get<std::string>()).string());
+    EXPECT_EQ(one.prepared->study().problem.imposed_speed_mps, p.speed_mps);
+    EXPECT_EQ(one.result.iterations, rf["solution"]["iterations"].get<int>());
+    EXPECT_EQ(one.result.evaluations, rf["solution"]["evaluations"].get<int>());
+    ASSERT_EQ(one.result.P.size(), static_cast<Eigen::Index>(rf["solution"]["parameters"].size()));
+    for (Eigen::Index k = 0; k < one.result.P.size(); ++k)
+      EXPECT_EQ(one.result.P[k], rf["solution"]["parameters"][static_cast<std::size_t>(k)]);
+    EXPECT_NEAR(one.result.evaluation.cost_J, rf["solution"]["cost_J"].get<double>(),
+                1e-9 * std::abs(rf["solution"]["cost_J"].get<double>()));
+  }
+  EXPECT_EQ(sweep.result.largest_feasible_speed_mps,
+            written["largest_feasible_speed_mps"].get<double>());
+
+  // Broken files: the file and the key are named.
+  const std::string result0 =
+      slurp(dir_ / "sw" / written["points"][0]["result_file"].get<std::string>());
+  auto refused = [&](const std::string& name, const std::string& text, const std::string& what,
+                     bool is_sweep) {
+    spit(dir_ / "sw" / name, text);
+    try {
+      if (is_sweep)
+        (void)openSweepFile((dir_ / "sw" / name).string());
+      else
+        (void)openResultFile((dir_ / "sw" / name).string());
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  json bad = json::parse(result0);
+  bad["solution"]["status"] = "brilliant";
+  refused("bad-status.json", bad.dump(), "$.solution.status", false);
+  bad = json::parse(result0);
+  bad.erase("study");
+  refused("no-study.json", bad.dump(), "$.study", false);
+  bad = json::parse(result0);
+  bad["model"]["urdf"] = (dir_ / "gone.urdf").string();
+  refused("gone-model.json", bad.dump(), "gone.urdf", false);
+  bad = json::parse(result0);
+  bad["solution"]["message"] = 7;
+  refused("wrong-type.json", bad.dump(), "wrong type", false);
+  refused("not-json.json", "{", "not valid JSON", false);
+  json sw = written;
+  sw["points"][0]["result_file"] = "../elsewhere.json";
+  refused("escape-sweep.json", sw.dump(), "$.points[0].result_file", true);
+  sw = written;
+  sw["points"][1]["phase"] = "later";
+  refused("phase-sweep.json", sw.dump(), "$.points[1].phase", true);
+  sw = written;
+  sw["format"] = "gaitstudio.result";
+  refused("format-sweep.json", sw.dump(), "$.format", true);
 }
 
 TEST_F(CliOptimize, HostileNumbersAreRefusedWithTheirKeyAndWriteNothing) {

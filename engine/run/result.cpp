@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.hpp"
+#include "io/study.hpp"
 #include "optim/limits.hpp"
 
 namespace gs {
@@ -332,7 +334,10 @@ void writeResultFiles(const PreparedStudy& prep, const SolveResult& r, const std
                         {(fs::path(dir) / "samples.csv").string(), samples}});
 }
 
-ResultParameters readResultParameters(const std::string& path) {
+namespace {
+
+/// A result file's text: a regular file of at most 256 MiB.
+std::string readResultText(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
     throw std::invalid_argument(
@@ -344,7 +349,13 @@ ResultParameters readResultParameters(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   if (!in && !in.eof()) throw std::invalid_argument(path + ": cannot read the result file");
-  return parseResultParameters(text.str(), path);
+  return text.str();
+}
+
+}  // namespace
+
+ResultParameters readResultParameters(const std::string& path) {
+  return parseResultParameters(readResultText(path), path);
 }
 
 ResultParameters parseResultParameters(const std::string& text, const std::string& path) {
@@ -423,6 +434,75 @@ Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prep, const ResultP
                                 std::to_string(prep.study().problem.timing.segments));
   }
   return prep.startingPoint(r.parameters, path + ": $.solution.parameters");
+}
+
+namespace {
+
+OpenedResult readOpenedResult(const std::string& path) {
+  const std::string text = readResultText(path);
+  const ResultParameters params = parseResultParameters(text, path);  // also checks the JSON
+  const json j = json::parse(text);
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw std::invalid_argument(path + ": " + key + ": " + what);
+  };
+  if (!j.contains("study") || !j["study"].is_object())
+    fail("$.study", "missing (the study solved)");
+  const json& model = j["model"];
+  if (!model.contains("urdf") || !model["urdf"].is_string() ||
+      model["urdf"].get<std::string>().empty())
+    fail("$.model.urdf", "missing (the URDF solved)");
+  const json& sol = j["solution"];
+  const std::string status_text = sol.value("status", std::string());
+  std::optional<SolveStatus> status;
+  for (SolveStatus st :
+       {SolveStatus::Converged, SolveStatus::Infeasible, SolveStatus::IterationLimit,
+        SolveStatus::Cancelled, SolveStatus::Failed}) {
+    if (status_text == toString(st)) status = st;
+  }
+  if (!status) fail("$.solution.status", "'" + status_text + "' is not a solve status");
+  // The study as solved: its model is the file's (absolute) URDF; anything else relative
+  // (package paths) is resolved against the result's folder.
+  Study study = parseStudy(j["study"].dump(), path + " ($.study)");
+  study.urdf_path = model["urdf"].get<std::string>();
+  const std::string dir =
+      fs::path(path).has_parent_path() ? fs::path(path).parent_path().string() : std::string(".");
+  OpenedResult out;
+  try {
+    out.prepared = PreparedStudy::prepare(study, dir, PreparedStudy::Purpose::Edit);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": its study cannot be prepared: " + e.what());
+  }
+  SolveResult& r = out.result;
+  r.P = warmStartFromParameters(*out.prepared, params, path);
+  ChainData data;
+  try {
+    r.evaluation = out.prepared->problem().evaluate(r.P, data);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(
+        path + ": $.solution.parameters: cannot be evaluated: " + std::string(e.what()));
+  }
+  r.status = *status;
+  auto integer = [&](const char* key) {
+    const json v = sol.value(key, json());
+    return v.is_number_integer() ? static_cast<int>(v.get<long long>()) : 0;
+  };
+  r.message = sol.value("message", std::string());
+  r.iterations = integer("iterations");
+  r.evaluations = integer("evaluations");
+  r.restarts = integer("restarts");
+  const json wall = sol.value("wall_time_s", json());
+  r.wall_time_s = wall.is_number() ? wall.get<double>() : 0.0;
+  return out;
+}
+
+}  // namespace
+
+OpenedResult openResultFile(const std::string& path) {
+  try {
+    return readOpenedResult(path);
+  } catch (const json::exception& e) {  // a key of the wrong type
+    throw std::invalid_argument(path + ": a value of the wrong type (" + e.what() + ")");
+  }
 }
 
 }  // namespace gs

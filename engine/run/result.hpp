@@ -4,6 +4,7 @@
 // column named with its unit). Texts are built in memory; writeResultFiles writes them
 // atomically, all or nothing.
 
+#include <memory>
 #include <string>
 
 #include "optim/limits.hpp"
@@ -68,5 +69,17 @@ Eigen::VectorXd warmStartFromResult(const PreparedStudy& prepared, const std::st
 Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prepared,
                                         const ResultParameters& parameters,
                                         const std::string& source);
+
+/// A result file (`optimize`'s result.json, a sweep's result-v*.json, the app's export)
+/// opened to be looked at: its own study ($.study, with the model $.model.urdf names),
+/// prepared, and the solve re-evaluated at $.solution.parameters; the status, message,
+/// iterations, evaluations, restarts and wall time are the file's. Throws
+/// std::invalid_argument naming the file and the key at fault, or what in the model no
+/// longer fits the file (another chain, stance sole or n).
+struct OpenedResult {
+  std::shared_ptr<const PreparedStudy> prepared;
+  SolveResult result;
+};
+OpenedResult openResultFile(const std::string& path);
 
 }  // namespace gs

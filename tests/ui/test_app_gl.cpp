@@ -10,12 +10,14 @@
 #include <QImage>
 #include <QPainter>
 #include <QTabWidget>
+#include <QTableWidget>
 
 #include "ui/charts/joint_chart.hpp"
 #include "ui/render/gait_gl_view.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/study_document.hpp"
+#include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
 #include "widget_support.hpp"
 
@@ -121,6 +123,16 @@ class TestAppGl : public QObject {
     }
     const QImage frame = gl->grabFramebuffer();
     QVERIFY(frame.save(QDir(out).filePath("main-window-3d-frame.png")));
+
+    // After an edit the result is stale: the banner and every chart say so.
+    w.editor()->jointTable()->item(5, 3)->setText("1.25");
+    QVERIFY(w.resultIsStale());
+    rv->setCurrentIndex(1);  // joint curves
+    QTest::qWait(50);
+    const QImage stale = w.grab().toImage();
+    QVERIFY(stale.save(QDir(out).filePath("main-window-stale.png")));
+    w.action("actionUndo")->trigger();
+    QVERIFY(!w.resultIsStale());
 
     // The velocity sweep dialog after a short sweep (a coarser grid keeps it quick).
     SweepDialog* dlg = startSweep<MainWindow, SweepDialog>(w, 0.10, 0.40, 0.05);

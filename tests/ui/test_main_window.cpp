@@ -919,13 +919,155 @@ class TestMainWindow : public QObject {
     w.action("actionRedo")->trigger();
     QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
     // File ▸ Open URDF… makes it the study's model (an undoable edit): here the same model
-    // by another path, so the overrides are cleared and the study still runs.
+    // by another path, so the overrides of its joints (same names) are kept.
     QVERIFY(w.openUrdf(GAITSTUDIO_SPEJBL_URDF));
     QCOMPARE(QString::fromStdString(w.document()->study().urdf_path),
              QFileInfo(GAITSTUDIO_SPEJBL_URDF).absoluteFilePath());
-    QVERIFY(w.document()->study().joints.empty());
-    w.action("actionUndo")->trigger();  // back to the override
     QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
+    QVERIFY2(w.statusBar()->currentMessage().contains("kept"),
+             qPrintable(w.statusBar()->currentMessage()));
+    w.action("actionUndo")->trigger();  // back to the old path, the override still there
+    QCOMPARE(*w.document()->study().joints.at(joint).effort_Nm, 1.25);
+  }
+
+  // Regression (issue #15, "stale state"): after an edit the old result stayed with no mark
+  // and its charts showed the old limits. Now the banner and every chart say it is stale,
+  // and undoing the edit makes it current again.
+  void aResultIsMarkedStaleAfterAnEditAndCurrentAfterUndo() {
+    const QString study = writeStudy(tmp_.filePath("stale.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    w.show();
+    QVERIFY(w.resultBanner()->isHidden());  // no result, no banner
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QVERIFY(w.lastOutcome());
+    QVERIFY(!w.resultIsStale());
+    QVERIFY(w.resultBanner()->isVisible());
+    QVERIFY2(w.resultBanner()->text().contains("run of stale.json"),
+             qPrintable(w.resultBanner()->text()));
+    QVERIFY(!w.resultBanner()->text().contains("Stale"));
+    QVERIFY(w.resultViews()->jointChart(0)->title().isEmpty());
+    // An edit: the joint table's effort of one joint.
+    w.editor()->jointTable()->item(5, 3)->setText("1.25");
+    QVERIFY(w.resultIsStale());
+    QVERIFY2(w.resultBanner()->text().contains("Stale"), qPrintable(w.resultBanner()->text()));
+    for (int i = 0; i < 3; ++i)
+      QVERIFY2(w.resultViews()->jointChart(i)->title().contains("Stale"),
+               qPrintable(w.resultViews()->jointChart(i)->title()));
+    QVERIFY(w.resultViews()->forceChart()->title().contains("Stale"));
+    QVERIFY(w.resultViews()->summaryHtml().contains("Stale"));
+    // The report and exported charts say so too: they are drawn from the same views.
+    w.action("actionUndo")->trigger();
+    QVERIFY(!w.resultIsStale());
+    QVERIFY(!w.resultBanner()->text().contains("Stale"));
+    QVERIFY(w.resultViews()->jointChart(0)->title().isEmpty());
+    QVERIFY(!w.resultViews()->summaryHtml().contains("Stale"));
+  }
+
+  // Regression: after File ▸ Open URDF the sweep dialog still listed the old model's points,
+  // and opening one showed the old gait under the new model's header; an opened sweep point
+  // was not labelled as one; Save As left the Study dock's header on the old file name.
+  void openUrdfClearsTheSweepAndPointsAndSaveAsSayWhereTheyCameFrom() {
+    const QString study = writeStudy(tmp_.filePath("labels.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    SweepDialog* dlg = startSweep<MainWindow, SweepDialog>(w, 0.28, 0.30, 0.02);
+    QVERIFY(dlg);
+    QSignalSpy finished(dlg, &SweepDialog::sweepFinished);
+    QVERIFY(finished.wait(120000));
+    QVERIFY(QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 10000));
+    QVERIFY(dlg->openGridPoint(1));
+    QVERIFY2(w.resultBanner()->text().contains("sweep point 0.3000 m/s"),
+             qPrintable(w.resultBanner()->text()));
+    QVERIFY2(w.resultBanner()->text().contains("sweep of labels.json"),
+             qPrintable(w.resultBanner()->text()));
+    QVERIFY(!w.resultIsStale());
+    // Another URDF (here the same robot by another path: another model to the study).
+    const QString copy = tmp_.filePath("spejbl-copy.urdf");
+    QFile::remove(copy);
+    QVERIFY(QFile::copy(GAITSTUDIO_SPEJBL_URDF, copy));
+    // Its meshes are found relative to the URDF: give the copy the original's folder.
+    QDir(tmp_.path()).mkpath("meshes");
+    const QDir meshes(QFileInfo(GAITSTUDIO_SPEJBL_URDF).absolutePath() + "/meshes");
+    for (const QFileInfo& m : meshes.entryInfoList(QDir::Files))
+      QFile::copy(m.absoluteFilePath(), tmp_.filePath("meshes/" + m.fileName()));
+    QVERIFY2(w.openUrdf(copy), qPrintable(w.lastError()));
+    QVERIFY(!dlg->outcome());
+    QCOMPARE(dlg->table()->rowCount(), 0);
+    QVERIFY(!dlg->openGridPoint(0));
+    QVERIFY(w.lastOutcome());  // still shown, but as another model's
+    QVERIFY(w.resultIsStale());
+    QVERIFY(w.resultBanner()->text().contains("Stale"));
+    // Save As: the Study dock's header names the new file.
+    QVERIFY(w.editor()->modelLabel()->text().contains("labels.json"));
+    QVERIFY(w.saveStudyAs(tmp_.filePath("renamed.json")));
+    QVERIFY2(w.editor()->modelLabel()->text().contains("renamed.json"),
+             qPrintable(w.editor()->modelLabel()->text()));
+    QVERIFY(!w.editor()->modelLabel()->text().contains("labels.json"));
+  }
+
+  // File ▸ Open reads a result file written by the CLI or by an export: the gait is shown
+  // with the file named as its source, the study in the editor stays; a broken result file
+  // is refused with a dialog and changes nothing.
+  void fileOpenShowsAResultFileLabelledWithItsSource() {
+    const QString study = writeStudy(tmp_.filePath("result-source.json"), fastStudyJson());
+    QString exported = tmp_.filePath("exported-result.json");
+    double cost_J = 0;
+    {
+      MainWindow w(fresh(study));
+      QSignalSpy done(&w, &MainWindow::runFinished);
+      QVERIFY(w.startOptimise());
+      QVERIFY(waitForRun(w, done));
+      QVERIFY(w.exportTrajectoriesJson(exported));
+      cost_J = w.lastOutcome()->view.cost_J;
+    }
+    MainWindow w(fresh());  // the paper study in the editor
+    const std::string before = studyToJson(w.document()->study());
+    QVERIFY2(w.openStudy(exported), qPrintable(w.lastError()));
+    QVERIFY(w.lastOutcome());
+    QCOMPARE(studyToJson(w.document()->study()), before);
+    QVERIFY(std::abs(w.lastOutcome()->view.cost_J - cost_J) <= 1e-9 * std::abs(cost_J));
+    QVERIFY2(w.resultBanner()->text().contains("result file"),
+             qPrintable(w.resultBanner()->text()));
+    QVERIFY(w.resultBanner()->text().contains("exported-result.json"));
+    QVERIFY(w.resultIsStale());  // the fast study's result, not the paper study's
+    QVERIFY(w.action("actionExportReport")->isEnabled());
+    // A broken one: refused, and the shown result stays.
+    std::ifstream exported_in(exported.toStdString());
+    json broken = json::parse(exported_in);
+    broken["solution"]["parameters"] = json::array({1.0, 2.0});
+    DialogAnswerer answer;
+    const QString bad = writeText(tmp_.filePath("broken-result.json"), broken.dump());
+    QVERIFY(!w.openStudy(bad));
+    QVERIFY2(w.lastError().contains("broken-result.json"), qPrintable(w.lastError()));
+    QVERIFY(w.resultBanner()->text().contains("exported-result.json"));
+    QCOMPARE(studyToJson(w.document()->study()), before);
+  }
+
+  // File ▸ Open reads the CLI's sweep.json: the sweep dialog shows it as if it had run here,
+  // and a point opens labelled as a point of that file.
+  void fileOpenShowsACliSweepInTheSweepDialog() {
+    const QString study = writeStudy(tmp_.filePath("cli-sweep.json"), fastStudyJson());
+    const QString out = tmp_.filePath("cli-sweep-out");
+    const std::string cmd = std::string("'") + GAITSTUDIO_CLI +
+                            "' sweep --speeds 0.28:0.30:0.02 --refine 0 --jobs 2 --quiet --out '" +
+                            out.toStdString() + "' --study '" + study.toStdString() +
+                            "' >/dev/null 2>&1";
+    QCOMPARE(std::system(cmd.c_str()), 0);
+    MainWindow w(fresh(study));
+    QVERIFY2(w.openStudy(out + "/sweep.json"), qPrintable(w.lastError()));
+    SweepDialog* dlg = w.sweepDialog();
+    QVERIFY(dlg->isVisible());
+    QVERIFY(dlg->outcome());
+    QCOMPARE(dlg->table()->rowCount(), 2);
+    QVERIFY2(dlg->statusLabel()->text().contains("sweep.json"),
+             qPrintable(dlg->statusLabel()->text()));
+    QVERIFY(!dlg->table()->item(1, 5)->text().isEmpty());  // what limits it, per point
+    QVERIFY(dlg->openGridPoint(1));
+    QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.30) < 1e-6);
+    QVERIFY2(w.resultBanner()->text().contains("sweep point 0.3000 m/s of the sweep file"),
+             qPrintable(w.resultBanner()->text()));
+    dlg->close();
   }
 
   void theWindowLayoutPersists() {

@@ -2,6 +2,7 @@
 gaitstudio_qt_test(test_main_window SOURCES test_main_window.cpp widget_support.hpp THREADED TIMEOUT 400)
 # Alone on the machine: it measures the event loop's latency during a solve.
 set_tests_properties(test_main_window PROPERTIES RUN_SERIAL TRUE)
+add_dependencies(test_main_window gaitstudio-cli)  # File ▸ Open of the CLI's sweep.json
 # The app with its 3D view on a real GL context (xvfb), writing screenshots after a solve.
 gaitstudio_qt_test(test_app_gl SOURCES test_app_gl.cpp widget_support.hpp GL THREADED TIMEOUT 300)
 # The app under hostile conditions: close, cancel and open during runs and sweeps; writes onto

@@ -2,8 +2,11 @@
 
 #include <QCoreApplication>
 #include <QEvent>
+#include <QTime>
 
 #include <exception>
+
+#include "io/study.hpp"
 
 namespace gs::ui {
 
@@ -80,32 +83,43 @@ void EngineRunner::startJob(Body body) {
 }
 
 bool EngineRunner::startSolve(const Study& study, const QString& study_dir,
-                              std::optional<Eigen::VectorXd> warm) {
+                              std::optional<Eigen::VectorXd> warm, const QString& label) {
   if (thread_) return false;
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   auto cancel = cancel_;
   const std::string dir = study_dir.toStdString();
-  startJob<SolveOutcome>([this, study, dir, warm = std::move(warm), cancel](SolveOutcome& out) {
-    std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
-    out.prepared = prepared;
-    const Eigen::VectorXd P0 = prepared->startingPoint(warm, "warm start");
-    auto result = std::make_shared<SolveResult>(solveGait(
-        prepared->chain(), prepared->problem(), P0, prepared->study().solver,
-        [this](const IterationReport& r) { post([this, r] { Q_EMIT solveProgress(r); }); },
-        cancel.get()));
-    out.view = GaitViewData::from(*prepared, *result);
-    out.result = std::move(result);
-  });
+  const QString source = tr("run of %1 at %2")
+                             .arg(label.isEmpty() ? tr("the study") : label,
+                                  QTime::currentTime().toString("HH:mm:ss"));
+  startJob<SolveOutcome>(
+      [this, study, dir, warm = std::move(warm), cancel, source](SolveOutcome& out) {
+        out.basis_json = studyToJson(study);
+        out.source = source;
+        std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
+        out.prepared = prepared;
+        const Eigen::VectorXd P0 = prepared->startingPoint(warm, "warm start");
+        auto result = std::make_shared<SolveResult>(solveGait(
+            prepared->chain(), prepared->problem(), P0, prepared->study().solver,
+            [this](const IterationReport& r) { post([this, r] { Q_EMIT solveProgress(r); }); },
+            cancel.get()));
+        out.view = GaitViewData::from(*prepared, *result);
+        out.result = std::move(result);
+      });
   return true;
 }
 
 bool EngineRunner::startSweep(const Study& study, const QString& study_dir,
-                              const SweepSettings& settings) {
+                              const SweepSettings& settings, const QString& label) {
   if (thread_) return false;
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   auto cancel = cancel_;
   const std::string dir = study_dir.toStdString();
-  startJob<SweepOutcome>([this, study, dir, settings, cancel](SweepOutcome& out) {
+  const QString source = tr("sweep of %1 at %2")
+                             .arg(label.isEmpty() ? tr("the study") : label,
+                                  QTime::currentTime().toString("HH:mm:ss"));
+  startJob<SweepOutcome>([this, study, dir, settings, cancel, source](SweepOutcome& out) {
+    out.basis_json = studyToJson(study);
+    out.source = source;
     std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
     out.prepared = prepared;
     int done = 0;

@@ -31,6 +31,13 @@ struct SolveOutcome {
   std::shared_ptr<const SolveResult> result;      ///< null if preparing or solving threw
   GaitViewData view;
   QString error;  ///< set when result is null
+  /// The study this result answers, as studyToJson writes it: the document's study when the
+  /// run started (for a sweep point, the sweep's base study; for a result file, the study it
+  /// holds). The shown result is stale once the document's study differs from it.
+  std::string basis_json;
+  /// Where the result came from, in words for the window ("run of paper.json at 17:02:11",
+  /// "sweep point 0.3000 m/s …", "result file …/result.json").
+  QString source;
 };
 
 /// One finished solve of a sweep, as reported while it runs.
@@ -47,6 +54,8 @@ struct SweepOutcome {
   std::shared_ptr<const PreparedStudy> prepared;
   std::shared_ptr<const SweepResult> result;
   QString error;
+  std::string basis_json;  ///< the sweep's base study (SolveOutcome::basis_json)
+  QString source;          ///< "sweep of paper.json at 17:05:40"
 };
 
 class EngineRunner : public QObject {
@@ -57,11 +66,13 @@ class EngineRunner : public QObject {
 
   bool isRunning() const { return thread_ != nullptr; }
   /// Starts solving `study` (relative model paths resolved against `study_dir`); false if a
-  /// run is already in flight. `warm`: the solver's start (else the study's).
+  /// run is already in flight. `warm`: the solver's start (else the study's). `label` names
+  /// the study in the outcome's source ("run of LABEL at HH:MM:SS").
   bool startSolve(const Study& study, const QString& study_dir,
-                  std::optional<Eigen::VectorXd> warm = std::nullopt);
+                  std::optional<Eigen::VectorXd> warm = std::nullopt, const QString& label = {});
   /// Starts a speed sweep of `study` over `settings`.
-  bool startSweep(const Study& study, const QString& study_dir, const SweepSettings& settings);
+  bool startSweep(const Study& study, const QString& study_dir, const SweepSettings& settings,
+                  const QString& label = {});
   /// Asks the run in flight to stop at its next evaluation (idempotent).
   void cancel();
   /// Blocks until the worker thread has ended (after cancel(), within one evaluation), then

@@ -10,9 +10,12 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontDatabase>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QKeySequence>
 #include <QLabel>
 #include <QMenu>
@@ -30,6 +33,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/study.hpp"
 #include "run/result.hpp"
 #include "run/study_defaults.hpp"
 #include "ui/widgets/progress_panel.hpp"
@@ -52,6 +56,15 @@ bool isStudyFile(const QString& path) {
 }
 bool isUrdfFile(const QString& path) {
   return path.endsWith(".urdf", Qt::CaseInsensitive);
+}
+
+/// The top-level "format" of a JSON file ("gaitstudio.study", "gaitstudio.result", …);
+/// empty if it cannot be read or has none (then it is opened as a study, whose loader says
+/// what is wrong).
+QString jsonFormat(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly) || f.size() > (qint64{256} << 20)) return {};
+  return QJsonDocument::fromJson(f.readAll()).object().value("format").toString();
 }
 
 }  // namespace
@@ -103,8 +116,21 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   progress_dock->setWidget(progress_);
   addDockWidget(Qt::BottomDockWidgetArea, progress_dock);
 
-  views_ = new ResultViews(this);
-  setCentralWidget(views_);
+  // The result views under a one-line banner: where the shown result came from, and whether
+  // it is still the study's.
+  auto* centre = new QWidget(this);
+  auto* centre_layout = new QVBoxLayout(centre);
+  centre_layout->setContentsMargins(0, 0, 0, 0);
+  centre_layout->setSpacing(0);
+  result_banner_ = new QLabel(centre);
+  result_banner_->setObjectName("resultBanner");
+  result_banner_->setWordWrap(true);
+  result_banner_->setContentsMargins(8, 4, 8, 4);
+  result_banner_->hide();
+  views_ = new ResultViews(centre);
+  centre_layout->addWidget(result_banner_);
+  centre_layout->addWidget(views_, 1);
+  setCentralWidget(centre);
 
   run_label_ = new QLabel(this);
   statusBar()->addPermanentWidget(run_label_);
@@ -114,6 +140,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   connect(doc_, &StudyDocument::studyChanged, this, [this] {
     updateActions();
     updateTitle();
+    updateResultBanner();
   });
   connect(doc_, &StudyDocument::modifiedChanged, this, [this] { updateTitle(); });
   connect(doc_, &StudyDocument::pathChanged, this, [this](const QString& p) {
@@ -169,22 +196,26 @@ void MainWindow::buildActions() {
     if (!key.isEmpty()) a->setShortcut(key);
     return a;
   };
-  connect(make("actionOpenStudy", tr("Open &Study…"), QKeySequence::Open), &QAction::triggered,
-          this, [this] {
-            const QString p = QFileDialog::getOpenFileName(this, tr("Open study"), doc_->studyDir(),
-                                                           tr("Studies (*.json);;All files (*)"));
+  connect(make("actionOpenStudy", tr("&Open Study or Result…"), QKeySequence::Open),
+          &QAction::triggered, this, [this] {
+            const QString p = QFileDialog::getOpenFileName(
+                this, tr("Open a study or a result"), dialogFolder("openFolder"),
+                tr("Studies and results (*.json);;All files (*)"));
+            rememberFolder("openFolder", p);
             if (!p.isEmpty()) openStudy(p);
           });
   connect(make("actionNewStudyFromUrdf", tr("&New Study from URDF…"), QKeySequence::New),
           &QAction::triggered, this, [this] {
-            const QString p =
-                QFileDialog::getOpenFileName(this, tr("New study from URDF"), doc_->studyDir(),
-                                             tr("URDF (*.urdf);;All files (*)"));
+            const QString p = QFileDialog::getOpenFileName(this, tr("New study from URDF"),
+                                                           dialogFolder("urdfFolder"),
+                                                           tr("URDF (*.urdf);;All files (*)"));
+            rememberFolder("urdfFolder", p);
             if (!p.isEmpty()) newStudyFromUrdf(p);
           });
   connect(make("actionOpenUrdf", tr("Open &URDF…")), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open URDF"), doc_->studyDir(),
-                                                   tr("URDF (*.urdf);;All files (*)"));
+    const QString p = QFileDialog::getOpenFileName(
+        this, tr("Open URDF"), dialogFolder("urdfFolder"), tr("URDF (*.urdf);;All files (*)"));
+    rememberFolder("urdfFolder", p);
     if (!p.isEmpty()) openUrdf(p);
   });
   connect(make("actionSave", tr("&Save Study"), QKeySequence::Save), &QAction::triggered, this,
@@ -208,35 +239,38 @@ void MainWindow::buildActions() {
   connect(make("actionCancel", tr("&Cancel"), QKeySequence(Qt::Key_Escape)), &QAction::triggered,
           this, &MainWindow::cancelRun);
   connect(make("actionSweep", tr("Velocity &sweep…")), &QAction::triggered, this, [this] {
-    if (!sweep_) {
-      sweep_ = new SweepDialog(doc_, runner_, this);
-      connect(sweep_, &SweepDialog::pointOpened, this, &MainWindow::showOutcome);
-    }
-    sweep_->show();
-    sweep_->raise();
+    SweepDialog* dlg = sweepDialog();
+    dlg->show();
+    dlg->raise();
   });
   connect(make("actionExportCsv", tr("Trajectories as &CSV…")), &QAction::triggered, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(
-        this, tr("Export samples"), doc_->studyDir() + "/samples.csv", tr("CSV (*.csv)"));
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export samples"),
+                                                   dialogFolder("exportFolder") + "/samples.csv",
+                                                   tr("CSV (*.csv)"));
+    rememberFolder("exportFolder", p);
     if (!p.isEmpty()) exportTrajectoriesCsv(p);
   });
   connect(make("actionExportJson", tr("Trajectories as &JSON (result file)…")), &QAction::triggered,
           this, [this] {
             const QString p = QFileDialog::getSaveFileName(
-                this, tr("Export result"), doc_->studyDir() + "/result.json", tr("JSON (*.json)"));
+                this, tr("Export result"), dialogFolder("exportFolder") + "/result.json",
+                tr("JSON (*.json)"));
+            rememberFolder("exportFolder", p);
             if (!p.isEmpty()) exportTrajectoriesJson(p);
           });
   for (const QString& fmt : {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
     connect(make("actionExportCharts_" + fmt, tr("Every chart as %1…").arg(fmt.toUpper())),
             &QAction::triggered, this, [this, fmt] {
               const QString d = QFileDialog::getExistingDirectory(this, tr("Export charts into"),
-                                                                  doc_->studyDir());
+                                                                  dialogFolder("exportFolder"));
+              if (!d.isEmpty()) rememberFolder("exportFolder", d + "/.");
               if (!d.isEmpty()) exportCharts(d, fmt);
             });
   }
   connect(make("actionExportReport", tr("&Report (PDF)…")), &QAction::triggered, this, [this] {
     const QString p = QFileDialog::getSaveFileName(
-        this, tr("Export report"), doc_->studyDir() + "/report.pdf", tr("PDF (*.pdf)"));
+        this, tr("Export report"), dialogFolder("exportFolder") + "/report.pdf", tr("PDF (*.pdf)"));
+    rememberFolder("exportFolder", p);
     if (!p.isEmpty()) exportReport(p);
   });
 }
@@ -299,6 +333,19 @@ void MainWindow::updateTitle() {
   setWindowModified(doc_->isModified());
 }
 
+QString MainWindow::dialogFolder(const QString& key) const {
+  if (restore_settings_) {
+    const QString last = QSettings().value(key).toString();
+    if (!last.isEmpty() && QFileInfo(last).isDir()) return last;
+  }
+  return doc_->studyDir();
+}
+
+void MainWindow::rememberFolder(const QString& key, const QString& chosen_file) {
+  if (chosen_file.isEmpty() || !restore_settings_) return;
+  QSettings().setValue(key, QFileInfo(chosen_file).absolutePath());
+}
+
 void MainWindow::addRecent(const QString& path) {
   if (path.isEmpty()) return;
   recent_.removeAll(path);
@@ -343,6 +390,57 @@ bool MainWindow::openDroppedOrChosen(const QString& path) {
   return openStudy(path);
 }
 
+bool MainWindow::openSweep(const QString& path) {
+  if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
+                            tr("The run's best point so far is dropped; the sweep file is shown "
+                               "in the sweep dialog."))) {
+    return false;
+  }
+  SweepDialog* dlg = sweepDialog();
+  if (!attempt(tr("Cannot open the sweep"), [&] { dlg->openFile(path); })) return false;
+  dlg->show();
+  dlg->raise();
+  statusBar()->showMessage(
+      tr("Opened the sweep %1 in the sweep dialog; click a point to see its gait")
+          .arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+SweepDialog* MainWindow::sweepDialog() {
+  if (!sweep_) {
+    sweep_ = new SweepDialog(doc_, runner_, this);
+    connect(sweep_, &SweepDialog::pointOpened, this, &MainWindow::showOutcome);
+  }
+  return sweep_;
+}
+
+bool MainWindow::openResult(const QString& path) {
+  const QString name = QFileInfo(path).fileName();
+  if (!stopRunBeforeOpening(name, tr("The run's best point so far is dropped; the result file "
+                                     "is shown instead."))) {
+    return false;
+  }
+  SolveOutcome o;
+  if (!attempt(tr("Cannot open the result"), [&] {
+        OpenedResult opened = openResultFile(path.toStdString());
+        o.prepared = opened.prepared;
+        o.result = std::make_shared<SolveResult>(std::move(opened.result));
+        o.view = GaitViewData::from(*o.prepared, *o.result);
+        o.basis_json = studyToJson(o.prepared->study());
+        o.source =
+            tr("result file %1").arg(QDir::toNativeSeparators(QFileInfo(path).absoluteFilePath()));
+      })) {
+    return false;
+  }
+  progress_->clear();
+  showOutcome(o);
+  statusBar()->showMessage(tr("Opened the result %1 (%2, %3); the study in the editor is unchanged")
+                               .arg(QDir::toNativeSeparators(path),
+                                    QString::fromStdString(o.view.model_name),
+                                    QString::fromStdString(o.view.status)));
+  return true;
+}
+
 bool MainWindow::maybeSave() {
   if (!doc_->isModified()) return true;
   QMessageBox box(QMessageBox::Question, tr("Unsaved study"),
@@ -379,6 +477,36 @@ void MainWindow::clearResult() {
   progress_->clear();
   if (sweep_) sweep_->clearResults();
   updateActions();
+  updateResultBanner();
+}
+
+bool MainWindow::resultIsStale() const {
+  return last_.result && studyToJson(doc_->study()) != last_.basis_json;
+}
+
+void MainWindow::updateResultBanner() {
+  if (!last_.result) {
+    result_banner_->hide();
+    views_->setStaleNote({});
+    return;
+  }
+  const QString source = last_.source.isEmpty() ? tr("a solve") : last_.source;
+  if (resultIsStale()) {
+    views_->setStaleNote(tr("Stale: not the study in the editor (%1)").arg(source));
+    result_banner_->setText(
+        tr("<b>Stale result</b> — the %1 answers another study than the editor's (edited "
+           "since, another model, or another study's result file). <b>Optimise</b> (Ctrl+R) "
+           "solves the editor's study.")
+            .arg(source.toHtmlEscaped()));
+    result_banner_->setStyleSheet(
+        QStringLiteral("QLabel { background: #fbe3c4; color: #5a2d00; }"));
+  } else {
+    views_->setStaleNote({});
+    result_banner_->setText(tr("Showing the result of the %1.").arg(source.toHtmlEscaped()));
+    result_banner_->setStyleSheet(
+        QStringLiteral("QLabel { background: #e6eef7; color: #1d2f45; }"));
+  }
+  result_banner_->show();
 }
 
 void MainWindow::showOpened() {
@@ -398,6 +526,10 @@ void MainWindow::showOpened() {
 }
 
 bool MainWindow::openStudy(const QString& path) {
+  // File ▸ Open takes the CLI's result and sweep files too.
+  const QString format = jsonFormat(path);
+  if (format == QLatin1String("gaitstudio.result")) return openResult(path);
+  if (format == QLatin1String("gaitstudio.sweep")) return openSweep(path);
   // Never swap the document under a running worker: the run is stopped first, or the open
   // does not happen. (The worker holds its own copy of the study, but its outcome would land
   // on the new study's views.)
@@ -502,10 +634,31 @@ bool MainWindow::openUrdf(const QString& path) {
                                "current model."))) {
     return false;
   }
-  if (!attempt(tr("Cannot open the URDF"), [&] { doc_->replaceModel(path); })) return false;
+  const std::size_t overrides = doc_->study().joints.size();
+  QStringList dropped;
+  if (!attempt(tr("Cannot open the URDF"), [&] { dropped = doc_->replaceModel(path); }))
+    return false;
+  // The sweep's points were solved for the old model: they go. The shown result stays,
+  // marked stale by the banner (its study is not the document's any more).
+  if (sweep_) sweep_->clearResults();
+  updateResultBanner();
+  const std::size_t kept = doc_->study().joints.size();
+  QString overrides_text;
+  if (overrides == 0) {
+    overrides_text = tr("the initial guess was cleared");
+  } else if (dropped.isEmpty()) {
+    overrides_text = tr("the joint overrides of all %1 joints were kept (same names); the "
+                        "initial guess was cleared")
+                         .arg(kept);
+  } else {
+    overrides_text = tr("joint overrides kept for %1 joints, dropped for %2 (%3: not on the "
+                        "new model's legs, or outside its limits); the initial guess was cleared")
+                         .arg(kept)
+                         .arg(dropped.size())
+                         .arg(dropped.join(", "));
+  }
   statusBar()->showMessage(
-      tr("Model %1 loaded (joint overrides and the initial guess were cleared)")
-          .arg(QDir::toNativeSeparators(path)));
+      tr("Model %1 loaded; %2").arg(QDir::toNativeSeparators(path), overrides_text));
   return true;
 }
 
@@ -529,7 +682,9 @@ bool MainWindow::startOptimise() {
   if (!editor_->isValid() || runner_->isRunning()) return false;
   progress_->clear();
   progress_->setStatus(tr("Preparing %1…").arg(QFileInfo(doc_->path()).fileName()));
-  if (!runner_->startSolve(doc_->study(), doc_->studyDir())) return false;
+  if (!runner_->startSolve(doc_->study(), doc_->studyDir(), std::nullopt,
+                           QFileInfo(doc_->path()).fileName()))
+    return false;
   statusBar()->showMessage(tr("Optimising…"));
   updateActions();
   return true;
@@ -584,6 +739,7 @@ void MainWindow::onSolveFinished(const SolveOutcome& outcome) {
 void MainWindow::showOutcome(const SolveOutcome& outcome) {
   if (!outcome.result) return;
   last_ = outcome;
+  updateResultBanner();
   try {
     views_->setModel(*outcome.prepared);
   } catch (const std::exception& e) {  // the 3D tab says why; the charts still show the result

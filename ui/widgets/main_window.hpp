@@ -42,7 +42,17 @@ class MainWindow : public QMainWindow {
 
   // Commands (also the menus' actions). Each reports failure in a dialog and keeps the
   // current study; the bool says whether it succeeded.
+  /// Opens a study file; a result file (format gaitstudio.result: the CLI's result.json, a
+  /// sweep's result-v*.json, an export) is shown with openResult instead.
   bool openStudy(const QString& path);
+  /// Shows a result file's gait in every view, labelled with where it came from; the study
+  /// in the editor stays (the banner says whether the result is that study's).
+  bool openResult(const QString& path);
+  /// Shows a sweep file (`gaitstudio-cli sweep`'s sweep.json and its result files) in the
+  /// sweep dialog, whose points open as for a sweep run here.
+  bool openSweep(const QString& path);
+  /// The velocity sweep dialog (made on first use).
+  SweepDialog* sweepDialog();
   /// Points the current study at another URDF (an undoable edit; File ▸ Open URDF…).
   bool openUrdf(const QString& path);
   /// A new study for a robot (File ▸ New Study from URDF…, or a URDF dropped on the window):
@@ -70,6 +80,13 @@ class MainWindow : public QMainWindow {
   ResultViews* resultViews() const { return views_; }
   EngineRunner* runner() const { return runner_; }
   const SolveOutcome* lastOutcome() const { return last_.result ? &last_ : nullptr; }
+  /// Whether the shown result answers another study than the one in the editor (edited
+  /// since, another model, a sweep point's or a file's own study): the banner above the
+  /// views and every chart then say so.
+  bool resultIsStale() const;
+  /// The line above the result views: where the shown result came from, and whether it is
+  /// stale (hidden when there is no result).
+  QLabel* resultBanner() const { return result_banner_; }
   QAction* action(const QString& name) const;
   QStringList recentFiles() const { return recent_; }
   /// The text of the last error dialog shown (for tests and the status bar).
@@ -90,6 +107,10 @@ class MainWindow : public QMainWindow {
   void updateActions();
   void updateTitle();
   void addRecent(const QString& path);
+  /// Where a file dialog starts: the folder last chosen for `key` ("openFolder",
+  /// "urdfFolder", "exportFolder"; QSettings), else the study's folder.
+  QString dialogFolder(const QString& key) const;
+  void rememberFolder(const QString& key, const QString& chosen_file);
   void rebuildRecentMenu();
   void showError(const QString& title, const QString& text);
   /// Runs `f`; if it throws, shows the error under `title` and returns false.
@@ -111,6 +132,8 @@ class MainWindow : public QMainWindow {
   void clearResult();
   /// "Opened PATH" in the status bar, with the leg limits a run still waits for.
   void showOpened();
+  /// The banner and the views' stale note, from the shown result and the document's study.
+  void updateResultBanner();
 
   StudyDocument* doc_ = nullptr;
   StudyEditor* editor_ = nullptr;
@@ -120,6 +143,7 @@ class MainWindow : public QMainWindow {
   QPointer<SweepDialog> sweep_;
   QMenu* recent_menu_ = nullptr;
   QLabel* run_label_ = nullptr;
+  QLabel* result_banner_ = nullptr;
   QStringList recent_;
   SolveOutcome last_;
   QString last_error_;

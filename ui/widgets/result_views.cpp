@@ -2,6 +2,8 @@
 
 #include <QBuffer>
 #include <QChartView>
+#include <QColor>
+#include <QFont>
 #include <QDir>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -195,8 +197,30 @@ void ResultViews::setResult(const GaitViewData& view) {
 
 void ResultViews::clearResult() {
   view_ = GaitViewData{};
+  stale_note_.clear();
   summary_->setHtml(noResultHtml());
   rebuildCharts();
+}
+
+void ResultViews::setStaleNote(const QString& note) {
+  if (note == stale_note_) return;
+  stale_note_ = note;
+  if (!view_.empty()) summary_->setHtml(summaryHtml());
+  applyStaleNote();
+}
+
+void ResultViews::applyStaleNote() {
+  for (QChartView* v :
+       {joint_views_[0], joint_views_[1], joint_views_[2], force_view_, friction_view_}) {
+    if (!v || !v->chart()) continue;
+    v->chart()->setTitle(
+        stale_note_.isEmpty() || view_.empty() ? QString() : QStringLiteral("⚠ ") + stale_note_);
+    v->chart()->setTitleBrush(QColor(0xa0, 0x4a, 0x00));
+    QFont f = v->chart()->titleFont();  // small: the plot keeps its height
+    f.setPointSizeF(8.5);
+    f.setBold(true);
+    v->chart()->setTitleFont(f);
+  }
 }
 
 QString ResultViews::noResultHtml() {
@@ -232,6 +256,7 @@ void ResultViews::rebuildCharts() {
   friction_ = new FrictionChart(view_);
   replaceChart(friction_view_, friction_);
   cop_->setData(view_);
+  applyStaleNote();
   if (gl_ && gl_->scene()) {
     try {
       gl_->setGait(view_);
@@ -287,8 +312,12 @@ QString ResultViews::summaryHtml() const {
   auto row = [](const QString& k, const QString& val) {
     return QStringLiteral("<tr><td>%1</td><td><b>%2</b></td></tr>").arg(k, val);
   };
-  QString html = tr("<h3>%1 — %2</h3>")
-                     .arg(QString::fromStdString(v.model_name), QString::fromStdString(v.status));
+  QString html;
+  if (!stale_note_.isEmpty())
+    html += QStringLiteral("<p style=\"color:#a04a00\"><b>⚠ %1</b></p>")
+                .arg(stale_note_.toHtmlEscaped());
+  html += tr("<h3>%1 — %2</h3>")
+              .arg(QString::fromStdString(v.model_name), QString::fromStdString(v.status));
   html += "<table cellspacing=4>";
   html += row(tr("cost J_Γ = (1/d) ∫ΓᵀΓ dt"), QString::number(v.cost_J, 'g', 7) + " N² m s");
   html += row(tr("half-step length d"), QString::number(v.half_step_length_m, 'f', 4) + " m");

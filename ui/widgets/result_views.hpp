@@ -35,6 +35,11 @@ class ResultViews : public QTabWidget {
   void setResult(const GaitViewData& view);
   /// Back to "no result yet" (another study was opened: the old result is not its result).
   void clearResult();
+  /// Marks the shown result as not the study's current one (`note` says why, e.g. "stale:
+  /// the study was edited after this run"): in the summary's first line and as the title of
+  /// every chart, so an exported chart or report says so too. Empty: current again.
+  void setStaleNote(const QString& note);
+  const QString& staleNote() const { return stale_note_; }
   /// The robot the 3D view draws (meshes loaded once per URDF). Throws naming a bad mesh.
   void setModel(const PreparedStudy& prepared);
   /// The 3D view; null where the platform has no OpenGL (the tab then says so).
@@ -76,10 +81,12 @@ class ResultViews : public QTabWidget {
 
  private:
   void rebuildCharts();
+  void applyStaleNote();
   static QString noResultHtml();
   double halfStepTime(double t_s) const;
 
   GaitViewData view_;
+  QString stale_note_;
   double time_s_ = 0.0;
   std::bitset<12> shown_;
   QTextBrowser* summary_ = nullptr;

@@ -103,18 +103,34 @@ void StudyDocument::save(const QString& study_path) {
   undo_.setClean();
 }
 
-void StudyDocument::replaceModel(const QString& urdf_path) {
+QStringList StudyDocument::replaceModel(const QString& urdf_path) {
   Study s = study_;
   s.urdf_path = QFileInfo(urdf_path).absoluteFilePath().toStdString();
-  // Overrides of joints this model does not have would be refused: the new model starts
-  // from its own URDF limits.
+  s.initial_guess.reset();  // its length and meaning belong to the old model
+  // Overrides survive for the joints the new model's chain has by the same name (a re-export
+  // of the same robot, a moved file) and that its limits accept; the others are dropped, as
+  // they would be refused.
+  const std::map<std::string, JointLimitOverride> old = s.joints;
   s.joints.clear();
-  s.initial_guess.reset();
   std::shared_ptr<const PreparedStudy> prepared =
       PreparedStudy::prepare(s, studyDir().toStdString(), PreparedStudy::Purpose::Edit);  // throws
+  QStringList dropped;
+  for (const auto& [name, o] : old) {
+    Study one = s;
+    one.joints = {{name, o}};
+    try {
+      (void)one.limits(prepared->chain());
+      s.joints.emplace(name, o);
+    } catch (const std::invalid_argument&) {
+      dropped << QString::fromStdString(name);
+    }
+  }
+  if (!s.joints.empty())
+    prepared = PreparedStudy::prepare(s, studyDir().toStdString(), PreparedStudy::Purpose::Edit);
   prepared_ = std::move(prepared);
   undo_.push(
       new StudyEdit(this, study_, s, tr("Open URDF %1").arg(QFileInfo(urdf_path).fileName()), -1));
+  return dropped;
 }
 
 QString StudyDocument::check(const Study& candidate) const {

@@ -6,6 +6,7 @@
 
 #include <QObject>
 #include <QString>
+#include <QStringList>
 #include <QUndoStack>
 
 #include <functional>
@@ -31,8 +32,11 @@ class StudyDocument : public QObject {
   /// document's path becomes `study_path` and the undo stack is marked clean.
   void save(const QString& study_path);
   /// Points the study at another URDF (stored as an absolute path), loading and checking it
-  /// first. Throws naming the URDF and what is wrong; the document is then unchanged.
-  void replaceModel(const QString& urdf_path);
+  /// first. Joint overrides are kept for the joints of the same name on the new model's
+  /// chain; the initial guess is cleared. Returns the joints whose overrides were dropped
+  /// (no such joint, or limits the new model refuses). Throws naming the URDF and what is
+  /// wrong; the document is then unchanged.
+  QStringList replaceModel(const QString& urdf_path);
 
   /// The study being edited; its model path is absolute (save() writes it relative to the
   /// study file's folder).

@@ -264,6 +264,8 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   connect(doc_, &StudyDocument::studyChanged, this, [this] {
     if (!refreshing_) refresh();
   });
+  // Save As names another file: the header follows.
+  connect(doc_, &StudyDocument::pathChanged, this, [this] { refreshModelLabel(); });
   refresh();
 }
 
@@ -541,16 +543,20 @@ void StudyEditor::refresh() {
     it->edit->setText(formatNumber(it->get(s), it->integer));
   imposed_check_->setChecked(s.problem.imposed_speed_mps > 0);
   fields_["$.speed.imposed_mps"].edit->setEnabled(s.problem.imposed_speed_mps > 0);
+  refreshModelLabel();
+  refreshing_ = false;
+  refreshJoints();
+  refreshLocked();
+}
+
+void StudyEditor::refreshModelLabel() {
   const QString urdf = QString::fromStdString(doc_->prepared().urdfPath());
   model_label_->setText(tr("<b>%1</b> — %2, stance on %3, %4 kg<br><small>%5</small>")
                             .arg(QString::fromStdString(doc_->prepared().model().name()),
                                  QFileInfo(doc_->path()).fileName(),
-                                 QString::fromStdString(s.stance_sole))
+                                 QString::fromStdString(doc_->study().stance_sole))
                             .arg(doc_->prepared().chain().totalMass_kg(), 0, 'f', 3)
                             .arg(urdf.toHtmlEscaped()));
-  refreshing_ = false;
-  refreshJoints();
-  refreshLocked();
 }
 
 void StudyEditor::refreshJoints() {

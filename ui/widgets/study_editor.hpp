@@ -40,6 +40,8 @@ class StudyEditor : public QWidget {
   QLineEdit* field(const QString& key) const;
   /// The message label next to a field; null if none.
   QLabel* messageLabel(const QString& key) const;
+  /// The header above the fields (robot, study file, stance sole, mass, URDF).
+  QLabel* modelLabel() const { return model_label_; }
   QTableWidget* jointTable() const { return joints_; }
   /// The locked joints (one row each, the posture editable: $.model.locked_joints.<joint>).
   QTableWidget* lockedTable() const { return locked_; }
@@ -64,6 +66,8 @@ class StudyEditor : public QWidget {
   void onLockedChanged(QTableWidgetItem* item);
   void refreshLocked();
   void refresh();
+  /// The header: robot, study file name, stance sole, mass, URDF path.
+  void refreshModelLabel();
   void refreshJoints();
   void setError(const QString& key, const QString& message);
   void resetJoint(int row);

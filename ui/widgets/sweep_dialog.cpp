@@ -1,6 +1,8 @@
 #include "ui/widgets/sweep_dialog.hpp"
 
+#include <QDir>
 #include <QDoubleSpinBox>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -15,7 +17,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/study.hpp"
 #include "run/result.hpp"
+#include "run/sweep_file.hpp"
 #include "ui/charts/sweep_chart.hpp"
 #include "ui/widgets/study_document.hpp"
 
@@ -143,7 +147,8 @@ bool SweepDialog::start() {
   outcome_ = {};
   bar_->setRange(0, static_cast<int>(s.speeds_mps.size()));
   bar_->setValue(0);
-  if (!runner_->startSweep(doc_->study(), doc_->studyDir(), s)) return false;
+  if (!runner_->startSweep(doc_->study(), doc_->studyDir(), s, QFileInfo(doc_->path()).fileName()))
+    return false;
   mine_ = true;
   status_->setText(tr("Solving %1 speeds on %2 threads…").arg(s.speeds_mps.size()).arg(s.jobs));
   updateButtons();
@@ -171,9 +176,31 @@ void SweepDialog::onTick(const SweepTick& t) {
 void SweepDialog::onFinished(const SweepOutcome& o) {
   if (!mine_) return;
   mine_ = false;
-  outcome_ = o;
   updateButtons();
+  showSweep(o, {});
   Q_EMIT sweepFinished();
+}
+
+bool SweepDialog::openFile(const QString& path) {
+  if (runner_->isRunning() && mine_) return false;
+  SweepOutcome o;
+  try {
+    OpenedSweep opened = openSweepFile(path.toStdString());
+    o.prepared = opened.prepared;
+    o.result = std::make_shared<SweepResult>(std::move(opened.result));
+    o.basis_json = o.prepared ? studyToJson(o.prepared->study()) : std::string();
+    o.source =
+        tr("sweep file %1").arg(QDir::toNativeSeparators(QFileInfo(path).absoluteFilePath()));
+  } catch (const std::exception& e) {
+    status_->setText(tr("Cannot open %1: %2").arg(path, QString::fromStdString(e.what())));
+    throw;
+  }
+  showSweep(o, tr("From %1. ").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+void SweepDialog::showSweep(const SweepOutcome& o, const QString& prefix) {
+  outcome_ = o;
   if (!o.result) {
     status_->setText(tr("The sweep could not run: %1").arg(o.error));
     return;
@@ -208,7 +235,7 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
       table_->setItem(i, c, item);
     }
   }
-  QString text = r.cancelled ? tr("Cancelled. ") : QString();
+  QString text = prefix + (r.cancelled ? tr("Cancelled. ") : QString());
   text += std::isfinite(r.largest_feasible_speed_mps)
               ? tr("Largest feasible speed %1 m/s").arg(r.largest_feasible_speed_mps, 0, 'f', 4)
               : tr("No feasible speed found");
@@ -264,6 +291,8 @@ bool SweepDialog::openPoint(int index) {
     o.prepared = outcome_.prepared->withImposedSpeed(p.speed_mps);
     o.result = std::make_shared<SolveResult>(p.result);
     o.view = GaitViewData::from(*o.prepared, *o.result);
+    o.basis_json = outcome_.basis_json;
+    o.source = tr("sweep point %1 m/s of the %2").arg(p.speed_mps, 0, 'f', 4).arg(outcome_.source);
   } catch (const std::exception& e) {
     status_->setText(tr("Cannot open %1 m/s: %2")
                          .arg(p.speed_mps, 0, 'f', 4)

@@ -33,6 +33,11 @@ class SweepDialog : public QDialog {
   /// points are not that study's. Call only while no sweep of this dialog runs.
   void clearResults();
   const SweepOutcome* outcome() const { return outcome_.result ? &outcome_ : nullptr; }
+  /// Shows a sweep written by `gaitstudio-cli sweep` (sweep.json and its result files) as
+  /// if it had run here: table, chart, status, points to open. Throws std::invalid_argument
+  /// naming the file and what is wrong (the dialog keeps what it showed); false while a
+  /// sweep of this dialog runs.
+  bool openFile(const QString& path);
   /// Opens the kept solve of grid point `index` (emits openPoint); false if out of range.
   bool openGridPoint(int index);
   /// Opens point `index` of SweepChart's numbering (grid, then refinement).
@@ -49,6 +54,8 @@ class SweepDialog : public QDialog {
  private:
   void onTick(const SweepTick& tick);
   void onFinished(const SweepOutcome& outcome);
+  /// Table, chart and status of `outcome` (`prefix` starts the status line).
+  void showSweep(const SweepOutcome& outcome, const QString& prefix);
   void updateButtons();
 
   StudyDocument* doc_;
