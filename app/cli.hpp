@@ -9,6 +9,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }  // namespace CLI
 
 namespace gs {
@@ -45,6 +46,11 @@ void checkOutputFolder(const std::string& dir);
 
 /// `--package-path DIR`, one folder per occurrence, repeatable, appended to `into`.
 void addPackagePathOption(CLI::App& command, std::vector<std::string>& into);
+/// A string option's value may not be empty (so that an empty string means "not given").
+void refuseEmpty(CLI::App& command);
+/// For an integer option, before its range check: the value is written in base 10 (CLI11
+/// alone reads 010 as 8 and takes 0x2); leading zeros are dropped.
+CLI::Validator decimalInteger();
 
 /// The biped analysis as text (inspect, init): trunk, free base, legs with each joint's
 /// class and axis, soles, locked joints, symmetry, warnings.

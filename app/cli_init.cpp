@@ -81,6 +81,7 @@ Command addInit(CLI::App& cli) {
   c->add_option("--out", o->out, "The study file to write (default: ROBOT.json here)")
       ->type_name("STUDY.json");
   c->add_flag("--force", o->force, "Replace an existing study file");
+  refuseEmpty(*c);
   return {c, [o] { return init(*o); }};
 }
 

@@ -277,6 +277,7 @@ Command addInspect(CLI::App& cli) {
   c->add_option("--stance", o->stance, "The stance sole (default: the study's, else r_sole)")
       ->check(CLI::IsMember({"r_sole", "l_sole"}));
   c->add_flag("--json", o->json, "The summary as JSON (format gaitstudio.model-summary)");
+  refuseEmpty(*c);
   return {c, [o] { return inspect(*o); }};
 }
 

@@ -74,6 +74,30 @@ void addPackagePathOption(CLI::App& command, std::vector<std::string>& into) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
+void refuseEmpty(CLI::App& command) {
+  for (CLI::Option* o : command.get_options()) {
+    if (o->get_type_size() == 0 || o->get_name() == "--help") continue;  // flags
+    o->check(CLI::Validator(
+        [](std::string& value) {
+          return value.empty() ? std::string("an empty value (give a path or leave the option out)")
+                               : std::string();
+        },
+        "", "non-empty"));
+  }
+}
+
+CLI::Validator decimalInteger() {
+  return CLI::Validator(
+      [](std::string& value) {
+        const bool digits =
+            !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits) return "'" + value + "' is not a whole number";
+        value.erase(0, std::min(value.find_first_not_of('0'), value.size() - 1));
+        return std::string();
+      },
+      "", "base 10");
+}
+
 void printWritten(const std::string& dir, const std::vector<std::string>& paths) {
   namespace fs = std::filesystem;
   std::printf("wrote %zu file%s to %s:\n", paths.size(), paths.size() == 1 ? "" : "s", dir.c_str());
@@ -110,6 +134,9 @@ int main(int argc, char** argv) {
                "gaitstudio-cli"};
   cli.set_version_flag("--version", std::string("gaitstudio-cli ") + GAITSTUDIO_VERSION);
   cli.require_subcommand(1, 1);
+  // An option given twice: the last one counts (as a wrapper script's later word overrides an
+  // earlier one). The subcommands inherit this.
+  cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cli.get_formatter()->column_width(28);
   const std::vector<Command> commands = {addInit(cli), addInspect(cli), addOptimize(cli),
                                          addSweep(cli)};
@@ -126,6 +153,16 @@ int main(int argc, char** argv) {
     }
     return std::string(" (see gaitstudio-cli --help)");
   };
+  // A first word that is neither an option nor a command: say which word.
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const Command& c : commands) known = known || c.app->get_name() == argv[1];
+    if (!known) {
+      std::cerr << "gaitstudio-cli: unknown command '" << oneLine(argv[1])
+                << "' (init, inspect, optimize or sweep; see gaitstudio-cli --help)\n";
+      return kExitBadInput;
+    }
+  }
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -139,6 +139,7 @@ Command addOptimize(CLI::App& cli) {
   c->add_flag("--plots", o->plots,
               "Also write the charts, plot-*.png and plot-*.svg (drawn offscreen)");
   c->add_flag("--quiet", o->quiet, "No progress lines");
+  refuseEmpty(*c);
   return {c, [o] { return optimize(*o); }};
 }
 

@@ -5,7 +5,6 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QMessageBox>
-#include <QStringList>
 
 #include <cstdio>
 #include <cstdlib>
@@ -40,42 +39,25 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription(
       "Optimal walking gaits of 3D bipeds: edit a study, solve it, read what limits the gait.\n"
       "Without a display, use xvfb-run, or gaitstudio-cli for the same engine headless.");
-  const QCommandLineOption help = parser.addHelpOption();
-  const QCommandLineOption version = parser.addVersionOption();
+  parser.addHelpOption();
+  parser.addVersionOption();
   parser.addPositionalArgument(
       "study", "Study file to open (default: the last one, else the bundled paper study)",
       "[study]");
   QCommandLineOption fresh("fresh", "Ignore the saved window layout, recent files and last study");
   parser.addOption(fresh);
-  // Qt's own options (-platform, -style, ...) are taken out by QApplication; keep them out of
-  // this early parse.
-  QStringList args;
-  for (int i = 0; i < argc; ++i) {
-    const QString a = QString::fromLocal8Bit(argv[i]);
-    if (i > 0 && (a == "-platform" || a == "-style" || a == "-display" || a == "-qwindowgeometry" ||
-                  a == "-platformtheme")) {
-      ++i;  // and its value
-      continue;
+  // --help and --version need no display: answered by a QCoreApplication (which names the
+  // program in the usage line) before any GUI starts.
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    if (std::strcmp(a, "--") == 0) break;
+    if (std::strcmp(a, "-h") == 0 || std::strcmp(a, "--help") == 0 ||
+        std::strcmp(a, "--help-all") == 0 || std::strcmp(a, "-v") == 0 ||
+        std::strcmp(a, "--version") == 0) {
+      QCoreApplication core(argc, argv);
+      parser.process(core);  // prints and exits with status 0
+      return 0;
     }
-    args << a;
-  }
-  if (!parser.parse(args)) {
-    std::fprintf(stderr, "gaitstudio: %s (see gaitstudio --help)\n",
-                 qPrintable(parser.errorText()));
-    return 2;
-  }
-  if (parser.isSet(help)) {
-    std::fputs(qPrintable(parser.helpText()), stdout);
-    return 0;
-  }
-  if (parser.isSet(version)) {
-    std::printf("gaitstudio %s\n", GAITSTUDIO_VERSION);
-    return 0;
-  }
-  if (parser.positionalArguments().size() > 1) {
-    std::fprintf(stderr, "gaitstudio: one study at most; got %lld (see gaitstudio --help)\n",
-                 static_cast<long long>(parser.positionalArguments().size()));
-    return 2;
   }
   if (!haveAPlatform(argc, argv)) {
     std::fprintf(stderr,
@@ -84,7 +66,17 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  QApplication app(argc, argv);
+  QApplication app(argc, argv);  // takes Qt's own options (-platform, -style, -session, …) out
+  if (!parser.parse(QCoreApplication::arguments())) {
+    std::fprintf(stderr, "gaitstudio: %s (see gaitstudio --help)\n",
+                 qPrintable(parser.errorText()));
+    return 2;
+  }
+  if (parser.positionalArguments().size() > 1) {
+    std::fprintf(stderr, "gaitstudio: one study at most; got %lld (see gaitstudio --help)\n",
+                 static_cast<long long>(parser.positionalArguments().size()));
+    return 2;
+  }
   gs::ui::MainWindow::Options options;
   if (!parser.positionalArguments().isEmpty())
     options.study_path = parser.positionalArguments().first();

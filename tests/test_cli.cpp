@@ -149,6 +149,22 @@ TEST_F(Cli, UsageMistakesNameTheOptionAndTheCommandsHelp) {
   EXPECT_NE(both.err.find("--study"), std::string::npos) << both.err;
   const CliRun none = run("");
   EXPECT_NE(none.err.find("gaitstudio-cli --help"), std::string::npos) << none.err;
+  const CliRun word = run("frobnicate");
+  EXPECT_NE(word.err.find("unknown command 'frobnicate'"), std::string::npos) << word.err;
+  // An empty value is refused, not taken as "not given".
+  for (const char* args : {"inspect --urdf ''", "optimize --warm-start '' --out x",
+                           "optimize --out ''", "init --urdf ''"}) {
+    const CliRun e = run(args);
+    EXPECT_EQ(e.status, 2) << args;
+    EXPECT_NE(e.err.find("empty"), std::string::npos) << args << ": " << e.err;
+  }
+  // Integers in base 10 only.
+  for (const char* args :
+       {"sweep --speeds 0.1:0.2:0.1 --jobs 0x2", "sweep --speeds 0.1:0.2:0.1 --jobs 2.5"}) {
+    const CliRun e = run(args);
+    EXPECT_EQ(e.status, 2) << args;
+    EXPECT_NE(e.err.find("not a whole number"), std::string::npos) << args << ": " << e.err;
+  }
   // Repeated --package-path: one folder each, not a list after one flag.
   const CliRun two = run("inspect --package-path a b");
   EXPECT_EQ(two.status, 2) << two.out;
@@ -163,15 +179,21 @@ TEST_F(Cli, TheAppsHelpAndVersionWorkWithoutADisplay) {
       "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM " + quoted(GAITSTUDIO_APP);
   const CliRun help = runProgram(app + " --help");
   EXPECT_EQ(help.status, 0) << help.err;
+  EXPECT_NE(help.out.find("gaitstudio [options] [study]"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("--fresh"), std::string::npos) << help.out;
-  EXPECT_NE(help.out.find("study"), std::string::npos) << help.out;
+  EXPECT_EQ(runProgram(app + " --help-all").status, 0);
   const CliRun version = runProgram(app + " --version");
   EXPECT_EQ(version.status, 0) << version.err;
-  EXPECT_EQ(version.out, "gaitstudio " GAITSTUDIO_VERSION "\n");
-  const CliRun bogus = runProgram(app + " --bogus");
+  EXPECT_EQ(version.out, "GaitStudio " GAITSTUDIO_VERSION "\n");
+  // A mistake in the options, on a platform that can start (Qt's own -platform option is
+  // Qt's, not a mistake): one line, exit 2, before any window.
+  const CliRun bogus = runProgram("env -u DISPLAY -u WAYLAND_DISPLAY " + quoted(GAITSTUDIO_APP) +
+                                  " -platform offscreen --bogus");
   EXPECT_EQ(bogus.status, 2);
-  EXPECT_NE(bogus.err.find("bogus"), std::string::npos) << bogus.err;
-  EXPECT_EQ(bogus.err.find('\n'), bogus.err.size() - 1) << bogus.err;
+  // (Qt may say something of its own first, e.g. about XDG_RUNTIME_DIR.)
+  EXPECT_NE(bogus.err.find("gaitstudio: Unknown option 'bogus'. (see gaitstudio --help)\n"),
+            std::string::npos)
+      << bogus.err;
   const CliRun headless = runProgram(app);
   EXPECT_EQ(headless.status, 2);
   EXPECT_NE(headless.err.find("no display"), std::string::npos) << headless.err;
