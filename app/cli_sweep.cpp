@@ -18,32 +18,12 @@
 #include "optim/limits.hpp"
 #include "run/result.hpp"
 #include "run/sweep.hpp"
+#include "run/sweep_file.hpp"
 
 namespace gs::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string fixed(double x, int digits) {
-  if (!std::isfinite(x)) return "";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
-}
-/// Speeds come from FROM + i STEP: 12 digits show them as typed (0.3, not 0.29999999999999999).
-std::string g12(double x) {
-  return csvNumber(x, 12);
-}
-
-/// Grid points: result-v<speed>.json with 4 decimals, or as many as the grid step needs to
-/// tell its speeds apart; refinement solves: result-refine<k>-v<speed>.json with 8 decimals.
-/// Names never collide (writeFilesAtomically refuses duplicate targets anyway).
-std::string gridResultName(double speed_mps, int decimals) {
-  return "result-v" + fixed(speed_mps, decimals) + ".json";
-}
-std::string refineResultName(int k, double speed_mps) {
-  return "result-refine" + std::to_string(k) + "-v" + fixed(speed_mps, 8) + ".json";
-}
 
 struct SweepOptions {
   std::string study = defaultStudy();
@@ -101,70 +81,14 @@ int sweep(const SweepOptions& o) {
 
   // Build every file, then write them all at once.
   std::vector<std::pair<std::string, std::string>> files;
-  std::ostringstream csv;
-  csv << "speed_mps,status,cost_J,half_step_length_m,max_constraint_violation,feasible,phase,round,"
-         "warm_from_speed_mps,iterations,evaluations,wall_time_s,result_file\n";
-  nlohmann::json summary;
-  summary["format"] = "gaitstudio.sweep";
-  summary["version"] = 1;
-  summary["study"] = fs::absolute(study_path, ec).lexically_normal().string();
-  const double step =
-      settings.speeds_mps.size() > 1 ? settings.speeds_mps[1] - settings.speeds_mps[0] : 1.0;
-  const int decimals = std::max(4, static_cast<int>(std::ceil(-std::log10(step) + 1e-9)) + 1);
-  int refine_k = 0;
+  for (auto& [name, text] : sweepFiles(*prepared, sw, study_path, settings.jobs))
+    files.push_back({(fs::path(dir) / name).string(), std::move(text)});
   // What limits the point most (optim/limits.hpp): the first line of its result's limits.
-  auto topLimitAt = [](const PreparedStudy& at_speed, const SweepPoint& p) {
-    const std::vector<LimitingGroup> g = limitsOfSolve(at_speed, p.result);
+  auto topLimit = [&](const SweepPoint& p) {
+    const std::vector<LimitingGroup> g =
+        limitsOfSolve(*prepared->withImposedSpeed(p.speed_mps), p.result);
     return g.empty() ? nlohmann::json(nullptr) : nlohmann::json(describeLimit(g[0]));
   };
-  auto topLimit = [&](const SweepPoint& p) {
-    return topLimitAt(*prepared->withImposedSpeed(p.speed_mps), p);
-  };
-  auto row = [&](const SweepPoint& p, const char* phase) {
-    const GaitEvaluation& ev = p.result.evaluation;
-    const bool have = !ev.step.t_s.empty();
-    const bool grid = std::string(phase) == "grid";
-    const std::string file = !have  ? ""
-                             : grid ? gridResultName(p.speed_mps, decimals)
-                                    : refineResultName(refine_k, p.speed_mps);
-    if (!grid) ++refine_k;
-    const double warm = p.warm_from_speed_mps;
-    csv << g12(p.speed_mps) << ',' << toString(p.result.status) << ','
-        << (have ? csvNumber(ev.cost_J) : "") << ','
-        << (have ? csvNumber(ev.step.half_step_length_m) : "") << ','
-        << (have ? csvNumber(ev.maxViolation()) : "") << ',' << (p.feasible ? "true" : "false")
-        << ',' << phase << ',' << p.round << ',' << g12(warm) << ',' << p.result.iterations << ','
-        << p.result.evaluations << ',' << csvNumber(p.result.wall_time_s) << ',' << file << '\n';
-    nlohmann::json limit = nullptr;  // what limits the point most, from its result
-    if (have) {
-      const auto at_speed = prepared->withImposedSpeed(p.speed_mps);
-      files.push_back({(fs::path(dir) / file).string(), resultToJson(*at_speed, p.result)});
-      limit = topLimitAt(*at_speed, p);
-    }
-    summary["points"].push_back(
-        {{"speed_mps", p.speed_mps},
-         {"phase", phase},
-         {"status", toString(p.result.status)},
-         {"feasible", p.feasible},
-         {"cost_J", have ? nlohmann::json(ev.cost_J) : nlohmann::json(nullptr)},
-         {"limit", limit},
-         {"result_file", file}});
-  };
-  for (const SweepPoint& p : sw.points) row(p, "grid");
-  for (const SweepPoint& p : sw.refinement) row(p, "refine");
-  auto numOrNull = [](double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-  };
-  summary["largest_feasible_speed_mps"] = numOrNull(sw.largest_feasible_speed_mps);
-  summary["smallest_infeasible_speed_mps"] = numOrNull(sw.smallest_infeasible_speed_mps);
-  summary["rounds"] = sw.rounds;
-  summary["solves"] = sw.solves;
-  summary["evaluations"] = sw.evaluations;
-  summary["jobs"] = settings.jobs;
-  summary["wall_time_s"] = sw.wall_time_s;
-  summary["cancelled"] = sw.cancelled;
-  files.push_back({(fs::path(dir) / "sweep.csv").string(), csv.str()});
-  files.push_back({(fs::path(dir) / "sweep.json").string(), summary.dump(1) + "\n"});
   if (plot_session) {
     for (auto& f : plot_session->sweepPlots(sw, dir)) files.push_back(std::move(f));
   }
@@ -230,22 +154,26 @@ Command addSweep(CLI::App& cli) {
   c->add_option("--jobs", o->settings.jobs,
                 "Worker threads (the answer does not depend on it; default: the cores)")
       ->type_name("N")
+      ->transform(decimalInteger())
       ->check(CLI::Range(1, 100000));
   c->add_option("--out", o->out, "The output folder (default: results/STUDY-NAME-sweep)")
       ->type_name("DIR");
   c->add_option("--refine", o->settings.refine_steps,
                 "Past the last feasible grid speed, K rounds of refinement (0: none)")
       ->type_name("K")
+      ->transform(decimalInteger())
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   c->add_option("--refine-points", o->settings.refine_points,
                 "Speeds solved side by side in each refinement round (1: bisection)")
       ->type_name("P")
+      ->transform(decimalInteger())
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   c->add_flag("--plots", o->plots,
               "Also write the chart of J against speed as PNG and SVG; drawn offscreen");
   c->add_flag("--quiet", o->quiet, "No progress lines");
+  refuseEmpty(*c);
   return {c, [o] { return sweep(*o); }};
 }
 

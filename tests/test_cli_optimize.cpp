@@ -414,6 +414,14 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
   }
   EXPECT_EQ(files, 5u);
   EXPECT_NE(b.out.find("wrote 5 files to two:"), std::string::npos) << b.out;
+  // An option given twice: the last one counts; --jobs 002 is 2 (base 10).
+  const CliRun c =
+      run("sweep --speeds 0.28:0.32:0.02 --refine 0 --jobs 1 --jobs 002 --quiet --out "
+          "three --out two-again --study " +
+          study);
+  ASSERT_EQ(c.status, 0) << c.err << c.out;
+  EXPECT_EQ(json::parse(slurp(dir_ / "two-again" / "sweep.json"))["jobs"], 2);
+  EXPECT_FALSE(fs::exists(dir_ / "three"));
 }
 
 // The app's File ▸ Open reads the CLI's files back: a result file becomes the solve it was
@@ -491,6 +499,14 @@ TEST_F(CliOptimize, ResultAndSweepFilesReadBackAsTheSolvesTheyWere) {
   sw = written;
   sw["points"][1]["phase"] = "later";
   refused("phase-sweep.json", sw.dump(), "$.points[1].phase", true);
+  // A point solved for another study (another friction coefficient) than the first.
+  json other =
+      json::parse(slurp(dir_ / "sw" / written["points"][1]["result_file"].get<std::string>()));
+  other["study"]["contact"]["friction_coefficient"] = 0.5;
+  spit(dir_ / "sw" / "other-study.json", other.dump());
+  sw = written;
+  sw["points"][1]["result_file"] = "other-study.json";
+  refused("mixed-sweep.json", sw.dump(), "$.points[1].result_file", true);
   sw = written;
   sw["format"] = "gaitstudio.result";
   refused("format-sweep.json", sw.dump(), "$.format", true);

@@ -21,7 +21,11 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study,
   std::error_code ec;
   const fs::path urdf = fs::absolute(study.resolvedUrdf(study_dir), ec).lexically_normal();
   p->urdf_abs_ = ec ? study.resolvedUrdf(study_dir) : urdf.string();
-  const Model urdf_model = Model::loadUrdfFile(p->urdf_abs_, study.resolvedPackagePaths(study_dir));
+  for (const std::string& d : study.resolvedPackagePaths(study_dir)) {
+    const fs::path abs = fs::absolute(d, ec).lexically_normal();
+    p->package_paths_abs_.push_back(ec ? d : abs.string());
+  }
+  const Model urdf_model = Model::loadUrdfFile(p->urdf_abs_, p->package_paths_abs_);
   Biped biped = analyseBiped(urdf_model, study.biped);
   // Placeholder or missing leg limits would bound the solve by nothing (or by zero).
   const std::vector<LimitIssue> unsettled = study.unsettledLimits(biped.report.limit_issues);
@@ -126,6 +130,7 @@ std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps)
   p->study_.problem.imposed_speed_mps = speed_mps;
   p->study_dir_ = study_dir_;
   p->urdf_abs_ = urdf_abs_;
+  p->package_paths_abs_ = package_paths_abs_;
   p->model_ = model_;
   p->biped_ = biped_;
   p->symmetry_ = symmetry_;

@@ -35,6 +35,8 @@ class PreparedStudy {
 
   const Study& study() const { return study_; }
   const std::string& urdfPath() const { return urdf_abs_; }  ///< absolute path of the URDF loaded
+  /// The folders package:// meshes were looked for in, absolute, in order.
+  const std::vector<std::string>& packagePaths() const { return package_paths_abs_; }
   /// The reduced model the gait uses (model/biped.hpp): the URDF with every joint but the
   /// legs' locked, and sole frames r_sole / l_sole.
   const Model& model() const { return *model_; }
@@ -74,6 +76,7 @@ class PreparedStudy {
   Study study_;
   std::string study_dir_;
   std::string urdf_abs_;
+  std::vector<std::string> package_paths_abs_;
   std::shared_ptr<const Model> model_;  // shared by withImposedSpeed copies
   std::shared_ptr<const BipedReport> biped_;
   SymmetryReport symmetry_;

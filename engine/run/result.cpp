@@ -222,7 +222,8 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                 {"gravity_mps2", -chain.g_S_mps2().z()},
                 {"stance_sole", chain.stanceSole()},
                 {"swing_sole", chain.swingSole()},
-                {"joints", joints}};
+                {"joints", joints},
+                {"package_paths", prep.packagePaths()}};
   describeReduction(prep, j["model"]);
   j["study"] = json::parse(studyToJson(prep.study()));
 
@@ -460,10 +461,18 @@ OpenedResult readOpenedResult(const std::string& path) {
     if (status_text == toString(st)) status = st;
   }
   if (!status) fail("$.solution.status", "'" + status_text + "' is not a solve status");
-  // The study as solved: its model is the file's (absolute) URDF; anything else relative
-  // (package paths) is resolved against the result's folder.
+  // The study as solved: its model is the file's (absolute) URDF and package folders.
   Study study = parseStudy(j["study"].dump(), path + " ($.study)");
   study.urdf_path = model["urdf"].get<std::string>();
+  // The folders its meshes were found in, as resolved when it was solved (older files: the
+  // study's own, relative to the result's folder).
+  if (model.contains("package_paths") && model["package_paths"].is_array()) {
+    study.package_paths.clear();
+    for (const json& d : model["package_paths"]) {
+      if (!d.is_string()) fail("$.model.package_paths", "expected folder names");
+      study.package_paths.push_back(d.get<std::string>());
+    }
+  }
   const std::string dir =
       fs::path(path).has_parent_path() ? fs::path(path).parent_path().string() : std::string(".");
   OpenedResult out;

@@ -1,6 +1,8 @@
 #include "run/sweep_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -9,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/study.hpp"
+#include "optim/limits.hpp"
 #include "run/result.hpp"
 
 namespace gs {
@@ -17,6 +21,17 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
+
+std::string fixed(double x, int digits) {
+  if (!std::isfinite(x)) return "";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+/// Speeds come from FROM + i STEP: 12 digits show them as typed (0.3, not 0.29999999999999999).
+std::string g12(double x) {
+  return csvNumber(x, 12);
+}
 
 OpenedSweep readSweep(const std::string& path) {
   std::error_code ec;
@@ -48,6 +63,7 @@ OpenedSweep readSweep(const std::string& path) {
   OpenedSweep out;
   out.study_path = j.value("study", std::string());
   const fs::path dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : ".";
+  std::string first_base;
   for (std::size_t i = 0; i < j["points"].size(); ++i) {
     const json& p = j["points"][i];
     const std::string key = "$.points[" + std::to_string(i) + "]";
@@ -61,7 +77,19 @@ OpenedSweep readSweep(const std::string& path) {
       if (fs::path(file).has_parent_path() || file == "." || file == "..")
         fail(key + ".result_file", "'" + file + "' is not a file name in the sweep's folder");
       OpenedResult r = openResultFile((dir / file).string());
-      if (!out.prepared) out.prepared = r.prepared;
+      // One base study for all: the points may differ only in their imposed speed (the
+      // app evaluates every point with the first one's model and layout).
+      Study base = r.prepared->study();
+      base.problem.imposed_speed_mps = 0.0;
+      const std::string base_json = studyToJson(base);
+      if (!out.prepared) {
+        out.prepared = r.prepared;
+        first_base = base_json;
+      } else if (base_json != first_base) {
+        fail(key + ".result_file", "'" + file +
+                                       "' was solved for another study than the sweep's "
+                                       "first point (more than the imposed speed differs)");
+      }
       point.result = std::move(r.result);
     } else {
       const std::string status = p.value("status", std::string());
@@ -98,6 +126,72 @@ OpenedSweep readSweep(const std::string& path) {
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> sweepFiles(const PreparedStudy& prepared,
+                                                            const SweepResult& sw,
+                                                            const std::string& study_path,
+                                                            int jobs) {
+  std::vector<std::pair<std::string, std::string>> files;
+  std::ostringstream csv;
+  csv << "speed_mps,status,cost_J,half_step_length_m,max_constraint_violation,feasible,phase,round,"
+         "warm_from_speed_mps,iterations,evaluations,wall_time_s,result_file\n";
+  json summary;
+  summary["format"] = "gaitstudio.sweep";
+  summary["version"] = 1;
+  std::error_code ec;
+  summary["study"] = fs::absolute(study_path, ec).lexically_normal().string();
+  // Grid points: result-v<speed>.json with 4 decimals, or as many as the grid step needs to
+  // tell its speeds apart; refinement solves: result-refine<k>-v<speed>.json with 8 decimals.
+  // Names never collide (writeFilesAtomically refuses duplicate targets anyway).
+  const double step = sw.points.size() > 1 ? sw.points[1].speed_mps - sw.points[0].speed_mps : 1.0;
+  const int decimals = std::max(4, static_cast<int>(std::ceil(-std::log10(step) + 1e-9)) + 1);
+  int refine_k = 0;
+  auto row = [&](const SweepPoint& p, const char* phase) {
+    const GaitEvaluation& ev = p.result.evaluation;
+    const bool have = !ev.step.t_s.empty();
+    const bool grid = std::string(phase) == "grid";
+    const std::string file = !have  ? ""
+                             : grid ? "result-v" + fixed(p.speed_mps, decimals) + ".json"
+                                    : "result-refine" + std::to_string(refine_k) + "-v" +
+                                          fixed(p.speed_mps, 8) + ".json";
+    if (!grid) ++refine_k;
+    csv << g12(p.speed_mps) << ',' << toString(p.result.status) << ','
+        << (have ? csvNumber(ev.cost_J) : "") << ','
+        << (have ? csvNumber(ev.step.half_step_length_m) : "") << ','
+        << (have ? csvNumber(ev.maxViolation()) : "") << ',' << (p.feasible ? "true" : "false")
+        << ',' << phase << ',' << p.round << ',' << g12(p.warm_from_speed_mps) << ','
+        << p.result.iterations << ',' << p.result.evaluations << ','
+        << csvNumber(p.result.wall_time_s) << ',' << file << '\n';
+    json limit = nullptr;  // what limits the point most: the first of its result's limits
+    if (have) {
+      const auto at_speed = prepared.withImposedSpeed(p.speed_mps);
+      files.push_back({file, resultToJson(*at_speed, p.result)});
+      const std::vector<LimitingGroup> g = limitsOfSolve(*at_speed, p.result);
+      if (!g.empty()) limit = describeLimit(g[0]);
+    }
+    summary["points"].push_back({{"speed_mps", p.speed_mps},
+                                 {"phase", phase},
+                                 {"status", toString(p.result.status)},
+                                 {"feasible", p.feasible},
+                                 {"cost_J", have ? json(ev.cost_J) : json(nullptr)},
+                                 {"limit", limit},
+                                 {"result_file", file}});
+  };
+  for (const SweepPoint& p : sw.points) row(p, "grid");
+  for (const SweepPoint& p : sw.refinement) row(p, "refine");
+  auto numOrNull = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  summary["largest_feasible_speed_mps"] = numOrNull(sw.largest_feasible_speed_mps);
+  summary["smallest_infeasible_speed_mps"] = numOrNull(sw.smallest_infeasible_speed_mps);
+  summary["rounds"] = sw.rounds;
+  summary["solves"] = sw.solves;
+  summary["evaluations"] = sw.evaluations;
+  summary["jobs"] = jobs;
+  summary["wall_time_s"] = sw.wall_time_s;
+  summary["cancelled"] = sw.cancelled;
+  files.push_back({"sweep.csv", csv.str()});
+  files.push_back({"sweep.json", summary.dump(1) + "\n"});
+  return files;
+}
 
 OpenedSweep openSweepFile(const std::string& path) {
   try {

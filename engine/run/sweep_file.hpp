@@ -1,15 +1,28 @@
 #pragma once
-// A sweep written by `gaitstudio-cli sweep` (sweep.json, "gaitstudio.sweep" version 1, and
-// its result files; docs/file-formats.md) read back as the SweepResult it was, so that the
-// app shows it as if it had run it.
+// A sweep's files (docs/file-formats.md): sweep.csv, sweep.json ("gaitstudio.sweep"
+// version 1) and one result file per evaluated point, as `gaitstudio-cli sweep` and the
+// app's sweep export write them; and sweep.json read back as the SweepResult it was, so that
+// the app shows it as if it had run it.
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"
 
 namespace gs {
+
+/// The files of `sweep` (solved from `prepared`, the base study; `study_path` is recorded as
+/// $.study, absolute), as (file name, text): the result files (result-v<speed>.json for
+/// grid points, with as many decimals as the grid step needs and at least 4;
+/// result-refine<k>-v<speed>.json, 8 decimals, for refinement solves), then sweep.csv and
+/// sweep.json. Nothing is written. `jobs` is recorded as $.jobs.
+std::vector<std::pair<std::string, std::string>> sweepFiles(const PreparedStudy& prepared,
+                                                            const SweepResult& sweep,
+                                                            const std::string& study_path,
+                                                            int jobs);
 
 struct OpenedSweep {
   /// The first point's study (every point's study is this one with its own imposed speed);

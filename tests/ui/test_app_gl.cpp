@@ -9,6 +9,8 @@
 #include <QDir>
 #include <QImage>
 #include <QPainter>
+#include <QScreen>
+#include <QStatusBar>
 #include <QTabWidget>
 #include <QTableWidget>
 
@@ -144,6 +146,37 @@ class TestAppGl : public QObject {
     const QImage sweep = dlg->grab().toImage();
     QVERIFY(distinctColours(sweep) > 20);
     QVERIFY(sweep.save(QDir(out).filePath("sweep-dialog.png")));
+  }
+
+  // The window as it first opens fits the screen it opens on (CTest runs this at 1280x1024,
+  // 1366x768 and 1920x1080): the status bar and the right edge are on the screen. Writes
+  // main-window-<W>x<H>.png after a solve.
+  void theWindowFitsTheScreen() {
+    MainWindow::Options o;
+    o.restore_settings = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    const QRect avail = w.screen()->availableGeometry();
+    QVERIFY2(
+        w.frameGeometry().width() <= avail.width() && w.frameGeometry().height() <= avail.height(),
+        qPrintable(QStringLiteral("window %1x%2 on a %3x%4 screen")
+                       .arg(w.frameGeometry().width())
+                       .arg(w.frameGeometry().height())
+                       .arg(avail.width())
+                       .arg(avail.height())));
+    QVERIFY(avail.contains(w.mapToGlobal(w.statusBar()->geometry().bottomRight())));
+    QVERIFY(w.statusBar()->isVisible());
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(done.wait(120000));
+    w.resultViews()->setCurrentIndex(1);  // joint curves
+    QTest::qWait(100);
+    const QString file = QDir(GAITSTUDIO_TEST_OUTPUT_DIR)
+                             .filePath(QStringLiteral("main-window-%1x%2.png")
+                                           .arg(w.screen()->geometry().width())
+                                           .arg(w.screen()->geometry().height()));
+    QVERIFY2(w.grab().save(file), qPrintable(file));
   }
 };
 

@@ -31,6 +31,7 @@
 #include "model/biped.hpp"
 #include "run/result.hpp"
 #include "run/study_defaults.hpp"
+#include "run/sweep_file.hpp"
 
 #include "ui/charts/cop_view.hpp"
 #include "ui/charts/ground_charts.hpp"
@@ -558,6 +559,25 @@ class TestMainWindow : public QObject {
     QCOMPARE(chart->feasibleGridSeries()->count(), 3);
     Q_EMIT chart->pointClicked(2);
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.32) < 1e-6);
+    // Export: the files gaitstudio-cli sweep writes, and the chart; they read back.
+    QVERIFY(dlg->findChild<QPushButton*>("closeSweep"));
+    QVERIFY(dlg->findChild<QPushButton*>("exportSweep")->isEnabled());
+    const QString out = tmp_.filePath("sweep-export");
+    const QStringList files = dlg->exportTo(out);
+    QCOMPARE(files.size(), 3 + 2 + 2);  // three result files, sweep.csv and .json, PNG and SVG
+    for (const char* name : {"sweep.csv", "sweep.json", "plot-sweep.png", "plot-sweep.svg"})
+      QVERIFY2(QFileInfo::exists(out + "/" + name), qPrintable(name));
+    const OpenedSweep back = openSweepFile((out + "/sweep.json").toStdString());
+    QCOMPARE(back.result.points.size(), std::size_t{3});
+    QCOMPARE(back.study_path, QFileInfo(study).absoluteFilePath().toStdString());
+    for (std::size_t i = 0; i < 3; ++i) {
+      const SweepPoint& p = dlg->outcome()->result->points[i];
+      QCOMPARE(back.result.points[i].speed_mps, p.speed_mps);
+      QVERIFY(std::abs(back.result.points[i].result.evaluation.cost_J -
+                       p.result.evaluation.cost_J) <= 1e-9 * std::abs(p.result.evaluation.cost_J));
+    }
+    dlg->findChild<QPushButton*>("closeSweep")->click();
+    QVERIFY(!dlg->isVisible());
   }
 
   // Every runner signal is emitted on the GUI thread, whichever thread (the worker, the
@@ -947,21 +967,23 @@ class TestMainWindow : public QObject {
     QVERIFY2(w.resultBanner()->text().contains("run of stale.json"),
              qPrintable(w.resultBanner()->text()));
     QVERIFY(!w.resultBanner()->text().contains("Stale"));
-    QVERIFY(w.resultViews()->jointChart(0)->title().isEmpty());
+    const QString angles_title = w.resultViews()->jointChart(0)->title();
+    QVERIFY2(angles_title.startsWith("Joint angles"), qPrintable(angles_title));
     // An edit: the joint table's effort of one joint.
     w.editor()->jointTable()->item(5, 3)->setText("1.25");
     QVERIFY(w.resultIsStale());
     QVERIFY2(w.resultBanner()->text().contains("Stale"), qPrintable(w.resultBanner()->text()));
     for (int i = 0; i < 3; ++i)
-      QVERIFY2(w.resultViews()->jointChart(i)->title().contains("Stale"),
+      QVERIFY2(w.resultViews()->jointChart(i)->title().contains("stale"),
                qPrintable(w.resultViews()->jointChart(i)->title()));
-    QVERIFY(w.resultViews()->forceChart()->title().contains("Stale"));
+    QVERIFY(w.resultViews()->forceChart()->title().contains("stale"));
+    QVERIFY(w.resultViews()->jointChart(0)->title().startsWith("Joint angles"));
     QVERIFY(w.resultViews()->summaryHtml().contains("Stale"));
     // The report and exported charts say so too: they are drawn from the same views.
     w.action("actionUndo")->trigger();
     QVERIFY(!w.resultIsStale());
     QVERIFY(!w.resultBanner()->text().contains("Stale"));
-    QVERIFY(w.resultViews()->jointChart(0)->title().isEmpty());
+    QCOMPARE(w.resultViews()->jointChart(0)->title(), angles_title);
     QVERIFY(!w.resultViews()->summaryHtml().contains("Stale"));
   }
 
@@ -1032,6 +1054,13 @@ class TestMainWindow : public QObject {
     QVERIFY(w.resultBanner()->text().contains("exported-result.json"));
     QVERIFY(w.resultIsStale());  // the fast study's result, not the paper study's
     QVERIFY(w.action("actionExportReport")->isEnabled());
+    // `gaitstudio RESULT.json`: the window opens with its study, then shows the file.
+    {
+      MainWindow w2(fresh(exported));
+      QVERIFY(QTest::qWaitFor([&] { return w2.lastOutcome() != nullptr; }, 10000));
+      QVERIFY(w2.resultBanner()->text().contains("exported-result.json"));
+      QVERIFY(w2.document()->path().endsWith("spejbl-paper.json"));
+    }
     // A broken one: refused, and the shown result stays.
     std::ifstream exported_in(exported.toStdString());
     json broken = json::parse(exported_in);
@@ -1067,6 +1096,17 @@ class TestMainWindow : public QObject {
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.30) < 1e-6);
     QVERIFY2(w.resultBanner()->text().contains("sweep point 0.3000 m/s of the sweep file"),
              qPrintable(w.resultBanner()->text()));
+    QVERIFY(!w.resultIsStale());  // the study in the editor is that sweep's base study
+    // A sweep file whose points have no result file (a sweep stopped before any point could
+    // be evaluated): shown, and its points cannot be opened (no crash).
+    std::ifstream sweep_in((out + "/sweep.json").toStdString());
+    json none = json::parse(sweep_in);
+    for (json& p : none["points"]) p["result_file"] = "";
+    const QString none_path = writeText(out + "/none.json", none.dump());
+    QVERIFY2(w.openStudy(none_path), qPrintable(w.lastError()));
+    QCOMPARE(dlg->table()->rowCount(), 2);
+    QVERIFY(!dlg->openGridPoint(0));
+    QVERIFY(dlg->exportTo(tmp_.filePath("none-export")).isEmpty());
     dlg->close();
   }
 

@@ -118,7 +118,9 @@ bool EngineRunner::startSweep(const Study& study, const QString& study_dir,
                              .arg(label.isEmpty() ? tr("the study") : label,
                                   QTime::currentTime().toString("HH:mm:ss"));
   startJob<SweepOutcome>([this, study, dir, settings, cancel, source](SweepOutcome& out) {
-    out.basis_json = studyToJson(study);
+    Study basis = study;
+    basis.problem.imposed_speed_mps = 0.0;  // each point has the sweep's own
+    out.basis_json = studyToJson(basis);
     out.source = source;
     std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
     out.prepared = prepared;

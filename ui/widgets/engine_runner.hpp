@@ -35,6 +35,9 @@ struct SolveOutcome {
   /// run started (for a sweep point, the sweep's base study; for a result file, the study it
   /// holds). The shown result is stale once the document's study differs from it.
   std::string basis_json;
+  /// A sweep point: its basis is the sweep's base study with the imposed speed left out
+  /// (set to 0 in basis_json), since the speed is the sweep's, not an edit.
+  bool sweep_point = false;
   /// Where the result came from, in words for the window ("run of paper.json at 17:02:11",
   /// "sweep point 0.3000 m/s …", "result file …/result.json").
   QString source;
@@ -54,7 +57,7 @@ struct SweepOutcome {
   std::shared_ptr<const PreparedStudy> prepared;
   std::shared_ptr<const SweepResult> result;
   QString error;
-  std::string basis_json;  ///< the sweep's base study (SolveOutcome::basis_json)
+  std::string basis_json;  ///< the sweep's base study, imposed speed 0 (SolveOutcome)
   QString source;          ///< "sweep of paper.json at 17:05:40"
 };
 

@@ -14,6 +14,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontDatabase>
+#include <QGuiApplication>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QKeySequence>
@@ -24,12 +25,14 @@
 #include <QMimeData>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
 #include <QUndoStack>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
@@ -85,9 +88,18 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
 
   // A study must be loaded before the editor exists: the requested one, the last one, the
   // bundled one.
+  // `gaitstudio RESULT.json` or `SWEEP.json`: the last (or bundled) study opens, then the
+  // file is shown once the window is up.
+  QString show_after;
+  if (!options.study_path.isEmpty()) {
+    const QString format = jsonFormat(options.study_path);
+    if (format == QLatin1String("gaitstudio.result") || format == QLatin1String("gaitstudio.sweep"))
+      show_after = options.study_path;
+  }
+  const QString study_path = show_after.isEmpty() ? options.study_path : QString();
   QStringList candidates;
-  if (!options.study_path.isEmpty()) candidates << options.study_path;
-  if (restore_settings_ && options.study_path.isEmpty()) {
+  if (!study_path.isEmpty()) candidates << study_path;
+  if (restore_settings_ && study_path.isEmpty()) {
     const QString last = settings.value("lastStudy").toString();
     if (!last.isEmpty()) candidates << last;
   }
@@ -156,22 +168,44 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     QTimer::singleShot(0, this, [this, m] { showError(tr("The model cannot be loaded"), m); });
   });
 
-  resize(1500, 950);
-  resizeDocks({editor_dock}, {440}, Qt::Horizontal);
-  resizeDocks({progress_dock}, {290}, Qt::Vertical);
+  // 1500x950, or less on a smaller screen (1366x768 keeps its status bar and right edge);
+  // the docks take their share of what there is. The offscreen platform's 800x600 "screen"
+  // is not one a user sees: there the window keeps its full size.
+  QSize size(1500, 950);
+  const QScreen* screen = QGuiApplication::primaryScreen();
+  const bool real_screen = screen &&
+                           QGuiApplication::platformName() != QLatin1String("offscreen") &&
+                           QGuiApplication::platformName() != QLatin1String("minimal");
+  if (real_screen) {
+    const QRect avail = screen->availableGeometry();
+    size = size.boundedTo(QSize(avail.width() - 16, avail.height() - 40));  // frame, title bar
+  }
+  resize(size);
+  resizeDocks({editor_dock}, {std::min(440, size.width() * 3 / 10)}, Qt::Horizontal);
+  resizeDocks({progress_dock}, {std::min(290, size.height() * 3 / 10)}, Qt::Vertical);
   if (restore_settings_) {
     restoreGeometry(settings.value("geometry").toByteArray());
     restoreState(settings.value("windowState").toByteArray());
+    // A layout saved on a larger screen is brought back inside this one.
+    if (real_screen) {
+      const QRect avail = screen->availableGeometry();
+      if (width() > avail.width() || height() > avail.height()) {
+        resize(size);
+        move(avail.topLeft());
+      }
+    }
   }
   addRecent(doc_->path());
   updateActions();
   updateTitle();
   showOpened();
-  if (!load_error.isEmpty() && !options.study_path.isEmpty() &&
-      doc_->path() != QFileInfo(options.study_path).absoluteFilePath()) {
+  if (!load_error.isEmpty() && !study_path.isEmpty() &&
+      doc_->path() != QFileInfo(study_path).absoluteFilePath()) {
     last_error_ = load_error;
-    statusBar()->showMessage(tr("Could not open %1: %2").arg(options.study_path, load_error));
+    statusBar()->showMessage(tr("Could not open %1: %2").arg(study_path, load_error));
   }
+  if (!show_after.isEmpty())
+    QTimer::singleShot(0, this, [this, show_after] { openStudy(show_after); });
 }
 
 MainWindow::~MainWindow() {
@@ -481,7 +515,10 @@ void MainWindow::clearResult() {
 }
 
 bool MainWindow::resultIsStale() const {
-  return last_.result && studyToJson(doc_->study()) != last_.basis_json;
+  if (!last_.result) return false;
+  Study current = doc_->study();
+  if (last_.sweep_point) current.problem.imposed_speed_mps = 0.0;  // the sweep's, not an edit
+  return studyToJson(current) != last_.basis_json;
 }
 
 void MainWindow::updateResultBanner() {

@@ -63,7 +63,7 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   y_violation_->setLabelsColor(violation_->color());
   view_ = new QChartView(chart, this);
   view_->setRenderHint(QPainter::Antialiasing);
-  view_->setMinimumHeight(200);
+  view_->setMinimumHeight(140);
   layout->addWidget(view_, 1);
   redraw_.setSingleShot(true);
   redraw_.setInterval(kRedrawMs);

@@ -2,10 +2,12 @@
 
 #include <QBuffer>
 #include <QChartView>
+#include <QGraphicsLayout>
+#include <QValueAxis>
 #include <QColor>
-#include <QFont>
 #include <QDir>
 #include <QFileInfo>
+#include <QFont>
 #include <QHBoxLayout>
 #include <QLineSeries>
 #include <QListWidget>
@@ -41,7 +43,7 @@ namespace {
 QChartView* makeView(QWidget* parent) {
   auto* v = new QChartView(parent);
   v->setRenderHint(QPainter::Antialiasing);
-  v->setMinimumHeight(160);
+  v->setMinimumHeight(110);
   return v;
 }
 
@@ -210,16 +212,25 @@ void ResultViews::setStaleNote(const QString& note) {
 }
 
 void ResultViews::applyStaleNote() {
+  // Each chart keeps its own title; a stale result adds a short mark after it (the banner
+  // above the views and the summary say why).
   for (QChartView* v :
        {joint_views_[0], joint_views_[1], joint_views_[2], force_view_, friction_view_}) {
-    if (!v || !v->chart()) continue;
-    v->chart()->setTitle(
-        stale_note_.isEmpty() || view_.empty() ? QString() : QStringLiteral("⚠ ") + stale_note_);
-    v->chart()->setTitleBrush(QColor(0xa0, 0x4a, 0x00));
-    QFont f = v->chart()->titleFont();  // small: the plot keeps its height
-    f.setPointSizeF(8.5);
-    f.setBold(true);
-    v->chart()->setTitleFont(f);
+    QChart* c = v ? v->chart() : nullptr;
+    if (!c) continue;
+    QVariant base = c->property("gsBaseTitle");
+    if (!base.isValid()) {
+      base = c->title();
+      c->setProperty("gsBaseTitle", base);
+    }
+    const QString title = base.toString();
+    if (stale_note_.isEmpty() || view_.empty() || title.isEmpty()) {
+      c->setTitle(title);
+    } else {
+      c->setTitle(title.toHtmlEscaped() +
+                  QStringLiteral("&nbsp;&nbsp;<span style=\"color:#a04a00\">⚠ %1</span>")
+                      .arg(tr("stale: not the editor's study")));
+    }
   }
 }
 
@@ -249,6 +260,12 @@ void ResultViews::rebuildCharts() {
     joint_charts_[i] = new JointChart(view_, q[i]);
     joint_charts_[i]->setJointsShown(shown_);
     joint_charts_[i]->legend()->hide();  // the checklist beside the charts is their legend
+    // Three charts stacked in one tab: thin margins, and "t (s)" only under the last one, so
+    // each plot keeps the height its tick labels need (Qt Charts elides them to "…" when a
+    // chart is squeezed).
+    joint_charts_[i]->setMargins(QMargins(4, 0, 4, 0));
+    joint_charts_[i]->layout()->setContentsMargins(0, 0, 0, 0);
+    if (i < 2) joint_charts_[i]->timeAxis()->setTitleVisible(false);
     replaceChart(joint_views_[i], joint_charts_[i]);
   }
   force_ = new GroundForceChart(view_);

@@ -2,6 +2,7 @@
 
 #include <QDir>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -9,6 +10,7 @@
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSettings>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QThread>
@@ -17,9 +19,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/atomic_file.hpp"
 #include "io/study.hpp"
 #include "run/result.hpp"
 #include "run/sweep_file.hpp"
+#include "ui/charts/chart_export.hpp"
 #include "ui/charts/sweep_chart.hpp"
 #include "ui/widgets/study_document.hpp"
 
@@ -69,9 +73,30 @@ SweepDialog::SweepDialog(StudyDocument* doc, EngineRunner* runner, QWidget* pare
   run_->setObjectName("runSweep");
   cancel_ = new QPushButton(tr("Cancel"), this);
   cancel_->setObjectName("cancelSweep");
+  export_ = new QPushButton(tr("Export…"), this);
+  export_->setObjectName("exportSweep");
+  export_->setToolTip(
+      tr("Write the sweep as gaitstudio-cli sweep does: sweep.csv, sweep.json, "
+         "one result file per speed, and the chart as PNG and SVG"));
+  auto* close = new QPushButton(tr("Close"), this);
+  close->setObjectName("closeSweep");
+  close->setToolTip(
+      tr("Hide the dialog (a sweep in progress goes on; Run ▸ Velocity sweep… "
+         "shows it again)"));
   buttons->addWidget(run_);
   buttons->addWidget(cancel_);
   buttons->addStretch(1);
+  buttons->addWidget(export_);
+  buttons->addWidget(close);
+  connect(close, &QPushButton::clicked, this, &QDialog::close);
+  connect(export_, &QPushButton::clicked, this, [this] {
+    QSettings settings;
+    const QString start = settings.value("exportFolder", doc_->studyDir()).toString();
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Export the sweep into"), start);
+    if (dir.isEmpty()) return;
+    settings.setValue("exportFolder", dir);
+    exportTo(dir);
+  });
   layout->addLayout(buttons);
   bar_ = new QProgressBar(this);
   layout->addWidget(bar_);
@@ -110,6 +135,7 @@ void SweepDialog::setRange(double from_mps, double to_mps, double step_mps) {
 
 void SweepDialog::clearResults() {
   outcome_ = {};
+  updateButtons();
   table_->setRowCount(0);
   bar_->setValue(0);
   status_->clear();
@@ -122,6 +148,7 @@ void SweepDialog::clearResults() {
 
 void SweepDialog::updateButtons() {
   run_->setEnabled(!runner_->isRunning());
+  export_->setEnabled(outcome_.result && outcome_.prepared && !mine_);
   cancel_->setEnabled(runner_->isRunning() && mine_);
 }
 
@@ -145,6 +172,7 @@ bool SweepDialog::start() {
   s.refine_steps = refine_->value();
   table_->setRowCount(0);
   outcome_ = {};
+  study_path_ = doc_->path();
   bar_->setRange(0, static_cast<int>(s.speeds_mps.size()));
   bar_->setValue(0);
   if (!runner_->startSweep(doc_->study(), doc_->studyDir(), s, QFileInfo(doc_->path()).fileName()))
@@ -184,23 +212,57 @@ void SweepDialog::onFinished(const SweepOutcome& o) {
 bool SweepDialog::openFile(const QString& path) {
   if (runner_->isRunning() && mine_) return false;
   SweepOutcome o;
+  std::string opened_study;
   try {
     OpenedSweep opened = openSweepFile(path.toStdString());
+    opened_study = opened.study_path;
     o.prepared = opened.prepared;
     o.result = std::make_shared<SweepResult>(std::move(opened.result));
-    o.basis_json = o.prepared ? studyToJson(o.prepared->study()) : std::string();
+    if (o.prepared) {
+      Study basis = o.prepared->study();
+      basis.problem.imposed_speed_mps = 0.0;  // as for a sweep run here
+      o.basis_json = studyToJson(basis);
+    }
     o.source =
         tr("sweep file %1").arg(QDir::toNativeSeparators(QFileInfo(path).absoluteFilePath()));
   } catch (const std::exception& e) {
     status_->setText(tr("Cannot open %1: %2").arg(path, QString::fromStdString(e.what())));
     throw;
   }
+  study_path_ = QString::fromStdString(opened_study);
   showSweep(o, tr("From %1. ").arg(QDir::toNativeSeparators(path)));
   return true;
 }
 
+QStringList SweepDialog::exportTo(const QString& dir) {
+  if (!outcome_.result || !outcome_.prepared) {
+    status_->setText(tr("Nothing to export yet: run a sweep first."));
+    return {};
+  }
+  try {
+    const std::string d = dir.toStdString();
+    std::vector<std::pair<std::string, std::string>> files;
+    for (auto& [name, text] : sweepFiles(*outcome_.prepared, *outcome_.result,
+                                         study_path_.toStdString(), jobs_->value()))
+      files.push_back(
+          {QDir(dir).filePath(QString::fromStdString(name)).toStdString(), std::move(text)});
+    for (auto& f : renderSweepPlots(*outcome_.result, d)) files.push_back(std::move(f));
+    QDir().mkpath(dir);
+    writeFilesAtomically(files);
+    QStringList written;
+    for (const auto& f : files) written << QString::fromStdString(f.first);
+    status_->setText(
+        tr("Wrote %1 files into %2.").arg(written.size()).arg(QDir::toNativeSeparators(dir)));
+    return written;
+  } catch (const std::exception& e) {
+    status_->setText(tr("Cannot export the sweep: %1").arg(QString::fromStdString(e.what())));
+    return {};
+  }
+}
+
 void SweepDialog::showSweep(const SweepOutcome& o, const QString& prefix) {
   outcome_ = o;
+  updateButtons();
   if (!o.result) {
     status_->setText(tr("The sweep could not run: %1").arg(o.error));
     return;
@@ -278,7 +340,7 @@ bool SweepDialog::openGridPoint(int index) {
 }
 
 bool SweepDialog::openPoint(int index) {
-  if (!outcome_.result) return false;
+  if (!outcome_.result || !outcome_.prepared) return false;  // a file with no evaluated point
   const SweepPoint* pp = nullptr;
   try {
     pp = &SweepChart::pointAt(*outcome_.result, index);
@@ -292,6 +354,7 @@ bool SweepDialog::openPoint(int index) {
     o.result = std::make_shared<SolveResult>(p.result);
     o.view = GaitViewData::from(*o.prepared, *o.result);
     o.basis_json = outcome_.basis_json;
+    o.sweep_point = true;
     o.source = tr("sweep point %1 m/s of the %2").arg(p.speed_mps, 0, 'f', 4).arg(outcome_.source);
   } catch (const std::exception& e) {
     status_->setText(tr("Cannot open %1 m/s: %2")

@@ -38,6 +38,11 @@ class SweepDialog : public QDialog {
   /// naming the file and what is wrong (the dialog keeps what it showed); false while a
   /// sweep of this dialog runs.
   bool openFile(const QString& path);
+  /// Writes the shown sweep into `dir` as `gaitstudio-cli sweep` does (sweep.csv,
+  /// sweep.json, one result file per evaluated point) plus the chart (plot-sweep.png, .svg),
+  /// all or nothing; returns the files written, empty (the status line says why) if there is
+  /// no sweep or a write failed.
+  QStringList exportTo(const QString& dir);
   /// Opens the kept solve of grid point `index` (emits openPoint); false if out of range.
   bool openGridPoint(int index);
   /// Opens point `index` of SweepChart's numbering (grid, then refinement).
@@ -67,13 +72,15 @@ class SweepDialog : public QDialog {
   QSpinBox* refine_ = nullptr;
   QPushButton* run_ = nullptr;
   QPushButton* cancel_ = nullptr;
+  QPushButton* export_ = nullptr;
   QProgressBar* bar_ = nullptr;
   QLabel* status_ = nullptr;
   QTableWidget* table_ = nullptr;
   QVBoxLayout* chart_area_ = nullptr;
   QWidget* chart_ = nullptr;
   SweepOutcome outcome_;
-  bool mine_ = false;  // the runner's current run is this dialog's
+  QString study_path_;  ///< the base study's file, recorded in an exported sweep.json
+  bool mine_ = false;   // the runner's current run is this dialog's
 };
 
 }  // namespace gs::ui
