@@ -2,12 +2,11 @@
 
 #include <QBuffer>
 #include <QChartView>
-#include <QGraphicsLayout>
-#include <QValueAxis>
 #include <QColor>
 #include <QDir>
 #include <QFileInfo>
 #include <QFont>
+#include <QGraphicsLayout>
 #include <QHBoxLayout>
 #include <QLineSeries>
 #include <QListWidget>
@@ -19,6 +18,7 @@
 #include <QTextBrowser>
 #include <QTextDocument>
 #include <QUrl>
+#include <QValueAxis>
 
 #include <cmath>
 #include <stdexcept>
