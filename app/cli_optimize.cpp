@@ -1,6 +1,7 @@
 // gaitstudio-cli optimize: solve one study, write result.json and samples.csv (and with
 // --plots the charts of the solved half step, all in one all-or-nothing group).
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -65,10 +66,19 @@ int optimize(const OptimizeOptions& o) {
     std::printf("%5s %6s %14s %12s %9s\n", "iter", "evals", "J", "max viol", "time s");
     std::fflush(stdout);
   }
+  int non_finite = 0;  // iterations whose J or violation is not finite
   auto progress = [&](const IterationReport& r) {
+    const bool finite = std::isfinite(r.cost_J) && std::isfinite(r.max_violation);
+    if (!finite) ++non_finite;
     if (quiet) return;
-    std::printf("%5d %6d %14.6f %12.3e %9.3f\n", r.iteration, r.evaluation, r.cost_J,
-                r.max_violation, r.elapsed_s);
+    if (finite) {
+      std::printf("%5d %6d %14.6f %12.3e %9.3f\n", r.iteration, r.evaluation, r.cost_J,
+                  r.max_violation, r.elapsed_s);
+    } else {
+      std::printf("%5d %6d %14s %12s %9.3f  (a point that cannot be evaluated; SLSQP steps back)\n",
+                  r.iteration, r.evaluation, std::isfinite(r.cost_J) ? "" : "not finite",
+                  std::isfinite(r.max_violation) ? "" : "not finite", r.elapsed_s);
+    }
     std::fflush(stdout);
   };
   const SolveResult r = solveGait(prepared->chain(), prepared->problem(), P0,
@@ -101,6 +111,12 @@ int optimize(const OptimizeOptions& o) {
       sum.mean_ground_force_z_N, sum.weight_N, sum.impulse_z_N_s, sum.vertical_momentum_balance,
       sum.min_cop_margin_m, sum.max_abs_torque_Nm, sum.max_abs_joint_rate_radps, r.iterations,
       r.evaluations, r.wall_time_s);
+  if (non_finite > 0) {
+    std::printf(
+        "  %d iteration%s tried a point whose J or violation is not finite (a pose the "
+        "double support cannot reach, say); SLSQP stepped back from %s\n",
+        non_finite, non_finite == 1 ? "" : "s", non_finite == 1 ? "it" : "them");
+  }
   // What limits the gait: the binding and violated constraints by family and joint.
   const std::vector<LimitingGroup> limits = limitsOfSolve(*prepared, r);
   constexpr size_t kShown = 12;

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <regex>
 
 #include <nlohmann/json.hpp>
 
@@ -66,6 +67,11 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("wrote 2 files to res:\n  result.json samples.csv\n"), std::string::npos)
       << r.out;
+  // No bare "nan" / "inf" (issue #15): a non-finite iteration says what it is.
+  EXPECT_FALSE(std::regex_search(r.out, std::regex(R"(\b(nan|inf)\b)"))) << r.out;
+  if (r.out.find("not finite") != std::string::npos) {
+    EXPECT_NE(r.out.find("SLSQP stepped back"), std::string::npos) << r.out;
+  }
   ASSERT_TRUE(fs::exists(dir_ / "res" / "result.json"));
   const json j = json::parse(slurp(dir_ / "res" / "result.json"));
 

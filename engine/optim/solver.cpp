@@ -24,6 +24,33 @@ const char* toString(SolveStatus s) {
 
 namespace {
 
+/// NLopt's result code in words, with the code for those who know NLopt.
+std::string nloptResultInWords(nlopt::result res, const SolverSettings& settings) {
+  std::ostringstream m;
+  switch (res) {
+    case nlopt::SUCCESS: m << "SLSQP reports success"; break;
+    case nlopt::STOPVAL_REACHED: m << "the cost reached the requested stop value"; break;
+    case nlopt::FTOL_REACHED:
+      m << "J changed by less than ftol_rel × |J| (ftol_rel " << settings.ftol_rel
+        << ") in an iteration";
+      break;
+    case nlopt::XTOL_REACHED:
+      m << "the parameters changed by less than xtol_rel × |P| (xtol_rel " << settings.xtol_rel
+        << ") in an iteration";
+      break;
+    case nlopt::MAXEVAL_REACHED: m << "the evaluation limit was reached"; break;
+    case nlopt::MAXTIME_REACHED: m << "the time limit was reached"; break;
+    case nlopt::FAILURE: m << "NLopt failed without saying why"; break;
+    case nlopt::INVALID_ARGS: m << "NLopt refused its arguments"; break;
+    case nlopt::OUT_OF_MEMORY: m << "NLopt ran out of memory"; break;
+    case nlopt::ROUNDOFF_LIMITED: m << "SLSQP could make no more progress (roundoff)"; break;
+    case nlopt::FORCED_STOP: m << "the solve was stopped"; break;
+    default: m << "NLopt ended"; break;
+  }
+  m << " (NLopt result " << static_cast<int>(res) << ")";
+  return m.str();
+}
+
 struct Context {
   const GaitProblem* problem;
   const SolverSettings* settings;
@@ -845,13 +872,13 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
            "feasible point seen, which is not an optimum";
   } else if (res > 0) {
     out.status = SolveStatus::Converged;
-    msg << "NLopt result " << static_cast<int>(res);
+    msg << nloptResultInWords(res, settings);
   } else if (res == nlopt::ROUNDOFF_LIMITED) {
     out.status = SolveStatus::Converged;
     msg << "NLopt stopped by roundoff (SLSQP could make no more progress) at a feasible point";
   } else {
     out.status = SolveStatus::Failed;
-    msg << "NLopt result " << static_cast<int>(res);
+    msg << nloptResultInWords(res, settings);
   }
   if (phases > 0) {
     msg << " (SLSQP ended infeasible from the start; " << phases

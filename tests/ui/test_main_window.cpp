@@ -14,18 +14,23 @@
 #include <QLineEdit>
 #include <QMimeData>
 #include <QPushButton>
+#include <QShortcut>
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QTextBrowser>
 #include <QUndoStack>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <limits>
 
 #include <QChartView>
 #include <QImage>
 #include <QLineSeries>
 #include <QListWidget>
+#include <QLogValueAxis>
+#include <QScatterSeries>
 #include <QXmlStreamReader>
 #include "io/study.hpp"
 #include "model/biped.hpp"
@@ -98,12 +103,27 @@ class TestMainWindow : public QObject {
     QLineEdit* mu = ed->field("$.contact.friction_coefficient");
     typeInto(mu, "-0.7");
     QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->isVisibleTo(ed));
-    QVERIFY2(ed->messageLabel("$.contact.friction_coefficient")
-                 ->text()
-                 .contains("$.contact.friction_coefficient"),
-             qPrintable(ed->messageLabel("$.contact.friction_coefficient")->text()));
-    QVERIFY(ed->messageLabel("$.contact.friction_coefficient")->text().contains("out of range"));
+    // In words (issue #15's "Friction μ must be ≥ 0; you typed −0.7"; μ = 0 is refused too), the key in the tooltip.
+    const QString mu_message = ed->messageLabel("$.contact.friction_coefficient")->text();
+    QVERIFY2(mu_message.contains("Friction μ must be > 0 and ≤ 10; you typed −0.7"),
+             qPrintable(mu_message));
+    QVERIFY(!mu_message.contains("$."));
+    QCOMPARE(ed->messageLabel("$.contact.friction_coefficient")->toolTip(),
+             QStringLiteral("$.contact.friction_coefficient"));
     QVERIFY(!w.action("actionRun")->isEnabled());
+    // The status bar says why Run is off; Ctrl+R (or Run) says so again and goes there.
+    QVERIFY(w.runBlockedLabel()->isVisible());
+    QVERIFY2(w.runBlockedLabel()->text().contains("Friction μ must be"),
+             qPrintable(w.runBlockedLabel()->text()));
+    QVERIFY(!w.startOptimise());
+    QVERIFY2(w.statusBar()->currentMessage().startsWith("Cannot optimise: Friction μ must be"),
+             qPrintable(w.statusBar()->currentMessage()));
+    w.statusBar()->clearMessage();
+    auto* run_off = w.findChild<QShortcut*>("runOffShortcut");
+    QVERIFY(run_off && run_off->isEnabled());
+    Q_EMIT run_off->activated();
+    QVERIFY(w.statusBar()->currentMessage().startsWith("Cannot optimise: Friction μ"));
+    Q_EMIT w.runBlockedLabel()->linkActivated("field");
     QVERIFY(!w.action("actionSave")->isEnabled());
     QCOMPARE(w.document()->study().problem.contact.friction_coefficient,
              0.7);  // refused: unchanged
@@ -114,13 +134,18 @@ class TestMainWindow : public QObject {
     typeInto(mu, "0.5");
     QVERIFY(!ed->messageLabel("$.contact.friction_coefficient")->isVisibleTo(ed));
     QVERIFY(w.action("actionRun")->isEnabled());
+    QVERIFY(!w.runBlockedLabel()->isVisible());
+    QVERIFY(!w.findChild<QShortcut*>("runOffShortcut")->isEnabled());
     QCOMPARE(w.document()->study().problem.contact.friction_coefficient, 0.5);
+    QCOMPARE(w.document()->undoStack()->undoText(), QStringLiteral("Edit Friction μ"));
     QVERIFY(w.document()->isModified());
     QVERIFY(w.isWindowModified());
     // T_s ≤ 0 and an integer field given a fraction.
     typeInto(ed->field("$.timing.step_duration_s"), "0");
-    QVERIFY(
-        ed->messageLabel("$.timing.step_duration_s")->text().contains("$.timing.step_duration_s"));
+    QVERIFY2(ed->messageLabel("$.timing.step_duration_s")
+                 ->text()
+                 .startsWith("T_s must be ≥ 0.01 and ≤ 100; you typed 0"),
+             qPrintable(ed->messageLabel("$.timing.step_duration_s")->text()));
     typeInto(ed->field("$.timing.step_duration_s"), "0.58");
     typeInto(ed->field("$.timing.samples"), "2.5");
     QVERIFY(ed->messageLabel("$.timing.samples")->text().contains("whole number"));
@@ -134,8 +159,9 @@ class TestMainWindow : public QObject {
              qPrintable(ed->messageLabel(rows)->text()));
     QVERIFY(w.document()->study().solver.subproblem_rows <= kMaxSubproblemRows);
     typeInto(ed->field(rows), "-5");
-    QVERIFY2(ed->messageLabel(rows)->text().contains(rows),
-             qPrintable(ed->messageLabel(rows)->text()));
+    QVERIFY2(
+        ed->messageLabel(rows)->text().contains("Subproblem rows must be a whole number from 0 to"),
+        qPrintable(ed->messageLabel(rows)->text()));
     QVERIFY(w.document()->study().solver.subproblem_rows >= 0);
     typeInto(ed->field(rows), "250");
     QVERIFY(ed->isValid());
@@ -173,7 +199,9 @@ class TestMainWindow : public QObject {
     t->item(3, 2)->setText("-1");  // refused: velocity limits are positive
     QVERIFY(!w.editor()->isValid());
     QVERIFY(!w.action("actionRun")->isEnabled());
-    QVERIFY(w.editor()->errors().begin().value().contains(QString::fromStdString(joint)));
+    QVERIFY2(w.editor()->errors().begin().value().startsWith(QString::fromStdString(joint) +
+                                                             " velocity limit"),
+             qPrintable(w.editor()->errors().begin().value()));
     QCOMPARE(*w.document()->study().joints.at(joint).velocity_radps, 4.0);
     auto* reset = t->cellWidget(3, 4)->findChild<QPushButton*>();
     if (!reset) reset = qobject_cast<QPushButton*>(t->cellWidget(3, 4));
@@ -777,8 +805,7 @@ class TestMainWindow : public QObject {
     t->item(row("waist_yaw"), 0)->setText("2");
     QVERIFY(!w.editor()->isValid());
     const QString why = w.editor()->errors().value("$.model.locked_joints.waist_yaw");
-    QVERIFY2(why.contains("model.locked_joints.waist_yaw: 2 is outside the joint's range"),
-             qPrintable(why));
+    QVERIFY2(why.contains("waist_yaw posture: 2 is outside the joint's range"), qPrintable(why));
     QVERIFY(!w.document()->study().biped.locked_joints.count("waist_yaw"));
     t->item(row("waist_yaw"), 0)->setText("0");
     QVERIFY(w.editor()->isValid());
@@ -1108,6 +1135,40 @@ class TestMainWindow : public QObject {
     QVERIFY(!dlg->openGridPoint(0));
     QVERIFY(dlg->exportTo(tmp_.filePath("none-export")).isEmpty());
     dlg->close();
+  }
+
+  // Issue #15: "the progress chart's J axis is linear, so one spike at 146 flattens the
+  // convergence; iteration 2 prints J nan, max viol inf without a word".
+  void theProgressPanelUsesLogAxesAndExplainsNonFiniteIterations() {
+    ProgressPanel p;
+    auto report = [](int it, double J, double viol) {
+      IterationReport r;
+      r.iteration = it;
+      r.evaluation = it;
+      r.cost_J = J;
+      r.max_violation = viol;
+      return r;
+    };
+    p.addIteration(report(1, 30.0, 0.1));
+    p.addIteration(report(2, std::nan(""), std::numeric_limits<double>::infinity()));
+    p.addIteration(report(3, 146.0, 1e-3));
+    p.addIteration(report(4, 6.385, 1e-11));
+    p.flush();
+    QVERIFY(p.costAxis()->min() > 0 && p.costAxis()->min() <= 6.385);
+    QVERIFY(p.costAxis()->max() >= 146.0);
+    QCOMPARE(p.costAxis()->base(), 10.0);
+    QCOMPARE(p.costSeries()->count(), 3);  // the non-finite one is not a point of the curve
+    QCOMPARE(p.nonFiniteSeries()->count(), 1);
+    QCOMPARE(p.nonFiniteSeries()->at(0).x(), 2.0);
+    QVERIFY2(p.summaryText().contains("1 iteration (2) tried a point whose J or violation is "
+                                      "not finite"),
+             qPrintable(p.summaryText()));
+    p.addIteration(report(5, std::nan(""), 1.0));
+    p.flush();
+    QVERIFY2(p.summaryText().contains("J_Γ not finite"), qPrintable(p.summaryText()));
+    QVERIFY(p.summaryText().contains("2 iterations (2, 5)"));
+    p.clear();
+    QCOMPARE(p.nonFiniteSeries()->count(), 0);
   }
 
   void theWindowLayoutPersists() {

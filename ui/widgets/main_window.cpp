@@ -27,6 +27,7 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QSettings>
+#include <QShortcut>
 #include <QStatusBar>
 #include <QTimer>
 #include <QUndoStack>
@@ -146,6 +147,13 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
 
   run_label_ = new QLabel(this);
   statusBar()->addPermanentWidget(run_label_);
+  // Why Run is off, while it is: the first refused entry in words; a click goes there.
+  run_blocked_ = new QLabel(this);
+  run_blocked_->setObjectName("runBlocked");
+  run_blocked_->setTextFormat(Qt::RichText);
+  run_blocked_->hide();
+  statusBar()->addPermanentWidget(run_blocked_);
+  connect(run_blocked_, &QLabel::linkActivated, this, [this] { showWhyRunIsOff(); });
 
   buildActions();
   buildMenus();
@@ -160,6 +168,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     updateTitle();
   });
   connect(editor_, &StudyEditor::validityChanged, this, [this] { updateActions(); });
+  connect(editor_, &StudyEditor::errorsChanged, this, [this] { updateActions(); });
   connect(runner_, &EngineRunner::solveProgress, progress_, &ProgressPanel::addIteration);
   connect(runner_, &EngineRunner::solveFinished, this, &MainWindow::onSolveFinished);
   connect(runner_, &EngineRunner::idle, this, [this] { updateActions(); });
@@ -270,6 +279,11 @@ void MainWindow::buildActions() {
   redo->setShortcut(QKeySequence::Redo);
   connect(make("actionRun", tr("&Optimise"), QKeySequence(Qt::CTRL | Qt::Key_R)),
           &QAction::triggered, this, [this] { startOptimise(); });
+  // Ctrl+R while Run is off (a disabled action's shortcut does nothing): say why, go there.
+  run_off_ = new QShortcut(QKeySequence(Qt::CTRL | Qt::Key_R), this);
+  run_off_->setObjectName("runOffShortcut");
+  run_off_->setEnabled(false);  // updateActions keeps it the opposite of Run
+  connect(run_off_, &QShortcut::activated, this, [this] { showWhyRunIsOff(); });
   connect(make("actionCancel", tr("&Cancel"), QKeySequence(Qt::Key_Escape)), &QAction::triggered,
           this, &MainWindow::cancelRun);
   connect(make("actionSweep", tr("Velocity &sweep…")), &QAction::triggered, this, [this] {
@@ -360,6 +374,23 @@ void MainWindow::updateActions() {
     action(n)->setEnabled(have);
   }
   run_label_->setText(running ? tr("running…") : QString());
+  run_off_->setEnabled(!valid && !running);
+  if (valid) {
+    run_blocked_->hide();
+  } else {
+    const QString key = editor_->firstErrorKey();
+    run_blocked_->setText(tr("Run is off: <a href=\"field\">%1</a>")
+                              .arg(editor_->errors().value(key).toHtmlEscaped()));
+    run_blocked_->setToolTip(tr("Click to go to the entry (%1)").arg(key));
+    run_blocked_->show();
+  }
+}
+
+void MainWindow::showWhyRunIsOff() {
+  if (editor_->isValid()) return;
+  const QString key = editor_->firstErrorKey();
+  statusBar()->showMessage(tr("Cannot optimise: %1").arg(editor_->errors().value(key)));
+  editor_->focusEntry(key);
 }
 
 void MainWindow::updateTitle() {
@@ -716,7 +747,11 @@ bool MainWindow::saveStudyAs(const QString& path) {
 }
 
 bool MainWindow::startOptimise() {
-  if (!editor_->isValid() || runner_->isRunning()) return false;
+  if (runner_->isRunning()) return false;
+  if (!editor_->isValid()) {
+    showWhyRunIsOff();
+    return false;
+  }
   progress_->clear();
   progress_->setStatus(tr("Preparing %1…").arg(QFileInfo(doc_->path()).fileName()));
   if (!runner_->startSolve(doc_->study(), doc_->studyDir(), std::nullopt,

@@ -16,6 +16,7 @@
 class QAction;
 class QLabel;
 class QMenu;
+class QShortcut;
 class QTabWidget;
 
 namespace gs::ui {
@@ -63,7 +64,12 @@ class MainWindow : public QMainWindow {
   bool newStudyFromUrdf(const QString& urdf_path);
   bool saveStudy();
   bool saveStudyAs(const QString& path);
+  /// Starts a solve; with an invalid entry, says why in the status bar and goes to it.
   bool startOptimise();
+  /// The status bar's "Run is off: …" (null-free; hidden while Run is possible).
+  QLabel* runBlockedLabel() const { return run_blocked_; }
+  /// "Cannot optimise: <the first refused entry, in words>", and focus on that entry.
+  void showWhyRunIsOff();
   void cancelRun();
   bool exportTrajectoriesCsv(const QString& path);
   bool exportTrajectoriesJson(const QString& path);
@@ -143,6 +149,8 @@ class MainWindow : public QMainWindow {
   QPointer<SweepDialog> sweep_;
   QMenu* recent_menu_ = nullptr;
   QLabel* run_label_ = nullptr;
+  QLabel* run_blocked_ = nullptr;
+  QShortcut* run_off_ = nullptr;  ///< Ctrl+R while Run is off: says why
   QLabel* result_banner_ = nullptr;
   QStringList recent_;
   SolveOutcome last_;

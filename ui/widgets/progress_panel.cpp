@@ -2,10 +2,12 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QColor>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineSeries>
 #include <QLogValueAxis>
+#include <QScatterSeries>
 #include <QVBoxLayout>
 #include <QValueAxis>
 
@@ -43,8 +45,17 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   x_ = new QValueAxis(chart);
   x_->setTitleText(tr("iteration"));
   x_->setLabelFormat("%d");
-  y_cost_ = new QValueAxis(chart);
+  non_finite_ = new QScatterSeries(chart);
+  non_finite_->setName(tr("J or violation not finite"));
+  non_finite_->setMarkerShape(QScatterSeries::MarkerShapeRectangle);
+  non_finite_->setMarkerSize(7);
+  non_finite_->setColor(QColor(0xb3, 0x26, 0x1e));
+  non_finite_->setBorderColor(QColor(0xb3, 0x26, 0x1e));
+  chart->addSeries(non_finite_);
+  y_cost_ = new QLogValueAxis(chart);
   y_cost_->setTitleText(tr("J_Γ (N² m s)"));
+  y_cost_->setLabelFormat("%g");
+  y_cost_->setBase(10);
   y_violation_ = new QLogValueAxis(chart);
   y_violation_->setTitleText(tr("max violation"));
   y_violation_->setLabelFormat("%g");
@@ -57,6 +68,8 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   cost_->attachAxis(y_cost_);
   violation_->attachAxis(x_);
   violation_->attachAxis(y_violation_);
+  non_finite_->attachAxis(x_);
+  non_finite_->attachAxis(y_violation_);
   y_cost_->setTitleBrush(cost_->color());
   y_cost_->setLabelsColor(cost_->color());
   y_violation_->setTitleBrush(violation_->color());
@@ -76,9 +89,11 @@ void ProgressPanel::clear() {
   pending_.clear();
   cost_->clear();
   violation_->clear();
+  non_finite_->clear();
+  non_finite_iterations_.clear();
   reports_ = 0;
   x_->setRange(0, 10);
-  y_cost_->setRange(0, 1);
+  y_cost_->setRange(0.1, 100);
   y_violation_->setRange(1e-12, 1);
   cost_min_ = viol_min_ = std::numeric_limits<double>::infinity();
   cost_max_ = viol_max_ = -std::numeric_limits<double>::infinity();
@@ -101,10 +116,13 @@ void ProgressPanel::flush() {
   if (pending_.empty()) return;
   QList<QPointF> cost, violation;
   for (const IterationReport& r : pending_) {
+    if (!std::isfinite(r.cost_J) || !std::isfinite(r.max_violation))
+      non_finite_iterations_.push_back(r.iteration);
     if (std::isfinite(r.cost_J)) {
-      cost.append(QPointF(r.iteration, r.cost_J));
-      cost_min_ = std::min(cost_min_, r.cost_J);
-      cost_max_ = std::max(cost_max_, r.cost_J);
+      const double j = std::max(r.cost_J, 1e-12);  // a log axis: J = 0 shown at 1e-12
+      cost.append(QPointF(r.iteration, j));
+      cost_min_ = std::min(cost_min_, j);
+      cost_max_ = std::max(cost_max_, j);
     }
     if (std::isfinite(r.max_violation)) {
       const double v = std::max(r.max_violation, 1e-16);  // a log axis: zero shown at 1e-16
@@ -116,8 +134,10 @@ void ProgressPanel::flush() {
   // One append per series and one range change per axis: each is a relayout of the chart.
   if (!cost.isEmpty()) {
     cost_->append(cost);
-    const double pad = std::max(1e-9, 0.05 * (cost_max_ - cost_min_));
-    y_cost_->setRange(cost_min_ - pad, cost_max_ + pad);
+    // Whole decades around the curve, one more below when it spans less than one.
+    double lo = std::floor(std::log10(cost_min_)), hi = std::ceil(std::log10(cost_max_) + 1e-9);
+    if (hi - lo < 1) lo -= 1;
+    y_cost_->setRange(std::pow(10.0, lo), std::pow(10.0, hi));
   }
   if (!violation.isEmpty()) {
     violation_->append(violation);
@@ -126,20 +146,46 @@ void ProgressPanel::flush() {
                  hi = 3 * std::ceil(std::log10(viol_max_) / 3 + 1e-9);
     y_violation_->setRange(std::pow(10.0, lo), std::pow(10.0, std::max(hi, lo + 3)));
   }
+  // The non-finite iterations along the top of the chart.
+  if (!non_finite_iterations_.empty()) {
+    QList<QPointF> marks;
+    for (int it : non_finite_iterations_) marks.append(QPointF(it, y_violation_->max()));
+    non_finite_->replace(marks);
+  }
   const IterationReport& r = pending_.back();
   x_->setRange(0, std::max(10, r.iteration));
-  summary_->setText(tr("iteration %1 · %2 evaluations<br>J_Γ %3 · max violation %4<br>%5 s")
-                        .arg(r.iteration)
-                        .arg(r.evaluation)
-                        .arg(r.cost_J, 0, 'g', 8)
-                        .arg(r.max_violation, 0, 'e', 2)
-                        .arg(r.elapsed_s, 0, 'f', 2));
+  auto shown = [](double x, char format, int digits) {
+    return std::isfinite(x) ? QString::number(x, format, digits) : tr("not finite");
+  };
+  QString text = tr("iteration %1 · %2 evaluations<br>J_Γ %3 · max violation %4 (this "
+                    "iterate; the result shows the point returned)<br>%5 s")
+                     .arg(r.iteration)
+                     .arg(r.evaluation)
+                     .arg(shown(r.cost_J, 'g', 8))
+                     .arg(shown(r.max_violation, 'e', 2))
+                     .arg(r.elapsed_s, 0, 'f', 2);
+  if (!non_finite_iterations_.empty()) {
+    QStringList its;
+    for (std::size_t k = 0; k < non_finite_iterations_.size() && k < 5; ++k)
+      its << QString::number(non_finite_iterations_[k]);
+    if (non_finite_iterations_.size() > 5) its << QStringLiteral("…");
+    const std::size_t n = non_finite_iterations_.size();
+    text += tr("<br><span style=\"color:#b3261e\">■</span> %1 (%2) tried a point whose J or "
+               "violation is not finite (a pose the double support cannot reach, say); SLSQP "
+               "steps back from such points.")
+                .arg(n == 1 ? tr("1 iteration") : tr("%1 iterations").arg(n), its.join(", "));
+  }
+  summary_->setText(text);
   pending_.clear();
 }
 
 void ProgressPanel::setStatus(const QString& status) {
   flush();  // the status ends or starts a run: the curves show everything up to it
   status_->setText(status);
+}
+
+QString ProgressPanel::summaryText() const {
+  return summary_->text();
 }
 
 QString ProgressPanel::status() const {

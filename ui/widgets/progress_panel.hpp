@@ -1,6 +1,8 @@
 #pragma once
 // Live progress of a solve: J and the max constraint violation against the SLSQP iteration
-// (violation on a log axis), with the iteration count, elapsed time and status. Reports are
+// (both on log axes, so one early spike does not flatten the convergence), iterations whose
+// J or violation is not finite marked and explained, with the iteration count, elapsed time
+// and status. Reports are
 // drawn in batches at most every kRedrawMs: a chart redraw costs tens of milliseconds in
 // software rendering, and SLSQP reports up to a hundred iterations a second.
 
@@ -15,6 +17,7 @@ class QLabel;
 class QChart;
 class QChartView;
 class QLineSeries;
+class QScatterSeries;
 class QValueAxis;
 class QLogValueAxis;
 
@@ -38,6 +41,11 @@ class ProgressPanel : public QWidget {
   QLineSeries* costSeries() const { return cost_; }
   QLineSeries* violationSeries() const { return violation_; }
   QChartView* chartView() const { return view_; }
+  /// Iterations whose J or violation was not finite, marked ✗ at the top of the chart.
+  QScatterSeries* nonFiniteSeries() const { return non_finite_; }
+  QLogValueAxis* costAxis() const { return y_cost_; }
+  /// The text beside the chart (last iteration, and the non-finite ones explained).
+  QString summaryText() const;
 
  private:
   QLabel* summary_ = nullptr;
@@ -46,7 +54,9 @@ class ProgressPanel : public QWidget {
   QLineSeries* cost_ = nullptr;
   QLineSeries* violation_ = nullptr;
   QValueAxis* x_ = nullptr;
-  QValueAxis* y_cost_ = nullptr;
+  QLogValueAxis* y_cost_ = nullptr;
+  QScatterSeries* non_finite_ = nullptr;
+  std::vector<int> non_finite_iterations_;
   QLogValueAxis* y_violation_ = nullptr;
   int reports_ = 0;
   std::vector<IterationReport> pending_;

@@ -10,6 +10,7 @@
 #include <QLineEdit>
 #include <QLocale>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScrollArea>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -275,6 +276,7 @@ void StudyEditor::addField(QFormLayout* form, const QString& key, const QString&
                            std::function<void(Study&, double)> set, const QString& tooltip) {
   Field f;
   f.integer = integer;
+  f.label = label;
   f.get = std::move(get);
   f.set = std::move(set);
   auto* row = new QWidget(this);
@@ -297,6 +299,7 @@ void StudyEditor::addField(QFormLayout* form, const QString& key, const QString&
   h->addWidget(f.message);
   form->addRow(label, row);
   fields_.insert(key, f);
+  field_order_ << key;
   connect(f.edit, &QLineEdit::textEdited, this, [this, key] { onFieldEdited(key); });
 }
 
@@ -320,6 +323,7 @@ void StudyEditor::setError(const QString& key, const QString& message) {
   auto it = fields_.find(key);
   if (it != fields_.end()) {
     it->message->setText(message);
+    it->message->setToolTip(message.isEmpty() ? QString() : key);  // the study file's key
     it->message->setVisible(!message.isEmpty());
     it->edit->setStyleSheet(
         message.isEmpty()
@@ -339,6 +343,107 @@ void StudyEditor::setError(const QString& key, const QString& message) {
     label->setText(lines.join('\n'));
   }
   if (was_valid != isValid()) Q_EMIT validityChanged(isValid());
+  Q_EMIT errorsChanged();
+}
+
+QString StudyEditor::nameOf(const QString& key) const {
+  if (auto it = fields_.find(key); it != fields_.end()) return it->label;
+  static const QRegularExpression joint(QStringLiteral(
+      R"(^\$\.joints\.(.+)\.(lower_rad|upper_rad|velocity_radps|effort_Nm|reset)$)"));
+  static const QRegularExpression joint_only(QStringLiteral(R"(^\$\.joints\.(.+)$)"));
+  if (const auto m = joint.match(key); m.hasMatch()) {
+    const QString f = m.captured(2);
+    const QString what = f == QLatin1String("lower_rad")        ? tr("lower limit")
+                         : f == QLatin1String("upper_rad")      ? tr("upper limit")
+                         : f == QLatin1String("velocity_radps") ? tr("velocity limit")
+                         : f == QLatin1String("effort_Nm")      ? tr("effort limit")
+                         : f == QLatin1String("reset")          ? tr("limits")
+                                                                : f;
+    return m.captured(1) + " " + what;
+  }
+  if (const auto m = joint_only.match(key); m.hasMatch()) return m.captured(1) + tr(" limits");
+  static const QRegularExpression locked(QStringLiteral(R"(^\$\.model\.locked_joints\.(.+)$)"));
+  if (const auto m = locked.match(key); m.hasMatch()) return m.captured(1) + tr(" posture");
+  if (key == QLatin1String("$.initial_guess")) return tr("The initial guess");
+  return key.startsWith(QLatin1String("$.")) ? key.mid(2) : key;
+}
+
+QString StudyEditor::inWords(const QString& key, const QString& message,
+                             const QString& typed) const {
+  QString rest = message;
+  QString name = nameOf(key);
+  bool same = true;  // the message is about this entry (not about another it conflicts with)
+  // The engine names the entry by its key, with or without "$.", sometimes after the file it
+  // read ("…/robot.urdf: model.locked_joints.waist_yaw: 2 is outside …"); or it names another
+  // entry this one conflicts with.
+  const QString bare = (key.startsWith(QLatin1String("$.")) ? key.mid(2) : key) + ": ";
+  static const QRegularExpression lead(QStringLiteral(R"(^(\$\.[^:\s]+): )"));
+  if (const qsizetype at = rest.indexOf(bare); at >= 0) {
+    rest = rest.mid(at + bare.size());
+  } else if (const auto m = lead.match(rest); m.hasMatch()) {
+    same = m.captured(1) == key;
+    name = nameOf(m.captured(1));
+    rest = rest.mid(m.capturedLength());
+  }
+  QString shown = typed.trimmed();
+  if (shown.startsWith('-')) shown.replace(0, 1, QChar(0x2212));  // a minus sign, not a hyphen
+  auto you = [&](const QString& engine_value) {
+    return tr("; you typed %1").arg(same && !shown.isEmpty() ? shown : engine_value);
+  };
+  static const QRegularExpression range(
+      QStringLiteral(R"(^(\S+) is out of range: expected (>=|>) (\S+)(?: and <= (\S+))?$)"));
+  if (const auto r = range.match(rest); r.hasMatch()) {
+    QString text =
+        tr("%1 must be %2 %3")
+            .arg(name,
+                 r.captured(2) == QLatin1String(">=") ? QStringLiteral("≥") : QStringLiteral(">"),
+                 r.captured(3));
+    if (!r.captured(4).isEmpty() && r.captured(4).toDouble() < 1e5)
+      text += tr(" and ≤ %1").arg(r.captured(4));
+    return text + you(r.captured(1));
+  }
+  static const QRegularExpression integer_range(
+      QStringLiteral(R"(^(\S+) is out of range: expected (\S+) to (\S+)$)"));
+  if (const auto r = integer_range.match(rest); r.hasMatch()) {
+    return tr("%1 must be a whole number from %2 to %3").arg(name, r.captured(2), r.captured(3)) +
+           you(r.captured(1));
+  }
+  return name + ": " + rest;
+}
+
+QString StudyEditor::firstErrorKey() const {
+  for (const QString& k : field_order_) {
+    if (errors_.contains(k)) return k;
+  }
+  QStringList keys = errors_.keys();
+  keys.sort();
+  return keys.isEmpty() ? QString() : keys.first();
+}
+
+void StudyEditor::focusEntry(const QString& key) {
+  QWidget* target = nullptr;
+  if (auto it = fields_.find(key); it != fields_.end()) {
+    target = it->edit;
+    it->edit->selectAll();
+  } else if (auto c = refused_cells_.find(key); c != refused_cells_.end()) {
+    joints_->setCurrentItem(c.value());
+    joints_->scrollToItem(c.value());
+    target = joints_;
+  } else if (key.startsWith(QLatin1String("$.model.locked_joints."))) {
+    target = locked_;
+  } else if (key.startsWith(QLatin1String("$.joints."))) {
+    target = joints_;
+  }
+  if (!target) return;
+  // The editor sits in a scroll area (the dock): bring the entry into view.
+  for (QWidget* p = parentWidget(); p; p = p->parentWidget()) {
+    if (auto* area = qobject_cast<QScrollArea*>(p)) {
+      area->ensureWidgetVisible(target);
+      break;
+    }
+  }
+  if (auto* area = findChild<QScrollArea*>()) area->ensureWidgetVisible(target);
+  target->setFocus(Qt::OtherFocusReason);
 }
 
 void StudyEditor::onFieldEdited(const QString& key) {
@@ -346,20 +451,20 @@ void StudyEditor::onFieldEdited(const QString& key) {
   double v = 0;
   QString why;
   if (!parseNumber(f.edit->text(), f.integer, v, why)) {
-    setError(key, why);
+    setError(key, inWords(key, why, f.edit->text()));
     return;
   }
   const bool imposed = key == "$.speed.imposed_mps";
   if (imposed && !imposed_check_->isChecked()) return;
   if (imposed && !(v > 0)) {  // 0 would mean "free": refuse it here rather than switch modes
-    setError(key, tr("$.speed.imposed_mps: %1 is out of range: expected > 0").arg(v));
+    setError(key, inWords(key, tr("$.speed.imposed_mps: %1 is out of range: expected > 0").arg(v),
+                          f.edit->text()));
     return;
   }
   refreshing_ = true;
-  const QString error =
-      doc_->edit(key, tr("Edit %1").arg(key.mid(2)), [&](Study& s) { f.set(s, v); });
+  const QString error = doc_->edit(key, tr("Edit %1").arg(f.label), [&](Study& s) { f.set(s, v); });
   refreshing_ = false;
-  setError(key, error);
+  setError(key, error.isEmpty() ? QString() : inWords(key, error, f.edit->text()));
   if (error.isEmpty()) retryRefused(key);
 }
 
@@ -393,9 +498,7 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
     item->setBackground(message.isEmpty() ? QBrush() : QBrush(QColor(255, 230, 230)));
     item->setToolTip(message);
     refreshing_ = false;
-    setError(key, message.isEmpty()
-                      ? QString()
-                      : QString::fromStdString(joint) + " " + kJointKeys[col] + ": " + message);
+    setError(key, message.isEmpty() ? QString() : inWords(key, message, item->text()));
   };
   if (!parseNumber(item->text(), false, v, why)) {
     mark(why);
@@ -403,9 +506,8 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
     return;
   }
   refreshing_ = true;
-  const QString error =
-      doc_->edit(key, tr("Edit %1 %2").arg(QString::fromStdString(joint), kJointKeys[col]),
-                 [&](Study& s) { overrideField(s.joints[joint], col) = v; });
+  const QString error = doc_->edit(key, tr("Edit %1").arg(nameOf(key)),
+                                   [&](Study& s) { overrideField(s.joints[joint], col) = v; });
   refreshing_ = false;
   mark(error);
   if (error.isEmpty()) {
@@ -427,7 +529,7 @@ void StudyEditor::onLockedChanged(QTableWidgetItem* item) {
     item->setBackground(message.isEmpty() ? QBrush() : QBrush(QColor(255, 230, 230)));
     item->setToolTip(message);
     refreshing_ = false;
-    setError(key, message.isEmpty() ? QString() : QString::fromStdString(joint) + ": " + message);
+    setError(key, message.isEmpty() ? QString() : inWords(key, message, item->text()));
   };
   double v = 0;
   QString why;

@@ -40,6 +40,14 @@ class StudyEditor : public QWidget {
   QLineEdit* field(const QString& key) const;
   /// The message label next to a field; null if none.
   QLabel* messageLabel(const QString& key) const;
+  /// A setting's name in words: the form's label ("Friction μ"), "r_knee velocity limit" for
+  /// a joint cell, "waist_yaw posture" for a locked joint; else the key without "$.".
+  QString nameOf(const QString& key) const;
+  /// The key of the first refused entry (in the form's order, then the tables' by key);
+  /// empty when the study is valid. errors() holds its message.
+  QString firstErrorKey() const;
+  /// Shows the entry of `key` (scrolls to it, focuses and selects it).
+  void focusEntry(const QString& key);
   /// The header above the fields (robot, study file, stance sole, mass, URDF).
   QLabel* modelLabel() const { return model_label_; }
   QTableWidget* jointTable() const { return joints_; }
@@ -49,11 +57,14 @@ class StudyEditor : public QWidget {
 
  Q_SIGNALS:
   void validityChanged(bool valid);
+  /// Any refused entry appeared, changed its message or went away.
+  void errorsChanged();
 
  private:
   struct Field {
     QLineEdit* edit = nullptr;
     QLabel* message = nullptr;
+    QString label;  ///< the field's name as the form shows it ("Friction μ")
     bool integer = false;
     std::function<double(const Study&)> get;
     std::function<void(Study&, double)> set;
@@ -70,11 +81,15 @@ class StudyEditor : public QWidget {
   void refreshModelLabel();
   void refreshJoints();
   void setError(const QString& key, const QString& message);
+  /// The engine's (or the parser's) message about `key` in words: its name instead of its
+  /// JSON path, a range as "must be ≥ 0 and ≤ 10", and what was typed ("you typed −0.7").
+  QString inWords(const QString& key, const QString& message, const QString& typed) const;
   void resetJoint(int row);
   void retryRefused(const QString& changed);
 
   StudyDocument* doc_;
   QHash<QString, Field> fields_;
+  QStringList field_order_;  ///< keys in the form's order
   QHash<QString, QString> errors_;
   QCheckBox* imposed_check_ = nullptr;
   QTableWidget* joints_ = nullptr;
