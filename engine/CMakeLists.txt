@@ -27,7 +27,7 @@ set(GAITSTUDIO_optim_SOURCES
   optim/constraints/half_step_length.cpp optim/constraints/imposed_speed.cpp
   optim/constraints/hip_ankle_distance.cpp optim/constraints/impulse_normal.cpp
   optim/constraints/impulse_friction.cpp optim/constraints/rear_foot_takeoff.cpp)
-set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp)
+set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp io/text_file.cpp)
 set(GAITSTUDIO_run_SOURCES
   run/prepared_study.cpp run/study_defaults.cpp run/model_summary.cpp run/sweep.cpp run/worker_pool.cpp
   run/result.cpp run/sweep_file.cpp)

@@ -14,6 +14,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/study.hpp"
+#include "io/text_file.hpp"
 #include "optim/limits.hpp"
 
 namespace gs {
@@ -337,35 +338,16 @@ void writeResultFiles(const PreparedStudy& prep, const SolveResult& r, const std
 
 namespace {
 
-/// A result file's text: a regular file of at most 256 MiB.
-std::string readResultText(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(
-        path + (fs::exists(path, ec) ? ": not a regular file" : ": no such result file"));
-  }
-  if (fs::file_size(path, ec) > (256u << 20))
-    throw std::invalid_argument(path + ": larger than 256 MiB");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw std::invalid_argument(path + ": cannot read the result file");
-  return text.str();
-}
-
-}  // namespace
-
-ResultParameters readResultParameters(const std::string& path) {
-  return parseResultParameters(readResultText(path), path);
-}
-
-ResultParameters parseResultParameters(const std::string& text, const std::string& path) {
-  json j;
+json parseResultJson(const std::string& text, const std::string& path) {
   try {
-    j = json::parse(text);
+    return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw std::invalid_argument(path + ": not valid JSON (" + e.what() + ")");
   }
+}
+
+/// What a warm start needs, from a parsed result file.
+ResultParameters parametersOf(const json& j, const std::string& path) {
   auto fail = [&](const std::string& key, const std::string& what) {
     throw std::invalid_argument(path + ": " + key + ": " + what);
   };
@@ -415,6 +397,16 @@ ResultParameters parseResultParameters(const std::string& text, const std::strin
   return out;
 }
 
+}  // namespace
+
+ResultParameters readResultParameters(const std::string& path) {
+  return parseResultParameters(readTextFile(path, 256, "result"), path);
+}
+
+ResultParameters parseResultParameters(const std::string& text, const std::string& path) {
+  return parametersOf(parseResultJson(text, path), path);
+}
+
 Eigen::VectorXd warmStartFromResult(const PreparedStudy& prep, const std::string& path) {
   return warmStartFromParameters(prep, readResultParameters(path), path);
 }
@@ -440,9 +432,8 @@ Eigen::VectorXd warmStartFromParameters(const PreparedStudy& prep, const ResultP
 namespace {
 
 OpenedResult readOpenedResult(const std::string& path) {
-  const std::string text = readResultText(path);
-  const ResultParameters params = parseResultParameters(text, path);  // also checks the JSON
-  const json j = json::parse(text);
+  const json j = parseResultJson(readTextFile(path, 256, "result"), path);
+  const ResultParameters params = parametersOf(j, path);
   auto fail = [&](const std::string& key, const std::string& what) {
     throw std::invalid_argument(path + ": " + key + ": " + what);
   };

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/study.hpp"
+#include "io/text_file.hpp"
 #include "optim/limits.hpp"
 #include "run/result.hpp"
 
@@ -34,19 +35,10 @@ std::string g12(double x) {
 }
 
 OpenedSweep readSweep(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(
-        path + (fs::exists(path, ec) ? ": not a regular file" : ": no such sweep file"));
-  }
-  if (fs::file_size(path, ec) > (64u << 20))
-    throw std::invalid_argument(path + ": larger than 64 MiB");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = readTextFile(path, 64, "sweep");
   json j;
   try {
-    j = json::parse(text.str());
+    j = json::parse(text);
   } catch (const json::exception& e) {
     throw std::invalid_argument(path + ": not valid JSON (" + e.what() + ")");
   }
