@@ -42,7 +42,6 @@ add_library(gaitstudio_core INTERFACE)  # core/types.hpp: header only
 target_include_directories(gaitstudio_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitstudio_core INTERFACE Eigen3::Eigen)
 target_compile_features(gaitstudio_core INTERFACE cxx_std_20)
-set(GAITSTUDIO_ENGINE_SOURCES "")
 foreach(layer IN LISTS GAITSTUDIO_LAYERS)
   if(layer STREQUAL "core")
     continue()
@@ -50,7 +49,6 @@ foreach(layer IN LISTS GAITSTUDIO_LAYERS)
   add_library(gaitstudio_${layer} STATIC ${GAITSTUDIO_${layer}_SOURCES})
   target_link_libraries(gaitstudio_${layer} PUBLIC ${GAITSTUDIO_${layer}_DEPS})
   gaitstudio_warnings(gaitstudio_${layer})
-  list(APPEND GAITSTUDIO_ENGINE_SOURCES ${GAITSTUDIO_${layer}_SOURCES})
   # The link check: every object of the layer, linked against the layers below only, so a
   # call into a higher layer is an undefined symbol here.
   add_executable(gaitstudio_layer_check_${layer} layer_check.cpp)
@@ -59,12 +57,14 @@ endforeach()
 add_library(gaitstudio_engine INTERFACE)
 target_link_libraries(gaitstudio_engine INTERFACE gaitstudio_run)
 
-# gaitstudio_add_native_engine(<target>): the whole engine as one library built with
-# -march=native, for the side-by-side benchmark.
+# gaitstudio_add_native_engine(<target>): the layers bench_dynamics uses (model and
+# dynamics) as one library built with -march=native, for the side-by-side benchmark. Only
+# those two: the other layers built a second time took ~450 s of compile jobs (.ninja_log)
+# in every release build, CI's included, and no program linked them.
 function(gaitstudio_add_native_engine target)
-  add_library(${target} STATIC ${GAITSTUDIO_ENGINE_SOURCES})
+  add_library(${target} STATIC ${GAITSTUDIO_model_SOURCES} ${GAITSTUDIO_dynamics_SOURCES})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM)
   target_compile_features(${target} PUBLIC cxx_std_20)
   gaitstudio_warnings(${target})
   target_compile_options(${target} PUBLIC -march=native)
