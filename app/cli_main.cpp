@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
   cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cli.get_formatter()->column_width(28);
   const std::vector<Command> commands = {addInit(cli), addInspect(cli), addOptimize(cli),
-                                         addSweep(cli)};
+                                         addSweep(cli), addExport(cli)};
   // After the subcommands: they would inherit it.
   cli.footer(
       "Run 'gaitstudio-cli COMMAND --help' for a command's options.\n"

@@ -16,6 +16,7 @@
 #include "optim/limits.hpp"
 #include "run/prepared_study.hpp"
 #include "run/result.hpp"
+#include "run/trajectory_export.hpp"
 
 namespace gs::cli {
 
@@ -28,6 +29,10 @@ struct OptimizeOptions {
   std::vector<std::string> package_paths;
   std::string out, warm_start;  // empty: not given
   bool quiet = false, plots = false;
+  bool export_trajectory = false;  // --export-rate given: write trajectory.csv
+  double export_rate_Hz = 500.0;
+  int export_steps = 2;
+  bool export_degrees = false;
 };
 
 int optimize(const OptimizeOptions& o) {
@@ -43,6 +48,16 @@ int optimize(const OptimizeOptions& o) {
   const auto prepared = PreparedStudy::loadFile(study_path, package_paths);
   for (const std::string& w : prepared->warnings())
     std::cerr << "gaitstudio-cli: warning: " << w << "\n";
+  const bool export_trajectory = o.export_trajectory;
+  const TrajectoryExportOptions export_options{o.export_rate_Hz, o.export_steps, o.export_degrees};
+  if (export_trajectory) {
+    try {
+      checkTrajectoryExportOptions(export_options,
+                                   prepared->study().problem.timing.step_duration_s);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--export-rate / --steps: ") + e.what());
+    }
+  }
   const Eigen::VectorXd P0 =
       warm_path ? warmStartFromResult(*prepared, *warm_path) : prepared->startingPoint();
   const std::string dir =
@@ -92,6 +107,10 @@ int optimize(const OptimizeOptions& o) {
   std::vector<std::pair<std::string, std::string>> files = {
       {(fs::path(dir) / "result.json").string(), resultToJson(*prepared, r)},
       {(fs::path(dir) / "samples.csv").string(), samplesToCsv(*prepared, r)}};
+  if (export_trajectory) {
+    files.emplace_back((fs::path(dir) / "trajectory.csv").string(),
+                       trajectoryCsv(exportTrajectory(*prepared, r, export_options)));
+  }
   if (plot_session) {
     for (auto& f : plot_session->resultPlots(*prepared, r, dir)) files.push_back(std::move(f));
   }
@@ -155,8 +174,27 @@ Command addOptimize(CLI::App& cli) {
   c->add_flag("--plots", o->plots,
               "Also write the charts, plot-*.png and plot-*.svg (drawn offscreen)");
   c->add_flag("--quiet", o->quiet, "No progress lines");
+  CLI::Option* rate =
+      c->add_option("--export-rate", o->export_rate_Hz,
+                    "Also write trajectory.csv: the gait walked over --steps steps in the world "
+                    "frame, resampled from its splines at HZ samples per second (e.g. 100, 500, "
+                    "1000), one column per URDF joint")
+          ->type_name("HZ");
+  c->add_option("--steps", o->export_steps,
+                "Steps (footfalls, the paper's half steps) in trajectory.csv; 2 is one period")
+      ->type_name("N")
+      ->transform(decimalInteger())
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str()
+      ->needs(rate);
+  c->add_flag("--degrees", o->export_degrees,
+              "trajectory.csv in deg and deg/s instead of rad and rad/s")
+      ->needs(rate);
   refuseEmpty(*c);
-  return {c, [o] { return optimize(*o); }};
+  return {c, [o, rate] {
+            o->export_trajectory = rate->count() > 0;
+            return optimize(*o);
+          }};
 }
 
 }  // namespace gs::cli

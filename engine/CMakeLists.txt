@@ -17,7 +17,7 @@ set(GAITSTUDIO_model_SOURCES model/model.cpp model/chain.cpp model/mesh.cpp mode
 set(GAITSTUDIO_dynamics_SOURCES
   dynamics/kinematics.cpp dynamics/rnea.cpp dynamics/inertia_matrix.cpp dynamics/coriolis.cpp
   dynamics/impact.cpp dynamics/derivatives.cpp dynamics/derivatives_analytic.cpp)
-set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_support.cpp gait/gait_trajectory.cpp gait/gait_start.cpp)
+set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_support.cpp gait/gait_trajectory.cpp gait/gait_start.cpp gait/walk.cpp)
 set(GAITSTUDIO_optim_SOURCES
   optim/gait_problem.cpp optim/solver.cpp optim/limits.cpp
   optim/constraints/registry.cpp optim/constraints/gradient_rows.cpp
@@ -30,7 +30,7 @@ set(GAITSTUDIO_optim_SOURCES
 set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp io/text_file.cpp)
 set(GAITSTUDIO_run_SOURCES
   run/prepared_study.cpp run/study_defaults.cpp run/model_summary.cpp run/sweep.cpp run/worker_pool.cpp
-  run/result.cpp run/sweep_file.cpp)
+  run/result.cpp run/sweep_file.cpp run/trajectory_export.cpp)
 set(GAITSTUDIO_model_DEPS gaitstudio_core PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM)
 set(GAITSTUDIO_dynamics_DEPS gaitstudio_model)
 set(GAITSTUDIO_gait_DEPS gaitstudio_dynamics)

@@ -86,6 +86,7 @@ gaitstudio_test(test_cli_optimize test_cli_optimize.cpp THREADED "CliOptimize.An
 target_link_libraries(test_cli_optimize PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_optimize gaitstudio-cli)
 gaitstudio_test(test_result_io test_result_io.cpp)
+gaitstudio_test(test_trajectory_export test_trajectory_export.cpp)
 gaitstudio_test(test_solver_trouble test_solver_trouble.cpp)
 target_link_libraries(test_solver_trouble PRIVATE nlohmann_json::nlohmann_json)
 gaitstudio_test(test_study_limits test_study_limits.cpp)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -428,6 +429,85 @@ TEST_F(CliOptimize, SweepIsTheSameOnOneAndTwoThreads) {
   ASSERT_EQ(c.status, 0) << c.err << c.out;
   EXPECT_EQ(json::parse(slurp(dir_ / "two-again" / "sweep.json"))["jobs"], 2);
   EXPECT_FALSE(fs::exists(dir_ / "three"));
+}
+
+// The robot-ready export (issue #15 item 6) from both ends: optimize --export-rate writes
+// trajectory.csv beside the result files, and export writes it from a result file without
+// solving; the same gait gives the same rows, in degrees when asked. Bad options exit 2
+// before any solve and write nothing.
+TEST_F(CliOptimize, TrajectoryExportFromOptimizeAndFromAResultFile) {
+  json j = paperStudy();
+  j["timing"]["samples"] = 30;
+  j["solver"]["max_evaluations"] = 8;  // any gait will do: the export walks what it is given
+  const std::string study = quoted(writeStudy("coarse.json", j));
+  const CliRun r = run("optimize --quiet --out res --export-rate 100 --steps 4 --study " + study);
+  ASSERT_LE(r.status, 1) << r.err << r.out;
+  EXPECT_NE(r.out.find("wrote 3 files to res:\n  result.json samples.csv trajectory.csv\n"),
+            std::string::npos)
+      << r.out;
+  const std::string from_optimize = slurp(dir_ / "res" / "trajectory.csv");
+  std::istringstream in(from_optimize);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t_s,step,stance_sole,q_l_ankle_pitch_rad,", 0), 0u) << header;
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4u * 58u + 1u);  // 4 steps of 0.58 s at 100 Hz, both ends
+  EXPECT_EQ(rows[58].rfind("0.58,1,l_sole,", 0), 0u) << rows[58];
+
+  // export: the same rows from the result file, and a degrees file beside it.
+  const CliRun e = run("export res/result.json --rate 100 --steps 4 --out again.csv");
+  ASSERT_EQ(e.status, 0) << e.err << e.out;
+  EXPECT_NE(e.out.find("again.csv"), std::string::npos) << e.out;
+  // The same rows: the result file re-evaluated (its double-support IK from a cold start
+  // rather than the solve's warm one, so equal to the IK's tolerance, not bit for bit).
+  const std::string again = slurp(dir_ / "again.csv");
+  std::istringstream ain(again);
+  std::string aheader;
+  std::getline(ain, aheader);
+  EXPECT_EQ(aheader, header);
+  std::size_t k = 0;
+  double worst = 0.0;
+  for (std::string line; std::getline(ain, line) && k < rows.size(); ++k) {
+    std::istringstream x(line), y(rows[k]);
+    std::string fx, fy;
+    for (int c = 0; std::getline(x, fx, ',') && std::getline(y, fy, ','); ++c) {
+      if (c < 3) {
+        EXPECT_EQ(fx, fy) << "row " << k << " column " << c;
+      } else {
+        worst = std::max(worst, std::abs(std::stod(fx) - std::stod(fy)));
+      }
+    }
+  }
+  EXPECT_EQ(k, rows.size());
+  EXPECT_LT(worst, 1e-8);
+  const CliRun d = run("export res/result.json --degrees --rate 100 --steps 1");
+  ASSERT_EQ(d.status, 0) << d.err << d.out;
+  std::istringstream din(slurp(dir_ / "res" / "trajectory.csv"));
+  std::getline(din, header);
+  EXPECT_NE(header.find("q_r_knee_deg,"), std::string::npos) << header;
+  std::size_t drows = 0;
+  for (std::string line; std::getline(din, line);) ++drows;
+  EXPECT_EQ(drows, 59u);
+
+  // Refused in words, exit 2, before any solve, nothing written.
+  const std::pair<std::string, const char*> refused[] = {
+      {"optimize --out no1 --export-rate 0 --study " + study, "the export rate must be"},
+      {"optimize --out no2 --export-rate 1e9 --study " + study, "at most 100000 Hz"},
+      {"optimize --out no3 --steps 3 --study " + study, "--steps requires --export-rate"},
+      {"optimize --out no4 --export-rate 100 --steps 0 --study " + study, "--steps"},
+      {"export res/result.json --rate -5 --out no5.csv", "the export rate must be"},
+      {"export res/result.json --rate 100000 --steps 1000 --out no6.csv",
+       "lower the rate or the steps"},
+      {"export missing.json --out no7.csv", "missing.json: no such result file"}};
+  for (const auto& [bad, says] : refused) {
+    const CliRun b = run(bad);
+    EXPECT_EQ(b.status, 2) << bad << "\n" << b.out << b.err;
+    EXPECT_EQ(b.err.find('\n'), b.err.size() - 1) << bad << ": one line\n" << b.err;
+    EXPECT_NE(b.err.find(says), std::string::npos) << bad << "\n" << b.err;
+  }
+  for (const char* n : {"no1", "no2", "no3", "no4", "no5.csv", "no6.csv", "no7.csv"})
+    EXPECT_FALSE(fs::exists(dir_ / n)) << n;
 }
 
 // The app's File ▸ Open reads the CLI's files back: a result file becomes the solve it was

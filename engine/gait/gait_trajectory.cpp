@@ -1,5 +1,6 @@
 #include "gait/gait_trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -81,7 +82,8 @@ HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d,
   h.half_step_length_m = d.X_S_body[kSwingSoleFrame].p_AB.x();
 
   // Spline data per joint: [q0, q_int1 … q_int(n−1), qT, qd0, qdT].
-  Eigen::Matrix<double, Eigen::Dynamic, 12> data(n + 3, 12);
+  Eigen::Matrix<double, Eigen::Dynamic, 12>& data = h.spline_data;
+  data.resize(n + 3, 12);
   data.row(0) = h.q0.transpose();
   for (int m = 0; m < n - 1; ++m) data.row(1 + m) = P.segment<12>(12 * m).transpose();
   data.row(n) = h.qT.transpose();
@@ -106,6 +108,30 @@ HalfStep GaitParametrization::evaluate(const Eigen::VectorXd& P, ChainData& d,
   h.q_rad.back() = h.qT;
   h.qd_radps.back() = h.qdT;
   return h;
+}
+
+JointState GaitParametrization::stateAt(const HalfStep& h, double t_s) const {
+  const int nd = spline_.dataSize();
+  if (h.spline_data.rows() != nd) {
+    throw std::invalid_argument("GaitParametrization::stateAt: the half step has " +
+                                std::to_string(h.spline_data.rows()) +
+                                " rows of spline data, expected " + std::to_string(nd) +
+                                " (a half step of another timing?)");
+  }
+  const double T = timing_.step_duration_s;
+  const double t = std::clamp(std::isfinite(t_s) ? t_s : 0.0, 0.0, T);
+  Eigen::RowVectorXd wq(nd), wqd(nd), wqdd(nd);
+  spline_.weights(t, wq, wqd, wqdd);
+  JointState s{(wq * h.spline_data).transpose(), (wqd * h.spline_data).transpose(),
+               (wqdd * h.spline_data).transpose()};
+  if (t == 0.0) {
+    s.q_rad = h.q0;
+    s.qd_radps = h.qd0;
+  } else if (t == T) {
+    s.q_rad = h.qT;
+    s.qd_radps = h.qdT;
+  }
+  return s;
 }
 
 }  // namespace gs

@@ -35,6 +35,14 @@ struct HalfStep {
   DoubleSupportSolution double_support;  ///< q(0) and dq(0)/dp
   ImpactResult impact;                   ///< at t = T_s with qd(T_s)
   double half_step_length_m = 0.0;       ///< forward distance between the soles at t = T_s
+  /// Spline data per joint (column i): [q0, the n − 1 intermediate configurations, qT, qd0,
+  /// qdT], (n + 3) x 12; GaitParametrization::stateAt evaluates it at any time.
+  Eigen::Matrix<double, Eigen::Dynamic, 12> spline_data;
+};
+
+/// Every joint's value, rate and acceleration at one time of a half step (chain order).
+struct JointState {
+  Vector12d q_rad, qd_radps, qdd_radps2;
 };
 
 class GaitParametrization {
@@ -59,6 +67,11 @@ class GaitParametrization {
   /// std::runtime_error for an unreachable double-support pose.
   HalfStep evaluate(const Eigen::VectorXd& P, ChainData& data,
                     const Vector12d* warm_ik = nullptr) const;
+
+  /// The half step's splines at time t (s, clamped into [0, T_s]), at any t rather than only
+  /// at the sample times: what a resampled export reads. At t = 0 and t = T_s, q and qd are
+  /// the boundary values themselves, as in HalfStep's end samples.
+  JointState stateAt(const HalfStep& step, double t_s) const;
 
   static DoubleSupportPose poseFromParameters(const Eigen::VectorXd& P, int offset);
 

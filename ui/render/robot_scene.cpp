@@ -25,20 +25,10 @@ RobotScene RobotScene::load(const Model& model, std::vector<std::string>* warnin
 }
 
 void RobotScene::rebuildChains(const std::string& stance_sole) {
-  chain_a_ = StanceChain::build(model_, stance_sole);
-  chain_b_ = StanceChain::build(model_, otherSole(stance_sole));
-  for (int i = 0; i < kChainJoints; ++i) {
-    const int urdf = chain_b_.joints()[i].urdf_joint;
-    int found = -1;
-    for (int j = 0; j < kChainJoints; ++j) {
-      if (chain_a_.joints()[j].urdf_joint == urdf) found = j;
-    }
-    if (found < 0) {
-      throw std::invalid_argument("RobotScene: joint '" + chain_b_.joints()[i].name + "' of the " +
-                                  chain_b_.stanceSole() + " chain is not on the " + stance_sole +
-                                  " chain");
-    }
-    perm_b_from_a_[i] = found;
+  try {
+    walk_ = WalkFrames(model_, stance_sole);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("RobotScene: ") + e.what());
   }
 }
 
@@ -48,7 +38,6 @@ void RobotScene::setGait(const GaitViewData& gait) {
     gait_ = GaitViewData{};
     step_duration_s_ = 0.0;
     rebuildChains("r_sole");
-    X_S_landing_a_ = X_S_landing_b_ = Pose{};
     return;
   }
   if (!(gait.step_duration_s > 0.0) || !std::isfinite(gait.step_duration_s)) {
@@ -58,36 +47,26 @@ void RobotScene::setGait(const GaitViewData& gait) {
   }
   rebuildChains(gait.stance_sole);
   for (int i = 0; i < kChainJoints; ++i) {
-    if (gait.joint_names[i] != chain_a_.joints()[i].name) {
+    if (gait.joint_names[i] != walk_.chain(true).joints()[i].name) {
       throw std::invalid_argument("RobotScene::setGait: joint " + std::to_string(i) +
                                   " of the gait is '" + gait.joint_names[i] + "', the model '" +
-                                  model_.name() + "' has '" + chain_a_.joints()[i].name +
+                                  model_.name() + "' has '" + walk_.chain(true).joints()[i].name +
                                   "' there (another model?)");
     }
   }
   gait_ = gait;
   has_gait_ = true;
   step_duration_s_ = gait.step_duration_s;
-  ChainData data;
-  const Vector12d q_end = gait_.qAt(step_duration_s_);
-  forwardKinematics(chain_a_, data, q_end);
-  X_S_landing_a_ = data.X_S_body[kChainBodies];
-  forwardKinematics(chain_b_, data, mirroredQ(q_end));
-  X_S_landing_b_ = data.X_S_body[kChainBodies];
+  walk_.setLanding(gait_.leg_exchange, gait_.qAt(step_duration_s_));
 }
 
 Vector12d RobotScene::mirroredQ(const Vector12d& q_chainA) const {
   // u = E q: the mirror posture's URDF joint values, listed in chain A's order.
-  const Vector12d u = gait_.leg_exchange * q_chainA;
-  Vector12d q_b;
-  for (int i = 0; i < kChainJoints; ++i) q_b[i] = u[perm_b_from_a_[i]];
-  return q_b;
+  return walk_.chainBFromA(gait_.leg_exchange * q_chainA);
 }
 
 Pose RobotScene::X_W_stanceSole(int half_step) const {
-  Pose X;
-  for (int m = 0; m < half_step; ++m) X = X * (m % 2 == 0 ? X_S_landing_a_ : X_S_landing_b_);
-  return X;
+  return walk_.X_W_stanceSole(half_step);
 }
 
 RobotPose RobotScene::poseAt(double t_s, int half_steps) const {
@@ -104,7 +83,7 @@ RobotPose RobotScene::poseInStep(int half_step, double t_in_step_s) const {
   p.half_step = std::max(0, half_step);
   p.t_in_step_s = has_gait_ ? std::clamp(t_in_step_s, 0.0, step_duration_s_) : 0.0;
   p.stance_is_first_sole = p.half_step % 2 == 0;
-  const StanceChain& chain = p.stance_is_first_sole ? chain_a_ : chain_b_;
+  const StanceChain& chain = walk_.chain(p.stance_is_first_sole);
   if (has_gait_) {
     const Vector12d q = gait_.qAt(p.t_in_step_s);
     p.q_rad = p.stance_is_first_sole ? q : mirroredQ(q);

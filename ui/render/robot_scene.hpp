@@ -1,16 +1,9 @@
 #pragma once
 // What the 3D view shows, without any GL: the robot's visuals and stick figure posed in the
 // world at a playback time over N half steps. Multi-step playback follows the cyclic gait's
-// leg exchange (paper Fig. 4, eqs. 23–24):
-//  * half step 0: stance on the study's stance sole (chain A), joints q(t) = GaitViewData::qAt(t);
-//  * half step 1: stance on the other sole (chain B). Its posture is the mirror image of half
-//    step 0's: the URDF joint values are E q(t) written in chain A's order (E maps a posture
-//    onto its mirror image with the legs' roles swapped, so at t = 0 it equals q(T_s), the
-//    posture the previous half step ended in). RobotScene re-orders them into chain B's order
-//    by URDF joint, so the chain B forward kinematics is the engine's own;
-//  * half step m + 1 stands where half step m's swing sole landed:
-//    X_W_S(m+1) = X_W_S(m) · X_S_swingsole(m, T_s).
-// World frame W = the first stance sole's frame S (REP 103: x forward, y left, z up).
+// leg exchange as the engine's WalkFrames does (engine/gait/walk.hpp), half step 0 with
+// q(t) = GaitViewData::qAt(t). World frame W = the first stance sole's frame S (REP 103:
+// x forward, y left, z up).
 // A RobotScene is a value: built once from a Model, shared read-only; poseAt allocates only
 // its result.
 
@@ -21,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "dynamics/dynamics.hpp"
+#include "gait/walk.hpp"
 #include "model/chain.hpp"
 #include "model/mesh.hpp"
 #include "model/model.hpp"
@@ -82,7 +76,7 @@ class RobotScene {
 
   const std::vector<LinkVisual>& visuals() const { return visuals_; }
   /// Chain A (stance on the study's stance sole, even half steps) and chain B (odd).
-  const StanceChain& chain(bool first_sole) const { return first_sole ? chain_a_ : chain_b_; }
+  const StanceChain& chain(bool first_sole) const { return walk_.chain(first_sole); }
   /// Axis-aligned box around every visual's vertices at this pose (W, m); the stick figure if
   /// there are no visuals.
   Eigen::AlignedBox3d bounds(const RobotPose& pose) const;
@@ -94,16 +88,11 @@ class RobotScene {
 
   Model model_;
   std::vector<LinkVisual> visuals_;
-  StanceChain chain_a_, chain_b_;
-  /// perm_b_from_a_[i] = index in chain A's order of chain B's joint i (the same URDF joint).
-  std::array<int, kChainJoints> perm_b_from_a_{};
+  WalkFrames walk_;
   int root_frame_ = -1;  ///< the model's root link (the pelvis)
   bool has_gait_ = false;
   GaitViewData gait_;
   double step_duration_s_ = 0.0;
-  /// Swing sole at the end of a half step in its stance sole frame, for even (A) and odd (B)
-  /// half steps.
-  Pose X_S_landing_a_, X_S_landing_b_;
 };
 
 }  // namespace gs::ui
