@@ -21,6 +21,7 @@
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
+#include "ui/widgets/trajectory_export_dialog.hpp"
 #include "widget_support.hpp"
 
 using namespace gs;
@@ -146,6 +147,15 @@ class TestAppGl : public QObject {
     const QImage sweep = dlg->grab().toImage();
     QVERIFY(distinctColours(sweep) > 20);
     QVERIFY(sweep.save(QDir(out).filePath("sweep-dialog.png")));
+
+    // File ▸ Export ▸ Robot trajectory's dialog, as it opens over a solved gait.
+    TrajectoryExportDialog export_dialog(w.lastOutcome()->view.step_duration_s, false, &w);
+    export_dialog.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&export_dialog));
+    const QImage exporting = export_dialog.grab().toImage();
+    QVERIFY(distinctColours(exporting) > 5);
+    QVERIFY(exporting.save(QDir(out).filePath("trajectory-export-dialog.png")));
+    export_dialog.close();
   }
 
   // The window as it first opens fits the screen it opens on (CTest runs this at 1280x1024,

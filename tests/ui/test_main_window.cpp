@@ -7,6 +7,7 @@
 
 #include <QAction>
 #include <QCheckBox>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -49,6 +50,7 @@
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
+#include "ui/widgets/trajectory_export_dialog.hpp"
 #include "widget_support.hpp"
 
 using namespace gs;
@@ -426,6 +428,62 @@ class TestMainWindow : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 2000));
     QVERIFY(answer.texts.last().contains("no/such/dir/samples.csv"));
     QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
+  }
+
+  // #15 item 6: File ▸ Export ▸ Robot trajectory writes the engine's trajectory.csv of the
+  // shown result (N steps, resampled, world frame), atomically; its dialog counts the rows,
+  // refuses what the engine refuses, remembers its choices and says when the result is stale.
+  void exportsTheRobotTrajectory() {
+    const QString study = writeStudy(tmp_.filePath("robot.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    QVERIFY(!w.action("actionExportRobotTrajectory")->isEnabled());  // nothing solved yet
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QVERIFY(w.action("actionExportRobotTrajectory")->isEnabled());
+    const double T = w.lastOutcome()->view.step_duration_s;
+    const QString path = tmp_.filePath("trajectory.csv");
+    QVERIFY(w.exportRobotTrajectory(path, {100.0, 3, true}));
+    QVERIFY(w.statusBar()->currentMessage().contains("3 steps at 100 Hz"));
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), 1 + static_cast<int>(std::floor(3 * T * 100.0 + 1e-9)) + 1);
+    QVERIFY(lines[0].startsWith("t_s,step,stance_sole,q_"));
+    QVERIFY(lines[0].contains("_deg,"));
+    QVERIFY(lines[0].endsWith("com_x_m,com_y_m,com_z_m"));
+    QVERIFY(lines[1].startsWith("0,0,r_sole,"));
+    // Refused options: a dialog naming what is wrong, nothing written.
+    {
+      DialogAnswerer answer;
+      QVERIFY(!w.exportRobotTrajectory(tmp_.filePath("bad.csv"), {1e5, 1000, false}));
+      QVERIFY(QTest::qWaitFor([&] { return !answer.texts.isEmpty(); }, 2000));
+      QVERIFY(answer.texts.last().contains("lower the rate or the steps"));
+      QVERIFY(!QFile::exists(tmp_.filePath("bad.csv")));
+    }
+    // The dialog: rows counted, refusals in words with Export off, choices remembered.
+    QSettings().remove("trajectoryExport");
+    {
+      TrajectoryExportDialog dlg(0.58, false);
+      QVERIFY(dlg.staleLabel()->isHidden());
+      QCOMPARE(dlg.options().steps, 10);
+      dlg.setOptions({500.0, 2, false});
+      QVERIFY2(dlg.summaryLabel()->text().contains("581 rows"),
+               qPrintable(dlg.summaryLabel()->text()));
+      auto* ok = dlg.findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok);
+      QVERIFY(ok->isEnabled());
+      dlg.setOptions({100000.0, 1000, false});
+      QVERIFY(dlg.summaryLabel()->text().contains("lower the rate or the steps"));
+      QVERIFY(!ok->isEnabled());
+      dlg.setOptions({1000.0, 4, true});
+      dlg.remember();
+    }
+    TrajectoryExportDialog again(0.58, true);
+    QVERIFY(!again.staleLabel()->isHidden());
+    QCOMPARE(again.options().rate_Hz, 1000.0);
+    QCOMPARE(again.options().steps, 4);
+    QVERIFY(again.options().degrees);
+    QSettings().remove("trajectoryExport");
   }
 
   // #15 part 1: the summary says what limits the gait, one line per family and joint, and a

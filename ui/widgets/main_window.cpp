@@ -40,11 +40,13 @@
 #include "io/study.hpp"
 #include "run/result.hpp"
 #include "run/study_defaults.hpp"
+#include "run/trajectory_export.hpp"
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
+#include "ui/widgets/trajectory_export_dialog.hpp"
 
 #ifndef GAITSTUDIO_RESOURCES_DIR
 #error "GAITSTUDIO_RESOURCES_DIR must name the resources folder"
@@ -306,6 +308,18 @@ void MainWindow::buildActions() {
             rememberFolder("exportFolder", p);
             if (!p.isEmpty()) exportTrajectoriesJson(p);
           });
+  connect(make("actionExportRobotTrajectory", tr("Robot &trajectory (N steps, resampled)…")),
+          &QAction::triggered, this, [this] {
+            if (!last_.result) return;
+            TrajectoryExportDialog dlg(last_.view.step_duration_s, resultIsStale(), this);
+            if (dlg.exec() != QDialog::Accepted) return;
+            dlg.remember();
+            const QString p = QFileDialog::getSaveFileName(
+                this, tr("Export robot trajectory"),
+                dialogFolder("exportFolder") + "/trajectory.csv", tr("CSV (*.csv)"));
+            rememberFolder("exportFolder", p);
+            if (!p.isEmpty()) exportRobotTrajectory(p, dlg.options());
+          });
   for (const QString& fmt : {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
     connect(make("actionExportCharts_" + fmt, tr("Every chart as %1…").arg(fmt.toUpper())),
             &QAction::triggered, this, [this, fmt] {
@@ -337,6 +351,7 @@ void MainWindow::buildMenus() {
   QMenu* exp = file->addMenu(tr("&Export"));
   exp->addAction(action("actionExportCsv"));
   exp->addAction(action("actionExportJson"));
+  exp->addAction(action("actionExportRobotTrajectory"));
   exp->addSeparator();
   exp->addAction(action("actionExportCharts_png"));
   exp->addAction(action("actionExportCharts_svg"));
@@ -369,8 +384,9 @@ void MainWindow::updateActions() {
   action("actionSaveAs")->setEnabled(valid);
   // Open stays enabled during a run: it asks whether to stop the run first.
   const bool have = last_.result != nullptr;
-  for (const char* n : {"actionExportCsv", "actionExportJson", "actionExportCharts_png",
-                        "actionExportCharts_svg", "actionExportCharts_pdf", "actionExportReport"}) {
+  for (const char* n : {"actionExportCsv", "actionExportJson", "actionExportRobotTrajectory",
+                        "actionExportCharts_png", "actionExportCharts_svg",
+                        "actionExportCharts_pdf", "actionExportReport"}) {
     action(n)->setEnabled(have);
   }
   run_label_->setText(running ? tr("running…") : QString());
@@ -846,6 +862,23 @@ bool MainWindow::exportTrajectoriesJson(const QString& path) {
     return false;
   }
   statusBar()->showMessage(tr("Wrote %1").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+bool MainWindow::exportRobotTrajectory(const QString& path,
+                                       const TrajectoryExportOptions& options) {
+  if (!last_.result) return false;
+  const SolveOutcome o = last_;
+  if (!attempt(tr("Cannot export the robot trajectory"), [&] {
+        writeFileAtomically(path.toStdString(),
+                            trajectoryCsv(exportTrajectory(*o.prepared, *o.result, options)));
+      })) {
+    return false;
+  }
+  statusBar()->showMessage(tr("Wrote %1: %2 steps at %3 Hz")
+                               .arg(QDir::toNativeSeparators(path))
+                               .arg(options.steps)
+                               .arg(options.rate_Hz, 0, 'g', 6));
   return true;
 }
 

@@ -11,6 +11,7 @@
 
 #include <memory>
 
+#include "run/trajectory_export.hpp"
 #include "ui/widgets/engine_runner.hpp"
 
 class QAction;
@@ -73,6 +74,10 @@ class MainWindow : public QMainWindow {
   void cancelRun();
   bool exportTrajectoriesCsv(const QString& path);
   bool exportTrajectoriesJson(const QString& path);
+  /// trajectory.csv of the shown result (the robot-ready export: N steps, resampled, world
+  /// frame; engine/run/trajectory_export.hpp), written atomically; refused options or a
+  /// failed write get a dialog and write nothing.
+  bool exportRobotTrajectory(const QString& path, const TrajectoryExportOptions& options);
   /// Every chart of the current result into `dir` as <name>.<format> (png, svg or pdf).
   bool exportCharts(const QString& dir, const QString& format);
   /// A one-page PDF: the study's inputs, the result's figures and the four main plots.

@@ -5,6 +5,7 @@ target_sources(gaitstudio_ui PRIVATE
   widgets/progress_panel.cpp
   widgets/result_views.cpp
   widgets/sweep_dialog.cpp
+  widgets/trajectory_export_dialog.cpp
   widgets/main_window.cpp
 )
 target_compile_definitions(gaitstudio_ui PRIVATE GAITSTUDIO_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
