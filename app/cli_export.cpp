@@ -30,6 +30,8 @@ int exportResult(const ExportOptions& o) {
       o.out.empty() ? (fs::path(o.result).parent_path() / "trajectory.csv").string() : o.out;
   std::error_code ec;
   if (fs::is_directory(out, ec)) throw std::invalid_argument("--out " + out + ": is a folder");
+  if (fs::equivalent(out, o.result, ec))
+    throw std::invalid_argument("--out " + out + ": is the result file itself");
   const fs::path parent = fs::path(out).parent_path();
   checkOutputFolder(parent.empty() ? "." : parent.string());
   std::string text;
@@ -38,11 +40,19 @@ int exportResult(const ExportOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(o.result + ": " + e.what());
   }
+  if (!parent.empty()) {
+    fs::create_directories(parent, ec);
+    if (ec || !fs::is_directory(parent, ec))
+      throw std::runtime_error(parent.string() + ": cannot create the output folder");
+  }
   writeFileAtomically(out, text);
-  std::printf("%s: %d step%s of %.4f s at %g Hz, %s\n", o.result.c_str(), o.trajectory.steps,
-              o.trajectory.steps == 1 ? "" : "s",
+  std::printf("%s: %d step%s of %.4f s at %g Hz, %s; base pose of link '%s'\n", o.result.c_str(),
+              o.trajectory.steps, o.trajectory.steps == 1 ? "" : "s",
               opened.prepared->study().problem.timing.step_duration_s, o.trajectory.rate_Hz,
-              o.trajectory.degrees ? "deg and deg/s" : "rad and rad/s");
+              o.trajectory.degrees ? "deg and deg/s" : "rad and rad/s",
+              opened.prepared->model()
+                  .links()[static_cast<std::size_t>(opened.prepared->model().rootLink())]
+                  .name.c_str());
   printWritten(parent.empty() ? "." : parent.string(), {out});
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");

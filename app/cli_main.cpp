@@ -1,5 +1,5 @@
 // gaitstudio-cli: the headless front end over the engine. Subcommands init, inspect, optimize,
-// sweep; `gaitstudio-cli --help` and `gaitstudio-cli COMMAND --help` list their options
+// sweep, export; `gaitstudio-cli --help` and `gaitstudio-cli COMMAND --help` list their options
 // (parsed by CLI11). Exit status: see cli.hpp (0 success, 1 not converged, 2 bad input or
 // usage; init: 0 the study is ready to solve, 1 it was written but needs leg limits set, 2 bad
 // input).
@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
     for (const Command& c : commands) known = known || c.app->get_name() == argv[1];
     if (!known) {
       std::cerr << "gaitstudio-cli: unknown command '" << oneLine(argv[1])
-                << "' (init, inspect, optimize or sweep; see gaitstudio-cli --help)\n";
+                << "' (init, inspect, optimize, sweep or export; see gaitstudio-cli --help)\n";
       return kExitBadInput;
     }
   }

@@ -449,7 +449,7 @@ TEST_F(CliOptimize, TrajectoryExportFromOptimizeAndFromAResultFile) {
   std::istringstream in(from_optimize);
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("t_s,step,stance_sole,q_l_ankle_pitch_rad,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("t_s,step,stance_sole,q_r_hip_yaw_rad,", 0), 0u) << header;
   std::vector<std::string> rows;
   for (std::string line; std::getline(in, line);) rows.push_back(line);
   ASSERT_EQ(rows.size(), 4u * 58u + 1u);  // 4 steps of 0.58 s at 100 Hz, both ends
@@ -499,7 +499,8 @@ TEST_F(CliOptimize, TrajectoryExportFromOptimizeAndFromAResultFile) {
       {"export res/result.json --rate -5 --out no5.csv", "the export rate must be"},
       {"export res/result.json --rate 100000 --steps 1000 --out no6.csv",
        "lower the rate or the steps"},
-      {"export missing.json --out no7.csv", "missing.json: no such result file"}};
+      {"export missing.json --out no7.csv", "missing.json: no such result file"},
+      {"export res/result.json --out res/result.json", "is the result file itself"}};
   for (const auto& [bad, says] : refused) {
     const CliRun b = run(bad);
     EXPECT_EQ(b.status, 2) << bad << "\n" << b.out << b.err;
@@ -508,6 +509,12 @@ TEST_F(CliOptimize, TrajectoryExportFromOptimizeAndFromAResultFile) {
   }
   for (const char* n : {"no1", "no2", "no3", "no4", "no5.csv", "no6.csv", "no7.csv"})
     EXPECT_FALSE(fs::exists(dir_ / n)) << n;
+  EXPECT_EQ(slurp(dir_ / "res" / "result.json").rfind("{", 0), 0u);  // still the result file
+  // A folder that does not exist yet is made, as optimize's --out is.
+  const CliRun deep = run("export res/result.json --rate 50 --steps 1 --out new/dir/t.csv");
+  ASSERT_EQ(deep.status, 0) << deep.err << deep.out;
+  EXPECT_TRUE(fs::exists(dir_ / "new" / "dir" / "t.csv"));
+  EXPECT_NE(deep.out.find("base pose of link 'base_link'"), std::string::npos) << deep.out;
 }
 
 // The app's File ▸ Open reads the CLI's files back: a result file becomes the solve it was

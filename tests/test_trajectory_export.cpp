@@ -9,12 +9,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "dynamics/dynamics.hpp"
+#include "model/biped.hpp"
 #include "run/prepared_study.hpp"
 #include "run/result.hpp"
 #include "run/trajectory_export.hpp"
@@ -127,6 +131,47 @@ TEST(TrajectoryExport, StepsFollowTheLegExchangeInTheWorldFrame) {
   EXPECT_NEAR(stride_m, 2.0 * h.half_step_length_m, 1e-9);
   EXPECT_GT(x.X_W_base[58 + 29].p_AB.x(), x.X_W_base[29].p_AB.x());
   EXPECT_NEAR(x.X_W_base[116 + 29].p_AB.z(), x.X_W_base[29].p_AB.z(), 1e-9);
+  // The last sample ends an odd step before its impact: E qd(T_s).
+  const ExportedTrajectory two = exportTrajectory(p, e.result, {100.0, 2, false});
+  EXPECT_LT((legRow(two, chain, two.velocity, 116) - Vector12d(E * h.qdT)).norm(), 1e-12);
+}
+
+// Step 1 is step 0's mirror image, checked without E: in the frame of the sole it stands on
+// (where step 0's swing sole landed), the base pose is step 0's reflected in the sagittal
+// plane (p → M p, R → M R M, M = diag(1, −1, 1)), and each left joint takes the value its
+// right partner had, its sign flipped for the joints whose mirrored axis is reversed (roll and
+// yaw on SPEJBL, whose left and right axes are written alike).
+TEST(TrajectoryExport, TheSecondStepIsTheFirstsMirrorImage) {
+  const Evaluated e = evaluated(paperStudyPath());
+  const PreparedStudy& p = *e.prepared;
+  const HalfStep& h = e.result.evaluation.step;
+  const ExportedTrajectory x = exportTrajectory(p, e.result, {100.0, 2, false});
+  ChainData data;
+  forwardKinematics(p.chain(), data, h.qT);
+  const Pose X_W_S1 = data.X_S_body[kChainBodies];  // step 0's swing sole at T_s
+  const Eigen::Matrix3d M = Eigen::Vector3d(1.0, -1.0, 1.0).asDiagonal();
+  for (int k : {0, 10, 29, 45, 57}) {
+    const Pose in_S1 = X_W_S1.inverse() * x.X_W_base[k + 58];
+    EXPECT_LT((in_S1.p_AB - M * x.X_W_base[k].p_AB).norm(), 1e-9) << k;
+    EXPECT_LT((in_S1.R_AB - M * x.X_W_base[k].R_AB * M).norm(), 1e-9) << k;
+    const Eigen::Vector3d com_in_S1 = X_W_S1.inverse() * x.p_W_com_m[k + 58];
+    EXPECT_LT((com_in_S1 - M * x.p_W_com_m[k]).norm(), 1e-9) << k;
+  }
+  const std::pair<const char*, double> partners[] = {{"hip_yaw", -1.0},    {"hip_roll", -1.0},
+                                                     {"hip_pitch", 1.0},   {"knee", 1.0},
+                                                     {"ankle_pitch", 1.0}, {"ankle_roll", -1.0}};
+  for (const auto& [joint, sign] : partners) {
+    const int r = column(x, std::string("r_") + joint), l = column(x, std::string("l_") + joint);
+    for (int k : {3, 29, 50}) {
+      EXPECT_NEAR(x.position(k + 58, l), sign * x.position(k, r), 1e-12) << joint << " " << k;
+      EXPECT_NEAR(x.position(k + 58, r), sign * x.position(k, l), 1e-12) << joint << " " << k;
+    }
+  }
+  // The legs' columns: the right leg trunk → foot, then the left.
+  EXPECT_EQ(x.joint_names[0], "r_hip_yaw");
+  EXPECT_EQ(x.joint_names[5], "r_ankle_roll");
+  EXPECT_EQ(x.joint_names[6], "l_hip_yaw");
+  EXPECT_EQ(x.base_link, p.biped().trunk);
 }
 
 TEST(TrajectoryExport, VelocitiesAreTheDerivativesOfThePositions) {
@@ -155,12 +200,25 @@ TEST(TrajectoryExport, DegreesAndTheCsvColumns) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_EQ(header.rfind("t_s,step,stance_sole,q_l_ankle_pitch_deg,", 0), 0u) << header;
-  EXPECT_NE(header.find(",qd_r_knee_degps,base_x_m,base_y_m,base_z_m,base_qw,base_qx,base_qy,"
+  EXPECT_EQ(header.rfind("t_s,step,stance_sole,q_r_hip_yaw_deg,", 0), 0u) << header;
+  EXPECT_NE(header.find(",qd_l_ankle_roll_degps,base_x_m,base_y_m,base_z_m,base_qw,base_qx,base_qy,"
                         "base_qz,com_x_m,com_y_m,com_z_m"),
             std::string::npos)
       << header;
   EXPECT_EQ(first.rfind("0,0,r_sole,", 0), 0u) << first;
+  // The pose columns read back: position, then the quaternion w, x, y, z with w ≥ 0.
+  std::vector<double> f;
+  std::istringstream fields(first);
+  for (std::string v; std::getline(fields, v, ',');)
+    f.push_back(v.empty() ? NAN : std::atof(v.c_str()));
+  ASSERT_EQ(f.size(), 3u + 24u + 10u);
+  const Pose& X0 = deg.X_W_base.front();
+  EXPECT_NEAR(f[27], X0.p_AB.x(), 1e-11);
+  EXPECT_NEAR(f[29], X0.p_AB.z(), 1e-11);
+  const Eigen::Quaterniond q(f[30], f[31], f[32], f[33]);
+  EXPECT_GE(q.w(), 0.0);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-10);
+  EXPECT_LT((q.toRotationMatrix() - X0.R_AB).norm(), 1e-10);
   std::size_t rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;
   EXPECT_EQ(rows + 1, deg.t_s.size());
@@ -180,10 +238,18 @@ TEST(TrajectoryExport, LockedJointsHoldTheirLockValues) {
     EXPECT_NEAR(x.position(r, neck), 0.2 * 180.0 / M_PI, 1e-12);
     EXPECT_EQ(x.velocity(r, neck), 0.0);
   }
-  // The free base is the pose columns, not a joint.
-  for (const std::string& n : x.joint_names) EXPECT_NE(n, e.prepared->biped().free_base);
   // The robot walks forward in W along x.
   EXPECT_GT(x.X_W_base.back().p_AB.x(), x.X_W_base.front().p_AB.x());
+}
+
+TEST(TrajectoryExport, AFreeBaseIsThePoseColumnsNotAJoint) {
+  const Evaluated e = evaluated(studyPath("atlas10.json"));
+  const ExportedTrajectory x = exportTrajectory(*e.prepared, e.result, {50.0, 1, false});
+  // atlas10's URDF floats its pelvis from a 'world' link by the joint 'floating_base'.
+  EXPECT_NE(e.prepared->biped().free_base.find("floating_base"), std::string::npos);
+  for (const std::string& n : x.joint_names) EXPECT_NE(n, "floating_base");
+  EXPECT_NE(x.base_link, "world");
+  EXPECT_EQ(x.base_link, e.prepared->biped().trunk);
 }
 
 TEST(TrajectoryExport, BadOptionsAreRefusedInWords) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -74,13 +73,26 @@ ExportedTrajectory exportTrajectory(const PreparedStudy& prepared, const SolveRe
   x.options = options;
   x.step_duration_s = T;
   x.first_stance_sole = chain_a.stanceSole();
+  x.base_link = model.links()[static_cast<std::size_t>(model.rootLink())].name;
   x.second_stance_sole = otherSole(x.first_stance_sole);
-  // The leg joints in the URDF's order: column c is chain A's joint order_a[c].
+  // The leg joints by leg, right then left, each from the trunk to the foot (the biped
+  // analysis's legs): column c is chain A's joint order_a[c].
   std::array<int, kChainJoints> order_a{};
-  std::iota(order_a.begin(), order_a.end(), 0);
-  std::sort(order_a.begin(), order_a.end(), [&](int a, int b) {
-    return chain_a.joints()[a].urdf_joint < chain_a.joints()[b].urdf_joint;
-  });
+  int c = 0;
+  for (const char* side : {"right", "left"}) {
+    for (const LegInfo& leg : prepared.biped().legs) {
+      if (leg.side != side) continue;
+      for (const std::string& name : leg.joints) {
+        for (int i = 0; i < kChainJoints; ++i) {
+          if (chain_a.joints()[i].name == name && c < kChainJoints) order_a[c++] = i;
+        }
+      }
+    }
+  }
+  if (c != kChainJoints) {
+    throw std::invalid_argument("the biped analysis names " + std::to_string(c) +
+                                " of the chain's 12 leg joints; cannot order the columns");
+  }
   for (int i : order_a) {
     x.joint_names.push_back(chain_a.joints()[i].name);
     x.joint_is_prismatic.push_back(false);

@@ -30,8 +30,9 @@ struct ExportedTrajectory {
   TrajectoryExportOptions options;
   double step_duration_s = 0.0;                       ///< T_s
   std::string first_stance_sole, second_stance_sole;  ///< of even and of odd steps
-  /// The leg joints in the URDF's order, then the joints the biped analysis locked (arms,
-  /// head, waist; not the free base) at their lock values. Rows below index joints like this.
+  /// The leg joints, the right leg's six from the trunk to the foot, then the left leg's;
+  /// then the joints the biped analysis locked (arms, head, waist; not the free base) at
+  /// their lock values. Rows below index joints like this.
   std::vector<std::string> joint_names;
   int leg_joints = 0;                    ///< the first leg_joints names are the legs'
   std::vector<bool> joint_is_prismatic;  ///< in m and m/s whatever options.degrees says
@@ -42,8 +43,13 @@ struct ExportedTrajectory {
                              ///< the end of the last step)
   Eigen::MatrixXd position;  ///< samples x joints: rad (or deg), m for prismatic joints
   Eigen::MatrixXd velocity;  ///< rad/s (or deg/s), m/s
-  std::vector<Pose> X_W_base;              ///< the model's root link (pelvis) in W
-  std::vector<Eigen::Vector3d> p_W_com_m;  ///< the whole robot's centre of mass in W
+  /// The link the base pose is of: the gait model's root, the trunk link the legs hang from
+  /// (BipedReport::trunk; a massless dummy root link of the URDF is dropped before).
+  std::string base_link;
+  std::vector<Pose> X_W_base;  ///< base_link's pose in W
+  /// The whole robot's centre of mass in W, from the URDF's masses (the solve uses the mirror
+  /// average of a nearly symmetric robot; model/symmetry.hpp).
+  std::vector<Eigen::Vector3d> p_W_com_m;
 };
 
 /// Walks `result`, a solve of `prepared`'s problem. Throws std::invalid_argument for bad

@@ -7,6 +7,7 @@
 
 #include <QAction>
 #include <QDir>
+#include <QDockWidget>
 #include <QImage>
 #include <QPainter>
 #include <QScreen>
@@ -18,6 +19,7 @@
 #include "ui/render/gait_gl_view.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/result_views.hpp"
+#include "ui/widgets/run_history.hpp"
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
@@ -147,6 +149,39 @@ class TestAppGl : public QObject {
     const QImage sweep = dlg->grab().toImage();
     QVERIFY(distinctColours(sweep) > 20);
     QVERIFY(sweep.save(QDir(out).filePath("sweep-dialog.png")));
+
+    // Compare runs: T_s 0.58 → 0.50 s solved again, the first run pinned as the reference
+    // (dash-dot on the charts), the Runs dock raised.
+    typeInto(w.editor()->field("$.timing.step_duration_s"), "0.5");
+    QTest::keyClick(w.editor()->field("$.timing.step_duration_s"), Qt::Key_Tab);
+    QVERIFY(w.startOptimise());
+    QVERIFY(done.wait(120000));
+    QCOMPARE(w.runHistory()->records().size(), std::size_t(2));
+    w.runHistory()->setReference(0);
+    for (QDockWidget* d : w.findChildren<QDockWidget*>()) {
+      if (d->objectName() == QLatin1String("RunsDock")) d->raise();
+    }
+    rv->setCurrentIndex(1);  // joint curves
+    QTest::qWait(100);
+    QVERIFY(w.grab().save(QDir(out).filePath("main-window-reference.png")));
+    rv->setCurrentIndex(0);  // the summary's comparison
+    QTest::qWait(100);
+    QVERIFY(w.grab().save(QDir(out).filePath("main-window-reference-summary.png")));
+    // The 3D view draws the reference as a ghost at the same time; unpinned, it is gone.
+    rv->setCurrentIndex(rv->count() - 1);
+    QVERIFY(QTest::qWaitFor([&] { return gl->isVisible() && gl->width() > 100; }, 5000));
+    QVERIFY(gl->hasGhost());
+    gl->setTime(0.25);
+    QVERIFY(gl->frameState().ghost.has_value());
+    QCoreApplication::processEvents();
+    const QImage with_ghost = gl->grabFramebuffer();
+    QVERIFY(with_ghost.save(QDir(out).filePath("main-window-3d-reference.png")));
+    w.runHistory()->setReference(-1);
+    QVERIFY(!gl->hasGhost());
+    QCoreApplication::processEvents();
+    const QImage no_ghost = gl->grabFramebuffer();
+    QVERIFY2(differingPixels(with_ghost, no_ghost) > 200,
+             "the ghost of the reference is not drawn");
 
     // File ▸ Export ▸ Robot trajectory's dialog, as it opens over a solved gait.
     TrajectoryExportDialog export_dialog(w.lastOutcome()->view.step_duration_s, false, &w);

@@ -47,6 +47,7 @@
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"
+#include "ui/widgets/run_history.hpp"
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
@@ -430,6 +431,85 @@ class TestMainWindow : public QObject {
     QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
   }
 
+  // #15 item 3: every run is kept with the edits that produced it; one pinned as the
+  // reference is overlaid (dash-dot) on the joint and ground-force charts, by joint name, and
+  // compared in the summary; the overlay stays while other runs are shown, until unpinned.
+  void runsAreKeptAndOneIsTheReference() {
+    const QString study = writeStudy(tmp_.filePath("runs.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    w.show();
+    RunHistory* h = w.runHistory();
+    QVERIFY(h);
+    QCOMPARE(h->records().size(), std::size_t(0));
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    typeInto(w.editor()->field("$.contact.friction_coefficient"), "0.5");
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QCOMPARE(h->records().size(), std::size_t(2));
+    QCOMPARE(h->table()->rowCount(), 2);
+    QCOMPARE(h->records()[0].changes, QStringLiteral("first run"));
+    QVERIFY2(h->records()[1].changes == QStringLiteral("Friction μ 0.7 → 0.5"),
+             qPrintable(h->records()[1].changes));
+    QCOMPARE(h->table()->item(1, 6)->text(), h->records()[1].changes);
+    const GaitViewData first = h->records()[0].outcome.view;
+
+    // Pin run 1: every joint chart overlays its curves, the force chart its F_z.
+    h->table()->selectRow(0);
+    h->setReference(h->selectedIndex());
+    QCOMPARE(h->referenceIndex(), 0);
+    QVERIFY(h->table()->item(0, 0)->text().contains("ref"));
+    ResultViews* rv = w.resultViews();
+    QVERIFY(rv->hasReference());
+    for (int q = 0; q < 3; ++q) {
+      JointChart* c = rv->jointChart(q);
+      for (int i = 0; i < 12; ++i) {
+        QLineSeries* r = c->referenceSeries(i);
+        QVERIFY(r);
+        QCOMPARE(r->pen().style(), Qt::DashDotLine);
+        QCOMPARE(r->count(), static_cast<int>(first.t_s.size()));
+      }
+    }
+    QLineSeries* ref_q0 = rv->jointChart(0)->referenceSeries(0);
+    for (int k = 0; k < ref_q0->count(); ++k)
+      QCOMPARE(ref_q0->at(k).y(), first.q_rad[static_cast<std::size_t>(k)](0));
+    QVERIFY(rv->forceChart()->referenceNormalSeries());
+    // The summary compares: J of both and the difference, peaks per joint against limits.
+    const QString cmp = rv->comparisonHtml();
+    QVERIFY(cmp.contains("Against the reference"));
+    QVERIFY(cmp.contains(QString::number(first.cost_J, 'g', 4)));
+    QVERIFY(cmp.contains(QString::number(w.lastOutcome()->view.cost_J, 'g', 4)));
+    QVERIFY(cmp.contains("max |Γ|"));
+    QVERIFY(rv->summary()->toHtml().contains("Against the reference"));
+    // Showing run 1 again keeps the reference (it is then compared with itself: Δ 0).
+    Q_EMIT h->showRequested(0);
+    QCOMPARE(w.lastOutcome()->view.cost_J, first.cost_J);
+    QVERIFY(rv->jointChart(1)->referenceSeries(3));
+    // A joint the reference lacks gets no overlay line (another model's run).
+    GaitViewData other = first;
+    other.joint_names[4] = "not_a_joint";
+    rv->setReference(other, "another robot");
+    QVERIFY(!rv->jointChart(0)->referenceSeries(4));
+    QVERIFY(rv->jointChart(0)->referenceSeries(5));
+    QVERIFY(rv->comparisonHtml().contains("not in it"));
+    // Unpin: the overlays go.
+    h->setReference(0);
+    h->setReference(-1);
+    QVERIFY(!rv->hasReference());
+    QVERIFY(!rv->jointChart(0)->referenceSeries(0));
+    QVERIFY(!rv->forceChart()->referenceNormalSeries());
+    QVERIFY(rv->comparisonHtml().isEmpty());
+    // The differences in words, more than a few shortened.
+    QCOMPARE(
+        RunHistory::differences(R"({"a":1,"b":{"c":2}})", R"({"a":1,"b":{"c":3},"d":4})", nullptr),
+        QStringLiteral("$.b.c 2 → 3; $.d set to 4"));
+    QCOMPARE(RunHistory::differences(R"({"a":1})", R"({"a":1})", nullptr),
+             QStringLiteral("no change"));
+    QVERIFY(RunHistory::differences(R"({})", R"({"a":1,"b":2,"c":3,"d":4,"e":5,"f":6})", nullptr)
+                .endsWith("and 2 more"));
+  }
+
   // #15 item 6: File ▸ Export ▸ Robot trajectory writes the engine's trajectory.csv of the
   // shown result (N steps, resampled, world frame), atomically; its dialog counts the rows,
   // refuses what the engine refuses, remembers its choices and says when the result is stale.
@@ -466,7 +546,7 @@ class TestMainWindow : public QObject {
     {
       TrajectoryExportDialog dlg(0.58, false);
       QVERIFY(dlg.staleLabel()->isHidden());
-      QCOMPARE(dlg.options().steps, 10);
+      QCOMPARE(dlg.options().steps, 2);  // the engine's and the CLI's default: one period
       dlg.setOptions({500.0, 2, false});
       QVERIFY2(dlg.summaryLabel()->text().contains("581 rows"),
                qPrintable(dlg.summaryLabel()->text()));

@@ -30,8 +30,26 @@ GroundForceChart::GroundForceChart(const GaitViewData& d, QGraphicsItem* parent)
   fx_->replace(component(d, 0));
   fy_->replace(component(d, 1));
   normal_->replace(component(d, 2));
-  double lo = std::min(0.0, d.weight_N), hi = std::max(0.0, d.weight_N);
-  for (QLineSeries* s : {fx_, fy_, normal_}) {
+  weight_N_ = d.weight_N;
+  fitValueAxis();
+}
+
+void GroundForceChart::setReference(const GaitViewData& ref) {
+  if (reference_normal_) {
+    removeSeries(reference_normal_);
+    delete reference_normal_;
+  }
+  reference_normal_ = addLine(QStringLiteral("F_z of the reference"),
+                              chart_style::reference(QColor("#1f77b4"), 1.6));
+  reference_normal_->replace(component(ref, 2));
+  if (!ref.t_s.empty()) extendTimeAxis(ref.t_s.back());
+  fitValueAxis();
+}
+
+void GroundForceChart::fitValueAxis() {
+  double lo = std::min(0.0, weight_N_), hi = std::max(0.0, weight_N_);
+  for (QLineSeries* s : {fx_, fy_, normal_, reference_normal_}) {
+    if (s == nullptr) continue;
     for (const QPointF& p : s->points()) {
       if (std::isfinite(p.y())) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
     }

@@ -22,9 +22,16 @@ class GroundForceChart : public TimeChart {
   QLineSeries* tangentialForceSeries(int axis) const { return axis == 0 ? fx_ : fy_; }
   /// Two points at (0, m g) and (T_s, m g).
   QLineSeries* weightSeries() const { return weight_; }
+  /// Overlays a pinned reference run's normal force F_z (dash-dot); the time axis widens to
+  /// the longer T_s.
+  void setReference(const GaitViewData& reference);
+  QLineSeries* referenceNormalSeries() const { return reference_normal_; }
 
  private:
   QLineSeries *normal_ = nullptr, *fx_ = nullptr, *fy_ = nullptr, *weight_ = nullptr;
+  QLineSeries* reference_normal_ = nullptr;
+  double weight_N_ = 0.0;
+  void fitValueAxis();
 };
 
 /// |F_t| / F_n (GaitViewData::frictionRatio), split where the foot carries no load (the ratio

@@ -58,9 +58,42 @@ JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, QGraphicsI
   setJointsShown(std::bitset<12>().set());
 }
 
+void JointChart::setReference(const GaitViewData& ref) {
+  const std::vector<Vector12d>& values = quantity_ == JointQuantity::Position   ? ref.q_rad
+                                         : quantity_ == JointQuantity::Velocity ? ref.qd_radps
+                                                                                : ref.torque_Nm;
+  const std::size_t n = std::min(ref.t_s.size(), values.size());
+  for (std::size_t i = 0; i < 12; ++i) {
+    if (reference_[i]) {
+      removeSeries(reference_[i]);
+      delete reference_[i];
+      reference_[i] = nullptr;
+    }
+    const QString name = joints_[i]->name();
+    int j = -1;
+    for (std::size_t k = 0; k < 12; ++k) {
+      if (QString::fromStdString(ref.joint_names[k]) == name) j = static_cast<int>(k);
+    }
+    if (j < 0 || n == 0) continue;
+    QList<QPointF> points;
+    points.reserve(static_cast<qsizetype>(n));
+    for (std::size_t k = 0; k < n; ++k) points.append(QPointF(ref.t_s[k], values[k](j)));
+    reference_[i] =
+        addLine(name + QStringLiteral(" (reference)"),
+                chart_style::reference(chart_style::jointColour(static_cast<int>(i))), false);
+    reference_[i]->replace(points);
+  }
+  if (!ref.t_s.empty()) extendTimeAxis(ref.t_s.back());
+  setJointsShown(shown_);
+}
+
 void JointChart::setJointsShown(std::bitset<12> shown) {
   shown_ = shown;
   for (std::size_t i = 0; i < 12; ++i) {
+    if (reference_[i]) {
+      reference_[i]->setVisible(shown[i]);
+      for (QLegendMarker* m : legend()->markers(reference_[i])) m->setVisible(false);
+    }
     for (QLineSeries* s : {joints_[i], lower_[i], upper_[i]}) {
       if (s == nullptr) continue;
       s->setVisible(shown[i]);
@@ -108,7 +141,7 @@ void JointChart::fitValueAxis() {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t i = 0; i < 12; ++i) {
     if (!shown_[i]) continue;
-    for (QLineSeries* s : {joints_[i], lower_[i], upper_[i]}) {
+    for (QLineSeries* s : {joints_[i], lower_[i], upper_[i], reference_[i]}) {
       if (s == nullptr) continue;
       for (const QPointF& p : s->points()) {
         if (!std::isfinite(p.y())) continue;

@@ -29,6 +29,12 @@ class JointChart : public TimeChart {
 
   /// Joint i's samples (t_s[k], value[k]) in chain order.
   QLineSeries* jointSeries(int i) const { return joints_.at(static_cast<std::size_t>(i)); }
+  /// Overlays a pinned reference run (dash-dot, in each joint's colour, faded), by URDF joint
+  /// name: joint i's line is the reference's joint of the same name, shown with joint i;
+  /// joints the reference does not have get none. The time axis widens to the longer T_s.
+  void setReference(const GaitViewData& reference);
+  /// Joint i's reference line; nullptr without a reference or without that joint there.
+  QLineSeries* referenceSeries(int i) const { return reference_.at(static_cast<std::size_t>(i)); }
   /// Joint i's lower / upper limit line (two points across the half step); nullptr where the
   /// study sets no such limit.
   QLineSeries* lowerLimitSeries(int i) const { return lower_.at(static_cast<std::size_t>(i)); }
@@ -40,7 +46,7 @@ class JointChart : public TimeChart {
 
   JointQuantity quantity_;
   std::bitset<12> shown_;
-  std::array<QLineSeries*, 12> joints_{}, lower_{}, upper_{};
+  std::array<QLineSeries*, 12> joints_{}, lower_{}, upper_{}, reference_{};
 };
 
 }  // namespace gs::ui

@@ -18,6 +18,13 @@ QPen dashed(const QColor& colour, double width_px) {
   pen.setStyle(Qt::DashLine);
   return pen;
 }
+QPen reference(const QColor& colour, double width_px) {
+  QColor faded = colour;
+  faded.setAlpha(170);
+  QPen pen = solid(faded, width_px);
+  pen.setStyle(Qt::DashDotLine);
+  return pen;
+}
 QColor jointColour(int i) {
   // Tableau 10's first six hues (dark) and their lighter partners from Tableau 20, a bit
   // darkened so that they still read on white.
@@ -96,6 +103,10 @@ QLineSeries* TimeChart::addLevel(const QString& name, double value, const QPen& 
   s->append(0.0, value);
   s->append(step_duration_s_, value);
   return s;
+}
+
+void TimeChart::extendTimeAxis(double t_max_s) {
+  if (std::isfinite(t_max_s) && t_max_s > time_axis_->max()) time_axis_->setRange(0.0, t_max_s);
 }
 
 void TimeChart::setValueRange(double lo, double hi, bool pad_below) {

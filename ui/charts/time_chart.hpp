@@ -35,6 +35,9 @@ class TimeChart : public QChart {
   QLineSeries* addLine(const QString& name, const QPen& pen, bool in_legend = true);
   /// A horizontal line at `value` across the half step.
   QLineSeries* addLevel(const QString& name, double value, const QPen& pen, bool in_legend = true);
+  /// Widens the time axis to [0, t_max_s] if that is longer than the half step (a reference
+  /// run of a longer T_s overlaid).
+  void extendTimeAxis(double t_max_s);
   /// Sets the value axis to [lo, hi] padded by 5 % (below only if `pad_below`), on nice ticks,
   /// keeping the cursor spanning it.
   void setValueRange(double lo, double hi, bool pad_below = true);
@@ -61,6 +64,8 @@ QColor jointColour(int i);
 QColor cursorColour();
 /// A limit line several joints share.
 QColor sharedLimitColour();
+/// A pinned reference run's line: dash-dot (limits are dashed), thinner, the colour faded.
+QPen reference(const QColor& colour, double width_px = 1.3);
 }  // namespace chart_style
 
 /// Non-finite samples split a line: the finite runs of (x[k], y[k]), each at least one point.

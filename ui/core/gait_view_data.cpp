@@ -79,8 +79,13 @@ GaitViewData GaitViewData::from(const PreparedStudy& prep, const SolveResult& r)
     v.moment_S_Nm.push_back(w.moment_S_Nm);
   }
   v.cop_S_m = ev.cop_S_m;
-  v.min_cop_margin_m = v.t_s.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                     : summarizeResult(prep, ev).min_cop_margin_m;
+  if (v.t_s.empty()) {
+    v.min_cop_margin_m = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    const ResultSummary summary = summarizeResult(prep, ev);
+    v.min_cop_margin_m = summary.min_cop_margin_m;
+    v.impulse_z_N_s = summary.impulse_z_N_s;
+  }
   if (std::isinf(v.min_cop_margin_m)) v.min_cop_margin_m = std::numeric_limits<double>::quiet_NaN();
   return v;
 }

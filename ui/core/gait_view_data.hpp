@@ -59,7 +59,8 @@ struct GaitViewData {
   std::vector<Eigen::Vector3d> moment_S_Nm;  ///< about the S origin, in S
   std::vector<Eigen::Vector2d> cop_S_m;      ///< (x, y) in S; NaN where F_z ≤ 0
   double min_cop_margin_m =
-      0.0;  ///< smallest CoP distance to a sole edge (NaN if unloaded somewhere)
+      0.0;                     ///< smallest CoP distance to a sole edge (NaN if unloaded somewhere)
+  double impulse_z_N_s = 0.0;  ///< vertical impact impulse on the landing sole (ResultSummary)
 
   bool empty() const { return t_s.empty(); }
   /// |F_t| / F_n at sample k (NaN where F_n ≤ 0).

@@ -49,11 +49,28 @@ void GaitGlView::releaseGl() {
 void GaitGlView::setScene(RobotScene scene) {
   if (!gait_.empty()) scene.setGait(gait_);
   scene_ = std::move(scene);
+  setReferenceGait(reference_);  // the ghost is of this robot, or none
   meshes_dirty_ = true;
   extent_half_steps_ = -1;
   error_.clear();
   resetCamera();
   update();
+}
+
+bool GaitGlView::setReferenceGait(const GaitViewData& reference) {
+  reference_ = reference;
+  ghost_scene_.reset();
+  if (scene_ && !reference.empty()) {
+    try {
+      RobotScene ghost = *scene_;
+      ghost.setGait(reference);
+      ghost_scene_ = std::move(ghost);
+    } catch (const std::invalid_argument&) {
+      // Another robot's gait: compared in the charts and the summary, not drawn here.
+    }
+  }
+  update();
+  return ghost_scene_.has_value();
 }
 
 void GaitGlView::setGait(const GaitViewData& gait) {
@@ -91,6 +108,7 @@ FrameState GaitGlView::frameState() const {
   FrameState f;
   if (scene_) {
     f.pose = scene_->poseAt(playback_.time_s(), playback_.halfSteps());
+    if (ghost_scene_) f.ghost = ghost_scene_->poseAt(playback_.time_s(), playback_.halfSteps());
     if (extent_half_steps_ != playback_.halfSteps()) {
       extent_half_steps_ = playback_.halfSteps();
       extent_W_m_ = scene_->playbackBounds(std::min(extent_half_steps_, 64));

@@ -43,6 +43,11 @@ class GaitGlView : public QOpenGLWidget {
   /// std::invalid_argument if it does not fit the scene's model.
   void setGait(const GaitViewData& gait);
   const std::optional<RobotScene>& scene() const { return scene_; }
+  /// A pinned reference run drawn as a ghost at the same playback time (its own T_s), if it
+  /// is a gait of this scene's robot (same joints); false, and no ghost, otherwise. Empty
+  /// view data clears it.
+  bool setReferenceGait(const GaitViewData& reference);
+  bool hasGhost() const { return ghost_scene_.has_value(); }
 
   GaitPlayback* playback() { return &playback_; }
   double time_s() const { return playback_.time_s(); }
@@ -103,6 +108,8 @@ class GaitGlView : public QOpenGLWidget {
   Eigen::Vector3d followOffset_W_m() const;
 
   std::optional<RobotScene> scene_;
+  std::optional<RobotScene> ghost_scene_;  ///< scene_'s robot playing the reference gait
+  GaitViewData reference_;
   GaitViewData gait_;
   GaitPlayback playback_;
   GaitRenderer renderer_;

@@ -287,9 +287,10 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
   const Eigen::Vector3d eye = camera.eye_W_m();
 
   // --- Line geometry of this frame:
-  //     [grid | support fill | support outline | stick lines | stick points]
+  //     [grid | support fill | support outline | stick lines | stick points | ghost lines]
   std::vector<LineVertex> v;
-  std::size_t grid_end = 0, fill_end = 0, outline_end = 0, stick_end = 0, points_end = 0;
+  std::size_t grid_end = 0, fill_end = 0, outline_end = 0, stick_end = 0, points_end = 0,
+              ghost_end = 0;
   if (frame.show_grid) {
     Eigen::AlignedBox3d box = frame.ground_extent_W_m;
     if (box.isEmpty())
@@ -355,6 +356,19 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
     stick_end = v.size();
   }
   points_end = v.size();
+  if (frame.ghost && frame.show_stick_figure) {
+    const Rgba ghost{0.25f, 0.40f, 0.75f, 0.55f};
+    const auto& P = frame.ghost->p_W_chain_m;
+    for (std::size_t i = 0; i + 1 < P.size(); ++i) {
+      push(v, P[i], ghost);
+      push(v, P[i + 1], ghost);
+    }
+    if (frame.ghost->p_W_trunk_m.size() == 2) {
+      push(v, frame.ghost->p_W_trunk_m[0], ghost);
+      push(v, frame.ghost->p_W_trunk_m[1], ghost);
+    }
+  }
+  ghost_end = v.size();
 
   if (!v.empty()) {
     gl_->line_vbo.bind();
@@ -403,6 +417,20 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
       fn->glDrawElements(GL_TRIANGLES, d.index_count, GL_UNSIGNED_INT,
                          reinterpret_cast<const void*>(d.first_index * sizeof(std::uint32_t)));
     }
+    // The reference's ghost: the same meshes, translucent and blue-grey, depth tested but
+    // not written (the shown robot stays in front where they overlap).
+    if (frame.ghost) {
+      fn->glDepthMask(GL_FALSE);
+      const std::size_t ng = std::min(gl_->draws.size(), frame.ghost->X_W_visual.size());
+      for (std::size_t i = 0; i < ng; ++i) {
+        const Gl::Draw& d = gl_->draws[i];
+        mp.setUniformValue("u_X_W_visual", toQ(frame.ghost->X_W_visual[i]));
+        mp.setUniformValue("u_rgba", QVector4D(0.45f, 0.58f, 0.85f, 0.28f));
+        fn->glDrawElements(GL_TRIANGLES, d.index_count, GL_UNSIGNED_INT,
+                           reinterpret_cast<const void*>(d.first_index * sizeof(std::uint32_t)));
+      }
+      fn->glDepthMask(GL_TRUE);
+    }
     gl_->mesh_vao.release();
     mp.release();
   }
@@ -413,7 +441,8 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
   fn->glDisable(GL_DEPTH_TEST);
   drawLines(GL_LINES, fill_end, outline_end, 2.0f, 1.0f);
 
-  // 4. Stick figure on top of everything.
+  // 4. Stick figure on top of everything, the reference's ghost under it.
+  drawLines(GL_LINES, points_end, ghost_end, 2.5f, 1.0f);
   drawLines(GL_LINES, outline_end, stick_end, 3.0f, 1.0f);
   drawLines(GL_POINTS, stick_end, points_end, 1.0f, 9.0f);
   fn->glDepthMask(GL_TRUE);

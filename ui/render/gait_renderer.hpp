@@ -16,6 +16,7 @@
 //     of everything (no depth test), so it stays visible inside the meshes.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <QColor>
@@ -30,6 +31,9 @@ namespace gs::ui {
 /// Everything one frame needs besides the camera.
 struct FrameState {
   RobotPose pose;  ///< from RobotScene::poseAt
+  /// A pinned reference run at the same time, drawn as a ghost: its meshes translucent and
+  /// its stick figure faded, under the shown robot's.
+  std::optional<RobotPose> ghost;
   bool show_meshes = true;
   bool show_stick_figure = true;
   bool show_grid = true;

@@ -43,6 +43,7 @@
 #include "run/trajectory_export.hpp"
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"
+#include "ui/widgets/run_history.hpp"
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
@@ -131,6 +132,16 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   progress_dock->setWidget(progress_);
   addDockWidget(Qt::BottomDockWidgetArea, progress_dock);
 
+  // Every run of the session, with what changed before it; one can be pinned as the
+  // reference the charts and the summary compare against. Tabbed with the progress.
+  history_ = new RunHistory([this](const QString& key) { return editor_->nameOf(key); }, this);
+  auto* history_dock = new QDockWidget(tr("Runs"), this);
+  history_dock->setObjectName("RunsDock");
+  history_dock->setWidget(history_);
+  addDockWidget(Qt::BottomDockWidgetArea, history_dock);
+  tabifyDockWidget(progress_dock, history_dock);
+  progress_dock->raise();
+
   // The result views under a one-line banner: where the shown result came from, and whether
   // it is still the study's.
   auto* centre = new QWidget(this);
@@ -173,6 +184,22 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   connect(editor_, &StudyEditor::errorsChanged, this, [this] { updateActions(); });
   connect(runner_, &EngineRunner::solveProgress, progress_, &ProgressPanel::addIteration);
   connect(runner_, &EngineRunner::solveFinished, this, &MainWindow::onSolveFinished);
+  connect(history_, &RunHistory::showRequested, this, [this](int i) {
+    if (i >= 0 && i < static_cast<int>(history_->records().size()))
+      showOutcome(history_->records()[static_cast<std::size_t>(i)].outcome);
+  });
+  connect(history_, &RunHistory::referenceChanged, this, [this](int i) {
+    if (i < 0 || i >= static_cast<int>(history_->records().size())) {
+      views_->clearReference();
+      statusBar()->showMessage(tr("No reference run"));
+      return;
+    }
+    const RunRecord& r = history_->records()[static_cast<std::size_t>(i)];
+    const QString label =
+        tr("run %1 (%2)").arg(r.number).arg(r.finished.toString(QStringLiteral("HH:mm:ss")));
+    views_->setReference(r.outcome.view, label);
+    statusBar()->showMessage(tr("Reference: %1, dash-dot in the charts").arg(label));
+  });
   connect(runner_, &EngineRunner::idle, this, [this] { updateActions(); });
   connect(runner_, &EngineRunner::started, this, [this] { updateActions(); });
   connect(doc_, &StudyDocument::modelProblem, this, [this](const QString& m) {
@@ -313,12 +340,13 @@ void MainWindow::buildActions() {
             if (!last_.result) return;
             TrajectoryExportDialog dlg(last_.view.step_duration_s, resultIsStale(), this);
             if (dlg.exec() != QDialog::Accepted) return;
-            dlg.remember();
             const QString p = QFileDialog::getSaveFileName(
                 this, tr("Export robot trajectory"),
                 dialogFolder("exportFolder") + "/trajectory.csv", tr("CSV (*.csv)"));
+            if (p.isEmpty()) return;
             rememberFolder("exportFolder", p);
-            if (!p.isEmpty()) exportRobotTrajectory(p, dlg.options());
+            dlg.remember();
+            exportRobotTrajectory(p, dlg.options());
           });
   for (const QString& fmt : {QStringLiteral("png"), QStringLiteral("svg"), QStringLiteral("pdf")}) {
     connect(make("actionExportCharts_" + fmt, tr("Every chart as %1…").arg(fmt.toUpper())),
@@ -816,6 +844,7 @@ void MainWindow::onSolveFinished(const SolveOutcome& outcome) {
     Q_EMIT runFinished(outcome);
     return;
   }
+  if (!closing_) history_->add(outcome);
   showOutcome(outcome);
   updateActions();
   if (outcome.result->status == SolveStatus::Failed && !closing_) {

@@ -26,6 +26,7 @@ class StudyDocument;
 class StudyEditor;
 class ProgressPanel;
 class ResultViews;
+class RunHistory;
 class SweepDialog;
 
 class MainWindow : public QMainWindow {
@@ -89,6 +90,8 @@ class MainWindow : public QMainWindow {
   StudyEditor* editor() const { return editor_; }
   ProgressPanel* progressPanel() const { return progress_; }
   ResultViews* resultViews() const { return views_; }
+  /// The Runs dock: every run of the session, one of them the pinned reference.
+  RunHistory* runHistory() const { return history_; }
   EngineRunner* runner() const { return runner_; }
   const SolveOutcome* lastOutcome() const { return last_.result ? &last_ : nullptr; }
   /// Whether the shown result answers another study than the one in the editor (edited
@@ -149,6 +152,7 @@ class MainWindow : public QMainWindow {
   StudyDocument* doc_ = nullptr;
   StudyEditor* editor_ = nullptr;
   ProgressPanel* progress_ = nullptr;
+  RunHistory* history_ = nullptr;
   ResultViews* views_ = nullptr;
   EngineRunner* runner_ = nullptr;
   QPointer<SweepDialog> sweep_;

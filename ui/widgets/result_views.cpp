@@ -204,6 +204,108 @@ void ResultViews::clearResult() {
   rebuildCharts();
 }
 
+void ResultViews::setReference(const GaitViewData& reference, const QString& label) {
+  reference_ = reference;
+  reference_label_ = label;
+  applyReference();
+  if (!view_.empty()) summary_->setHtml(summaryHtml());
+}
+
+void ResultViews::clearReference() {
+  if (!reference_) return;
+  reference_.reset();
+  reference_label_.clear();
+  if (gl_) gl_->setReferenceGait(GaitViewData{});
+  rebuildCharts();  // the overlays go with the charts
+  if (!view_.empty()) summary_->setHtml(summaryHtml());
+}
+
+void ResultViews::applyReference() {
+  if (!reference_ || view_.empty()) return;
+  for (JointChart* c : joint_charts_) {
+    if (c) c->setReference(*reference_);
+  }
+  if (force_) force_->setReference(*reference_);
+  if (gl_) gl_->setReferenceGait(*reference_);
+}
+
+QString ResultViews::comparisonHtml() const {
+  if (!reference_ || view_.empty()) return {};
+  const GaitViewData& a = view_;
+  const GaitViewData& r = *reference_;
+  auto num = [](double x, int digits, char f = 'f') {
+    return std::isfinite(x) ? QString::number(x, f, digits) : QStringLiteral("—");
+  };
+  auto row = [&](const QString& what, double now, double ref, int digits, const QString& unit,
+                 char f = 'f', double scale = 1.0) {
+    const double d = now - ref;
+    QString delta = num(scale * d, digits, f);
+    if (std::isfinite(d) && d > 0) delta.prepend('+');
+    if (std::isfinite(d) && std::abs(ref) > 0 && f != 'e')
+      delta += QStringLiteral(" (%1%2 %)")
+                   .arg(d > 0 ? "+" : "")
+                   .arg(100.0 * d / std::abs(ref), 0, 'f', 1);
+    return QStringLiteral(
+               "<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td>"
+               "<td align=right>%4</td><td>%5</td></tr>")
+        .arg(what, num(scale * now, digits, f), num(scale * ref, digits, f), delta, unit);
+  };
+  QString html = tr("<p><b>Against the reference</b>, %1 (dash-dot in the charts):</p>")
+                     .arg(reference_label_.toHtmlEscaped());
+  html += QStringLiteral(
+              "<table cellspacing=3><tr><th></th><th>%1</th><th>%2</th><th>Δ</th>"
+              "<th></th></tr>")
+              .arg(tr("shown"), tr("reference"));
+  html += row(tr("cost J_Γ"), a.cost_J, r.cost_J, 4, QStringLiteral("N² m s"), 'g');
+  html += row(tr("half-step length d"), a.half_step_length_m, r.half_step_length_m, 1,
+              QStringLiteral("mm"), 'f', 1000.0);
+  html += row(tr("speed"), a.speed_mps, r.speed_mps, 4, QStringLiteral("m/s"));
+  html += row(tr("T_s"), a.step_duration_s, r.step_duration_s, 3, QStringLiteral("s"));
+  html += row(tr("max violation"), a.max_violation, r.max_violation, 1, QString(), 'e');
+  html += row(tr("smallest CoP margin"), a.min_cop_margin_m, r.min_cop_margin_m, 1,
+              QStringLiteral("mm"), 'f', 1000.0);
+  html += row(tr("impact impulse (vertical)"), a.impulse_z_N_s, r.impulse_z_N_s, 4,
+              QStringLiteral("N s"));
+  html += "</table>";
+  // Per joint, by URDF name: the peaks against the limits.
+  auto peak = [](const std::vector<Vector12d>& v, int i) {
+    double m = 0.0;
+    for (const Vector12d& x : v) m = std::max(m, std::abs(x(i)));
+    return m;
+  };
+  auto ofLimit = [&](double value, double limit, const QString& unit) {
+    QString s = num(value, 2) + " " + unit;
+    if (std::isfinite(limit) && limit > 0 && limit < 1e6)
+      s += QStringLiteral(" (%1 %)").arg(100.0 * value / limit, 0, 'f', 0);
+    return s;
+  };
+  html += tr("<p>Peaks per joint against their limits (%):</p>");
+  html += QStringLiteral(
+              "<table cellspacing=2 cellpadding=3><tr><th>%1</th><th>max |Γ| %2</th><th>%3</th>"
+              "<th>max |q̇| %2</th><th>%3</th></tr>")
+              .arg(tr("joint"), tr("shown"), tr("reference"));
+  for (int i = 0; i < 12; ++i) {
+    const std::string& name = a.joint_names[static_cast<std::size_t>(i)];
+    int j = -1;
+    for (int k = 0; k < 12; ++k) {
+      if (r.joint_names[static_cast<std::size_t>(k)] == name) j = k;
+    }
+    const QString torque_now = ofLimit(peak(a.torque_Nm, i), a.limits.effort_Nm(i), "N m");
+    const QString rate_now = ofLimit(peak(a.qd_radps, i), a.limits.velocity_radps(i), "rad/s");
+    const QString torque_ref =
+        j < 0 ? tr("not in it") : ofLimit(peak(r.torque_Nm, j), r.limits.effort_Nm(j), "N m");
+    const QString rate_ref =
+        j < 0 ? tr("not in it") : ofLimit(peak(r.qd_radps, j), r.limits.velocity_radps(j), "rad/s");
+    html += QStringLiteral(
+                "<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td>"
+                "<td align=right>%4</td><td align=right>%5</td></tr>")
+                .arg(QString::fromStdString(name).toHtmlEscaped(), torque_now, torque_ref, rate_now,
+                     rate_ref);
+  }
+  html += "</table>";
+  return html;
+}
+
 void ResultViews::setStaleNote(const QString& note) {
   if (note == stale_note_) return;
   stale_note_ = note;
@@ -273,6 +375,7 @@ void ResultViews::rebuildCharts() {
   friction_ = new FrictionChart(view_);
   replaceChart(friction_view_, friction_);
   cop_->setData(view_);
+  applyReference();
   applyStaleNote();
   if (gl_ && gl_->scene()) {
     try {
@@ -350,6 +453,7 @@ QString ResultViews::summaryHtml() const {
               QStringLiteral("%1 / %2").arg(v.iterations).arg(v.evaluations));
   html += row(tr("wall time"), QString::number(v.wall_time_s, 'f', 2) + " s");
   html += "</table>";
+  html += comparisonHtml();  // with a pinned reference: read at once, before the details
   html += tr("<p>%1</p>").arg(QString::fromStdString(v.message).toHtmlEscaped());
   // What limits it: one line per family and joint, the violated ones first and in red; a
   // click on a line moves the time cursor to where it is worst.

@@ -8,6 +8,7 @@
 #include <QTabWidget>
 
 #include <bitset>
+#include <optional>
 
 #include "ui/core/gait_view_data.hpp"
 
@@ -40,6 +41,16 @@ class ResultViews : public QTabWidget {
   /// every chart, so an exported chart or report says so too. Empty: current again.
   void setStaleNote(const QString& note);
   const QString& staleNote() const { return stale_note_; }
+  /// Pins a run as the reference (`label`, e.g. "run 2 (17:02:11)"): every joint chart and the
+  /// ground force chart overlay it dash-dot, and the summary compares the shown result
+  /// with it (J, d, speed, CoP margin, impulse; max |Γ| and |q̇| per joint against their
+  /// limits). Kept while other results are shown, until clearReference.
+  void setReference(const GaitViewData& reference, const QString& label);
+  void clearReference();
+  bool hasReference() const { return reference_.has_value(); }
+  const QString& referenceLabel() const { return reference_label_; }
+  /// The summary's comparison with the reference as HTML (empty without one).
+  QString comparisonHtml() const;
   /// The robot the 3D view draws (meshes loaded once per URDF). Throws naming a bad mesh.
   void setModel(const PreparedStudy& prepared);
   /// The 3D view; null where the platform has no OpenGL (the tab then says so).
@@ -85,7 +96,11 @@ class ResultViews : public QTabWidget {
   static QString noResultHtml();
   double halfStepTime(double t_s) const;
 
+  void applyReference();
+
   GaitViewData view_;
+  std::optional<GaitViewData> reference_;
+  QString reference_label_;
   QString stale_note_;
   double time_s_ = 0.0;
   std::bitset<12> shown_;

@@ -21,7 +21,7 @@ TrajectoryExportDialog::TrajectoryExportDialog(double step_duration_s, bool stal
   auto* intro = new QLabel(
       tr("The gait walked over N steps (footfalls) with the leg exchange applied, in "
          "continuous time and in the world frame of the first stance sole, resampled from its "
-         "splines: one column per URDF joint, the pelvis pose and the centre of mass. "
+         "splines: one column per URDF joint, the trunk link's pose and the centre of mass. "
          "docs/file-formats.md has every column."),
       this);
   intro->setWordWrap(true);
@@ -67,7 +67,7 @@ TrajectoryExportDialog::TrajectoryExportDialog(double step_duration_s, bool stal
   QSettings settings;
   TrajectoryExportOptions o;
   o.rate_Hz = settings.value("trajectoryExport/rate_Hz", o.rate_Hz).toDouble();
-  o.steps = settings.value("trajectoryExport/steps", 10).toInt();
+  o.steps = settings.value("trajectoryExport/steps", o.steps).toInt();
   o.degrees = settings.value("trajectoryExport/degrees", false).toBool();
   setOptions(o);
   connect(rate_, &QDoubleSpinBox::valueChanged, this, &TrajectoryExportDialog::updateSummary);
