@@ -128,6 +128,8 @@ class TestAppGl : public QObject {
     }
     const QImage frame = gl->grabFramebuffer();
     QVERIFY(frame.save(QDir(out).filePath("main-window-3d-frame.png")));
+    // The PDF report of the paper solve (docs/app.md shows its page).
+    QVERIFY2(w.exportReport(QDir(out).filePath("report.pdf")), qPrintable(w.lastError()));
 
     // After an edit the result is stale: the banner and every chart say so.
     w.editor()->jointTable()->item(5, 3)->setText("1.25");

@@ -684,9 +684,26 @@ class TestMainWindow : public QObject {
     QVERIFY(r.open(QIODevice::ReadOnly));
     const QByteArray pdf = r.readAll();
     QVERIFY(pdf.startsWith("%PDF"));
-    QVERIFY(pdf.size() > 20000);  // text and four vector plots
+    QVERIFY(pdf.size() > 20000);  // text and six vector plots
     QCOMPARE(pdf.count("/Type /Page\n") + pdf.count("/Type /Page\r") + pdf.count("/Type /Page "),
-             1);  // one page
+             2);  // two pages (issue #15 item 8)
+    // Overrides summarised, not listed one by one.
+    Study st = w.document()->study();
+    st.joints.clear();
+    for (const std::string& j : w.lastOutcome()->view.joint_names)
+      st.joints[j].velocity_radps = 4.0;
+    QCOMPARE(ResultViews::overridesInWords(st),
+             QStringLiteral("all 12 leg joints: velocity 4 rad/s"));
+    st.joints["r_knee"].effort_Nm = 2.0;
+    st.joints["l_knee"].effort_Nm = 2.0;
+    QVERIFY2(ResultViews::overridesInWords(st) ==
+                 QStringLiteral("10 joints (l_ankle_pitch, l_ankle_roll, l_hip_pitch, l_hip_roll, "
+                                "l_hip_yaw, r_ankle_pitch, r_ankle_roll, r_hip_pitch, r_hip_roll, "
+                                "r_hip_yaw): velocity 4 rad/s; l_knee, r_knee: velocity 4 rad/s, "
+                                "effort 2 N m"),
+             qPrintable(ResultViews::overridesInWords(st)));
+    st.joints.clear();
+    QCOMPARE(ResultViews::overridesInWords(st), QStringLiteral("none (the URDF's limits)"));
     // Into a folder that does not exist: a dialog naming it, nothing written.
     DialogAnswerer answer;
     QVERIFY(!w.exportCharts(tmp_.filePath("nowhere"), "svg"));

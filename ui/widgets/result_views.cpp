@@ -1,8 +1,10 @@
 #include "ui/widgets/result_views.hpp"
 
+#include <QAbstractTextDocumentLayout>
 #include <QBuffer>
 #include <QChartView>
 #include <QColor>
+#include <QDateTime>
 #include <QDir>
 #include <QFileInfo>
 #include <QFont>
@@ -20,6 +22,7 @@
 #include <QUrl>
 #include <QValueAxis>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -229,6 +232,75 @@ void ResultViews::applyReference() {
   if (gl_) gl_->setReferenceGait(*reference_);
 }
 
+QString ResultViews::peaksTableHtml(const GaitViewData& a, const GaitViewData* r) {
+  auto num = [](double x, int digits) {
+    return std::isfinite(x) ? QString::number(x, 'f', digits) : QStringLiteral("—");
+  };
+  auto peak = [](const std::vector<Vector12d>& v, int i) {
+    double m = 0.0;
+    for (const Vector12d& x : v) m = std::max(m, std::abs(x(i)));
+    return m;
+  };
+  auto ofLimit = [&](double value, double limit, const QString& unit) {
+    QString s = num(value, 2) + " " + unit;
+    if (std::isfinite(limit) && limit > 0 && limit < 1e6)
+      s += QStringLiteral(" (%1 %)").arg(100.0 * value / limit, 0, 'f', 0);
+    return s;
+  };
+  if (!r) {
+    // Without a reference: the 12 joints as two halves side by side (stance leg | swing leg
+    // in chain order), half the height.
+    auto half = [&](int from) {
+      QString t = QStringLiteral(
+                      "<table cellspacing=2 cellpadding=1><tr><th align=left>%1</th>"
+                      "<th>max |Γ|</th><th>max |q̇|</th></tr>")
+                      .arg(tr("joint"));
+      for (int i = from; i < from + 6; ++i) {
+        t += QStringLiteral("<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td></tr>")
+                 .arg(QString::fromStdString(a.joint_names[static_cast<std::size_t>(i)])
+                          .toHtmlEscaped(),
+                      ofLimit(peak(a.torque_Nm, i), a.limits.effort_Nm(i), "N m"),
+                      ofLimit(peak(a.qd_radps, i), a.limits.velocity_radps(i), "rad/s"));
+      }
+      return t + "</table>";
+    };
+    return QStringLiteral(
+               "<table><tr><td valign=top>%1</td><td width=24></td>"
+               "<td valign=top>%2</td></tr></table>")
+        .arg(half(0), half(6));
+  }
+  QString html = QStringLiteral("<table cellspacing=2 cellpadding=2><tr><th align=left>%1</th>")
+                     .arg(tr("joint"));
+  html += r ? tr("<th>max |Γ| shown</th><th>reference</th><th>max |q̇| shown</th>"
+                 "<th>reference</th></tr>")
+            : tr("<th>max |Γ|</th><th>max |q̇|</th></tr>");
+  for (int i = 0; i < 12; ++i) {
+    const std::string& name = a.joint_names[static_cast<std::size_t>(i)];
+    html += QStringLiteral("<tr><td>%1</td><td align=right>%2</td>")
+                .arg(QString::fromStdString(name).toHtmlEscaped(),
+                     ofLimit(peak(a.torque_Nm, i), a.limits.effort_Nm(i), "N m"));
+    int j = -1;
+    if (r) {
+      for (int k = 0; k < 12; ++k) {
+        if (r->joint_names[static_cast<std::size_t>(k)] == name) j = k;
+      }
+      html += QStringLiteral("<td align=right>%1</td>")
+                  .arg(j < 0 ? tr("not in it")
+                             : ofLimit(peak(r->torque_Nm, j), r->limits.effort_Nm(j), "N m"));
+    }
+    html += QStringLiteral("<td align=right>%1</td>")
+                .arg(ofLimit(peak(a.qd_radps, i), a.limits.velocity_radps(i), "rad/s"));
+    if (r) {
+      html += QStringLiteral("<td align=right>%1</td>")
+                  .arg(j < 0 ? tr("not in it")
+                             : ofLimit(peak(r->qd_radps, j), r->limits.velocity_radps(j), "rad/s"));
+    }
+    html += "</tr>";
+  }
+  html += "</table>";
+  return html;
+}
+
 QString ResultViews::comparisonHtml() const {
   if (!reference_ || view_.empty()) return {};
   const GaitViewData& a = view_;
@@ -267,42 +339,8 @@ QString ResultViews::comparisonHtml() const {
   html += row(tr("impact impulse (vertical)"), a.impulse_z_N_s, r.impulse_z_N_s, 4,
               QStringLiteral("N s"));
   html += "</table>";
-  // Per joint, by URDF name: the peaks against the limits.
-  auto peak = [](const std::vector<Vector12d>& v, int i) {
-    double m = 0.0;
-    for (const Vector12d& x : v) m = std::max(m, std::abs(x(i)));
-    return m;
-  };
-  auto ofLimit = [&](double value, double limit, const QString& unit) {
-    QString s = num(value, 2) + " " + unit;
-    if (std::isfinite(limit) && limit > 0 && limit < 1e6)
-      s += QStringLiteral(" (%1 %)").arg(100.0 * value / limit, 0, 'f', 0);
-    return s;
-  };
   html += tr("<p>Peaks per joint against their limits (%):</p>");
-  html += QStringLiteral(
-              "<table cellspacing=2 cellpadding=3><tr><th>%1</th><th>max |Γ| %2</th><th>%3</th>"
-              "<th>max |q̇| %2</th><th>%3</th></tr>")
-              .arg(tr("joint"), tr("shown"), tr("reference"));
-  for (int i = 0; i < 12; ++i) {
-    const std::string& name = a.joint_names[static_cast<std::size_t>(i)];
-    int j = -1;
-    for (int k = 0; k < 12; ++k) {
-      if (r.joint_names[static_cast<std::size_t>(k)] == name) j = k;
-    }
-    const QString torque_now = ofLimit(peak(a.torque_Nm, i), a.limits.effort_Nm(i), "N m");
-    const QString rate_now = ofLimit(peak(a.qd_radps, i), a.limits.velocity_radps(i), "rad/s");
-    const QString torque_ref =
-        j < 0 ? tr("not in it") : ofLimit(peak(r.torque_Nm, j), r.limits.effort_Nm(j), "N m");
-    const QString rate_ref =
-        j < 0 ? tr("not in it") : ofLimit(peak(r.qd_radps, j), r.limits.velocity_radps(j), "rad/s");
-    html += QStringLiteral(
-                "<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td>"
-                "<td align=right>%4</td><td align=right>%5</td></tr>")
-                .arg(QString::fromStdString(name).toHtmlEscaped(), torque_now, torque_ref, rate_now,
-                     rate_ref);
-  }
-  html += "</table>";
+  html += peaksTableHtml(a, &r);
   return html;
 }
 
@@ -520,16 +558,54 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
   return paths;
 }
 
+QString ResultViews::overridesInWords(const Study& s) {
+  // Joints with the same overrides are one item: "all 12 leg joints: velocity 4 rad/s",
+  // "r_knee, l_knee: effort 2 N m".
+  auto fmt = [](double x) { return QString::number(x, 'g', 4); };
+  std::vector<std::pair<QString, QStringList>> groups;  // (what, joints), in key order
+  for (const auto& [joint, o] : s.joints) {
+    QStringList parts;
+    if (o.lower_rad) parts << QObject::tr("lower %1 rad").arg(fmt(*o.lower_rad));
+    if (o.upper_rad) parts << QObject::tr("upper %1 rad").arg(fmt(*o.upper_rad));
+    if (o.velocity_radps) parts << QObject::tr("velocity %1 rad/s").arg(fmt(*o.velocity_radps));
+    if (o.effort_Nm) parts << QObject::tr("effort %1 N m").arg(fmt(*o.effort_Nm));
+    if (parts.isEmpty()) continue;
+    const QString what = parts.join(", ");
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == what; });
+    if (it == groups.end()) {
+      groups.emplace_back(what, QStringList{QString::fromStdString(joint)});
+    } else {
+      it->second << QString::fromStdString(joint);
+    }
+  }
+  if (groups.empty()) return QObject::tr("none (the URDF's limits)");
+  QStringList items;
+  for (const auto& [what, joints] : groups) {
+    items
+        << (joints.size() == 12 ? QObject::tr("all 12 leg joints: %1").arg(what)
+            : joints.size() > 4
+                ? QObject::tr("%1 joints (%2): %3").arg(joints.size()).arg(joints.join(", "), what)
+                : QStringLiteral("%1: %2").arg(joints.join(", "), what));
+  }
+  return items.join("; ");
+}
+
 void ResultViews::exportReport(const QString& path, const PreparedStudy& prepared,
                                const GaitViewData& v) const {
   if (v.empty()) throw std::runtime_error("there is no result to report");
+  // Two A4 pages, filled top to bottom: the inputs, the figures, what limits the gait and the
+  // peaks against the limits (and the comparison with a pinned reference); then the joint
+  // angles, velocities and torques at full width, the ground force beside the CoP. Charts are
+  // drawn as vectors at a scale that gives their text the size of the report's (≈ 7 pt).
   QBuffer buffer;
   buffer.open(QIODevice::WriteOnly);
   {
     QPdfWriter pdf(&buffer);
     pdf.setPageSize(QPageSize(QPageSize::A4));
-    pdf.setPageMargins(QMarginsF(12, 12, 12, 12), QPageLayout::Millimeter);
-    pdf.setResolution(144);
+    pdf.setPageMargins(QMarginsF(12, 11, 12, 11), QPageLayout::Millimeter);
+    constexpr int kDpi = 144;
+    pdf.setResolution(kDpi);
     pdf.setTitle(
         tr("GaitStudio report: %1")
             .arg(QFileInfo(QString::fromStdString(prepared.study().urdf_path)).fileName()));
@@ -537,99 +613,180 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
     QPainter p;
     if (!p.begin(&pdf)) throw std::runtime_error(path.toStdString() + ": cannot start the PDF");
     const QRectF page(QPointF(0, 0), QSizeF(pdf.width(), pdf.height()));
-    // Text: inputs on the left, figures on the right.
+    const double mm = kDpi / 25.4;  // device pixels per millimetre
     const Study& s = prepared.study();
     auto fmt = [](double x, int d = 4) { return QString::number(x, 'g', d); };
-    QString inputs = tr("<h2>GaitStudio — %1</h2>").arg(QString::fromStdString(v.model_name));
-    inputs += tr("<p><b>Model</b> %1 (%2 kg), stance on %3<br>")
-                  .arg(QString::fromStdString(prepared.urdfPath()).toHtmlEscaped(),
-                       fmt(prepared.chain().totalMass_kg()), QString::fromStdString(s.stance_sole));
-    inputs += tr("<b>Timing</b> T_s %1 s, n %2, %3 samples<br>")
-                  .arg(fmt(s.problem.timing.step_duration_s))
-                  .arg(s.problem.timing.segments)
-                  .arg(s.problem.timing.samples);
-    inputs += s.problem.imposed_speed_mps > 0
-                  ? tr("<b>Speed</b> imposed %1 m/s<br>").arg(fmt(s.problem.imposed_speed_mps))
-                  : tr("<b>Speed</b> free<br>");
-    inputs += tr("<b>Contact</b> μ %1, sole %2 × %3 m<br>")
-                  .arg(fmt(s.problem.contact.friction_coefficient),
-                       fmt(s.problem.contact.sole_length_m), fmt(s.problem.contact.sole_width_m));
+    auto row = [](const QString& k, const QString& val) {
+      return QStringLiteral("<tr><td>%1</td><td><b>%2</b></td></tr>").arg(k, val);
+    };
+    QString html;
+    html += tr("<p style=\"font-size:13pt\"><b>GaitStudio — %1</b>, %2</p>")
+                .arg(QString::fromStdString(v.model_name).toHtmlEscaped(),
+                     QString::fromStdString(v.status));
+    if (!stale_note_.isEmpty() && &v == &view_)
+      html += QStringLiteral("<p style=\"color:#a04a00\"><b>⚠ %1</b></p>")
+                  .arg(stale_note_.toHtmlEscaped());
+    // The study (left) and the result (right).
+    QString inputs = "<table cellspacing=1>";
+    inputs += row(
+        tr("Model"),
+        tr("%1 (%2 kg), stance on %3")
+            .arg(QFileInfo(QString::fromStdString(prepared.urdfPath())).fileName().toHtmlEscaped(),
+                 fmt(prepared.chain().totalMass_kg()), QString::fromStdString(s.stance_sole)));
+    inputs += row(tr("Timing"), tr("T_s %1 s, n %2, %3 samples")
+                                    .arg(fmt(s.problem.timing.step_duration_s))
+                                    .arg(s.problem.timing.segments)
+                                    .arg(s.problem.timing.samples));
+    inputs += row(tr("Speed"), s.problem.imposed_speed_mps > 0
+                                   ? tr("imposed %1 m/s").arg(fmt(s.problem.imposed_speed_mps))
+                                   : tr("free"));
+    inputs += row(tr("Contact"), tr("μ %1, sole %2 × %3 m")
+                                     .arg(fmt(s.problem.contact.friction_coefficient),
+                                          fmt(s.problem.contact.sole_length_m),
+                                          fmt(s.problem.contact.sole_width_m)));
+    inputs += row(tr("Geometry"), tr("hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, "
+                                     "F_z ≥ %4 N")
+                                      .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m),
+                                           fmt(s.problem.geometry.min_lateral_gap_m),
+                                           fmt(s.problem.geometry.swing_clearance_m),
+                                           fmt(s.problem.geometry.min_normal_force_N)));
     inputs +=
-        tr("<b>Geometry</b> hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, F_z ≥ %4 N<br>")
-            .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m),
-                 fmt(s.problem.geometry.min_lateral_gap_m),
-                 fmt(s.problem.geometry.swing_clearance_m),
-                 fmt(s.problem.geometry.min_normal_force_N));
-    inputs += tr("<b>Solver</b> SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility "
-                 "tolerance %4<br>")
-                  .arg(s.solver.max_evaluations)
-                  .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
-                       fmt(s.solver.feasibility_tolerance));
-    if (s.solver.subproblem_rows > 0) {
-      inputs.chop(4);  // the <br>
-      inputs += tr(", %1 subproblem rows<br>").arg(s.solver.subproblem_rows);
-    }
-    QStringList overrides;
-    for (const auto& [joint, o] : s.joints) {
-      QStringList parts;
-      if (o.lower_rad) parts << tr("lower %1 rad").arg(fmt(*o.lower_rad));
-      if (o.upper_rad) parts << tr("upper %1 rad").arg(fmt(*o.upper_rad));
-      if (o.velocity_radps) parts << tr("velocity %1 rad/s").arg(fmt(*o.velocity_radps));
-      if (o.effort_Nm) parts << tr("effort %1 N m").arg(fmt(*o.effort_Nm));
-      if (!parts.isEmpty())
-        overrides << QString::fromStdString(joint) + " (" + parts.join(", ") + ")";
-    }
-    inputs += tr("<b>Joint limit overrides</b> %1</p>")
-                  .arg(overrides.isEmpty() ? tr("none (the URDF's limits)")
-                                           : overrides.join("; ").toHtmlEscaped());
-    QString figures =
-        tr("<p><b>%1</b>: J_Γ %2 N² m s, half step %3 m, speed %4 m/s, max violation %5, "
-           "smallest CoP margin %6 mm, %7 iterations, %8 s</p>")
-            .arg(QString::fromStdString(v.status), fmt(v.cost_J, 7),
-                 QString::number(v.half_step_length_m, 'f', 4),
-                 QString::number(v.speed_mps, 'f', 4), QString::number(v.max_violation, 'e', 1),
-                 std::isfinite(v.min_cop_margin_m)
-                     ? QString::number(1000 * v.min_cop_margin_m, 'f', 1)
-                     : QStringLiteral("—"))
-            .arg(v.iterations)
-            .arg(v.wall_time_s, 0, 'f', 2);
+        row(tr("Solver"), tr("SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility %4")
+                                  .arg(s.solver.max_evaluations)
+                                  .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
+                                       fmt(s.solver.feasibility_tolerance)) +
+                              (s.solver.subproblem_rows > 0
+                                   ? tr(", %1 subproblem rows").arg(s.solver.subproblem_rows)
+                                   : QString()));
+    inputs += row(tr("Limit overrides"), overridesInWords(s).toHtmlEscaped());
+    inputs += "</table>";
+    QString figures = "<table cellspacing=1>";
+    figures += row(tr("cost J_Γ"), fmt(v.cost_J, 7) + " N² m s");
+    figures += row(tr("half step d"), QString::number(v.half_step_length_m, 'f', 4) + " m");
+    figures += row(tr("speed d / T_s"), QString::number(v.speed_mps, 'f', 4) + " m/s");
+    figures += row(tr("max violation"), QString::number(v.max_violation, 'e', 1));
+    figures += row(tr("smallest CoP margin"),
+                   std::isfinite(v.min_cop_margin_m)
+                       ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm"
+                       : tr("foot unloaded"));
+    figures += row(tr("impact impulse"), QString::number(v.impulse_z_N_s, 'f', 4) + " N s");
+    figures +=
+        row(tr("iterations, time"), tr("%1, %2 s").arg(v.iterations).arg(v.wall_time_s, 0, 'f', 2));
+    figures += "</table>";
+    html += QStringLiteral(
+                "<table width=\"100%\"><tr><td width=\"62%\" valign=top>%1</td>"
+                "<td valign=top>%2</td></tr></table>")
+                .arg(inputs, figures);
     // What limits it: the first lines of the summary's list (the rest are in result.json).
     constexpr std::size_t kReportLimits = 10;
-    QString limits = tr("<p><b>What limits it</b> (%1 constraint rows at or beyond their bound): ")
-                         .arg(v.active_constraints.size());
-    QStringList lines;
+    html += tr("<p><b>What limits it</b> (%1 constraint rows at or beyond their bound, by "
+               "family and joint, most severe first):</p><table cellspacing=0>")
+                .arg(v.active_constraints.size());
     for (std::size_t i = 0; i < v.what_limits.size() && i < kReportLimits; ++i) {
       const GaitViewData::Limit& l = v.what_limits[i];
-      lines << (l.violated ? QStringLiteral("✗ ") : QString()) +
-                   QString::fromStdString(l.text).toHtmlEscaped();
+      html += l.violated ? QStringLiteral("<tr><td style=\"color:#b3261e\">✗ %1</td></tr>")
+                               .arg(QString::fromStdString(l.text).toHtmlEscaped())
+                         : QStringLiteral("<tr><td>%1</td></tr>")
+                               .arg(QString::fromStdString(l.text).toHtmlEscaped());
     }
     if (v.what_limits.size() > kReportLimits)
-      lines << tr("… and %1 more").arg(v.what_limits.size() - kReportLimits);
-    limits += lines.join("; ") + "</p>";
+      html += tr("<tr><td>… and %1 more (result.json, solution.limits)</td></tr>")
+                  .arg(v.what_limits.size() - kReportLimits);
+    html += "</table>";
+    html +=
+        tr("<p><b>Peaks against the limits</b> (max over the half step; %: of the "
+           "limit):</p>");
+    html += peaksTableHtml(v, reference_ && &v == &view_ ? &*reference_ : nullptr);
+    if (reference_ && &v == &view_) html += comparisonHtml();
+
     QTextDocument doc;
+    // Laid out for the PDF's resolution, so that 8 pt prints as 8 pt (with the screen's
+    // 96 dpi layout, text on the 144 dpi page came out at two thirds of its size).
+    doc.documentLayout()->setPaintDevice(&pdf);
     doc.setDefaultFont(QFont("DejaVu Sans", 8));
+    doc.setDocumentMargin(0);
     doc.setTextWidth(page.width());
-    doc.setHtml(inputs + figures + limits);
-    doc.drawContents(&p);
-    const double top = doc.size().height() + 10;
-    // The four main plots, 2 x 2, as vectors (each rendered to SVG, then drawn).
-    const double w = page.width() / 2, h = (page.height() - top) / 2;
+    doc.setHtml(html);
+    int page_number = 1;
+    auto footer = [&] {
+      p.save();
+      p.setFont(QFont("DejaVu Sans", 6));
+      p.setPen(QColor("#666666"));
+      p.drawText(QRectF(0, page.height() - 4 * mm, page.width(), 4 * mm),
+                 Qt::AlignRight | Qt::AlignBottom,
+                 tr("GaitStudio report · %1 · %2 · page %3")
+                     .arg(QFileInfo(QString::fromStdString(prepared.urdfPath())).fileName(),
+                          QDateTime::currentDateTime().toString(QStringLiteral("yyyy-MM-dd HH:mm")))
+                     .arg(page_number));
+      p.restore();
+    };
+    const double bottom = page.height() - 5 * mm;  // above the footer
+    double y = 0;
+    {
+      p.save();
+      const double h = std::min(doc.size().height(), bottom);
+      doc.drawContents(&p, QRectF(0, 0, page.width(), h));
+      p.restore();
+      y = h + 3 * mm;
+    }
+    // The charts, each in a cell of the page: laid out at the cell's size divided by `scale`
+    // (logical px), then scaled into the cell, so that their text prints at about the
+    // report's 7–8 pt and a 12-joint legend fits beside the plot.
+    const double scale = 1.15;
     auto draw = [&](const QByteArray& svg, const QRectF& cell) {
       QSvgRenderer r(svg);
       QSizeF sz = r.defaultSize();
-      sz.scale(cell.size() - QSizeF(8, 8), Qt::KeepAspectRatio);
+      sz.scale(cell.size(), Qt::KeepAspectRatio);
       r.render(&p, QRectF(cell.center() - QPointF(sz.width() / 2, sz.height() / 2), sz));
     };
-    JointChart q(v, JointQuantity::Position), tau(v, JointQuantity::Torque);
+    auto logical = [&](const QSizeF& cell) {
+      return QSize(static_cast<int>(cell.width() / scale), static_cast<int>(cell.height() / scale));
+    };
+    auto place = [&](double height) {
+      if (y + height > bottom) {
+        footer();
+        pdf.newPage();
+        ++page_number;
+        y = 0;
+      }
+      const double top = y;
+      y += height + 2 * mm;
+      return top;
+    };
+    const double joint_h = 66 * mm;
+    const JointQuantity quantities[3] = {JointQuantity::Position, JointQuantity::Velocity,
+                                         JointQuantity::Torque};
+    for (const JointQuantity q : quantities) {
+      JointChart chart(v, q);
+      if (reference_ && &v == &view_) chart.setReference(*reference_);
+      const double top = place(joint_h);
+      ExportOptions o;
+      o.size_px = logical(QSizeF(page.width(), joint_h));
+      draw(renderChart(chart, ExportFormat::Svg, o), QRectF(0, top, page.width(), joint_h));
+    }
+    {
+      FrictionChart friction(v);
+      const double friction_h = 56 * mm;
+      const double top = place(friction_h);
+      ExportOptions o;
+      o.size_px = logical(QSizeF(page.width(), friction_h));
+      draw(renderChart(friction, ExportFormat::Svg, o), QRectF(0, top, page.width(), friction_h));
+    }
+    // The ground force beside the CoP, filling what is left of the page (within limits).
+    const double last_h = std::clamp(bottom - y - 2 * mm, 80 * mm, 130 * mm);
+    const double top = place(last_h);
     GroundForceChart force(v);
-    ExportOptions o;
-    draw(renderChart(q, ExportFormat::Svg, o), QRectF(0, top, w, h));
-    draw(renderChart(tau, ExportFormat::Svg, o), QRectF(w, top, w, h));
-    draw(renderChart(force, ExportFormat::Svg, o), QRectF(0, top + h, w, h));
-    ExportOptions cop;
-    cop.size_px = QSize(520, 720);
-    draw(renderCopView(v, std::numeric_limits<double>::quiet_NaN(), ExportFormat::Svg, cop),
-         QRectF(w, top + h, w, h));
+    if (reference_ && &v == &view_) force.setReference(*reference_);
+    ExportOptions fo;
+    const QSizeF force_cell(page.width() * 0.56, last_h);
+    fo.size_px = logical(force_cell);
+    draw(renderChart(force, ExportFormat::Svg, fo), QRectF(QPointF(0, top), force_cell));
+    ExportOptions co;
+    const QSizeF cop_cell(page.width() * 0.44 - 2 * mm, last_h);
+    co.size_px = logical(cop_cell);
+    draw(renderCopView(v, std::numeric_limits<double>::quiet_NaN(), ExportFormat::Svg, co),
+         QRectF(QPointF(page.width() * 0.56 + 2 * mm, top), cop_cell));
+    footer();
     p.end();
   }
   writeFileAtomically(path.toStdString(), toStd(buffer.data()));  // throws naming the path

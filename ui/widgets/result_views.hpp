@@ -19,7 +19,8 @@ class QChartView;
 
 namespace gs {
 class PreparedStudy;
-}
+struct Study;
+}  // namespace gs
 
 namespace gs::ui {
 
@@ -51,6 +52,12 @@ class ResultViews : public QTabWidget {
   const QString& referenceLabel() const { return reference_label_; }
   /// The summary's comparison with the reference as HTML (empty without one).
   QString comparisonHtml() const;
+  /// Each joint's max |Γ| and max |q̇| over the half step, with its % of the limit; with
+  /// `reference`, the reference's beside them (matched by joint name).
+  static QString peaksTableHtml(const GaitViewData& shown, const GaitViewData* reference);
+  /// The study's joint limit overrides summarised: joints with the same overrides are one
+  /// item ("all 12 leg joints: velocity 4 rad/s", "r_knee, l_knee: effort 2 N m").
+  static QString overridesInWords(const Study& study);
   /// The robot the 3D view draws (meshes loaded once per URDF). Throws naming a bad mesh.
   void setModel(const PreparedStudy& prepared);
   /// The 3D view; null where the platform has no OpenGL (the tab then says so).
@@ -82,8 +89,10 @@ class ResultViews : public QTabWidget {
   /// Writes every chart as shown (joint selection, cursor) into `dir` as <name>.<format>
   /// (png, svg or pdf), all or nothing; returns the files written. Throws naming the path.
   QStringList exportCharts(const QString& dir, const QString& format) const;
-  /// A one-page PDF report: the study's inputs, the result's figures, the four main plots
-  /// (joint angles, joint torques, ground reaction, CoP). Throws naming the path.
+  /// A two-page PDF report: the study's inputs (overrides summarised), the result's figures,
+  /// what limits the gait, the peaks against the limits (and, for the shown result with a
+  /// pinned reference, the comparison and the overlays), then the joint angles, velocities
+  /// and torques, the ground force and the CoP. Throws naming the path.
   void exportReport(const QString& path, const PreparedStudy& prepared,
                     const GaitViewData& view) const;
 
