@@ -178,6 +178,12 @@ class TestAppGl : public QObject {
     QCoreApplication::processEvents();
     const QImage with_ghost = gl->grabFramebuffer();
     QVERIFY(with_ghost.save(QDir(out).filePath("main-window-3d-reference.png")));
+    // No result shown (another study opened): no ghost walks beside the standing robot; the
+    // next result brings it back.
+    rv->clearResult();
+    QVERIFY(!gl->hasGhost());
+    rv->setResult(w.lastOutcome()->view);
+    QVERIFY(gl->hasGhost());
     w.runHistory()->setReference(-1);
     QVERIFY(!gl->hasGhost());
     QCoreApplication::processEvents();

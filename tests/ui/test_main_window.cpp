@@ -22,6 +22,7 @@
 #include <QUndoStack>
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -482,10 +483,38 @@ class TestMainWindow : public QObject {
     QVERIFY(cmp.contains(QString::number(w.lastOutcome()->view.cost_J, 'g', 4)));
     QVERIFY(cmp.contains("max |Γ|"));
     QVERIFY(rv->summary()->toHtml().contains("Against the reference"));
-    // Showing run 1 again keeps the reference (it is then compared with itself: Δ 0).
-    Q_EMIT h->showRequested(0);
+    // Show (the button, on the selected run) brings run 1 back and keeps the reference.
+    h->table()->selectRow(0);
+    QPushButton* show = nullptr;
+    for (QPushButton* b : h->findChildren<QPushButton*>()) {
+      if (b->text() == QLatin1String("Show")) show = b;
+    }
+    QVERIFY(show && show->isEnabled());
+    QTest::mouseClick(show, Qt::LeftButton);
     QCOMPARE(w.lastOutcome()->view.cost_J, first.cost_J);
+    QVERIFY(w.resultBanner()->text().contains("run of"));
     QVERIFY(rv->jointChart(1)->referenceSeries(3));
+    // A reference of a longer T_s widens the time axis, and the limit lines reach its end; a
+    // shorter one narrows it back to the shown T_s.
+    const double T = first.step_duration_s;
+    GaitViewData longer = first;
+    for (double& t : longer.t_s) t *= 1.5;
+    longer.step_duration_s = 1.5 * T;
+    QVERIFY(rv->setReference(longer, "longer"));
+    QCOMPARE(rv->jointChart(0)->timeAxis()->max(), 1.5 * T);
+    QCOMPARE(rv->jointChart(0)->upperLimitSeries(2)->at(1).x(), 1.5 * T);
+    QCOMPARE(rv->forceChart()->timeAxis()->max(), 1.5 * T);
+    QVERIFY(rv->setReference(first, "run 1"));
+    QCOMPARE(rv->jointChart(0)->timeAxis()->max(), T);
+    QCOMPARE(rv->jointChart(0)->upperLimitSeries(2)->at(1).x(), T);
+    // Unticking a joint hides its reference line with it.
+    std::bitset<12> shown = rv->jointsShown();
+    shown.reset(3);
+    rv->setJointsShown(shown);
+    QVERIFY(!rv->jointChart(0)->referenceSeries(3)->isVisible());
+    QVERIFY(rv->jointChart(0)->referenceSeries(4)->isVisible());
+    shown.set(3);
+    rv->setJointsShown(shown);
     // A joint the reference lacks gets no overlay line (another model's run).
     GaitViewData other = first;
     other.joint_names[4] = "not_a_joint";
@@ -500,7 +529,23 @@ class TestMainWindow : public QObject {
     QVERIFY(!rv->jointChart(0)->referenceSeries(0));
     QVERIFY(!rv->forceChart()->referenceNormalSeries());
     QVERIFY(rv->comparisonHtml().isEmpty());
-    // The differences in words, more than a few shortened.
+    // A run that evaluated nothing is listed but cannot be the reference.
+    SolveOutcome failed = h->records()[0].outcome;
+    failed.view = GaitViewData{};
+    h->add(failed);
+    h->table()->selectRow(2);
+    QPushButton* pin = nullptr;
+    for (QPushButton* b : h->findChildren<QPushButton*>()) {
+      if (b->text() == QLatin1String("Pin as reference")) pin = b;
+    }
+    QVERIFY(pin && !pin->isEnabled());
+    h->setReference(2);
+    QCOMPARE(h->referenceIndex(), -1);
+    QVERIFY(!rv->setReference(GaitViewData{}, "empty"));
+    QVERIFY(!rv->hasReference());
+    // The differences in words, more than a few shortened; a change past the 6th digit shown.
+    QVERIFY(RunHistory::differences(R"({"T":0.58})", R"({"T":0.5800001})", nullptr)
+                .contains("in the 7th digit or later"));
     QCOMPARE(
         RunHistory::differences(R"({"a":1,"b":{"c":2}})", R"({"a":1,"b":{"c":3},"d":4})", nullptr),
         QStringLiteral("$.b.c 2 → 3; $.d set to 4"));

@@ -42,7 +42,7 @@ void GroundForceChart::setReference(const GaitViewData& ref) {
   reference_normal_ = addLine(QStringLiteral("F_z of the reference"),
                               chart_style::reference(QColor("#1f77b4"), 1.6));
   reference_normal_->replace(component(ref, 2));
-  if (!ref.t_s.empty()) extendTimeAxis(ref.t_s.back());
+  setTimeSpan(ref.t_s.empty() ? 0.0 : ref.t_s.back());
   fitValueAxis();
 }
 

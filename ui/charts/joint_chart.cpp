@@ -83,7 +83,7 @@ void JointChart::setReference(const GaitViewData& ref) {
                 chart_style::reference(chart_style::jointColour(static_cast<int>(i))), false);
     reference_[i]->replace(points);
   }
-  if (!ref.t_s.empty()) extendTimeAxis(ref.t_s.back());
+  setTimeSpan(ref.t_s.empty() ? 0.0 : ref.t_s.back());
   setJointsShown(shown_);
 }
 

@@ -31,7 +31,7 @@ class JointChart : public TimeChart {
   QLineSeries* jointSeries(int i) const { return joints_.at(static_cast<std::size_t>(i)); }
   /// Overlays a pinned reference run (dash-dot, in each joint's colour, faded), by URDF joint
   /// name: joint i's line is the reference's joint of the same name, shown with joint i;
-  /// joints the reference does not have get none. The time axis widens to the longer T_s.
+  /// joints the reference does not have get none. The time axis spans the longer T_s.
   void setReference(const GaitViewData& reference);
   /// Joint i's reference line; nullptr without a reference or without that joint there.
   QLineSeries* referenceSeries(int i) const { return reference_.at(static_cast<std::size_t>(i)); }

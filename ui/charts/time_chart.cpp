@@ -102,11 +102,17 @@ QLineSeries* TimeChart::addLevel(const QString& name, double value, const QPen& 
   QLineSeries* s = addLine(name, pen, in_legend);
   s->append(0.0, value);
   s->append(step_duration_s_, value);
+  levels_.push_back(s);
   return s;
 }
 
-void TimeChart::extendTimeAxis(double t_max_s) {
-  if (std::isfinite(t_max_s) && t_max_s > time_axis_->max()) time_axis_->setRange(0.0, t_max_s);
+void TimeChart::setTimeSpan(double t_max_s) {
+  const double T = step_duration_s_ > 0 ? step_duration_s_ : 1.0;
+  const double span = std::isfinite(t_max_s) ? std::max(T, t_max_s) : T;
+  time_axis_->setRange(0.0, span);
+  for (QLineSeries* s : levels_) {
+    if (s->count() == 2) s->replace(1, QPointF(span, s->at(1).y()));
+  }
 }
 
 void TimeChart::setValueRange(double lo, double hi, bool pad_below) {

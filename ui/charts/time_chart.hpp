@@ -35,9 +35,9 @@ class TimeChart : public QChart {
   QLineSeries* addLine(const QString& name, const QPen& pen, bool in_legend = true);
   /// A horizontal line at `value` across the half step.
   QLineSeries* addLevel(const QString& name, double value, const QPen& pen, bool in_legend = true);
-  /// Widens the time axis to [0, t_max_s] if that is longer than the half step (a reference
-  /// run of a longer T_s overlaid).
-  void extendTimeAxis(double t_max_s);
+  /// The time axis spans [0, max(T_s, t_max_s)] (a reference run of a longer T_s overlaid;
+  /// back to [0, T_s] for a shorter one), and every level line reaches its end.
+  void setTimeSpan(double t_max_s);
   /// Sets the value axis to [lo, hi] padded by 5 % (below only if `pad_below`), on nice ticks,
   /// keeping the cursor spanning it.
   void setValueRange(double lo, double hi, bool pad_below = true);
@@ -50,6 +50,7 @@ class TimeChart : public QChart {
   QValueAxis* time_axis_ = nullptr;
   QValueAxis* value_axis_ = nullptr;
   QLineSeries* cursor_ = nullptr;
+  std::vector<QLineSeries*> levels_;  ///< addLevel's lines (owned by the chart)
 };
 
 /// Pens and colours shared by the charts, so a report's figures match.

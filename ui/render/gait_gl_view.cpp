@@ -47,7 +47,13 @@ void GaitGlView::releaseGl() {
 }
 
 void GaitGlView::setScene(RobotScene scene) {
-  if (!gait_.empty()) scene.setGait(gait_);
+  if (!gait_.empty()) {
+    try {
+      scene.setGait(gait_);
+    } catch (const std::invalid_argument&) {
+      gait_ = GaitViewData{};  // another robot's gait: the next setGait gives this one's
+    }
+  }
   scene_ = std::move(scene);
   setReferenceGait(reference_);  // the ghost is of this robot, or none
   meshes_dirty_ = true;

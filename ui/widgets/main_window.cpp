@@ -197,7 +197,12 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     const RunRecord& r = history_->records()[static_cast<std::size_t>(i)];
     const QString label =
         tr("run %1 (%2)").arg(r.number).arg(r.finished.toString(QStringLiteral("HH:mm:ss")));
-    views_->setReference(r.outcome.view, label);
+    if (!views_->setReference(
+            r.outcome.view, label,
+            r.outcome.prepared ? r.outcome.prepared->urdfPath() : std::string())) {
+      statusBar()->showMessage(tr("Run %1 has no gait to compare with").arg(r.number));
+      return;
+    }
     statusBar()->showMessage(tr("Reference: %1, dash-dot in the charts").arg(label));
   });
   connect(runner_, &EngineRunner::idle, this, [this] { updateActions(); });
@@ -844,7 +849,11 @@ void MainWindow::onSolveFinished(const SolveOutcome& outcome) {
     Q_EMIT runFinished(outcome);
     return;
   }
-  if (!closing_) history_->add(outcome);
+  if (closing_) {  // the window is going: nothing to show
+    Q_EMIT runFinished(outcome);
+    return;
+  }
+  history_->add(outcome);
   showOutcome(outcome);
   updateActions();
   if (outcome.result->status == SolveStatus::Failed && !closing_) {

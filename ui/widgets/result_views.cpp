@@ -169,6 +169,7 @@ void ResultViews::setModel(const PreparedStudy& prepared) {
     std::vector<std::string> warnings;
     gl_->setScene(RobotScene::load(prepared.model(), &warnings));
     scene_urdf_ = key;
+    ghost_stale_ = reference_.has_value();
     if (warnings.empty()) {
       gl_message_->hide();
     } else {
@@ -207,17 +208,24 @@ void ResultViews::clearResult() {
   rebuildCharts();
 }
 
-void ResultViews::setReference(const GaitViewData& reference, const QString& label) {
+bool ResultViews::setReference(const GaitViewData& reference, const QString& label,
+                               const std::string& reference_urdf) {
+  if (reference.empty()) return false;
   reference_ = reference;
   reference_label_ = label;
+  reference_urdf_ = reference_urdf;
+  ghost_stale_ = true;
   applyReference();
   if (!view_.empty()) summary_->setHtml(summaryHtml());
+  return true;
 }
 
 void ResultViews::clearReference() {
   if (!reference_) return;
   reference_.reset();
   reference_label_.clear();
+  reference_urdf_.clear();
+  ghost_stale_ = false;
   if (gl_) gl_->setReferenceGait(GaitViewData{});
   rebuildCharts();  // the overlays go with the charts
   if (!view_.empty()) summary_->setHtml(summaryHtml());
@@ -229,7 +237,15 @@ void ResultViews::applyReference() {
     if (c) c->setReference(*reference_);
   }
   if (force_) force_->setReference(*reference_);
-  if (gl_) gl_->setReferenceGait(*reference_);
+  // The ghost copies the scene: only when the reference or the scene changed, and only over
+  // the reference's own URDF (another robot with the same joint names is not drawn as this one).
+  if (gl_ && ghost_stale_) {
+    const bool same_robot = reference_urdf_.empty() ||
+                            scene_urdf_.rfind(reference_urdf_ + "|", 0) == 0 ||
+                            scene_urdf_ == reference_urdf_;
+    gl_->setReferenceGait(same_robot ? *reference_ : GaitViewData{});
+    ghost_stale_ = false;
+  }
 }
 
 QString ResultViews::peaksTableHtml(const GaitViewData& a, const GaitViewData* r) {
@@ -339,6 +355,12 @@ QString ResultViews::comparisonHtml() const {
   html += row(tr("impact impulse (vertical)"), a.impulse_z_N_s, r.impulse_z_N_s, 4,
               QStringLiteral("N s"));
   html += "</table>";
+  if (a.stance_sole != r.stance_sole) {
+    html += tr("<p style=\"color:#a04a00\">The reference stands on %1, the shown run on %2: "
+               "joints are matched by name, so a stance joint is compared with a swing "
+               "one.</p>")
+                .arg(QString::fromStdString(r.stance_sole), QString::fromStdString(a.stance_sole));
+  }
   html += tr("<p>Peaks per joint against their limits (%):</p>");
   html += peaksTableHtml(a, &r);
   return html;
@@ -390,6 +412,10 @@ void ResultViews::rebuildCharts() {
     replaceChart(friction_view_, new QChart);
     cop_->setData(view_);
     if (gl_) gl_->setGait(view_);  // the robot stands still
+    if (gl_ && reference_) {       // and no ghost walks beside it
+      gl_->setReferenceGait(GaitViewData{});
+      ghost_stale_ = true;
+    }
     const QSignalBlocker block(joint_list_);
     joint_list_->clear();
     return;
@@ -520,6 +546,7 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
   // Fresh charts from a copy of the result, with the joints and the cursor as shown: the
   // renderer flushes posted events, and a run ending then replaces the live charts.
   const GaitViewData v = view_;
+  const std::optional<GaitViewData> reference = reference_;
   const std::bitset<12> shown = shown_;
   const double cursor = cop_->cursorTime_s();
   if (v.empty()) throw std::runtime_error("there is no result to export");
@@ -542,10 +569,12 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
                               JointQuantity::Torque};
   for (int i = 0; i < 3; ++i) {
     JointChart c(v, q[i]);
+    if (reference) c.setReference(*reference);  // as shown: with the pinned run's overlay
     c.setJointsShown(shown);
     chart(names[i], c);
   }
   GroundForceChart force(v);
+  if (reference) force.setReference(*reference);
   chart(names[3], force);
   FrictionChart friction(v);
   chart(names[4], friction);

@@ -46,7 +46,10 @@ class ResultViews : public QTabWidget {
   /// ground force chart overlay it dash-dot, and the summary compares the shown result
   /// with it (J, d, speed, CoP margin, impulse; max |Γ| and |q̇| per joint against their
   /// limits). Kept while other results are shown, until clearReference.
-  void setReference(const GaitViewData& reference, const QString& label);
+  /// `reference_urdf` is its PreparedStudy's urdfPath(): the 3D ghost is drawn only over
+  /// the same URDF. An empty view (a run that evaluated nothing) is not a reference: false.
+  bool setReference(const GaitViewData& reference, const QString& label,
+                    const std::string& reference_urdf = {});
   void clearReference();
   bool hasReference() const { return reference_.has_value(); }
   const QString& referenceLabel() const { return reference_label_; }
@@ -110,6 +113,8 @@ class ResultViews : public QTabWidget {
   GaitViewData view_;
   std::optional<GaitViewData> reference_;
   QString reference_label_;
+  std::string reference_urdf_;
+  bool ghost_stale_ = false;  ///< the 3D view's ghost is not yet of reference_ / the scene
   QString stale_note_;
   double time_s_ = 0.0;
   std::bitset<12> shown_;

@@ -27,7 +27,8 @@ void flatten(const QJsonValue& v, const QString& key, std::map<QString, QString>
     return;
   }
   if (v.isDouble()) {
-    out[key] = QString::number(v.toDouble(), 'g', 6);
+    // Compared exactly (17 digits), shown with 6 (differences): 0.58 → 0.5800001 is a change.
+    out[key] = QString::number(v.toDouble(), 'g', 17);
   } else if (v.isBool()) {
     out[key] = v.toBool() ? QStringLiteral("on") : QStringLiteral("off");
   } else if (v.isString()) {
@@ -57,18 +58,26 @@ QString RunHistory::differences(const std::string& before_json, const std::strin
   const std::map<QString, QString> a = leaves(before_json), b = leaves(after_json);
   QStringList items;
   auto name = [&](const QString& key) { return name_of ? name_of(key) : key; };
+  // A number as a person reads it (6 significant digits); anything else as it is.
+  auto shown = [](const QString& v) {
+    bool number = false;
+    const double x = v.toDouble(&number);
+    return number ? QString::number(x, 'g', 6) : v;
+  };
   for (const auto& [key, value] : b) {
     const auto it = a.find(key);
     if (it == a.end()) {
-      items << tr("%1 set to %2").arg(name(key), value);
+      items << tr("%1 set to %2").arg(name(key), shown(value));
     } else if (it->second != value) {
-      items << (value.size() > 24 || it->second.size() > 24
-                    ? tr("%1 changed").arg(name(key))
-                    : QStringLiteral("%1 %2 → %3").arg(name(key), it->second, value));
+      const QString was = shown(it->second), now = shown(value);
+      items << (now.size() > 24 || was.size() > 24 ? tr("%1 changed").arg(name(key))
+                : was == now                       ? tr("%1 %2 → %3 (in the 7th digit or later)")
+                                   .arg(name(key), was, QString::number(value.toDouble(), 'g', 10))
+                             : QStringLiteral("%1 %2 → %3").arg(name(key), was, now));
     }
   }
   for (const auto& [key, value] : a) {
-    if (!b.count(key)) items << tr("%1 no longer set (was %2)").arg(name(key), value);
+    if (!b.count(key)) items << tr("%1 no longer set (was %2)").arg(name(key), shown(value));
   }
   if (items.isEmpty()) return tr("no change");
   if (items.size() > limit) {
@@ -114,8 +123,10 @@ RunHistory::RunHistory(std::function<QString(const QString&)> name_of, QWidget* 
   connect(pin_, &QPushButton::clicked, this, [this] { setReference(selectedIndex()); });
   connect(unpin_, &QPushButton::clicked, this, [this] { setReference(-1); });
   connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
-    show_->setEnabled(selectedIndex() >= 0);
-    pin_->setEnabled(selectedIndex() >= 0);
+    const int i = selectedIndex();
+    show_->setEnabled(i >= 0);
+    // A run that evaluated nothing has no gait to compare with.
+    pin_->setEnabled(i >= 0 && !records_[static_cast<std::size_t>(i)].outcome.view.empty());
   });
   show_->setEnabled(false);
   pin_->setEnabled(false);
@@ -132,6 +143,14 @@ const RunRecord& RunHistory::add(const SolveOutcome& outcome) {
                   : differences(records_.back().outcome.basis_json, outcome.basis_json, name_of_);
   records_.push_back(std::move(r));
   addRow(records_.back());
+  // At most kMaxRecords runs (each holds its prepared study and solve): the oldest one that
+  // is not the reference goes.
+  if (records_.size() > kMaxRecords) {
+    const int drop = reference_ == 0 ? 1 : 0;
+    records_.erase(records_.begin() + drop);
+    table_->removeRow(drop);
+    if (reference_ > drop) --reference_;
+  }
   return records_.back();
 }
 
@@ -161,7 +180,9 @@ int RunHistory::selectedIndex() const {
 }
 
 void RunHistory::setReference(int index) {
-  if (index >= static_cast<int>(records_.size())) index = -1;
+  if (index >= static_cast<int>(records_.size()) ||
+      (index >= 0 && records_[static_cast<std::size_t>(index)].outcome.view.empty()))
+    index = -1;
   if (index == reference_) return;
   reference_ = index;
   markReference();

@@ -35,9 +35,12 @@ class RunHistory : public QWidget {
   /// Keeps a finished solve (one with a result); returns its record.
   const RunRecord& add(const SolveOutcome& outcome);
   const std::vector<RunRecord>& records() const { return records_; }
+  /// The most runs kept; past it the oldest run that is not the reference is dropped.
+  static constexpr std::size_t kMaxRecords = 100;
   /// Index into records() of the pinned reference; -1 if none.
   int referenceIndex() const { return reference_; }
-  /// Pins record `index` as the reference (emits referenceChanged); -1 unpins.
+  /// Pins record `index` as the reference (emits referenceChanged); -1 unpins, and so does a
+  /// run without a gait (one that evaluated nothing).
   void setReference(int index);
   /// The selected row's index (-1: none).
   int selectedIndex() const;
