@@ -8,15 +8,18 @@
 #include <QAction>
 #include <QDir>
 #include <QDockWidget>
+#include <QFileInfo>
 #include <QImage>
 #include <QPainter>
 #include <QScreen>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTableWidget>
+#include <QTemporaryDir>
 
 #include "ui/charts/joint_chart.hpp"
 #include "ui/render/gait_gl_view.hpp"
+#include "ui/render/gait_renderer.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/run_history.hpp"
@@ -190,6 +193,64 @@ class TestAppGl : public QObject {
     const QImage no_ghost = gl->grabFramebuffer();
     QVERIFY2(differingPixels(with_ghost, no_ghost) > 200,
              "the ghost of the reference is not drawn");
+
+    // The 3D view as a simulator's viewer (#15 item 7): keys, the force arrow at the CoP, the
+    // CoM trail and past footprints, a PNG sequence of the playback.
+    {
+      const double T = w.lastOutcome()->view.step_duration_s;
+      const double dt = T / (static_cast<double>(w.lastOutcome()->view.t_s.size()) - 1);
+      gl->setHalfSteps(3);
+      gl->setFocus();
+      gl->setTime(0.0);
+      QTest::keyClick(gl, Qt::Key_Space);
+      QVERIFY(gl->playback()->isPlaying());
+      QTest::keyClick(gl, Qt::Key_Space);
+      QVERIFY(!gl->playback()->isPlaying());
+      QTest::keyClick(gl, Qt::Key_Home);
+      QCOMPARE(gl->time_s(), 0.0);
+      QTest::keyClick(gl, Qt::Key_Right);
+      QTest::keyClick(gl, Qt::Key_Right);
+      QVERIFY(std::abs(gl->time_s() - 2 * dt) < 1e-12);
+      QTest::keyClick(gl, Qt::Key_Left);
+      QVERIFY(std::abs(gl->time_s() - dt) < 1e-12);
+      QTest::keyClick(gl, Qt::Key_End);
+      QVERIFY(std::abs(gl->time_s() - 3 * T) < 1e-12);
+      // In the second step: one past footprint, the trail so far, the force at the CoP.
+      gl->setTime(T + 0.4 * T);
+      const FrameState f = gl->frameState();
+      QCOMPARE(f.footprints_W.size(), std::size_t(1));
+      QVERIFY(f.com_trail_W_m.size() > 24);
+      QVERIFY(f.F_W_N && f.p_W_cop_m);
+      QVERIFY(f.F_W_N->z() > 0.0);
+      // The CoP lies in the stance sole (the left one now), on the ground.
+      const Eigen::Vector3d cop_S = f.pose.X_W_stance_sole.inverse() * *f.p_W_cop_m;
+      QVERIFY(std::abs(cop_S.z()) < 1e-9);
+      QVERIFY(cop_S.x() <= 1e-9 && cop_S.x() >= -w.lastOutcome()->view.sole_length_m - 1e-9);
+      QVERIFY(std::abs(cop_S.y()) <= 0.5 * w.lastOutcome()->view.sole_width_m + 1e-9);
+      QCoreApplication::processEvents();
+      const QImage with_extras = gl->grabFramebuffer();
+      QVERIFY(with_extras.save(QDir(out).filePath("main-window-3d-viewer.png")));
+      gl->setShowForces(false);
+      gl->setShowTrail(false);
+      QVERIFY(!gl->frameState().F_W_N && gl->frameState().com_trail_W_m.empty());
+      QCoreApplication::processEvents();
+      QVERIFY2(differingPixels(with_extras, gl->grabFramebuffer()) > 100,
+               "the force arrow and the trail are not drawn");
+      gl->setShowForces(true);
+      gl->setShowTrail(true);
+      // The playback as PNG frames: 3 T_s at 30 fps, all or nothing.
+      QTemporaryDir frames;
+      const QStringList files = gl->exportFrames(frames.path(), 30.0);
+      QCOMPARE(files.size(), static_cast<int>(std::floor(3 * T * 30.0 + 1e-9)) + 1);
+      QVERIFY(QFileInfo::exists(files.first()) && QFileInfo::exists(files.last()));
+      QVERIFY(files.last().endsWith(
+          QStringLiteral("frame-%1.png").arg(files.size(), 4, 10, QChar('0'))));
+      QVERIFY_THROWS_EXCEPTION(std::invalid_argument, gl->exportFrames(frames.path(), 0.0));
+      QVERIFY_THROWS_EXCEPTION(std::runtime_error,
+                               gl->exportFrames(frames.filePath("no/such/folder"), 5.0));
+      QVERIFY(!QFileInfo::exists(frames.filePath("no/such/folder")));
+      gl->setHalfSteps(2);
+    }
 
     // File ▸ Export ▸ Robot trajectory's dialog, as it opens over a solved gait.
     TrajectoryExportDialog export_dialog(w.lastOutcome()->view.step_duration_s, false, &w);

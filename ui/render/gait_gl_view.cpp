@@ -1,12 +1,18 @@
 #include "ui/render/gait_gl_view.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
+#include <QBuffer>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
+#include <QFileDialog>
 #include <QHBoxLayout>
+#include <QKeyEvent>
 #include <QLabel>
+#include <QMessageBox>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QPainter>
@@ -15,8 +21,10 @@
 #include <QSpinBox>
 #include <QStyle>
 #include <QToolButton>
+#include <QToolTip>
 #include <QWheelEvent>
 
+#include "io/atomic_file.hpp"
 #include "ui/render/offscreen.hpp"
 
 namespace gs::ui {
@@ -55,6 +63,7 @@ void GaitGlView::setScene(RobotScene scene) {
     }
   }
   scene_ = std::move(scene);
+  trail_half_steps_ = -1;
   setReferenceGait(reference_);  // the ghost is of this robot, or none
   meshes_dirty_ = true;
   extent_half_steps_ = -1;
@@ -83,6 +92,7 @@ void GaitGlView::setGait(const GaitViewData& gait) {
   if (scene_) scene_->setGait(gait);  // throws before anything changed
   gait_ = gait;
   extent_half_steps_ = -1;
+  trail_half_steps_ = -1;
   playback_.setStepDuration(gait.empty() ? 0.0 : gait.step_duration_s);
   if (!camera_user_set_) resetCamera();
   update();
@@ -120,6 +130,43 @@ FrameState GaitGlView::frameState() const {
       extent_W_m_ = scene_->playbackBounds(std::min(extent_half_steps_, 64));
     }
     f.ground_extent_W_m = extent_W_m_;
+  }
+  if (scene_ && scene_->hasGait() && !gait_.empty()) {
+    const RobotPose& pose = f.pose;
+    // The ground wrench of this instant: the half step's sample, mirrored on odd steps (the
+    // mirror image's wrench in the other sole's frame: y components negated).
+    const std::size_t k = gait_.sampleAt(pose.t_in_step_s);
+    const double mirror = pose.stance_is_first_sole ? 1.0 : -1.0;
+    if (show_forces_ && k < gait_.cop_S_m.size() && k < gait_.force_S_N.size() &&
+        std::isfinite(gait_.cop_S_m[k].x()) && gait_.weight_N > 0) {
+      const Eigen::Vector3d cop_S(gait_.cop_S_m[k].x(), mirror * gait_.cop_S_m[k].y(), 0.0);
+      const Eigen::Vector3d F_S(gait_.force_S_N[k].x(), mirror * gait_.force_S_N[k].y(),
+                                gait_.force_S_N[k].z());
+      f.p_W_cop_m = pose.X_W_stance_sole * cop_S;
+      f.F_W_N = pose.X_W_stance_sole.R_AB * F_S;
+      // The weight m g is drawn as long as half the robot's standing height.
+      f.arrow_m_per_N = 0.5 * std::max(0.05, extent_W_m_.sizes().z()) / gait_.weight_N;
+    }
+    if (show_trail_) {
+      for (int m = 0; m < pose.half_step; ++m) f.footprints_W.push_back(scene_->X_W_stanceSole(m));
+      if (trail_half_steps_ != playback_.halfSteps()) {
+        trail_half_steps_ = playback_.halfSteps();
+        trail_.clear();
+        const int n = std::min(trail_half_steps_, 64);
+        for (int m = 0; m < n; ++m) {
+          for (int j = 0; j < 24; ++j) {
+            const double t = scene_->stepDuration_s() * j / 24.0;
+            trail_.emplace_back(m * scene_->stepDuration_s() + t,
+                                scene_->poseInStep(m, t).p_W_com_m);
+          }
+        }
+      }
+      for (const auto& [t, p] : trail_) {
+        if (t > playback_.time_s()) break;
+        f.com_trail_W_m.push_back(p);
+      }
+      f.com_trail_W_m.push_back(pose.p_W_com_m);
+    }
   }
   f.show_meshes = show_meshes_;
   f.show_stick_figure = show_stick_;
@@ -159,6 +206,79 @@ void GaitGlView::setFollowRobot(bool on) {
   follow_ = on;
   Q_EMIT displayChanged();
   update();
+}
+
+void GaitGlView::setShowForces(bool on) {
+  if (on == show_forces_) return;
+  show_forces_ = on;
+  Q_EMIT displayChanged();
+  update();
+}
+void GaitGlView::setShowTrail(bool on) {
+  if (on == show_trail_) return;
+  show_trail_ = on;
+  Q_EMIT displayChanged();
+  update();
+}
+
+void GaitGlView::stepFrames(int samples) {
+  playback_.pause();
+  const int n = gait_.empty() ? 50 : std::max(2, static_cast<int>(gait_.t_s.size()));
+  const double T = playback_.stepDuration_s() > 0 ? playback_.stepDuration_s() : 1.0;
+  const double dt = T / (n - 1);
+  // To the sampling grid first, then `samples` on: repeated presses land on the samples.
+  const double k = std::round(playback_.time_s() / dt);
+  playback_.setTime((k + samples) * dt);
+}
+
+void GaitGlView::keyPressEvent(QKeyEvent* e) {
+  switch (e->key()) {
+    case Qt::Key_Space: playback_.setPlaying(!playback_.isPlaying()); break;
+    case Qt::Key_Right: stepFrames(1); break;
+    case Qt::Key_Left: stepFrames(-1); break;
+    case Qt::Key_Home:
+      playback_.pause();
+      playback_.setTime(0.0);
+      break;
+    case Qt::Key_End:
+      playback_.pause();
+      playback_.setTime(playback_.duration_s());
+      break;
+    default: QOpenGLWidget::keyPressEvent(e); return;
+  }
+  e->accept();
+}
+
+QStringList GaitGlView::exportFrames(const QString& dir, double fps) {
+  if (!scene_ || gait_.empty()) throw std::runtime_error("there is no gait to play");
+  if (!(fps > 0.0) || fps > 240.0)
+    throw std::invalid_argument("frames per second must be in (0, 240]");
+  const double duration = playback_.duration_s();
+  const int frames = static_cast<int>(std::floor(duration * fps + 1e-9)) + 1;
+  if (frames > 20000)
+    throw std::invalid_argument("more than 20000 frames: lower the rate or the steps");
+  const double keep = playback_.time_s();
+  const bool playing = playback_.isPlaying();
+  playback_.pause();
+  std::vector<std::pair<std::string, std::string>> files;
+  QStringList paths;
+  for (int i = 0; i < frames; ++i) {
+    playback_.setTime(i / fps);
+    const QImage image = grabFramebuffer();
+    if (image.isNull()) throw std::runtime_error("the 3D view gave no image to save");
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    buffer.open(QIODevice::WriteOnly);
+    image.save(&buffer, "PNG");
+    const QString p =
+        QDir(dir).filePath(QStringLiteral("frame-%1.png").arg(i + 1, 4, 10, QChar('0')));
+    files.emplace_back(p.toStdString(), bytes.toStdString());
+    paths << p;
+  }
+  playback_.setTime(keep);
+  playback_.setPlaying(playing);
+  writeFilesAtomically(files);  // all or nothing; throws naming the path
+  return paths;
 }
 
 void GaitGlView::setCamera(const Camera& camera) {
@@ -206,6 +326,7 @@ void GaitGlView::paintGL() {
   } catch (const std::exception& e) {
     fail(QString::fromStdString(e.what()));
   }
+  if (error_.isEmpty()) drawLegend();
   if (!error_.isEmpty()) {
     QPainter p(this);
     p.fillRect(rect(), QColor(250, 235, 235));
@@ -213,6 +334,29 @@ void GaitGlView::paintGL() {
     p.drawText(rect().adjusted(12, 12, -12, -12), Qt::AlignCenter | Qt::TextWordWrap,
                tr("The 3D view cannot draw: %1").arg(error_));
   }
+}
+
+void GaitGlView::drawLegend() {
+  // What the lines are, in the corner, as a simulator's viewer says it.
+  QStringList lines;
+  if (show_support_) lines << tr("green: stance sole (support polygon)");
+  if (show_forces_) lines << tr("orange arrow: ground force at the CoP (m g = half the height)");
+  if (show_trail_) lines << tr("black: CoM path and its ground shadow; grey: past footprints");
+  if (ghost_scene_) lines << tr("translucent blue: the reference run");
+  lines << tr("Space play/pause · ←/→ one sample · Home/End · drag: orbit, right-drag: pan");
+  QPainter p(this);
+  QFont font = p.font();
+  font.setPointSizeF(std::max(7.0, font.pointSizeF() - 1.0));
+  p.setFont(font);
+  const QFontMetrics fm(font);
+  int w = 0;
+  for (const QString& l : lines) w = std::max(w, fm.horizontalAdvance(l));
+  const QRect box(8, 8, w + 12, static_cast<int>(lines.size()) * fm.height() + 8);
+  p.fillRect(box, QColor(255, 255, 255, 190));
+  p.setPen(QColor(40, 40, 40));
+  for (qsizetype i = 0; i < lines.size(); ++i)
+    p.drawText(box.left() + 6, box.top() + 4 + fm.ascent() + static_cast<int>(i) * fm.height(),
+               lines[i]);
 }
 
 void GaitGlView::mousePressEvent(QMouseEvent* e) {
@@ -275,10 +419,18 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
       time_label_->fontMetrics().horizontalAdvance(QStringLiteral("00.000 s / 00.000 s")));
   meshes_ = new QCheckBox(tr("Meshes"), this);
   stick_ = new QCheckBox(tr("Stick figure"), this);
+  forces_ = new QCheckBox(tr("Force"), this);
+  forces_->setToolTip(tr("The ground force on the stance foot, an arrow from the CoP"));
+  trail_ = new QCheckBox(tr("Trail"), this);
+  trail_->setToolTip(tr("The CoM's path so far with its ground shadow, and past footprints"));
+  frames_ = new QToolButton(this);
+  frames_->setText(tr("Frames…"));
+  frames_->setToolTip(tr("Save the whole playback as PNG frames (30 per second) into a folder"));
   for (QWidget* w : std::initializer_list<QWidget*>{play_, speed_, loop_, steps_})
     row->addWidget(w);
   row->addWidget(slider_, 1);
-  for (QWidget* w : std::initializer_list<QWidget*>{time_label_, meshes_, stick_})
+  for (QWidget* w :
+       std::initializer_list<QWidget*>{time_label_, meshes_, stick_, forces_, trail_, frames_})
     row->addWidget(w);
 
   GaitPlayback* pb = view_->playback();
@@ -291,6 +443,19 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
           [pb](int v) { pb->setTime(pb->duration_s() * v / 1000.0); });
   connect(meshes_, &QCheckBox::toggled, view_, &GaitGlView::setShowMeshes);
   connect(stick_, &QCheckBox::toggled, view_, &GaitGlView::setShowStickFigure);
+  connect(forces_, &QCheckBox::toggled, view_, &GaitGlView::setShowForces);
+  connect(trail_, &QCheckBox::toggled, view_, &GaitGlView::setShowTrail);
+  connect(frames_, &QToolButton::clicked, this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Save the frames into"));
+    if (dir.isEmpty()) return;
+    try {
+      const QStringList files = view_->exportFrames(dir, 30.0);
+      QToolTip::showText(frames_->mapToGlobal(QPoint(0, 0)),
+                         tr("Wrote %1 frames into %2").arg(files.size()).arg(dir), frames_);
+    } catch (const std::exception& e) {  // nothing written (all or nothing)
+      QMessageBox::warning(this, tr("Cannot save the frames"), QString::fromStdString(e.what()));
+    }
+  });
 
   connect(pb, &GaitPlayback::timeChanged, this, &GaitPlaybackBar::syncTime);
   connect(pb, &GaitPlayback::playingChanged, this, &GaitPlaybackBar::syncFromPlayback);
@@ -301,7 +466,8 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
 
 void GaitPlaybackBar::syncFromPlayback() {
   const GaitPlayback* pb = view_->playback();
-  const QSignalBlocker b1(speed_), b2(loop_), b3(steps_), b4(meshes_), b5(stick_);
+  const QSignalBlocker b1(speed_), b2(loop_), b3(steps_), b4(meshes_), b5(stick_), b6(forces_),
+      b7(trail_);
   play_->setIcon(
       style()->standardIcon(pb->isPlaying() ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
   play_->setEnabled(pb->duration_s() > 0.0);
@@ -317,6 +483,9 @@ void GaitPlaybackBar::syncFromPlayback() {
   steps_->setValue(pb->halfSteps());
   meshes_->setChecked(view_->showMeshes());
   stick_->setChecked(view_->showStickFigure());
+  forces_->setChecked(view_->showForces());
+  trail_->setChecked(view_->showTrail());
+  frames_->setEnabled(pb->duration_s() > 0.0);
   syncTime(pb->time_s());
 }
 

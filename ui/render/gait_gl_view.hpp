@@ -62,6 +62,12 @@ class GaitGlView : public QOpenGLWidget {
   bool showGrid() const { return show_grid_; }
   bool showSupportPolygon() const { return show_support_; }
   bool followRobot() const { return follow_; }
+  bool showForces() const { return show_forces_; }
+  bool showTrail() const { return show_trail_; }
+  /// Renders the whole playback (N half steps) at `fps` frames per second as PNG files
+  /// frame-0001.png … into `dir`, all or nothing, at the view's size and camera; returns the
+  /// files written. Throws naming what failed (no scene, no gait, a write).
+  QStringList exportFrames(const QString& dir, double fps);
   /// The last GL or scene error ("" when fine); also drawn into the view.
   const QString& renderError() const { return error_; }
   /// "OpenGL 4.5 (Core Profile) Mesa 22.3.6, llvmpipe …" once initialised.
@@ -81,6 +87,12 @@ class GaitGlView : public QOpenGLWidget {
   void setShowGrid(bool on);
   void setShowSupportPolygon(bool on);
   void setFollowRobot(bool on);
+  /// The ground force arrow at the CoP.
+  void setShowForces(bool on);
+  /// The CoM's path so far, with its ground projection, and the past steps' footprints.
+  void setShowTrail(bool on);
+  /// Moves the time by `samples` of the half step's sampling (T_s / (samples − 1)); pauses.
+  void stepFrames(int samples);
   void setCamera(const Camera& camera);
   /// Frames the first half step's motion from the current viewing direction; the view keeps
   /// it framed on resizes until the mouse or setCamera moves the camera.
@@ -101,6 +113,8 @@ class GaitGlView : public QOpenGLWidget {
   void mouseReleaseEvent(QMouseEvent* e) override;
   void mouseDoubleClickEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
+  /// Space: play / pause; ← / →: one sample back / on (paused); Home / End: start / end.
+  void keyPressEvent(QKeyEvent* e) override;
 
  private:
   void releaseGl();
@@ -117,7 +131,11 @@ class GaitGlView : public QOpenGLWidget {
   bool camera_user_set_ = false;  ///< moved by the mouse or setCamera: no automatic framing
   bool meshes_dirty_ = true;
   bool show_meshes_ = true, show_stick_ = false, show_grid_ = true, show_support_ = true,
-       follow_ = true;
+       follow_ = true, show_forces_ = true, show_trail_ = true;
+  /// The CoM over the whole playback every T_s / 24, (t, p_W_com) (cache; key: half steps).
+  mutable std::vector<std::pair<double, Eigen::Vector3d>> trail_;
+  mutable int trail_half_steps_ = -1;
+  void drawLegend();
   QPoint last_mouse_;
   QString error_;
   mutable int extent_half_steps_ = -1;  ///< playbackBounds cache key (-1: stale)
@@ -147,6 +165,9 @@ class GaitPlaybackBar : public QWidget {
   QLabel* time_label_;
   QCheckBox* meshes_;
   QCheckBox* stick_;
+  QCheckBox* forces_;
+  QCheckBox* trail_;
+  QToolButton* frames_;
 };
 
 }  // namespace gs::ui

@@ -356,6 +356,50 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
     stick_end = v.size();
   }
   points_end = v.size();
+  // Footprints of the past steps, the CoM path with its ground projection, the ground force.
+  if (frame.sole_length_m > 0.0 && frame.sole_width_m > 0.0) {
+    const double L = frame.sole_length_m, hw = 0.5 * frame.sole_width_m, lift = 4e-4;
+    const Rgba edge{0.35f, 0.35f, 0.40f, 0.8f};
+    for (const Pose& X : frame.footprints_W) {
+      const Eigen::Vector3d c[4] = {
+          X * Eigen::Vector3d(0, -hw, lift), X * Eigen::Vector3d(0, hw, lift),
+          X * Eigen::Vector3d(-L, hw, lift), X * Eigen::Vector3d(-L, -hw, lift)};
+      for (int i = 0; i < 4; ++i) {
+        push(v, c[i], edge);
+        push(v, c[(i + 1) % 4], edge);
+      }
+    }
+  }
+  const std::size_t footprints_end = v.size();
+  {
+    const Rgba path{0.10f, 0.10f, 0.10f, 0.85f}, shadow{0.10f, 0.10f, 0.10f, 0.35f};
+    const auto& C = frame.com_trail_W_m;
+    for (std::size_t i = 0; i + 1 < C.size(); ++i) {
+      push(v, C[i], path);
+      push(v, C[i + 1], path);
+      push(v, {C[i].x(), C[i].y(), 3e-4}, shadow);
+      push(v, {C[i + 1].x(), C[i + 1].y(), 3e-4}, shadow);
+    }
+  }
+  const std::size_t trail_end = v.size();
+  if (frame.p_W_cop_m && frame.F_W_N && frame.arrow_m_per_N > 0.0) {
+    const Rgba arrow{0.85f, 0.35f, 0.05f, 1.0f};
+    const Eigen::Vector3d a = *frame.p_W_cop_m, b = a + frame.arrow_m_per_N * *frame.F_W_N;
+    push(v, a, arrow);
+    push(v, b, arrow);
+    // The head: two strokes back from the tip, in the plane of the arrow and the view.
+    const Eigen::Vector3d d = (b - a).normalized();
+    Eigen::Vector3d side = d.cross(eye - b);
+    if (side.norm() > 1e-9) {
+      side.normalize();
+      const double h = 0.18 * (b - a).norm();
+      for (double sgn : {-1.0, 1.0}) {
+        push(v, b, arrow);
+        push(v, b - h * d + sgn * 0.5 * h * side, arrow);
+      }
+    }
+  }
+  const std::size_t arrow_end = v.size();
   if (frame.ghost && frame.show_stick_figure) {
     const Rgba ghost{0.25f, 0.40f, 0.75f, 0.55f};
     const auto& P = frame.ghost->p_W_chain_m;
@@ -400,6 +444,7 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
   // 1. Ground grid: depth tested, not written, so the meshes are never hidden behind a line.
   fn->glDepthMask(GL_FALSE);
   drawLines(GL_LINES, 0, grid_end, 1.0f, 1.0f);
+  drawLines(GL_LINES, points_end, footprints_end, 1.5f, 1.0f);  // past footprints, on the ground
   fn->glDepthMask(GL_TRUE);
 
   // 3. Meshes (opaque) before the translucent support polygon.
@@ -441,8 +486,12 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
   fn->glDisable(GL_DEPTH_TEST);
   drawLines(GL_LINES, fill_end, outline_end, 2.0f, 1.0f);
 
+  // The CoM's path with its shadow; the force arrow on top.
+  drawLines(GL_LINES, footprints_end, trail_end, 2.0f, 1.0f);
+  drawLines(GL_LINES, trail_end, arrow_end, 3.0f, 1.0f);
+
   // 4. Stick figure on top of everything, the reference's ghost under it.
-  drawLines(GL_LINES, points_end, ghost_end, 2.5f, 1.0f);
+  drawLines(GL_LINES, arrow_end, ghost_end, 2.5f, 1.0f);
   drawLines(GL_LINES, outline_end, stick_end, 3.0f, 1.0f);
   drawLines(GL_POINTS, stick_end, points_end, 1.0f, 9.0f);
   fn->glDepthMask(GL_TRUE);

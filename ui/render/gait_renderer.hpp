@@ -34,6 +34,14 @@ struct FrameState {
   /// A pinned reference run at the same time, drawn as a ghost: its meshes translucent and
   /// its stick figure faded, under the shown robot's.
   std::optional<RobotPose> ghost;
+  /// The ground force on the stance foot at the CoP, both in W: drawn as an arrow from the
+  /// CoP, `arrow_m_per_N` long per newton. Unset where the foot carries no load.
+  std::optional<Eigen::Vector3d> p_W_cop_m, F_W_N;
+  double arrow_m_per_N = 0.0;
+  /// The CoM's path up to now (W) and, drawn on the ground, its projection.
+  std::vector<Eigen::Vector3d> com_trail_W_m;
+  /// The soles of the past steps (stance sole frames in W), drawn as outlines.
+  std::vector<Pose> footprints_W;
   bool show_meshes = true;
   bool show_stick_figure = true;
   bool show_grid = true;
