@@ -96,6 +96,7 @@ class TestAppGl : public QObject {
     QVERIFY(gl->scene().has_value());
     rv->setCurrentIndex(rv->count() - 1);  // the 3D tab
     QVERIFY(QTest::qWaitFor([&] { return gl->isVisible() && gl->width() > 100; }, 5000));
+    gl->setShowLegend(false);  // pixel checks below: the robot and its lines, not the legend
     gl->setTime(0.10);
     QCoreApplication::processEvents();
     const QImage a = gl->grabFramebuffer();
@@ -110,6 +111,7 @@ class TestAppGl : public QObject {
     gl->setTime(0.58 + 0.20);  // half step 1: the cursor folds back
     QVERIFY(std::abs(rv->jointChart(0)->cursorTime_s() - 0.20) < 1e-9);
 
+    gl->setShowLegend(true);
     // Screenshots of the main window after the solve, one per result tab.
     const QString out = GAITSTUDIO_TEST_OUTPUT_DIR;
     const QStringList names = {"summary", "joint-curves", "ground-reaction", "cop", "3d"};
@@ -175,6 +177,7 @@ class TestAppGl : public QObject {
     // The 3D view draws the reference as a ghost at the same time; unpinned, it is gone.
     rv->setCurrentIndex(rv->count() - 1);
     QVERIFY(QTest::qWaitFor([&] { return gl->isVisible() && gl->width() > 100; }, 5000));
+    gl->setShowLegend(false);  // its "translucent blue" line would differ on its own
     QVERIFY(gl->hasGhost());
     gl->setTime(0.25);
     QVERIFY(gl->frameState().ghost.has_value());
@@ -193,6 +196,7 @@ class TestAppGl : public QObject {
     const QImage no_ghost = gl->grabFramebuffer();
     QVERIFY2(differingPixels(with_ghost, no_ghost) > 200,
              "the ghost of the reference is not drawn");
+    gl->setShowLegend(true);
 
     // The 3D view as a simulator's viewer (#15 item 7): keys, the force arrow at the CoP, the
     // CoM trail and past footprints, a PNG sequence of the playback.
@@ -227,9 +231,20 @@ class TestAppGl : public QObject {
       QVERIFY(std::abs(cop_S.z()) < 1e-9);
       QVERIFY(cop_S.x() <= 1e-9 && cop_S.x() >= -w.lastOutcome()->view.sole_length_m - 1e-9);
       QVERIFY(std::abs(cop_S.y()) <= 0.5 * w.lastOutcome()->view.sole_width_m + 1e-9);
+      // Odd steps are the mirror image: the CoP in the left sole is the sample's with y negated.
+      {
+        const GaitViewData& gv = w.lastOutcome()->view;
+        const std::size_t k = gv.sampleAt(f.pose.t_in_step_s);
+        QVERIFY(std::abs(cop_S.x() - gv.cop_S_m[k].x()) < 1e-9);
+        QVERIFY(std::abs(cop_S.y() + gv.cop_S_m[k].y()) < 1e-9);
+        const Eigen::Vector3d F_S = f.pose.X_W_stance_sole.R_AB.transpose() * *f.F_W_N;
+        QVERIFY(std::abs(F_S.y() + gv.force_S_N[k].y()) < 1e-9);
+      }
+      QCoreApplication::processEvents();
+      QVERIFY(gl->grabFramebuffer().save(QDir(out).filePath("main-window-3d-viewer.png")));
+      gl->setShowLegend(false);  // the pixel check: the arrow and the trail, not the legend
       QCoreApplication::processEvents();
       const QImage with_extras = gl->grabFramebuffer();
-      QVERIFY(with_extras.save(QDir(out).filePath("main-window-3d-viewer.png")));
       gl->setShowForces(false);
       gl->setShowTrail(false);
       QVERIFY(!gl->frameState().F_W_N && gl->frameState().com_trail_W_m.empty());
@@ -238,14 +253,19 @@ class TestAppGl : public QObject {
                "the force arrow and the trail are not drawn");
       gl->setShowForces(true);
       gl->setShowTrail(true);
-      // The playback as PNG frames: 3 T_s at 30 fps, all or nothing.
+      gl->setShowLegend(true);
+      // The playback as PNG frames: 3 T_s at 30 fps, all or nothing; the playback left as it was.
+      gl->setTime(0.3 * T);
       QTemporaryDir frames;
       const QStringList files = gl->exportFrames(frames.path(), 30.0);
       QCOMPARE(files.size(), static_cast<int>(std::floor(3 * T * 30.0 + 1e-9)) + 1);
       QVERIFY(QFileInfo::exists(files.first()) && QFileInfo::exists(files.last()));
       QVERIFY(files.last().endsWith(
           QStringLiteral("frame-%1.png").arg(files.size(), 4, 10, QChar('0'))));
+      QVERIFY(std::abs(gl->time_s() - 0.3 * T) < 1e-12);
+      QVERIFY(gl->showLegend());
       QVERIFY_THROWS_EXCEPTION(std::invalid_argument, gl->exportFrames(frames.path(), 0.0));
+      QVERIFY_THROWS_EXCEPTION(std::invalid_argument, gl->exportFrames(frames.path(), 1000.0));
       QVERIFY_THROWS_EXCEPTION(std::runtime_error,
                                gl->exportFrames(frames.filePath("no/such/folder"), 5.0));
       QVERIFY(!QFileInfo::exists(frames.filePath("no/such/folder")));

@@ -44,6 +44,7 @@
 #include "ui/charts/ground_charts.hpp"
 #include "ui/charts/joint_chart.hpp"
 #include "ui/charts/sweep_chart.hpp"
+#include "ui/charts/time_chart_view.hpp"
 #include "ui/widgets/engine_runner.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/progress_panel.hpp"
@@ -432,6 +433,79 @@ class TestMainWindow : public QObject {
     QVERIFY(!QFile::exists(tmp_.filePath("no/such/dir/samples.csv")));
   }
 
+  // #15 item 2: a chart as an instrument: a click moves the time cursor of every chart (and
+  // the CoP, the 3D view) there; the hover reads the values under the mouse; zoom about the
+  // mouse and a box zoom, back with a double-click; one chart exported alone, atomically.
+  void chartsAreReadLikeAnInstrument() {
+    const QString study = writeStudy(tmp_.filePath("charts.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    ResultViews* rv = w.resultViews();
+    rv->setCurrentIndex(1);  // the joint curves
+    QTest::qWait(50);
+    auto* view = qobject_cast<TimeChartView*>(rv->chartView(1));
+    QVERIFY(view);
+    TimeChart* chart = view->timeChart();
+    QVERIFY(chart);
+    const double T = w.lastOutcome()->view.step_duration_s;
+    auto at = [&](double t, double y) {
+      return view->mapFromScene(chart->mapToScene(chart->mapToPosition(QPointF(t, y))));
+    };
+    const double y_mid = 0.5 * (chart->valueAxis()->min() + chart->valueAxis()->max());
+    QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, at(0.4 * T, y_mid));
+    const double px = T / chart->plotArea().width();  // one pixel of time
+    for (int q = 0; q < 3; ++q)
+      QVERIFY(std::abs(rv->jointChart(q)->cursorTime_s() - 0.4 * T) < 3 * px);
+    QVERIFY(std::abs(rv->forceChart()->cursorTime_s() - 0.4 * T) < 3 * px);
+    QVERIFY(std::abs(rv->time_s() - 0.4 * T) < 3 * px);
+    // The hover readout: the time and each shown joint's value, the unit.
+    const QString readout = view->readoutAt(at(0.25 * T, y_mid));
+    QVERIFY2(readout.startsWith("t = "), qPrintable(readout));
+    QVERIFY2(readout.contains("r_knee "), qPrintable(readout));
+    QVERIFY2(readout.contains("rad/s"), qPrintable(readout));
+    QVERIFY(view->readoutAt(QPointF(2, 2)).isEmpty());  // outside the plot
+    // Zoom about the mouse, then back.
+    const double t0 = chart->timeAxis()->min(), t1 = chart->timeAxis()->max();
+    view->zoomAt(at(0.5 * T, y_mid), 0.5);
+    QVERIFY(view->isZoomed());
+    QVERIFY(std::abs((chart->timeAxis()->max() - chart->timeAxis()->min()) - 0.5 * (t1 - t0)) <
+            1e-9 + 2 * px);
+    QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, at(0.5 * T, y_mid));
+    QVERIFY(!view->isZoomed());
+    QCOMPARE(chart->timeAxis()->min(), t0);
+    QCOMPARE(chart->timeAxis()->max(), t1);
+    // A box zoom by dragging: the time axis spans the box.
+    QTest::mousePress(view->viewport(), Qt::LeftButton, {}, at(0.2 * T, y_mid + 1.0));
+    QTest::mouseMove(view->viewport(), at(0.4 * T, y_mid));
+    QTest::mouseMove(view->viewport(), at(0.6 * T, y_mid - 1.0));
+    QTest::mouseRelease(view->viewport(), Qt::LeftButton, {}, at(0.6 * T, y_mid - 1.0));
+    QVERIFY(view->isZoomed());
+    QVERIFY(std::abs(chart->timeAxis()->min() - 0.2 * T) < 3 * px);
+    QVERIFY(std::abs(chart->timeAxis()->max() - 0.6 * T) < 3 * px);
+    view->resetZoom();
+    // One chart alone, as PNG and as SVG; a bad suffix is refused naming the file.
+    view->exportTo(tmp_.filePath("one.png"));
+    view->exportTo(tmp_.filePath("one.svg"));
+    QVERIFY(QImage(tmp_.filePath("one.png")).width() > 100);
+    QVERIFY(QFileInfo(tmp_.filePath("one.svg")).size() > 1000);
+    try {
+      view->exportTo(tmp_.filePath("one.xyz"));
+      QFAIL("a .xyz chart was written");
+    } catch (const std::exception& e) {
+      QVERIFY2(QString::fromUtf8(e.what()).contains("one.xyz"), e.what());
+    }
+    QVERIFY(!QFileInfo::exists(tmp_.filePath("one.xyz")));
+    // A new result is a new chart: not zoomed.
+    view->zoomAt(at(0.5 * T, y_mid), 0.5);
+    QVERIFY(w.startOptimise());
+    QVERIFY(waitForRun(w, done));
+    QVERIFY(!qobject_cast<TimeChartView*>(rv->chartView(1))->isZoomed());
+  }
+
   // #15 item 3: every run is kept with the edits that produced it; one pinned as the
   // reference is overlaid (dash-dot) on the joint and ground-force charts, by joint name, and
   // compared in the summary; the overlay stays while other runs are shown, until unpinned.
@@ -483,6 +557,15 @@ class TestMainWindow : public QObject {
     QVERIFY(cmp.contains(QString::number(w.lastOutcome()->view.cost_J, 'g', 4)));
     QVERIFY(cmp.contains("max |Γ|"));
     QVERIFY(rv->summary()->toHtml().contains("Against the reference"));
+    // The report of the shown result (MainWindow hands it a copy) carries the comparison.
+    const GaitViewData shown_copy = w.lastOutcome()->view;
+    QVERIFY(rv->isShownResult(shown_copy));
+    QVERIFY(!rv->isShownResult(first));
+    const QString report_html = rv->reportHtml(*w.lastOutcome()->prepared, shown_copy);
+    QVERIFY(report_html.contains("Against the reference"));
+    QVERIFY(report_html.contains("Peaks per joint against their limits"));
+    QCOMPARE(report_html.count("Peaks"), 1);  // once: the comparison's, both runs
+    QVERIFY(!rv->reportHtml(*w.lastOutcome()->prepared, first).contains("Against the reference"));
     // Show (the button, on the selected run) brings run 1 back and keeps the reference.
     h->table()->selectRow(0);
     QPushButton* show = nullptr;
@@ -543,6 +626,10 @@ class TestMainWindow : public QObject {
     QCOMPARE(h->referenceIndex(), -1);
     QVERIFY(!rv->setReference(GaitViewData{}, "empty"));
     QVERIFY(!rv->hasReference());
+    // An edit makes the shown result stale: the report says so at its top.
+    typeInto(w.editor()->field("$.contact.friction_coefficient"), "0.6");
+    QVERIFY(w.resultIsStale());
+    QVERIFY(rv->reportHtml(*w.lastOutcome()->prepared, w.lastOutcome()->view).contains("⚠"));
     // The differences in words, more than a few shortened; a change past the 6th digit shown.
     QVERIFY(RunHistory::differences(R"({"T":0.58})", R"({"T":0.5800001})", nullptr)
                 .contains("in the 7th digit or later"));

@@ -5,4 +5,5 @@ target_sources(gaitstudio_ui PRIVATE
   charts/cop_view.cpp
   charts/sweep_chart.cpp
   charts/chart_export.cpp
+  charts/time_chart_view.cpp
 )

@@ -152,7 +152,7 @@ FrameState GaitGlView::frameState() const {
       if (trail_half_steps_ != playback_.halfSteps()) {
         trail_half_steps_ = playback_.halfSteps();
         trail_.clear();
-        const int n = std::min(trail_half_steps_, 64);
+        const int n = trail_half_steps_;
         for (int m = 0; m < n; ++m) {
           for (int j = 0; j < 24; ++j) {
             const double t = scene_->stepDuration_s() * j / 24.0;
@@ -255,28 +255,43 @@ QStringList GaitGlView::exportFrames(const QString& dir, double fps) {
     throw std::invalid_argument("frames per second must be in (0, 240]");
   const double duration = playback_.duration_s();
   const int frames = static_cast<int>(std::floor(duration * fps + 1e-9)) + 1;
-  if (frames > 20000)
-    throw std::invalid_argument("more than 20000 frames: lower the rate or the steps");
-  const double keep = playback_.time_s();
-  const bool playing = playback_.isPlaying();
+  if (frames > 2000)
+    throw std::invalid_argument(std::to_string(frames) +
+                                " frames (more than 2000): lower the rate or the half steps");
+  if (!QDir(dir).exists()) throw std::runtime_error(dir.toStdString() + ": no such folder");
+  const int digits = std::max(4, static_cast<int>(QString::number(frames).size()));
+  // The playback as it was, whatever happens; no time signal per frame (the charts' cursors
+  // would follow every frame).
+  struct Restore {
+    GaitGlView* view;
+    double time_s;
+    bool playing, legend;
+    ~Restore() {
+      view->show_legend_ = legend;
+      view->playback_.setTime(time_s);
+      view->playback_.setPlaying(playing);
+    }
+  } restore{this, playback_.time_s(), playback_.isPlaying(), show_legend_};
   playback_.pause();
+  show_legend_ = false;
   std::vector<std::pair<std::string, std::string>> files;
   QStringList paths;
-  for (int i = 0; i < frames; ++i) {
-    playback_.setTime(i / fps);
-    const QImage image = grabFramebuffer();
-    if (image.isNull()) throw std::runtime_error("the 3D view gave no image to save");
-    QByteArray bytes;
-    QBuffer buffer(&bytes);
-    buffer.open(QIODevice::WriteOnly);
-    image.save(&buffer, "PNG");
-    const QString p =
-        QDir(dir).filePath(QStringLiteral("frame-%1.png").arg(i + 1, 4, 10, QChar('0')));
-    files.emplace_back(p.toStdString(), bytes.toStdString());
-    paths << p;
+  {
+    const QSignalBlocker quiet(&playback_);
+    for (int i = 0; i < frames; ++i) {
+      playback_.setTime(i / fps);
+      const QImage image = grabFramebuffer();
+      if (image.isNull()) throw std::runtime_error("the 3D view gave no image to save");
+      QByteArray bytes;
+      QBuffer buffer(&bytes);
+      buffer.open(QIODevice::WriteOnly);
+      if (!image.save(&buffer, "PNG")) throw std::runtime_error("a frame cannot be encoded as PNG");
+      const QString p =
+          QDir(dir).filePath(QStringLiteral("frame-%1.png").arg(i + 1, digits, 10, QChar('0')));
+      files.emplace_back(p.toStdString(), bytes.toStdString());
+      paths << p;
+    }
   }
-  playback_.setTime(keep);
-  playback_.setPlaying(playing);
   writeFilesAtomically(files);  // all or nothing; throws naming the path
   return paths;
 }
@@ -326,7 +341,7 @@ void GaitGlView::paintGL() {
   } catch (const std::exception& e) {
     fail(QString::fromStdString(e.what()));
   }
-  if (error_.isEmpty()) drawLegend();
+  if (error_.isEmpty() && show_legend_) drawLegend();
   if (!error_.isEmpty()) {
     QPainter p(this);
     p.fillRect(rect(), QColor(250, 235, 235));

@@ -64,9 +64,17 @@ class GaitGlView : public QOpenGLWidget {
   bool followRobot() const { return follow_; }
   bool showForces() const { return show_forces_; }
   bool showTrail() const { return show_trail_; }
+  bool showLegend() const { return show_legend_; }
+  /// The legend in the corner (what each line is, the keys); off in exported frames.
+  void setShowLegend(bool on) {
+    show_legend_ = on;
+    update();
+  }
   /// Renders the whole playback (N half steps) at `fps` frames per second as PNG files
-  /// frame-0001.png … into `dir`, all or nothing, at the view's size and camera; returns the
-  /// files written. Throws naming what failed (no scene, no gait, a write).
+  /// frame-0001.png … (at least 4 digits, as many as the count needs) into the existing folder
+  /// `dir`, all or nothing, at the view's size and camera, without the legend; at most 2000
+  /// frames. Returns the files written; throws naming what failed (no scene or gait, no such
+  /// folder, an image that cannot be encoded, a write), the playback left as it was.
   QStringList exportFrames(const QString& dir, double fps);
   /// The last GL or scene error ("" when fine); also drawn into the view.
   const QString& renderError() const { return error_; }
@@ -131,7 +139,7 @@ class GaitGlView : public QOpenGLWidget {
   bool camera_user_set_ = false;  ///< moved by the mouse or setCamera: no automatic framing
   bool meshes_dirty_ = true;
   bool show_meshes_ = true, show_stick_ = false, show_grid_ = true, show_support_ = true,
-       follow_ = true, show_forces_ = true, show_trail_ = true;
+       follow_ = true, show_forces_ = true, show_trail_ = true, show_legend_ = true;
   /// The CoM over the whole playback every T_s / 24, (t, p_W_com) (cache; key: half steps).
   mutable std::vector<std::pair<double, Eigen::Vector3d>> trail_;
   mutable int trail_half_steps_ = -1;

@@ -370,15 +370,21 @@ void GaitRenderer::render(QSize viewport_px, const Camera& camera, const FrameSt
       }
     }
   }
+  {  // the CoM's ground shadow, on the ground like the footprints (depth tested)
+    const Rgba shadow{0.10f, 0.10f, 0.10f, 0.35f};
+    const auto& C = frame.com_trail_W_m;
+    for (std::size_t i = 0; i + 1 < C.size(); ++i) {
+      push(v, {C[i].x(), C[i].y(), 3e-4}, shadow);
+      push(v, {C[i + 1].x(), C[i + 1].y(), 3e-4}, shadow);
+    }
+  }
   const std::size_t footprints_end = v.size();
   {
-    const Rgba path{0.10f, 0.10f, 0.10f, 0.85f}, shadow{0.10f, 0.10f, 0.10f, 0.35f};
+    const Rgba path{0.10f, 0.10f, 0.10f, 0.85f};
     const auto& C = frame.com_trail_W_m;
     for (std::size_t i = 0; i + 1 < C.size(); ++i) {
       push(v, C[i], path);
       push(v, C[i + 1], path);
-      push(v, {C[i].x(), C[i].y(), 3e-4}, shadow);
-      push(v, {C[i + 1].x(), C[i + 1].y(), 3e-4}, shadow);
     }
   }
   const std::size_t trail_end = v.size();

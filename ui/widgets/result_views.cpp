@@ -32,6 +32,7 @@
 #include "ui/charts/cop_view.hpp"
 #include "ui/charts/ground_charts.hpp"
 #include "ui/charts/joint_chart.hpp"
+#include "ui/charts/time_chart_view.hpp"
 #include "ui/render/gait_gl_view.hpp"
 #include "ui/render/offscreen.hpp"
 
@@ -44,7 +45,7 @@ namespace gs::ui {
 namespace {
 
 QChartView* makeView(QWidget* parent) {
-  auto* v = new QChartView(parent);
+  auto* v = new TimeChartView(parent);
   v->setRenderHint(QPainter::Antialiasing);
   v->setMinimumHeight(110);
   return v;
@@ -53,6 +54,7 @@ QChartView* makeView(QWidget* parent) {
 /// Replaces the chart a view shows, deleting the old one (QChartView only releases it).
 void replaceChart(QChartView* view, QChart* chart) {
   QChart* old = view->chart();
+  if (auto* tv = qobject_cast<TimeChartView*>(view)) tv->forgetZoom();
   view->setChart(chart);
   delete old;
 }
@@ -118,6 +120,15 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   ground->addWidget(force_view_);
   ground->addWidget(friction_view_);
   addTab(ground, tr("Ground reaction"));
+  // A click in any chart moves the time cursor there, within the half step being played.
+  for (QChartView* v :
+       {joint_views_[0], joint_views_[1], joint_views_[2], force_view_, friction_view_}) {
+    connect(static_cast<TimeChartView*>(v), &TimeChartView::timeClicked, this, [this](double t) {
+      const double T = view_.step_duration_s;
+      const double step = T > 0 && std::isfinite(time_s_) ? std::floor(time_s_ / T) : 0.0;
+      setTime(step * T + std::clamp(t, 0.0, T > 0 ? T : t));
+    });
+  }
 
   cop_ = new CopView(this);
   cop_->setObjectName("copView");
@@ -561,6 +572,8 @@ QStringList ResultViews::exportCharts(const QString& dir, const QString& format)
   };
   auto chart = [&](const QString& name, TimeChart& c) {
     c.setCursorTime(cursor);
+    if (!stale_note_.isEmpty())  // as the live charts say it
+      c.setTitle(c.title() + tr(" — ⚠ stale: not the editor's study"));
     ExportOptions o;
     o.title = c.title();
     add(name, renderChart(c, f, o));
@@ -620,6 +633,105 @@ QString ResultViews::overridesInWords(const Study& s) {
   return items.join("; ");
 }
 
+bool ResultViews::isShownResult(const GaitViewData& v) const {
+  return !view_.empty() && v.cost_J == view_.cost_J && v.t_s == view_.t_s &&
+         v.q_rad.size() == view_.q_rad.size() && v.model_name == view_.model_name &&
+         (v.q_rad.empty() || v.q_rad.back() == view_.q_rad.back());
+}
+
+QString ResultViews::reportHtml(const PreparedStudy& prepared, const GaitViewData& v) const {
+  const bool shown = isShownResult(v);
+  const Study& s = prepared.study();
+  auto fmt = [](double x, int d = 4) { return QString::number(x, 'g', d); };
+  auto row = [](const QString& k, const QString& val) {
+    return QStringLiteral("<tr><td>%1</td><td><b>%2</b></td></tr>").arg(k, val);
+  };
+  QString html;
+  html += tr("<p style=\"font-size:13pt\"><b>GaitStudio — %1</b>, %2</p>")
+              .arg(QString::fromStdString(v.model_name).toHtmlEscaped(),
+                   QString::fromStdString(v.status));
+  if (!stale_note_.isEmpty() && shown)
+    html += QStringLiteral("<p style=\"color:#a04a00\"><b>⚠ %1</b></p>")
+                .arg(stale_note_.toHtmlEscaped());
+  // The study (left) and the result (right).
+  QString inputs = "<table cellspacing=1>";
+  inputs += row(
+      tr("Model"),
+      tr("%1 (%2 kg), stance on %3")
+          .arg(QFileInfo(QString::fromStdString(prepared.urdfPath())).fileName().toHtmlEscaped(),
+               fmt(prepared.chain().totalMass_kg()), QString::fromStdString(s.stance_sole)));
+  inputs += row(tr("Timing"), tr("T_s %1 s, n %2, %3 samples")
+                                  .arg(fmt(s.problem.timing.step_duration_s))
+                                  .arg(s.problem.timing.segments)
+                                  .arg(s.problem.timing.samples));
+  inputs += row(tr("Speed"), s.problem.imposed_speed_mps > 0
+                                 ? tr("imposed %1 m/s").arg(fmt(s.problem.imposed_speed_mps))
+                                 : tr("free"));
+  inputs += row(tr("Contact"), tr("μ %1, sole %2 × %3 m")
+                                   .arg(fmt(s.problem.contact.friction_coefficient),
+                                        fmt(s.problem.contact.sole_length_m),
+                                        fmt(s.problem.contact.sole_width_m)));
+  inputs += row(tr("Geometry"), tr("hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, "
+                                   "F_z ≥ %4 N")
+                                    .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m),
+                                         fmt(s.problem.geometry.min_lateral_gap_m),
+                                         fmt(s.problem.geometry.swing_clearance_m),
+                                         fmt(s.problem.geometry.min_normal_force_N)));
+  inputs +=
+      row(tr("Solver"), tr("SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility %4")
+                                .arg(s.solver.max_evaluations)
+                                .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
+                                     fmt(s.solver.feasibility_tolerance)) +
+                            (s.solver.subproblem_rows > 0
+                                 ? tr(", %1 subproblem rows").arg(s.solver.subproblem_rows)
+                                 : QString()));
+  inputs += row(tr("Limit overrides"), overridesInWords(s).toHtmlEscaped());
+  inputs += "</table>";
+  QString figures = "<table cellspacing=1>";
+  figures += row(tr("cost J_Γ"), fmt(v.cost_J, 7) + " N² m s");
+  figures += row(tr("half step d"), QString::number(v.half_step_length_m, 'f', 4) + " m");
+  figures += row(tr("speed d / T_s"), QString::number(v.speed_mps, 'f', 4) + " m/s");
+  figures += row(tr("max violation"), QString::number(v.max_violation, 'e', 1));
+  figures += row(tr("smallest CoP margin"),
+                 std::isfinite(v.min_cop_margin_m)
+                     ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm"
+                     : tr("foot unloaded"));
+  figures += row(tr("impact impulse"), QString::number(v.impulse_z_N_s, 'f', 4) + " N s");
+  figures +=
+      row(tr("iterations, time"), tr("%1, %2 s").arg(v.iterations).arg(v.wall_time_s, 0, 'f', 2));
+  figures += "</table>";
+  html += QStringLiteral(
+              "<table width=\"100%\"><tr><td width=\"62%\" valign=top>%1</td>"
+              "<td valign=top>%2</td></tr></table>")
+              .arg(inputs, figures);
+  // What limits it: the first lines of the summary's list (the rest are in result.json).
+  constexpr std::size_t kReportLimits = 10;
+  html += tr("<p><b>What limits it</b> (%1 constraint rows at or beyond their bound, by "
+             "family and joint, most severe first):</p><table cellspacing=0>")
+              .arg(v.active_constraints.size());
+  for (std::size_t i = 0; i < v.what_limits.size() && i < kReportLimits; ++i) {
+    const GaitViewData::Limit& l = v.what_limits[i];
+    html += l.violated ? QStringLiteral("<tr><td style=\"color:#b3261e\">✗ %1</td></tr>")
+                             .arg(QString::fromStdString(l.text).toHtmlEscaped())
+                       : QStringLiteral("<tr><td>%1</td></tr>")
+                             .arg(QString::fromStdString(l.text).toHtmlEscaped());
+  }
+  if (v.what_limits.size() > kReportLimits)
+    html += tr("<tr><td>… and %1 more (result.json, solution.limits)</td></tr>")
+                .arg(v.what_limits.size() - kReportLimits);
+  html += "</table>";
+  if (reference_ && shown) {
+    html += comparisonHtml();  // its figures, then the peaks of both runs
+  } else {
+    html +=
+        tr("<p><b>Peaks against the limits</b> (max over the half step; %: of the "
+           "limit):</p>");
+    html += peaksTableHtml(v, nullptr);
+  }
+
+  return html;
+}
+
 void ResultViews::exportReport(const QString& path, const PreparedStudy& prepared,
                                const GaitViewData& v) const {
   if (v.empty()) throw std::runtime_error("there is no result to report");
@@ -642,92 +754,9 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
     QPainter p;
     if (!p.begin(&pdf)) throw std::runtime_error(path.toStdString() + ": cannot start the PDF");
     const QRectF page(QPointF(0, 0), QSizeF(pdf.width(), pdf.height()));
-    const double mm = kDpi / 25.4;  // device pixels per millimetre
-    const Study& s = prepared.study();
-    auto fmt = [](double x, int d = 4) { return QString::number(x, 'g', d); };
-    auto row = [](const QString& k, const QString& val) {
-      return QStringLiteral("<tr><td>%1</td><td><b>%2</b></td></tr>").arg(k, val);
-    };
-    QString html;
-    html += tr("<p style=\"font-size:13pt\"><b>GaitStudio — %1</b>, %2</p>")
-                .arg(QString::fromStdString(v.model_name).toHtmlEscaped(),
-                     QString::fromStdString(v.status));
-    if (!stale_note_.isEmpty() && &v == &view_)
-      html += QStringLiteral("<p style=\"color:#a04a00\"><b>⚠ %1</b></p>")
-                  .arg(stale_note_.toHtmlEscaped());
-    // The study (left) and the result (right).
-    QString inputs = "<table cellspacing=1>";
-    inputs += row(
-        tr("Model"),
-        tr("%1 (%2 kg), stance on %3")
-            .arg(QFileInfo(QString::fromStdString(prepared.urdfPath())).fileName().toHtmlEscaped(),
-                 fmt(prepared.chain().totalMass_kg()), QString::fromStdString(s.stance_sole)));
-    inputs += row(tr("Timing"), tr("T_s %1 s, n %2, %3 samples")
-                                    .arg(fmt(s.problem.timing.step_duration_s))
-                                    .arg(s.problem.timing.segments)
-                                    .arg(s.problem.timing.samples));
-    inputs += row(tr("Speed"), s.problem.imposed_speed_mps > 0
-                                   ? tr("imposed %1 m/s").arg(fmt(s.problem.imposed_speed_mps))
-                                   : tr("free"));
-    inputs += row(tr("Contact"), tr("μ %1, sole %2 × %3 m")
-                                     .arg(fmt(s.problem.contact.friction_coefficient),
-                                          fmt(s.problem.contact.sole_length_m),
-                                          fmt(s.problem.contact.sole_width_m)));
-    inputs += row(tr("Geometry"), tr("hip–ankle ≤ %1 m, lateral gap %2 m, clearance %3 m, "
-                                     "F_z ≥ %4 N")
-                                      .arg(fmt(s.problem.geometry.max_hip_ankle_distance_m),
-                                           fmt(s.problem.geometry.min_lateral_gap_m),
-                                           fmt(s.problem.geometry.swing_clearance_m),
-                                           fmt(s.problem.geometry.min_normal_force_N)));
-    inputs +=
-        row(tr("Solver"), tr("SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility %4")
-                                  .arg(s.solver.max_evaluations)
-                                  .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
-                                       fmt(s.solver.feasibility_tolerance)) +
-                              (s.solver.subproblem_rows > 0
-                                   ? tr(", %1 subproblem rows").arg(s.solver.subproblem_rows)
-                                   : QString()));
-    inputs += row(tr("Limit overrides"), overridesInWords(s).toHtmlEscaped());
-    inputs += "</table>";
-    QString figures = "<table cellspacing=1>";
-    figures += row(tr("cost J_Γ"), fmt(v.cost_J, 7) + " N² m s");
-    figures += row(tr("half step d"), QString::number(v.half_step_length_m, 'f', 4) + " m");
-    figures += row(tr("speed d / T_s"), QString::number(v.speed_mps, 'f', 4) + " m/s");
-    figures += row(tr("max violation"), QString::number(v.max_violation, 'e', 1));
-    figures += row(tr("smallest CoP margin"),
-                   std::isfinite(v.min_cop_margin_m)
-                       ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm"
-                       : tr("foot unloaded"));
-    figures += row(tr("impact impulse"), QString::number(v.impulse_z_N_s, 'f', 4) + " N s");
-    figures +=
-        row(tr("iterations, time"), tr("%1, %2 s").arg(v.iterations).arg(v.wall_time_s, 0, 'f', 2));
-    figures += "</table>";
-    html += QStringLiteral(
-                "<table width=\"100%\"><tr><td width=\"62%\" valign=top>%1</td>"
-                "<td valign=top>%2</td></tr></table>")
-                .arg(inputs, figures);
-    // What limits it: the first lines of the summary's list (the rest are in result.json).
-    constexpr std::size_t kReportLimits = 10;
-    html += tr("<p><b>What limits it</b> (%1 constraint rows at or beyond their bound, by "
-               "family and joint, most severe first):</p><table cellspacing=0>")
-                .arg(v.active_constraints.size());
-    for (std::size_t i = 0; i < v.what_limits.size() && i < kReportLimits; ++i) {
-      const GaitViewData::Limit& l = v.what_limits[i];
-      html += l.violated ? QStringLiteral("<tr><td style=\"color:#b3261e\">✗ %1</td></tr>")
-                               .arg(QString::fromStdString(l.text).toHtmlEscaped())
-                         : QStringLiteral("<tr><td>%1</td></tr>")
-                               .arg(QString::fromStdString(l.text).toHtmlEscaped());
-    }
-    if (v.what_limits.size() > kReportLimits)
-      html += tr("<tr><td>… and %1 more (result.json, solution.limits)</td></tr>")
-                  .arg(v.what_limits.size() - kReportLimits);
-    html += "</table>";
-    html +=
-        tr("<p><b>Peaks against the limits</b> (max over the half step; %: of the "
-           "limit):</p>");
-    html += peaksTableHtml(v, reference_ && &v == &view_ ? &*reference_ : nullptr);
-    if (reference_ && &v == &view_) html += comparisonHtml();
-
+    const double mm = kDpi / 25.4;        // device pixels per millimetre
+    const bool shown = isShownResult(v);  // the views' result (MainWindow passes a copy)
+    const QString html = reportHtml(prepared, v);
     QTextDocument doc;
     // Laid out for the PDF's resolution, so that 8 pt prints as 8 pt (with the screen's
     // 96 dpi layout, text on the 144 dpi page came out at two thirds of its size).
@@ -787,7 +816,7 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
                                          JointQuantity::Torque};
     for (const JointQuantity q : quantities) {
       JointChart chart(v, q);
-      if (reference_ && &v == &view_) chart.setReference(*reference_);
+      if (reference_ && shown) chart.setReference(*reference_);
       const double top = place(joint_h);
       ExportOptions o;
       o.size_px = logical(QSizeF(page.width(), joint_h));
@@ -802,10 +831,10 @@ void ResultViews::exportReport(const QString& path, const PreparedStudy& prepare
       draw(renderChart(friction, ExportFormat::Svg, o), QRectF(0, top, page.width(), friction_h));
     }
     // The ground force beside the CoP, filling what is left of the page (within limits).
-    const double last_h = std::clamp(bottom - y - 2 * mm, 80 * mm, 130 * mm);
+    const double last_h = std::clamp(bottom - y - 2 * mm, 62 * mm, 130 * mm);
     const double top = place(last_h);
     GroundForceChart force(v);
-    if (reference_ && &v == &view_) force.setReference(*reference_);
+    if (reference_ && shown) force.setReference(*reference_);
     ExportOptions fo;
     const QSizeF force_cell(page.width() * 0.56, last_h);
     fo.size_px = logical(force_cell);

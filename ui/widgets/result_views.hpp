@@ -61,6 +61,11 @@ class ResultViews : public QTabWidget {
   /// The study's joint limit overrides summarised: joints with the same overrides are one
   /// item ("all 12 leg joints: velocity 4 rad/s", "r_knee, l_knee: effort 2 N m").
   static QString overridesInWords(const Study& study);
+  /// The report's text (its first page's top): inputs, figures, what limits it, peaks; and,
+  /// when `view` is the shown result, its stale note and the comparison with the reference.
+  QString reportHtml(const PreparedStudy& prepared, const GaitViewData& view) const;
+  /// Whether `view` is the result these views show (by content: callers pass copies).
+  bool isShownResult(const GaitViewData& view) const;
   /// The robot the 3D view draws (meshes loaded once per URDF). Throws naming a bad mesh.
   void setModel(const PreparedStudy& prepared);
   /// The 3D view; null where the platform has no OpenGL (the tab then says so).
@@ -85,6 +90,11 @@ class ResultViews : public QTabWidget {
   JointChart* jointChart(int quantity) const { return joint_charts_[quantity]; }
   GroundForceChart* forceChart() const { return force_; }
   FrictionChart* frictionChart() const { return friction_; }
+  /// The views of the joint charts (0 … 2) and of the ground force and friction charts
+  /// (3, 4): TimeChartViews (click, hover, zoom, pan, export).
+  QChartView* chartView(int i) const {
+    return i < 3 ? joint_views_[i] : i == 3 ? force_view_ : friction_view_;
+  }
   CopView* copView() const { return cop_; }
 
   /// The file stems exportCharts writes, in order.
