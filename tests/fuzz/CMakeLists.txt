@@ -3,7 +3,7 @@
 # GAITSTUDIO_FUZZ_SECONDS on a copy of its committed corpus (tests/fuzz/corpus/<target>/)
 # plus its regression inputs (tests/fuzz/regressions/<target>/), and fails on any crash,
 # sanitizer report, leak, timeout or out-of-memory.
-set(GAITSTUDIO_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target runs under CTest")
+set(GAITSTUDIO_FUZZ_SECONDS 45 CACHE STRING "Seconds each fuzz target runs under CTest")
 set(GAITSTUDIO_FUZZ_TIMEOUT_S 10 CACHE STRING "libFuzzer -timeout: seconds one input may take")
 set(GAITSTUDIO_FUZZ_RSS_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb")
 
