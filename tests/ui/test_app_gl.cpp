@@ -17,6 +17,7 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 
+#include "run/prepared_study.hpp"
 #include "ui/charts/joint_chart.hpp"
 #include "ui/render/gait_gl_view.hpp"
 #include "ui/render/gait_renderer.hpp"
@@ -270,6 +271,20 @@ class TestAppGl : public QObject {
                                gl->exportFrames(frames.filePath("no/such/folder"), 5.0));
       QVERIFY(!QFileInfo::exists(frames.filePath("no/such/folder")));
       gl->setHalfSteps(2);
+    }
+
+    // Another robot's model while this robot's gait is shown (Show of another study's run
+    // loads its model first): the 3D view takes it without an error, and this robot again after.
+    {
+      const auto atlas =
+          PreparedStudy::loadFile(std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/atlas10.json",
+                                  {}, PreparedStudy::Purpose::Edit);
+      rv->setModel(*atlas);  // threw "Cannot draw the robot" before
+      QVERIFY(gl->scene().has_value());
+      QVERIFY(gl->renderError().isEmpty());
+      rv->setModel(*w.lastOutcome()->prepared);
+      rv->setResult(w.lastOutcome()->view);
+      QVERIFY(gl->scene()->hasGait());
     }
 
     // File ▸ Export ▸ Robot trajectory's dialog, as it opens over a solved gait.
