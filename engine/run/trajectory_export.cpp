@@ -43,13 +43,18 @@ void checkTrajectoryExportOptions(const TrajectoryExportOptions& o, double T_s) 
     throw std::invalid_argument("the gait's step duration T_s is " + number(T_s) +
                                 "; an export needs T_s > 0");
   }
-  const double rows = o.steps * T_s * o.rate_Hz + 1.0;
+  // trajectorySampleCount's count, in double: T_s may be anything here.
+  const double rows = std::floor(o.steps * T_s * o.rate_Hz + 1e-9) + 1.0;
   if (rows > kMaxRows) {
     throw std::invalid_argument("the export would have " + number(rows) + " rows (" +
                                 std::to_string(o.steps) + " steps of " + number(T_s) + " s at " +
                                 number(o.rate_Hz) +
                                 " Hz); at most 10000000: lower the rate or the steps");
   }
+}
+
+long long trajectorySampleCount(const TrajectoryExportOptions& o, double T_s) {
+  return static_cast<long long>(std::floor(o.steps * T_s * o.rate_Hz + 1e-9)) + 1;
 }
 
 ExportedTrajectory exportTrajectory(const PreparedStudy& prepared, const SolveResult& result,
@@ -108,7 +113,7 @@ ExportedTrajectory exportTrajectory(const PreparedStudy& prepared, const SolveRe
     locked_values.push_back(j.value);
   }
   const int joints = static_cast<int>(x.joint_names.size());
-  const auto samples = static_cast<int>(std::floor(options.steps * T * options.rate_Hz + 1e-9)) + 1;
+  const auto samples = static_cast<int>(trajectorySampleCount(options, T));
   x.t_s.reserve(samples);
   x.step.reserve(samples);
   x.X_W_base.reserve(samples);

@@ -26,6 +26,10 @@ struct TrajectoryExportOptions {
 /// half step duration `step_duration_s`.
 void checkTrajectoryExportOptions(const TrajectoryExportOptions& options, double step_duration_s);
 
+/// The rows an export of these options has: t = k / rate_Hz for k = 0 … while t ≤ steps · T_s.
+/// For options that checkTrajectoryExportOptions accepts (at most 10⁷).
+long long trajectorySampleCount(const TrajectoryExportOptions& options, double step_duration_s);
+
 struct ExportedTrajectory {
   TrajectoryExportOptions options;
   double step_duration_s = 0.0;                       ///< T_s

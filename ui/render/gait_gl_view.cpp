@@ -177,48 +177,34 @@ FrameState GaitGlView::frameState() const {
   return f;
 }
 
-void GaitGlView::setShowMeshes(bool on) {
-  if (on == show_meshes_) return;
-  show_meshes_ = on;
-  Q_EMIT displayChanged();
-  update();
-}
-void GaitGlView::setShowStickFigure(bool on) {
-  if (on == show_stick_) return;
-  show_stick_ = on;
-  Q_EMIT displayChanged();
-  update();
-}
-void GaitGlView::setShowGrid(bool on) {
-  if (on == show_grid_) return;
-  show_grid_ = on;
-  Q_EMIT displayChanged();
-  update();
-}
-void GaitGlView::setShowSupportPolygon(bool on) {
-  if (on == show_support_) return;
-  show_support_ = on;
-  Q_EMIT displayChanged();
-  update();
-}
-void GaitGlView::setFollowRobot(bool on) {
-  if (on == follow_) return;
-  follow_ = on;
+void GaitGlView::setDisplayFlag(bool& flag, bool on) {
+  if (on == flag) return;
+  flag = on;
   Q_EMIT displayChanged();
   update();
 }
 
+void GaitGlView::setShowMeshes(bool on) {
+  setDisplayFlag(show_meshes_, on);
+}
+void GaitGlView::setShowStickFigure(bool on) {
+  setDisplayFlag(show_stick_, on);
+}
+void GaitGlView::setShowGrid(bool on) {
+  setDisplayFlag(show_grid_, on);
+}
+void GaitGlView::setShowSupportPolygon(bool on) {
+  setDisplayFlag(show_support_, on);
+}
+void GaitGlView::setFollowRobot(bool on) {
+  setDisplayFlag(follow_, on);
+}
+
 void GaitGlView::setShowForces(bool on) {
-  if (on == show_forces_) return;
-  show_forces_ = on;
-  Q_EMIT displayChanged();
-  update();
+  setDisplayFlag(show_forces_, on);
 }
 void GaitGlView::setShowTrail(bool on) {
-  if (on == show_trail_) return;
-  show_trail_ = on;
-  Q_EMIT displayChanged();
-  update();
+  setDisplayFlag(show_trail_, on);
 }
 
 void GaitGlView::stepFrames(int samples) {

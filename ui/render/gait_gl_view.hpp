@@ -127,6 +127,8 @@ class GaitGlView : public QOpenGLWidget {
  private:
   void releaseGl();
   void fail(const QString& message);
+  /// Sets one of the show… / follow flags; a change emits displayChanged and repaints.
+  void setDisplayFlag(bool& flag, bool on);
   Eigen::Vector3d followOffset_W_m() const;
 
   std::optional<RobotScene> scene_;

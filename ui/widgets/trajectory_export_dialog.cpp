@@ -99,7 +99,7 @@ void TrajectoryExportDialog::updateSummary() {
   try {
     checkTrajectoryExportOptions(o, step_duration_s_);
     const double duration_s = o.steps * step_duration_s_;
-    const auto rows = static_cast<long long>(duration_s * o.rate_Hz + 1e-9) + 1;
+    const long long rows = trajectorySampleCount(o, step_duration_s_);
     summary_->setText((o.steps == 1 ? tr("1 step of %2 s = %3 s at %4 Hz: %5 rows")
                                     : tr("%1 steps of %2 s = %3 s at %4 Hz: %5 rows").arg(o.steps))
                           .arg(step_duration_s_, 0, 'g', 4)
