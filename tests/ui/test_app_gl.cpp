@@ -6,12 +6,15 @@
 #include <QtTest>
 
 #include <QAction>
+#include <QChartView>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileInfo>
+#include <QGraphicsTextItem>
 #include <QImage>
 #include <QPainter>
 #include <QScreen>
+#include <QScrollArea>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTableWidget>
@@ -115,7 +118,8 @@ class TestAppGl : public QObject {
     gl->setShowLegend(true);
     // Screenshots of the main window after the solve, one per result tab.
     const QString out = GAITSTUDIO_TEST_OUTPUT_DIR;
-    const QStringList names = {"summary", "joint-curves", "ground-reaction", "cop", "3d"};
+    const QStringList names = {"summary",         "joint-curves", "per-joint",
+                               "ground-reaction", "cop",          "3d"};
     gl->setTime(0.29);
     for (int i = 0; i < rv->count() && i < names.size(); ++i) {
       rv->setCurrentIndex(i);
@@ -321,11 +325,36 @@ class TestAppGl : public QObject {
     QVERIFY(done.wait(120000));
     w.resultViews()->setCurrentIndex(1);  // joint curves
     QTest::qWait(100);
-    const QString file = QDir(GAITSTUDIO_TEST_OUTPUT_DIR)
-                             .filePath(QStringLiteral("main-window-%1x%2.png")
-                                           .arg(w.screen()->geometry().width())
-                                           .arg(w.screen()->geometry().height()));
+    const QString size = QStringLiteral("%1x%2")
+                             .arg(w.screen()->geometry().width())
+                             .arg(w.screen()->geometry().height());
+    const QString file =
+        QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath(QStringLiteral("main-window-%1.png").arg(size));
     QVERIFY2(w.grab().save(file), qPrintable(file));
+    // On this screen no tick label, axis title or chart title is elided ("…"), in the joint
+    // curves nor in the per-joint tab (its first rows; the others are the same size).
+    auto elided = [](QChartView* view) {
+      QStringList bad;
+      for (QGraphicsItem* item : view->scene()->items()) {
+        auto* t = qgraphicsitem_cast<QGraphicsTextItem*>(item);
+        if (!t || !t->isVisible()) continue;
+        const QString text = t->toPlainText();
+        if (text.contains("...") || text.contains(QChar(0x2026))) bad << text;
+      }
+      return bad.join(" | ");
+    };
+    ResultViews* rv = w.resultViews();
+    for (int k = 0; k < 3; ++k)
+      QVERIFY2(elided(rv->chartView(k)).isEmpty(), qPrintable(elided(rv->chartView(k))));
+    rv->setCurrentWidget(rv->perJointArea());
+    QTest::qWait(100);
+    for (int k = 0; k < 3; ++k)
+      QVERIFY2(elided(rv->perJointView(0, k)).isEmpty(),
+               qPrintable(elided(rv->perJointView(0, k))));
+    const QString per_joint =
+        QDir(GAITSTUDIO_TEST_OUTPUT_DIR)
+            .filePath(QStringLiteral("main-window-per-joint-%1.png").arg(size));
+    QVERIFY2(w.grab().save(per_joint), qPrintable(per_joint));
   }
 };
 

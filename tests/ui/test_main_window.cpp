@@ -5,6 +5,7 @@
 
 #include <QtTest>
 
+#include <QAbstractButton>
 #include <QAction>
 #include <QCheckBox>
 #include <QDialogButtonBox>
@@ -208,9 +209,9 @@ class TestMainWindow : public QObject {
                                                              " velocity limit"),
              qPrintable(w.editor()->errors().begin().value()));
     QCOMPARE(*w.document()->study().joints.at(joint).velocity_radps, 4.0);
-    auto* reset = t->cellWidget(3, 4)->findChild<QPushButton*>();
-    if (!reset) reset = qobject_cast<QPushButton*>(t->cellWidget(3, 4));
+    auto* reset = qobject_cast<QAbstractButton*>(t->cellWidget(3, 4));
     QVERIFY(reset);
+    QCOMPARE(reset->objectName(), QString::fromStdString("reset_" + joint));
     reset->click();
     QVERIFY(!w.document()->study().joints.count(joint));
     QVERIFY(w.editor()->isValid());

@@ -5,6 +5,8 @@
 
 #include <QtTest>
 
+#include <QGraphicsTextItem>
+#include <QScrollArea>
 #include <QtCharts/QChartView>
 #include <QtCharts/QLegendMarker>
 
@@ -15,6 +17,7 @@
 #include "ui/charts/ground_charts.hpp"
 #include "ui/charts/joint_chart.hpp"
 #include "ui/charts/sweep_chart.hpp"
+#include "ui/widgets/result_views.hpp"
 #include "ui_fixtures.hpp"
 
 using namespace gs;
@@ -408,6 +411,150 @@ class TestCharts : public QObject {
                       view.mapFromScene(shown->mapToScene(
                           shown->mapToPosition(QPointF(0.12, 8.5), shown->feasibleGridSeries()))));
     QCOMPARE(spy.count(), 0);
+  }
+
+  void oneJointsChartDrawsItsLimitsInItsColourAndSaysHowCloseItComes() {
+    const GaitViewData& v = test::solvedPaper().view;
+    for (int i : {2, 9}) {
+      JointChart c(v, JointQuantity::Velocity, i);
+      for (int k = 0; k < 12; ++k) QCOMPARE(c.jointSeries(k) != nullptr, k == i);
+      QVERIFY(c.jointSeries(i)->isVisible());
+      // The knees share their limit; alone in its chart each is in its own colour.
+      QCOMPARE(c.upperLimitSeries(i)->pen().color(), chart_style::jointColour(i));
+      QCOMPARE(c.lowerLimitSeries(i)->pen().color(), chart_style::jointColour(i));
+      QVERIFY(c.upperLimitSeries(i)->isVisible() && c.lowerLimitSeries(i)->isVisible());
+      // The peak against the limit, computed here from the samples.
+      double peak = 0;
+      for (const Vector12d& qd : v.qd_radps) peak = std::max(peak, std::abs(qd(i)));
+      const double limit = v.limits.velocity_radps(i);
+      QCOMPARE(JointChart::limitFraction(v, JointQuantity::Velocity, i), peak / limit);
+      const QString use = QString("peak %1 rad/s, %2 % of limit")
+                              .arg(peak, 0, 'f', 2)
+                              .arg(100 * peak / limit, 0, 'f', 0);
+      QCOMPARE(JointChart::limitUse(v, JointQuantity::Velocity, i), use);
+      QCOMPARE(c.title(),
+               QString::fromStdString(v.joint_names[static_cast<std::size_t>(i)]) + " · " + use);
+    }
+    // q: the closest approach to either end of the range, inside or beyond.
+    GaitViewData w = v;
+    double lowest = 1e9;
+    for (const Vector12d& q : w.q_rad) lowest = std::min(lowest, q(2));
+    w.limits.lower_rad(2) = lowest - 0.05;
+    w.limits.upper_rad(2) = lowest + 10;
+    QCOMPARE(JointChart::limitUse(w, JointQuantity::Position, 2),
+             QString("0.050 rad inside lower limit"));
+    w.limits.lower_rad(2) = lowest + 0.25;
+    QCOMPARE(JointChart::limitUse(w, JointQuantity::Position, 2),
+             QString("0.250 rad beyond lower limit"));
+    w.limits.effort_Nm(2) = 0;  // no effort limit: nothing to say
+    QCOMPARE(JointChart::limitUse(w, JointQuantity::Torque, 2), QString());
+    QVERIFY(std::isnan(JointChart::limitFraction(w, JointQuantity::Torque, 2)));
+  }
+
+  void tickLabelsNeverDegenerateWithTheSlowServoStudy() {
+    // The paper's gait against spejbl-slow-servos.json's limits (every joint speed 4 rad/s),
+    // in the centre of a 1366x768 window: no axis label, axis title or chart title of the
+    // joint curves or of the per-joint tab is elided.
+    const auto slow = PreparedStudy::loadFile(std::string(GAITSTUDIO_RESOURCES_DIR) +
+                                              "/studies/spejbl-slow-servos.json");
+    const GaitViewData v = GaitViewData::from(*slow, test::solvedPaper().result);
+    QCOMPARE(v.limits.velocity_radps(0), 4.0);
+    ResultViews rv;
+    rv.resize(940, 440);
+    rv.setResult(v);
+    rv.setCurrentIndex(1);  // the joint curves
+    rv.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&rv));
+    auto elided = [](QChartView* view) {
+      QStringList texts, bad;
+      for (QGraphicsItem* item : view->scene()->items()) {
+        auto* t = qgraphicsitem_cast<QGraphicsTextItem*>(item);
+        if (!t || !t->isVisible()) continue;
+        const QString s = t->toPlainText();
+        texts << s;
+        if (s.contains("...") || s.contains(QChar(0x2026))) bad << s;
+      }
+      return std::pair(texts, bad);
+    };
+    for (int k = 0; k < 3; ++k) {
+      QCoreApplication::processEvents();
+      const auto [texts, bad] = elided(rv.chartView(k));
+      QVERIFY2(bad.isEmpty(), qPrintable(QString("chart %1: %2").arg(k).arg(bad.join(" | "))));
+      QVERIFY2(texts.size() > 8, qPrintable(texts.join(" | ")));  // the labels are there
+    }
+    // The 4 rad/s limits are drawn, and the velocity axis has labelled ticks on both sides.
+    QCOMPARE(rv.jointChart(1)->upperLimitSeries(0)->at(0).y(), 4.0);
+    const auto [velocity_labels, none] = elided(rv.chartView(1));
+    int numbers = 0;
+    for (const QString& l : velocity_labels) {
+      bool ok = false;
+      l.toDouble(&ok);
+      numbers += ok;
+    }
+    QVERIFY2(numbers >= 3 + 3, qPrintable(velocity_labels.join(" | ")));  // value and time ticks
+    rv.setCurrentWidget(rv.perJointArea());
+    QVERIFY(rv.perJointChart(0, 1));
+    for (int i = 0; i < 12; ++i) {
+      rv.perJointArea()->ensureWidgetVisible(rv.perJointView(i, 0));
+      QCoreApplication::processEvents();
+      for (int k = 0; k < 3; ++k) {
+        const auto [texts, bad] = elided(rv.perJointView(i, k));
+        QVERIFY2(bad.isEmpty(),
+                 qPrintable(QString("joint %1, chart %2: %3").arg(i).arg(k).arg(bad.join(" | "))));
+      }
+    }
+  }
+
+  void thePerJointTabFollowsTheCursorTheChecklistAndTheReference() {
+    const GaitViewData& v = test::solvedPaper().view;
+    ResultViews rv;
+    rv.resize(940, 600);
+    rv.setResult(v);
+    QVERIFY(!rv.perJointChart(0, 0));  // built when its tab is first shown
+    rv.setTime(0.2);
+    rv.setCurrentWidget(rv.perJointArea());
+    for (int i = 0; i < 12; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        JointChart* c = rv.perJointChart(i, k);
+        QVERIFY(c);
+        QCOMPARE(static_cast<int>(c->quantity()), k);
+        QVERIFY(c->jointSeries(i));
+        QCOMPARE(c->cursorTime_s(), 0.2);
+      }
+    }
+    rv.setTime(0.3);
+    QCOMPARE(rv.perJointChart(7, 2)->cursorTime_s(), 0.3);
+    // A click in a per-joint chart moves every cursor (the charts of the other tabs too).
+    QSignalSpy moved(&rv, &ResultViews::timeChanged);
+    rv.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&rv));
+    QChartView* view = rv.perJointView(0, 1);
+    const QPointF at = rv.perJointChart(0, 1)->mapToPosition(QPointF(0.1, 0.0));
+    QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, view->mapFromScene(at));
+    QTRY_COMPARE(moved.count(), 1);
+    QVERIFY(std::abs(rv.jointChart(0)->cursorTime_s() - 0.1) < 0.01);
+    QCOMPARE(rv.perJointChart(11, 0)->cursorTime_s(), rv.jointChart(0)->cursorTime_s());
+    // An unchecked joint's row is hidden; checked again, shown.
+    std::bitset<12> shown;
+    shown.set().reset(4);
+    rv.setJointsShown(shown);
+    QVERIFY(!rv.perJointView(4, 0)->isVisibleTo(&rv));
+    QVERIFY(rv.perJointView(5, 0)->isVisibleTo(&rv));
+    rv.setJointsShown(std::bitset<12>().set());
+    QVERIFY(rv.perJointView(4, 0)->isVisibleTo(&rv));
+    // A pinned reference is overlaid in each row, in that joint's chart only.
+    QVERIFY(rv.setReference(v, "run 1"));
+    QVERIFY(rv.perJointChart(3, 1)->referenceSeries(3));
+    QVERIFY(!rv.perJointChart(3, 1)->referenceSeries(4));
+    // A stale result says so in every per-joint title too.
+    rv.setStaleNote("stale: edited");
+    QVERIFY(rv.perJointChart(3, 1)->title().contains("stale"));
+    // A new result: the tab is built again from it, at once while it is shown.
+    GaitViewData w = v;
+    w.joint_names[0] = "renamed_joint";
+    rv.setResult(w);
+    QVERIFY(rv.perJointChart(0, 0));
+    QVERIFY(rv.perJointChart(0, 0)->title().startsWith("renamed_joint"));
   }
 };
 

@@ -17,3 +17,5 @@ endforeach()
 # The app under hostile conditions: close, cancel and open during runs and sweeps; writes onto
 # read-only and full tmpfs mounts (root only; skipped, saying why, otherwise).
 gaitstudio_qt_test(test_app_hostile SOURCES test_app_hostile.cpp widget_support.hpp THREADED TIMEOUT 900)
+# The study editor's joint table as a spreadsheet (units, multi-cell edits, mirror, paste).
+gaitstudio_qt_test(test_study_editor SOURCES test_study_editor.cpp widget_support.hpp)

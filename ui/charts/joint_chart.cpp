@@ -3,6 +3,7 @@
 #include <QtCharts/QLegendMarker>
 
 #include <algorithm>
+#include <limits>
 
 namespace gs::ui {
 namespace {
@@ -12,24 +13,94 @@ bool drawable(double v) {
   return std::isfinite(v) && std::abs(v) < 1e6;
 }
 
+QString titleOf(JointQuantity quantity) {
+  return quantity == JointQuantity::Position
+             ? QStringLiteral("Joint angles q (dashed: joint range)")
+         : quantity == JointQuantity::Velocity
+             ? QStringLiteral("Joint velocities q̇ (dashed: ±velocity limit)")
+             : QStringLiteral("Joint torques Γ (dashed: ±effort limit)");
+}
+
+QString axisTitleOf(JointQuantity quantity) {
+  return quantity == JointQuantity::Position   ? QStringLiteral("q (rad)")
+         : quantity == JointQuantity::Velocity ? QStringLiteral("q̇ (rad/s)")
+                                               : QStringLiteral("Γ (N m)");
+}
+
+const std::vector<Vector12d>& valuesOf(const GaitViewData& d, JointQuantity quantity) {
+  return quantity == JointQuantity::Position   ? d.q_rad
+         : quantity == JointQuantity::Velocity ? d.qd_radps
+                                               : d.torque_Nm;
+}
+
 }  // namespace
 
 JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, QGraphicsItem* parent)
-    : TimeChart(quantity == JointQuantity::Position
-                    ? QStringLiteral("Joint angles q (dashed: joint range)")
-                : quantity == JointQuantity::Velocity
-                    ? QStringLiteral("Joint velocities dq/dt (dashed: ±velocity limit)")
-                    : QStringLiteral("Joint torques Γ (dashed: ±effort limit)"),
-                quantity == JointQuantity::Position   ? QStringLiteral("q (rad)")
-                : quantity == JointQuantity::Velocity ? QStringLiteral("dq/dt (rad/s)")
-                                                      : QStringLiteral("Γ (N m)"),
-                d.step_duration_s, parent),
+    : TimeChart(titleOf(quantity), axisTitleOf(quantity), d.step_duration_s, parent),
       quantity_(quantity) {
-  const std::vector<Vector12d>& values = quantity == JointQuantity::Position   ? d.q_rad
-                                         : quantity == JointQuantity::Velocity ? d.qd_radps
-                                                                               : d.torque_Nm;
+  build(d, -1);
+  setJointsShown(std::bitset<12>().set());
+}
+
+JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, int joint,
+                       QGraphicsItem* parent)
+    : TimeChart(QString(), axisTitleOf(quantity), d.step_duration_s, parent), quantity_(quantity) {
+  build(d, joint);
+  const QString use = limitUse(d, quantity, joint);
+  setTitle(QString::fromStdString(d.joint_names.at(static_cast<std::size_t>(joint))) +
+           (use.isEmpty() ? QString() : QStringLiteral(" · ") + use));
+  setJointsShown(std::bitset<12>().set(static_cast<std::size_t>(joint)));
+}
+
+double JointChart::limitFraction(const GaitViewData& d, JointQuantity quantity, int i) {
+  const std::vector<Vector12d>& values = valuesOf(d, quantity);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (values.empty()) return nan;
+  if (quantity == JointQuantity::Position) {
+    const double lo = d.limits.lower_rad(i), hi = d.limits.upper_rad(i);
+    if (!drawable(lo) || !drawable(hi) || !(hi > lo)) return nan;
+    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+    double m = 0.0;
+    for (const Vector12d& x : values) m = std::max(m, std::abs(x(i) - mid) / half);
+    return m;
+  }
+  const double limit =
+      quantity == JointQuantity::Velocity ? d.limits.velocity_radps(i) : d.limits.effort_Nm(i);
+  if (!drawable(limit) || !(limit > 0)) return nan;
+  double m = 0.0;
+  for (const Vector12d& x : values) m = std::max(m, std::abs(x(i)));
+  return m / limit;
+}
+
+QString JointChart::limitUse(const GaitViewData& d, JointQuantity quantity, int i) {
+  const std::vector<Vector12d>& values = valuesOf(d, quantity);
+  if (values.empty() || !std::isfinite(limitFraction(d, quantity, i))) return {};
+  if (quantity == JointQuantity::Position) {
+    const double lo = d.limits.lower_rad(i), hi = d.limits.upper_rad(i);
+    double to_lower = std::numeric_limits<double>::infinity(), to_upper = to_lower;
+    for (const Vector12d& x : values) {
+      to_lower = std::min(to_lower, x(i) - lo);
+      to_upper = std::min(to_upper, hi - x(i));
+    }
+    const bool upper = to_upper < to_lower;
+    const double margin = upper ? to_upper : to_lower;
+    const QString which = upper ? QObject::tr("upper") : QObject::tr("lower");
+    return margin >= 0 ? QObject::tr("%1 rad inside %2 limit").arg(margin, 0, 'f', 3).arg(which)
+                       : QObject::tr("%1 rad beyond %2 limit").arg(-margin, 0, 'f', 3).arg(which);
+  }
+  double m = 0.0;
+  for (const Vector12d& x : values) m = std::max(m, std::abs(x(i)));
+  return QObject::tr("peak %1 %2, %3 % of limit")
+      .arg(m, 0, 'f', 2)
+      .arg(quantity == JointQuantity::Velocity ? QStringLiteral("rad/s") : QStringLiteral("N m"))
+      .arg(100.0 * limitFraction(d, quantity, i), 0, 'f', 0);
+}
+
+void JointChart::build(const GaitViewData& d, int only_joint) {
+  const std::vector<Vector12d>& values = valuesOf(d, quantity_);
   const std::size_t n = std::min(d.t_s.size(), values.size());
   for (int i = 0; i < 12; ++i) {
+    if (only_joint >= 0 && i != only_joint) continue;
     const auto ui = static_cast<std::size_t>(i);
     const QString name = QString::fromStdString(d.joint_names[ui]);
     const QColor colour = chart_style::jointColour(i);
@@ -41,13 +112,13 @@ JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, QGraphicsI
     joints_[ui] = s;
 
     double lo = 0, hi = 0;
-    switch (quantity) {
+    switch (quantity_) {
       case JointQuantity::Position: lo = d.limits.lower_rad(i), hi = d.limits.upper_rad(i); break;
       case JointQuantity::Velocity: hi = d.limits.velocity_radps(i), lo = -hi; break;
       case JointQuantity::Torque: hi = d.limits.effort_Nm(i), lo = -hi; break;
     }
     // Rates and efforts of 0 mean "none given" (URDF).
-    const bool rate = quantity != JointQuantity::Position;
+    const bool rate = quantity_ != JointQuantity::Position;
     if (drawable(lo) && (!rate || hi > 0))
       lower_[ui] =
           addLevel(name + QStringLiteral(" lower limit"), lo, chart_style::dashed(colour), false);
@@ -55,7 +126,6 @@ JointChart::JointChart(const GaitViewData& d, JointQuantity quantity, QGraphicsI
       upper_[ui] =
           addLevel(name + QStringLiteral(" upper limit"), hi, chart_style::dashed(colour), false);
   }
-  setJointsShown(std::bitset<12>().set());
 }
 
 void JointChart::setReference(const GaitViewData& ref) {
@@ -69,6 +139,7 @@ void JointChart::setReference(const GaitViewData& ref) {
       delete reference_[i];
       reference_[i] = nullptr;
     }
+    if (joints_[i] == nullptr) continue;  // a one-joint chart: the other joints are not drawn
     const QString name = joints_[i]->name();
     int j = -1;
     for (std::size_t k = 0; k < 12; ++k) {

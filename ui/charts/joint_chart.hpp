@@ -20,6 +20,20 @@ class JointChart : public TimeChart {
   Q_OBJECT
  public:
   JointChart(const GaitViewData& data, JointQuantity quantity, QGraphicsItem* parent = nullptr);
+  /// One joint's chart (the small multiples: one row per joint): only joint `joint`'s line,
+  /// its limits in its own colour, and a title naming the joint and its use of the limit
+  /// (limitUse). The other joints' series are null.
+  JointChart(const GaitViewData& data, JointQuantity quantity, int joint,
+             QGraphicsItem* parent = nullptr);
+
+  /// How close joint i comes to its limit over the half step, in words: for q̇ and Γ "peak
+  /// 3.24 rad/s, 81 % of limit"; for q the closest approach, "0.120 rad inside upper limit"
+  /// (or "0.050 rad beyond lower limit"); empty where the study sets no such limit.
+  static QString limitUse(const GaitViewData& data, JointQuantity quantity, int joint);
+  /// The peak's share of the limit: max |q̇| / velocity, max |Γ| / effort, and for q the
+  /// largest excursion from the range's middle over half the range (1: at a limit); NaN
+  /// where the study sets no such limit.
+  static double limitFraction(const GaitViewData& data, JointQuantity quantity, int joint);
 
   JointQuantity quantity() const { return quantity_; }
   /// Shows joint i (chain order) where bit i is set, with its limit lines (see above for
@@ -27,7 +41,8 @@ class JointChart : public TimeChart {
   void setJointsShown(std::bitset<12> shown);
   std::bitset<12> jointsShown() const { return shown_; }
 
-  /// Joint i's samples (t_s[k], value[k]) in chain order.
+  /// Joint i's samples (t_s[k], value[k]) in chain order; nullptr for the joints a one-joint
+  /// chart does not draw.
   QLineSeries* jointSeries(int i) const { return joints_.at(static_cast<std::size_t>(i)); }
   /// Overlays a pinned reference run (dash-dot, in each joint's colour, faded), by URDF joint
   /// name: joint i's line is the reference's joint of the same name, shown with joint i;
@@ -41,6 +56,7 @@ class JointChart : public TimeChart {
   QLineSeries* upperLimitSeries(int i) const { return upper_.at(static_cast<std::size_t>(i)); }
 
  private:
+  void build(const GaitViewData& data, int only_joint);
   void fitValueAxis();
   void colourLimits();
 

@@ -1,5 +1,7 @@
 #include "ui/charts/time_chart.hpp"
 
+#include <QFontMetricsF>
+
 #include "ui/charts/chart_style.hpp"
 
 #include <QtCharts/QLegendMarker>
@@ -81,7 +83,11 @@ TimeChart::TimeChart(const QString& title, const QString& value_title, double st
   cursor_ = addLine(QStringLiteral("time cursor"),
                     chart_style::solid(chart_style::cursorColour(), 1.2), false);
   cursor_->setVisible(false);
-  connect(value_axis_, &QValueAxis::rangeChanged, this, [this] { updateCursor(); });
+  connect(value_axis_, &QValueAxis::rangeChanged, this, [this] {
+    updateCursor();
+    fitValueTicks();  // a zoom or pan of the value axis
+  });
+  connect(this, &QChart::plotAreaChanged, this, [this] { fitValueTicks(); });
 }
 
 QLineSeries* TimeChart::addLine(const QString& name, const QPen& pen, bool in_legend) {
@@ -121,7 +127,32 @@ void TimeChart::setValueRange(double lo, double hi, bool pad_below) {
   const double pad = 0.05 * (hi - lo);
   value_axis_->setRange(pad_below ? lo - pad : lo, hi + pad);
   value_axis_->applyNiceNumbers();
+  fitValueTicks();
   updateCursor();
+}
+
+void TimeChart::fitValueTicks() {
+  // As many value ticks as the plot's height has room for, each label a line and a half
+  // apart, on a nice step (1, 2, 2.5 or 5 × 10^k) from 0: a squeezed chart gets fewer ticks
+  // instead of labels Qt Charts elides to "…".
+  const double height_px = plotArea().height();
+  const double span = value_axis_->max() - value_axis_->min();
+  if (!(height_px > 0) || !(span > 0) || !std::isfinite(span)) return;
+  const double label_px = QFontMetricsF(value_axis_->labelsFont()).height();
+  const double intervals = std::max(1.0, std::floor(height_px / (1.5 * label_px)));
+  const double raw = span / intervals;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * magnitude;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    if (m * magnitude >= raw * (1 - 1e-9)) {
+      step = m * magnitude;
+      break;
+    }
+  }
+  if (value_axis_->tickType() != QValueAxis::TicksDynamic)
+    value_axis_->setTickType(QValueAxis::TicksDynamic);
+  if (value_axis_->tickAnchor() != 0.0) value_axis_->setTickAnchor(0.0);
+  if (value_axis_->tickInterval() != step) value_axis_->setTickInterval(step);
 }
 
 void TimeChart::setCursorTime(double t_s) {

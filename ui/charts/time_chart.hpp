@@ -42,6 +42,12 @@ class TimeChart : public QChart {
   /// keeping the cursor spanning it.
   void setValueRange(double lo, double hi, bool pad_below = true);
 
+ public:
+  /// Spaces the value axis's ticks for the plot's height (called when the plot area or the
+  /// value range changes): at least a line and a half between labels, never elided.
+  void fitValueTicks();
+
+ protected:
  private:
   void updateCursor();
 

@@ -9,12 +9,14 @@
 #include <QFileInfo>
 #include <QFont>
 #include <QGraphicsLayout>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLineSeries>
 #include <QListWidget>
 #include <QPageSize>
 #include <QPainter>
 #include <QPdfWriter>
+#include <QScrollArea>
 #include <QSplitter>
 #include <QSvgRenderer>
 #include <QTextBrowser>
@@ -114,20 +116,46 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
     if (s != shown_) setJointsShown(s);
   });
 
+  // Small multiples: a row per joint, q | q̇ | Γ, each chart tall enough to read.
+  per_joint_ = new QScrollArea(this);
+  per_joint_->setObjectName("perJoint");
+  per_joint_->setWidgetResizable(true);
+  {
+    auto* grid_body = new QWidget(per_joint_);
+    auto* grid = new QVBoxLayout(grid_body);
+    grid->setContentsMargins(2, 2, 2, 2);
+    grid->setSpacing(0);
+    for (int i = 0; i < 12; ++i) {
+      per_joint_rows_[i] = new QWidget(grid_body);
+      auto* row = new QHBoxLayout(per_joint_rows_[i]);
+      row->setContentsMargins(0, 0, 0, 0);
+      row->setSpacing(2);
+      for (int q = 0; q < 3; ++q) {
+        QChartView* v = makeView(per_joint_rows_[i]);
+        v->setMinimumHeight(160);
+        row->addWidget(v, 1);
+        per_joint_views_[i][q] = v;
+        connectScrub(v);
+      }
+      grid->addWidget(per_joint_rows_[i]);
+    }
+    grid->addStretch(1);
+    per_joint_->setWidget(grid_body);
+  }
+  addTab(per_joint_, tr("Per joint"));
+  connect(this, &QTabWidget::currentChanged, this, [this] {
+    if (currentWidget() == per_joint_) buildPerJoint();
+  });
+
   auto* ground = new QSplitter(Qt::Vertical, this);
   force_view_ = makeView(ground);
   friction_view_ = makeView(ground);
   ground->addWidget(force_view_);
   ground->addWidget(friction_view_);
   addTab(ground, tr("Ground reaction"));
-  // A click in any chart moves the time cursor there, within the half step being played.
   for (QChartView* v :
        {joint_views_[0], joint_views_[1], joint_views_[2], force_view_, friction_view_}) {
-    connect(static_cast<TimeChartView*>(v), &TimeChartView::timeClicked, this, [this](double t) {
-      const double T = view_.step_duration_s;
-      const double step = T > 0 && std::isfinite(time_s_) ? std::floor(time_s_ / T) : 0.0;
-      setTime(step * T + std::clamp(t, 0.0, T > 0 ? T : t));
-    });
+    connectScrub(v);
   }
 
   cop_ = new CopView(this);
@@ -155,6 +183,50 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   gl_message_->setVisible(!gl_);
   tl->addWidget(gl_message_);
   addTab(three, tr("3D"));
+}
+
+void ResultViews::connectScrub(QChartView* view) {
+  // A click in a chart moves the time cursor there, within the half step being played.
+  connect(static_cast<TimeChartView*>(view), &TimeChartView::timeClicked, this, [this](double t) {
+    const double T = view_.step_duration_s;
+    const double step = T > 0 && std::isfinite(time_s_) ? std::floor(time_s_ / T) : 0.0;
+    setTime(step * T + std::clamp(t, 0.0, T > 0 ? T : t));
+  });
+}
+
+std::vector<QChartView*> ResultViews::timeChartViews() const {
+  std::vector<QChartView*> views = {joint_views_[0], joint_views_[1], joint_views_[2], force_view_,
+                                    friction_view_};
+  for (const auto& row : per_joint_views_) views.insert(views.end(), row, row + 3);
+  return views;
+}
+
+void ResultViews::buildPerJoint() {
+  if (per_joint_built_) return;
+  per_joint_built_ = true;
+  const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity,
+                              JointQuantity::Torque};
+  for (int i = 0; i < 12; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      JointChart* c = view_.empty() ? nullptr : new JointChart(view_, q[k], i);
+      per_joint_charts_[i][k] = c;
+      if (c) {
+        c->legend()->hide();
+        c->setMargins(QMargins(2, 0, 2, 0));
+        c->layout()->setContentsMargins(0, 0, 0, 0);
+        QFont f = c->titleFont();
+        f.setPointSizeF(f.pointSizeF() * 0.8);
+        f.setBold(false);
+        c->setTitleFont(f);
+        if (i < 11) c->timeAxis()->setTitleVisible(false);
+        if (reference_) c->setReference(*reference_);
+      }
+      replaceChart(per_joint_views_[i][k], c ? static_cast<QChart*>(c) : new QChart);
+    }
+    per_joint_rows_[i]->setVisible(!view_.empty() && shown_[static_cast<std::size_t>(i)]);
+  }
+  applyStaleNote();
+  setTime(time_s_);
 }
 
 bool ResultViews::openGlAvailable() {
@@ -246,6 +318,11 @@ void ResultViews::applyReference() {
   if (!reference_ || view_.empty()) return;
   for (JointChart* c : joint_charts_) {
     if (c) c->setReference(*reference_);
+  }
+  for (const auto& row : per_joint_charts_) {
+    for (JointChart* c : row) {
+      if (c) c->setReference(*reference_);
+    }
   }
   if (force_) force_->setReference(*reference_);
   // The ghost copies the scene: only when the reference or the scene changed, and only over
@@ -387,8 +464,7 @@ void ResultViews::setStaleNote(const QString& note) {
 void ResultViews::applyStaleNote() {
   // Each chart keeps its own title; a stale result adds a short mark after it (the banner
   // above the views and the summary say why).
-  for (QChartView* v :
-       {joint_views_[0], joint_views_[1], joint_views_[2], force_view_, friction_view_}) {
+  for (QChartView* v : timeChartViews()) {
     QChart* c = v ? v->chart() : nullptr;
     if (!c) continue;
     QVariant base = c->property("gsBaseTitle");
@@ -412,6 +488,14 @@ QString ResultViews::noResultHtml() {
 }
 
 void ResultViews::rebuildCharts() {
+  // The per-joint charts are built again when their tab is shown (now, if it is).
+  per_joint_built_ = false;
+  for (int i = 0; i < 12; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      per_joint_charts_[i][k] = nullptr;
+      replaceChart(per_joint_views_[i][k], new QChart);
+    }
+  }
   if (view_.empty()) {  // nothing evaluated: no stale charts of an earlier result
     for (int i = 0; i < 3; ++i) {
       joint_charts_[i] = nullptr;
@@ -429,6 +513,7 @@ void ResultViews::rebuildCharts() {
     }
     const QSignalBlocker block(joint_list_);
     joint_list_->clear();
+    for (QWidget* row : per_joint_rows_) row->hide();
     return;
   }
   const JointQuantity q[3] = {JointQuantity::Position, JointQuantity::Velocity,
@@ -471,7 +556,16 @@ void ResultViews::rebuildCharts() {
     QPixmap swatch(12, 12);
     swatch.fill(joint_charts_[0]->jointSeries(i)->color());
     item->setIcon(QIcon(swatch));
+    QStringList use;
+    for (const auto& [q, what] :
+         {std::pair{JointQuantity::Position, tr("q")}, std::pair{JointQuantity::Velocity, tr("q̇")},
+          std::pair{JointQuantity::Torque, tr("Γ")}}) {
+      const QString u = JointChart::limitUse(view_, q, i);
+      if (!u.isEmpty()) use << what + ": " + u;
+    }
+    item->setToolTip(use.join('\n'));
   }
+  if (currentWidget() == per_joint_) buildPerJoint();
   setTime(time_s_);
 }
 
@@ -480,6 +574,8 @@ void ResultViews::setJointsShown(std::bitset<12> shown) {
   for (JointChart* c : joint_charts_) {
     if (c) c->setJointsShown(shown);
   }
+  for (int i = 0; i < 12; ++i)
+    per_joint_rows_[i]->setVisible(!view_.empty() && shown[static_cast<std::size_t>(i)]);
   const QSignalBlocker block(joint_list_);
   for (int i = 0; i < joint_list_->count() && i < 12; ++i) {
     joint_list_->item(i)->setCheckState(shown[static_cast<std::size_t>(i)] ? Qt::Checked
@@ -493,6 +589,11 @@ void ResultViews::setTime(double t_s) {
   const double local = halfStepTime(t_s);
   for (JointChart* c : joint_charts_) {
     if (c) c->setCursorTime(local);
+  }
+  for (const auto& row : per_joint_charts_) {
+    for (JointChart* c : row) {
+      if (c) c->setCursorTime(local);
+    }
   }
   if (force_) force_->setCursorTime(local);
   if (friction_) friction_->setCursorTime(local);

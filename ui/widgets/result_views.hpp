@@ -9,6 +9,7 @@
 
 #include <bitset>
 #include <optional>
+#include <vector>
 
 #include "ui/core/gait_view_data.hpp"
 
@@ -16,6 +17,7 @@ class QLabel;
 class QTextBrowser;
 class QListWidget;
 class QChartView;
+class QScrollArea;
 
 namespace gs {
 class PreparedStudy;
@@ -96,6 +98,19 @@ class ResultViews : public QTabWidget {
     return i < 3 ? joint_views_[i] : i == 3 ? force_view_ : friction_view_;
   }
   CopView* copView() const { return cop_; }
+  /// The "Per joint" tab: small multiples, one row per joint (q, q̇, Γ), each limit in its
+  /// joint's colour and each title naming how close the joint comes to it. Built when the tab
+  /// is first shown after a result (rows of the joints unchecked in the checklist hidden).
+  QScrollArea* perJointArea() const { return per_joint_; }
+  /// Joint i's chart of `quantity` (0 q, 1 q̇, 2 Γ) in that tab; null until it is built.
+  JointChart* perJointChart(int joint, int quantity) const {
+    return per_joint_charts_[joint][quantity];
+  }
+  QChartView* perJointView(int joint, int quantity) const {
+    return per_joint_views_[joint][quantity];
+  }
+  /// Builds the per-joint tab's charts now if they are not of the shown result.
+  void buildPerJoint();
 
   /// The file stems exportCharts writes, in order.
   static QStringList chartNames();
@@ -119,6 +134,10 @@ class ResultViews : public QTabWidget {
   double halfStepTime(double t_s) const;
 
   void applyReference();
+  /// Every chart view that shows a TimeChart: the joint curves, the ground reaction, and the
+  /// per-joint tab's (once built).
+  std::vector<QChartView*> timeChartViews() const;
+  void connectScrub(QChartView* view);
 
   GaitViewData view_;
   std::optional<GaitViewData> reference_;
@@ -137,6 +156,11 @@ class ResultViews : public QTabWidget {
   GroundForceChart* force_ = nullptr;
   FrictionChart* friction_ = nullptr;
   CopView* cop_ = nullptr;
+  QScrollArea* per_joint_ = nullptr;
+  QWidget* per_joint_rows_[12] = {};
+  QChartView* per_joint_views_[12][3] = {};
+  JointChart* per_joint_charts_[12][3] = {};
+  bool per_joint_built_ = false;  ///< its charts are of view_ (and of reference_)
   GaitGlView* gl_ = nullptr;
   QLabel* gl_message_ = nullptr;
   std::string scene_urdf_;  // the URDF the 3D view's scene was loaded from

@@ -1,18 +1,29 @@
 #include "ui/widgets/study_editor.hpp"
 
+#include <QAbstractButton>
+#include <QApplication>
 #include <QCheckBox>
+#include <QClipboard>
+#include <QComboBox>
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QInputDialog>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QLineEdit>
 #include <QLocale>
+#include <QMenu>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QScrollArea>
+#include <QSet>
+#include <QSettings>
+#include <QStyledItemDelegate>
 #include <QTableWidget>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -84,23 +95,63 @@ double urdfLimit(const JointLimits& l, int column) {
   }
 }
 
-/// The other side's joint by the usual name patterns (l_/r_, left/Left/right/Right, L_/R_,
-/// _l/_r), among `names`; empty if none.
-std::string mirrorJoint(const std::string& name, const std::vector<std::string>& names) {
+/// The other side's joint by the usual name patterns (l_/r_, L_/R_, left/right, Left/Right,
+/// _l/_r, _L/_R, tried at every place they occur), among `names`; empty if none. `is_left`
+/// says whether `name` is the left one.
+std::string mirrorJoint(const std::string& name, const std::vector<std::string>& names,
+                        bool* is_left = nullptr) {
   static const std::pair<const char*, const char*> kPairs[] = {
       {"l_", "r_"}, {"L_", "R_"}, {"left", "right"}, {"Left", "Right"}, {"_l", "_r"}, {"_L", "_R"}};
   for (const auto& [a, b] : kPairs) {
     for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
-      const std::size_t at = name.find(from);
-      if (at == std::string::npos) continue;
-      std::string other = name;
-      other.replace(at, std::string_view(from).size(), to);
-      if (other != name && std::find(names.begin(), names.end(), other) != names.end())
-        return other;
+      const std::string_view f(from);
+      for (std::size_t at = name.find(f); at != std::string::npos; at = name.find(f, at + 1)) {
+        std::string other = name;
+        other.replace(at, f.size(), to);
+        if (other != name && std::find(names.begin(), names.end(), other) != names.end()) {
+          if (is_left) *is_left = from == a;
+          return other;
+        }
+      }
     }
   }
   return {};
 }
+
+LimitQuantity quantityOf(int column) {
+  return column == kVelocity ? LimitQuantity::Rate
+         : column == kEffort ? LimitQuantity::Torque
+                             : LimitQuantity::Angle;
+}
+
+QString columnName(int column) {
+  switch (column) {
+    case kLower: return QObject::tr("lower limit");
+    case kUpper: return QObject::tr("upper limit");
+    case kVelocity: return QObject::tr("velocity limit");
+    default: return QObject::tr("effort limit");
+  }
+}
+
+/// A menu entry that calls `f` (in `context`'s thread and lifetime).
+template <class F>
+QAction* addEntry(QMenu* menu, const QString& text, QObject* context, F f) {
+  QAction* a = menu->addAction(text);
+  QObject::connect(a, &QAction::triggered, context, std::move(f));
+  return a;
+}
+
+/// The joint table shows each limit to 6 significant digits; the cell holds (and its editor
+/// and Ctrl+C give) the value as stored.
+class LimitDelegate : public QStyledItemDelegate {
+ public:
+  using QStyledItemDelegate::QStyledItemDelegate;
+  QString displayText(const QVariant& value, const QLocale& locale) const override {
+    bool ok = false;
+    const double v = QLocale::c().toDouble(value.toString(), &ok);
+    return ok ? QLocale::c().toString(v, 'g', 6) : QStyledItemDelegate::displayText(value, locale);
+  }
+};
 
 }  // namespace
 
@@ -230,16 +281,98 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
 
   auto* jbox = new QGroupBox(tr("Joint limits (URDF defaults; overrides in bold)"), body);
   auto* jl = new QVBoxLayout(jbox);
+  {
+    QSettings settings;
+    units_.angle = settings.value("editor/angleUnit").toString() == QLatin1String("deg")
+                       ? AngleUnit::Degree
+                       : AngleUnit::Radian;
+    const QString rate = settings.value("editor/rateUnit").toString();
+    units_.rate = rate == QLatin1String("rpm")     ? RateUnit::Rpm
+                  : rate == QLatin1String("deg/s") ? RateUnit::DegreePerSecond
+                                                   : RateUnit::RadianPerSecond;
+  }
+  auto* tools = new QHBoxLayout;
+  tools->setContentsMargins(0, 0, 0, 0);
+  auto* set_all = new QToolButton(jbox);
+  set_all->setObjectName("setForAllJoints");
+  set_all->setText(tr("Set for all joints"));
+  set_all->setPopupMode(QToolButton::InstantPopup);
+  set_all->setToolTip(tr("One limit of every leg joint at once (one undo step)"));
+  auto* set_menu = new QMenu(set_all);
+  for (int c = 0; c < kReset; ++c) {
+    addEntry(set_menu, tr("%1…").arg(columnName(c)), this, [this, c] {
+      bool ok = false;
+      const QString text = QInputDialog::getText(
+          this, tr("Set for all joints"),
+          tr("The %1 of all 12 leg joints, in %2 (or type a unit):")
+              .arg(columnName(c), unitSymbol(quantityOf(c), units_)),
+          QLineEdit::Normal, joints_->item(0, c) ? joints_->item(0, c)->text() : QString(), &ok);
+      if (ok) setForAllJoints(c, text);
+    });
+  }
+  set_all->setMenu(set_menu);
+  tools->addWidget(set_all);
+  auto* mirror = new QToolButton(jbox);
+  mirror->setObjectName("mirrorLimits");
+  mirror->setText(tr("Mirror"));
+  mirror->setPopupMode(QToolButton::InstantPopup);
+  mirror->setToolTip(tr("Give one leg the mirror image of the other's limits"));
+  auto* mirror_menu = new QMenu(mirror);
+  addEntry(mirror_menu, tr("Left leg → right leg"), this, [this] { mirrorLimits(true); });
+  addEntry(mirror_menu, tr("Right leg → left leg"), this, [this] { mirrorLimits(false); });
+  mirror->setMenu(mirror_menu);
+  tools->addWidget(mirror);
+  tools->addStretch(1);
+  angle_unit_ = new QComboBox(jbox);
+  angle_unit_->setObjectName("angleUnit");
+  angle_unit_->addItems({"rad", "deg"});
+  angle_unit_->setToolTip(tr("Angles shown in"));
+  angle_unit_->setCurrentIndex(units_.angle == AngleUnit::Degree ? 1 : 0);
+  tools->addWidget(angle_unit_);
+  rate_unit_ = new QComboBox(jbox);
+  rate_unit_->setObjectName("rateUnit");
+  rate_unit_->addItems({"rad/s", "rpm", "deg/s"});
+  rate_unit_->setToolTip(tr("Joint speeds shown in"));
+  rate_unit_->setCurrentIndex(static_cast<int>(units_.rate));
+  tools->addWidget(rate_unit_);
+  auto units_changed = [this] {
+    LimitUnits u;
+    u.angle = angle_unit_->currentIndex() == 1 ? AngleUnit::Degree : AngleUnit::Radian;
+    u.rate = static_cast<RateUnit>(std::clamp(rate_unit_->currentIndex(), 0, 2));
+    setLimitUnits(u);
+  };
+  connect(angle_unit_, &QComboBox::currentIndexChanged, this, units_changed);
+  connect(rate_unit_, &QComboBox::currentIndexChanged, this, units_changed);
+  jl->addLayout(tools);
+
   joints_ = new QTableWidget(12, kColumns, jbox);
-  joints_->setHorizontalHeaderLabels({tr("lower (rad)"), tr("upper (rad)"), tr("velocity (rad/s)"),
-                                      tr("effort (N m)"), QString()});
+  joints_->setItemDelegate(new LimitDelegate(joints_));
+  joints_->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  joints_->setSelectionBehavior(QAbstractItemView::SelectItems);
+  joints_->setContextMenuPolicy(Qt::CustomContextMenu);
+  joints_->setToolTip(
+      tr("Select several cells and type once to set them all; Delete: back to the URDF; "
+         "Ctrl+C / Ctrl+V: copy and paste; right-click for more. A value may name its unit: "
+         "30 rpm, 90°, 1.5 N·m."));
+  joints_->installEventFilter(this);
+  connect(joints_, &QWidget::customContextMenuRequested, this, &StudyEditor::showJointMenu);
   joints_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  joints_->setMinimumHeight(12 * 26 + 30);
+  // The table is as tall and as wide as its cells: the dock scrolls, not the table inside it.
+  joints_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  joints_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  joints_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
+  joints_->setSizePolicy(QSizePolicy::Minimum, QSizePolicy::Fixed);
+  updateJointHeaders();
   jl->addWidget(joints_);
   joint_message_ = new QLabel(jbox);
   joint_message_->setWordWrap(true);
   joint_message_->setStyleSheet("color: #b00020");
   jl->addWidget(joint_message_);
+  joint_note_ = new QLabel(jbox);
+  joint_note_->setObjectName("jointNote");
+  joint_note_->setWordWrap(true);
+  joint_note_->hide();
+  jl->addWidget(joint_note_);
   layout->addWidget(jbox);
 
   // Everything that is not a leg: held at a posture, its subtree merged into the link it
@@ -252,6 +385,9 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   locked_->setWordWrap(false);
   locked_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   locked_->horizontalHeader()->setStretchLastSection(true);
+  locked_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  locked_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
+  locked_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
   ll->addWidget(locked_);
   locked_message_ = new QLabel(locked_box_);
   locked_message_->setWordWrap(true);
@@ -488,6 +624,17 @@ void StudyEditor::retryRefused(const QString& changed) {
 void StudyEditor::onCellChanged(QTableWidgetItem* item) {
   if (refreshing_ || item->column() >= kReset) return;
   const int row = item->row(), col = item->column();
+  // Typed into one of several selected cells: the value goes into all of them.
+  if (!retrying_ && item->isSelected()) {
+    const QList<QTableWidgetItem*> selected = selectedLimitCells();
+    if (selected.size() > 1) {
+      QList<CellText> cells;
+      for (const QTableWidgetItem* c : selected)
+        cells.append({c->row(), c->column(), item->text()});
+      if (!setCells(cells).isEmpty()) refreshJoints();  // refused: the study's values back
+      return;
+    }
+  }
   const std::string joint = doc_->prepared().chain().joints()[row].name;
   const QString key =
       QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(joint), kJointKeys[col]);
@@ -500,7 +647,7 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
     refreshing_ = false;
     setError(key, message.isEmpty() ? QString() : inWords(key, message, item->text()));
   };
-  if (!parseNumber(item->text(), false, v, why)) {
+  if (!parseLimit(item->text(), quantityOf(col), units_, v, why)) {
     mark(why);
     refused_cells_.insert(key, item);
     return;
@@ -518,6 +665,333 @@ void StudyEditor::onCellChanged(QTableWidgetItem* item) {
   } else {
     refused_cells_.insert(key, item);
   }
+}
+
+QList<QTableWidgetItem*> StudyEditor::selectedLimitCells() const {
+  QList<QTableWidgetItem*> cells;
+  for (QTableWidgetItem* c : joints_->selectedItems()) {
+    if (c->column() < kReset) cells.append(c);
+  }
+  std::sort(cells.begin(), cells.end(), [](const QTableWidgetItem* a, const QTableWidgetItem* b) {
+    return std::pair(a->row(), a->column()) < std::pair(b->row(), b->column());
+  });
+  return cells;
+}
+
+void StudyEditor::setJointNote(const QString& text, bool refused) {
+  joint_note_->setText(text);
+  joint_note_->setStyleSheet(refused ? QStringLiteral("color: #b00020")
+                                     : QStringLiteral("color: #455a64"));
+  joint_note_->setVisible(!text.isEmpty());
+}
+
+QString StudyEditor::applyCells(const std::vector<CellChange>& changes,
+                                const QString& description) {
+  const StanceChain& chain = doc_->prepared().chain();
+  refreshing_ = true;
+  const QString error =
+      doc_->edit(QStringLiteral("$.joints.*#%1").arg(++bulk_serial_), description, [&](Study& s) {
+        for (const CellChange& c : changes) {
+          const std::string& joint = chain.joints()[static_cast<std::size_t>(c.row)].name;
+          overrideField(s.joints[joint], c.column) = c.si;
+          const JointLimitOverride& o = s.joints[joint];
+          if (!o.lower_rad && !o.upper_rad && !o.velocity_radps && !o.effort_Nm)
+            s.joints.erase(joint);
+        }
+      });
+  refreshing_ = false;
+  if (!error.isEmpty()) {
+    // The engine names the entry it refused: say it in words, after what was asked.
+    static const QRegularExpression lead(QStringLiteral(R"(^(?:\$\.)?(\w+\.[^:\s]+): )"));
+    const auto m = lead.match(error);
+    const QString words =
+        m.hasMatch() ? inWords(QStringLiteral("$.") + m.captured(1), error, {}) : error;
+    setJointNote(tr("%1: refused, nothing changed. %2").arg(description, words), true);
+    return words;
+  }
+  // The cells set hold their values now: no refused text of theirs is kept.
+  for (const CellChange& c : changes) {
+    const QString key =
+        QStringLiteral("$.joints.%1.%2")
+            .arg(QString::fromStdString(chain.joints()[static_cast<std::size_t>(c.row)].name),
+                 kJointKeys[c.column]);
+    refused_cells_.remove(key);
+    if (errors_.contains(key)) setError(key, {});
+  }
+  setJointNote(description + ".", false);
+  refreshJoints();
+  return {};
+}
+
+QString StudyEditor::setCells(const QList<CellText>& cells) {
+  const StanceChain& chain = doc_->prepared().chain();
+  std::vector<CellChange> changes;
+  QStringList joints;
+  QSet<int> columns;
+  QSet<QString> values;
+  for (const CellText& c : cells) {
+    if (c.row < 0 || c.row >= 12 || c.column < 0 || c.column >= kReset) continue;
+    const QString joint =
+        QString::fromStdString(chain.joints()[static_cast<std::size_t>(c.row)].name);
+    const QString key = QStringLiteral("$.joints.%1.%2").arg(joint, kJointKeys[c.column]);
+    double v = 0;
+    QString why;
+    if (!parseLimit(c.text, quantityOf(c.column), units_, v, why)) {
+      const QString words = inWords(key, why, c.text);
+      setJointNote(tr("Nothing changed: %1").arg(words), true);
+      return words;
+    }
+    changes.push_back({c.row, c.column, v});
+    if (!joints.contains(joint)) joints << joint;
+    columns.insert(c.column);
+    values.insert(formatLimit(v, quantityOf(c.column), units_) + " " +
+                  unitSymbol(quantityOf(c.column), units_));
+  }
+  if (changes.empty()) return {};
+  QString description;
+  const QString who = joints.size() == 12  ? tr("all 12 joints")
+                      : joints.size() <= 3 ? joints.join(", ")
+                                           : tr("%1 joints").arg(joints.size());
+  if (columns.size() == 1 && values.size() == 1) {
+    description =
+        tr("Set the %1 of %2 to %3").arg(columnName(*columns.begin()), who, *values.begin());
+  } else {
+    description = tr("Set %1 joint limits of %2").arg(changes.size()).arg(who);
+  }
+  return applyCells(changes, description);
+}
+
+QString StudyEditor::resetCells(const QList<QPair<int, int>>& cells) {
+  std::vector<CellChange> changes;
+  QStringList joints;
+  const StanceChain& chain = doc_->prepared().chain();
+  for (const auto& [row, column] : cells) {
+    if (row < 0 || row >= 12 || column < 0 || column >= kReset) continue;
+    changes.push_back({row, column, std::nullopt});
+    const QString joint =
+        QString::fromStdString(chain.joints()[static_cast<std::size_t>(row)].name);
+    if (!joints.contains(joint)) joints << joint;
+  }
+  if (changes.empty()) return {};
+  const QString who = joints.size() <= 3 ? joints.join(", ") : tr("%1 joints").arg(joints.size());
+  return applyCells(
+      changes,
+      changes.size() == 1
+          ? tr("Reset the %1 of %2 to the URDF's").arg(columnName(changes.front().column), who)
+          : tr("Reset %1 limits of %2 to the URDF's").arg(changes.size()).arg(who));
+}
+
+QString StudyEditor::setForAllJoints(int column, const QString& text) {
+  QList<CellText> cells;
+  for (int row = 0; row < 12; ++row) cells.append({row, column, text});
+  return setCells(cells);
+}
+
+QString StudyEditor::mirrorLimits(bool left_to_right) {
+  const StanceChain& chain = doc_->prepared().chain();
+  const Model& model = doc_->prepared().model();
+  const Study& study = doc_->study();
+  std::vector<std::string> names;
+  for (const auto& j : chain.joints()) names.push_back(j.name);
+  auto urdf = [&](std::size_t i) -> const JointLimits& {
+    return model.joints()[chain.joints()[i].urdf_joint].limits;
+  };
+  auto near = [](double a, double b) {
+    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
+  };
+  std::vector<CellChange> changes;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    bool is_left = false;
+    const std::string other = mirrorJoint(names[i], names, &is_left);
+    if (other.empty() || is_left != left_to_right) continue;
+    const auto j =
+        static_cast<std::size_t>(std::find(names.begin(), names.end(), other) - names.begin());
+    const JointLimits& us = urdf(i);
+    const JointLimits& ut = urdf(j);
+    double src[4] = {us.lower_rad, us.upper_rad, us.velocity_radps, us.effort_Nm};
+    if (const auto o = study.joints.find(names[i]); o != study.joints.end()) {
+      for (int c = 0; c < kReset; ++c) {
+        if (const auto& v = overrideField(const_cast<JointLimitOverride&>(o->second), c))
+          src[c] = *v;
+      }
+    }
+    // The pair's URDF ranges say how its axes mirror: the same range, or each other's negation.
+    const bool same = near(ut.lower_rad, us.lower_rad) && near(ut.upper_rad, us.upper_rad);
+    const bool negated = near(ut.lower_rad, -us.upper_rad) && near(ut.upper_rad, -us.lower_rad);
+    const double target[4] = {!same && negated ? -src[kUpper] : src[kLower],
+                              !same && negated ? -src[kLower] : src[kUpper], src[kVelocity],
+                              src[kEffort]};
+    const double target_urdf[4] = {ut.lower_rad, ut.upper_rad, ut.velocity_radps, ut.effort_Nm};
+    for (int c = 0; c < kReset; ++c) {
+      changes.push_back({static_cast<int>(j), c,
+                         target[c] == target_urdf[c] ? std::nullopt : std::optional(target[c])});
+    }
+  }
+  if (changes.empty()) {
+    const QString why =
+        tr("No joint pairs found by name (l_/r_, left/right, L_/R_, _l/_r): "
+           "nothing to mirror.");
+    setJointNote(why, true);
+    return why;
+  }
+  return applyCells(changes, left_to_right ? tr("Mirror the left leg's limits onto the right leg")
+                                           : tr("Mirror the right leg's limits onto the left leg"));
+}
+
+QString StudyEditor::selectionText() const {
+  const QList<QTableWidgetItem*> cells = selectedLimitCells();
+  if (cells.isEmpty()) return {};
+  int top = 12, bottom = -1, left = kReset, right = -1;
+  for (const QTableWidgetItem* c : cells) {
+    top = std::min(top, c->row()), bottom = std::max(bottom, c->row());
+    left = std::min(left, c->column()), right = std::max(right, c->column());
+  }
+  QStringList rows;
+  for (int r = top; r <= bottom; ++r) {
+    QStringList line;
+    for (int c = left; c <= right; ++c) {
+      const QTableWidgetItem* item = joints_->item(r, c);
+      line << (item && item->isSelected() ? item->text() : QString());
+    }
+    rows << line.join('\t');
+  }
+  return rows.join('\n');
+}
+
+QString StudyEditor::pasteText(const QString& text) {
+  QStringList lines = text.split('\n');
+  while (!lines.isEmpty() && lines.last().trimmed().isEmpty()) lines.removeLast();
+  if (lines.isEmpty()) return {};
+  QList<QStringList> block;
+  for (QString line : lines) block.append(line.remove('\r').split('\t'));
+  const QList<QTableWidgetItem*> selected = selectedLimitCells();
+  QList<CellText> cells;
+  if (block.size() == 1 && block.front().size() == 1) {
+    QList<QTableWidgetItem*> targets = selected;
+    if (targets.isEmpty() && joints_->currentItem() && joints_->currentItem()->column() < kReset)
+      targets.append(joints_->currentItem());
+    for (const QTableWidgetItem* c : targets)
+      cells.append({c->row(), c->column(), block.front().front()});
+  } else {
+    int top = 12, left = kReset;
+    for (const QTableWidgetItem* c : selected) {
+      top = std::min(top, c->row());
+      left = std::min(left, c->column());
+    }
+    if (selected.isEmpty() && joints_->currentItem())
+      top = joints_->currentRow(), left = joints_->currentColumn();
+    if (top >= 12 || left >= kReset) return {};
+    for (int r = 0; r < block.size(); ++r) {
+      for (int c = 0; c < block[r].size(); ++c) {
+        if (block[r][c].trimmed().isEmpty()) continue;  // an empty cell of the block: kept
+        if (top + r >= 12 || left + c >= kReset) {
+          const QString why =
+              tr("The pasted block (%1 × %2) does not fit at %3's %4")
+                  .arg(block.size())
+                  .arg(block[r].size())
+                  .arg(QString::fromStdString(
+                           doc_->prepared().chain().joints()[static_cast<std::size_t>(top)].name),
+                       columnName(left));
+          setJointNote(tr("Nothing pasted: %1.").arg(why), true);
+          return why;
+        }
+        cells.append({top + r, left + c, block[r][c]});
+      }
+    }
+  }
+  return setCells(cells);
+}
+
+void StudyEditor::setLimitUnits(LimitUnits units) {
+  units_ = units;
+  {
+    const QSignalBlocker a(angle_unit_), b(rate_unit_);
+    angle_unit_->setCurrentIndex(units.angle == AngleUnit::Degree ? 1 : 0);
+    rate_unit_->setCurrentIndex(static_cast<int>(units.rate));
+  }
+  QSettings settings;
+  settings.setValue("editor/angleUnit", unitSymbol(LimitQuantity::Angle, units));
+  settings.setValue("editor/rateUnit", unitSymbol(LimitQuantity::Rate, units));
+  // Refused cells keep what was typed, in the unit it was typed in: they stay as they are.
+  updateJointHeaders();
+  refreshJoints();
+}
+
+void StudyEditor::updateJointHeaders() {
+  joints_->setHorizontalHeaderLabels(
+      {tr("lower\n(%1)").arg(unitSymbol(LimitQuantity::Angle, units_)),
+       tr("upper\n(%1)").arg(unitSymbol(LimitQuantity::Angle, units_)),
+       tr("velocity\n(%1)").arg(unitSymbol(LimitQuantity::Rate, units_)),
+       tr("effort\n(%1)").arg(unitSymbol(LimitQuantity::Torque, units_)), QString()});
+}
+
+void StudyEditor::fitJointTable() {
+  // As tall as its rows: no scroll bar of its own inside the dock's.
+  for (QTableWidget* t : {joints_, locked_}) {
+    const int header =
+        std::max(t->horizontalHeader()->height(), t->horizontalHeader()->sizeHint().height());
+    t->setFixedHeight(header + t->verticalHeader()->length() + 2 * t->frameWidth() + 1);
+  }
+}
+
+void StudyEditor::showJointMenu(const QPoint& at) {
+  QTableWidgetItem* under = joints_->itemAt(at);
+  const int column = under ? under->column() : joints_->currentColumn();
+  QMenu menu(this);
+  const QList<QTableWidgetItem*> selected = selectedLimitCells();
+  if (column >= 0 && column < kReset) {
+    addEntry(&menu, tr("Set the %1 of all joints…").arg(columnName(column)), this, [this, column] {
+      bool ok = false;
+      const QString text = QInputDialog::getText(
+          this, tr("Set for all joints"),
+          tr("The %1 of all 12 leg joints, in %2 (or type a unit):")
+              .arg(columnName(column), unitSymbol(quantityOf(column), units_)),
+          QLineEdit::Normal, joints_->currentItem() ? joints_->currentItem()->text() : QString(),
+          &ok);
+      if (ok) setForAllJoints(column, text);
+    });
+  }
+  QAction* reset = addEntry(&menu, tr("Reset the selected cells to the URDF"), this, [this] {
+    QList<QPair<int, int>> cells;
+    for (const QTableWidgetItem* c : selectedLimitCells()) cells.append({c->row(), c->column()});
+    resetCells(cells);
+  });
+  reset->setShortcut(QKeySequence::Delete);
+  reset->setEnabled(!selected.isEmpty());
+  menu.addSeparator();
+  QAction* copy = addEntry(&menu, tr("Copy"), this,
+                           [this] { QApplication::clipboard()->setText(selectionText()); });
+  copy->setShortcut(QKeySequence::Copy);
+  copy->setEnabled(!selected.isEmpty());
+  QAction* paste =
+      addEntry(&menu, tr("Paste"), this, [this] { pasteText(QApplication::clipboard()->text()); });
+  paste->setShortcut(QKeySequence::Paste);
+  menu.addSeparator();
+  addEntry(&menu, tr("Mirror left leg → right leg"), this, [this] { mirrorLimits(true); });
+  addEntry(&menu, tr("Mirror right leg → left leg"), this, [this] { mirrorLimits(false); });
+  menu.exec(joints_->viewport()->mapToGlobal(at));
+}
+
+bool StudyEditor::eventFilter(QObject* watched, QEvent* event) {
+  // (While a cell is being edited its editor has the keys: they do not reach the table.)
+  if (watched == joints_ && event->type() == QEvent::KeyPress) {
+    auto* key = static_cast<QKeyEvent*>(event);
+    if (key->matches(QKeySequence::Copy)) {
+      QApplication::clipboard()->setText(selectionText());
+      return true;
+    }
+    if (key->matches(QKeySequence::Paste)) {
+      pasteText(QApplication::clipboard()->text());
+      return true;
+    }
+    if (key->key() == Qt::Key_Delete || key->key() == Qt::Key_Backspace) {
+      QList<QPair<int, int>> cells;
+      for (const QTableWidgetItem* c : selectedLimitCells()) cells.append({c->row(), c->column()});
+      resetCells(cells);
+      return true;
+    }
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 void StudyEditor::onLockedChanged(QTableWidgetItem* item) {
@@ -615,7 +1089,7 @@ void StudyEditor::refreshLocked() {
     from->setFlags(Qt::ItemIsEnabled);
   }
   locked_->setVerticalHeaderLabels(names);
-  locked_->setMinimumHeight(std::min<int>(8, static_cast<int>(locked.size())) * 26 + 30);
+  fitJointTable();
   refreshing_ = false;
 }
 
@@ -636,6 +1110,7 @@ void StudyEditor::resetJoint(int row) {
 }
 
 void StudyEditor::refresh() {
+  setJointNote({}, false);  // another study, or undo/redo: the last bulk edit's note is old
   refreshing_ = true;
   const Study& s = doc_->study();
   const QStringList keys = errors_.keys();
@@ -684,23 +1159,30 @@ void StudyEditor::refreshJoints() {
       const QString key =
           QStringLiteral("$.joints.%1.%2").arg(QString::fromStdString(name), kJointKeys[c]);
       if (refused_cells_.contains(key)) continue;  // keeps what was typed, marked, until it fits
-      item->setText(formatNumber(o ? *o : urdfLimit(urdf, c), false));
+      const LimitQuantity q = quantityOf(c);
+      item->setText(formatLimit(o ? *o : urdfLimit(urdf, c), q, units_));
       QFont f = item->font();
       f.setBold(o.has_value());
       item->setFont(f);
       item->setBackground(o ? QBrush(QColor(255, 248, 200)) : QBrush());
-      item->setToolTip(o ? tr("override (URDF: %1)").arg(formatNumber(urdfLimit(urdf, c), false))
-                         : tr("URDF default"));
+      const QString unit = unitSymbol(q, units_);
+      item->setToolTip(
+          o ? tr("%1 %2, override (URDF: %3 %2)")
+                  .arg(formatLimit(*o, q, units_), unit, formatLimit(urdfLimit(urdf, c), q, units_))
+            : tr("%1 %2, URDF default").arg(item->text(), unit));
     }
     if (!joints_->cellWidget(i, kReset)) {
-      auto* reset = new QPushButton(tr("Reset"), joints_);
+      auto* reset = new QToolButton(joints_);
+      reset->setText(QStringLiteral("↺"));
+      reset->setAutoRaise(true);
       reset->setObjectName(QStringLiteral("reset_%1").arg(QString::fromStdString(name)));
-      reset->setToolTip(tr("Back to the URDF's limits for this joint"));
-      connect(reset, &QPushButton::clicked, this, [this, i] { resetJoint(i); });
+      reset->setToolTip(tr("Back to the URDF's limits for %1").arg(QString::fromStdString(name)));
+      connect(reset, &QToolButton::clicked, this, [this, i] { resetJoint(i); });
       joints_->setCellWidget(i, kReset, reset);
     }
     joints_->cellWidget(i, kReset)->setEnabled(ov != s.joints.end());
   }
+  fitJointTable();
   refreshing_ = false;
 }
 

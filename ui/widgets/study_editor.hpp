@@ -6,9 +6,14 @@
 // invalid (the app disables Run).
 
 #include <QHash>
+#include <QList>
 #include <QWidget>
 
 #include <functional>
+#include <optional>
+#include <vector>
+
+#include "ui/core/units.hpp"
 
 class QFormLayout;
 class QLabel;
@@ -17,6 +22,7 @@ class QCheckBox;
 class QGroupBox;
 class QTableWidget;
 class QTableWidgetItem;
+class QComboBox;
 
 namespace gs {
 struct Study;
@@ -55,6 +61,42 @@ class StudyEditor : public QWidget {
   QTableWidget* lockedTable() const { return locked_; }
   QCheckBox* imposedSpeedCheck() const { return imposed_check_; }
 
+  // The joint table edits like a spreadsheet: select several cells (Shift, Ctrl, drag) and
+  // type once to set them all; Delete puts the selected cells back to the URDF's values;
+  // Ctrl+C / Ctrl+V copy and paste tab-separated blocks (one value pasted fills the
+  // selection). Each of these, and the two below, is one undo step.
+
+  /// A joint-table cell: row (chain order) and column (0 lower, 1 upper, 2 velocity, 3
+  /// effort), with the text typed or pasted into it.
+  struct CellText {
+    int row = 0;
+    int column = 0;
+    QString text;
+  };
+  /// Sets the cells to their texts (in the shown units unless a text names its own, see
+  /// parseLimit) as one edit. Returns the refusal in words (nothing changed), or empty.
+  QString setCells(const QList<CellText>& cells);
+  /// Puts the cells (row, column) back to the URDF's values: one edit; empty on success.
+  QString resetCells(const QList<QPair<int, int>>& cells);
+  /// Sets `column` of every leg joint to `text`: one edit; empty on success.
+  QString setForAllJoints(int column, const QString& text);
+  /// Gives the other leg the mirror image of one leg's limits (left → right when
+  /// `left_to_right`), joints paired by name (l_/r_, left/right, L_/R_, _l/_r). Speeds and
+  /// efforts are copied; a range is copied, or negated and swapped where the URDF's own
+  /// ranges of the pair are each other's negation (a mirrored roll or yaw axis). A target
+  /// field equal to its URDF value is no override. One edit; empty on success.
+  QString mirrorLimits(bool left_to_right);
+  /// The selected cells' texts as rows of tab-separated values (what Ctrl+C copies).
+  QString selectionText() const;
+  /// Pastes `text` (tab-separated rows) at the selection: one value fills every selected
+  /// cell, a block starts at the top-left selected cell. Empty on success.
+  QString pasteText(const QString& text);
+  /// The units the joint table shows (and reads a value without a unit in). Remembered.
+  LimitUnits limitUnits() const { return units_; }
+  void setLimitUnits(LimitUnits units);
+  /// Under the joint table: what the last bulk edit did, or why it was refused.
+  QLabel* jointNote() const { return joint_note_; }
+
  Q_SIGNALS:
   void validityChanged(bool valid);
   /// Any refused entry appeared, changed its message or went away.
@@ -86,6 +128,20 @@ class StudyEditor : public QWidget {
   QString inWords(const QString& key, const QString& message, const QString& typed) const;
   void resetJoint(int row);
   void retryRefused(const QString& changed);
+  /// Applies per-cell changes (SI value, or nullopt for the URDF's) as one edit described
+  /// by `description`; shows the outcome under the table. Empty on success.
+  struct CellChange {
+    int row = 0;
+    int column = 0;
+    std::optional<double> si;
+  };
+  QString applyCells(const std::vector<CellChange>& changes, const QString& description);
+  void setJointNote(const QString& text, bool refused);
+  QList<QTableWidgetItem*> selectedLimitCells() const;
+  void showJointMenu(const QPoint& at);
+  bool eventFilter(QObject* watched, QEvent* event) override;
+  void updateJointHeaders();
+  void fitJointTable();
 
   StudyDocument* doc_;
   QHash<QString, Field> fields_;
@@ -94,6 +150,11 @@ class StudyEditor : public QWidget {
   QCheckBox* imposed_check_ = nullptr;
   QTableWidget* joints_ = nullptr;
   QLabel* joint_message_ = nullptr;
+  QLabel* joint_note_ = nullptr;
+  QComboBox* angle_unit_ = nullptr;
+  QComboBox* rate_unit_ = nullptr;
+  LimitUnits units_;
+  int bulk_serial_ = 0;  ///< each bulk edit its own undo step (no merging)
   QGroupBox* locked_box_ = nullptr;
   QTableWidget* locked_ = nullptr;
   QLabel* locked_message_ = nullptr;
