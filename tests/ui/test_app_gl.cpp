@@ -344,13 +344,16 @@ class TestAppGl : public QObject {
       return bad.join(" | ");
     };
     ResultViews* rv = w.resultViews();
-    for (int k = 0; k < 3; ++k)
-      QVERIFY2(elided(rv->chartView(k)).isEmpty(), qPrintable(elided(rv->chartView(k))));
+    // (The ticks are spaced from the event loop once a chart is laid out: waited for.)
+    for (int k = 0; k < 3; ++k) {
+      QTRY_VERIFY2_WITH_TIMEOUT(elided(rv->chartView(k)).isEmpty(),
+                                qPrintable(elided(rv->chartView(k))), 10000);
+    }
     rv->setCurrentWidget(rv->perJointArea());
-    QTest::qWait(100);
-    for (int k = 0; k < 3; ++k)
-      QVERIFY2(elided(rv->perJointView(0, k)).isEmpty(),
-               qPrintable(elided(rv->perJointView(0, k))));
+    for (int k = 0; k < 3; ++k) {
+      QTRY_VERIFY2_WITH_TIMEOUT(elided(rv->perJointView(0, k)).isEmpty(),
+                                qPrintable(elided(rv->perJointView(0, k))), 10000);
+    }
     const QString per_joint =
         QDir(GAITSTUDIO_TEST_OUTPUT_DIR)
             .filePath(QStringLiteral("main-window-per-joint-%1.png").arg(size));

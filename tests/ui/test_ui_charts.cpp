@@ -476,10 +476,14 @@ class TestCharts : public QObject {
       }
       return std::pair(texts, bad);
     };
+    // The charts lay out, then space their ticks from the event loop: wait for that.
     for (int k = 0; k < 3; ++k) {
-      QCoreApplication::processEvents();
+      QTRY_VERIFY2_WITH_TIMEOUT(
+          elided(rv.chartView(k)).second.isEmpty(),
+          qPrintable(
+              QString("chart %1: %2").arg(k).arg(elided(rv.chartView(k)).second.join(" | "))),
+          10000);
       const auto [texts, bad] = elided(rv.chartView(k));
-      QVERIFY2(bad.isEmpty(), qPrintable(QString("chart %1: %2").arg(k).arg(bad.join(" | "))));
       QVERIFY2(texts.size() > 8, qPrintable(texts.join(" | ")));  // the labels are there
     }
     // The 4 rad/s limits are drawn, and the velocity axis has labelled ticks on both sides.
@@ -496,11 +500,14 @@ class TestCharts : public QObject {
     QVERIFY(rv.perJointChart(0, 1));
     for (int i = 0; i < 12; ++i) {
       rv.perJointArea()->ensureWidgetVisible(rv.perJointView(i, 0));
-      QCoreApplication::processEvents();
       for (int k = 0; k < 3; ++k) {
-        const auto [texts, bad] = elided(rv.perJointView(i, k));
-        QVERIFY2(bad.isEmpty(),
-                 qPrintable(QString("joint %1, chart %2: %3").arg(i).arg(k).arg(bad.join(" | "))));
+        QChartView* view = rv.perJointView(i, k);
+        QTRY_VERIFY2_WITH_TIMEOUT(elided(view).second.isEmpty(),
+                                  qPrintable(QString("joint %1, chart %2: %3")
+                                                 .arg(i)
+                                                 .arg(k)
+                                                 .arg(elided(view).second.join(" | "))),
+                                  10000);
       }
     }
   }

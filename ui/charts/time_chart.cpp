@@ -87,7 +87,14 @@ TimeChart::TimeChart(const QString& title, const QString& value_title, double st
     updateCursor();
     fitValueTicks();  // a zoom or pan of the value axis
   });
-  connect(this, &QChart::plotAreaChanged, this, [this] { fitValueTicks(); });
+  // Refitted from the event loop when the plot's height changed (new ticks change the
+  // labels' width, which lays the chart out again: not from within that layout).
+  connect(
+      this, &QChart::plotAreaChanged, this,
+      [this](const QRectF& area) {
+        if (area.height() != fitted_height_px_) fitValueTicks();
+      },
+      Qt::QueuedConnection);
 }
 
 QLineSeries* TimeChart::addLine(const QString& name, const QPen& pen, bool in_legend) {
@@ -136,6 +143,7 @@ void TimeChart::fitValueTicks() {
   // apart, on a nice step (1, 2, 2.5 or 5 × 10^k) from 0: a squeezed chart gets fewer ticks
   // instead of labels Qt Charts elides to "…".
   const double height_px = plotArea().height();
+  fitted_height_px_ = height_px;
   const double span = value_axis_->max() - value_axis_->min();
   if (!(height_px > 0) || !(span > 0) || !std::isfinite(span)) return;
   const double label_px = QFontMetricsF(value_axis_->labelsFont()).height();
@@ -148,6 +156,16 @@ void TimeChart::fitValueTicks() {
       step = m * magnitude;
       break;
     }
+  }
+  // At least two labelled ticks: a smaller nice step while its labels still stand a line
+  // apart (a flat curve in a short chart would otherwise read "0" alone).
+  const double lo = value_axis_->min(), hi = value_axis_->max();
+  auto labels = [&](double d) { return std::floor(hi / d) - std::ceil(lo / d) + 1; };
+  while (labels(step) < 2) {
+    const double lead = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    const double smaller = step * (lead > 4.9 ? 0.5 : lead > 2.4 ? 0.8 : 0.5);  // 5→2.5→2→1
+    if (height_px * smaller / span < label_px) break;
+    step = smaller;
   }
   if (value_axis_->tickType() != QValueAxis::TicksDynamic)
     value_axis_->setTickType(QValueAxis::TicksDynamic);

@@ -52,6 +52,7 @@ class TimeChart : public QChart {
   void updateCursor();
 
   double step_duration_s_ = 0.0;
+  double fitted_height_px_ = -1;  ///< the plot height fitValueTicks last spaced ticks for
   double cursor_t_s_ = std::numeric_limits<double>::quiet_NaN();
   QValueAxis* time_axis_ = nullptr;
   QValueAxis* value_axis_ = nullptr;

@@ -3,6 +3,7 @@
 #include <QChart>
 #include <QChartView>
 #include <QColor>
+#include <QFontMetricsF>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineSeries>
@@ -57,7 +58,7 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   y_cost_->setLabelFormat("%g");
   y_cost_->setBase(10);
   y_violation_ = new QLogValueAxis(chart);
-  y_violation_->setTitleText(tr("max violation"));
+  y_violation_->setTitleText(tr("violation"));
   y_violation_->setLabelFormat("%g");
   y_violation_->setBase(
       1000);  // a label every three decades: one per decade crowds a dock-sized axis
@@ -77,6 +78,15 @@ ProgressPanel::ProgressPanel(QWidget* parent) : QWidget(parent) {
   view_ = new QChartView(chart, this);
   view_->setRenderHint(QPainter::Antialiasing);
   view_->setMinimumHeight(140);
+  // A new plot height may call for another base: refitted from the event loop (a range set
+  // inside the chart's own layout would lay it out again from within), and only when the
+  // height changed (a new base changes the labels' width, not the height).
+  connect(
+      chart, &QChart::plotAreaChanged, this,
+      [this](const QRectF& area) {
+        if (area.height() != fitted_height_px_) fitLogAxes();
+      },
+      Qt::QueuedConnection);
   layout->addWidget(view_, 1);
   redraw_.setSingleShot(true);
   redraw_.setInterval(kRedrawMs);
@@ -99,6 +109,33 @@ void ProgressPanel::clear() {
   cost_max_ = viol_max_ = -std::numeric_limits<double>::infinity();
   summary_->setText(tr("No run yet"));
   status_->clear();
+}
+
+void ProgressPanel::fitLogAxes() {
+  // A log axis labels each power of its base. The base is the fewest decades per label
+  // (1 for J, 3 for the violation, then more) whose labels stand a line and a half apart in
+  // the plot's height, so that none is elided; the range is whole labels around the curve.
+  const double height_px = view_ ? view_->chart()->plotArea().height() : 0.0;
+  fitted_height_px_ = height_px;
+  const double label_px = QFontMetricsF(y_cost_->labelsFont()).height();
+  const double room = height_px > 0 ? std::max(1.0, std::floor(height_px / (1.5 * label_px))) : 4;
+  auto fit = [&](QLogValueAxis* axis, double lo_v, double hi_v, std::initializer_list<int> steps) {
+    if (!(lo_v > 0) || !(hi_v >= lo_v) || !std::isfinite(hi_v)) return;
+    int step = 1;
+    double lo = 0, hi = 0;
+    for (int s : steps) {
+      step = s;
+      lo = s * std::floor(std::log10(lo_v) / s);
+      hi = s * std::ceil(std::log10(hi_v) / s + 1e-9);
+      if (hi - lo < s) lo -= s;  // at least two labels
+      if ((hi - lo) / s <= room) break;
+    }
+    const double base = std::pow(10.0, step);
+    if (axis->base() != base) axis->setBase(base);
+    axis->setRange(std::pow(10.0, lo), std::pow(10.0, hi));
+  };
+  if (std::isfinite(cost_min_)) fit(y_cost_, cost_min_, cost_max_, {1, 2, 3, 4, 6, 12});
+  if (std::isfinite(viol_min_)) fit(y_violation_, viol_min_, viol_max_, {3, 6, 9, 12, 18});
 }
 
 int ProgressPanel::iterationsShown() const {
@@ -132,20 +169,9 @@ void ProgressPanel::flush() {
     }
   }
   // One append per series and one range change per axis: each is a relayout of the chart.
-  if (!cost.isEmpty()) {
-    cost_->append(cost);
-    // Whole decades around the curve, one more below when it spans less than one.
-    double lo = std::floor(std::log10(cost_min_)), hi = std::ceil(std::log10(cost_max_) + 1e-9);
-    if (hi - lo < 1) lo -= 1;
-    y_cost_->setRange(std::pow(10.0, lo), std::pow(10.0, hi));
-  }
-  if (!violation.isEmpty()) {
-    violation_->append(violation);
-    // Whole powers of 1000 (the axis's base), so that both ends carry a label.
-    const double lo = 3 * std::floor(std::log10(viol_min_) / 3),
-                 hi = 3 * std::ceil(std::log10(viol_max_) / 3 + 1e-9);
-    y_violation_->setRange(std::pow(10.0, lo), std::pow(10.0, std::max(hi, lo + 3)));
-  }
+  if (!cost.isEmpty()) cost_->append(cost);
+  if (!violation.isEmpty()) violation_->append(violation);
+  fitLogAxes();
   // The non-finite iterations along the top of the chart.
   if (!non_finite_iterations_.empty()) {
     QList<QPointF> marks;

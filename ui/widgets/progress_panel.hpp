@@ -62,6 +62,9 @@ class ProgressPanel : public QWidget {
   std::vector<IterationReport> pending_;
   QTimer redraw_;
   double cost_min_ = 0, cost_max_ = 0, viol_min_ = 0, viol_max_ = 0;
+  /// The log axes' bases and ranges for the curves and the plot's height (no label elided).
+  void fitLogAxes();
+  double fitted_height_px_ = -1;  ///< the plot height fitLogAxes last fitted
 };
 
 }  // namespace gs::ui
