@@ -361,6 +361,22 @@ TEST_F(Cli, PackagePathsFromTheCommandLineFindPackageMeshes) {
   const nlohmann::json result = nlohmann::json::parse(slurp(dir_ / "res" / "result.json"));
   EXPECT_EQ(result["study"]["model"]["package_paths"],
             nlohmann::json::array({(dir_ / "pk").string()}));
+  // A study's own relative package path ("pk", its folder's) is recorded resolved, so the
+  // result file opens again from another working folder, where "pk" would name nothing (the
+  // app's File ▸ Open and `export` read it the same way).
+  const fs::path own = studyCopy(dir_, "cad10", [&](nlohmann::json& j) {
+    j["model"]["urdf"] = "cad10.urdf";
+    j["model"]["package_paths"] = nlohmann::json::array({"pk"});
+    j["solver"]["max_evaluations"] = 2;
+  });
+  ASSERT_EQ(run("optimize --quiet --out res2 --study " + own.filename().string()).status, 1);
+  fs::create_directories(dir_ / "elsewhere");
+  const CliRun reopened =
+      runProgram("cd elsewhere && " + quoted(GAITSTUDIO_CLI) +
+                 " export ../res2/result.json --rate 100 --steps 2 --out t.csv");
+  EXPECT_EQ(reopened.status, 0) << reopened.err;
+  EXPECT_EQ(reopened.err.find("not found"), std::string::npos) << reopened.err;
+  EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "t.csv"));
 }
 
 // --- init: a study for any robot -------------------------------------------------------------
