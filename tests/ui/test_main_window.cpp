@@ -299,6 +299,32 @@ class TestMainWindow : public QObject {
           static_cast<long long>(rebuild.elapsed()));
   }
 
+  // An entry made invalid while a run is going: when the run ends, Run stays off, the status
+  // bar says why and Ctrl+R says it again and goes to the entry (stop 22's fix).
+  void anEntryRefusedDuringARunKeepsRunOffWhenItEnds() {
+    MainWindow w(fresh(writeStudy(tmp_.filePath("refused-during-run.json"), fastStudyJson())));
+    w.show();
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    auto* run_off = w.findChild<QShortcut*>("runOffShortcut");
+    QVERIFY(run_off);
+    QVERIFY(!run_off->isEnabled());  // running: Ctrl+R is the run's, not "why is Run off"
+    typeInto(w.editor()->field("$.contact.friction_coefficient"), "-1");
+    QVERIFY(!w.editor()->isValid());
+    QVERIFY(w.runner()->isRunning());  // typed during the run (the solve takes far longer)
+    QVERIFY(waitForRun(w, done));
+    QVERIFY(!w.action("actionRun")->isEnabled());
+    QVERIFY(run_off->isEnabled());
+    QVERIFY(w.runBlockedLabel()->isVisibleTo(&w));
+    QVERIFY2(w.runBlockedLabel()->text().contains("Friction μ must be"),
+             qPrintable(w.runBlockedLabel()->text()));
+    w.statusBar()->clearMessage();
+    Q_EMIT run_off->activated();
+    QVERIFY2(w.statusBar()->currentMessage().startsWith("Cannot optimise: Friction μ"),
+             qPrintable(w.statusBar()->currentMessage()));
+    QVERIFY(!w.startOptimise());
+  }
+
   void cancelStopsTheWorkerAndTheAppStaysUsable() {
     const QString study = writeStudy(tmp_.filePath("paper.json"), paperStudyJson());
     MainWindow w(fresh(study));
