@@ -9,6 +9,7 @@
 #include "dynamics/dynamics.hpp"
 #include "gait/leg_exchange.hpp"
 #include "model/model.hpp"
+#include "model/symmetry.hpp"
 #include "test_support.hpp"
 
 namespace gs::test {
@@ -22,6 +23,18 @@ TEST(LegExchange, SpejblSignsFollowTheAxes) {
   const double expected[12] = {-1, 1, 1, 1, -1, -1, -1, -1, 1, 1, 1, -1};
   for (int i = 0; i < 12; ++i) EXPECT_EQ(e.signs()[i], expected[i]) << c.joints()[i].name;
   EXPECT_EQ(e.E() * e.E(), Matrix12d::Identity());  // exchanging twice changes nothing
+}
+
+// mirrorSigns (the editor's Mirror, which must not throw on a robot LegExchange refuses)
+// reads the same σ as the leg exchange, on both stance soles.
+TEST(LegExchange, MirrorSignsAreTheExchangesSigns) {
+  const Model m = Model::loadUrdfFile(spejblUrdf());
+  for (const char* sole : {"r_sole", "l_sole"}) {
+    const StanceChain c = StanceChain::build(m, sole);
+    EXPECT_EQ(mirrorSigns(m, c), LegExchange::build(m, c).signs()) << sole;
+  }
+  const Vector12d s = mirrorSigns(m, StanceChain::build(m));
+  EXPECT_EQ(s, (Vector12d() << -1, 1, 1, 1, -1, -1, -1, -1, 1, 1, 1, -1).finished());
 }
 
 TEST(LegExchange, MirroredStateGivesMirroredDynamics) {

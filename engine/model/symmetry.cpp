@@ -40,6 +40,21 @@ std::string SymmetryReport::summary() const {
   return s.str();
 }
 
+Vector12d mirrorSigns(const Model& model, const StanceChain& chain) {
+  const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  const std::vector<Pose> W = model.zeroPosePoses();
+  Vector12d sigma;
+  for (int i = 0; i < kChainJoints; ++i) {
+    const Joint& a = model.joints()[chain.joints()[i].urdf_joint];
+    const Joint& b = model.joints()[chain.joints()[kChainJoints - 1 - i].urdf_joint];
+    const Eigen::Vector3d mirrored =
+        -(M * (W[a.parent_link].R_AB * a.X_parent_joint.R_AB * a.axis_J));
+    const Eigen::Vector3d axis_b = W[b.parent_link].R_AB * b.X_parent_joint.R_AB * b.axis_J;
+    sigma(i) = mirrored.dot(axis_b) >= 0 ? 1.0 : -1.0;
+  }
+  return sigma;
+}
+
 StanceChain symmetrise(const Model& model, const StanceChain& chain, SymmetryReport* out) {
   const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
   const std::vector<Pose> W = model.zeroPosePoses();

@@ -46,4 +46,10 @@ struct SymmetryReport {
 StanceChain symmetrise(const Model& model, const StanceChain& chain,
                        SymmetryReport* report = nullptr);
 
+/// How chain joint i and its mirror 11 − i turn, read from their axes as symmetrise reads
+/// them: σ_i = +1 where the mirror image of joint i's axis is joint 11 − i's (pitch, knee),
+/// −1 where it is its negation (roll, yaw); q_{11−i} = σ_i q_i is the mirrored posture, and
+/// a range [lo, hi] mirrors to [lo, hi] or [−hi, −lo]. (LegExchange's σ, without its checks.)
+Vector12d mirrorSigns(const Model& model, const StanceChain& chain);
+
 }  // namespace gs

@@ -343,15 +343,27 @@ class TestAppGl : public QObject {
       }
       return bad.join(" | ");
     };
+    // Laid out and fitted: nothing elided and at least four numeric tick labels (a chart not
+    // yet laid out has no labels to elide).
+    auto settled = [&](QChartView* view) {
+      int numbers = 0;
+      for (QGraphicsItem* item : view->scene()->items()) {
+        auto* t = qgraphicsitem_cast<QGraphicsTextItem*>(item);
+        bool ok = false;
+        if (t && t->isVisible()) t->toPlainText().toDouble(&ok);
+        numbers += ok;
+      }
+      return elided(view).isEmpty() && numbers >= 4;
+    };
     ResultViews* rv = w.resultViews();
     // (The ticks are spaced from the event loop once a chart is laid out: waited for.)
     for (int k = 0; k < 3; ++k) {
-      QTRY_VERIFY2_WITH_TIMEOUT(elided(rv->chartView(k)).isEmpty(),
-                                qPrintable(elided(rv->chartView(k))), 10000);
+      QTRY_VERIFY2_WITH_TIMEOUT(settled(rv->chartView(k)), qPrintable(elided(rv->chartView(k))),
+                                10000);
     }
     rv->setCurrentWidget(rv->perJointArea());
     for (int k = 0; k < 3; ++k) {
-      QTRY_VERIFY2_WITH_TIMEOUT(elided(rv->perJointView(0, k)).isEmpty(),
+      QTRY_VERIFY2_WITH_TIMEOUT(settled(rv->perJointView(0, k)),
                                 qPrintable(elided(rv->perJointView(0, k))), 10000);
     }
     const QString per_joint =

@@ -892,6 +892,13 @@ class TestMainWindow : public QObject {
     QVERIFY(dlg->openGridPoint(1));
     QVERIFY(w.lastOutcome());
     QVERIFY(std::abs(w.lastOutcome()->view.speed_mps - 0.30) < 1e-6);
+    // The time cursor is where the point's first limit with a time is worst (this one's first
+    // is the take-off, a half-step row).
+    const auto& limits = w.lastOutcome()->view.what_limits;
+    const auto timed = std::find_if(limits.begin(), limits.end(),
+                                    [](const auto& l) { return std::isfinite(l.time_s); });
+    QVERIFY(timed != limits.end());
+    QCOMPARE(w.resultViews()->time_s(), timed->time_s);
     QVERIFY(!dlg->openGridPoint(7));
     // The J-against-speed chart: a click on a point opens that speed's gait.
     auto* view = qobject_cast<QChartView*>(dlg->chartView());

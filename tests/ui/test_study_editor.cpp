@@ -106,6 +106,16 @@ class TestStudyEditor : public QObject {
     QCOMPARE(why, QString("'fast' is not a number"));
     QVERIFY(!parseLimit("3 furlongs", LimitQuantity::Angle, si, v, why));
     QVERIFY2(why.contains("'furlongs' is not a unit GaitStudio knows"), qPrintable(why));
+    QVERIFY(!parseLimit("1,000", LimitQuantity::Torque, si, v, why));  // 1 or 1000?
+    QVERIFY2(why.contains("ambiguous"), qPrintable(why));
+    QVERIFY(parseLimit("1,25", LimitQuantity::Torque, si, v, why));
+    QCOMPARE(v, 1.25);
+    QVERIFY(parseLimit(".5", LimitQuantity::Torque, si, v, why) && v == 0.5);
+    QVERIFY(parseLimit("5.", LimitQuantity::Torque, si, v, why) && v == 5.0);
+    QVERIFY(parseLimit("+3 rpm", LimitQuantity::Rate, si, v, why) && v == std::numbers::pi / 10);
+    QVERIFY(!parseLimit("-", LimitQuantity::Angle, si, v, why));
+    QVERIFY(namesUnit("30 rpm") && namesUnit("90°") && namesUnit("1.5N·m"));
+    QVERIFY(!namesUnit("30") && !namesUnit("-1e-3") && !namesUnit(" 2.5 "));
     QVERIFY(!parseLimit("", LimitQuantity::Angle, si, v, why));
     QVERIFY(!parseLimit("1e999", LimitQuantity::Angle, si, v, why));
     QVERIFY2(why.contains("not a finite number"), qPrintable(why));
@@ -318,6 +328,69 @@ class TestStudyEditor : public QObject {
     const Study right = doc.study();
     QCOMPARE(ed.mirrorLimits(true), QString());
     QCOMPARE(studyToJson(doc.study()), studyToJson(right));
+  }
+
+  void mirrorNegatesRollAndYawRangesOfSpejbl() {
+    // SPEJBL's ranges are symmetric (±0.524 rad for both hip rolls), so only the axes say
+    // that a roll range mirrors negated: left hip roll [−0.1, 0.524] is right [−0.524, 0.1].
+    StudyDocument doc;
+    doc.load(paperStudy());
+    StudyEditor ed(&doc);
+    QTableWidget* t = ed.jointTable();
+    t->item(rowOf(doc, "l_hip_roll"), kLower)->setText("-0.1");
+    t->item(rowOf(doc, "l_hip_pitch"), kLower)->setText("-0.5");
+    QCOMPARE(ed.mirrorLimits(true), QString());
+    const JointLimitOverride* roll = overrideOf(doc, "r_hip_roll");
+    QVERIFY(roll);
+    QVERIFY(!roll->lower_rad);  // −0.524: the URDF's
+    QCOMPARE(*roll->upper_rad, 0.1);
+    const JointLimitOverride* pitch = overrideOf(doc, "r_hip_pitch");
+    QVERIFY(pitch);
+    QCOMPARE(*pitch->lower_rad, -0.5);  // a pitch axis: copied
+    QVERIFY(!pitch->upper_rad);
+    // Again: nothing to change, no undo step, and the note says so.
+    const int steps = doc.undoStack()->index();
+    QCOMPARE(ed.mirrorLimits(true), QString());
+    QCOMPARE(doc.undoStack()->index(), steps);
+    QVERIFY2(ed.jointNote()->text().startsWith("Nothing to change"),
+             qPrintable(ed.jointNote()->text()));
+  }
+
+  void aRefusedCellKeepsItsUnitAndIsRetriedAfterABulkEdit() {
+    StudyDocument doc;
+    doc.load(paperStudy());
+    StudyEditor ed(&doc);
+    QTableWidget* t = ed.jointTable();
+    const int knee = rowOf(doc, "r_knee");
+    t->item(knee, kLower)->setText("2.5");  // above the URDF's upper 2.094 rad: refused
+    QVERIFY(!ed.isValid());
+    LimitUnits deg;
+    deg.angle = AngleUnit::Degree;
+    ed.setLimitUnits(deg);
+    QCOMPARE(t->item(knee, kLower)->text(), QString("2.5 rad"));  // not 2.5°
+    // Raising every upper limit to 3 rad lets the refused lower in, as typed: 2.5 rad.
+    QCOMPARE(ed.setForAllJoints(kUpper, "3 rad"), QString());
+    QVERIFY(ed.isValid());
+    QCOMPARE(*overrideOf(doc, "r_knee")->lower_rad, 2.5);
+    QCOMPARE(*overrideOf(doc, "r_knee")->upper_rad, 3.0);
+    // Copied and pasted back in degrees, the cells keep their values exactly (6 digits shown).
+    doc.undoStack()->undo();
+    doc.undoStack()->undo();
+    QVERIFY(doc.study().joints.empty());
+    select(t, 0, kLower, 11, kUpper);
+    const QString shown = ed.selectionText();
+    QVERIFY2(shown.contains("-44.9772"), qPrintable(shown));  // −0.785 rad
+    const int steps = doc.undoStack()->index();
+    QCOMPARE(ed.pasteText(shown), QString());
+    QCOMPARE(doc.undoStack()->index(), steps);
+    QVERIFY(doc.study().joints.empty());
+    // One joint's range pasted onto another that shows other values: converted, 6 digits.
+    select(t, 0, kLower, 0, kUpper);
+    const QString first = ed.selectionText();
+    select(t, knee, kLower, knee, kLower);
+    QCOMPARE(ed.pasteText(first), QString());
+    const double lower = *overrideOf(doc, "r_knee")->lower_rad;
+    QVERIFY(std::abs(lower - doc.prepared().chain().joints()[0].limits.lower_rad) < 1e-6);
   }
 
   void theTableIsAsTallAsItsRowsAndFitsTheDock() {

@@ -476,10 +476,22 @@ class TestCharts : public QObject {
       }
       return std::pair(texts, bad);
     };
+    // Laid out and fitted: no label elided, and the value and time ticks are there (a chart
+    // not yet laid out has no labels to elide).
+    auto settled = [&](QChartView* view) {
+      const auto [texts, bad] = elided(view);
+      int numbers = 0;
+      for (const QString& l : texts) {
+        bool ok = false;
+        l.toDouble(&ok);
+        numbers += ok;
+      }
+      return bad.isEmpty() && numbers >= 4;
+    };
     // The charts lay out, then space their ticks from the event loop: wait for that.
     for (int k = 0; k < 3; ++k) {
       QTRY_VERIFY2_WITH_TIMEOUT(
-          elided(rv.chartView(k)).second.isEmpty(),
+          settled(rv.chartView(k)),
           qPrintable(
               QString("chart %1: %2").arg(k).arg(elided(rv.chartView(k)).second.join(" | "))),
           10000);
@@ -502,7 +514,7 @@ class TestCharts : public QObject {
       rv.perJointArea()->ensureWidgetVisible(rv.perJointView(i, 0));
       for (int k = 0; k < 3; ++k) {
         QChartView* view = rv.perJointView(i, k);
-        QTRY_VERIFY2_WITH_TIMEOUT(elided(view).second.isEmpty(),
+        QTRY_VERIFY2_WITH_TIMEOUT(settled(view),
                                   qPrintable(QString("joint %1, chart %2: %3")
                                                  .arg(i)
                                                  .arg(k)

@@ -78,6 +78,14 @@ bool parseLimit(const QString& text, LimitQuantity q, LimitUnits u, double& si, 
     return false;
   }
   QString number = m.captured(1);
+  // A comma is a decimal mark ("1,5"), but before exactly three digits it may as well be a
+  // thousands separator ("1,000"): refused rather than guessed.
+  static const QRegularExpression thousands(QStringLiteral(R"(,\d{3}(?:[eE]|$))"));
+  if (number.contains(thousands)) {
+    why = QObject::tr("'%1' is ambiguous: write 1000 or 1.000 (no thousands separator)")
+              .arg(text.trimmed());
+    return false;
+  }
   number.replace(',', '.');
   bool ok = false;
   const double v = QLocale::c().toDouble(number, &ok);
@@ -119,6 +127,11 @@ bool parseLimit(const QString& text, LimitQuantity q, LimitUnits u, double& si, 
   }
   si = v * factor;
   return true;
+}
+
+bool namesUnit(const QString& text) {
+  static const QRegularExpression unit(QStringLiteral(R"([0-9.,]\s*[^\s0-9.,eE+\-−])"));
+  return text.trimmed().contains(unit);
 }
 
 }  // namespace gs::ui

@@ -27,12 +27,15 @@ double fromShownUnit(double shown, LimitQuantity quantity, LimitUnits units);
 /// was typed comes back), a converted unit to 6.
 QString formatLimit(double si, LimitQuantity quantity, LimitUnits units);
 
-/// Reads a typed limit: a number (C locale: "0.58", "1e-3"; "−" and "," as a decimal mark are
-/// accepted) in the shown unit, or followed by a unit of the quantity: rad, deg, ° (angles);
+/// Reads a typed limit: a number (C locale: "0.58", "1e-3"; a "−" sign and a decimal comma,
+/// "1,5", are accepted; "1,000" is refused as ambiguous) in the shown unit, or followed by a unit of the quantity: rad, deg, ° (angles);
 /// rad/s, rpm, deg/s, °/s (speeds); N m, Nm, N·m (torques). Stores the value in SI in `si`.
 /// False, with `why` in words ("'abc' is not a number", "rpm is not a unit of an angle (rad,
 /// deg)"), for anything else, and for a value that is not finite.
 bool parseLimit(const QString& text, LimitQuantity quantity, LimitUnits units, double& si,
                 QString& why);
+/// Whether a typed limit names its own unit ("30 rpm", "90°"), so that it does not depend on
+/// the unit shown.
+bool namesUnit(const QString& text);
 
 }  // namespace gs::ui

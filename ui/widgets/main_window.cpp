@@ -34,6 +34,7 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
@@ -875,6 +876,16 @@ void MainWindow::showOutcome(const SolveOutcome& outcome) {
     views_->setResult(outcome.view);
   } catch (const std::exception& e) {  // never into Qt's event loop
     showError(tr("Cannot show the result"), QString::fromStdString(e.what()));
+  }
+  // A sweep point is opened to see what limits that speed: the time cursor goes to where its
+  // first limit with a time (the half step's own rows, impact and take-off, have none) is
+  // worst.
+  if (outcome.sweep_point) {
+    for (const GaitViewData::Limit& l : outcome.view.what_limits) {
+      if (!std::isfinite(l.time_s)) continue;
+      views_->setTime(l.time_s);
+      break;
+    }
   }
   updateActions();
 }

@@ -103,6 +103,8 @@ void ProgressPanel::clear() {
   non_finite_iterations_.clear();
   reports_ = 0;
   x_->setRange(0, 10);
+  y_cost_->setBase(10);  // a run may have chosen coarser bases for its span
+  y_violation_->setBase(1000);
   y_cost_->setRange(0.1, 100);
   y_violation_->setRange(1e-12, 1);
   cost_min_ = viol_min_ = std::numeric_limits<double>::infinity();
@@ -136,6 +138,12 @@ void ProgressPanel::fitLogAxes() {
   };
   if (std::isfinite(cost_min_)) fit(y_cost_, cost_min_, cost_max_, {1, 2, 3, 4, 6, 12});
   if (std::isfinite(viol_min_)) fit(y_violation_, viol_min_, viol_max_, {3, 6, 9, 12, 18});
+  // The non-finite iterations along the top of the chart (whatever its range now is).
+  if (!non_finite_iterations_.empty()) {
+    QList<QPointF> marks;
+    for (int it : non_finite_iterations_) marks.append(QPointF(it, y_violation_->max()));
+    non_finite_->replace(marks);
+  }
 }
 
 int ProgressPanel::iterationsShown() const {
@@ -172,12 +180,6 @@ void ProgressPanel::flush() {
   if (!cost.isEmpty()) cost_->append(cost);
   if (!violation.isEmpty()) violation_->append(violation);
   fitLogAxes();
-  // The non-finite iterations along the top of the chart.
-  if (!non_finite_iterations_.empty()) {
-    QList<QPointF> marks;
-    for (int it : non_finite_iterations_) marks.append(QPointF(it, y_violation_->max()));
-    non_finite_->replace(marks);
-  }
   const IterationReport& r = pending_.back();
   x_->setRange(0, std::max(10, r.iteration));
   auto shown = [](double x, char format, int digits) {

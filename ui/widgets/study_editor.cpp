@@ -32,6 +32,7 @@
 #include <string_view>
 
 #include "model/biped.hpp"
+#include "model/symmetry.hpp"
 #include "ui/widgets/study_document.hpp"
 
 namespace gs::ui {
@@ -142,7 +143,8 @@ QAction* addEntry(QMenu* menu, const QString& text, QObject* context, F f) {
 }
 
 /// The joint table shows each limit to 6 significant digits; the cell holds (and its editor
-/// and Ctrl+C give) the value as stored.
+/// and Ctrl+C give) the value to 12 digits in rad, rad/s and N m, to 6 in a converted unit
+/// (setCells reads a cell's own text back as the value it stands for).
 class LimitDelegate : public QStyledItemDelegate {
  public:
   using QStyledItemDelegate::QStyledItemDelegate;
@@ -688,6 +690,7 @@ void StudyEditor::setJointNote(const QString& text, bool refused) {
 QString StudyEditor::applyCells(const std::vector<CellChange>& changes,
                                 const QString& description) {
   const StanceChain& chain = doc_->prepared().chain();
+  const int steps_before = doc_->undoStack()->index();
   refreshing_ = true;
   const QString error =
       doc_->edit(QStringLiteral("$.joints.*#%1").arg(++bulk_serial_), description, [&](Study& s) {
@@ -718,9 +721,23 @@ QString StudyEditor::applyCells(const std::vector<CellChange>& changes,
     refused_cells_.remove(key);
     if (errors_.contains(key)) setError(key, {});
   }
-  setJointNote(description + ".", false);
+  setJointNote(doc_->undoStack()->index() == steps_before
+                   ? tr("Nothing to change: %1 is what the study has already.").arg(description)
+                   : description + ".",
+               false);
+  retryRefused({});  // another refused entry may fit now (lower under a raised upper, …)
   refreshJoints();
   return {};
+}
+
+std::pair<double, bool> StudyEditor::storedLimit(int row, int column) const {
+  const auto& joint = doc_->prepared().chain().joints()[static_cast<std::size_t>(row)];
+  const JointLimits& urdf = doc_->prepared().model().joints()[joint.urdf_joint].limits;
+  if (const auto o = doc_->study().joints.find(joint.name); o != doc_->study().joints.end()) {
+    if (const auto& v = overrideField(const_cast<JointLimitOverride&>(o->second), column))
+      return {*v, true};
+  }
+  return {urdfLimit(urdf, column), false};
 }
 
 QString StudyEditor::setCells(const QList<CellText>& cells) {
@@ -741,7 +758,16 @@ QString StudyEditor::setCells(const QList<CellText>& cells) {
       setJointNote(tr("Nothing changed: %1").arg(words), true);
       return words;
     }
-    changes.push_back({c.row, c.column, v});
+    // The text a cell shows (6 digits in a converted unit) stands for the value stored: pasted
+    // back, or copied from a cell that shows the same, it keeps that value exactly.
+    CellChange change{c.row, c.column, std::nullopt};
+    const auto [stored, overridden] = storedLimit(c.row, c.column);
+    if (c.text.trimmed() != formatLimit(stored, quantityOf(c.column), units_)) {
+      change.si = v;
+    } else if (overridden) {
+      change.si = stored;
+    }
+    changes.push_back(change);
     if (!joints.contains(joint)) joints << joint;
     columns.insert(c.column);
     values.insert(formatLimit(v, quantityOf(c.column), units_) + " " +
@@ -796,16 +822,14 @@ QString StudyEditor::mirrorLimits(bool left_to_right) {
   auto urdf = [&](std::size_t i) -> const JointLimits& {
     return model.joints()[chain.joints()[i].urdf_joint].limits;
   };
-  auto near = [](double a, double b) {
-    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
-  };
+  // Joint i's mirror is chain joint 11 − i; their axes say how a range mirrors (σ = −1 for a
+  // roll or yaw axis: [lo, hi] → [−hi, −lo]). Which leg is the left one, the names say.
+  const Vector12d sigma = mirrorSigns(model, chain);
   std::vector<CellChange> changes;
   for (std::size_t i = 0; i < names.size(); ++i) {
     bool is_left = false;
-    const std::string other = mirrorJoint(names[i], names, &is_left);
-    if (other.empty() || is_left != left_to_right) continue;
-    const auto j =
-        static_cast<std::size_t>(std::find(names.begin(), names.end(), other) - names.begin());
+    const std::size_t j = names.size() - 1 - i;
+    if (mirrorJoint(names[i], names, &is_left) != names[j] || is_left != left_to_right) continue;
     const JointLimits& us = urdf(i);
     const JointLimits& ut = urdf(j);
     double src[4] = {us.lower_rad, us.upper_rad, us.velocity_radps, us.effort_Nm};
@@ -815,12 +839,9 @@ QString StudyEditor::mirrorLimits(bool left_to_right) {
           src[c] = *v;
       }
     }
-    // The pair's URDF ranges say how its axes mirror: the same range, or each other's negation.
-    const bool same = near(ut.lower_rad, us.lower_rad) && near(ut.upper_rad, us.upper_rad);
-    const bool negated = near(ut.lower_rad, -us.upper_rad) && near(ut.upper_rad, -us.lower_rad);
-    const double target[4] = {!same && negated ? -src[kUpper] : src[kLower],
-                              !same && negated ? -src[kLower] : src[kUpper], src[kVelocity],
-                              src[kEffort]};
+    const bool negated = sigma(static_cast<Eigen::Index>(i)) < 0;
+    const double target[4] = {negated ? -src[kUpper] : src[kLower],
+                              negated ? -src[kLower] : src[kUpper], src[kVelocity], src[kEffort]};
     const double target_urdf[4] = {ut.lower_rad, ut.upper_rad, ut.velocity_radps, ut.effort_Nm};
     for (int c = 0; c < kReset; ++c) {
       changes.push_back({static_cast<int>(j), c,
@@ -829,8 +850,8 @@ QString StudyEditor::mirrorLimits(bool left_to_right) {
   }
   if (changes.empty()) {
     const QString why =
-        tr("No joint pairs found by name (l_/r_, left/right, L_/R_, _l/_r): "
-           "nothing to mirror.");
+        tr("No left and right joints found by name (l_/r_, left/right, L_/R_, "
+           "_l/_r): nothing to mirror.");
     setJointNote(why, true);
     return why;
   }
@@ -903,6 +924,16 @@ QString StudyEditor::pasteText(const QString& text) {
 }
 
 void StudyEditor::setLimitUnits(LimitUnits units) {
+  // A refused cell keeps what was typed: in the unit it was typed in, which it now names.
+  for (auto it = refused_cells_.begin(); it != refused_cells_.end(); ++it) {
+    QTableWidgetItem* item = it.value();
+    const int column = item->column();
+    if (column >= kReset || namesUnit(item->text())) continue;
+    const QString text = item->text().trimmed() + " " + unitSymbol(quantityOf(column), units_);
+    refreshing_ = true;
+    item->setText(text);
+    refreshing_ = false;
+  }
   units_ = units;
   {
     const QSignalBlocker a(angle_unit_), b(rate_unit_);
@@ -912,7 +943,6 @@ void StudyEditor::setLimitUnits(LimitUnits units) {
   QSettings settings;
   settings.setValue("editor/angleUnit", unitSymbol(LimitQuantity::Angle, units));
   settings.setValue("editor/rateUnit", unitSymbol(LimitQuantity::Rate, units));
-  // Refused cells keep what was typed, in the unit it was typed in: they stay as they are.
   updateJointHeaders();
   refreshJoints();
 }
@@ -977,7 +1007,8 @@ bool StudyEditor::eventFilter(QObject* watched, QEvent* event) {
   if (watched == joints_ && event->type() == QEvent::KeyPress) {
     auto* key = static_cast<QKeyEvent*>(event);
     if (key->matches(QKeySequence::Copy)) {
-      QApplication::clipboard()->setText(selectionText());
+      if (const QString text = selectionText(); !text.isEmpty())
+        QApplication::clipboard()->setText(text);
       return true;
     }
     if (key->matches(QKeySequence::Paste)) {

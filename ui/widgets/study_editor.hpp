@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "ui/core/units.hpp"
@@ -137,6 +138,8 @@ class StudyEditor : public QWidget {
   };
   QString applyCells(const std::vector<CellChange>& changes, const QString& description);
   void setJointNote(const QString& text, bool refused);
+  /// The value a cell stands for (SI) and whether it is an override (else the URDF's).
+  std::pair<double, bool> storedLimit(int row, int column) const;
   QList<QTableWidgetItem*> selectedLimitCells() const;
   void showJointMenu(const QPoint& at);
   bool eventFilter(QObject* watched, QEvent* event) override;
