@@ -6,7 +6,9 @@
 #include <QtTest>
 
 #include <QGraphicsTextItem>
+#include <QListWidget>
 #include <QScrollArea>
+#include <QSet>
 #include <QtCharts/QChartView>
 #include <QtCharts/QLegendMarker>
 
@@ -522,6 +524,42 @@ class TestCharts : public QObject {
                                   10000);
       }
     }
+  }
+
+  void leftAndRightOfAJointAreToldApart() {
+    // Twelve distinct colours; a joint and its mirror (i, 11 − i) share a hue, the stance one
+    // dark and the swing one light, clearly apart in lightness.
+    QSet<QRgb> colours;
+    for (int i = 0; i < 12; ++i) colours.insert(chart_style::jointColour(i).rgb());
+    QCOMPARE(colours.size(), 12);
+    for (int i = 0; i < 6; ++i) {
+      const QColor stance = chart_style::jointColour(i), swing = chart_style::jointColour(11 - i);
+      QVERIFY2(swing.lightness() - stance.lightness() >= 30,
+               qPrintable(QString("%1 / %2").arg(stance.name(), swing.name())));
+      QVERIFY(std::abs(stance.hslHue() - swing.hslHue()) <= 25 ||
+              std::abs(stance.hslHue() - swing.hslHue()) >= 335);
+    }
+  }
+
+  void twoJointsAreShownInTwoClicks() {
+    const GaitViewData& v = test::solvedPaper().view;
+    ResultViews rv;
+    rv.setResult(v);
+    const auto choices = rv.jointChoices(2);
+    QCOMPARE(choices.size(), 5u);
+    const QString knee = QString::fromStdString(v.joint_names[2]);
+    QCOMPARE(choices[0].first, "Only " + knee);
+    QCOMPARE(choices[1].first, knee + " and " + QString::fromStdString(v.joint_names[9]));
+    QCOMPARE(choices[1].second, std::bitset<12>().set(2).set(9));
+    QCOMPARE(choices[2].second.count(), 6u);
+    QCOMPARE(choices[4].second.count(), 12u);
+    // A double-click shows one joint alone (the checklist and every joint chart follow).
+    Q_EMIT rv.jointList()->itemDoubleClicked(rv.jointList()->item(3));
+    QCOMPARE(rv.jointsShown(), std::bitset<12>().set(3));
+    QCOMPARE(rv.jointList()->item(3)->checkState(), Qt::Checked);
+    QCOMPARE(rv.jointList()->item(2)->checkState(), Qt::Unchecked);
+    QVERIFY(!rv.jointChart(1)->jointSeries(2)->isVisible());
+    QVERIFY(rv.jointChart(1)->jointSeries(3)->isVisible());
   }
 
   void thePerJointTabFollowsTheCursorTheChecklistAndTheReference() {

@@ -1,5 +1,7 @@
 #include "ui/charts/chart_export.hpp"
 
+#include "ui/charts/time_chart.hpp"
+
 #include <QBuffer>
 #include <QCoreApplication>
 #include <QGraphicsLayout>
@@ -145,9 +147,18 @@ QByteArray renderChart(QChart& chart, ExportFormat format, const ExportOptions& 
   }
   chart.setGeometry(QRectF(chart.pos(), QSizeF(o.size_px)));
   // Qt Charts lays out its axes and series on posted layout requests: run them now.
-  if (chart.layout() != nullptr) chart.layout()->activate();
-  QCoreApplication::sendPostedEvents(&chart, QEvent::LayoutRequest);
-  QCoreApplication::sendPostedEvents();
+  auto layOut = [&] {
+    if (chart.layout() != nullptr) chart.layout()->activate();
+    QCoreApplication::sendPostedEvents(&chart, QEvent::LayoutRequest);
+    QCoreApplication::sendPostedEvents();
+  };
+  layOut();
+  // A time chart spaces its value ticks for its plot's height from the event loop; here, for
+  // the exported size, now, and is laid out again with them.
+  if (auto* time_chart = qobject_cast<TimeChart*>(&chart)) {
+    time_chart->fitValueTicks();
+    layOut();
+  }
   const QRectF source = chart.sceneBoundingRect();
   QByteArray bytes;
   try {

@@ -13,6 +13,7 @@
 #include <QHBoxLayout>
 #include <QLineSeries>
 #include <QListWidget>
+#include <QMenu>
 #include <QPageSize>
 #include <QPainter>
 #include <QPdfWriter>
@@ -109,6 +110,24 @@ ResultViews::ResultViews(QWidget* parent) : QTabWidget(parent) {
   }
   jl->addWidget(split, 1);
   addTab(joints, tr("Joint curves"));
+  // Two joints in two clicks: right-click for a joint alone, with its mirror, a leg or all;
+  // a double-click shows that joint alone.
+  joint_list_->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(joint_list_, &QWidget::customContextMenuRequested, this, [this](const QPoint& at) {
+    const int row = joint_list_->row(joint_list_->itemAt(at));
+    if (row < 0 || row >= 12) return;
+    QMenu menu(this);
+    for (const auto& [label, joints] : jointChoices(row)) {
+      const std::bitset<12> shown = joints;
+      connect(menu.addAction(label), &QAction::triggered, this,
+              [this, shown] { setJointsShown(shown); });
+    }
+    menu.exec(joint_list_->viewport()->mapToGlobal(at));
+  });
+  connect(joint_list_, &QListWidget::itemDoubleClicked, this, [this](QListWidgetItem* item) {
+    const int row = joint_list_->row(item);
+    if (row >= 0 && row < 12) setJointsShown(std::bitset<12>().set(static_cast<std::size_t>(row)));
+  });
   connect(joint_list_, &QListWidget::itemChanged, this, [this] {
     std::bitset<12> s;
     for (int i = 0; i < joint_list_->count() && i < 12; ++i)
@@ -567,6 +586,20 @@ void ResultViews::rebuildCharts() {
   }
   if (currentWidget() == per_joint_) buildPerJoint();
   setTime(time_s_);
+}
+
+std::vector<std::pair<QString, std::bitset<12>>> ResultViews::jointChoices(int row) const {
+  std::vector<std::pair<QString, std::bitset<12>>> out;
+  if (row < 0 || row >= 12 || view_.joint_names.size() < 12) return out;
+  const auto r = static_cast<std::size_t>(row), mirror = 11 - r;
+  const QString name = QString::fromStdString(view_.joint_names[r]);
+  out.emplace_back(tr("Only %1").arg(name), std::bitset<12>().set(r));
+  out.emplace_back(tr("%1 and %2").arg(name, QString::fromStdString(view_.joint_names[mirror])),
+                   std::bitset<12>().set(r).set(mirror));
+  out.emplace_back(tr("The stance leg"), std::bitset<12>(0x03f));
+  out.emplace_back(tr("The swing leg"), std::bitset<12>(0xfc0));
+  out.emplace_back(tr("All joints"), std::bitset<12>().set());
+  return out;
 }
 
 void ResultViews::setJointsShown(std::bitset<12> shown) {

@@ -9,6 +9,7 @@
 
 #include <bitset>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "ui/core/gait_view_data.hpp"
@@ -87,6 +88,10 @@ class ResultViews : public QTabWidget {
   void setJointsShown(std::bitset<12> shown);
   std::bitset<12> jointsShown() const { return shown_; }
   QListWidget* jointList() const { return joint_list_; }
+  /// The checklist's right-click choices for joint `row`: "Only r_knee", "r_knee and
+  /// l_knee" (its mirror), "The stance leg", "The swing leg", "All joints", each with the
+  /// joints it shows. (A double-click on a joint shows it alone.)
+  std::vector<std::pair<QString, std::bitset<12>>> jointChoices(int row) const;
 
   // The live charts (null before the first result).
   JointChart* jointChart(int quantity) const { return joint_charts_[quantity]; }
