@@ -59,6 +59,12 @@ TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
   const SolveResult a = solveGait(chain_, problem_, P0, SolverSettings{});
   ASSERT_EQ(a.status, SolveStatus::Converged) << a.message;
   EXPECT_LE(a.evaluation.maxViolation(), 1e-6);
+  // Why it stopped, in words first, NLopt's code only after them (issue #15: "NLopt result 3"
+  // meant nothing to an engineer).
+  EXPECT_NE(a.message.rfind("NLopt result", 0), 0u) << a.message;
+  EXPECT_TRUE(a.message.find("in an iteration") != std::string::npos ||
+              a.message.find("SLSQP reports success") != std::string::npos)
+      << a.message;
   const ContactSettings& c = problem_.settings().contact;
   for (const Eigen::Vector2d& cop : a.evaluation.cop_S_m) {
     EXPECT_LE(cop.x(), 0.0);

@@ -1484,6 +1484,10 @@ class TestMainWindow : public QObject {
     QVERIFY2(p.summaryText().contains("1 iteration (2) tried a point whose J or violation is "
                                       "not finite"),
              qPrintable(p.summaryText()));
+    // The panel's figures are the last iterate's, which the summary's (the point returned)
+    // need not be: it says so.
+    QVERIFY2(p.summaryText().contains("this iterate; the result shows the point returned"),
+             qPrintable(p.summaryText()));
     p.addIteration(report(5, std::nan(""), 1.0));
     p.flush();
     QVERIFY2(p.summaryText().contains("J_Γ not finite"), qPrintable(p.summaryText()));

@@ -11,6 +11,7 @@
 #include <QApplication>
 #include <QClipboard>
 #include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QHeaderView>
 #include <QLabel>
@@ -418,6 +419,13 @@ class TestStudyEditor : public QObject {
     QVERIFY(reset && reset->isVisible());
     const QPoint right = reset->mapTo(area->viewport(), QPoint(reset->width() - 1, 0));
     QVERIFY2(right.x() < area->viewport()->width(), qPrintable(QString::number(right.x())));
+    // The table as the dock shows it, for docs/app.md (written into the test output folder).
+    QCOMPARE(w.editor()->setForAllJoints(kVelocity, "4"), QString());
+    area->ensureWidgetVisible(t->parentWidget(), 0, 0);  // the group: its tools, then the table
+    QTest::qWait(20);
+    const QString file = QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath("study-editor-joint-table.png");
+    QDir().mkpath(GAITSTUDIO_TEST_OUTPUT_DIR);
+    QVERIFY2(dock->grab().save(file), qPrintable(file));
   }
 };
 

@@ -303,13 +303,7 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   auto* set_menu = new QMenu(set_all);
   for (int c = 0; c < kReset; ++c) {
     addEntry(set_menu, tr("%1…").arg(columnName(c)), this, [this, c] {
-      bool ok = false;
-      const QString text = QInputDialog::getText(
-          this, tr("Set for all joints"),
-          tr("The %1 of all 12 leg joints, in %2 (or type a unit):")
-              .arg(columnName(c), unitSymbol(quantityOf(c), units_)),
-          QLineEdit::Normal, joints_->item(0, c) ? joints_->item(0, c)->text() : QString(), &ok);
-      if (ok) setForAllJoints(c, text);
+      askForAllJoints(c, joints_->item(0, c) ? joints_->item(0, c)->text() : QString());
     });
   }
   set_all->setMenu(set_menu);
@@ -964,6 +958,16 @@ void StudyEditor::fitJointTable() {
   }
 }
 
+void StudyEditor::askForAllJoints(int column, const QString& suggestion) {
+  bool ok = false;
+  const QString text =
+      QInputDialog::getText(this, tr("Set for all joints"),
+                            tr("The %1 of all 12 leg joints, in %2 (or type a unit):")
+                                .arg(columnName(column), unitSymbol(quantityOf(column), units_)),
+                            QLineEdit::Normal, suggestion, &ok);
+  if (ok) setForAllJoints(column, text);
+}
+
 void StudyEditor::showJointMenu(const QPoint& at) {
   QTableWidgetItem* under = joints_->itemAt(at);
   const int column = under ? under->column() : joints_->currentColumn();
@@ -971,14 +975,7 @@ void StudyEditor::showJointMenu(const QPoint& at) {
   const QList<QTableWidgetItem*> selected = selectedLimitCells();
   if (column >= 0 && column < kReset) {
     addEntry(&menu, tr("Set the %1 of all joints…").arg(columnName(column)), this, [this, column] {
-      bool ok = false;
-      const QString text = QInputDialog::getText(
-          this, tr("Set for all joints"),
-          tr("The %1 of all 12 leg joints, in %2 (or type a unit):")
-              .arg(columnName(column), unitSymbol(quantityOf(column), units_)),
-          QLineEdit::Normal, joints_->currentItem() ? joints_->currentItem()->text() : QString(),
-          &ok);
-      if (ok) setForAllJoints(column, text);
+      askForAllJoints(column, joints_->currentItem() ? joints_->currentItem()->text() : QString());
     });
   }
   QAction* reset = addEntry(&menu, tr("Reset the selected cells to the URDF"), this, [this] {
