@@ -139,15 +139,16 @@ void TimeChart::setValueRange(double lo, double hi, bool pad_below) {
 }
 
 void TimeChart::fitValueTicks() {
-  // As many value ticks as the plot's height has room for, each label a line and a half
-  // apart, on a nice step (1, 2, 2.5 or 5 × 10^k) from 0: a squeezed chart gets fewer ticks
+  // As many value ticks as the plot's height has room for (up to 10 intervals), each label a
+  // line and a half apart, on a nice step (1, 2, 2.5 or 5 × 10^k) from 0: a squeezed chart gets fewer ticks
   // instead of labels Qt Charts elides to "…".
   const double height_px = plotArea().height();
   fitted_height_px_ = height_px;
   const double span = value_axis_->max() - value_axis_->min();
   if (!(height_px > 0) || !(span > 0) || !std::isfinite(span)) return;
   const double label_px = QFontMetricsF(value_axis_->labelsFont()).height();
-  const double intervals = std::max(1.0, std::floor(height_px / (1.5 * label_px)));
+  // (At most 10 intervals: a tall export reads better with a grid of 1, 2, 2.5 or 5 units.)
+  const double intervals = std::clamp(std::floor(height_px / (1.5 * label_px)), 1.0, 10.0);
   const double raw = span / intervals;
   const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
   double step = 10.0 * magnitude;
