@@ -9,7 +9,6 @@
 #include <QFileInfo>
 #include <QFont>
 #include <QGraphicsLayout>
-#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLineSeries>
 #include <QListWidget>
@@ -507,14 +506,17 @@ QString ResultViews::noResultHtml() {
 }
 
 void ResultViews::rebuildCharts() {
-  // The per-joint charts are built again when their tab is shown (now, if it is).
-  per_joint_built_ = false;
-  for (int i = 0; i < 12; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      per_joint_charts_[i][k] = nullptr;
-      replaceChart(per_joint_views_[i][k], new QChart);
+  // The per-joint charts are built again when their tab is shown (now, if it is); the old
+  // ones go (only when there are any: not 36 empty charts for every result).
+  if (per_joint_built_) {
+    for (int i = 0; i < 12; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        per_joint_charts_[i][k] = nullptr;
+        replaceChart(per_joint_views_[i][k], new QChart);
+      }
     }
   }
+  per_joint_built_ = false;
   if (view_.empty()) {  // nothing evaluated: no stale charts of an earlier result
     for (int i = 0; i < 3; ++i) {
       joint_charts_[i] = nullptr;

@@ -16,7 +16,6 @@
 #include <QLineEdit>
 #include <QLocale>
 #include <QMenu>
-#include <QPushButton>
 #include <QRegularExpression>
 #include <QScrollArea>
 #include <QSet>
@@ -295,29 +294,28 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   }
   auto* tools = new QHBoxLayout;
   tools->setContentsMargins(0, 0, 0, 0);
-  auto* set_all = new QToolButton(jbox);
-  set_all->setObjectName("setForAllJoints");
-  set_all->setText(tr("Set for all joints"));
-  set_all->setPopupMode(QToolButton::InstantPopup);
-  set_all->setToolTip(tr("One limit of every leg joint at once (one undo step)"));
-  auto* set_menu = new QMenu(set_all);
+  // A tool button that opens its menu.
+  auto menuButton = [&](const char* name, const QString& text, const QString& tooltip) {
+    auto* b = new QToolButton(jbox);
+    b->setObjectName(name);
+    b->setText(text);
+    b->setPopupMode(QToolButton::InstantPopup);
+    b->setToolTip(tooltip);
+    b->setMenu(new QMenu(b));
+    tools->addWidget(b);
+    return b;
+  };
+  QToolButton* set_all = menuButton("setForAllJoints", tr("Set for all joints"),
+                                    tr("One limit of every leg joint at once (one undo step)"));
   for (int c = 0; c < kReset; ++c) {
-    addEntry(set_menu, tr("%1…").arg(columnName(c)), this, [this, c] {
+    addEntry(set_all->menu(), tr("%1…").arg(columnName(c)), this, [this, c] {
       askForAllJoints(c, joints_->item(0, c) ? joints_->item(0, c)->text() : QString());
     });
   }
-  set_all->setMenu(set_menu);
-  tools->addWidget(set_all);
-  auto* mirror = new QToolButton(jbox);
-  mirror->setObjectName("mirrorLimits");
-  mirror->setText(tr("Mirror"));
-  mirror->setPopupMode(QToolButton::InstantPopup);
-  mirror->setToolTip(tr("Give one leg the mirror image of the other's limits"));
-  auto* mirror_menu = new QMenu(mirror);
-  addEntry(mirror_menu, tr("Left leg → right leg"), this, [this] { mirrorLimits(true); });
-  addEntry(mirror_menu, tr("Right leg → left leg"), this, [this] { mirrorLimits(false); });
-  mirror->setMenu(mirror_menu);
-  tools->addWidget(mirror);
+  QToolButton* mirror = menuButton("mirrorLimits", tr("Mirror"),
+                                   tr("Give one leg the mirror image of the other's limits"));
+  addEntry(mirror->menu(), tr("Left leg → right leg"), this, [this] { mirrorLimits(true); });
+  addEntry(mirror->menu(), tr("Right leg → left leg"), this, [this] { mirrorLimits(false); });
   tools->addStretch(1);
   angle_unit_ = new QComboBox(jbox);
   angle_unit_->setObjectName("angleUnit");
@@ -978,16 +976,12 @@ void StudyEditor::showJointMenu(const QPoint& at) {
       askForAllJoints(column, joints_->currentItem() ? joints_->currentItem()->text() : QString());
     });
   }
-  QAction* reset = addEntry(&menu, tr("Reset the selected cells to the URDF"), this, [this] {
-    QList<QPair<int, int>> cells;
-    for (const QTableWidgetItem* c : selectedLimitCells()) cells.append({c->row(), c->column()});
-    resetCells(cells);
-  });
+  QAction* reset = addEntry(&menu, tr("Reset the selected cells to the URDF"), this,
+                            [this] { resetSelection(); });
   reset->setShortcut(QKeySequence::Delete);
   reset->setEnabled(!selected.isEmpty());
   menu.addSeparator();
-  QAction* copy = addEntry(&menu, tr("Copy"), this,
-                           [this] { QApplication::clipboard()->setText(selectionText()); });
+  QAction* copy = addEntry(&menu, tr("Copy"), this, [this] { copySelection(); });
   copy->setShortcut(QKeySequence::Copy);
   copy->setEnabled(!selected.isEmpty());
   QAction* paste =
@@ -999,13 +993,23 @@ void StudyEditor::showJointMenu(const QPoint& at) {
   menu.exec(joints_->viewport()->mapToGlobal(at));
 }
 
+void StudyEditor::copySelection() const {
+  if (const QString text = selectionText(); !text.isEmpty())
+    QApplication::clipboard()->setText(text);
+}
+
+void StudyEditor::resetSelection() {
+  QList<QPair<int, int>> cells;
+  for (const QTableWidgetItem* c : selectedLimitCells()) cells.append({c->row(), c->column()});
+  resetCells(cells);
+}
+
 bool StudyEditor::eventFilter(QObject* watched, QEvent* event) {
   // (While a cell is being edited its editor has the keys: they do not reach the table.)
   if (watched == joints_ && event->type() == QEvent::KeyPress) {
     auto* key = static_cast<QKeyEvent*>(event);
     if (key->matches(QKeySequence::Copy)) {
-      if (const QString text = selectionText(); !text.isEmpty())
-        QApplication::clipboard()->setText(text);
+      copySelection();
       return true;
     }
     if (key->matches(QKeySequence::Paste)) {
@@ -1013,9 +1017,7 @@ bool StudyEditor::eventFilter(QObject* watched, QEvent* event) {
       return true;
     }
     if (key->key() == Qt::Key_Delete || key->key() == Qt::Key_Backspace) {
-      QList<QPair<int, int>> cells;
-      for (const QTableWidgetItem* c : selectedLimitCells()) cells.append({c->row(), c->column()});
-      resetCells(cells);
+      resetSelection();
       return true;
     }
   }

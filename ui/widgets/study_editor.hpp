@@ -142,6 +142,9 @@ class StudyEditor : public QWidget {
   std::pair<double, bool> storedLimit(int row, int column) const;
   QList<QTableWidgetItem*> selectedLimitCells() const;
   void showJointMenu(const QPoint& at);
+  /// Ctrl+C / Copy (nothing selected: the clipboard is left as it is); Delete / Reset.
+  void copySelection() const;
+  void resetSelection();
   /// Asks for one value of `column` for every leg joint (a dialog), then setForAllJoints.
   void askForAllJoints(int column, const QString& suggestion);
   bool eventFilter(QObject* watched, QEvent* event) override;
