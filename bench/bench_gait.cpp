@@ -104,14 +104,15 @@ void BM_Gait_EvaluateNamed(benchmark::State& state) {
 }
 BENCHMARK(BM_Gait_EvaluateNamed)->Unit(benchmark::kMicrosecond);
 
-// The paper solve of tests/test_solver.cpp: SLSQP from defaultInitialGuess, default settings
-// (rows:0, every row in SLSQP's subproblem: the baseline) and with the subproblem rows of
-// SolverSettings::subproblem_rows (rows:250), side by side.
+// The paper solve of tests/test_solver.cpp from defaultInitialGuess, side by side: the own
+// SQP (sqp:1, the default) and NLopt's SLSQP (sqp:0, the baseline) with every row in its
+// subproblem (rows:0) or the 250 of SolverSettings::subproblem_rows (rows:250).
 void BM_Gait_SolvePaper(benchmark::State& state) {
   const Fixture& f = fixture();
   const Eigen::VectorXd P0 = defaultInitialGuess(f.chain, f.problem);
   SolverSettings settings;
-  settings.subproblem_rows = static_cast<int>(state.range(0));
+  settings.algorithm = state.range(0) != 0 ? SolverAlgorithm::Sqp : SolverAlgorithm::Slsqp;
+  settings.subproblem_rows = static_cast<int>(state.range(1));
   SolveResult r;
   for (auto _ : state) {
     r = solveGait(f.chain, f.problem, P0, settings);
@@ -127,23 +128,25 @@ void BM_Gait_SolvePaper(benchmark::State& state) {
   state.counters["max_violation"] = r.evaluation.maxViolation();
 }
 BENCHMARK(BM_Gait_SolvePaper)
-    ->ArgName("rows")
-    ->Arg(0)
-    ->Arg(250)
+    ->ArgNames({"sqp", "rows"})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({0, 250})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 
 // Issue #14, part 4: every imposed speed 0.05, 0.06, ..., 0.46 m/s solved from the default
 // start (no warm start), with the feasibility phases (phases:1) and without them (phases:0: the
-// first SLSQP run's end is the answer), with every row in SLSQP's subproblem (rows:0) or 250
-// (SolverSettings::subproblem_rows). Counters: how many of the 42 converge, the evaluations
+// first run's end is the answer), by the own SQP (sqp:1) or NLopt's SLSQP (sqp:0) with every
+// row in its subproblem (rows:0) or 250 (SolverSettings::subproblem_rows). Counters: how many of the 42 converge, the evaluations
 // they took in all, and the mean J of the converged ones (a path that lands on costlier local
 // optima shows there). One pass of the grid per iteration.
 void BM_Gait_ColdStartGrid(benchmark::State& state) {
   const Fixture& f = fixture();
   SolverSettings settings;
   settings.feasibility_phases = state.range(0) != 0;
-  settings.subproblem_rows = static_cast<int>(state.range(1));
+  settings.algorithm = state.range(1) != 0 ? SolverAlgorithm::Sqp : SolverAlgorithm::Slsqp;
+  settings.subproblem_rows = static_cast<int>(state.range(2));
   int converged = 0;
   long evaluations = 0;
   double cost_sum = 0;
@@ -168,10 +171,12 @@ void BM_Gait_ColdStartGrid(benchmark::State& state) {
   state.counters["mean_cost_J"] = converged > 0 ? cost_sum / converged : 0.0;
 }
 BENCHMARK(BM_Gait_ColdStartGrid)
-    ->ArgNames({"phases", "rows"})
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({1, 250})
+    ->ArgNames({"phases", "sqp", "rows"})
+    ->Args({1, 1, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 250})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

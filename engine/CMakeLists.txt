@@ -19,7 +19,7 @@ set(GAITSTUDIO_dynamics_SOURCES
   dynamics/impact.cpp dynamics/derivatives.cpp dynamics/derivatives_analytic.cpp)
 set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_support.cpp gait/gait_trajectory.cpp gait/gait_start.cpp gait/walk.cpp)
 set(GAITSTUDIO_optim_SOURCES
-  optim/gait_problem.cpp optim/solver.cpp optim/limits.cpp
+  optim/gait_problem.cpp optim/sqp.cpp optim/solver.cpp optim/limits.cpp
   optim/constraints/registry.cpp optim/constraints/gradient_rows.cpp
   optim/constraints/torque.cpp optim/constraints/joint_velocity.cpp optim/constraints/joint_range.cpp
   optim/constraints/normal_force.cpp optim/constraints/friction_cone.cpp optim/constraints/cop.cpp

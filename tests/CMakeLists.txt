@@ -79,6 +79,7 @@ target_link_libraries(test_constraint_families PRIVATE nlohmann_json::nlohmann_j
 gaitstudio_test(test_limits test_limits.cpp)
 target_link_libraries(test_limits PRIVATE nlohmann_json::nlohmann_json)
 gaitstudio_test(test_derivatives test_derivatives.cpp)
+gaitstudio_test(test_sqp test_sqp.cpp)
 gaitstudio_test(test_solver test_solver.cpp THREADED "Solver.Cancel*")
 gaitstudio_test(test_study test_study.cpp)
 target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json)

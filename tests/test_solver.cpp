@@ -29,9 +29,11 @@ class Solver : public ::testing::Test {
 // SLSQP saw), deterministically. Asking for more rows than there are is the baseline.
 TEST_F(Solver, SubproblemRowsReachThePaperOptimumWithEveryRowFeasible) {
   const Eigen::VectorXd P0 = defaultInitialGuess(chain_, problem_);
-  const SolveResult base = solveGait(chain_, problem_, P0, SolverSettings{});
+  SolverSettings slsqp;
+  slsqp.algorithm = SolverAlgorithm::Slsqp;
+  const SolveResult base = solveGait(chain_, problem_, P0, slsqp);
   ASSERT_EQ(base.status, SolveStatus::Converged) << base.message;
-  SolverSettings rows;
+  SolverSettings rows = slsqp;
   rows.subproblem_rows = 250;
   const SolveResult a = solveGait(chain_, problem_, P0, rows);
   ASSERT_EQ(a.status, SolveStatus::Converged) << a.message;
@@ -46,12 +48,45 @@ TEST_F(Solver, SubproblemRowsReachThePaperOptimumWithEveryRowFeasible) {
   const SolveResult b = solveGait(chain_, problem_, P0, rows);
   EXPECT_EQ(a.P, b.P) << "not bit-identical";
   EXPECT_EQ(a.iterations, b.iterations);
-  SolverSettings all;
+  SolverSettings all = slsqp;
   all.subproblem_rows = kMaxSubproblemRows;
   const SolveResult c = solveGait(chain_, problem_, P0, all);
   EXPECT_EQ(c.P, base.P) << "more rows than the problem has is not the baseline";
   EXPECT_EQ(c.iterations, base.iterations);
   EXPECT_EQ(c.subproblem_rows, base.subproblem_rows);
+  // The own SQP has no slots: its subproblem answers for every row.
+  SolverSettings own;
+  own.subproblem_rows = 250;
+  EXPECT_EQ(solveGait(chain_, problem_, P0, own).subproblem_rows, 2401);
+}
+
+// Issue #14, part 2: the own SQP (the default) reaches NLopt's SLSQP's paper optimum, J to a
+// relative 1e-6 with every row feasible on the full evaluation, deterministically, and the
+// two ends are the same gait (the same active rows, parameters to 1e-4 of their box).
+TEST_F(Solver, TheOwnSqpReachesSlsqpsPaperOptimum) {
+  const Eigen::VectorXd P0 = defaultInitialGuess(chain_, problem_);
+  SolverSettings slsqp;
+  slsqp.algorithm = SolverAlgorithm::Slsqp;
+  const SolveResult base = solveGait(chain_, problem_, P0, slsqp);
+  ASSERT_EQ(base.status, SolveStatus::Converged) << base.message;
+  EXPECT_EQ(SolverSettings{}.algorithm, SolverAlgorithm::Sqp);
+  const SolveResult a = solveGait(chain_, problem_, P0, SolverSettings{});
+  ASSERT_EQ(a.status, SolveStatus::Converged) << a.message;
+  EXPECT_LE(a.evaluation.maxViolation(), SolverSettings{}.feasibility_tolerance);
+  EXPECT_NEAR(a.evaluation.cost_J, base.evaluation.cost_J, 1e-6 * base.evaluation.cost_J);
+  const ParameterBounds box = defaultParameterBounds(chain_, problem_);
+  EXPECT_LT(((a.P - base.P).cwiseQuotient(box.upper - box.lower)).cwiseAbs().maxCoeff(), 1e-4);
+  auto activeRows = [](const GaitEvaluation& ev) {
+    std::vector<std::string> names;
+    for (const Constraint& k : ev.constraints)
+      if (k.margin() < 1e-6) names.push_back(k.name);
+    return names;
+  };
+  EXPECT_EQ(activeRows(a.evaluation), activeRows(base.evaluation));
+  EXPECT_LE(a.iterations, base.iterations + 10);
+  const SolveResult b = solveGait(chain_, problem_, P0, SolverSettings{});
+  EXPECT_EQ(a.P, b.P) << "not bit-identical";
+  EXPECT_EQ(a.iterations, b.iterations);
 }
 
 TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
@@ -214,8 +249,10 @@ TEST_F(Solver, ACancelDuringAFeasibilityPhaseEndsTheSolve) {
   const GaitProblem fast(model_, chain_, s, JointLimitSet::fromChain(chain_));
   std::atomic<bool> cancel{false};
   int seen = 0, at_cancel = 0;
+  SolverSettings slsqp;  // the path this test knows
+  slsqp.algorithm = SolverAlgorithm::Slsqp;
   const SolveResult r = solveGait(
-      chain_, fast, defaultInitialGuess(chain_, fast), SolverSettings{},
+      chain_, fast, defaultInitialGuess(chain_, fast), slsqp,
       [&](const IterationReport& it) {
         seen = it.evaluation;
         if (it.evaluation >= 60 && !cancel) {
@@ -243,19 +280,22 @@ TEST_F(Solver, TheFeasibilityPhasesKeepToTheEvaluationLimitAndSayWhenTheyReachIt
   GaitProblemSettings s;
   s.imposed_speed_mps = 0.07;
   const GaitProblem slow(model_, chain_, s, JointLimitSet::fromChain(chain_));
-  for (const int limit : {60, 75, 96, 99, 102, 120, 132, 160}) {
-    SCOPED_TRACE(testing::Message() << "limit " << limit);
-    SolverSettings few;
-    few.max_evaluations = limit;
-    const SolveResult r = solveGait(chain_, slow, defaultInitialGuess(chain_, slow), few);
-    EXPECT_LE(r.evaluations, limit);
-    EXPECT_TRUE(r.status == SolveStatus::IterationLimit || r.status == SolveStatus::Converged)
-        << r.message;
-    EXPECT_EQ(r.message.find("looks infeasible"), std::string::npos) << r.message;
-    if (r.status == SolveStatus::IterationLimit && r.restarts > 0) {
-      EXPECT_NE(r.message.find("evaluation limit"), std::string::npos) << r.message;
+  // SLSQP's path (the one described), and the own SQP's limits at the same cuts.
+  for (const SolverAlgorithm algorithm : {SolverAlgorithm::Slsqp, SolverAlgorithm::Sqp})
+    for (const int limit : {60, 75, 96, 99, 102, 120, 132, 160}) {
+      SCOPED_TRACE(testing::Message() << toString(algorithm) << ", limit " << limit);
+      SolverSettings few;
+      few.algorithm = algorithm;
+      few.max_evaluations = limit;
+      const SolveResult r = solveGait(chain_, slow, defaultInitialGuess(chain_, slow), few);
+      EXPECT_LE(r.evaluations, limit);
+      EXPECT_TRUE(r.status == SolveStatus::IterationLimit || r.status == SolveStatus::Converged)
+          << r.message;
+      EXPECT_EQ(r.message.find("looks infeasible"), std::string::npos) << r.message;
+      if (r.status == SolveStatus::IterationLimit && r.restarts > 0) {
+        EXPECT_NE(r.message.find("evaluation limit"), std::string::npos) << r.message;
+      }
     }
-  }
 }
 
 TEST_F(Solver, AColdStartThatEndsInfeasibleIsRescuedByTheFeasibilityPhases) {
@@ -270,12 +310,13 @@ TEST_F(Solver, AColdStartThatEndsInfeasibleIsRescuedByTheFeasibilityPhases) {
   GaitProblemSettings s;
   s.imposed_speed_mps = 0.07;
   const GaitProblem slow(model_, chain_, s, JointLimitSet::fromChain(chain_));
-  const SolveResult r =
-      solveGait(chain_, slow, defaultInitialGuess(chain_, slow), SolverSettings{});
+  SolverSettings slsqp;  // the path this test knows; the own SQP converges here directly
+  slsqp.algorithm = SolverAlgorithm::Slsqp;
+  const SolveResult r = solveGait(chain_, slow, defaultInitialGuess(chain_, slow), slsqp);
   ASSERT_EQ(r.status, SolveStatus::Converged) << r.message;
   EXPECT_LE(r.evaluation.maxViolation(), 1e-6);
   EXPECT_NEAR(r.evaluation.step.half_step_length_m / s.timing.step_duration_s, 0.07, 1e-6);
-  EXPECT_LE(r.evaluations, SolverSettings{}.max_evaluations);
+  EXPECT_LE(r.evaluations, slsqp.max_evaluations);
 #ifndef GAITSTUDIO_SANITIZER_BUILD
   EXPECT_GE(r.restarts, 2) << r.message;
   EXPECT_NE(r.message.find("SLSQP ended infeasible from the start"), std::string::npos)

@@ -39,8 +39,11 @@ TEST(Study, SaveAndLoadRoundTrip) {
   s.joints["l_hip_roll"].effort_Nm = 1.5;
   s.initial_guess = std::vector<double>(43, 0.25);
   s.solver.subproblem_rows = 250;
+  s.solver.algorithm = SolverAlgorithm::Slsqp;
   EXPECT_EQ(studyToJson(loadStudyFile(paperStudyPath())).find("subproblem_rows"), std::string::npos)
       << "an unset key is written: files written before it would change";
+  EXPECT_EQ(studyToJson(loadStudyFile(paperStudyPath())).find("algorithm"), std::string::npos)
+      << "the default solver is written: files written before it would change";
   const fs::path file =
       fs::temp_directory_path() / ("gaitstudio-study-" + std::to_string(::getpid()) + ".json");
   saveStudyFile(s, file.string());
@@ -48,6 +51,7 @@ TEST(Study, SaveAndLoadRoundTrip) {
   EXPECT_EQ(studyToJson(t), studyToJson(s));
   EXPECT_EQ(t.joints.at("r_knee").upper_rad, 1.9);
   EXPECT_EQ(t.solver.subproblem_rows, 250);
+  EXPECT_EQ(t.solver.algorithm, SolverAlgorithm::Slsqp);
   EXPECT_FALSE(t.joints.at("r_knee").lower_rad.has_value());
   // Limits: URDF defaults with the overrides applied, by chain index.
   const Model m = Model::loadUrdfFile(spejblUrdf());
@@ -119,6 +123,9 @@ TEST(Study, BadValuesAreRefusedWithTheirKeyPath) {
       {"/version", 2, "$.version: only version 1"},
       {"/initial_guess", nlohmann::json::array({1.0, "x"}), "$.initial_guess[1]"},
       {"/solver/max_evaluations", 0, "$.solver.max_evaluations"},
+      {"/solver/algorithm", "ipopt",
+       "$.solver.algorithm: 'ipopt' is not a solver: expected \"sqp\""},
+      {"/solver/algorithm", 1, "$.solver.algorithm: expected a string, found number"},
   };
   for (const Case& c : cases) {
     const std::string msg = errorWith(c.pointer, c.value);

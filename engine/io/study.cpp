@@ -421,6 +421,15 @@ Study parseStudy(const std::string& text, const std::string& source) {
         v.number("feasibility_tolerance", s.solver.feasibility_tolerance, 0.0, 1.0, true);
     s.solver.subproblem_rows =
         v.integer("subproblem_rows", s.solver.subproblem_rows, 0, kMaxSubproblemRows);
+    if (v.has("algorithm")) {
+      const std::string name = v.string("algorithm", std::nullopt);
+      const std::optional<SolverAlgorithm> a = solverAlgorithmFromString(name);
+      if (!a)
+        v.fail("$.solver.algorithm", "'" + name +
+                                         "' is not a solver: expected \"sqp\" (GaitStudio's own, "
+                                         "the default) or \"slsqp\" (NLopt's)");
+      s.solver.algorithm = *a;
+    }
     v.finish();
   }
   if (root.has("initial_guess")) {
@@ -505,6 +514,8 @@ std::string studyToJson(const Study& s) {
   // Written only when set, so that the studies and results written before it are unchanged
   // (a negative value set in memory is written too: reading it back then refuses it).
   if (s.solver.subproblem_rows != 0) j["solver"]["subproblem_rows"] = s.solver.subproblem_rows;
+  if (s.solver.algorithm != SolverAlgorithm::Sqp)
+    j["solver"]["algorithm"] = toString(s.solver.algorithm);
   j["initial_guess"] = s.initial_guess ? json(*s.initial_guess) : json(nullptr);
   return j.dump(2) + "\n";
 }

@@ -9,7 +9,23 @@
 
 #include <nlopt.hpp>
 
+#include "optim/sqp.hpp"
+
 namespace gs {
+
+const char* toString(SolverAlgorithm a) {
+  switch (a) {
+    case SolverAlgorithm::Sqp: return "sqp";
+    case SolverAlgorithm::Slsqp: return "slsqp";
+  }
+  return "sqp";
+}
+
+std::optional<SolverAlgorithm> solverAlgorithmFromString(const std::string& name) {
+  if (name == "sqp") return SolverAlgorithm::Sqp;
+  if (name == "slsqp") return SolverAlgorithm::Slsqp;
+  return std::nullopt;
+}
 
 const char* toString(SolveStatus s) {
   switch (s) {
@@ -27,8 +43,12 @@ namespace {
 /// NLopt's result code in words, with the code for those who know NLopt.
 std::string nloptResultInWords(nlopt::result res, const SolverSettings& settings) {
   std::ostringstream m;
+  const bool own = settings.algorithm == SolverAlgorithm::Sqp;
   switch (res) {
-    case nlopt::SUCCESS: m << "SLSQP reports success"; break;
+    case nlopt::SUCCESS:
+      m << (own ? "the SQP step is zero at a feasible point (a KKT point)"
+                : "SLSQP reports success");
+      break;
     case nlopt::STOPVAL_REACHED: m << "the cost reached the requested stop value"; break;
     case nlopt::FTOL_REACHED:
       m << "J changed by less than ftol_rel × |J| (ftol_rel " << settings.ftol_rel
@@ -40,23 +60,113 @@ std::string nloptResultInWords(nlopt::result res, const SolverSettings& settings
       break;
     case nlopt::MAXEVAL_REACHED: m << "the evaluation limit was reached"; break;
     case nlopt::MAXTIME_REACHED: m << "the time limit was reached"; break;
-    case nlopt::FAILURE: m << "NLopt failed without saying why"; break;
+    case nlopt::FAILURE:
+      m << (own ? "the SQP subproblem could not be solved, not even relaxed"
+                : "NLopt failed without saying why");
+      break;
     case nlopt::INVALID_ARGS: m << "NLopt refused its arguments"; break;
     case nlopt::OUT_OF_MEMORY: m << "NLopt ran out of memory"; break;
-    case nlopt::ROUNDOFF_LIMITED: m << "SLSQP could make no more progress (roundoff)"; break;
+    case nlopt::ROUNDOFF_LIMITED:
+      m << (own ? "the SQP line search found no decrease, even with a fresh quasi-Newton model"
+                : "SLSQP could make no more progress (roundoff)");
+      break;
     case nlopt::FORCED_STOP: m << "the solve was stopped"; break;
     default: m << "NLopt ended"; break;
   }
-  m << " (NLopt result " << static_cast<int>(res) << ")";
+  if (!own) m << " (NLopt result " << static_cast<int>(res) << ")";
   return m.str();
 }
+
+/// The two iterations behind one interface: GaitStudio's own SQP (optim/sqp.hpp) and NLopt's
+/// SLSQP, with NLopt's callback signatures and result codes, so that the restarts and the
+/// feasibility phases below drive either.
+class Optimizer {
+ public:
+  Optimizer(SolverAlgorithm algorithm, unsigned n) {
+    if (algorithm == SolverAlgorithm::Slsqp) {
+      nlopt_.emplace(nlopt::LD_SLSQP, n);
+    } else {
+      own_.emplace(n);
+    }
+  }
+  void setBounds(const std::vector<double>& lower, const std::vector<double>& upper) {
+    if (nlopt_) {
+      nlopt_->set_lower_bounds(lower);
+      nlopt_->set_upper_bounds(upper);
+    } else {
+      own_->setBounds(lower, upper);
+    }
+  }
+  void setObjective(nlopt::func f, void* data) {
+    if (nlopt_) {
+      nlopt_->set_min_objective(f, data);
+    } else {
+      own_->setObjective(f, data);
+    }
+  }
+  void addInequalities(nlopt::mfunc c, void* data, unsigned m, double tol) {
+    if (nlopt_) {
+      nlopt_->add_inequality_mconstraint(c, data, std::vector<double>(m, tol));
+    } else {
+      own_->setInequalities(c, data, m, tol);
+    }
+  }
+  void addEqualities(nlopt::mfunc h, void* data, unsigned m, double tol) {
+    if (nlopt_) {
+      nlopt_->add_equality_mconstraint(h, data, std::vector<double>(m, tol));
+    } else {
+      own_->setEqualities(h, data, m, tol);
+    }
+  }
+  void setTolerances(double ftol_rel, double xtol_rel) {
+    if (nlopt_) {
+      nlopt_->set_ftol_rel(ftol_rel);
+      nlopt_->set_xtol_rel(xtol_rel);
+    } else {
+      own_->setFtolRel(ftol_rel);
+      own_->setXtolRel(xtol_rel);
+    }
+  }
+  void setMaxEval(int n) {
+    if (nlopt_) {
+      nlopt_->set_maxeval(n);
+    } else {
+      own_->setMaxEval(n);
+    }
+  }
+  void forceStop() {
+    if (nlopt_) {
+      nlopt_->force_stop();
+    } else {
+      own_->forceStop();
+    }
+  }
+  /// NLopt's optimize (its exceptions pass through), or the own SQP's end as NLopt's code.
+  nlopt::result optimize(std::vector<double>& x, double& f) {
+    if (nlopt_) return nlopt_->optimize(x, f);
+    switch (own_->optimize(x, f)) {
+      case SqpEnd::FtolReached: return nlopt::FTOL_REACHED;
+      case SqpEnd::XtolReached: return nlopt::XTOL_REACHED;
+      case SqpEnd::Stationary: return nlopt::SUCCESS;
+      case SqpEnd::Roundoff: return nlopt::ROUNDOFF_LIMITED;
+      case SqpEnd::MaxEval: return nlopt::MAXEVAL_REACHED;
+      case SqpEnd::ForcedStop: return nlopt::FORCED_STOP;
+      case SqpEnd::Failure: return nlopt::FAILURE;
+    }
+    return nlopt::FAILURE;
+  }
+
+ private:
+  std::optional<nlopt::opt> nlopt_;
+  std::optional<Sqp> own_;
+};
 
 struct Context {
   const GaitProblem* problem;
   const SolverSettings* settings;
   const std::function<void(const IterationReport&)>* progress;
   const std::atomic<bool>* cancel;
-  nlopt::opt* opt;
+  Optimizer* opt;
   ChainData data;
   // The point evaluated last. NLopt asks for cost and constraints separately at the same
   // point, and for gradients only at iterations (line-search trials need values only).
@@ -183,7 +293,7 @@ bool checkFinite(Context& c, bool with_gradients) {
   c.valid = false;
   c.nonfinite = true;
   c.error = "evaluation " + std::to_string(c.evaluations) + " gave a non-finite value: " + what;
-  c.opt->force_stop();
+  c.opt->forceStop();
   return false;
 }
 
@@ -285,12 +395,12 @@ bool evaluateAt(Context& c, const double* x, unsigned n, bool want_gradients) {
       c.phase1_reached = true;  // the pure phase has done its work
       c.phase1_point = c.x;
       c.phase1_seed = c.warm_used;
-      c.opt->force_stop();
+      c.opt->forceStop();
     }
   }
   if (c.cancel != nullptr && c.cancel->load()) {
     c.cancelled = true;
-    c.opt->force_stop();
+    c.opt->forceStop();
   }
   return c.valid;
 }
@@ -307,7 +417,7 @@ void iterationDone(Context& c, bool ok) {
   }
   if (c.cancel != nullptr && c.cancel->load()) {
     c.cancelled = true;
-    c.opt->force_stop();
+    c.opt->forceStop();
   }
 }
 
@@ -383,7 +493,7 @@ double phase1Objective(unsigned n, const double* x, double* grad, void* p) {
         c.phase1_stalled_iterations = 0;
       } else if (viol > c.settings->feasibility_tolerance &&
                  ++c.phase1_stalled_iterations >= kStallIterations) {
-        c.opt->force_stop();
+        c.opt->forceStop();
       }
     }
     std::fill(grad, grad + n, 0.0);
@@ -504,7 +614,10 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   }
   const auto n_eq = static_cast<unsigned>(c.eq_rows.size()),
              n_ineq = static_cast<unsigned>(c.ineq_rows.size());
-  if (settings.subproblem_rows > 0 && static_cast<size_t>(settings.subproblem_rows) < n_ineq) {
+  // The own SQP's subproblem is solved over every row at the cost of the few near activity
+  // (optim/sqp.hpp), so slots are SLSQP's alone.
+  if (settings.algorithm == SolverAlgorithm::Slsqp && settings.subproblem_rows > 0 &&
+      static_cast<size_t>(settings.subproblem_rows) < n_ineq) {
     c.slots.assign(static_cast<size_t>(settings.subproblem_rows), -1);
     c.work_rows.resize(c.slots.size());
     refillSlots(c);  // c.ev is the start's evaluation
@@ -514,18 +627,16 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   const auto n_work = static_cast<unsigned>(c.work_rows.size());
   out.subproblem_rows = static_cast<int>(n_work);
 
-  nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(np));
+  Optimizer opt(settings.algorithm, static_cast<unsigned>(np));
   c.opt = &opt;
   c.scale = (b.upper - b.lower).cwiseMax(1e-6);
   const Eigen::VectorXd lo = b.lower.cwiseQuotient(c.scale), hi = b.upper.cwiseQuotient(c.scale);
-  opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + np));
-  opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + np));
-  opt.set_min_objective(objective, &c);
-  opt.add_inequality_mconstraint(constraints<false>, &c, std::vector<double>(n_work, 1e-9));
-  if (n_eq > 0)
-    opt.add_equality_mconstraint(constraints<true>, &c, std::vector<double>(n_eq, 1e-9));
-  opt.set_ftol_rel(settings.ftol_rel);
-  opt.set_xtol_rel(settings.xtol_rel);
+  opt.setBounds(std::vector<double>(lo.data(), lo.data() + np),
+                std::vector<double>(hi.data(), hi.data() + np));
+  opt.setObjective(objective, &c);
+  opt.addInequalities(constraints<false>, &c, n_work, 1e-9);
+  if (n_eq > 0) opt.addEqualities(constraints<true>, &c, n_eq, 1e-9);
+  opt.setTolerances(settings.ftol_rel, settings.xtol_rel);
 
   std::vector<double> x(np);
   for (int i = 0; i < np; ++i) x[i] = P_start[i] / c.scale[i];
@@ -540,7 +651,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   bool phase1_failed = false;        // a phase 1 ended without a feasible point
   bool no_converged_branch = false;  // a phase found a feasible point, SLSQP converged from none
   bool limit_hit = false;  // a run stopped at the evaluation limit, or none was left to start one
-  auto run = [&](nlopt::opt& o, std::vector<double>& xs, double& fs) {
+  auto run = [&](Optimizer& o, std::vector<double>& xs, double& fs) {
     // NLopt takes a limit ≤ 0 as no limit at all.
     const int left = settings.max_evaluations - c.evaluations;
     if (left <= 0) {
@@ -548,7 +659,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
       return nlopt::MAXEVAL_REACHED;
     }
     c.opt = &o;
-    o.set_maxeval(left);
+    o.setMaxEval(left);
     nlopt::result r = nlopt::FAILURE;
     try {
       r = o.optimize(xs, fs);
@@ -590,6 +701,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
   // phase that ends without a feasible point has found a local minimum of the violation:
   // the study is infeasible from this start, and the solve ends instead of spending the
   // evaluation limit.
+  const char* const solver_name = settings.algorithm == SolverAlgorithm::Sqp ? "SQP" : "SLSQP";
   constexpr double kElasticRho = 10.0;
   int phases = 0;
   std::vector<std::string> branch_notes;
@@ -640,16 +752,14 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
       }
       const double t0 = std::max(1e-9, *std::max_element(rows0.begin(), rows0.end()));
       y[np] = t0;
-      nlopt::opt p1(nlopt::LD_SLSQP, static_cast<unsigned>(np + 1));
+      Optimizer p1(settings.algorithm, static_cast<unsigned>(np + 1));
       std::vector<double> lo1(lo.data(), lo.data() + np), hi1(hi.data(), hi.data() + np);
       lo1.push_back(0.0);
       hi1.push_back(std::max(1.0, 2.0 * t0));
-      p1.set_lower_bounds(lo1);
-      p1.set_upper_bounds(hi1);
-      p1.set_min_objective(phase1Objective, &c);
-      p1.add_inequality_mconstraint(phase1Constraints, &c, std::vector<double>(rows0.size(), 1e-9));
-      p1.set_ftol_rel(settings.ftol_rel);
-      p1.set_xtol_rel(settings.xtol_rel);
+      p1.setBounds(lo1, hi1);
+      p1.setObjective(phase1Objective, &c);
+      p1.addInequalities(phase1Constraints, &c, static_cast<unsigned>(rows0.size()), 1e-9);
+      p1.setTolerances(settings.ftol_rel, settings.xtol_rel);
       c.phase1_cost_weight =
           elastic ? 1.0 / (kElasticRho * std::max(1e-9, std::abs(c.ev.cost_J))) : 0.0;
       c.phase1 = true;
@@ -739,11 +849,13 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
         ends.push_back(phase2(P, seed));
         const End& e = ends.back();
         if (e.violation > settings.feasibility_tolerance) {
-          note << " led to a feasible point, and SLSQP from there to max violation " << e.violation;
+          note << " led to a feasible point, and " << solver_name << " from there to max violation "
+               << e.violation;
         } else if (!e.converged()) {
           note << " led to J " << e.cost
-               << (e.res == nlopt::MAXEVAL_REACHED ? " when the evaluation limit was reached"
-                                                   : " when SLSQP stopped with an error");
+               << (e.res == nlopt::MAXEVAL_REACHED
+                       ? " when the evaluation limit was reached"
+                       : std::string(" when ") + solver_name + " stopped with an error");
         } else {
           note << " led to J " << e.cost;
         }
@@ -853,7 +965,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
     if (have) msg << "; the returned point has max violation " << viol;
   } else if (!have) {
     out.status = SolveStatus::Failed;
-    msg << "the point SLSQP returned cannot be evaluated: " << final_error;
+    msg << "the point " << solver_name << " returned cannot be evaluated: " << final_error;
   } else if (viol > settings.feasibility_tolerance) {
     out.status =
         res == nlopt::MAXEVAL_REACHED ? SolveStatus::IterationLimit : SolveStatus::Infeasible;
@@ -867,7 +979,8 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
     msg << "feasible, but the evaluation limit " << settings.max_evaluations << " was reached";
   } else if (no_converged_branch) {
     out.status = SolveStatus::Failed;
-    msg << "SLSQP did not converge from the feasible points the feasibility phases found; "
+    msg << solver_name
+        << " did not converge from the feasible points the feasibility phases found; "
            "returning the best "
            "feasible point seen, which is not an optimum";
   } else if (res > 0) {
@@ -875,13 +988,16 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
     msg << nloptResultInWords(res, settings);
   } else if (res == nlopt::ROUNDOFF_LIMITED) {
     out.status = SolveStatus::Converged;
-    msg << "NLopt stopped by roundoff (SLSQP could make no more progress) at a feasible point";
+    msg << (settings.algorithm == SolverAlgorithm::Sqp
+                ? "the SQP line search found no decrease at a feasible point"
+                : "NLopt stopped by roundoff (SLSQP could make no more progress) at a feasible "
+                  "point");
   } else {
     out.status = SolveStatus::Failed;
     msg << nloptResultInWords(res, settings);
   }
   if (phases > 0) {
-    msg << " (SLSQP ended infeasible from the start; " << phases
+    msg << " (" << solver_name << " ended infeasible from the start; " << phases
         << (phases == 1 ? " feasibility phase" : " feasibility phases")
         << " from its least violated point:";
     for (size_t k = 0; k < branch_notes.size(); ++k) msg << (k ? ", " : " ") << branch_notes[k];

@@ -5,12 +5,23 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "optim/gait_problem.hpp"
 
 namespace gs {
+
+/// Which iteration solves the problem. Both are the method of the paper's fmincon (SQP with a
+/// quasi-Newton model and an L1 merit line search) on the same scaled rows:
+///   - Sqp: GaitStudio's own (optim/sqp.hpp), whose subproblem works on the rows near
+///     activity and checks every row; the default;
+///   - Slsqp: NLopt's SLSQP, whose subproblem transforms every row at every iteration (or
+///     SolverSettings::subproblem_rows of them); the baseline of bench_gait.
+enum class SolverAlgorithm { Sqp, Slsqp };
+const char* toString(SolverAlgorithm a);  ///< "sqp", "slsqp": the study file's words
+std::optional<SolverAlgorithm> solverAlgorithmFromString(const std::string& name);
 
 enum class SolveStatus { Converged, Infeasible, IterationLimit, Cancelled, Failed };
 const char* toString(SolveStatus s);
@@ -26,6 +37,7 @@ struct IterationReport {
 };
 
 struct SolverSettings {
+  SolverAlgorithm algorithm = SolverAlgorithm::Sqp;
   int max_evaluations = 500;
   double ftol_rel = 1e-10;
   double xtol_rel = 1e-8;
@@ -41,6 +53,7 @@ struct SolverSettings {
   /// while that row stays among the R largest (solver.cpp, "Subproblem rows"). Feasibility is
   /// still judged on every row. Faster per iteration (the subproblem costs in proportion to
   /// its rows) but, from a cold start, a different path: docs/performance.md.
+  /// SLSQP only: the own SQP's subproblem always answers for every row.
   int subproblem_rows = 0;
 };
 /// The largest SolverSettings::subproblem_rows a study may ask for (more than any problem has:

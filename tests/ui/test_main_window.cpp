@@ -224,9 +224,11 @@ class TestMainWindow : public QObject {
   }
 
   void runsAFastStudyThroughTheWorkerWithTheUiResponsive() {
-    // The paper's study: about 80 iterations, long enough (0.7 s) for a hundred timer gaps;
-    // the 20-sample study ends in two or three.
-    const QString study = writeStudy(tmp_.filePath("paper-latency.json"), paperStudyJson());
+    // The paper's study by NLopt's SLSQP: about 80 iterations, long enough (0.6 s) for a
+    // hundred timer gaps; the own SQP's 70 ms give about 14, the 20-sample study two or three.
+    json paper = paperStudyJson();
+    paper["solver"]["algorithm"] = "slsqp";
+    const QString study = writeStudy(tmp_.filePath("paper-latency.json"), paper);
     MainWindow w(fresh(study));
     w.show();
     // The window's first layout and paint come before the measurement, not inside it.

@@ -125,6 +125,27 @@ class TestStudyEditor : public QObject {
     QCOMPARE(unitSymbol(LimitQuantity::Torque, si), QString("N·m"));
   }
 
+  void theSolverIsChosenInOneUndoStep() {
+    StudyDocument doc;
+    doc.load(paperStudy());
+    StudyEditor ed(&doc);
+    QComboBox* a = ed.algorithmCombo();
+    QVERIFY(a);
+    QCOMPARE(a->objectName(), QString("$.solver.algorithm"));
+    QCOMPARE(a->currentData().toString(), QString("sqp"));
+    QCOMPARE(doc.study().solver.algorithm, SolverAlgorithm::Sqp);
+    ed.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&ed));
+    a->setFocus();
+    QTest::keyClick(a, Qt::Key_Down);  // as a user picks the next entry
+    QCOMPARE(doc.study().solver.algorithm, SolverAlgorithm::Slsqp);
+    QCOMPARE(doc.undoStack()->count(), 1);
+    QCOMPARE(doc.undoStack()->undoText(), QString("Set the solver to SLSQP (NLopt)"));
+    doc.undoStack()->undo();
+    QCOMPARE(doc.study().solver.algorithm, SolverAlgorithm::Sqp);
+    QCOMPARE(a->currentIndex(), 0);  // the editor follows the undo
+  }
+
   void oneValueTypedIntoASelectionSetsEveryCellInOneUndoStep() {
     StudyDocument doc;
     doc.load(paperStudy());

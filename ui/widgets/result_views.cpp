@@ -813,14 +813,16 @@ QString ResultViews::reportHtml(const PreparedStudy& prepared, const GaitViewDat
                                          fmt(s.problem.geometry.min_lateral_gap_m),
                                          fmt(s.problem.geometry.swing_clearance_m),
                                          fmt(s.problem.geometry.min_normal_force_N)));
-  inputs +=
-      row(tr("Solver"), tr("SLSQP, ≤ %1 evaluations, ftol_rel %2, xtol_rel %3, feasibility %4")
-                                .arg(s.solver.max_evaluations)
-                                .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
-                                     fmt(s.solver.feasibility_tolerance)) +
-                            (s.solver.subproblem_rows > 0
-                                 ? tr(", %1 subproblem rows").arg(s.solver.subproblem_rows)
-                                 : QString()));
+  inputs += row(tr("Solver"),
+                tr("%1, ≤ %2 evaluations, ftol_rel %3, xtol_rel %4, feasibility %5")
+                        .arg(s.solver.algorithm == SolverAlgorithm::Slsqp ? tr("SLSQP (NLopt)")
+                                                                          : tr("SQP (GaitStudio)"))
+                        .arg(s.solver.max_evaluations)
+                        .arg(fmt(s.solver.ftol_rel), fmt(s.solver.xtol_rel),
+                             fmt(s.solver.feasibility_tolerance)) +
+                    (s.solver.algorithm == SolverAlgorithm::Slsqp && s.solver.subproblem_rows > 0
+                         ? tr(", %1 subproblem rows").arg(s.solver.subproblem_rows)
+                         : QString()));
   inputs += row(tr("Limit overrides"), overridesInWords(s).toHtmlEscaped());
   inputs += "</table>";
   QString figures = "<table cellspacing=1>";

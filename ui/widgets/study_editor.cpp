@@ -255,7 +255,24 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
       [](const Study& s) { return s.problem.geometry.min_normal_force_N; },
       [](Study& s, double v) { s.problem.geometry.min_normal_force_N = v; });
 
-  QFormLayout* solver = group(tr("Solver (SLSQP)"));
+  QFormLayout* solver = group(tr("Solver"));
+  algorithm_ = new QComboBox(this);
+  algorithm_->setObjectName("$.solver.algorithm");
+  algorithm_->addItem(tr("SQP (GaitStudio's own)"), QStringLiteral("sqp"));
+  algorithm_->addItem(tr("SLSQP (NLopt)"), QStringLiteral("slsqp"));
+  algorithm_->setToolTip(
+      tr("The same method (SQP, as the paper's fmincon) on the same rows.\nSQP: GaitStudio's "
+         "own, whose subproblem works on the rows near activity; the paper solve about 9x "
+         "faster.\nSLSQP: NLopt's, the former default.\n$.solver.algorithm"));
+  solver->addRow(tr("Algorithm"), algorithm_);
+  connect(algorithm_, &QComboBox::activated, this, [this](int i) {
+    if (refreshing_) return;
+    const std::optional<SolverAlgorithm> a =
+        solverAlgorithmFromString(algorithm_->itemData(i).toString().toStdString());
+    if (!a || doc_->study().solver.algorithm == *a) return;
+    doc_->edit("$.solver.algorithm", tr("Set the solver to %1").arg(algorithm_->itemText(i)),
+               [&](Study& s) { s.solver.algorithm = *a; });
+  });
   addField(
       solver, "$.solver.max_evaluations", tr("Max evaluations"), {}, true,
       [](const Study& s) { return s.solver.max_evaluations; },
@@ -276,9 +293,9 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
       solver, "$.solver.subproblem_rows", tr("Subproblem rows"), {}, true,
       [](const Study& s) { return s.solver.subproblem_rows; },
       [](Study& s, double v) { s.solver.subproblem_rows = static_cast<int>(v); },
-      tr("How many constraint rows SLSQP's subproblem sees, the most nearly active ones, "
-         "re-chosen every iteration; 0: every row.\nFaster (250: the paper solve about 6x), "
-         "but from a cold start it can end at another local optimum."));
+      tr("SLSQP only: how many constraint rows its subproblem sees, the most nearly active "
+         "ones, re-chosen every iteration; 0: every row.\nFaster (250: the paper solve about "
+         "6x), but from a cold start it can end at another local optimum."));
 
   auto* jbox = new QGroupBox(tr("Joint limits (URDF defaults; overrides in bold)"), body);
   auto* jl = new QVBoxLayout(jbox);
@@ -1148,6 +1165,7 @@ void StudyEditor::refresh() {
   refused_cells_.clear();
   for (auto it = fields_.begin(); it != fields_.end(); ++it)
     it->edit->setText(formatNumber(it->get(s), it->integer));
+  algorithm_->setCurrentIndex(s.solver.algorithm == SolverAlgorithm::Slsqp ? 1 : 0);
   imposed_check_->setChecked(s.problem.imposed_speed_mps > 0);
   fields_["$.speed.imposed_mps"].edit->setEnabled(s.problem.imposed_speed_mps > 0);
   refreshModelLabel();

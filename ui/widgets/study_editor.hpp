@@ -61,6 +61,7 @@ class StudyEditor : public QWidget {
   /// The locked joints (one row each, the posture editable: $.model.locked_joints.<joint>).
   QTableWidget* lockedTable() const { return locked_; }
   QCheckBox* imposedSpeedCheck() const { return imposed_check_; }
+  QComboBox* algorithmCombo() const { return algorithm_; }
 
   // The joint table edits like a spreadsheet: select several cells (Shift, Ctrl, drag) and
   // type once to set them all; Delete puts the selected cells back to the URDF's values;
@@ -156,6 +157,7 @@ class StudyEditor : public QWidget {
   QStringList field_order_;  ///< keys in the form's order
   QHash<QString, QString> errors_;
   QCheckBox* imposed_check_ = nullptr;
+  QComboBox* algorithm_ = nullptr;
   QTableWidget* joints_ = nullptr;
   QLabel* joint_message_ = nullptr;
   QLabel* joint_note_ = nullptr;
