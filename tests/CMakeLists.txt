@@ -23,22 +23,27 @@ set(GAITSTUDIO_TEST_DEFS
   GAITSTUDIO_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
   GAITSTUDIO_CLI="$<TARGET_FILE:gaitstudio-cli>")
 
-# gaitstudio_test(<name> sources... [THREADED <gtest filter>]): one GoogleTest program, its
-# cases registered in CTest. The cases the filter selects run threads (solver cancel, sweeps,
-# the CLI's SIGINT) and carry the `threaded` label, which the tsan test preset selects.
+# gaitstudio_test(<name> sources... [THREADED <gtest filter>] [ENVIRONMENT <VAR=value>]): one
+# GoogleTest program, its cases registered in CTest (with the environment, if given). The
+# cases the filter selects run threads (solver cancel, sweeps, the CLI's SIGINT) and carry
+# the `threaded` label, which the tsan test preset selects.
 function(gaitstudio_test name)
-  cmake_parse_arguments(T "" "THREADED" "" ${ARGN})
+  cmake_parse_arguments(T "" "THREADED;ENVIRONMENT" "" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE gaitstudio_engine GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${GAITSTUDIO_TEST_DEFS})
   gaitstudio_warnings(${name})
+  set(env)
+  if(T_ENVIRONMENT)
+    set(env ENVIRONMENT "${T_ENVIRONMENT}")
+  endif()
   if(NOT T_THREADED)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${env})
   else()
     if(NOT T_THREADED STREQUAL "*")
-      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_THREADED}")
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_THREADED}" PROPERTIES ${env})
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_THREADED}" PROPERTIES LABELS threaded)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_THREADED}" PROPERTIES LABELS threaded ${env})
   endif()
 endfunction()
 
@@ -96,7 +101,12 @@ target_link_libraries(test_study_limits PRIVATE nlohmann_json::nlohmann_json)
 if(GAITSTUDIO_BUILD_APP)
   add_subdirectory(ui)
 endif()
-gaitstudio_test(test_long_run test_long_run.cpp)
+# The heap in use is read from glibc's books, which count chunks parked in each thread's
+# cache (tcache: up to 7 per size class and thread) as in use; with the own SQP's many small
+# sizes and chunks freed on other threads than their own, that cache alone moved the count by
+# ~120 KiB between sweeps. The long runs measure with it off (tests/test_long_run.cpp).
+gaitstudio_test(test_long_run test_long_run.cpp ENVIRONMENT "GLIBC_TUNABLES=glibc.malloc.tcache_count=0")
+
 
 # The engine's layering (scripts/check-layers.cmake; the link checks are in engine/), and the
 # check itself refusing a model header that includes a run header.

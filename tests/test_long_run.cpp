@@ -24,7 +24,9 @@ constexpr int kSolves = 500, kSweeps = 4;
 #endif
 constexpr int kWarmUp = 20;
 /// Bounds after warm-up: the heap in use may differ by what the allocator keeps for its own
-/// books (chunks parked in the threads' caches count as in use); resident memory, sampled
+/// books (CTest runs these with glibc's per-thread caches off, GLIBC_TUNABLES in
+/// tests/CMakeLists.txt: their parked chunks count as in use, up to ~120 KiB between two
+/// sweeps of the own SQP, and a program run by hand without it can fail here); resident memory, sampled
 /// after malloc_trim has handed the arenas' free pages back (long_run.hpp), by the pages
 /// that freed and live chunks share. A leak grows both without bound.
 constexpr long kHeapBoundBytes = 64 * 1024;

@@ -259,6 +259,12 @@ bool betterFeasible(double cost, double violation, double best_cost, double best
 /// nan"), or a gradient row.
 std::string nonFiniteEntry(const GaitEvaluation& ev, const GaitGradients* g,
                            const ConstraintLayout& layout) {
+  // The common case in one pass each: a sum is finite when every entry is (a sum that
+  // overflows with finite entries falls through to the search below, which finds nothing).
+  if (std::isfinite(ev.cost_J) && std::isfinite(ev.constraint_values.sum()) &&
+      (g == nullptr ||
+       (std::isfinite(g->dcost_dP.sum()) && std::isfinite(g->dconstraints_dP.sum()))))
+    return {};
   std::ostringstream m;
   if (!std::isfinite(ev.cost_J)) {
     m << "the cost J is " << ev.cost_J;

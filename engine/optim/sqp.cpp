@@ -40,7 +40,7 @@ struct ActiveSet {
   bool add(Eigen::VectorXd& dv) {
     for (int j = n - 1; j >= iq + 1; --j) {
       double cc = dv[j - 1], ss = dv[j];
-      const double h = std::hypot(cc, ss);
+      const double h = std::sqrt(cc * cc + ss * ss);
       if (h == 0.0) continue;
       dv[j] = 0.0;
       ss /= h;
@@ -85,7 +85,7 @@ struct ActiveSet {
     --iq;
     for (int j = pos; j < iq; ++j) {  // R is Hessenberg from column pos: rotate it back
       double cc = R(j, j), ss = R(j + 1, j);
-      const double h = std::hypot(cc, ss);
+      const double h = std::sqrt(cc * cc + ss * ss);
       if (h == 0.0) continue;
       cc /= h;
       ss /= h;
@@ -193,7 +193,9 @@ QpSolution solveQp(const QpProblem& p) {
 
   const int total = mi + 2 * n;
   std::vector<char> active(static_cast<size_t>(total), 0), watched(static_cast<size_t>(mi), 0);
-  std::vector<int> watch;  // the rows of AI looked at between full checks
+  // The rows of AI looked at between full checks, gathered into one matrix so that their
+  // slacks at each step are one matrix-vector product.
+  std::vector<int> watch;
   watch.reserve(p.hint.size() + 64);
   for (int k : p.hint) {
     if (k >= 0 && k < mi && !watched[static_cast<size_t>(k)]) {
@@ -201,6 +203,18 @@ QpSolution solveQp(const QpProblem& p) {
       watch.push_back(k);
     }
   }
+  RowMatrix AW;
+  Eigen::VectorXd cW, sW;
+  auto gather = [&](size_t from) {
+    const auto rows = static_cast<Eigen::Index>(watch.size());
+    AW.conservativeResize(rows, n);
+    cW.conservativeResize(rows);
+    for (size_t w = from; w < watch.size(); ++w) {
+      AW.row(static_cast<Eigen::Index>(w)) = p.AI->row(watch[w]);
+      cW[static_cast<Eigen::Index>(w)] = (*p.cI)[watch[w]];
+    }
+  };
+  gather(0);
   std::vector<int> bound_rows;  // the finite bounds
   for (int j = 0; j < n; ++j) {
     if (std::isfinite(p.lo[j])) bound_rows.push_back(mi + j);
@@ -209,15 +223,17 @@ QpSolution solveQp(const QpProblem& p) {
   Eigen::VectorXd all_slack;
   const int max_steps = 20 * (n + 50) + 4 * mi;
   while (true) {
-    // The most violated row being watched.
+    // The most violated row being watched: slack −(aᵢ d + cᵢ).
     int pick = -1;
     double worst = -kViolation;
-    for (int k : watch) {
-      if (active[static_cast<size_t>(k)]) continue;
-      const double v = slack(k);
-      if (v < worst) {
-        worst = v;
-        pick = k;
+    if (!watch.empty()) {
+      sW.noalias() = AW * d;
+      for (size_t w = 0; w < watch.size(); ++w) {
+        const double v = -(sW[static_cast<Eigen::Index>(w)] + cW[static_cast<Eigen::Index>(w)]);
+        if (v < worst && !active[static_cast<size_t>(watch[w])]) {
+          worst = v;
+          pick = watch[w];
+        }
       }
     }
     for (int k : bound_rows) {
@@ -231,7 +247,7 @@ QpSolution solveQp(const QpProblem& p) {
     if (pick < 0) {
       // Every watched row holds: check them all; the violated ones are watched from now on.
       ++out.full_checks;
-      bool more = false;
+      const size_t before = watch.size();
       if (mi > 0) {
         all_slack.noalias() = -(*p.AI * d);
         all_slack -= *p.cI;
@@ -240,11 +256,11 @@ QpSolution solveQp(const QpProblem& p) {
               !active[static_cast<size_t>(k)]) {
             watched[static_cast<size_t>(k)] = 1;
             watch.push_back(k);
-            more = true;
           }
         }
       }
-      if (!more) break;
+      if (watch.size() == before) break;
+      gather(before);
       continue;
     }
     // Bring row `pick` in: partial steps drop rows until the full step is possible.
@@ -419,7 +435,7 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
   Eigen::VectorXd g1, cE1;
   RowMatrix AI1, AE1;
   Eigen::VectorXd s(n), y(n), Bs(n), grad_L_old(n), grad_L_new(n);
-  constexpr double kWatchMargin = 0.25;  // rows within this (scaled) of activity are watched
+  constexpr double kWatchMargin = 0.05;  // rows within this (scaled) of activity are watched
   constexpr double kRelaxWeight = 100.0;
   constexpr double kArmijo = 0.1;
   constexpr int kLineSearchSteps = 10;

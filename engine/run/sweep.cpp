@@ -118,20 +118,39 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s,
   for (int round = 1; round <= max_rounds && !cancelled(); ++round) {
     const std::vector<SweepPoint> prev = out.points;
     std::vector<char> now(K, 0);
-    parallelFor(K, s.jobs, [&](int i) {
+    // One task per warm start (speed i from neighbour j whose gait changed in the last round),
+    // so that both threads stay busy to the round's end; the gaits are kept in task order
+    // (by speed, the slower neighbour first), so the answer does not depend on the threads.
+    struct Warm {
+      int i, j;
+    };
+    std::vector<Warm> warm;
+    for (int i = 0; i < K; ++i) {
       for (int j : {i - 1, i + 1}) {
-        if (j < 0 || j >= K || !changed[j] || !prev[j].feasible || cancelled()) continue;
-        // A speed with a feasible gait only looks for a cheaper one: no feasibility phases.
-        SweepPoint p = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round, j,
-                             s.speeds_mps[j], !out.points[i].feasible);
-        const bool keep = p.result.status != SolveStatus::Cancelled && better(p, out.points[i]);
-        report(p, keep, "warm");
-        if (keep) {
-          out.points[i] = std::move(p);
-          now[i] = 1;
-        }
+        if (j >= 0 && j < K && changed[j] && prev[j].feasible) warm.push_back({i, j});
       }
+    }
+    std::vector<SweepPoint> tried(warm.size());
+    std::vector<char> ran(warm.size(), 0);
+    parallelFor(static_cast<int>(warm.size()), s.jobs, [&](int t) {
+      if (cancelled()) return;
+      const auto [i, j] = warm[static_cast<size_t>(t)];
+      // A speed with a feasible gait only looks for a cheaper one: no feasibility phases.
+      tried[static_cast<size_t>(t)] = solve(*problems[i], s.speeds_mps[i], prev[j].result.P, round,
+                                            j, s.speeds_mps[j], !prev[i].feasible);
+      ran[static_cast<size_t>(t)] = 1;
     });
+    for (size_t t = 0; t < warm.size(); ++t) {
+      if (!ran[t]) continue;
+      const int i = warm[t].i;
+      SweepPoint& p = tried[t];
+      const bool keep = p.result.status != SolveStatus::Cancelled && better(p, out.points[i]);
+      report(p, keep, "warm");
+      if (keep) {
+        out.points[i] = std::move(p);
+        now[i] = 1;
+      }
+    }
     out.rounds = round;
     changed = now;
     bool any = false;

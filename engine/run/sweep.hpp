@@ -9,7 +9,10 @@
 // only if it is better (feasible where the current one is not, or feasible with a J lower by
 // more than a relative 1e-6).
 // Rounds stop when nothing changes (or after `max_rounds`). Every solve reads only the
-// previous round's results, so --jobs changes the wall time, never the answer.
+// previous round's results (a warm start runs the feasibility phases only when the speed had
+// no feasible gait before the round), so --jobs changes the wall time, never the answer. The
+// warm starts of a round are reported when the round ends, in order (by speed, the slower
+// neighbour first); round 0's solves as each ends.
 //
 // Past the last feasible grid speed lo (and below the next grid speed hi), each refinement
 // round solves `refine_points` speeds evenly inside (lo, hi) side by side, each warm-started

@@ -15,6 +15,7 @@
 #include "io/text_file.hpp"
 #include "optim/limits.hpp"
 #include "run/result.hpp"
+#include "run/worker_pool.hpp"
 
 namespace gs {
 
@@ -137,40 +138,58 @@ std::vector<std::pair<std::string, std::string>> sweepFiles(const PreparedStudy&
   // Names never collide (writeFilesAtomically refuses duplicate targets anyway).
   const double step = sw.points.size() > 1 ? sw.points[1].speed_mps - sw.points[0].speed_mps : 1.0;
   const int decimals = std::max(4, static_cast<int>(std::ceil(-std::log10(step) + 1e-9)) + 1);
+  // Each point's file name (in order: refinement files are numbered), then its result file
+  // and limit, built on `jobs` threads (each a re-evaluation and 0.6 MB of JSON), then the
+  // table and the summary in order.
+  struct Entry {
+    const SweepPoint* point;
+    const char* phase;
+    std::string file;  // empty: the point has no gait to write
+    std::string text;
+    json limit = nullptr;  // what limits the point most: the first of its result's limits
+  };
+  std::vector<Entry> entries;
   int refine_k = 0;
-  auto row = [&](const SweepPoint& p, const char* phase) {
-    const GaitEvaluation& ev = p.result.evaluation;
-    const bool have = !ev.step.t_s.empty();
+  auto add = [&](const SweepPoint& p, const char* phase) {
+    const bool have = !p.result.evaluation.step.t_s.empty();
     const bool grid = std::string(phase) == "grid";
-    const std::string file = !have  ? ""
-                             : grid ? "result-v" + fixed(p.speed_mps, decimals) + ".json"
-                                    : "result-refine" + std::to_string(refine_k) + "-v" +
-                                          fixed(p.speed_mps, 8) + ".json";
+    std::string file = !have  ? ""
+                       : grid ? "result-v" + fixed(p.speed_mps, decimals) + ".json"
+                              : "result-refine" + std::to_string(refine_k) + "-v" +
+                                    fixed(p.speed_mps, 8) + ".json";
     if (!grid) ++refine_k;
+    entries.push_back({&p, phase, std::move(file), {}, nullptr});
+  };
+  for (const SweepPoint& p : sw.points) add(p, "grid");
+  for (const SweepPoint& p : sw.refinement) add(p, "refine");
+  parallelFor(static_cast<int>(entries.size()), std::max(1, jobs), [&](int i) {
+    Entry& e = entries[static_cast<size_t>(i)];
+    if (e.file.empty()) return;
+    const auto at_speed = prepared.withImposedSpeed(e.point->speed_mps);
+    e.text = resultToJson(*at_speed, e.point->result);
+    const std::vector<LimitingGroup> g = limitsOfSolve(*at_speed, e.point->result);
+    if (!g.empty()) e.limit = describeLimit(g[0]);
+  });
+  for (Entry& e : entries) {
+    const SweepPoint& p = *e.point;
+    const GaitEvaluation& ev = p.result.evaluation;
+    const bool have = !e.file.empty();
     csv << g12(p.speed_mps) << ',' << toString(p.result.status) << ','
         << (have ? csvNumber(ev.cost_J) : "") << ','
         << (have ? csvNumber(ev.step.half_step_length_m) : "") << ','
         << (have ? csvNumber(ev.maxViolation()) : "") << ',' << (p.feasible ? "true" : "false")
-        << ',' << phase << ',' << p.round << ',' << g12(p.warm_from_speed_mps) << ','
+        << ',' << e.phase << ',' << p.round << ',' << g12(p.warm_from_speed_mps) << ','
         << p.result.iterations << ',' << p.result.evaluations << ','
-        << csvNumber(p.result.wall_time_s) << ',' << file << '\n';
-    json limit = nullptr;  // what limits the point most: the first of its result's limits
-    if (have) {
-      const auto at_speed = prepared.withImposedSpeed(p.speed_mps);
-      files.push_back({file, resultToJson(*at_speed, p.result)});
-      const std::vector<LimitingGroup> g = limitsOfSolve(*at_speed, p.result);
-      if (!g.empty()) limit = describeLimit(g[0]);
-    }
+        << csvNumber(p.result.wall_time_s) << ',' << e.file << '\n';
+    if (have) files.push_back({e.file, std::move(e.text)});
     summary["points"].push_back({{"speed_mps", p.speed_mps},
-                                 {"phase", phase},
+                                 {"phase", e.phase},
                                  {"status", toString(p.result.status)},
                                  {"feasible", p.feasible},
                                  {"cost_J", have ? json(ev.cost_J) : json(nullptr)},
-                                 {"limit", limit},
-                                 {"result_file", file}});
-  };
-  for (const SweepPoint& p : sw.points) row(p, "grid");
-  for (const SweepPoint& p : sw.refinement) row(p, "refine");
+                                 {"limit", e.limit},
+                                 {"result_file", e.file}});
+  }
   auto numOrNull = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   summary["largest_feasible_speed_mps"] = numOrNull(sw.largest_feasible_speed_mps);
   summary["smallest_infeasible_speed_mps"] = numOrNull(sw.smallest_infeasible_speed_mps);

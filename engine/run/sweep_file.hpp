@@ -18,7 +18,8 @@ namespace gs {
 /// $.study, absolute), as (file name, text): the result files (result-v<speed>.json for
 /// grid points, with as many decimals as the grid step needs and at least 4;
 /// result-refine<k>-v<speed>.json, 8 decimals, for refinement solves), then sweep.csv and
-/// sweep.json. Nothing is written. `jobs` is recorded as $.jobs.
+/// sweep.json. Nothing is written. `jobs` is recorded as $.jobs, and the result files are built
+/// on that many threads (the texts do not depend on it).
 std::vector<std::pair<std::string, std::string>> sweepFiles(const PreparedStudy& prepared,
                                                             const SweepResult& sweep,
                                                             const std::string& study_path,
