@@ -547,6 +547,8 @@ TEST_F(CliOptimize, ResultAndSweepFilesReadBackAsTheSolvesTheyWere) {
     EXPECT_EQ(one.prepared->study().problem.imposed_speed_mps, p.speed_mps);
     EXPECT_EQ(one.result.iterations, rf["solution"]["iterations"].get<int>());
     EXPECT_EQ(one.result.evaluations, rf["solution"]["evaluations"].get<int>());
+    EXPECT_EQ(rf["solution"]["solver"], "sqp");
+    EXPECT_EQ(one.result.algorithm, SolverAlgorithm::Sqp);
     ASSERT_EQ(one.result.P.size(), static_cast<Eigen::Index>(rf["solution"]["parameters"].size()));
     for (Eigen::Index k = 0; k < one.result.P.size(); ++k)
       EXPECT_EQ(one.result.P[k], rf["solution"]["parameters"][static_cast<std::size_t>(k)]);
@@ -559,6 +561,13 @@ TEST_F(CliOptimize, ResultAndSweepFilesReadBackAsTheSolvesTheyWere) {
   // Broken files: the file and the key are named.
   const std::string result0 =
       slurp(dir_ / "sw" / written["points"][0]["result_file"].get<std::string>());
+  {  // A file from before solution.solver existed was solved by SLSQP, the default then.
+    json old = json::parse(result0);
+    old["solution"].erase("solver");
+    spit(dir_ / "sw" / "old.json", old.dump());
+    EXPECT_EQ(openResultFile((dir_ / "sw" / "old.json").string()).result.algorithm,
+              SolverAlgorithm::Slsqp);
+  }
   auto refused = [&](const std::string& name, const std::string& text, const std::string& what,
                      bool is_sweep) {
     spit(dir_ / "sw" / name, text);

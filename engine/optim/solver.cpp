@@ -551,6 +551,7 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
                       const std::atomic<bool>* cancel) {
   const int np = problem.parametrization().parameterCount();
   SolveResult out;
+  out.algorithm = settings.algorithm;
   Context c;
   c.problem = &problem;
   c.settings = &settings;

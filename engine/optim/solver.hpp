@@ -68,10 +68,12 @@ struct SolveResult {
   std::string message;        ///< NLopt's reason, or the violated constraints
   Eigen::VectorXd P;          ///< the returned point (best feasible one seen, if any)
   GaitEvaluation evaluation;  ///< at P
-  int iterations = 0;         ///< SLSQP iterations (gradient evaluations)
+  int iterations = 0;         ///< SQP iterations (gradient evaluations)
   int evaluations = 0;        ///< evaluations of cost and constraints (distinct points)
-  int restarts = 0;           ///< SLSQP restarts after an infeasible end (solver.cpp)
-  /// The inequality rows SLSQP's subproblem had: SolverSettings::subproblem_rows, or every row.
+  int restarts = 0;           ///< runs after an infeasible first end (solver.cpp)
+  SolverAlgorithm algorithm = SolverAlgorithm::Sqp;  ///< which iteration solved it
+  /// The inequality rows the subproblem had: SLSQP's SolverSettings::subproblem_rows, or every
+  /// row.
   int subproblem_rows = 0;
   double wall_time_s = 0.0;
 };

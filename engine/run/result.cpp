@@ -249,6 +249,7 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                    {"iterations", r.iterations},
                    {"evaluations", r.evaluations},
                    {"restarts", r.restarts},
+                   {"solver", toString(r.algorithm)},
                    {"wall_time_s", r.wall_time_s},
                    {"max_constraint_violation", num(ev.maxViolation())},
                    {"parameters", arr(r.P)},
@@ -490,6 +491,12 @@ OpenedResult readOpenedResult(const std::string& path) {
   r.iterations = integer("iterations");
   r.evaluations = integer("evaluations");
   r.restarts = integer("restarts");
+  // Files written before the key existed were solved by NLopt's SLSQP, the default then.
+  const json solver = sol.value("solver", json());
+  r.algorithm =
+      solver.is_string()
+          ? solverAlgorithmFromString(solver.get<std::string>()).value_or(SolverAlgorithm::Slsqp)
+          : SolverAlgorithm::Slsqp;
   const json wall = sol.value("wall_time_s", json());
   r.wall_time_s = wall.is_number() ? wall.get<double>() : 0.0;
   return out;
