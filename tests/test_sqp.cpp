@@ -233,5 +233,30 @@ TEST(Sqp, AStopFromACallbackEndsTheRunAtOnceAndTheNextRunStartsAfresh) {
   EXPECT_NE(sqp.optimize(x, f), SqpEnd::ForcedStop) << "the stop is not left standing";
 }
 
+// A point the callbacks cannot evaluate reads as a constant cost and a violated row, with zero
+// gradients (the gait solver's convention): no step can help, and the run ends at once
+// instead of repeating the same subproblem to the evaluation limit.
+double flat(unsigned n, const double*, double* g, void*) {
+  if (g) std::fill(g, g + n, 0.0);
+  return 1e10;
+}
+void violatedFlat(unsigned m, double* c, unsigned n, const double*, double* g, void*) {
+  std::fill(c, c + m, 1.0);
+  if (g) std::fill(g, g + static_cast<size_t>(m) * n, 0.0);
+}
+
+TEST(Sqp, AnInfeasiblePointWithoutAStepEndsAtOnce) {
+  Sqp sqp(3);
+  sqp.setBounds({-1, -1, -1}, {1, 1, 1});
+  sqp.setObjective(flat, nullptr);
+  sqp.setInequalities(violatedFlat, nullptr, 4, 1e-9);
+  sqp.setMaxEval(500);
+  std::vector<double> x{0.1, 0.2, 0.3};
+  double f = 0;
+  EXPECT_EQ(sqp.optimize(x, f), SqpEnd::Roundoff);
+  EXPECT_LE(sqp.stats().evaluations, 3);
+  EXPECT_EQ(x, (std::vector<double>{0.1, 0.2, 0.3}));
+}
+
 }  // namespace
 }  // namespace gs::test

@@ -967,8 +967,12 @@ SolveResult solveGait(const StanceChain& chain, const GaitProblem& problem,
     msg << "cancelled after " << c.evaluations << " evaluations";
   } else if (!nlopt_error.empty()) {
     out.status = SolveStatus::Failed;
-    msg << "NLopt's SLSQP stopped with an error after " << c.evaluations
-        << " evaluations (NLopt: " << nlopt_error << ")";
+    if (settings.algorithm == SolverAlgorithm::Slsqp)
+      msg << "NLopt's SLSQP stopped with an error after " << c.evaluations
+          << " evaluations (NLopt: " << nlopt_error << ")";
+    else
+      msg << "the SQP stopped with an error after " << c.evaluations << " evaluations ("
+          << nlopt_error << ")";
     if (have) msg << "; the returned point has max violation " << viol;
   } else if (!have) {
     out.status = SolveStatus::Failed;

@@ -24,8 +24,12 @@ namespace gs {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-/// A row is violated when its slack nᵀd + b is below −this (rows are scaled to order 1).
+/// A row is violated when its slack nᵀd + b is below −this × (1 + |b|): rows are scaled to
+/// order 1, and far from activity (|b| large, a bad start) rounding grows with |b|.
 constexpr double kViolation = 1e-12;
+bool violated(double slack, double b) {
+  return slack < -kViolation * (1.0 + std::abs(b));
+}
 
 struct ActiveSet {
   int n = 0;
@@ -164,15 +168,17 @@ QpSolution solveQp(const QpProblem& p) {
     if (k < mi + n) return d[k - mi] - p.lo[k - mi];
     return p.hi[k - mi - n] - d[k - mi - n];
   };
+  auto boundOffset = [&](int k) { return k < mi + n ? p.lo[k - mi] : p.hi[k - mi - n]; };
 
   // The equalities first, each a full step (they are never dropped).
   for (int k = 0; k < me; ++k) {
     np = p.AE->row(k).transpose();
     const double bk = (*p.cE)[k];
     s.directions(np, dv, z, r);
-    const double zn = z.dot(np);
+    // zᵀn = |J₂ᵀn|², exactly ≥ 0 and free of B's scale.
+    const double zn = dv.tail(n - s.iq).squaredNorm();
     const double res = np.dot(d) + bk;
-    if (z.squaredNorm() <= kEps * np.squaredNorm()) {  // a combination of those before it
+    if (zn <= kEps * dv.squaredNorm()) {  // a combination of those before it
       if (std::abs(res) <= 1e-9 * (1.0 + std::abs(bk))) continue;
       out.status = QpSolution::Status::Infeasible;
       return out;
@@ -225,12 +231,13 @@ QpSolution solveQp(const QpProblem& p) {
   while (true) {
     // The most violated row being watched: slack −(aᵢ d + cᵢ).
     int pick = -1;
-    double worst = -kViolation;
+    double worst = 0.0;
     if (!watch.empty()) {
       sW.noalias() = AW * d;
       for (size_t w = 0; w < watch.size(); ++w) {
-        const double v = -(sW[static_cast<Eigen::Index>(w)] + cW[static_cast<Eigen::Index>(w)]);
-        if (v < worst && !active[static_cast<size_t>(watch[w])]) {
+        const double c = cW[static_cast<Eigen::Index>(w)];
+        const double v = -(sW[static_cast<Eigen::Index>(w)] + c);
+        if (v < worst && violated(v, c) && !active[static_cast<size_t>(watch[w])]) {
           worst = v;
           pick = watch[w];
         }
@@ -239,7 +246,7 @@ QpSolution solveQp(const QpProblem& p) {
     for (int k : bound_rows) {
       if (active[static_cast<size_t>(k)]) continue;
       const double v = slack(k);
-      if (v < worst) {
+      if (v < worst && violated(v, boundOffset(k))) {
         worst = v;
         pick = k;
       }
@@ -252,7 +259,7 @@ QpSolution solveQp(const QpProblem& p) {
         all_slack.noalias() = -(*p.AI * d);
         all_slack -= *p.cI;
         for (int k = 0; k < mi; ++k) {
-          if (all_slack[k] < -kViolation && !watched[static_cast<size_t>(k)] &&
+          if (violated(all_slack[k], (*p.cI)[k]) && !watched[static_cast<size_t>(k)] &&
               !active[static_cast<size_t>(k)]) {
             watched[static_cast<size_t>(k)] = 1;
             watch.push_back(k);
@@ -283,9 +290,12 @@ QpSolution solveQp(const QpProblem& p) {
           }
         }
       }
+      // The full step: the row's slack to 0 along z (zᵀn = |J₂ᵀn|²; a slack that rounding
+      // has already brought to ≥ 0 gives the step 0, and the row is added with its multiplier).
       const double sp = slack(pick);
-      const bool moves = z.squaredNorm() > kEps * np.squaredNorm();
-      const double t2 = moves ? -sp / z.dot(np) : std::numeric_limits<double>::infinity();
+      const double zn = dv.tail(n - s.iq).squaredNorm();
+      const bool moves = zn > kEps * dv.squaredNorm();
+      const double t2 = moves ? std::max(0.0, -sp / zn) : std::numeric_limits<double>::infinity();
       const double t = std::min(t1, t2);
       if (!std::isfinite(t)) {  // no step: the rows contradict each other
         out.status = QpSolution::Status::Infeasible;
@@ -311,11 +321,10 @@ QpSolution solveQp(const QpProblem& p) {
         active[static_cast<size_t>(pick)] = 1;
         break;
       }
+      // A partial step: the row whose multiplier reached 0 leaves; the entering row keeps
+      // its multiplier u[iq] (> 0) and is added at the next pass, however small its slack.
       active[static_cast<size_t>(s.ids[static_cast<size_t>(drop_at)])] = 0;
       s.drop(drop_at);
-      if (slack(pick) >= -kViolation) {  // satisfied on the way (rounding): not added
-        break;
-      }
     }
   }
   out.status = QpSolution::Status::Solved;
@@ -342,6 +351,9 @@ Sqp::Sqp(unsigned n)
 void Sqp::setBounds(std::vector<double> lower, std::vector<double> upper) {
   if (lower.size() != n_ || upper.size() != n_)
     throw std::invalid_argument("Sqp::setBounds: the bounds' size is not the variables'");
+  for (unsigned i = 0; i < n_; ++i)
+    if (!(lower[i] <= upper[i]))
+      throw std::invalid_argument("Sqp::setBounds: a lower bound above its upper bound");
   lower_ = std::move(lower);
   upper_ = std::move(upper);
 }
@@ -353,7 +365,7 @@ void Sqp::setInequalities(SqpRows c, void* data, unsigned m, double tol) {
   c_ = c;
   c_data_ = data;
   mi_ = m;
-  tol_ = tol;
+  tol_ = std::max(tol_, tol);
 }
 void Sqp::setEqualities(SqpRows h, void* data, unsigned m, double tol) {
   h_ = h;
@@ -387,8 +399,8 @@ double maxViolation(const Point& p) {
   return v;
 }
 
-/// NLopt's relative stopping test (nlopt_stop_ftol, nlopt_stop_x): |new − old| below
-/// tol × the mean magnitude, or exactly equal.
+/// NLopt's relative stopping test on f (nlopt_stop_ftol): |new − old| below tol × the mean
+/// magnitude, or exactly equal.
 bool relativelyEqual(double a, double b, double tol) {
   if (!std::isfinite(a) || !std::isfinite(b)) return false;
   return std::abs(b - a) < tol * 0.5 * (std::abs(a) + std::abs(b)) || (tol > 0 && a == b);
@@ -512,8 +524,18 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
     const Eigen::VectorXd& d = sol.d;
     const double viol = maxViolation(cur);
     const double d_norm = d.cwiseAbs().maxCoeff();
-    if (viol <= tol_ && d_norm <= 1e-14 * (1.0 + cur.x.cwiseAbs().maxCoeff()))
-      return finish(SqpEnd::Stationary);
+    if (d_norm <= 1e-14 * (1.0 + cur.x.cwiseAbs().maxCoeff())) {
+      if (viol <= tol_) return finish(SqpEnd::Stationary);
+      // Infeasible, and the linearisation offers no step (a point that cannot be evaluated
+      // gives zero gradients): as far as this iteration gets, not a spin to the limit.
+      if (since_reset > 0) {
+        B.setIdentity();
+        since_reset = 0;
+        ++stats_.hessian_resets;
+        continue;
+      }
+      return finish(SqpEnd::Roundoff);
+    }
 
     // The L1 merit function φ = f + Σ r |h| + Σ r max(c, 0), its weights at least the
     // multipliers (Powell's update), and its derivative along d.
@@ -544,7 +566,9 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
       evaluate(trial, ls == 0, false);
       if (stop_) return finish(SqpEnd::ForcedStop);
       const double phi = merit(trial);
-      if (std::isfinite(phi) && phi - phi0 <= kArmijo * alpha * std::min(D, 0.0)) {
+      // Armijo's test on the merit function; along a direction that is not one of descent
+      // (rounding near a solution) a strict decrease at least.
+      if (std::isfinite(phi) && (D < 0 ? phi - phi0 <= kArmijo * alpha * D : phi < phi0)) {
         accepted = true;
         break;
       }
@@ -607,10 +631,9 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
     std::swap(cur, trial);  // trial now holds the previous iterate
     if (maxViolation(cur) <= tol_) {
       if (relativelyEqual(f_old, cur.f, ftol_rel_)) return finish(SqpEnd::FtolReached);
-      bool x_same = true;
-      for (int i = 0; i < n && x_same; ++i)
-        x_same = relativelyEqual(trial.x[i], cur.x[i], xtol_rel_);
-      if (x_same) return finish(SqpEnd::XtolReached);
+      // NLopt 2.7's nlopt_stop_x: the step's L1 norm below xtol_rel × the point's.
+      if ((cur.x - trial.x).lpNorm<1>() < xtol_rel_ * cur.x.lpNorm<1>())
+        return finish(SqpEnd::XtolReached);
     }
   }
 }

@@ -15,6 +15,7 @@
 // functions: the objective (n, x, grad, data) and row blocks (m, result, n, x, grad, data)
 // with `grad` row-major m × n, null when only values are wanted.
 
+#include <atomic>
 #include <limits>
 #include <vector>
 
@@ -28,9 +29,10 @@ using SqpRows = void (*)(unsigned m, double* result, unsigned n, const double* x
 
 enum class SqpEnd {
   FtolReached,  ///< feasible, J changed by less than ftol_rel in an iteration
-  XtolReached,  ///< feasible, every x_i changed by less than xtol_rel × |x_i|
+  XtolReached,  ///< feasible, Σ|Δx_i| below xtol_rel × Σ|x_i| in an iteration (NLopt 2.7's test)
   Stationary,   ///< feasible and the subproblem's step is zero: a KKT point
-  Roundoff,     ///< the line search found no decrease even after a quasi-Newton reset
+  Roundoff,     ///< no decrease along the step even after a quasi-Newton reset, or an
+                ///< infeasible point where the (relaxed) subproblem's step is zero
   MaxEval,      ///< the evaluation limit was reached
   ForcedStop,   ///< forceStop() was called (from a callback)
   Failure,      ///< the subproblem could not be solved (not even relaxed)
@@ -76,10 +78,10 @@ class Sqp {
   void* c_data_ = nullptr;
   void* h_data_ = nullptr;
   unsigned mi_ = 0, me_ = 0;
-  double tol_ = 1e-9;
+  double tol_ = 0.0;  ///< the largest of the rows' tolerances
   double ftol_rel_ = 0, xtol_rel_ = 0;
   int max_eval_ = std::numeric_limits<int>::max();
-  volatile bool stop_ = false;
+  std::atomic<bool> stop_{false};
   SqpStats stats_;
 };
 
