@@ -90,9 +90,10 @@ int optimize(const OptimizeOptions& o) {
       std::printf("%5d %6d %14.6f %12.3e %9.3f\n", r.iteration, r.evaluation, r.cost_J,
                   r.max_violation, r.elapsed_s);
     } else {
-      std::printf("%5d %6d %14s %12s %9.3f  (a point that cannot be evaluated; SLSQP steps back)\n",
-                  r.iteration, r.evaluation, std::isfinite(r.cost_J) ? "" : "not finite",
-                  std::isfinite(r.max_violation) ? "" : "not finite", r.elapsed_s);
+      std::printf(
+          "%5d %6d %14s %12s %9.3f  (a point that cannot be evaluated; the solver steps back)\n",
+          r.iteration, r.evaluation, std::isfinite(r.cost_J) ? "" : "not finite",
+          std::isfinite(r.max_violation) ? "" : "not finite", r.elapsed_s);
     }
     std::fflush(stdout);
   };
@@ -133,7 +134,7 @@ int optimize(const OptimizeOptions& o) {
   if (non_finite > 0) {
     std::printf(
         "  %d iteration%s tried a point whose J or violation is not finite (a pose the "
-        "double support cannot reach, say); SLSQP stepped back from %s\n",
+        "double support cannot reach, say); the solver stepped back from %s\n",
         non_finite, non_finite == 1 ? "" : "s", non_finite == 1 ? "it" : "them");
   }
   // What limits the gait: the binding and violated constraints by family and joint.
@@ -159,7 +160,7 @@ Command addOptimize(CLI::App& cli) {
   CLI::App* c =
       cli.add_subcommand("optimize", "Solve one study; write result.json and samples.csv");
   c->footer(
-      "One progress line per SLSQP iteration, then the figures, what limits the gait (by\n"
+      "One progress line per solver iteration, then the figures, what limits the gait (by\n"
       "family and joint, with what each costs) and the files written. Exit 0: converged;\n"
       "1: not converged (results written if any point could be evaluated); 2: bad input.\n");
   c->add_option("--study", o->study, "The study to solve")

@@ -71,7 +71,7 @@ TEST_F(CliOptimize, PaperStudyConvergesAndWritesTheResultFiles) {
   // No bare "nan" / "inf" (issue #15): a non-finite iteration says what it is.
   EXPECT_FALSE(std::regex_search(r.out, std::regex(R"(\b(nan|inf)\b)"))) << r.out;
   if (r.out.find("not finite") != std::string::npos) {
-    EXPECT_NE(r.out.find("SLSQP stepped back"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("the solver stepped back"), std::string::npos) << r.out;
   }
   ASSERT_TRUE(fs::exists(dir_ / "res" / "result.json"));
   const json j = json::parse(slurp(dir_ / "res" / "result.json"));

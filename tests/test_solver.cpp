@@ -1,4 +1,4 @@
-// The paper's set-up solved by SLSQP with exact gradients: converges with every constraint
+// The paper's set-up solved by the own SQP (and NLopt's SLSQP) with exact gradients: converges with every constraint
 // satisfied, deterministically; momentum is periodic over a cycle; cancel is prompt.
 
 #include <gtest/gtest.h>
@@ -98,7 +98,7 @@ TEST_F(Solver, PaperSetUpConvergesFeasiblyAndDeterministically) {
   // meant nothing to an engineer).
   EXPECT_NE(a.message.rfind("NLopt result", 0), 0u) << a.message;
   EXPECT_TRUE(a.message.find("in an iteration") != std::string::npos ||
-              a.message.find("SLSQP reports success") != std::string::npos)
+              a.message.find("a KKT point") != std::string::npos)
       << a.message;
   const ContactSettings& c = problem_.settings().contact;
   for (const Eigen::Vector2d& cop : a.evaluation.cop_S_m) {

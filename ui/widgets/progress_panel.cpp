@@ -199,8 +199,8 @@ void ProgressPanel::flush() {
     if (non_finite_iterations_.size() > 5) its << QStringLiteral("…");
     const std::size_t n = non_finite_iterations_.size();
     text += tr("<br><span style=\"color:#b3261e\">■</span> %1 (%2) tried a point whose J or "
-               "violation is not finite (a pose the double support cannot reach, say); SLSQP "
-               "steps back from such points.")
+               "violation is not finite (a pose the double support cannot reach, say); the "
+               "solver steps back from such points.")
                 .arg(n == 1 ? tr("1 iteration") : tr("%1 iterations").arg(n), its.join(", "));
   }
   summary_->setText(text);

@@ -1,10 +1,10 @@
 #pragma once
-// Live progress of a solve: J and the max constraint violation against the SLSQP iteration
+// Live progress of a solve: J and the max constraint violation against the solver's iteration
 // (both on log axes, so one early spike does not flatten the convergence), iterations whose
 // J or violation is not finite marked and explained, with the iteration count, elapsed time
 // and status. Reports are
 // drawn in batches at most every kRedrawMs: a chart redraw costs tens of milliseconds in
-// software rendering, and SLSQP reports up to a hundred iterations a second.
+// software rendering, and the solver reports up to two thousand iterations a second.
 
 #include <QTimer>
 #include <QWidget>

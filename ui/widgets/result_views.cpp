@@ -660,7 +660,7 @@ QString ResultViews::summaryHtml() const {
                   ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm"
                   : tr("foot unloaded"));
   html += row(tr("weight m g"), QString::number(v.weight_N, 'f', 2) + " N");
-  html += row(tr("SLSQP iterations / evaluations"),
+  html += row(tr("solver iterations / evaluations"),
               QStringLiteral("%1 / %2").arg(v.iterations).arg(v.evaluations));
   html += row(tr("wall time"), QString::number(v.wall_time_s, 'f', 2) + " s");
   html += "</table>";
