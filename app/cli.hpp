@@ -67,6 +67,7 @@ Command addInspect(CLI::App& cli);
 Command addInit(CLI::App& cli);
 Command addOptimize(CLI::App& cli);
 Command addSweep(CLI::App& cli);
+Command addMap(CLI::App& cli);
 Command addExport(CLI::App& cli);
 
 /// "wrote N files to DIR:" and their names (relative to DIR), wrapped, on stdout: every file

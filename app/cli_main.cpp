@@ -138,8 +138,8 @@ int main(int argc, char** argv) {
   // earlier one). The subcommands inherit this.
   cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cli.get_formatter()->column_width(28);
-  const std::vector<Command> commands = {addInit(cli), addInspect(cli), addOptimize(cli),
-                                         addSweep(cli), addExport(cli)};
+  const std::vector<Command> commands = {addInit(cli),  addInspect(cli), addOptimize(cli),
+                                         addSweep(cli), addMap(cli),     addExport(cli)};
   // After the subcommands: they would inherit it.
   cli.footer(
       "Run 'gaitstudio-cli COMMAND --help' for a command's options.\n"

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "model/mesh.hpp"
 #include "model/symmetry.hpp"
 
@@ -138,6 +140,30 @@ std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps)
   p->unsettled_ = unsettled_;
   p->chain_ = chain_;
   p->limits_ = limits_;
+  p->problem_ =
+      std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);
+  return p;
+}
+
+std::unique_ptr<PreparedStudy> PreparedStudy::withStudy(const Study& study) const {
+  using json = nlohmann::json;
+  const bool same_model =
+      json::parse(studyToJson(study))["model"] == json::parse(studyToJson(study_))["model"] &&
+      study.package_paths == study_.package_paths;
+  if (!same_model) return prepare(study, study_dir_);
+  const std::vector<LimitIssue> unsettled = study.unsettledLimits(biped_->limit_issues);
+  if (!unsettled.empty()) throw std::invalid_argument(unsettledLimitsMessage(unsettled));
+  std::unique_ptr<PreparedStudy> p(new PreparedStudy());
+  p->study_ = study;
+  p->study_dir_ = study_dir_;
+  p->urdf_abs_ = urdf_abs_;
+  p->package_paths_abs_ = package_paths_abs_;
+  p->model_ = model_;
+  p->biped_ = biped_;
+  p->symmetry_ = symmetry_;
+  p->warnings_ = study.unsettledWarnings(*biped_);
+  p->chain_ = chain_;
+  p->limits_ = study.limits(*p->chain_);
   p->problem_ =
       std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);
   return p;

@@ -67,6 +67,11 @@ class PreparedStudy {
 
   /// The same study with another imposed speed (0 = free), sharing nothing mutable.
   std::unique_ptr<PreparedStudy> withImposedSpeed(double speed_mps) const;
+  /// `study` prepared as this one's folder's (a design map's point): when its model block
+  /// (URDF, stance sole, package paths, reduction) is this study's, the model and chain are
+  /// shared and only the limits and the problem are posed anew; otherwise it is prepared
+  /// from scratch. Throws as prepare does.
+  std::unique_ptr<PreparedStudy> withStudy(const Study& study) const;
 
   PreparedStudy(const PreparedStudy&) = delete;
   PreparedStudy& operator=(const PreparedStudy&) = delete;

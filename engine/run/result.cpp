@@ -206,12 +206,56 @@ std::vector<LimitingGroup> limitsOfSolve(const PreparedStudy& prep, const SolveR
                              lambda.size() ? &lambda : nullptr);
 }
 
-std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
-  const StanceChain& chain = prep.chain();
+namespace {
+
+/// result.json's "solution" block, and its constraints[] array (kept apart: the map file
+/// takes the block without it).
+json solutionBlock(const PreparedStudy& prep, const SolveResult& r, json* constraints_out) {
   const GaitEvaluation& ev = r.evaluation;
   const HalfStep& h = ev.step;
   const double Ts = prep.study().problem.timing.step_duration_s;
   const double tol = prep.study().solver.feasibility_tolerance;
+  json active = json::array();
+  json constraints = json::array();
+  for (const Constraint& c : ev.constraints) {
+    const double m = c.margin();
+    if (m <= tol) active.push_back(c.name);
+    if (constraints_out != nullptr)
+      constraints.push_back({{"name", c.name},
+                             {"family", c.family},
+                             {"sense", senseName(c.sense)},
+                             {"value", num(c.value)},
+                             {"bound", num(c.bound)},
+                             {"margin", num(m)}});
+  }
+  if (constraints_out != nullptr) *constraints_out = std::move(constraints);
+  return {{"status", toString(r.status)},
+          {"message", r.message},
+          {"cost_J", num(ev.cost_J)},
+          {"torque_integral_N2m2s", num(ev.torque_integral_N2m2s)},
+          {"half_step_length_m", num(h.half_step_length_m)},
+          {"speed_mps", num(h.half_step_length_m / Ts)},
+          {"iterations", r.iterations},
+          {"evaluations", r.evaluations},
+          {"restarts", r.restarts},
+          {"solver", toString(r.algorithm)},
+          {"wall_time_s", r.wall_time_s},
+          {"max_constraint_violation", num(ev.maxViolation())},
+          {"parameters", arr(r.P)},
+          {"active_constraints", active},
+          {"limits", limitsToJson(prep, r)}};
+}
+
+}  // namespace
+
+std::string resultSolutionJson(const PreparedStudy& prep, const SolveResult& r) {
+  return solutionBlock(prep, r, nullptr).dump();
+}
+
+std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
+  const StanceChain& chain = prep.chain();
+  const GaitEvaluation& ev = r.evaluation;
+  const HalfStep& h = ev.step;
   json j;
   j["format"] = "gaitstudio.result";
   j["version"] = 1;
@@ -228,33 +272,8 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
   describeReduction(prep, j["model"]);
   j["study"] = json::parse(studyToJson(prep.study()));
 
-  json active = json::array();
-  json constraints = json::array();
-  for (const Constraint& c : ev.constraints) {
-    const double m = c.margin();
-    if (m <= tol) active.push_back(c.name);
-    constraints.push_back({{"name", c.name},
-                           {"family", c.family},
-                           {"sense", senseName(c.sense)},
-                           {"value", num(c.value)},
-                           {"bound", num(c.bound)},
-                           {"margin", num(m)}});
-  }
-  j["solution"] = {{"status", toString(r.status)},
-                   {"message", r.message},
-                   {"cost_J", num(ev.cost_J)},
-                   {"torque_integral_N2m2s", num(ev.torque_integral_N2m2s)},
-                   {"half_step_length_m", num(h.half_step_length_m)},
-                   {"speed_mps", num(h.half_step_length_m / Ts)},
-                   {"iterations", r.iterations},
-                   {"evaluations", r.evaluations},
-                   {"restarts", r.restarts},
-                   {"solver", toString(r.algorithm)},
-                   {"wall_time_s", r.wall_time_s},
-                   {"max_constraint_violation", num(ev.maxViolation())},
-                   {"parameters", arr(r.P)},
-                   {"active_constraints", active},
-                   {"limits", limitsToJson(prep, r)}};
+  json constraints;
+  j["solution"] = solutionBlock(prep, r, &constraints);
 
   std::vector<Eigen::Vector3d> force, moment;
   for (const GroundWrench& w : ev.ground) {

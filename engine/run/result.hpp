@@ -35,6 +35,9 @@ std::vector<LimitingGroup> limitsOfSolve(const PreparedStudy& prepared, const So
 
 /// result.json's text for `result`, a solve of `prepared`'s problem.
 std::string resultToJson(const PreparedStudy& prepared, const SolveResult& result);
+/// result.json's "solution" block alone (a JSON object's text, the same keys and values as in
+/// resultToJson): what a map file records for each point.
+std::string resultSolutionJson(const PreparedStudy& prepared, const SolveResult& result);
 
 /// samples.csv's text: t_s, then q, qd, qdd and torque of each joint (chain order, URDF
 /// names), ground force and moment (in S, about S's origin) and the CoP (x, y in S; empty

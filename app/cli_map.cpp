@@ -1,0 +1,170 @@
+// gaitstudio-cli map: a design study, the base study with one or two settings varied over a
+// grid (issue #16), on N threads.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "cli.hpp"
+#include "io/atomic_file.hpp"
+#include "run/design_map.hpp"
+#include "run/sweep.hpp"
+
+namespace gs::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MapOptions {
+  std::string study = defaultStudy();
+  std::vector<std::string> package_paths, vary;
+  std::string out;  // empty: results/STUDY-NAME-map
+  std::string max_speed_grid = "0.05:0.6:0.05";
+  MapSettings settings;
+  bool quiet = false, list_keys = false, point_results = false;
+  MapOptions() {
+    settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+};
+
+int map(const MapOptions& o) {
+  const auto prepared = PreparedStudy::loadFile(o.study, o.package_paths);
+  if (o.list_keys) {
+    for (const std::string& k : mapKeys(*prepared)) std::printf("%s\n", k.c_str());
+    return 0;
+  }
+  MapSettings settings = o.settings;
+  try {
+    if (o.vary.empty()) throw std::invalid_argument("--vary KEY=FROM:TO:STEP is required");
+    if (o.vary.size() > 2) throw std::invalid_argument("--vary: a map varies one or two settings");
+    for (const std::string& v : o.vary) settings.axes.push_back(parseMapAxis(v));
+    if (settings.max_speed) settings.speed_sweep.speeds_mps = parseSpeedRange(o.max_speed_grid);
+  } catch (const std::invalid_argument& e) {
+    std::string what = e.what();
+    // parseSpeedRange names its own option; here it is --max-speed-grid.
+    if (what.rfind("--speeds", 0) == 0) what = "--max-speed-grid" + what.substr(8);
+    throw UsageError(what);
+  }
+  for (const std::string& w : prepared->warnings())
+    std::cerr << "gaitstudio-cli: warning: " << w << "\n";
+  (void)prepared->startingPoint();  // a bad initial guess is bad input, before any solve
+  const std::string dir =
+      !o.out.empty()
+          ? o.out
+          : (fs::path("results") / (fs::path(o.study).stem().string() + "-map")).string();
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw std::invalid_argument("--out " + dir + ": not a folder");
+  checkOutputFolder(dir);
+
+  installInterruptHandler();
+  size_t points = 1;
+  for (const MapAxis& a : settings.axes) points *= a.values.size();
+  if (!o.quiet) {
+    std::printf("map %s: %zu point%s (", o.study.c_str(), points, points == 1 ? "" : "s");
+    for (size_t a = 0; a < settings.axes.size(); ++a)
+      std::printf("%s%s: %zu values", a ? " x " : "", settings.axes[a].key.c_str(),
+                  settings.axes[a].values.size());
+    std::printf(") on %d thread%s\n", settings.jobs, settings.jobs == 1 ? "" : "s");
+    std::fflush(stdout);
+  }
+  auto progress = [&](const MapPoint& p, bool kept, const char* phase) {
+    if (o.quiet) return;
+    std::string at;
+    for (size_t a = 0; a < p.values.size(); ++a) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%.6g", a ? " x " : "", p.values[a]);
+      at += buf;
+    }
+    if (std::string(phase) == "max-speed") {
+      char speed[32] = "none";
+      if (std::isfinite(p.largest_feasible_speed_mps))
+        std::snprintf(speed, sizeof speed, "%.4f m/s", p.largest_feasible_speed_mps);
+      std::printf("%-9s at %-20s largest feasible speed %s (%d solves)\n", phase, at.c_str(), speed,
+                  p.speed_sweep_solves);
+    } else {
+      const SolveResult& r = p.solve.result;
+      std::printf("%-9s round %2d  at %-20s %-15s J %12.6f  %3d it  %6.2f s%s\n", phase,
+                  p.solve.round, at.c_str(), toString(r.status), r.evaluation.cost_J, r.iterations,
+                  r.wall_time_s, kept ? "" : "  (not better; discarded)");
+    }
+    std::fflush(stdout);
+  };
+  MapResult m;
+  try {
+    m = runDesignMap(*prepared, settings, progress, &interruptFlag());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());  // a key or a value the study refuses: the command line's fault
+  }
+  std::vector<std::pair<std::string, std::string>> files;
+  for (auto& [name, text] : mapFiles(*prepared, m, o.study, settings.jobs, o.point_results))
+    files.push_back({(fs::path(dir) / name).string(), std::move(text)});
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw std::runtime_error(dir + ": cannot create the output folder");
+  writeFilesAtomically(files);
+
+  int feasible = 0, not_posed = 0;
+  for (const MapPoint& p : m.points) {
+    feasible += p.solve.feasible ? 1 : 0;
+    not_posed += p.error.empty() ? 0 : 1;
+  }
+  std::printf("%d of %zu points feasible", feasible, m.points.size());
+  if (not_posed > 0) std::printf(" (%d could not be posed: map.csv says why)", not_posed);
+  std::printf("; %d warm-start round%s, %d solves, %ld evaluations; %.2f s\n", m.rounds,
+              m.rounds == 1 ? "" : "s", m.solves, m.evaluations, m.wall_time_s);
+  std::vector<std::string> written;
+  for (const auto& f : files) written.push_back(f.first);
+  printWritten(dir, written);
+  std::fflush(stdout);
+  if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
+  if (m.cancelled) return kExitNotConverged;
+  return feasible > 0 ? 0 : kExitNotConverged;
+}
+
+}  // namespace
+
+Command addMap(CLI::App& cli) {
+  auto o = std::make_shared<MapOptions>();
+  CLI::App* c = cli.add_subcommand(
+      "map", "A design study: one or two settings of the study varied over a grid");
+  c->footer(
+      "Every grid point is solved, warm-started from its solved neighbours; the answer does\n"
+      "not depend on --jobs. KEY is a study field by its key (contact.sole_length_m,\n"
+      "timing.step_duration_s, speed.imposed_mps, joints.r_knee.effort_Nm, or every joint's\n"
+      "joints.*.velocity_radps; --list-keys names them all). Writes map.csv and map.json\n"
+      "(docs/design-studies.md). Exit 0: at least one point feasible; 1: none (or cancelled);\n"
+      "2: bad input.\n");
+  c->add_option("--vary", o->vary, "A setting and its grid; give it once or twice")
+      ->type_name("KEY=FROM:TO:STEP")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  c->add_option("--study", o->study, "The base study")->type_name("FILE")->capture_default_str();
+  addPackagePathOption(*c, o->package_paths);
+  c->add_flag("--max-speed", o->settings.max_speed,
+              "Also find each point's largest feasible imposed speed (a speed sweep per point)");
+  c->add_option("--max-speed-grid", o->max_speed_grid,
+                "The speeds that sweep starts from, in m/s, before its k-section")
+      ->type_name("FROM:TO:STEP")
+      ->capture_default_str();
+  c->add_option("--jobs", o->settings.jobs,
+                "Worker threads (the answer does not depend on it; default: the cores)")
+      ->type_name("N")
+      ->transform(decimalInteger())
+      ->check(CLI::Range(1, 100000));
+  c->add_option("--out", o->out, "The output folder (default: results/STUDY-NAME-map)")
+      ->type_name("DIR");
+  c->add_flag("--results", o->point_results, "Also write each point's result file");
+  c->add_flag("--list-keys", o->list_keys, "Print the keys --vary takes for the study, and exit");
+  c->add_flag("--quiet", o->quiet, "No progress lines");
+  refuseEmpty(*c);
+  return {c, [o] { return map(*o); }};
+}
+
+}  // namespace gs::cli

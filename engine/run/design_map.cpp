@@ -1,0 +1,481 @@
+#include "run/design_map.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "io/study.hpp"
+#include "run/result.hpp"
+#include "run/worker_pool.hpp"
+
+namespace gs {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr const char* kJointFields[] = {"lower_rad", "upper_rad", "velocity_radps", "effort_Nm"};
+
+bool isJointField(const std::string& f) {
+  return std::find(std::begin(kJointFields), std::end(kJointFields), f) != std::end(kJointFields);
+}
+
+std::vector<std::string> split(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream in(key);
+  std::string part;
+  while (std::getline(in, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+/// A number as typed: 12 significant digits (0.3, not 0.29999999999999999).
+std::string shown(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", x);
+  return buf;
+}
+
+/// The study file's fields that are not design settings: the format's own.
+bool notASetting(const std::string& key) {
+  return key == "version" || key == "format";
+}
+
+void numericLeaves(const json& j, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [k, v] : j.items()) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (v.is_object()) {
+      if (key != "joints") numericLeaves(v, key, out);
+    } else if ((v.is_number() || (key == "speed.imposed_mps" && v.is_null())) &&
+               !notASetting(key)) {
+      out.push_back(key);
+    }
+  }
+}
+
+/// `a` better than `b`: the speed sweep's rule (feasible where b is not, or both feasible and
+/// a's J lower by more than a relative 1e-6).
+bool better(const SweepPoint& a, const SweepPoint& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  if (!a.feasible) return false;
+  return a.result.evaluation.cost_J < b.result.evaluation.cost_J * (1 - 1e-6);
+}
+
+bool isFeasible(const SolveResult& r, double tol) {
+  return r.status == SolveStatus::Converged && !r.evaluation.step.t_s.empty() &&
+         r.evaluation.maxViolation() <= tol;
+}
+
+}  // namespace
+
+MapAxis parseMapAxis(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("--vary '" + text + "': expected KEY=FROM:TO:STEP or KEY=VALUE");
+  MapAxis axis;
+  axis.key = text.substr(0, eq);
+  const std::string range = text.substr(eq + 1);
+  std::vector<double> v;
+  std::stringstream in(range);
+  std::string part;
+  while (std::getline(in, part, ':')) {
+    size_t used = 0;
+    double x = std::nan("");
+    try {
+      x = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || part.empty() || !std::isfinite(x))
+      throw std::invalid_argument("--vary '" + text + "': '" + part +
+                                  "' is not a number (expected KEY=FROM:TO:STEP)");
+    v.push_back(x);
+  }
+  if (v.size() == 1) {
+    axis.values = v;
+    return axis;
+  }
+  if (v.size() != 3)
+    throw std::invalid_argument("--vary '" + text + "': expected KEY=FROM:TO:STEP or KEY=VALUE");
+  const double from = v[0], to = v[1], step = v[2];
+  if (!(to >= from)) throw std::invalid_argument("--vary '" + text + "': TO must be >= FROM");
+  if (!(step > 0)) throw std::invalid_argument("--vary '" + text + "': STEP must be > 0");
+  const double count = std::floor((to - from) / step + 1e-9) + 1;
+  if (count > 1000) throw std::invalid_argument("--vary '" + text + "': more than 1000 values");
+  for (int i = 0; i < static_cast<int>(count); ++i) axis.values.push_back(from + i * step);
+  return axis;
+}
+
+Study studyWithSetting(const Study& study, const StanceChain& chain, const std::string& key,
+                       double value) {
+  const std::string where = key + "=" + shown(value);
+  auto fail = [&](const std::string& what) {
+    throw std::invalid_argument("--vary " + where + ": " + what);
+  };
+  if (!std::isfinite(value)) fail("not a finite number");
+  json j = json::parse(studyToJson(study));
+  const std::vector<std::string> parts = split(key);
+  if (parts.size() == 3 && parts[0] == "joints") {
+    if (!isJointField(parts[2]))
+      fail("'" + parts[2] +
+           "' is not a joint limit (expected lower_rad, upper_rad, velocity_radps or effort_Nm)");
+    std::vector<std::string> names;
+    if (parts[1] == "*") {
+      for (const ChainJoint& cj : chain.joints()) names.push_back(cj.name);
+    } else {
+      bool known = false;
+      for (const ChainJoint& cj : chain.joints()) known = known || cj.name == parts[1];
+      if (!known) fail("no joint '" + parts[1] + "' on the sole-to-sole chain");
+      names.push_back(parts[1]);
+    }
+    for (const std::string& n : names) j["joints"][n][parts[2]] = value;
+  } else {
+    json* node = &j;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      if (!node->is_object() || !node->contains(parts[i]))
+        fail("not a setting of the study (gaitstudio-cli map --list-keys names them)");
+      node = &(*node)[parts[i]];
+    }
+    if (notASetting(key) || !(node->is_number() || (key == "speed.imposed_mps" && node->is_null())))
+      fail("not a numeric setting of the study (gaitstudio-cli map --list-keys names them)");
+    if (node->is_number_integer()) {
+      if (value != std::floor(value) || std::abs(value) > 1e15) fail("expected an integer");
+      *node = static_cast<long long>(value);
+    } else {
+      *node = value;
+    }
+  }
+  // Checked as a study file is; the package paths given on the command line (recorded,
+  // absolute, in the study) are kept.
+  Study s = parseStudy(j.dump(), "--vary " + where);
+  s.package_paths = study.package_paths;
+  return s;
+}
+
+std::vector<std::string> mapKeys(const PreparedStudy& prepared) {
+  std::vector<std::string> keys;
+  numericLeaves(json::parse(studyToJson(prepared.study())), "", keys);
+  for (const char* f : kJointFields) keys.push_back(std::string("joints.*.") + f);
+  for (const ChainJoint& cj : prepared.chain().joints())
+    for (const char* f : kJointFields) keys.push_back("joints." + cj.name + "." + f);
+  return keys;
+}
+
+MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const MapProgress& progress,
+                       const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  const int A = static_cast<int>(s.axes.size());
+  if (A < 1 || A > 2) throw std::invalid_argument("a map varies one or two settings (--vary)");
+  if (s.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
+  for (int a = 0; a < A; ++a) {
+    if (s.axes[a].values.empty())
+      throw std::invalid_argument("--vary " + s.axes[a].key + ": no values");
+    for (size_t k = 1; k < s.axes[a].values.size(); ++k)
+      if (!(s.axes[a].values[k] > s.axes[a].values[k - 1]))
+        throw std::invalid_argument("--vary " + s.axes[a].key + ": values must increase");
+    // The key is checked once, at the first value; a value refused elsewhere is that
+    // point's error.
+    (void)studyWithSetting(base.study(), base.chain(), s.axes[a].key, s.axes[a].values[0]);
+    if (s.max_speed && s.axes[a].key == "speed.imposed_mps")
+      throw std::invalid_argument(
+          "--max-speed with speed.imposed_mps varied: the largest speed is found by imposing "
+          "speeds, so the speed cannot also be an axis");
+  }
+  if (A == 2 && s.axes[0].key == s.axes[1].key)
+    throw std::invalid_argument("--vary " + s.axes[0].key + " is given twice");
+  if (!base.unsettledLimits().empty())
+    throw std::invalid_argument(unsettledLimitsMessage(base.unsettledLimits()));
+
+  MapResult out;
+  out.axes = s.axes;
+  const int n0 = static_cast<int>(s.axes[0].values.size());
+  const int n1 = A == 2 ? static_cast<int>(s.axes[1].values.size()) : 1;
+  const int K = n0 * n1;
+  out.points.resize(static_cast<size_t>(K));
+  out.prepared.resize(static_cast<size_t>(K));
+  for (int k = 0; k < K; ++k) {
+    MapPoint& p = out.points[static_cast<size_t>(k)];
+    p.index = {k % n0};
+    p.values = {s.axes[0].values[static_cast<size_t>(k % n0)]};
+    if (A == 2) {
+      p.index.push_back(k / n0);
+      p.values.push_back(s.axes[1].values[static_cast<size_t>(k / n0)]);
+    }
+  }
+  auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
+  std::mutex progress_mutex;
+  auto report = [&](const MapPoint& p, bool kept, const char* phase) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress(p, kept, phase);
+  };
+  std::atomic<int> solves{0};
+  std::atomic<long> evaluations{0};
+  auto solve = [&](const PreparedStudy& prob, const Eigen::VectorXd& from, int round, int warm_from,
+                   bool phases) {
+    SweepPoint sp;
+    sp.speed_mps = prob.study().problem.imposed_speed_mps;
+    sp.round = round;
+    sp.warm_from = warm_from;
+    SolverSettings settings = prob.study().solver;
+    settings.feasibility_phases = phases;
+    sp.result = solveGait(prob.chain(), prob.problem(), from, settings, {}, cancel);
+    sp.feasible = isFeasible(sp.result, prob.study().solver.feasibility_tolerance);
+    ++solves;
+    evaluations += sp.result.evaluations;
+    return sp;
+  };
+
+  // Round 0: every point's study, posed and solved from its own start.
+  parallelFor(K, s.jobs, [&](int k) {
+    MapPoint& p = out.points[static_cast<size_t>(k)];
+    if (cancelled()) return;  // not posed: MapResult::cancelled says why
+    try {
+      Study st = base.study();
+      for (int a = 0; a < A; ++a)
+        st = studyWithSetting(st, base.chain(), s.axes[a].key, p.values[static_cast<size_t>(a)]);
+      out.prepared[static_cast<size_t>(k)] = base.withStudy(st);
+    } catch (const std::exception& e) {
+      p.error = e.what();
+      return;
+    }
+    const PreparedStudy& prob = *out.prepared[static_cast<size_t>(k)];
+    // The study's initial guess, unless the map changed the parameter count (timing.segments):
+    // then the default start of that point's problem.
+    const bool guess_fits =
+        !prob.study().initial_guess ||
+        static_cast<int>(prob.study().initial_guess->size()) == prob.parameterCount();
+    p.solve = solve(
+        prob, guess_fits ? prob.startingPoint() : defaultInitialGuess(prob.chain(), prob.problem()),
+        0, -1, true);
+    report(p, true, "start");
+  });
+
+  // Warm starts from the grid neighbours, round by round.
+  auto neighbours = [&](int k) {
+    std::vector<int> nb;
+    const int i0 = k % n0, i1 = k / n0;
+    if (i0 > 0) nb.push_back(k - 1);
+    if (i0 + 1 < n0) nb.push_back(k + 1);
+    if (i1 > 0) nb.push_back(k - n0);
+    if (i1 + 1 < n1) nb.push_back(k + n0);
+    std::sort(nb.begin(), nb.end());
+    return nb;
+  };
+  std::vector<char> changed(static_cast<size_t>(K), 1);
+  const int max_rounds = s.max_rounds > 0 ? s.max_rounds : K;
+  for (int round = 1; round <= max_rounds && !cancelled(); ++round) {
+    std::vector<SweepPoint> prev(static_cast<size_t>(K));
+    for (int k = 0; k < K; ++k)
+      prev[static_cast<size_t>(k)] = out.points[static_cast<size_t>(k)].solve;
+    struct Warm {
+      int i, j;
+    };
+    std::vector<Warm> warm;
+    for (int i = 0; i < K; ++i) {
+      if (!out.prepared[static_cast<size_t>(i)]) continue;
+      for (int j : neighbours(i)) {
+        const SweepPoint& from = prev[static_cast<size_t>(j)];
+        if (changed[static_cast<size_t>(j)] && from.feasible &&
+            from.result.P.size() == out.prepared[static_cast<size_t>(i)]->parameterCount())
+          warm.push_back({i, j});
+      }
+    }
+    std::vector<SweepPoint> tried(warm.size());
+    std::vector<char> ran(warm.size(), 0);
+    parallelFor(static_cast<int>(warm.size()), s.jobs, [&](int t) {
+      if (cancelled()) return;
+      const auto [i, j] = warm[static_cast<size_t>(t)];
+      // A point with a feasible gait only looks for a cheaper one: no feasibility phases.
+      tried[static_cast<size_t>(t)] =
+          solve(*out.prepared[static_cast<size_t>(i)], prev[static_cast<size_t>(j)].result.P, round,
+                j, !prev[static_cast<size_t>(i)].feasible);
+      ran[static_cast<size_t>(t)] = 1;
+    });
+    std::vector<char> now(static_cast<size_t>(K), 0);
+    for (size_t t = 0; t < warm.size(); ++t) {
+      if (!ran[t]) continue;
+      MapPoint& p = out.points[static_cast<size_t>(warm[t].i)];
+      const bool keep =
+          tried[t].result.status != SolveStatus::Cancelled && better(tried[t], p.solve);
+      if (keep) {
+        p.solve = std::move(tried[t]);
+        now[static_cast<size_t>(warm[t].i)] = 1;
+      }
+      MapPoint shown_point = p;
+      if (!keep) shown_point.solve = tried[t];
+      report(shown_point, keep, "warm");
+    }
+    out.rounds = round;
+    changed = now;
+    if (std::none_of(now.begin(), now.end(), [](char c) { return c != 0; })) break;
+  }
+
+  // The largest feasible imposed speed at each design: a speed sweep per point.
+  if (s.max_speed && !cancelled()) {
+    SweepSettings ss = s.speed_sweep;
+    ss.jobs = 1;
+    parallelFor(K, s.jobs, [&](int k) {
+      if (cancelled() || !out.prepared[static_cast<size_t>(k)]) return;
+      MapPoint& p = out.points[static_cast<size_t>(k)];
+      const SweepResult sw = runSpeedSweep(*out.prepared[static_cast<size_t>(k)], ss, {}, cancel);
+      p.largest_feasible_speed_mps = sw.largest_feasible_speed_mps;
+      p.smallest_infeasible_speed_mps = sw.smallest_infeasible_speed_mps;
+      p.speed_sweep_solves = sw.solves;
+      solves += sw.solves;
+      evaluations += sw.evaluations;
+      report(p, true, "max-speed");
+    });
+  }
+  out.cancelled = cancelled();
+  out.solves = solves;
+  out.evaluations = evaluations;
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& base,
+                                                          const MapResult& map,
+                                                          const std::string& study_path, int jobs,
+                                                          bool point_results) {
+  const size_t K = map.points.size();
+  struct Figures {
+    std::string result_file, result_text, solution;
+    ResultSummary summary;
+    std::vector<double> torque_fraction, rate_fraction;  // per joint, max |Γ| / effort, …
+    std::vector<std::string> families;                   // binding or violated, by severity
+  };
+  std::vector<Figures> fig(K);
+  parallelFor(static_cast<int>(K), std::max(1, jobs), [&](int k) {
+    const MapPoint& p = map.points[static_cast<size_t>(k)];
+    const auto& prep = map.prepared[static_cast<size_t>(k)];
+    const GaitEvaluation& ev = p.solve.result.evaluation;
+    if (!prep || ev.step.t_s.empty()) return;
+    Figures& f = fig[static_cast<size_t>(k)];
+    f.summary = summarizeResult(*prep, ev);
+    f.solution = resultSolutionJson(*prep, p.solve.result);
+    const JointLimitSet& lim = prep->limits();
+    for (int j = 0; j < 12; ++j) {
+      double tau = 0, rate = 0;
+      for (const Vector12d& t : ev.torque_Nm) tau = std::max(tau, std::abs(t[j]));
+      for (const Vector12d& qd : ev.step.qd_radps) rate = std::max(rate, std::abs(qd[j]));
+      f.torque_fraction.push_back(tau / lim.effort_Nm[j]);
+      f.rate_fraction.push_back(rate / lim.velocity_radps[j]);
+    }
+    std::set<std::string> seen;
+    for (const LimitingGroup& g : limitsOfSolve(*prep, p.solve.result))
+      if (seen.insert(g.family).second) f.families.push_back(g.family);
+    if (point_results) {
+      f.result_file = "result-" + std::to_string(k) + ".json";
+      f.result_text = resultToJson(*prep, p.solve.result);
+    }
+  });
+
+  const auto& joints = base.chain().joints();
+  std::ostringstream csv;
+  for (const MapAxis& a : map.axes) csv << a.key << ',';
+  csv << "status,feasible,cost_J_N2ms,half_step_length_m,speed_mps,max_constraint_violation,"
+         "min_cop_margin_m,impulse_z_N_s";
+  for (const ChainJoint& cj : joints) csv << ",max_torque_fraction_" << cj.name;
+  for (const ChainJoint& cj : joints) csv << ",max_rate_fraction_" << cj.name;
+  csv << ",limiting_families,largest_feasible_speed_mps,round,warm_from_point,iterations,"
+         "evaluations,wall_time_s,error,result_file\n";
+  json points = json::array();
+  std::vector<std::pair<std::string, std::string>> files;
+  for (size_t k = 0; k < K; ++k) {
+    const MapPoint& p = map.points[k];
+    const Figures& f = fig[k];
+    const SolveResult& r = p.solve.result;
+    const bool have = !f.solution.empty();
+    for (double v : p.values) csv << csvNumber(v, 12) << ',';
+    const std::string status = !p.error.empty() ? "not posed" : toString(r.status);
+    csv << status << ',' << (p.solve.feasible ? "true" : "false") << ',';
+    if (have) {
+      const GaitEvaluation& ev = r.evaluation;
+      const double Ts = map.prepared[k]->study().problem.timing.step_duration_s;
+      csv << csvNumber(ev.cost_J) << ',' << csvNumber(ev.step.half_step_length_m) << ','
+          << csvNumber(ev.step.half_step_length_m / Ts) << ',' << csvNumber(ev.maxViolation())
+          << ',' << csvNumber(f.summary.min_cop_margin_m) << ','
+          << csvNumber(f.summary.impulse_z_N_s);
+      for (double x : f.torque_fraction) csv << ',' << csvNumber(x, 6);
+      for (double x : f.rate_fraction) csv << ',' << csvNumber(x, 6);
+    } else {
+      csv << ",,,,,";
+      for (size_t j = 0; j < 2 * joints.size(); ++j) csv << ',';
+    }
+    std::string families;
+    for (const std::string& fam : f.families) families += (families.empty() ? "" : ";") + fam;
+    csv << ',' << families << ',' << csvNumber(p.largest_feasible_speed_mps, 12) << ','
+        << p.solve.round << ',' << (p.solve.warm_from >= 0 ? std::to_string(p.solve.warm_from) : "")
+        << ',' << r.iterations << ',' << r.evaluations << ',' << csvNumber(r.wall_time_s) << ',';
+    // The error in one field: quoted, its quotes doubled.
+    if (!p.error.empty()) {
+      std::string e = p.error;
+      for (size_t at = e.find('"'); at != std::string::npos; at = e.find('"', at + 2))
+        e.insert(at, 1, '"');
+      csv << '"' << e << '"';
+    }
+    csv << ',' << f.result_file << '\n';
+
+    json jp = {
+        {"index", p.index},
+        {"values", p.values},
+        {"status", status},
+        {"feasible", p.solve.feasible},
+        {"round", p.solve.round},
+        {"warm_from_point", p.solve.warm_from >= 0 ? json(p.solve.warm_from) : json(nullptr)},
+        {"limiting_families", f.families},
+        {"result_file", f.result_file}};
+    if (!p.error.empty()) jp["error"] = p.error;
+    if (have) {
+      jp["solution"] = json::parse(f.solution);
+      jp["summary"] = {{"min_cop_margin_m", f.summary.min_cop_margin_m},
+                       {"impulse_z_N_s", f.summary.impulse_z_N_s},
+                       {"max_abs_torque_Nm", f.summary.max_abs_torque_Nm},
+                       {"max_abs_joint_rate_radps", f.summary.max_abs_joint_rate_radps}};
+      json per_joint = json::object();
+      for (size_t j = 0; j < joints.size(); ++j)
+        per_joint[joints[j].name] = {{"max_torque_fraction", f.torque_fraction[j]},
+                                     {"max_rate_fraction", f.rate_fraction[j]}};
+      jp["joints"] = per_joint;
+    }
+    auto numOrNull = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+    if (std::isfinite(p.largest_feasible_speed_mps) || p.speed_sweep_solves > 0) {
+      jp["largest_feasible_speed_mps"] = numOrNull(p.largest_feasible_speed_mps);
+      jp["smallest_infeasible_speed_mps"] = numOrNull(p.smallest_infeasible_speed_mps);
+      jp["speed_sweep_solves"] = p.speed_sweep_solves;
+    }
+    points.push_back(std::move(jp));
+    if (!f.result_file.empty()) files.push_back({f.result_file, f.result_text});
+  }
+  json axes = json::array();
+  for (const MapAxis& a : map.axes) axes.push_back({{"key", a.key}, {"values", a.values}});
+  json j;
+  j["format"] = "gaitstudio.map";
+  j["version"] = 1;
+  std::error_code ec;
+  j["study"] = std::filesystem::absolute(study_path, ec).lexically_normal().string();
+  j["base_study"] = json::parse(studyToJson(base.study()));
+  j["joints"] = json::array();
+  for (const ChainJoint& cj : joints) j["joints"].push_back(cj.name);
+  j["axes"] = axes;
+  j["points"] = points;
+  j["rounds"] = map.rounds;
+  j["solves"] = map.solves;
+  j["evaluations"] = map.evaluations;
+  j["jobs"] = jobs;
+  j["wall_time_s"] = map.wall_time_s;
+  j["cancelled"] = map.cancelled;
+  files.push_back({"map.csv", csv.str()});
+  files.push_back({"map.json", j.dump(1) + "\n"});
+  return files;
+}
+
+}  // namespace gs

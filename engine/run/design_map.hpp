@@ -1,0 +1,108 @@
+#pragma once
+// Design studies (issue #16): the base study with one or two of its settings varied over a
+// grid, every grid point solved. "What sole length and servo speed do I need to walk at
+// 0.4 m/s?" is a map of sole length x all-joint velocity limit with the largest feasible
+// speed at each point.
+//
+// The schedule is the speed sweep's (run/sweep.hpp), on the grid's neighbours: round 0 solves
+// every point from its own study's start; each later round re-solves point i from the
+// round-before solution of each grid neighbour (one step along one axis) that changed in that
+// round, and keeps a result only if it is better (feasible where the current one is not, or
+// feasible with a J lower by more than a relative 1e-6). A neighbour whose parameter vector
+// has another size (the map varies timing.segments) is not a start. Every solve reads only
+// the previous round's results, so the thread count changes the wall time, never the answer.
+// With max_speed, each point's largest feasible imposed speed is then found by a speed sweep
+// of that point's study (one thread per point).
+
+#include <atomic>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "run/prepared_study.hpp"
+#include "run/sweep.hpp"
+
+namespace gs {
+
+/// One varied setting: a study field by its key, and the values it takes (increasing).
+struct MapAxis {
+  /// "contact.sole_length_m", "timing.step_duration_s", "speed.imposed_mps", "geometry.*",
+  /// one joint's limit "joints.r_knee.effort_Nm", or every chain joint's at once
+  /// "joints.*.velocity_radps": docs/design-studies.md.
+  std::string key;
+  std::vector<double> values;
+};
+
+/// "KEY=FROM:TO:STEP" (or "KEY=V", one value) into an axis; the grid as the sweep's
+/// (parseSpeedRange rules, any sign). Throws std::invalid_argument naming what is wrong.
+MapAxis parseMapAxis(const std::string& text);
+
+/// `study` with the field `key` set to `value`, checked as a study file's field is (its range,
+/// an integer where the file wants one); `chain` names the joints "joints.*" expands to and a
+/// joint key must name. Throws std::invalid_argument naming the key and the value.
+Study studyWithSetting(const Study& study, const StanceChain& chain, const std::string& key,
+                       double value);
+
+/// The keys studyWithSetting takes for `prepared` (every numeric field of its study file but
+/// the format's own, each chain joint's four limits, and "joints.*.<limit>"), in file order.
+std::vector<std::string> mapKeys(const PreparedStudy& prepared);
+
+struct MapSettings {
+  std::vector<MapAxis> axes;  ///< one or two
+  int jobs = 1;
+  int max_rounds = 0;  ///< warm-start rounds after round 0; 0: as many as points
+  /// Also each point's largest feasible imposed speed (speed_sweep's grid and k-section).
+  bool max_speed = false;
+  SweepSettings speed_sweep;  ///< for max_speed; its jobs is ignored (one thread per point)
+};
+
+struct MapPoint {
+  std::vector<int> index;      ///< per axis
+  std::vector<double> values;  ///< per axis, the varied settings' values
+  /// Why the point could not be posed (a value the study refuses there, a model that cannot
+  /// be prepared); empty when it was solved.
+  std::string error;
+  /// The kept solve; its warm_from is the index (in MapResult::points) of the neighbour it
+  /// started from, −1 for the point's own start.
+  SweepPoint solve;
+  /// With max_speed: the speed sweep's largest feasible speed and the smallest infeasible one
+  /// above it (NaN when none).
+  double largest_feasible_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  double smallest_infeasible_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  int speed_sweep_solves = 0;
+};
+
+struct MapResult {
+  std::vector<MapAxis> axes;
+  std::vector<MapPoint> points;  ///< the first axis varying fastest
+  /// The points' studies, prepared (null where MapPoint::error says why).
+  std::vector<std::shared_ptr<const PreparedStudy>> prepared;
+  int rounds = 0;
+  int solves = 0;  ///< every solve, the max-speed sweeps' included
+  long evaluations = 0;
+  double wall_time_s = 0.0;
+  bool cancelled = false;
+};
+
+/// Called once per solve (phase "start" or "warm", kept or not) and once per point's speed
+/// sweep ("max-speed"), from the thread that ran it, one call at a time.
+using MapProgress = std::function<void(const MapPoint& point, bool kept, const char* phase)>;
+
+/// Throws std::invalid_argument for bad settings (no axis or more than two, an empty axis,
+/// the same key twice, a key studyWithSetting refuses at the grid's first value, max_speed
+/// with speed.imposed_mps on an axis, jobs < 1).
+MapResult runDesignMap(const PreparedStudy& base, const MapSettings& settings,
+                       const MapProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+/// The files of a map, as (file name, text): with `point_results`, result-<k>.json for each
+/// solved point k (its index in the points); then map.csv (one row per point, units in the
+/// headers) and map.json (the base study, the axes, every point with its figures and, under
+/// "solution", the result file's solution keys). `study_path` is recorded as $.study.
+std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& base,
+                                                          const MapResult& map,
+                                                          const std::string& study_path, int jobs,
+                                                          bool point_results);
+
+}  // namespace gs
