@@ -5,7 +5,7 @@
 #   bench_gait: one evaluation of the gait problem (plain, exact gradients, forward
 #     differences), the paper solve, and the cold-start grid with and without the solver's
 #     feasibility phases;
-#   bench_sweep: the 16-speed sweep with --jobs 1 against --jobs 2;
+#   bench_sweep: the 16-speed sweep and the design maps with --jobs 1 against --jobs 2;
 #   bench_long_run: repeated solves and sweeps, for memory growth (issue #5; not a
 #     Google Benchmark program).
 find_package(benchmark REQUIRED)
