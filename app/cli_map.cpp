@@ -53,6 +53,11 @@ int map(const MapOptions& o) {
   for (const std::string& w : prepared->warnings())
     std::cerr << "gaitstudio-cli: warning: " << w << "\n";
   (void)prepared->startingPoint();  // a bad initial guess is bad input, before any solve
+  try {
+    checkMapSettings(*prepared, settings);  // a key or a value the study refuses, before output
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   const std::string dir =
       !o.out.empty()
           ? o.out
@@ -147,12 +152,14 @@ Command addMap(CLI::App& cli) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   c->add_option("--study", o->study, "The base study")->type_name("FILE")->capture_default_str();
   addPackagePathOption(*c, o->package_paths);
-  c->add_flag("--max-speed", o->settings.max_speed,
-              "Also find each point's largest feasible imposed speed (a speed sweep per point)");
+  CLI::Option* max_speed = c->add_flag(
+      "--max-speed", o->settings.max_speed,
+      "Also find each point's largest feasible imposed speed (a speed sweep per point)");
   c->add_option("--max-speed-grid", o->max_speed_grid,
                 "The speeds that sweep starts from, in m/s, before its k-section")
       ->type_name("FROM:TO:STEP")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->needs(max_speed);
   c->add_option("--jobs", o->settings.jobs,
                 "Worker threads (the answer does not depend on it; default: the cores)")
       ->type_name("N")

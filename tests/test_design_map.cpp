@@ -215,6 +215,28 @@ TEST(DesignMap, ATwoDimensionalMapIsTheSameOnOneOrTwoThreadsAndItsFilesHoldEvery
   EXPECT_FALSE(c.prepared[1]);
 }
 
+// A study with its own initial guess, mapped over timing.segments: the points with another
+// parameter count start from their own default start, and every point is solved.
+TEST(DesignMap, APointWithAnotherParameterCountStartsFromItsDefaultStart) {
+  const auto p = paper();
+  Study s = p->study();
+  const Eigen::VectorXd P0 = p->startingPoint();
+  s.initial_guess = std::vector<double>(P0.data(), P0.data() + P0.size());
+  const auto with_guess = p->withStudy(s);
+  MapSettings ms;
+  ms.axes = {{"timing.segments", {3, 4}}};
+  ms.max_rounds = 1;
+  const MapResult m = runDesignMap(*with_guess, ms);
+  ASSERT_EQ(m.points.size(), 2u);
+  for (const MapPoint& pt : m.points) {
+    EXPECT_TRUE(pt.error.empty()) << pt.error;
+    EXPECT_FALSE(pt.solve.result.evaluation.step.t_s.empty());
+  }
+  EXPECT_EQ(m.points[0].solve.result.P.size(), 43);
+  EXPECT_EQ(m.points[1].solve.result.P.size(), 55);
+  EXPECT_EQ(m.points[1].solve.warm_from, -1) << "a start of another size was used";
+}
+
 TEST(DesignMap, BadSettingsAreRefusedBeforeAnySolve) {
   const auto p = paper();
   auto refused = [&](MapSettings s) { return refusal([&] { (void)runDesignMap(*p, s); }); };
@@ -232,7 +254,15 @@ TEST(DesignMap, BadSettingsAreRefusedBeforeAnySolve) {
   MapSettings speed;
   speed.axes = {{"speed.imposed_mps", {0.2}}};
   speed.max_speed = true;
+  speed.speed_sweep.speeds_mps = {0.1};
   EXPECT_NE(refused(speed).find("--max-speed with speed.imposed_mps"), std::string::npos);
+  MapSettings no_speeds;
+  no_speeds.axes = {{"contact.sole_length_m", {0.18}}};
+  no_speeds.max_speed = true;
+  EXPECT_NE(refused(no_speeds).find("the speed sweep has no speeds"), std::string::npos);
+  MapSettings overlapping;
+  overlapping.axes = {{"joints.*.effort_Nm", {2.0}}, {"joints.l_knee.effort_Nm", {2.0}}};
+  EXPECT_NE(refused(overlapping).find("set the same limit"), std::string::npos);
 }
 
 class CliMap : public CliTest {};
@@ -267,6 +297,12 @@ TEST_F(CliMap, AMapIsWrittenAndBadInputExitsTwoWithNothingWritten) {
            Bad{"--vary contact.sole_length_m=0.18 --max-speed --max-speed-grid 0.5:0.1:0.1",
                "--max-speed-grid '0.5:0.1:0.1': TO must be >= FROM"},
            Bad{"--vary contact.sole_length_m=0.18 --jobs 0", "--jobs"},
+           Bad{"--vary contact.sole_length_m=0.18 --max-speed-grid 0.1:0.5:0.1", "--max-speed"},
+           Bad{"--vary joints.r_knee.velocity_radps=4 --vary joints.*.velocity_radps=3:5:1",
+               "set the same limit"},
+           Bad{"--vary contact.sole_length_m=0.1:0.2:0.0002 --vary "
+               "timing.step_duration_s=0.4:0.8:0.01",
+               "at most 10000"},
        }) {
     SCOPED_TRACE(b.args);
     r = run("map --study " + study + " --out bad " + b.args);

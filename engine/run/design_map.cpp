@@ -60,18 +60,23 @@ void numericLeaves(const json& j, const std::string& prefix, std::vector<std::st
   }
 }
 
-/// `a` better than `b`: the speed sweep's rule (feasible where b is not, or both feasible and
-/// a's J lower by more than a relative 1e-6).
-bool better(const SweepPoint& a, const SweepPoint& b) {
-  if (a.feasible != b.feasible) return a.feasible;
-  if (!a.feasible) return false;
-  return a.result.evaluation.cost_J < b.result.evaluation.cost_J * (1 - 1e-6);
+/// The settings of a point, as --vary words: "contact.sole_length_m=0.16 joints.*.velocity_radps=4".
+std::string settingsOf(const std::vector<MapAxis>& axes, const std::vector<double>& values) {
+  std::string w;
+  for (size_t a = 0; a < axes.size(); ++a)
+    w += (a ? " " : "") + axes[a].key + "=" + shown(values[a]);
+  return w;
 }
 
-bool isFeasible(const SolveResult& r, double tol) {
-  return r.status == SolveStatus::Converged && !r.evaluation.step.t_s.empty() &&
-         r.evaluation.maxViolation() <= tol;
+/// Two keys that set the same field: equal, or a joint's limit and every joint's.
+bool overlap(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  const std::vector<std::string> pa = split(a), pb = split(b);
+  return pa.size() == 3 && pb.size() == 3 && pa[0] == "joints" && pb[0] == "joints" &&
+         pa[2] == pb[2] && (pa[1] == "*" || pb[1] == "*");
 }
+
+constexpr size_t kMaxMapPoints = 10000;
 
 }  // namespace
 
@@ -168,9 +173,7 @@ std::vector<std::string> mapKeys(const PreparedStudy& prepared) {
   return keys;
 }
 
-MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const MapProgress& progress,
-                       const std::atomic<bool>* cancel) {
-  const auto start = std::chrono::steady_clock::now();
+void checkMapSettings(const PreparedStudy& base, const MapSettings& s) {
   const int A = static_cast<int>(s.axes.size());
   if (A < 1 || A > 2) throw std::invalid_argument("a map varies one or two settings (--vary)");
   if (s.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
@@ -188,13 +191,36 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
           "--max-speed with speed.imposed_mps varied: the largest speed is found by imposing "
           "speeds, so the speed cannot also be an axis");
   }
-  if (A == 2 && s.axes[0].key == s.axes[1].key)
-    throw std::invalid_argument("--vary " + s.axes[0].key + " is given twice");
+  if (A == 2 && overlap(s.axes[0].key, s.axes[1].key))
+    throw std::invalid_argument(
+        s.axes[0].key == s.axes[1].key
+            ? "--vary " + s.axes[0].key + " is given twice"
+            : "--vary " + s.axes[0].key + " and --vary " + s.axes[1].key +
+                  " set the same limit (the second would overwrite the first)");
+  size_t points = 1;
+  for (const MapAxis& a : s.axes) points *= a.values.size();
+  if (points > kMaxMapPoints)
+    throw std::invalid_argument("the map has " + std::to_string(points) + " points; at most " +
+                                std::to_string(kMaxMapPoints));
+  if (s.max_speed) {
+    if (s.speed_sweep.speeds_mps.empty())
+      throw std::invalid_argument("--max-speed: the speed sweep has no speeds");
+    if (s.speed_sweep.refine_points < 1)
+      throw std::invalid_argument("--max-speed: refine_points must be >= 1");
+  }
   if (!base.unsettledLimits().empty())
     throw std::invalid_argument(unsettledLimitsMessage(base.unsettledLimits()));
+}
+
+MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const MapProgress& progress,
+                       const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  checkMapSettings(base, s);
+  const int A = static_cast<int>(s.axes.size());
 
   MapResult out;
   out.axes = s.axes;
+  if (s.max_speed) out.speed_sweep = s.speed_sweep;
   const int n0 = static_cast<int>(s.axes[0].values.size());
   const int n1 = A == 2 ? static_cast<int>(s.axes[1].values.size()) : 1;
   const int K = n0 * n1;
@@ -236,25 +262,31 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
   // Round 0: every point's study, posed and solved from its own start.
   parallelFor(K, s.jobs, [&](int k) {
     MapPoint& p = out.points[static_cast<size_t>(k)];
-    if (cancelled()) return;  // not posed: MapResult::cancelled says why
+    if (cancelled()) {
+      p.error = "the map was cancelled before this point was solved";
+      return;
+    }
+    Eigen::VectorXd from;
     try {
       Study st = base.study();
       for (int a = 0; a < A; ++a)
         st = studyWithSetting(st, base.chain(), s.axes[a].key, p.values[static_cast<size_t>(a)]);
-      out.prepared[static_cast<size_t>(k)] = base.withStudy(st);
+      auto prepared = base.withStudy(st);
+      // The study's initial guess, unless the map changed the parameter count
+      // (timing.segments): then the default start of that point's problem.
+      const bool guess_fits = !st.initial_guess || static_cast<int>(st.initial_guess->size()) ==
+                                                       prepared->parameterCount();
+      from = guess_fits ? prepared->startingPoint()
+                        : defaultInitialGuess(prepared->chain(), prepared->problem());
+      out.prepared[static_cast<size_t>(k)] = std::move(prepared);
     } catch (const std::exception& e) {
-      p.error = e.what();
+      const std::string what = e.what();
+      p.error =
+          what.rfind("--vary", 0) == 0 ? what : "at " + settingsOf(s.axes, p.values) + ": " + what;
       return;
     }
     const PreparedStudy& prob = *out.prepared[static_cast<size_t>(k)];
-    // The study's initial guess, unless the map changed the parameter count (timing.segments):
-    // then the default start of that point's problem.
-    const bool guess_fits =
-        !prob.study().initial_guess ||
-        static_cast<int>(prob.study().initial_guess->size()) == prob.parameterCount();
-    p.solve = solve(
-        prob, guess_fits ? prob.startingPoint() : defaultInitialGuess(prob.chain(), prob.problem()),
-        0, -1, true);
+    p.solve = solve(prob, from, 0, -1, true);
     report(p, true, "start");
   });
 
@@ -304,7 +336,7 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
       if (!ran[t]) continue;
       MapPoint& p = out.points[static_cast<size_t>(warm[t].i)];
       const bool keep =
-          tried[t].result.status != SolveStatus::Cancelled && better(tried[t], p.solve);
+          tried[t].result.status != SolveStatus::Cancelled && betterSolve(tried[t], p.solve);
       if (keep) {
         p.solve = std::move(tried[t]);
         now[static_cast<size_t>(warm[t].i)] = 1;
@@ -325,7 +357,24 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
     parallelFor(K, s.jobs, [&](int k) {
       if (cancelled() || !out.prepared[static_cast<size_t>(k)]) return;
       MapPoint& p = out.points[static_cast<size_t>(k)];
-      const SweepResult sw = runSpeedSweep(*out.prepared[static_cast<size_t>(k)], ss, {}, cancel);
+      SweepResult sw;
+      try {
+        // The sweep starts from the point's study start; a guess that does not fit this
+        // point's parameter count (timing.segments varied) gives way to the default start.
+        const PreparedStudy& prob = *out.prepared[static_cast<size_t>(k)];
+        if (prob.study().initial_guess &&
+            static_cast<int>(prob.study().initial_guess->size()) != prob.parameterCount()) {
+          Study st = prob.study();
+          st.initial_guess.reset();
+          sw = runSpeedSweep(*prob.withStudy(st), ss, {}, cancel);
+        } else {
+          sw = runSpeedSweep(prob, ss, {}, cancel);
+        }
+      } catch (const std::exception& e) {
+        p.max_speed_error = e.what();
+        report(p, false, "max-speed");
+        return;
+      }
       p.largest_feasible_speed_mps = sw.largest_feasible_speed_mps;
       p.smallest_infeasible_speed_mps = sw.smallest_infeasible_speed_mps;
       p.speed_sweep_solves = sw.solves;
@@ -416,8 +465,8 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
         << p.solve.round << ',' << (p.solve.warm_from >= 0 ? std::to_string(p.solve.warm_from) : "")
         << ',' << r.iterations << ',' << r.evaluations << ',' << csvNumber(r.wall_time_s) << ',';
     // The error in one field: quoted, its quotes doubled.
-    if (!p.error.empty()) {
-      std::string e = p.error;
+    if (!p.error.empty() || !p.max_speed_error.empty()) {
+      std::string e = !p.error.empty() ? p.error : "max speed: " + p.max_speed_error;
       for (size_t at = e.find('"'); at != std::string::npos; at = e.find('"', at + 2))
         e.insert(at, 1, '"');
       csv << '"' << e << '"';
@@ -434,6 +483,7 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
         {"limiting_families", f.families},
         {"result_file", f.result_file}};
     if (!p.error.empty()) jp["error"] = p.error;
+    if (!p.max_speed_error.empty()) jp["max_speed_error"] = p.max_speed_error;
     if (have) {
       jp["solution"] = json::parse(f.solution);
       jp["summary"] = {{"min_cop_margin_m", f.summary.min_cop_margin_m},
@@ -466,6 +516,11 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
   j["joints"] = json::array();
   for (const ChainJoint& cj : joints) j["joints"].push_back(cj.name);
   j["axes"] = axes;
+  if (map.speed_sweep) {
+    j["max_speed"] = {{"speeds_mps", map.speed_sweep->speeds_mps},
+                      {"refine_steps", map.speed_sweep->refine_steps},
+                      {"refine_points", map.speed_sweep->refine_points}};
+  }
   j["points"] = points;
   j["rounds"] = map.rounds;
   j["solves"] = map.solves;
@@ -474,7 +529,8 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
   j["wall_time_s"] = map.wall_time_s;
   j["cancelled"] = map.cancelled;
   files.push_back({"map.csv", csv.str()});
-  files.push_back({"map.json", j.dump(1) + "\n"});
+  // Names from the URDF need not be UTF-8: replaced, as in result files, rather than refused.
+  files.push_back({"map.json", j.dump(1, ' ', false, json::error_handler_t::replace) + "\n"});
   return files;
 }
 

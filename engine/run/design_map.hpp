@@ -18,6 +18,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,11 +73,13 @@ struct MapPoint {
   double largest_feasible_speed_mps = std::numeric_limits<double>::quiet_NaN();
   double smallest_infeasible_speed_mps = std::numeric_limits<double>::quiet_NaN();
   int speed_sweep_solves = 0;
+  std::string max_speed_error;  ///< why the point's speed sweep could not run, if it could not
 };
 
 struct MapResult {
   std::vector<MapAxis> axes;
-  std::vector<MapPoint> points;  ///< the first axis varying fastest
+  std::optional<SweepSettings> speed_sweep;  ///< with max_speed: the sweep each point had
+  std::vector<MapPoint> points;              ///< the first axis varying fastest
   /// The points' studies, prepared (null where MapPoint::error says why).
   std::vector<std::shared_ptr<const PreparedStudy>> prepared;
   int rounds = 0;
@@ -91,8 +94,11 @@ struct MapResult {
 using MapProgress = std::function<void(const MapPoint& point, bool kept, const char* phase)>;
 
 /// Throws std::invalid_argument for bad settings (no axis or more than two, an empty axis,
-/// the same key twice, a key studyWithSetting refuses at the grid's first value, max_speed
-/// with speed.imposed_mps on an axis, jobs < 1).
+/// the same key twice or a joint's limit with every joint's, a key studyWithSetting refuses at
+/// the grid's first value, more than 10,000 points, max_speed with speed.imposed_mps on an
+/// axis or without speeds, jobs < 1); runDesignMap checks them before anything else.
+void checkMapSettings(const PreparedStudy& base, const MapSettings& settings);
+
 MapResult runDesignMap(const PreparedStudy& base, const MapSettings& settings,
                        const MapProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 

@@ -249,7 +249,7 @@ json solutionBlock(const PreparedStudy& prep, const SolveResult& r, json* constr
 }  // namespace
 
 std::string resultSolutionJson(const PreparedStudy& prep, const SolveResult& r) {
-  return solutionBlock(prep, r, nullptr).dump();
+  return solutionBlock(prep, r, nullptr).dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {

@@ -10,24 +10,20 @@
 #include "run/worker_pool.hpp"
 
 namespace gs {
-namespace {
 
 bool isFeasible(const SolveResult& r, double tol) {
   return !r.evaluation.step.t_s.empty() && r.status != SolveStatus::Failed &&
          r.evaluation.maxViolation() <= tol;
 }
 
-/// `a` better than `b`: feasible where b is not, or both feasible and a's J lower by more
-/// than kMeaningfulGain (relative): smaller gains are the solver's tolerance, and chasing
-/// them would only add rounds.
+/// A relative 1e-6: smaller gains are the solver's tolerance, and chasing them would only add
+/// rounds.
 constexpr double kMeaningfulGain = 1e-6;
-bool better(const SweepPoint& a, const SweepPoint& b) {
+bool betterSolve(const SweepPoint& a, const SweepPoint& b) {
   if (a.feasible != b.feasible) return a.feasible;
   if (!a.feasible) return false;  // two infeasible points: keep the first
   return a.result.evaluation.cost_J < b.result.evaluation.cost_J * (1 - kMeaningfulGain);
 }
-
-}  // namespace
 
 std::vector<double> parseSpeedRange(const std::string& text) {
   std::vector<double> v;
@@ -144,7 +140,7 @@ SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& s,
       if (!ran[t]) continue;
       const int i = warm[t].i;
       SweepPoint& p = tried[t];
-      const bool keep = p.result.status != SolveStatus::Cancelled && better(p, out.points[i]);
+      const bool keep = p.result.status != SolveStatus::Cancelled && betterSolve(p, out.points[i]);
       report(p, keep, "warm");
       if (keep) {
         out.points[i] = std::move(p);

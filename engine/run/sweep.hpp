@@ -74,6 +74,13 @@ std::vector<double> parseSpeedRange(const std::string& text);
 /// Called after each finished solve (from worker threads, one call at a time).
 using SweepProgress = std::function<void(const SweepPoint& point, bool kept, const char* phase)>;
 
+/// A solve that counts as a feasible gait in a sweep or a map: it has a gait, did not fail,
+/// and holds every constraint within `tol` (an iteration limit at a feasible point counts).
+bool isFeasible(const SolveResult& result, double tol);
+/// The warm-start rounds' rule: `a` better than `b` when feasible where b is not, or both
+/// feasible and a's J lower by more than a relative 1e-6.
+bool betterSolve(const SweepPoint& a, const SweepPoint& b);
+
 SweepResult runSpeedSweep(const PreparedStudy& study, const SweepSettings& settings,
                           const SweepProgress& progress = {},
                           const std::atomic<bool>* cancel = nullptr);
