@@ -439,6 +439,14 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
 
   Eigen::MatrixXd B = Eigen::MatrixXd::Identity(n, n);
   int since_reset = 0;  // iterations since B was last the identity
+  // A fresh quasi-Newton model, once per stall: false when B is the identity already.
+  auto resetModel = [&] {
+    if (since_reset == 0) return false;
+    B.setIdentity();
+    since_reset = 0;
+    ++stats_.hessian_resets;
+    return true;
+  };
   Eigen::VectorXd rI = Eigen::VectorXd::Zero(mi), rE = Eigen::VectorXd::Zero(me);
   bool penalties_set = false;
   std::vector<int> last_active;
@@ -472,10 +480,7 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
     stats_.qp_steps += sol.steps;
     stats_.qp_full_checks += sol.full_checks;
     if (sol.status == QpSolution::Status::NotPositiveDefinite) {
-      if (since_reset == 0) return finish(SqpEnd::Failure);
-      B.setIdentity();
-      since_reset = 0;
-      ++stats_.hessian_resets;
+      if (!resetModel()) return finish(SqpEnd::Failure);
       continue;
     }
     double relax = 0.0;  // ζ of the relaxed subproblem
@@ -490,12 +495,17 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
       g1.resize(n + 1);
       g1.head(n) = cur.g;
       g1[n] = kRelaxWeight;
+      // (Blocks of an empty matrix are not formed: its data pointer is null.)
       AI1.resize(mi, n + 1);
-      AI1.leftCols(n) = cur.AI;
-      AI1.col(n) = -cur.cI.cwiseMax(0.0);
+      if (mi > 0) {
+        AI1.leftCols(n) = cur.AI;
+        AI1.col(n) = -cur.cI.cwiseMax(0.0);
+      }
       AE1.resize(me, n + 1);
-      AE1.leftCols(n) = cur.AE;
-      AE1.col(n) = -cur.cE;
+      if (me > 0) {
+        AE1.leftCols(n) = cur.AE;
+        AE1.col(n) = -cur.cE;
+      }
       QpProblem q1 = qp;
       q1.B = &B1;
       q1.g = &g1;
@@ -509,12 +519,7 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
       stats_.qp_steps += sol.steps;
       stats_.qp_full_checks += sol.full_checks;
       if (sol.status != QpSolution::Status::Solved) {
-        if (since_reset > 0) {
-          B.setIdentity();
-          since_reset = 0;
-          ++stats_.hessian_resets;
-          continue;
-        }
+        if (resetModel()) continue;
         return finish(SqpEnd::Failure);
       }
       relax = std::clamp(sol.d[n], 0.0, 1.0);
@@ -528,12 +533,7 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
       if (viol <= tol_) return finish(SqpEnd::Stationary);
       // Infeasible, and the linearisation offers no step (a point that cannot be evaluated
       // gives zero gradients): as far as this iteration gets, not a spin to the limit.
-      if (since_reset > 0) {
-        B.setIdentity();
-        since_reset = 0;
-        ++stats_.hessian_resets;
-        continue;
-      }
+      if (resetModel()) continue;
       return finish(SqpEnd::Roundoff);
     }
 
@@ -585,12 +585,7 @@ SqpEnd Sqp::optimize(std::vector<double>& x_io, double& f_out) {
     if (!accepted) {
       // No decrease along d: with a fresh quasi-Newton model once more, else this is as far
       // as the iteration gets.
-      if (since_reset > 0) {
-        B.setIdentity();
-        since_reset = 0;
-        ++stats_.hessian_resets;
-        continue;
-      }
+      if (resetModel()) continue;
       return finish(SqpEnd::Roundoff);
     }
     if (!trial.has_gradients) {

@@ -87,22 +87,8 @@ MapAxis parseMapAxis(const std::string& text) {
   MapAxis axis;
   axis.key = text.substr(0, eq);
   const std::string range = text.substr(eq + 1);
-  std::vector<double> v;
-  std::stringstream in(range);
-  std::string part;
-  while (std::getline(in, part, ':')) {
-    size_t used = 0;
-    double x = std::nan("");
-    try {
-      x = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != part.size() || part.empty() || !std::isfinite(x))
-      throw std::invalid_argument("--vary '" + text + "': '" + part +
-                                  "' is not a number (expected KEY=FROM:TO:STEP)");
-    v.push_back(x);
-  }
+  const std::vector<double> v =
+      parseColonSeparated(range, "--vary '" + text + "'", "KEY=FROM:TO:STEP");
   if (v.size() == 1) {
     axis.values = v;
     return axis;

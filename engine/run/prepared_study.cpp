@@ -126,10 +126,9 @@ Eigen::VectorXd PreparedStudy::startingPoint(const std::optional<Eigen::VectorXd
   return defaultInitialGuess(*chain_, *problem_);
 }
 
-std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps) const {
+std::unique_ptr<PreparedStudy> PreparedStudy::sharingModel(const Study& study) const {
   std::unique_ptr<PreparedStudy> p(new PreparedStudy());
-  p->study_ = study_;
-  p->study_.problem.imposed_speed_mps = speed_mps;
+  p->study_ = study;
   p->study_dir_ = study_dir_;
   p->urdf_abs_ = urdf_abs_;
   p->package_paths_abs_ = package_paths_abs_;
@@ -139,10 +138,16 @@ std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps)
   p->warnings_ = warnings_;
   p->unsettled_ = unsettled_;
   p->chain_ = chain_;
-  p->limits_ = limits_;
+  p->limits_ = study.limits(*p->chain_);
   p->problem_ =
       std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);
   return p;
+}
+
+std::unique_ptr<PreparedStudy> PreparedStudy::withImposedSpeed(double speed_mps) const {
+  Study s = study_;
+  s.problem.imposed_speed_mps = speed_mps;
+  return sharingModel(s);
 }
 
 std::unique_ptr<PreparedStudy> PreparedStudy::withStudy(const Study& study) const {
@@ -153,19 +158,11 @@ std::unique_ptr<PreparedStudy> PreparedStudy::withStudy(const Study& study) cons
   if (!same_model) return prepare(study, study_dir_);
   const std::vector<LimitIssue> unsettled = study.unsettledLimits(biped_->limit_issues);
   if (!unsettled.empty()) throw std::invalid_argument(unsettledLimitsMessage(unsettled));
-  std::unique_ptr<PreparedStudy> p(new PreparedStudy());
-  p->study_ = study;
-  p->study_dir_ = study_dir_;
-  p->urdf_abs_ = urdf_abs_;
-  p->package_paths_abs_ = package_paths_abs_;
-  p->model_ = model_;
-  p->biped_ = biped_;
-  p->symmetry_ = symmetry_;
+  std::unique_ptr<PreparedStudy> p = sharingModel(study);
+  // Its own overrides decide which placeholder limits are still worth a warning; the model's
+  // other warnings (unreadable visual meshes) stay the base study's.
+  p->unsettled_.clear();
   p->warnings_ = study.unsettledWarnings(*biped_);
-  p->chain_ = chain_;
-  p->limits_ = study.limits(*p->chain_);
-  p->problem_ =
-      std::make_unique<GaitProblem>(*p->model_, *p->chain_, p->study_.problem, p->limits_);
   return p;
 }
 

@@ -78,6 +78,8 @@ class PreparedStudy {
 
  private:
   PreparedStudy() = default;
+  /// `study` with this one's model, chain and reports; its limits and problem posed anew.
+  std::unique_ptr<PreparedStudy> sharingModel(const Study& study) const;
   Study study_;
   std::string study_dir_;
   std::string urdf_abs_;

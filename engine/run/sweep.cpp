@@ -25,7 +25,8 @@ bool betterSolve(const SweepPoint& a, const SweepPoint& b) {
   return a.result.evaluation.cost_J < b.result.evaluation.cost_J * (1 - kMeaningfulGain);
 }
 
-std::vector<double> parseSpeedRange(const std::string& text) {
+std::vector<double> parseColonSeparated(const std::string& text, const std::string& shown,
+                                        const std::string& expected) {
   std::vector<double> v;
   std::stringstream in(text);
   std::string part;
@@ -38,11 +39,17 @@ std::vector<double> parseSpeedRange(const std::string& text) {
       used = 0;
     }
     if (used != part.size() || part.empty() || !std::isfinite(x)) {
-      throw std::invalid_argument("--speeds '" + text + "': '" + part +
-                                  "' is not a number (expected FROM:TO:STEP in m/s)");
+      throw std::invalid_argument(shown + ": '" + part + "' is not a number (expected " + expected +
+                                  ")");
     }
     v.push_back(x);
   }
+  return v;
+}
+
+std::vector<double> parseSpeedRange(const std::string& text) {
+  const std::vector<double> v =
+      parseColonSeparated(text, "--speeds '" + text + "'", "FROM:TO:STEP in m/s");
   if (v.size() != 3)
     throw std::invalid_argument("--speeds '" + text + "': expected FROM:TO:STEP in m/s");
   const double from = v[0], to = v[1], step = v[2];

@@ -74,6 +74,11 @@ std::vector<double> parseSpeedRange(const std::string& text);
 /// Called after each finished solve (from worker threads, one call at a time).
 using SweepProgress = std::function<void(const SweepPoint& point, bool kept, const char* phase)>;
 
+/// The numbers of "A:B:…" (any count); throws std::invalid_argument "SHOWN: 'x' is not a
+/// number (expected EXPECTED)" for a part that is not a finite number.
+std::vector<double> parseColonSeparated(const std::string& text, const std::string& shown,
+                                        const std::string& expected);
+
 /// A solve that counts as a feasible gait in a sweep or a map: it has a gait, did not fail,
 /// and holds every constraint within `tol` (an iteration limit at a feasible point counts).
 bool isFeasible(const SolveResult& result, double tol);
