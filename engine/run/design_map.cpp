@@ -327,9 +327,11 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
         p.solve = std::move(tried[t]);
         now[static_cast<size_t>(warm[t].i)] = 1;
       }
-      MapPoint shown_point = p;
-      if (!keep) shown_point.solve = tried[t];
-      report(shown_point, keep, "warm");
+      if (progress) {  // a discarded solve is shown as this point's, without keeping it
+        MapPoint shown_point = p;
+        if (!keep) shown_point.solve = tried[t];
+        report(shown_point, keep, "warm");
+      }
     }
     out.rounds = round;
     changed = now;
@@ -382,7 +384,8 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
                                                           bool point_results) {
   const size_t K = map.points.size();
   struct Figures {
-    std::string result_file, result_text, solution;
+    std::string result_file, result_text;
+    std::string solution;  // the result file's solution block; empty without a gait
     ResultSummary summary;
     std::vector<double> torque_fraction, rate_fraction;  // per joint, max |Γ| / effort, …
     std::vector<std::string> families;                   // binding or violated, by severity
@@ -404,9 +407,13 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
       f.torque_fraction.push_back(tau / lim.effort_Nm[j]);
       f.rate_fraction.push_back(rate / lim.velocity_radps[j]);
     }
+    // The families, from the block's limits (limitsOfSolve's groups, by severity): its
+    // multipliers are a least-squares fit, not worth a second time.
     std::set<std::string> seen;
-    for (const LimitingGroup& g : limitsOfSolve(*prep, p.solve.result))
-      if (seen.insert(g.family).second) f.families.push_back(g.family);
+    for (const json& g : json::parse(f.solution)["limits"]) {
+      const std::string family = g["family"].get<std::string>();
+      if (seen.insert(family).second) f.families.push_back(family);
+    }
     if (point_results) {
       f.result_file = "result-" + std::to_string(k) + ".json";
       f.result_text = resultToJson(*prep, p.solve.result);
@@ -426,7 +433,7 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
   std::vector<std::pair<std::string, std::string>> files;
   for (size_t k = 0; k < K; ++k) {
     const MapPoint& p = map.points[k];
-    const Figures& f = fig[k];
+    Figures& f = fig[k];
     const SolveResult& r = p.solve.result;
     const bool have = !f.solution.empty();
     for (double v : p.values) csv << csvNumber(v, 12) << ',';
