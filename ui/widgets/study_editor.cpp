@@ -262,7 +262,7 @@ StudyEditor::StudyEditor(StudyDocument* doc, QWidget* parent) : QWidget(parent),
   algorithm_->addItem(tr("SLSQP (NLopt)"), QStringLiteral("slsqp"));
   algorithm_->setToolTip(
       tr("The same method (SQP, as the paper's fmincon) on the same rows.\nSQP: GaitStudio's "
-         "own, whose subproblem works on the rows near activity; the paper solve about 9x "
+         "own, whose subproblem works on the rows near activity; the paper solve about 15x "
          "faster.\nSLSQP: NLopt's, the former default.\n$.solver.algorithm"));
   solver->addRow(tr("Algorithm"), algorithm_);
   connect(algorithm_, &QComboBox::activated, this, [this](int i) {
