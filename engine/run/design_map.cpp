@@ -409,8 +409,11 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
     }
     // The families, from the block's limits (limitsOfSolve's groups, by severity): its
     // multipliers are a least-squares fit, not worth a second time.
+    // Parsed into a named value: a range-for over a member of json::parse's temporary reads
+    // freed memory (the temporary dies before the loop; C++20 extends only the outer value).
+    const json block = json::parse(f.solution);
     std::set<std::string> seen;
-    for (const json& g : json::parse(f.solution)["limits"]) {
+    for (const json& g : block.at("limits")) {
       const std::string family = g["family"].get<std::string>();
       if (seen.insert(family).second) f.families.push_back(family);
     }
