@@ -79,6 +79,7 @@ nlohmann::json toJson(const gs::BipedReport& b, const gs::SymmetryReport& sym) {
   j["trunk"] = b.trunk;
   j["free_base"] = b.free_base.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.free_base);
   j["total_mass_kg"] = b.total_mass_kg;
+  j["payload_mass_kg"] = b.payload_mass_kg;
   j["leg_length_m"] = b.leg_length_m;
   for (const auto& leg : b.legs) {
     nlohmann::json jl{{"side", leg.side}};

@@ -131,6 +131,16 @@ int optimize(const OptimizeOptions& o) {
       sum.mean_ground_force_z_N, sum.weight_N, sum.impulse_z_N_s, sum.vertical_momentum_balance,
       sum.min_cop_margin_m, sum.max_abs_torque_Nm, sum.max_abs_joint_rate_radps, r.iterations,
       r.evaluations, r.wall_time_s);
+  const GaitEnergy& e = sum.energy;
+  std::printf("  joint work %.4f J per half step, %.4f J/m (mechanical cost of transport %.4f)\n",
+              e.positive_work_J, e.positive_work_per_m_J_per_m, e.mechanical_cost_of_transport);
+  if (std::isfinite(e.electrical_energy_J)) {
+    std::printf(
+        "  electrical energy %.4f J/m (Joule losses %.4f J per half step), cost of transport "
+        "%.4f, peak %.3f W, mean %.3f W\n",
+        e.electrical_energy_per_m_J_per_m, e.joule_loss_J, e.cost_of_transport,
+        e.peak_electrical_power_W, e.mean_electrical_power_W);
+  }
   if (non_finite > 0) {
     std::printf(
         "  %d iteration%s tried a point whose J or violation is not finite (a pose the "

@@ -21,6 +21,7 @@ set(GAITSTUDIO_gait_SOURCES gait/spline.cpp gait/leg_exchange.cpp gait/double_su
 set(GAITSTUDIO_optim_SOURCES
   optim/gait_problem.cpp optim/sqp.cpp optim/solver.cpp optim/limits.cpp
   optim/constraints/registry.cpp optim/constraints/gradient_rows.cpp
+  optim/constraints/actuator_envelope.cpp
   optim/constraints/torque.cpp optim/constraints/joint_velocity.cpp optim/constraints/joint_range.cpp
   optim/constraints/normal_force.cpp optim/constraints/friction_cone.cpp optim/constraints/cop.cpp
   optim/constraints/lateral_separation.cpp optim/constraints/swing_clearance.cpp
@@ -30,13 +31,13 @@ set(GAITSTUDIO_optim_SOURCES
 set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp io/text_file.cpp)
 set(GAITSTUDIO_run_SOURCES
   run/prepared_study.cpp run/study_defaults.cpp run/model_summary.cpp run/sweep.cpp run/worker_pool.cpp
-  run/result.cpp run/sweep_file.cpp run/trajectory_export.cpp run/design_map.cpp)
+  run/result.cpp run/sweep_file.cpp run/trajectory_export.cpp run/design_map.cpp run/energy.cpp)
 set(GAITSTUDIO_model_DEPS gaitstudio_core PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM)
 set(GAITSTUDIO_dynamics_DEPS gaitstudio_model)
 set(GAITSTUDIO_gait_DEPS gaitstudio_dynamics)
 set(GAITSTUDIO_optim_DEPS gaitstudio_gait PRIVATE NLopt::nlopt)
 set(GAITSTUDIO_io_DEPS gaitstudio_optim PRIVATE nlohmann_json::nlohmann_json)
-set(GAITSTUDIO_run_DEPS gaitstudio_io PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+set(GAITSTUDIO_run_DEPS gaitstudio_io nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
 
 add_library(gaitstudio_core INTERFACE)  # core/types.hpp: header only
 target_include_directories(gaitstudio_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -36,7 +36,7 @@ TEST_F(ConstraintFamilies, TheRegistryNamesEachOfThePapersConstraints) {
     EXPECT_FALSE(f->unit().empty()) << f->name();
     sources += std::string(f->source()) + " ";
   }
-  EXPECT_EQ(names.size(), 14u);
+  EXPECT_EQ(names.size(), 15u);
   for (const char* eq :
        {"(25)", "(26)", "(27)", "(28)", "(31)", "(32)", "(33)", "(34)", "(35)", "(36)", "(37)"})
     EXPECT_NE(sources.find(eq), std::string::npos) << "no family cites " << eq;

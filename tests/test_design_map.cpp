@@ -80,7 +80,7 @@ TEST(DesignMap, ASettingIsSetByItsKeyAndCheckedAsTheStudyFileIs) {
            Bad{"solver", 1, "not a numeric setting"},
            Bad{"timing.segments", 2.5, "--vary timing.segments=2.5: expected an integer"},
            Bad{"joints.x_knee.effort_Nm", 1, "no joint 'x_knee' on the sole-to-sole chain"},
-           Bad{"joints.*.stiffness", 1, "'stiffness' is not a joint limit"},
+           Bad{"joints.*.stiffness", 1, "'stiffness' is not a joint setting"},
            Bad{"joints.*.velocity_radps", 0, "$.joints."},
        }) {
     const std::string msg = refusal([&] { studyWithSetting(base, chain, b.key, b.value); });

@@ -13,6 +13,17 @@ namespace gs {
 /// Per-joint limits in chain order (defaults from the URDF).
 struct JointLimitSet {
   Vector12d lower_rad, upper_rad, velocity_radps, effort_Nm;
+  /// The actuator model (study joints.<joint>.*, docs/design-studies.md, "Servos and energy"),
+  /// at the joint (after the gearbox); 0 where the study gives none. With a stall torque and a
+  /// no-load speed, the torque–speed envelope |Γ| ≤ Γ_stall (1 − |q̇| / ω₀) is a constraint
+  /// family (optim/constraints/actuator_envelope.cpp).
+  Vector12d stall_torque_Nm = Vector12d::Zero(), no_load_speed_radps = Vector12d::Zero();
+  /// The motor behind it, for the electrical energy: the motor current is Γ / (N k_t) and
+  /// its Joule loss R i². 0 where not given (gear_ratio 0: 1).
+  Vector12d gear_ratio = Vector12d::Zero(), torque_constant_NmpA = Vector12d::Zero(),
+            winding_resistance_ohm = Vector12d::Zero();
+  /// Every joint has k_t and R: the electrical energy can be computed.
+  bool hasMotorConstants() const { return (torque_constant_NmpA.array() > 0).all(); }
   static JointLimitSet fromChain(const StanceChain& chain);
 };
 

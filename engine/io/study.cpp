@@ -102,6 +102,21 @@ class ObjectReader {
     if (!v.is_string()) fail(key(k), std::string("expected a string, found ") + v.type_name());
     return v.get<std::string>();
   }
+  /// Three finite numbers within ±1000 ([x, y, z]); zero if absent.
+  Eigen::Vector3d vector3(const char* k) {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    if (!has(k)) return v;
+    const json& a = j_.at(k);
+    if (!a.is_array() || a.size() != 3) fail(key(k), "expected an array of 3 numbers");
+    for (int i = 0; i < 3; ++i) {
+      if (!a[i].is_number() || !std::isfinite(a[i].get<double>()) ||
+          std::abs(a[i].get<double>()) > 1e3) {
+        fail(key(k) + "[" + std::to_string(i) + "]", "expected a finite number within ±1000");
+      }
+      v[i] = a[i].get<double>();
+    }
+    return v;
+  }
   void finish() const {
     for (const auto& [k, v] : j_.items()) {
       if (!seen_.count(k)) fail(path_ + "." + k, "unknown key");
@@ -222,6 +237,13 @@ JointLimitSet Study::limits(const StanceChain& chain) const {
     if (o.upper_rad) l.upper_rad[i] = *o.upper_rad;
     if (o.velocity_radps) l.velocity_radps[i] = *o.velocity_radps;
     if (o.effort_Nm) l.effort_Nm[i] = *o.effort_Nm;
+    if (o.stall_torque_Nm) l.stall_torque_Nm[i] = *o.stall_torque_Nm;
+    if (o.no_load_speed_radps) l.no_load_speed_radps[i] = *o.no_load_speed_radps;
+    if (o.torque_constant_NmpA) {
+      l.gear_ratio[i] = o.gear_ratio.value_or(1.0);
+      l.torque_constant_NmpA[i] = *o.torque_constant_NmpA;
+      l.winding_resistance_ohm[i] = *o.winding_resistance_ohm;
+    }
     if (!(l.lower_rad[i] <= l.upper_rad[i])) {
       throw std::invalid_argument("$.joints." + name + ": lower_rad " +
                                   std::to_string(l.lower_rad[i]) + " is above upper_rad " +
@@ -328,30 +350,33 @@ Study parseStudy(const std::string& text, const std::string& source) {
         SoleOverride so;
         so.link = o.string("link", std::nullopt);
         if (so.link.empty()) o.fail(path + ".link", "empty link name");
-        auto vec3 = [&](const char* key) {
-          Eigen::Vector3d v = Eigen::Vector3d::Zero();
-          if (!o.has(key)) return v;
-          const json& a = o.at(key);
-          if (!a.is_array() || a.size() != 3)
-            o.fail(path + "." + key, "expected an array of 3 numbers");
-          for (int i = 0; i < 3; ++i) {
-            if (!a[i].is_number() || !std::isfinite(a[i].get<double>()) ||
-                std::abs(a[i].get<double>()) > 1e3) {
-              o.fail(path + "." + key + "[" + std::to_string(i) + "]",
-                     "expected a finite number within ±1000");
-            }
-            v[i] = a[i].get<double>();
-          }
-          return v;
-        };
-        so.xyz_m = vec3("xyz");
-        so.rpy_rad = vec3("rpy");
+        so.xyz_m = o.vector3("xyz");
+        so.rpy_rad = o.vector3("rpy");
         so.length_m = o.number("length_m", 0.0, 0.0, 10.0);
         so.width_m = o.number("width_m", 0.0, 0.0, 10.0);
         o.finish();
         (std::string(side) == "right" ? s.biped.right_sole : s.biped.left_sole) = so;
       }
       f.finish();
+    }
+    if (m.has("payloads")) {
+      const json& pl = m.at("payloads");
+      if (!pl.is_object())
+        m.fail("$.model.payloads",
+               "expected an object: payload name -> {\"link\", \"mass_kg\", \"xyz_m\"}");
+      for (const auto& [name, v] : pl.items()) {
+        const std::string path = "$.model.payloads." + name;
+        if (name.empty() || name.find('.') != std::string::npos)
+          m.fail(path, "a payload's name must be non-empty and hold no '.'");
+        ObjectReader o(v, path, source);
+        Payload p;
+        p.link = o.string("link", std::nullopt);
+        if (p.link.empty()) o.fail(path + ".link", "empty link name");
+        p.mass_kg = o.number("mass_kg", std::nullopt, 0.0, 1000.0);
+        p.p_link_m = o.vector3("xyz_m");
+        o.finish();
+        s.biped.payloads[name] = p;
+      }
     }
     m.finish();
   }
@@ -405,6 +430,25 @@ Study parseStudy(const std::string& text, const std::string& source) {
       if (o.has("velocity_radps"))
         ov.velocity_radps = o.number("velocity_radps", std::nullopt, 0.0, 1e4, true);
       if (o.has("effort_Nm")) ov.effort_Nm = o.number("effort_Nm", std::nullopt, 0.0, 1e6, true);
+      if (o.has("stall_torque_Nm"))
+        ov.stall_torque_Nm = o.number("stall_torque_Nm", std::nullopt, 0.0, 1e6, true);
+      if (o.has("no_load_speed_radps"))
+        ov.no_load_speed_radps = o.number("no_load_speed_radps", std::nullopt, 0.0, 1e4, true);
+      if (o.has("gear_ratio")) ov.gear_ratio = o.number("gear_ratio", std::nullopt, 0.0, 1e5, true);
+      if (o.has("torque_constant_NmpA"))
+        ov.torque_constant_NmpA = o.number("torque_constant_NmpA", std::nullopt, 0.0, 1e3, true);
+      if (o.has("winding_resistance_ohm"))
+        ov.winding_resistance_ohm = o.number("winding_resistance_ohm", std::nullopt, 0.0, 1e4);
+      if (ov.stall_torque_Nm.has_value() != ov.no_load_speed_radps.has_value())
+        o.fail("$.joints." + name,
+               "the torque-speed envelope needs both stall_torque_Nm and no_load_speed_radps");
+      if (ov.torque_constant_NmpA.has_value() != ov.winding_resistance_ohm.has_value())
+        o.fail("$.joints." + name,
+               "the motor needs both torque_constant_NmpA and winding_resistance_ohm");
+      if (ov.gear_ratio && !ov.torque_constant_NmpA)
+        o.fail("$.joints." + name + ".gear_ratio",
+               "a gear ratio without the motor's torque_constant_NmpA and "
+               "winding_resistance_ohm has no use");
       if (ov.lower_rad && ov.upper_rad && *ov.lower_rad > *ov.upper_rad) {
         o.fail("$.joints." + name, "lower_rad is above upper_rad");
       }
@@ -486,6 +530,11 @@ std::string studyToJson(const Study& s) {
                                 {"length_m", o.length_m},
                                 {"width_m", o.width_m}};
   }
+  for (const auto& [name, pl] : s.biped.payloads) {
+    j["model"]["payloads"][name] = {{"link", pl.link},
+                                    {"mass_kg", pl.mass_kg},
+                                    {"xyz_m", {pl.p_link_m.x(), pl.p_link_m.y(), pl.p_link_m.z()}}};
+  }
   j["timing"] = {{"step_duration_s", p.timing.step_duration_s},
                  {"segments", p.timing.segments},
                  {"samples", p.timing.samples}};
@@ -505,6 +554,11 @@ std::string studyToJson(const Study& s) {
     if (o.upper_rad) jo["upper_rad"] = *o.upper_rad;
     if (o.velocity_radps) jo["velocity_radps"] = *o.velocity_radps;
     if (o.effort_Nm) jo["effort_Nm"] = *o.effort_Nm;
+    if (o.stall_torque_Nm) jo["stall_torque_Nm"] = *o.stall_torque_Nm;
+    if (o.no_load_speed_radps) jo["no_load_speed_radps"] = *o.no_load_speed_radps;
+    if (o.gear_ratio) jo["gear_ratio"] = *o.gear_ratio;
+    if (o.torque_constant_NmpA) jo["torque_constant_NmpA"] = *o.torque_constant_NmpA;
+    if (o.winding_resistance_ohm) jo["winding_resistance_ohm"] = *o.winding_resistance_ohm;
     j["joints"][name] = jo;
   }
   j["solver"] = {{"max_evaluations", s.solver.max_evaluations},

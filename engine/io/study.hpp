@@ -15,6 +15,11 @@ namespace gs {
 
 struct JointLimitOverride {
   std::optional<double> lower_rad, upper_rad, velocity_radps, effort_Nm;
+  /// The actuator model (docs/design-studies.md, "Servos and energy"): the envelope's stall
+  /// torque and no-load speed (both or neither), the motor's gear ratio, torque constant and
+  /// winding resistance (k_t and R both or neither; N defaults to 1).
+  std::optional<double> stall_torque_Nm, no_load_speed_radps, gear_ratio, torque_constant_NmpA,
+      winding_resistance_ohm;
 };
 
 struct Study {

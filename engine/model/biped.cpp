@@ -629,7 +629,24 @@ Biped analyseBiped(const Model& m, const BipedSettings& settings) {
     }
   }
 
-  Biped out{m.withLockedJoints(locked, root, extra), std::move(report)};
+  Model reduced = m.withLockedJoints(locked, root, extra);
+  std::vector<Model::PointMass> masses;
+  for (const auto& [name, p] : settings.payloads) {
+    const int l = reduced.linkIndex(p.link);
+    if (l < 0) {
+      throw std::invalid_argument(
+          "payload '" + name + "': " +
+          (m.linkIndex(p.link) >= 0
+               ? "link '" + p.link + "' is above the free base (" + report.free_base +
+                     ") and dropped with it; put the payload on the trunk or a link below it"
+               : "no link '" + p.link + "' in the URDF"));
+    }
+    masses.push_back({l, p.mass_kg, p.p_link_m});
+    report.payload_mass_kg += p.mass_kg;
+  }
+  report.total_mass_kg += report.payload_mass_kg;
+  Biped out{masses.empty() ? std::move(reduced) : reduced.withPointMasses(masses),
+            std::move(report)};
   return out;
 }
 

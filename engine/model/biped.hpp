@@ -24,9 +24,17 @@ struct SoleOverride {
   double length_m = 0.0, width_m = 0.0;  ///< 0: the study's contact.sole_length_m / _width_m
 };
 
+/// A payload given by the study (`model.payloads.<name>`): a point mass fixed in a link.
+struct Payload {
+  std::string link;
+  double mass_kg = 0.0;
+  Eigen::Vector3d p_link_m = Eigen::Vector3d::Zero();  ///< its position in the link's frame
+};
+
 struct BipedSettings {
   std::map<std::string, double> locked_joints;  ///< joint name → position (rad or m)
   std::optional<SoleOverride> right_sole, left_sole;
+  std::map<std::string, Payload> payloads;  ///< by name
 };
 
 /// Tilt of a foot's lowest face from the trunk's horizontal allowed at the zero posture.
@@ -82,8 +90,9 @@ struct BipedReport {
   std::vector<LockedJoint> locked;
   std::vector<std::string> warnings;
   std::vector<LimitIssue> limit_issues;  ///< also among the warnings
-  double total_mass_kg = 0.0;
-  double leg_length_m = 0.0;  ///< hip (first leg joint) to ankle (last), at the zero posture
+  double total_mass_kg = 0.0;    ///< the URDF's links below the free base, payloads included
+  double payload_mass_kg = 0.0;  ///< the study's payloads
+  double leg_length_m = 0.0;     ///< hip (first leg joint) to ankle (last), at the zero posture
 };
 
 struct Biped {
@@ -94,7 +103,9 @@ struct Biped {
 /// Analyses `urdf` and reduces it. Throws std::invalid_argument naming the model, the
 /// joints or links at fault and why (no two six-joint legs, a third leg, a parallel leg, an
 /// unknown or leg joint in `locked_joints`, a posture outside a joint's range, a foot that
-/// is not flat, a sole that cannot be derived, …).
+/// is not flat, a sole that cannot be derived, a payload on a link the URDF does not have or
+/// that is dropped with the free base, …). Payloads are added to the reduced model's links
+/// (Model::withPointMasses) after the analysis, which they do not change.
 Biped analyseBiped(const Model& urdf, const BipedSettings& settings = {});
 
 /// The axis class of a unit axis in the trunk frame: "pitch" (±y), "roll" (±x), "yaw" (±z)

@@ -489,6 +489,33 @@ Model Model::loadUrdfString(const std::string& xml, const std::string& source,
   return m;
 }
 
+Model Model::withPointMasses(const std::vector<PointMass>& masses) const {
+  Model m = *this;
+  // d·d E − d dᵀ: the inertia of a unit mass at offset d, about the origin of d.
+  auto shift = [](const Eigen::Vector3d& d) -> Eigen::Matrix3d {
+    return d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
+  };
+  for (const PointMass& pm : masses) {
+    if (pm.link < 0 || pm.link >= static_cast<int>(m.links_.size()))
+      throw std::invalid_argument("a point mass on link index " + std::to_string(pm.link) +
+                                  ", which the model does not have");
+    if (!std::isfinite(pm.mass_kg) || pm.mass_kg < 0.0 || !pm.p_L_m.allFinite())
+      throw std::invalid_argument("a point mass on link '" +
+                                  m.links_[static_cast<size_t>(pm.link)].name +
+                                  "' with a negative or non-finite mass or position");
+    if (pm.mass_kg == 0.0) continue;
+    Link& link = m.links_[static_cast<size_t>(pm.link)];
+    const Inertial old = link.inertial.value_or(Inertial{});
+    Inertial now;
+    now.mass_kg = old.mass_kg + pm.mass_kg;
+    now.p_L_com_m = (old.mass_kg * old.p_L_com_m + pm.mass_kg * pm.p_L_m) / now.mass_kg;
+    now.I_com_L_kgm2 = old.I_com_L_kgm2 + old.mass_kg * shift(old.p_L_com_m - now.p_L_com_m) +
+                       pm.mass_kg * shift(pm.p_L_m - now.p_L_com_m);
+    link.inertial = now;
+  }
+  return m;
+}
+
 Model Model::withLockedJoints(const std::vector<std::pair<int, double>>& locked, int root,
                               const std::vector<ExtraFrame>& extra) const {
   Model m = *this;

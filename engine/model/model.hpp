@@ -125,6 +125,19 @@ class Model {
   Model withLockedJoints(const std::vector<std::pair<int, double>>& locked, int root,
                          const std::vector<ExtraFrame>& extra) const;
 
+  /// A point mass fixed in a link: a payload (model.payloads in the study).
+  struct PointMass {
+    int link = -1;
+    double mass_kg = 0.0;
+    Eigen::Vector3d p_L_m = Eigen::Vector3d::Zero();  ///< its position in the link frame L
+  };
+  /// A copy with each point mass added to its link's inertial: the masses summed, the COM
+  /// their weighted mean, the inertia about the new COM by the parallel-axis theorem (the
+  /// point has none of its own). A link without an inertial gets one. A mass of 0 changes
+  /// nothing, exactly. Throws std::invalid_argument on a bad link index or a mass that is
+  /// negative or not finite.
+  Model withPointMasses(const std::vector<PointMass>& masses) const;
+
  private:
   std::string name_;
   std::string source_;

@@ -160,6 +160,7 @@ StanceChain symmetrise(const Model& model, const StanceChain& chain, SymmetryRep
     msg << " the half-step gait mirrors one step onto the next, so it needs a symmetric robot (a "
            "full-cycle gait "
            "for asymmetric robots is not done yet)";
+    if (out) *out = r;  // what was measured, for a caller that shows it (inspect)
     throw std::invalid_argument(msg.str());
   }
   // An exactly symmetric robot (SPEJBL) keeps its chain bit for bit.

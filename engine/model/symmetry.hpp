@@ -42,7 +42,7 @@ struct SymmetryReport {
 /// and the trunk (6, its own mirror) replaced by their mirror average, so that the leg
 /// exchange holds exactly. Throws std::invalid_argument beyond the tolerances, listing the
 /// largest differences (both values) and saying that asymmetric robots need a full-cycle
-/// gait, which GaitStudio does not do yet.
+/// gait, which GaitStudio does not do yet; `report` is filled in then too.
 StanceChain symmetrise(const Model& model, const StanceChain& chain,
                        SymmetryReport* report = nullptr);
 

@@ -22,7 +22,15 @@ using json = nlohmann::json;
 
 namespace {
 
-constexpr const char* kJointFields[] = {"lower_rad", "upper_rad", "velocity_radps", "effort_Nm"};
+constexpr const char* kJointFields[] = {"lower_rad",
+                                        "upper_rad",
+                                        "velocity_radps",
+                                        "effort_Nm",
+                                        "stall_torque_Nm",
+                                        "no_load_speed_radps",
+                                        "gear_ratio",
+                                        "torque_constant_NmpA",
+                                        "winding_resistance_ohm"};
 
 bool isJointField(const std::string& f) {
   return std::find(std::begin(kJointFields), std::end(kJointFields), f) != std::end(kJointFields);
@@ -116,7 +124,9 @@ Study studyWithSetting(const Study& study, const StanceChain& chain, const std::
   if (parts.size() == 3 && parts[0] == "joints") {
     if (!isJointField(parts[2]))
       fail("'" + parts[2] +
-           "' is not a joint limit (expected lower_rad, upper_rad, velocity_radps or effort_Nm)");
+           "' is not a joint setting (expected lower_rad, upper_rad, velocity_radps, effort_Nm, "
+           "stall_torque_Nm, no_load_speed_radps, gear_ratio, torque_constant_NmpA or "
+           "winding_resistance_ohm)");
     std::vector<std::string> names;
     if (parts[1] == "*") {
       for (const ChainJoint& cj : chain.joints()) names.push_back(cj.name);
@@ -153,9 +163,24 @@ Study studyWithSetting(const Study& study, const StanceChain& chain, const std::
 std::vector<std::string> mapKeys(const PreparedStudy& prepared) {
   std::vector<std::string> keys;
   numericLeaves(json::parse(studyToJson(prepared.study())), "", keys);
-  for (const char* f : kJointFields) keys.push_back(std::string("joints.*.") + f);
-  for (const ChainJoint& cj : prepared.chain().joints())
-    for (const char* f : kJointFields) keys.push_back("joints." + cj.name + "." + f);
+  // The actuator's settings where the study has them (one alone is refused: the envelope
+  // needs both of its numbers, the motor both of its constants).
+  const JointLimitSet& lim = prepared.limits();
+  auto has = [&](int i, const std::string& f) {
+    if (f == "stall_torque_Nm" || f == "no_load_speed_radps") return lim.stall_torque_Nm[i] > 0;
+    if (f == "gear_ratio" || f == "torque_constant_NmpA" || f == "winding_resistance_ohm")
+      return lim.torque_constant_NmpA[i] > 0;
+    return true;
+  };
+  for (const char* f : kJointFields) {
+    bool all = true;
+    for (int i = 0; i < kChainJoints; ++i) all = all && has(i, f);
+    if (all) keys.push_back(std::string("joints.*.") + f);
+  }
+  const auto& joints = prepared.chain().joints();
+  for (int i = 0; i < kChainJoints; ++i)
+    for (const char* f : kJointFields)
+      if (has(i, f)) keys.push_back("joints." + joints[static_cast<size_t>(i)].name + "." + f);
   return keys;
 }
 
@@ -427,7 +452,8 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
   std::ostringstream csv;
   for (const MapAxis& a : map.axes) csv << a.key << ',';
   csv << "status,feasible,cost_J_N2ms,half_step_length_m,speed_mps,max_constraint_violation,"
-         "min_cop_margin_m,impulse_z_N_s";
+         "min_cop_margin_m,impulse_z_N_s,positive_work_per_m_J_per_m,"
+         "electrical_energy_per_m_J_per_m,cost_of_transport,peak_electrical_power_W";
   for (const ChainJoint& cj : joints) csv << ",max_torque_fraction_" << cj.name;
   for (const ChainJoint& cj : joints) csv << ",max_rate_fraction_" << cj.name;
   csv << ",limiting_families,largest_feasible_speed_mps,round,warm_from_point,iterations,"
@@ -448,11 +474,15 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
       csv << csvNumber(ev.cost_J) << ',' << csvNumber(ev.step.half_step_length_m) << ','
           << csvNumber(ev.step.half_step_length_m / Ts) << ',' << csvNumber(ev.maxViolation())
           << ',' << csvNumber(f.summary.min_cop_margin_m) << ','
-          << csvNumber(f.summary.impulse_z_N_s);
+          << csvNumber(f.summary.impulse_z_N_s) << ','
+          << csvNumber(f.summary.energy.positive_work_per_m_J_per_m) << ','
+          << csvNumber(f.summary.energy.electrical_energy_per_m_J_per_m) << ','
+          << csvNumber(f.summary.energy.cost_of_transport) << ','
+          << csvNumber(f.summary.energy.peak_electrical_power_W);
       for (double x : f.torque_fraction) csv << ',' << csvNumber(x, 6);
       for (double x : f.rate_fraction) csv << ',' << csvNumber(x, 6);
     } else {
-      csv << ",,,,,";
+      csv << ",,,,,,,,,";
       for (size_t j = 0; j < 2 * joints.size(); ++j) csv << ',';
     }
     std::string families;
@@ -485,7 +515,8 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
       jp["summary"] = {{"min_cop_margin_m", f.summary.min_cop_margin_m},
                        {"impulse_z_N_s", f.summary.impulse_z_N_s},
                        {"max_abs_torque_Nm", f.summary.max_abs_torque_Nm},
-                       {"max_abs_joint_rate_radps", f.summary.max_abs_joint_rate_radps}};
+                       {"max_abs_joint_rate_radps", f.summary.max_abs_joint_rate_radps},
+                       {"energy", energyJson(f.summary.energy)}};
       json per_joint = json::object();
       for (size_t j = 0; j < joints.size(); ++j)
         per_joint[joints[j].name] = {{"max_torque_fraction", f.torque_fraction[j]},

@@ -52,7 +52,15 @@ std::unique_ptr<PreparedStudy> PreparedStudy::prepare(const Study& study,
     throw std::invalid_argument("$.model.stance_sole: " + std::string(e.what()));
   }
   // The gait uses the mirror average of a nearly symmetric robot (CAD exports).
-  p->chain_ = std::make_shared<const StanceChain>(symmetrise(*model, *raw, &p->symmetry_));
+  try {
+    p->chain_ = std::make_shared<const StanceChain>(symmetrise(*model, *raw, &p->symmetry_));
+  } catch (const std::invalid_argument& e) {
+    if (study.biped.payloads.empty()) throw;
+    throw std::invalid_argument(std::string(e.what()) +
+                                "; the study's payloads ($.model.payloads) are part of the "
+                                "model: put one on the trunk at y = 0, or mirrored pairs on "
+                                "the legs");
+  }
   p->limits_ = study.limits(*p->chain_);
   p->problem_ = std::make_unique<GaitProblem>(*p->model_, *p->chain_, study.problem, p->limits_);
   return p;

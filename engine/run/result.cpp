@@ -128,6 +128,19 @@ std::string csvField(const std::string& s) {
 
 }  // namespace
 
+nlohmann::json energyJson(const GaitEnergy& e) {
+  return {{"positive_work_J", num(e.positive_work_J)},
+          {"negative_work_J", num(e.negative_work_J)},
+          {"positive_work_per_m_J_per_m", num(e.positive_work_per_m_J_per_m)},
+          {"mechanical_cost_of_transport", num(e.mechanical_cost_of_transport)},
+          {"joule_loss_J", num(e.joule_loss_J)},
+          {"electrical_energy_J", num(e.electrical_energy_J)},
+          {"electrical_energy_per_m_J_per_m", num(e.electrical_energy_per_m_J_per_m)},
+          {"cost_of_transport", num(e.cost_of_transport)},
+          {"peak_electrical_power_W", num(e.peak_electrical_power_W)},
+          {"mean_electrical_power_W", num(e.mean_electrical_power_W)}};
+}
+
 ResultSummary summarizeResult(const PreparedStudy& prep, const GaitEvaluation& ev) {
   ResultSummary s;
   const HalfStep& h = ev.step;
@@ -155,6 +168,8 @@ ResultSummary summarizeResult(const PreparedStudy& prep, const GaitEvaluation& e
     s.max_abs_joint_rate_radps =
         std::max(s.max_abs_joint_rate_radps, h.qd_radps[k].cwiseAbs().maxCoeff());
   }
+  s.energy =
+      gaitEnergy(h.t_s, ev.torque_Nm, h.qd_radps, prep.limits(), h.half_step_length_m, s.weight_N);
   return s;
 }
 
@@ -271,6 +286,12 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                 {"package_paths", prep.packagePaths()}};
   describeReduction(prep, j["model"]);
   j["study"] = json::parse(studyToJson(prep.study()));
+  // The payloads in the model block too (only when there are some: other files unchanged),
+  // as the locked postures are: with them the model the gait used is rebuilt from the URDF.
+  if (!prep.study().biped.payloads.empty()) {
+    j["model"]["payloads"] = j["study"]["model"]["payloads"];
+    j["model"]["payload_mass_kg"] = prep.biped().payload_mass_kg;
+  }
 
   json constraints;
   j["solution"] = solutionBlock(prep, r, &constraints);
@@ -304,7 +325,8 @@ std::string resultToJson(const PreparedStudy& prep, const SolveResult& r) {
                   {"vertical_momentum_balance", num(sum.vertical_momentum_balance)},
                   {"min_cop_margin_m", num(sum.min_cop_margin_m)},
                   {"max_abs_torque_Nm", num(sum.max_abs_torque_Nm)},
-                  {"max_abs_joint_rate_radps", num(sum.max_abs_joint_rate_radps)}};
+                  {"max_abs_joint_rate_radps", num(sum.max_abs_joint_rate_radps)},
+                  {"energy", energyJson(sum.energy)}};
   j["constraints"] = constraints;
   // Names come from files: replace invalid UTF-8 rather than fail on it.
   return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";

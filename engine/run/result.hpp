@@ -7,7 +7,10 @@
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "optim/limits.hpp"
+#include "run/energy.hpp"
 #include "run/prepared_study.hpp"
 
 namespace gs {
@@ -25,8 +28,13 @@ struct ResultSummary {
       0.0;  ///< smallest distance from the CoP to a sole edge, over the samples
   double max_abs_torque_Nm = 0.0;  ///< over joints and samples
   double max_abs_joint_rate_radps = 0.0;
+  /// Work, electrical energy (with motor constants), cost of transport (run/energy.hpp).
+  GaitEnergy energy;
 };
 ResultSummary summarizeResult(const PreparedStudy& prepared, const GaitEvaluation& evaluation);
+/// The energy figures as result.json's summary.energy (and map.json's) writes them: each key
+/// of GaitEnergy, null where it is NaN (no motor constants, no distance walked).
+nlohmann::json energyJson(const GaitEnergy& energy);
 
 /// What limits `result`, a solve of `prepared`'s problem (optim/limits.hpp): its groups, with
 /// the multipliers' cost_drop_percent when the solve converged. The one list result.json,

@@ -85,6 +85,7 @@ GaitViewData GaitViewData::from(const PreparedStudy& prep, const SolveResult& r)
     const ResultSummary summary = summarizeResult(prep, ev);
     v.min_cop_margin_m = summary.min_cop_margin_m;
     v.impulse_z_N_s = summary.impulse_z_N_s;
+    v.energy = summary.energy;
   }
   if (std::isinf(v.min_cop_margin_m)) v.min_cop_margin_m = std::numeric_limits<double>::quiet_NaN();
   return v;

@@ -11,6 +11,7 @@
 
 #include "core/types.hpp"
 #include "optim/solver.hpp"
+#include "run/energy.hpp"
 
 namespace gs {
 class PreparedStudy;
@@ -61,6 +62,7 @@ struct GaitViewData {
   double min_cop_margin_m =
       0.0;                     ///< smallest CoP distance to a sole edge (NaN if unloaded somewhere)
   double impulse_z_N_s = 0.0;  ///< vertical impact impulse on the landing sole (ResultSummary)
+  GaitEnergy energy;           ///< work, electrical energy, cost of transport (ResultSummary)
 
   bool empty() const { return t_s.empty(); }
   /// |F_t| / F_n at sample k (NaN where F_n ≤ 0).

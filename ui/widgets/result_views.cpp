@@ -46,6 +46,29 @@
 namespace gs::ui {
 namespace {
 
+/// "0.412 J/m (mechanical cost of transport 0.071)" or, electrical, "1.93 J/m: cost of
+/// transport 0.33, peak 4.1 W, mean 1.2 W"; without motor constants, where to set them.
+QString energyText(const GaitEnergy& e, bool electrical) {
+  if (!electrical) {
+    if (!std::isfinite(e.positive_work_per_m_J_per_m)) return QObject::tr("no distance walked");
+    return QObject::tr("%1 J/m (mechanical cost of transport %2)")
+        .arg(e.positive_work_per_m_J_per_m, 0, 'f', 3)
+        .arg(e.mechanical_cost_of_transport, 0, 'f', 3);
+  }
+  if (!std::isfinite(e.electrical_energy_J))
+    return QObject::tr(
+        "needs every joint's motor (joints.<joint>.torque_constant_NmpA and "
+        ".winding_resistance_ohm in the study)");
+  if (!std::isfinite(e.electrical_energy_per_m_J_per_m))
+    return QObject::tr("%1 J per half step (no distance walked)")
+        .arg(e.electrical_energy_J, 0, 'f', 3);
+  return QObject::tr("%1 J/m: cost of transport %2, peak %3 W, mean %4 W")
+      .arg(e.electrical_energy_per_m_J_per_m, 0, 'f', 3)
+      .arg(e.cost_of_transport, 0, 'f', 3)
+      .arg(e.peak_electrical_power_W, 0, 'f', 2)
+      .arg(e.mean_electrical_power_W, 0, 'f', 2);
+}
+
 QChartView* makeView(QWidget* parent) {
   auto* v = new TimeChartView(parent);
   v->setRenderHint(QPainter::Antialiasing);
@@ -460,6 +483,11 @@ QString ResultViews::comparisonHtml() const {
               QStringLiteral("mm"), 'f', 1000.0);
   html += row(tr("impact impulse (vertical)"), a.impulse_z_N_s, r.impulse_z_N_s, 4,
               QStringLiteral("N s"));
+  html += row(tr("joint work per metre"), a.energy.positive_work_per_m_J_per_m,
+              r.energy.positive_work_per_m_J_per_m, 3, QStringLiteral("J/m"));
+  if (std::isfinite(a.energy.cost_of_transport) || std::isfinite(r.energy.cost_of_transport))
+    html += row(tr("cost of transport (electrical)"), a.energy.cost_of_transport,
+                r.energy.cost_of_transport, 3, QString());
   html += "</table>";
   if (a.stance_sole != r.stance_sole) {
     html += tr("<p style=\"color:#a04a00\">The reference stands on %1, the shown run on %2: "
@@ -660,6 +688,8 @@ QString ResultViews::summaryHtml() const {
                   ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm"
                   : tr("foot unloaded"));
   html += row(tr("weight m g"), QString::number(v.weight_N, 'f', 2) + " N");
+  html += row(tr("joint work (positive) per metre"), energyText(v.energy, false));
+  html += row(tr("electrical energy per metre"), energyText(v.energy, true));
   html += row(tr("solver iterations / evaluations"),
               QStringLiteral("%1 / %2").arg(v.iterations).arg(v.evaluations));
   html += row(tr("wall time"), QString::number(v.wall_time_s, 'f', 2) + " s");
@@ -835,6 +865,8 @@ QString ResultViews::reportHtml(const PreparedStudy& prepared, const GaitViewDat
                      ? QString::number(1000 * v.min_cop_margin_m, 'f', 1) + " mm"
                      : tr("foot unloaded"));
   figures += row(tr("impact impulse"), QString::number(v.impulse_z_N_s, 'f', 4) + " N s");
+  figures += row(tr("joint work"), energyText(v.energy, false));
+  figures += row(tr("electrical energy"), energyText(v.energy, true));
   figures +=
       row(tr("iterations, time"), tr("%1, %2 s").arg(v.iterations).arg(v.wall_time_s, 0, 'f', 2));
   figures += "</table>";

@@ -38,15 +38,23 @@ class StudyEdit : public QUndoCommand {
 };
 
 /// The study inputs that change the model itself (the URDF, where its meshes are, the
-/// locked postures, the soles): a change re-prepares it.
+/// locked postures, the soles, the payloads): a change re-prepares it.
 bool modelInputsDiffer(const Study& a, const Study& b) {
   auto soles = [](const std::optional<SoleOverride>& x, const std::optional<SoleOverride>& y) {
     if (x.has_value() != y.has_value()) return false;
     return !x || (x->link == y->link && x->xyz_m == y->xyz_m && x->rpy_rad == y->rpy_rad &&
                   x->length_m == y->length_m && x->width_m == y->width_m);
   };
+  auto payloads = [](const std::map<std::string, Payload>& x,
+                     const std::map<std::string, Payload>& y) {
+    return std::equal(x.begin(), x.end(), y.begin(), y.end(), [](const auto& p, const auto& q) {
+      return p.first == q.first && p.second.link == q.second.link &&
+             p.second.mass_kg == q.second.mass_kg && p.second.p_link_m == q.second.p_link_m;
+    });
+  };
   return a.urdf_path != b.urdf_path || a.package_paths != b.package_paths ||
-         a.stance_sole != b.stance_sole || a.biped.locked_joints != b.biped.locked_joints ||
+         !payloads(a.biped.payloads, b.biped.payloads) || a.stance_sole != b.stance_sole ||
+         a.biped.locked_joints != b.biped.locked_joints ||
          !soles(a.biped.right_sole, b.biped.right_sole) ||
          !soles(a.biped.left_sole, b.biped.left_sole);
 }

@@ -46,5 +46,6 @@ std::shared_ptr<const ConstraintFamily> hipAnkleDistanceFamily();  // (28)
 std::shared_ptr<const ConstraintFamily> impulseNormalFamily();     // (35)
 std::shared_ptr<const ConstraintFamily> impulseFrictionFamily();   // (33)
 std::shared_ptr<const ConstraintFamily> rearFootTakeoffFamily();   // section 3.3, impact
+std::shared_ptr<const ConstraintFamily> actuatorEnvelopeFamily();  // servo torque-speed envelope
 
 }  // namespace gs::constraints

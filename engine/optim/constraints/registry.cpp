@@ -27,6 +27,8 @@ const ConstraintFamilies& constraintFamilies() {
       impulseNormalFamily(),
       impulseFrictionFamily(),
       rearFootTakeoffFamily(),
+      // Last, so that a study without actuators keeps every other row where it was.
+      actuatorEnvelopeFamily(),
   };
   return families;
 }
