@@ -78,7 +78,7 @@ int map(const MapOptions& o) {
     std::printf(") on %d thread%s\n", settings.jobs, settings.jobs == 1 ? "" : "s");
     std::fflush(stdout);
   }
-  auto progress = [&](const MapPoint& p, bool kept, const char* phase) {
+  auto progress = [&](const MapPoint& p, bool kept, const char* phase, const PreparedStudy*) {
     if (o.quiet) return;
     std::string at;
     for (size_t a = 0; a < p.values.size(); ++a) {
@@ -86,7 +86,9 @@ int map(const MapOptions& o) {
       std::snprintf(buf, sizeof buf, "%s%.6g", a ? " x " : "", p.values[a]);
       at += buf;
     }
-    if (std::string(phase) == "max-speed") {
+    if (std::string(phase) == "not posed") {
+      std::printf("%-9s at %-20s %s\n", phase, at.c_str(), p.error.c_str());
+    } else if (std::string(phase) == "max-speed") {
       char speed[32] = "none";
       if (std::isfinite(p.largest_feasible_speed_mps))
         std::snprintf(speed, sizeof speed, "%.4f m/s", p.largest_feasible_speed_mps);

@@ -250,8 +250,9 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
   std::mutex progress_mutex;
   auto report = [&](const MapPoint& p, bool kept, const char* phase) {
     if (!progress) return;
+    const size_t k = static_cast<size_t>(p.index[0] + (A == 2 ? p.index[1] * n0 : 0));
     std::lock_guard<std::mutex> lock(progress_mutex);
-    progress(p, kept, phase);
+    progress(p, kept, phase, out.prepared[k].get());
   };
   std::atomic<int> solves{0};
   std::atomic<long> evaluations{0};
@@ -294,6 +295,7 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
       const std::string what = e.what();
       p.error =
           what.rfind("--vary", 0) == 0 ? what : "at " + settingsOf(s.axes, p.values) + ": " + what;
+      report(p, false, "not posed");
       return;
     }
     const PreparedStudy& prob = *out.prepared[static_cast<size_t>(k)];
@@ -403,6 +405,23 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
   return out;
 }
 
+std::optional<MapPointFigures> mapPointFigures(const PreparedStudy& prep, const MapPoint& p) {
+  const GaitEvaluation& ev = p.solve.result.evaluation;
+  if (!p.error.empty() || ev.step.t_s.empty()) return std::nullopt;
+  MapPointFigures f;
+  f.summary = summarizeResult(prep, ev);
+  const JointLimitSet& lim = prep.limits();
+  for (int j = 0; j < kChainJoints; ++j) {
+    double tau = 0, rate = 0;
+    for (const Vector12d& t : ev.torque_Nm) tau = std::max(tau, std::abs(t[j]));
+    for (const Vector12d& qd : ev.step.qd_radps) rate = std::max(rate, std::abs(qd[j]));
+    f.torque_fraction.push_back(tau / lim.effort_Nm[j]);
+    f.rate_fraction.push_back(rate / lim.velocity_radps[j]);
+    f.max_torque_fraction = std::max(f.max_torque_fraction, f.torque_fraction.back());
+  }
+  return f;
+}
+
 std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& base,
                                                           const MapResult& map,
                                                           const std::string& study_path, int jobs,
@@ -422,16 +441,11 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
     const GaitEvaluation& ev = p.solve.result.evaluation;
     if (!prep || ev.step.t_s.empty()) return;
     Figures& f = fig[static_cast<size_t>(k)];
-    f.summary = summarizeResult(*prep, ev);
+    MapPointFigures pf = *mapPointFigures(*prep, p);
+    f.summary = pf.summary;
+    f.torque_fraction = std::move(pf.torque_fraction);
+    f.rate_fraction = std::move(pf.rate_fraction);
     f.solution = resultSolutionJson(*prep, p.solve.result);
-    const JointLimitSet& lim = prep->limits();
-    for (int j = 0; j < 12; ++j) {
-      double tau = 0, rate = 0;
-      for (const Vector12d& t : ev.torque_Nm) tau = std::max(tau, std::abs(t[j]));
-      for (const Vector12d& qd : ev.step.qd_radps) rate = std::max(rate, std::abs(qd[j]));
-      f.torque_fraction.push_back(tau / lim.effort_Nm[j]);
-      f.rate_fraction.push_back(rate / lim.velocity_radps[j]);
-    }
     // The families, from the block's limits (limitsOfSolve's groups, by severity): its
     // multipliers are a least-squares fit, not worth a second time.
     // Parsed into a named value: a range-for over a member of json::parse's temporary reads

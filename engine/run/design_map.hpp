@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "run/prepared_study.hpp"
+#include "run/result.hpp"
 #include "run/sweep.hpp"
 
 namespace gs {
@@ -89,9 +90,12 @@ struct MapResult {
   bool cancelled = false;
 };
 
-/// Called once per solve (phase "start" or "warm", kept or not) and once per point's speed
-/// sweep ("max-speed"), from the thread that ran it, one call at a time.
-using MapProgress = std::function<void(const MapPoint& point, bool kept, const char* phase)>;
+/// Called once per solve (phase "start" or "warm", kept or not), once per point's speed sweep
+/// ("max-speed") and once per point that cannot be posed ("not posed", `prepared` null), from
+/// the thread that ran it, one call at a time. `prepared` is the point's own study (its
+/// limits, for the point's figures), valid while the map runs.
+using MapProgress = std::function<void(const MapPoint& point, bool kept, const char* phase,
+                                       const PreparedStudy* prepared)>;
 
 /// Throws std::invalid_argument for bad settings (no axis or more than two, an empty axis,
 /// the same key twice or a joint's limit with every joint's, a key studyWithSetting refuses at
@@ -101,6 +105,19 @@ void checkMapSettings(const PreparedStudy& base, const MapSettings& settings);
 
 MapResult runDesignMap(const PreparedStudy& base, const MapSettings& settings,
                        const MapProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+/// A solved point's figures, as map.csv and the app show them.
+struct MapPointFigures {
+  ResultSummary summary;  ///< summarizeResult: CoP margin, impulse, energy, …
+  /// Per chain joint, max |Γ| over the samples / its effort limit, max |q̇| / its velocity
+  /// limit (the point's own limits).
+  std::vector<double> torque_fraction, rate_fraction;
+  double max_torque_fraction = 0.0;  ///< the largest of torque_fraction
+};
+/// The figures of `point` solved for `prepared` (its own study); nullopt without a gait (not
+/// posed, or no evaluation).
+std::optional<MapPointFigures> mapPointFigures(const PreparedStudy& prepared,
+                                               const MapPoint& point);
 
 /// The files of a map, as (file name, text): with `point_results`, result-<k>.json for each
 /// solved point k (its index in the points); then map.csv (one row per point, units in the

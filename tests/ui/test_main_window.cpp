@@ -46,6 +46,7 @@
 #include "ui/charts/joint_chart.hpp"
 #include "ui/charts/sweep_chart.hpp"
 #include "ui/charts/time_chart_view.hpp"
+#include "ui/widgets/design_study_dialog.hpp"
 #include "ui/widgets/engine_runner.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/progress_panel.hpp"
@@ -870,6 +871,107 @@ class TestMainWindow : public QObject {
     QVERIFY(!w.exportCharts(tmp_.filePath("nowhere"), "svg"));
     QVERIFY(w.lastError().contains("nowhere"));
     QVERIFY(!QFileInfo::exists(tmp_.filePath("nowhere")));
+  }
+
+  // Run ▸ Design study…: a 3x2 map fills in live, one cell per reported point; the cells are
+  // the result's, coloured by the metric, infeasible ones hatched; a click opens the point's
+  // gait labelled as that map point; export writes the CLI's files; a point the study refuses
+  // is crossed out with the reason; bad settings are refused before anything runs; cancel.
+  void theDesignStudyDialogFillsLiveOpensAPointAndExports() {
+    const QString study = writeStudy(tmp_.filePath("map-base.json"), fastStudyJson());
+    MainWindow w(fresh(study));
+    QVERIFY(w.action("actionDesignStudy")->isEnabled());
+    w.action("actionDesignStudy")->trigger();
+    auto* dlg = w.findChild<DesignStudyDialog*>();
+    QVERIFY(dlg);
+    QVERIFY(dlg->isVisible());
+
+    dlg->setAxes("contact.nope=1:2:1");
+    QVERIFY(!dlg->start());
+    QVERIFY2(dlg->statusLabel()->text().contains("not a setting of the study"),
+             qPrintable(dlg->statusLabel()->text()));
+    QVERIFY(!w.runner()->isRunning());
+
+    dlg->setAxes("contact.sole_length_m=0.14:0.18:0.02", "timing.step_duration_s=0.5:0.6:0.1");
+    dlg->setJobs(2);
+    std::vector<int> filled;  // cells showing a value, at each tick
+    connect(w.runner(), &EngineRunner::mapProgress, dlg, [&] {
+      int n = 0;
+      for (int r = 0; r < dlg->grid()->rowCount(); ++r)
+        for (int c = 0; c < dlg->grid()->columnCount(); ++c)
+          n += dlg->grid()->item(r, c)->text() != QStringLiteral("…") ? 1 : 0;
+      filled.push_back(n);
+    });
+    QSignalSpy finished(dlg, &DesignStudyDialog::mapFinished);
+    QVERIFY(dlg->start());
+    QCOMPARE(dlg->grid()->columnCount(), 3);
+    QCOMPARE(dlg->grid()->rowCount(), 2);
+    QVERIFY(finished.wait(120000));
+    QVERIFY(dlg->outcome());
+    const MapResult& map = *dlg->outcome()->result;
+    QCOMPARE(map.points.size(), std::size_t{6});
+    QVERIFY(filled.size() >= 6);
+    QCOMPARE(filled.front(), 1);  // live: the first report fills one cell
+    QCOMPARE(*std::max_element(filled.begin(), filled.end()), 6);
+    for (int k = 0; k < 6; ++k) {
+      const MapPoint& p = map.points[static_cast<std::size_t>(k)];
+      QCOMPARE(dlg->valueOf(k), p.solve.result.evaluation.cost_J);
+      const auto [r, c] = dlg->cellOf(k);
+      const QTableWidgetItem* cell = dlg->grid()->item(r, c);
+      QCOMPARE(cell->background().style(), p.solve.feasible ? Qt::SolidPattern : Qt::BDiagPattern);
+      QVERIFY(cell->toolTip().contains("J_Γ"));
+      QVERIFY(cell->toolTip().contains("contact.sole_length_m = "));
+    }
+    // For a reviewer's eyes: the dialog as the user sees it.
+    QDir().mkpath(GAITSTUDIO_TEST_OUTPUT_DIR);
+    dlg->grab().save(QStringLiteral(GAITSTUDIO_TEST_OUTPUT_DIR) + "/design-study-dialog.png");
+    // The second axis grows upwards: T_s 0.6 on the top row.
+    QCOMPARE(dlg->grid()->verticalHeaderItem(0)->text(), QStringLiteral("0.6"));
+    QCOMPARE(dlg->cellOf(5), std::make_pair(0, 2));
+    // Another metric: the cells show the point's joint work per metre.
+    dlg->setMetric(DesignStudyDialog::Metric::WorkPerMetre);
+    const double work = dlg->valueOf(1);
+    QVERIFY(std::isfinite(work) && work > 0);
+    QCOMPARE(work, summarizeResult(*map.prepared[1], map.points[1].solve.result.evaluation)
+                       .energy.positive_work_per_m_J_per_m);
+    // A click opens the gait, labelled as that map point; the editor still holds the map's
+    // base study, so it is not stale.
+    const auto [r1, c1] = dlg->cellOf(1);
+    QTest::mouseClick(dlg->grid()->viewport(), Qt::LeftButton, {},
+                      dlg->grid()->visualRect(dlg->grid()->model()->index(r1, c1)).center());
+    QVERIFY(w.lastOutcome());
+    QVERIFY2(w.lastOutcome()->source.contains("map point contact.sole_length_m=0.16, "
+                                              "timing.step_duration_s=0.5"),
+             qPrintable(w.lastOutcome()->source));
+    QCOMPARE(w.lastOutcome()->view.cost_J, map.points[1].solve.result.evaluation.cost_J);
+    QVERIFY(!w.resultIsStale());
+    // Export: map.csv and map.json, as the CLI writes them.
+    const QStringList files = dlg->exportTo(tmp_.filePath("map-export"));
+    QCOMPARE(files.size(), 2);
+    std::ifstream in(tmp_.filePath("map-export/map.json").toStdString());
+    const json j = json::parse(in);
+    QCOMPARE(j["points"].size(), std::size_t{6});
+    QCOMPARE(j["study"].get<std::string>(), QFileInfo(study).absoluteFilePath().toStdString());
+
+    // A value the study refuses: that point is crossed out, with the reason.
+    dlg->setAxes("contact.friction_coefficient=9.5:10.5:0.5");
+    dlg->setMetric(DesignStudyDialog::Metric::Cost);
+    QVERIFY(dlg->start());
+    QVERIFY(finished.wait(120000));
+    const auto [r2, c2] = dlg->cellOf(2);
+    QCOMPARE(dlg->grid()->item(r2, c2)->text(), QStringLiteral("not posed"));
+    QCOMPARE(dlg->grid()->item(r2, c2)->background().style(), Qt::DiagCrossPattern);
+    QVERIFY(dlg->grid()->item(r2, c2)->toolTip().contains("out of range"));
+    QVERIFY(!dlg->openPoint(2));
+
+    // Cancel: a larger map ends early, saying so.
+    dlg->setAxes("contact.sole_length_m=0.12:0.24:0.01", "timing.step_duration_s=0.4:0.7:0.05");
+    QVERIFY(dlg->start());
+    QVERIFY(QTest::qWaitFor([&] { return filled.size() > 20; }, 60000));
+    dlg->cancel();
+    QVERIFY(finished.wait(60000));
+    QVERIFY(dlg->outcome()->result->cancelled);
+    QVERIFY(dlg->statusLabel()->text().startsWith("Cancelled."));
   }
 
   void theSweepDialogRunsAndOpensAPoint() {

@@ -16,6 +16,8 @@ EngineRunner::EngineRunner(QObject* parent) : QObject(parent) {
     qRegisterMetaType<gs::ui::SolveOutcome>();
     qRegisterMetaType<gs::ui::SweepTick>();
     qRegisterMetaType<gs::ui::SweepOutcome>();
+    qRegisterMetaType<gs::ui::MapTick>();
+    qRegisterMetaType<gs::ui::MapOutcome>();
     return true;
   }();
   (void)registered;
@@ -136,6 +138,50 @@ bool EngineRunner::startSweep(const Study& study, const QString& study_dir,
           t.phase = QString::fromLatin1(phase);
           t.solves_done = ++done;
           post([this, t] { Q_EMIT sweepProgress(t); });
+        },
+        cancel.get()));
+  });
+  return true;
+}
+
+bool EngineRunner::startMap(const Study& study, const QString& study_dir,
+                            const MapSettings& settings, const QString& label,
+                            const QString& study_path) {
+  if (thread_) return false;
+  cancel_ = std::make_shared<std::atomic<bool>>(false);
+  auto cancel = cancel_;
+  const std::string dir = study_dir.toStdString();
+  const QString source = tr("design study of %1 at %2")
+                             .arg(label.isEmpty() ? tr("the study") : label,
+                                  QTime::currentTime().toString("HH:mm:ss"));
+  startJob<MapOutcome>([this, study, dir, settings, cancel, source, study_path](MapOutcome& out) {
+    out.basis_json = studyToJson(study);
+    out.source = source;
+    out.study_path = study_path;
+    std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
+    out.prepared = prepared;
+    const int n0 = static_cast<int>(settings.axes.at(0).values.size());
+    int done = 0;
+    out.result = std::make_shared<MapResult>(runDesignMap(
+        *prepared, settings,
+        [this, &done, n0](const MapPoint& p, bool kept, const char* phase,
+                          const PreparedStudy* point_study) {
+          MapTick t;
+          t.point = p.index[0] + (p.index.size() > 1 ? p.index[1] * n0 : 0);
+          t.phase = QString::fromLatin1(phase);
+          t.kept = kept;
+          t.feasible = p.solve.feasible;
+          t.error = QString::fromStdString(p.error);
+          t.status = p.error.empty() ? QString::fromLatin1(toString(p.solve.result.status))
+                                     : QStringLiteral("not posed");
+          t.largest_feasible_speed_mps = p.largest_feasible_speed_mps;
+          if (point_study) {
+            t.cost_J = p.solve.result.evaluation.cost_J;
+            t.half_step_m = p.solve.result.evaluation.step.half_step_length_m;
+            t.figures = mapPointFigures(*point_study, p);
+          }
+          t.solves_done = t.phase == QLatin1String("not posed") ? done : ++done;
+          post([this, t] { Q_EMIT mapProgress(t); });
         },
         cancel.get()));
   });

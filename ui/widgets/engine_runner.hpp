@@ -13,12 +13,14 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <utility>
 
 #include "io/study.hpp"
 #include "optim/solver.hpp"
+#include "run/design_map.hpp"
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"
 #include "ui/core/gait_view_data.hpp"
@@ -61,6 +63,30 @@ struct SweepOutcome {
   QString source;          ///< "sweep of paper.json at 17:05:40"
 };
 
+/// One reported solve of a design map (MapProgress), with the point's figures.
+struct MapTick {
+  int point = -1;  ///< index in MapResult::points (the first axis fastest)
+  QString phase;   ///< "start", "warm", "max-speed", "not posed"
+  bool kept = false;
+  bool feasible = false;
+  QString status;  ///< the solve's status, or "not posed"
+  QString error;   ///< why the point could not be posed
+  double cost_J = std::numeric_limits<double>::quiet_NaN();
+  double half_step_m = std::numeric_limits<double>::quiet_NaN();
+  double largest_feasible_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  std::optional<MapPointFigures> figures;  ///< of the reported solve (kept or not)
+  int solves_done = 0;
+};
+
+struct MapOutcome {
+  std::shared_ptr<const PreparedStudy> prepared;  ///< the base study
+  std::shared_ptr<const MapResult> result;
+  QString error;
+  std::string basis_json;  ///< the base study (SolveOutcome)
+  QString source;          ///< "design study of paper.json at 17:05:40"
+  QString study_path;      ///< the base study's file, recorded in an exported map.json
+};
+
 class EngineRunner : public QObject {
   Q_OBJECT
  public:
@@ -76,6 +102,9 @@ class EngineRunner : public QObject {
   /// Starts a speed sweep of `study` over `settings`.
   bool startSweep(const Study& study, const QString& study_dir, const SweepSettings& settings,
                   const QString& label = {});
+  /// Starts a design map of `study` over `settings` (run/design_map.hpp).
+  bool startMap(const Study& study, const QString& study_dir, const MapSettings& settings,
+                const QString& label = {}, const QString& study_path = {});
   /// Asks the run in flight to stop at its next evaluation (idempotent).
   void cancel();
   /// Blocks until the worker thread has ended (after cancel(), within one evaluation), then
@@ -90,6 +119,8 @@ class EngineRunner : public QObject {
   void solveFinished(const gs::ui::SolveOutcome& outcome);
   void sweepProgress(const gs::ui::SweepTick& tick);
   void sweepFinished(const gs::ui::SweepOutcome& outcome);
+  void mapProgress(const gs::ui::MapTick& tick);
+  void mapFinished(const gs::ui::MapOutcome& outcome);
   /// After either finished signal, once the thread is joined.
   void idle();
 
@@ -106,6 +137,7 @@ class EngineRunner : public QObject {
   }
   void emitOutcome(const SolveOutcome& o) { Q_EMIT solveFinished(o); }
   void emitOutcome(const SweepOutcome& o) { Q_EMIT sweepFinished(o); }
+  void emitOutcome(const MapOutcome& o) { Q_EMIT mapFinished(o); }
 
   QThread* thread_ = nullptr;
   unsigned job_ = 0;  ///< the current job's number (stale finish events carry older ones)
@@ -119,3 +151,5 @@ Q_DECLARE_METATYPE(gs::IterationReport)
 Q_DECLARE_METATYPE(gs::ui::SolveOutcome)
 Q_DECLARE_METATYPE(gs::ui::SweepTick)
 Q_DECLARE_METATYPE(gs::ui::SweepOutcome)
+Q_DECLARE_METATYPE(gs::ui::MapTick)
+Q_DECLARE_METATYPE(gs::ui::MapOutcome)

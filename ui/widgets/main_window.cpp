@@ -42,6 +42,7 @@
 #include "run/result.hpp"
 #include "run/study_defaults.hpp"
 #include "run/trajectory_export.hpp"
+#include "ui/widgets/design_study_dialog.hpp"
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/run_history.hpp"
@@ -326,6 +327,11 @@ void MainWindow::buildActions() {
     dlg->show();
     dlg->raise();
   });
+  connect(make("actionDesignStudy", tr("&Design study…")), &QAction::triggered, this, [this] {
+    DesignStudyDialog* dlg = designStudyDialog();
+    dlg->show();
+    dlg->raise();
+  });
   connect(make("actionExportCsv", tr("Trajectories as &CSV…")), &QAction::triggered, this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Export samples"),
                                                    dialogFolder("exportFolder") + "/samples.csv",
@@ -401,6 +407,7 @@ void MainWindow::buildMenus() {
   run->addAction(action("actionCancel"));
   run->addSeparator();
   run->addAction(action("actionSweep"));
+  run->addAction(action("actionDesignStudy"));
   QMenu* view = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   rebuildRecentMenu();
@@ -414,6 +421,7 @@ void MainWindow::updateActions() {
       ->setToolTip(valid ? tr("Optimise the study (Ctrl+R)") : tr("The study has invalid fields"));
   action("actionCancel")->setEnabled(running);
   action("actionSweep")->setEnabled(valid);
+  action("actionDesignStudy")->setEnabled(valid);
   action("actionSave")->setEnabled(valid);
   action("actionSaveAs")->setEnabled(valid);
   // Open stays enabled during a run: it asks whether to stop the run first.
@@ -521,6 +529,14 @@ bool MainWindow::openSweep(const QString& path) {
   return true;
 }
 
+DesignStudyDialog* MainWindow::designStudyDialog() {
+  if (!design_) {
+    design_ = new DesignStudyDialog(doc_, runner_, this);
+    connect(design_, &DesignStudyDialog::pointOpened, this, &MainWindow::showOutcome);
+  }
+  return design_;
+}
+
 SweepDialog* MainWindow::sweepDialog() {
   if (!sweep_) {
     sweep_ = new SweepDialog(doc_, runner_, this);
@@ -591,6 +607,7 @@ void MainWindow::clearResult() {
   views_->clearResult();
   progress_->clear();
   if (sweep_) sweep_->clearResults();
+  if (design_) design_->clearResults();
   updateActions();
   updateResultBanner();
 }
@@ -759,6 +776,7 @@ bool MainWindow::openUrdf(const QString& path) {
   // The sweep's points were solved for the old model: they go. The shown result stays,
   // marked stale by the banner (its study is not the document's any more).
   if (sweep_) sweep_->clearResults();
+  if (design_) design_->clearResults();
   updateResultBanner();
   const std::size_t kept = doc_->study().joints.size();
   QString overrides_text;

@@ -28,6 +28,7 @@ class ProgressPanel;
 class ResultViews;
 class RunHistory;
 class SweepDialog;
+class DesignStudyDialog;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -56,6 +57,8 @@ class MainWindow : public QMainWindow {
   bool openSweep(const QString& path);
   /// The velocity sweep dialog (made on first use).
   SweepDialog* sweepDialog();
+  /// Run ▸ Design study… (made on first use).
+  DesignStudyDialog* designStudyDialog();
   /// Points the current study at another URDF (an undoable edit; File ▸ Open URDF…).
   bool openUrdf(const QString& path);
   /// A new study for a robot (File ▸ New Study from URDF…, or a URDF dropped on the window):
@@ -156,6 +159,7 @@ class MainWindow : public QMainWindow {
   ResultViews* views_ = nullptr;
   EngineRunner* runner_ = nullptr;
   QPointer<SweepDialog> sweep_;
+  QPointer<DesignStudyDialog> design_;
   QMenu* recent_menu_ = nullptr;
   QLabel* run_label_ = nullptr;
   QLabel* run_blocked_ = nullptr;

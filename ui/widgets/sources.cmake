@@ -5,6 +5,7 @@ target_sources(gaitstudio_ui PRIVATE
   widgets/progress_panel.cpp
   widgets/result_views.cpp
   widgets/sweep_dialog.cpp
+  widgets/design_study_dialog.cpp
   widgets/trajectory_export_dialog.cpp
   widgets/run_history.cpp
   widgets/main_window.cpp
