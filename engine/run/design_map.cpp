@@ -80,6 +80,55 @@ constexpr size_t kMaxMapPoints = 10000;
 
 }  // namespace
 
+std::vector<int> mapNeighbours(int n0, int n1, int k) {
+  std::vector<int> nb;
+  const int i0 = k % n0, i1 = k / n0;
+  if (i1 > 0) nb.push_back(k - n0);
+  if (i0 > 0) nb.push_back(k - 1);
+  if (i0 + 1 < n0) nb.push_back(k + 1);
+  if (i1 + 1 < n1) nb.push_back(k + n0);
+  return nb;  // increasing
+}
+
+std::pair<int, int> shardPoints(int points, const MapShard& shard) {
+  const std::string where =
+      "--shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  if (shard.count < 1) throw std::invalid_argument(where + ": N must be at least 1");
+  if (shard.index < 0 || shard.index >= shard.count)
+    throw std::invalid_argument(where + ": K must be 0 to " + std::to_string(shard.count - 1) +
+                                " (shards are numbered from 0)");
+  if (shard.count > points)
+    throw std::invalid_argument(where + ": the map has " + std::to_string(points) + " point" +
+                                (points == 1 ? "" : "s") + ", so at most " +
+                                std::to_string(points) + " shard" + (points == 1 ? "" : "s"));
+  const auto at = [&](int k) {
+    return static_cast<int>(static_cast<long long>(k) * points / shard.count);
+  };
+  return {at(shard.index), at(shard.index + 1)};
+}
+
+MapShard parseMapShard(const std::string& text) {
+  const auto bad = [&](const std::string& what) {
+    return std::invalid_argument("--shard '" + text + "': " + what);
+  };
+  const auto slash = text.find('/');
+  const auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 6 ||
+        part.find_first_not_of("0123456789") != std::string::npos)
+      throw bad("expected K/N, shard K (numbered from 0) of N, e.g. 0/4");
+    return std::stoi(part);
+  };
+  if (slash == std::string::npos)
+    throw bad("expected K/N, shard K (numbered from 0) of N, e.g. 0/4");
+  MapShard s;
+  s.index = number(text.substr(0, slash));
+  s.count = number(text.substr(slash + 1));
+  if (s.count < 1) throw bad("N must be at least 1");
+  if (s.index >= s.count)
+    throw bad("K must be 0 to " + std::to_string(s.count - 1) + " (shards are numbered from 0)");
+  return s;
+}
+
 MapAxis parseMapAxis(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -188,6 +237,7 @@ void checkMapSettings(const PreparedStudy& base, const MapSettings& s) {
   if (points > kMaxMapPoints)
     throw std::invalid_argument("the map has " + std::to_string(points) + " points; at most " +
                                 std::to_string(kMaxMapPoints));
+  if (s.shard) (void)shardPoints(static_cast<int>(points), *s.shard);
   if (s.max_speed) {
     if (s.speed_sweep.speeds_mps.empty())
       throw std::invalid_argument("--max-speed: the speed sweep has no speeds");
@@ -207,13 +257,22 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
   MapResult out;
   out.axes = s.axes;
   if (s.max_speed) out.speed_sweep = s.speed_sweep;
+  out.max_rounds = s.max_rounds;
   const int n0 = static_cast<int>(s.axes[0].values.size());
   const int n1 = A == 2 ? static_cast<int>(s.axes[1].values.size()) : 1;
-  const int K = n0 * n1;
+  const int G = n0 * n1;  // the grid's points
+  // The slice solved: grid points [B, B + K); the whole grid without a shard. Below, k is an
+  // index into the slice's points, B + k the point's grid index.
+  const std::pair<int, int> slice = s.shard ? shardPoints(G, *s.shard) : std::pair<int, int>{0, G};
+  const int B = slice.first, E = slice.second;
+  const int K = E - B;
+  out.shard = s.shard;
+  out.first_point = B;
   out.points.resize(static_cast<size_t>(K));
   out.prepared.resize(static_cast<size_t>(K));
-  for (int k = 0; k < K; ++k) {
-    MapPoint& p = out.points[static_cast<size_t>(k)];
+  for (int t = 0; t < K; ++t) {
+    MapPoint& p = out.points[static_cast<size_t>(t)];
+    const int k = B + t;
     p.index = {k % n0};
     p.values = {s.axes[0].values[static_cast<size_t>(k % n0)]};
     if (A == 2) {
@@ -276,19 +335,15 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
     report(p, true, "start");
   });
 
-  // Warm starts from the grid neighbours, round by round.
-  auto neighbours = [&](int k) {
+  // Warm starts from the grid neighbours in the slice, round by round (slice indices).
+  auto neighbours = [&](int t) {
     std::vector<int> nb;
-    const int i0 = k % n0, i1 = k / n0;
-    if (i0 > 0) nb.push_back(k - 1);
-    if (i0 + 1 < n0) nb.push_back(k + 1);
-    if (i1 > 0) nb.push_back(k - n0);
-    if (i1 + 1 < n1) nb.push_back(k + n0);
-    std::sort(nb.begin(), nb.end());
+    for (int j : mapNeighbours(n0, n1, B + t))
+      if (j >= B && j < E) nb.push_back(j - B);
     return nb;
   };
   std::vector<char> changed(static_cast<size_t>(K), 1);
-  const int max_rounds = s.max_rounds > 0 ? s.max_rounds : K;
+  const int max_rounds = s.max_rounds > 0 ? s.max_rounds : G;
   for (int round = 1; round <= max_rounds && !cancelled(); ++round) {
     std::vector<SweepPoint> prev(static_cast<size_t>(K));
     for (int k = 0; k < K; ++k)
@@ -314,7 +369,7 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
       // A point with a feasible gait only looks for a cheaper one: no feasibility phases.
       tried[static_cast<size_t>(t)] =
           solve(*out.prepared[static_cast<size_t>(i)], prev[static_cast<size_t>(j)].result.P, round,
-                j, !prev[static_cast<size_t>(i)].feasible);
+                B + j, !prev[static_cast<size_t>(i)].feasible);
       ran[static_cast<size_t>(t)] = 1;
     });
     std::vector<char> now(static_cast<size_t>(K), 0);
@@ -418,7 +473,7 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
       if (seen.insert(family).second) f.families.push_back(family);
     }
     if (point_results) {
-      f.result_file = "result-" + std::to_string(k) + ".json";
+      f.result_file = "result-" + std::to_string(map.first_point + k) + ".json";
       f.result_text = resultToJson(*prep, p.solve.result);
     }
   });
@@ -524,6 +579,17 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
   j["jobs"] = jobs;
   j["wall_time_s"] = map.wall_time_s;
   j["cancelled"] = map.cancelled;
+  if (map.shard) {  // a part of a map (run/map_shard.hpp merges them)
+    std::vector<int> held(K);
+    for (size_t k = 0; k < K; ++k) held[k] = map.first_point + static_cast<int>(k);
+    size_t grid_points = 1;
+    for (const MapAxis& a : map.axes) grid_points *= a.values.size();
+    j["shard"] = {{"index", map.shard->index},
+                  {"count", map.shard->count},
+                  {"points", held},
+                  {"grid_points", grid_points},
+                  {"max_rounds", map.max_rounds}};
+  }
   files.push_back({"map.csv", csv.str()});
   // Names from the URDF need not be UTF-8: replaced, as in result files, rather than refused.
   files.push_back({"map.json", j.dump(1, ' ', false, json::error_handler_t::replace) + "\n"});

@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "run/prepared_study.hpp"
@@ -50,6 +51,29 @@ Study studyWithSetting(const Study& study, const StanceChain& chain, const std::
 /// the format's own, each chain joint's four limits, and "joints.*.<limit>"), in file order.
 std::vector<std::string> mapKeys(const PreparedStudy& prepared);
 
+/// One of N deterministic slices of a map's grid (issue #16, part 3; run/map_shard.hpp merges
+/// them): shard `index`, numbered from 0 (0 … count − 1, as SLURM_ARRAY_TASK_ID of
+/// --array=0-(N-1)), holds the contiguous block [⌊index·P/count⌋, ⌊(index+1)·P/count⌋) of
+/// the P points in the point order (the first axis varying fastest), so that most of a
+/// point's warm-start neighbours are in its own slice.
+struct MapShard {
+  int index = 0;
+  int count = 1;
+};
+
+/// The first point and one past the last point of `shard` in a grid of `points` points.
+/// Throws std::invalid_argument naming --shard K/N unless 1 <= N <= points (no empty
+/// shard) and 0 <= K < N.
+std::pair<int, int> shardPoints(int points, const MapShard& shard);
+
+/// The grid neighbours of grid point k (one step along one axis) in a grid of n0 x n1 points
+/// (the first axis fastest; n1 = 1 for one axis), increasing.
+std::vector<int> mapNeighbours(int n0, int n1, int k);
+
+/// "K/N" (K from 0) into a shard; throws std::invalid_argument naming the text otherwise.
+/// The range against the grid is shardPoints' check.
+MapShard parseMapShard(const std::string& text);
+
 struct MapSettings {
   std::vector<MapAxis> axes;  ///< one or two
   int jobs = 1;
@@ -57,6 +81,9 @@ struct MapSettings {
   /// Also each point's largest feasible imposed speed (speed_sweep's grid and k-section).
   bool max_speed = false;
   SweepSettings speed_sweep;  ///< for max_speed; its jobs is ignored (one thread per point)
+  /// Only this slice's points, the warm-start schedule within it (a neighbour in another
+  /// slice is not a start); none: the whole grid.
+  std::optional<MapShard> shard;
 };
 
 struct MapPoint {
@@ -65,8 +92,8 @@ struct MapPoint {
   /// Why the point could not be posed (a value the study refuses there, a model that cannot
   /// be prepared); empty when it was solved.
   std::string error;
-  /// The kept solve; its warm_from is the index (in MapResult::points) of the neighbour it
-  /// started from, −1 for the point's own start.
+  /// The kept solve; its warm_from is the grid index (in a whole map's MapResult::points) of
+  /// the neighbour it started from, −1 for the point's own start.
   SweepPoint solve;
   /// With max_speed: the speed sweep's largest feasible speed and the smallest infeasible one
   /// above it (NaN when none).
@@ -80,6 +107,9 @@ struct MapResult {
   std::vector<MapAxis> axes;
   std::optional<SweepSettings> speed_sweep;  ///< with max_speed: the sweep each point had
   std::vector<MapPoint> points;              ///< the first axis varying fastest
+  std::optional<MapShard> shard;             ///< with a shard: points holds only its slice
+  int first_point = 0;                       ///< the grid index of points[0]
+  int max_rounds = 0;                        ///< the setting (0: as many as grid points)
   /// The points' studies, prepared (null where MapPoint::error says why).
   std::vector<std::shared_ptr<const PreparedStudy>> prepared;
   int rounds = 0;
@@ -96,16 +126,19 @@ using MapProgress = std::function<void(const MapPoint& point, bool kept, const c
 /// Throws std::invalid_argument for bad settings (no axis or more than two, an empty axis,
 /// the same key twice or a joint's limit with every joint's, a key studyWithSetting refuses at
 /// the grid's first value, more than 10,000 points, max_speed with speed.imposed_mps on an
-/// axis or without speeds, jobs < 1); runDesignMap checks them before anything else.
+/// axis or without speeds, jobs < 1, a shard shardPoints refuses); runDesignMap checks them
+/// before anything else.
 void checkMapSettings(const PreparedStudy& base, const MapSettings& settings);
 
 MapResult runDesignMap(const PreparedStudy& base, const MapSettings& settings,
                        const MapProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 /// The files of a map, as (file name, text): with `point_results`, result-<k>.json for each
-/// solved point k (its index in the points); then map.csv (one row per point, units in the
+/// solved point k (its index in the grid); then map.csv (one row per point, units in the
 /// headers) and map.json (the base study, the axes, every point with its figures and, under
-/// "solution", the result file's solution keys). `study_path` is recorded as $.study.
+/// "solution", the result file's solution keys). `study_path` is recorded as $.study. A
+/// shard's files hold its points only, and map.json a "shard" block (index, count, the grid
+/// indices of its points, grid_points, max_rounds): a part for mergeMapParts.
 std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& base,
                                                           const MapResult& map,
                                                           const std::string& study_path, int jobs,
