@@ -2,7 +2,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 2 REQUIRED)  # Debian libcli11-dev: the CLI's subcommands, options and help
 
-add_executable(gaitstudio-cli cli_main.cpp cli_init.cpp cli_inspect.cpp cli_optimize.cpp cli_sweep.cpp cli_map.cpp
+add_executable(gaitstudio-cli cli_main.cpp cli_init.cpp cli_inspect.cpp cli_optimize.cpp cli_sweep.cpp cli_map.cpp cli_shard.cpp
                               cli_export.cpp)
 target_link_libraries(gaitstudio-cli PRIVATE gaitstudio_engine nlohmann_json::nlohmann_json Threads::Threads
   CLI11::CLI11)

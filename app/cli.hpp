@@ -69,6 +69,13 @@ Command addOptimize(CLI::App& cli);
 Command addSweep(CLI::App& cli);
 Command addMap(CLI::App& cli);
 Command addExport(CLI::App& cli);
+Command addMerge(CLI::App& cli);
+
+/// map --emit-slurm (app/cli_shard.cpp): writes the Slurm job scripts for `shards` shards of
+/// the map `map_args` describes (its options, paths absolute) to `dir` and says how to submit
+/// them; returns the exit status.
+int emitSlurmScripts(const std::vector<std::string>& map_args, int shards, int cpus_per_task,
+                     const std::string& dir, const std::string& study_name);
 
 /// "wrote N files to DIR:" and their names (relative to DIR), wrapped, on stdout: every file
 /// a command wrote, named at its end.

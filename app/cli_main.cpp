@@ -139,7 +139,8 @@ int main(int argc, char** argv) {
   cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cli.get_formatter()->column_width(28);
   const std::vector<Command> commands = {addInit(cli),  addInspect(cli), addOptimize(cli),
-                                         addSweep(cli), addMap(cli),     addExport(cli)};
+                                         addSweep(cli), addMap(cli),     addMerge(cli),
+                                         addExport(cli)};
   // After the subcommands: they would inherit it.
   cli.footer(
       "Run 'gaitstudio-cli COMMAND --help' for a command's options.\n"
@@ -159,7 +160,8 @@ int main(int argc, char** argv) {
     for (const Command& c : commands) known = known || c.app->get_name() == argv[1];
     if (!known) {
       std::cerr << "gaitstudio-cli: unknown command '" << oneLine(argv[1])
-                << "' (init, inspect, optimize, sweep or export; see gaitstudio-cli --help)\n";
+                << "' (init, inspect, optimize, sweep, map, merge or export; see gaitstudio-cli "
+                   "--help)\n";
       return kExitBadInput;
     }
   }

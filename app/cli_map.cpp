@@ -25,12 +25,30 @@ struct MapOptions {
   std::vector<std::string> package_paths, vary;
   std::string out;  // empty: results/STUDY-NAME-map
   std::string max_speed_grid = "0.05:0.6:0.05";
+  std::string shard;   // "K/N"; empty: the whole map
+  int emit_slurm = 0;  // N > 0: write the Slurm scripts for N shards instead of solving
   MapSettings settings;
   bool quiet = false, list_keys = false, point_results = false;
   MapOptions() {
     settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
 };
+
+/// `map`'s options as each shard of --emit-slurm runs them: paths absolute, no --out.
+std::vector<std::string> mapArgsForShards(const MapOptions& o) {
+  std::error_code ec;
+  auto absolute = [&](const std::string& p) {
+    return fs::absolute(p, ec).lexically_normal().string();
+  };
+  std::vector<std::string> a = {"--study", absolute(o.study)};
+  for (const std::string& p : o.package_paths) a.insert(a.end(), {"--package-path", absolute(p)});
+  for (const std::string& v : o.vary) a.insert(a.end(), {"--vary", v});
+  if (o.settings.max_speed)
+    a.insert(a.end(), {"--max-speed", "--max-speed-grid", o.max_speed_grid});
+  a.insert(a.end(), {"--jobs", std::to_string(o.settings.jobs)});
+  if (o.point_results) a.push_back("--results");
+  return a;
+}
 
 int map(const MapOptions& o) {
   const auto prepared = PreparedStudy::loadFile(o.study, o.package_paths);
@@ -43,6 +61,11 @@ int map(const MapOptions& o) {
     if (o.vary.empty()) throw std::invalid_argument("--vary KEY=FROM:TO:STEP is required");
     if (o.vary.size() > 2) throw std::invalid_argument("--vary: a map varies one or two settings");
     for (const std::string& v : o.vary) settings.axes.push_back(parseMapAxis(v));
+    if (!o.shard.empty() && o.emit_slurm > 0)
+      throw std::invalid_argument(
+          "--shard with --emit-slurm: --emit-slurm N writes the job scripts whose tasks run "
+          "--shard K/N, give one or the other");
+    if (!o.shard.empty()) settings.shard = parseMapShard(o.shard);
     if (settings.max_speed) settings.speed_sweep.speeds_mps = parseSpeedRange(o.max_speed_grid);
   } catch (const std::invalid_argument& e) {
     std::string what = e.what();
@@ -58,24 +81,39 @@ int map(const MapOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  size_t points = 1;
+  for (const MapAxis& a : settings.axes) points *= a.values.size();
+  if (o.emit_slurm > 0 && static_cast<size_t>(o.emit_slurm) > points)
+    throw UsageError("--emit-slurm " + std::to_string(o.emit_slurm) + ": the map has " +
+                     std::to_string(points) + " point" + (points == 1 ? "" : "s") +
+                     ", so at most " + std::to_string(points) + " shards");
+  // A shard's part goes to shard-K of the map's folder, where --emit-slurm's scripts put it.
+  const fs::path map_dir = fs::path("results") / (fs::path(o.study).stem().string() + "-map");
   const std::string dir =
-      !o.out.empty()
-          ? o.out
-          : (fs::path("results") / (fs::path(o.study).stem().string() + "-map")).string();
+      !o.out.empty()   ? o.out
+      : settings.shard ? (map_dir / ("shard-" + std::to_string(settings.shard->index))).string()
+                       : map_dir.string();
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw std::invalid_argument("--out " + dir + ": not a folder");
   checkOutputFolder(dir);
+  if (o.emit_slurm > 0)
+    return emitSlurmScripts(mapArgsForShards(o), o.emit_slurm, settings.jobs, dir,
+                            fs::path(o.study).stem().string());
 
   installInterruptHandler();
-  size_t points = 1;
-  for (const MapAxis& a : settings.axes) points *= a.values.size();
   if (!o.quiet) {
     std::printf("map %s: %zu point%s (", o.study.c_str(), points, points == 1 ? "" : "s");
     for (size_t a = 0; a < settings.axes.size(); ++a)
       std::printf("%s%s: %zu values", a ? " x " : "", settings.axes[a].key.c_str(),
                   settings.axes[a].values.size());
-    std::printf(") on %d thread%s\n", settings.jobs, settings.jobs == 1 ? "" : "s");
+    std::printf(") on %d thread%s", settings.jobs, settings.jobs == 1 ? "" : "s");
+    if (settings.shard) {
+      const auto [first, end] = shardPoints(static_cast<int>(points), *settings.shard);
+      std::printf(", shard %d/%d: points %d to %d", settings.shard->index, settings.shard->count,
+                  first, end - 1);
+    }
+    std::printf("\n");
     std::fflush(stdout);
   }
   auto progress = [&](const MapPoint& p, bool kept, const char* phase) {
@@ -121,6 +159,7 @@ int map(const MapOptions& o) {
   }
   std::printf("%d of %zu points feasible", feasible, m.points.size());
   if (not_posed > 0) std::printf(" (%d could not be posed: map.csv says why)", not_posed);
+  if (m.shard) std::printf(" in shard %d/%d", m.shard->index, m.shard->count);
   std::printf("; %d warm-start round%s, %d solves, %ld evaluations; %.2f s\n", m.rounds,
               m.rounds == 1 ? "" : "s", m.solves, m.evaluations, m.wall_time_s);
   std::vector<std::string> written;
@@ -144,7 +183,11 @@ Command addMap(CLI::App& cli) {
       "timing.step_duration_s, speed.imposed_mps, joints.r_knee.effort_Nm, or every joint's\n"
       "joints.*.velocity_radps; --list-keys names them all). Writes map.csv and map.json\n"
       "(docs/design-studies.md). Exit 0: at least one point feasible; 1: none (or cancelled);\n"
-      "2: bad input.\n");
+      "2: bad input.\n"
+      "Beyond one machine: --shard K/N solves the K-th of N slices (K from 0; contiguous blocks\n"
+      "of the point order) into results/STUDY-NAME-map/shard-K; 'gaitstudio-cli merge' joins\n"
+      "the parts. --emit-slurm N writes Slurm job scripts for N shards and their merge instead\n"
+      "of solving (run DIR/submit-slurm.sh on the cluster).\n");
   c->add_option("--vary", o->vary, "A setting and its grid; give it once or twice")
       ->type_name("KEY=FROM:TO:STEP")
       ->expected(1)
@@ -170,6 +213,15 @@ Command addMap(CLI::App& cli) {
   c->add_flag("--results", o->point_results, "Also write each point's result file");
   c->add_flag("--list-keys", o->list_keys, "Print the keys --vary takes for the study, and exit");
   c->add_flag("--quiet", o->quiet, "No progress lines");
+  c->add_option("--shard", o->shard,
+                "Solve only slice K of N (K from 0), warm starts within it; writes a part for "
+                "'merge' (default --out: results/STUDY-NAME-map/shard-K)")
+      ->type_name("K/N");
+  c->add_option("--emit-slurm", o->emit_slurm,
+                "Write sbatch scripts for N shards and their merge to --out, and exit (no solve)")
+      ->type_name("N")
+      ->transform(decimalInteger())
+      ->check(CLI::Range(1, 10000));
   refuseEmpty(*c);
   return {c, [o] { return map(*o); }};
 }
