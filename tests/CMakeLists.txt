@@ -88,6 +88,32 @@ gaitstudio_test(test_sqp test_sqp.cpp)
 gaitstudio_test(test_design_map test_design_map.cpp THREADED "DesignMap.ATwoDimensional*:CliMap.*")
 target_link_libraries(test_design_map PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_design_map gaitstudio-cli)
+# Design maps beyond one machine (issue #16, part 3): the slicing rule, the merge, the CLI's
+# --shard, merge and --emit-slurm, all on one thread. SlurmCluster.* (label `cluster`) runs a
+# 3-shard map on a one-node Slurm cluster on localhost that the fixture
+# cluster.slurm_localhost_start / _stop (scripts/slurm-localhost, config in the build tree)
+# starts and stops; it skips, as the fixture does, when the Slurm programs are not installed.
+add_executable(test_map_shard test_map_shard.cpp)
+target_link_libraries(test_map_shard PRIVATE gaitstudio_engine GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_map_shard PRIVATE ${GAITSTUDIO_TEST_DEFS})
+gaitstudio_warnings(test_map_shard)
+add_dependencies(test_map_shard gaitstudio-cli)
+gtest_discover_tests(test_map_shard DISCOVERY_TIMEOUT 60 TEST_FILTER "-SlurmCluster.*")
+set(GAITSTUDIO_SLURM_DIR ${CMAKE_CURRENT_BINARY_DIR}/slurm-localhost)
+add_test(NAME cluster.slurm_localhost_start
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm-localhost start ${GAITSTUDIO_SLURM_DIR})
+add_test(NAME cluster.slurm_localhost_stop
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm-localhost stop ${GAITSTUDIO_SLURM_DIR})
+add_test(NAME SlurmCluster.AThreeShardMapsMergeIsTheSingleRunWhereverTheMergeDoesNotReportAPoint
+         COMMAND test_map_shard --gtest_filter=SlurmCluster.*)
+set_tests_properties(cluster.slurm_localhost_start PROPERTIES
+  FIXTURES_SETUP slurm_localhost SKIP_RETURN_CODE 77 LABELS cluster TIMEOUT 60)
+set_tests_properties(cluster.slurm_localhost_stop PROPERTIES
+  FIXTURES_CLEANUP slurm_localhost LABELS cluster TIMEOUT 60)
+set_tests_properties(SlurmCluster.AThreeShardMapsMergeIsTheSingleRunWhereverTheMergeDoesNotReportAPoint PROPERTIES
+  FIXTURES_REQUIRED slurm_localhost LABELS cluster TIMEOUT 300
+  ENVIRONMENT SLURM_CONF=${GAITSTUDIO_SLURM_DIR}/slurm.conf
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 gaitstudio_test(test_solver test_solver.cpp THREADED "Solver.Cancel*")
 gaitstudio_test(test_study test_study.cpp)
 target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json)
