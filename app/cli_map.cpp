@@ -214,8 +214,7 @@ Command addMap(CLI::App& cli) {
   c->add_flag("--list-keys", o->list_keys, "Print the keys --vary takes for the study, and exit");
   c->add_flag("--quiet", o->quiet, "No progress lines");
   c->add_option("--shard", o->shard,
-                "Solve only slice K of N (K from 0), warm starts within it; writes a part for "
-                "'merge' (default --out: results/STUDY-NAME-map/shard-K)")
+                "Solve only slice K of N (K from 0) and write it as a part for 'merge'")
       ->type_name("K/N");
   c->add_option("--emit-slurm", o->emit_slurm,
                 "Write sbatch scripts for N shards and their merge to --out, and exit (no solve)")
