@@ -147,7 +147,9 @@ TEST(MapShard, TheSlicesPartitionTheGridInContiguousBlocksAndBadOnesAreRefused) 
   const MapShard s = parseMapShard("2/5");
   EXPECT_EQ(s.index, 2);
   EXPECT_EQ(s.count, 5);
-  for (const auto& [text, expect] : std::vector<std::pair<std::string, std::string>>{
+  // (A pair, not a structured binding: clang 14 cannot capture a binding in the lambdas.)
+  for (const std::pair<std::string, std::string>& bad :
+       std::vector<std::pair<std::string, std::string>>{
            {"", "expected K/N"},
            {"3", "expected K/N"},
            {"1-3", "expected K/N"},
@@ -159,8 +161,8 @@ TEST(MapShard, TheSlicesPartitionTheGridInContiguousBlocksAndBadOnesAreRefused) 
            {"3/3", "--shard '3/3': K must be 0 to 2 (shards are numbered from 0)"},
            {"0/0", "--shard '0/0': N must be at least 1"},
        }) {
-    EXPECT_NE(refusal([&] { (void)parseMapShard(text); }).find(expect), std::string::npos)
-        << "'" << text << "': " << refusal([&] { (void)parseMapShard(text); });
+    const std::string msg = refusal([&] { (void)parseMapShard(bad.first); });
+    EXPECT_NE(msg.find(bad.second), std::string::npos) << "'" << bad.first << "': " << msg;
   }
   // The grid neighbours the merge reports across borders: one step along one axis.
   EXPECT_EQ(mapNeighbours(3, 2, 0), (std::vector<int>{1, 3}));
