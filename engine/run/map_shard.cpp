@@ -18,9 +18,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A part's map.json is held beside it, not in it: a struct with a json member has an implicit
+// destructor that clang-tidy (bugprone-exception-escape) sees throwing, as json's may.
 struct Part {
   std::string dir, json_path;
-  json j;
+  const json* doc = nullptr;  // the parsed map.json
+  [[nodiscard]] const json& j() const { return *doc; }
   std::string csv_header;
   std::vector<std::string> csv_rows;
   MapShard shard;
@@ -56,9 +59,10 @@ int intAt(const json& j, const char* key, const std::string& file, const std::st
   return j[key].get<int>();
 }
 
-Part readPart(const std::string& dir) {
-  Part p;
+/// Fills `p` and `doc`, its parsed map.json.
+void readPart(const std::string& dir, Part& p, json& doc) {
   p.dir = dir;
+  p.doc = &doc;
   p.json_path = (fs::path(dir) / "map.json").string();
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::invalid_argument(dir + ": not a folder");
@@ -67,11 +71,11 @@ Part readPart(const std::string& dir) {
   const std::string& file = p.json_path;
   const std::string text = readTextFile(file, 2048, "map");
   try {
-    p.j = json::parse(text);
+    doc = json::parse(text);
   } catch (const json::exception& e) {
     throw std::invalid_argument(file + ": not JSON (" + e.what() + ")");
   }
-  const json& j = p.j;
+  const json& j = doc;
   if (!j.is_object() || !j.contains("format") || j["format"] != "gaitstudio.map")
     throw std::invalid_argument(file + ": not a map file (its format is not gaitstudio.map)");
   if (!j.contains("version") || j["version"] != 1)
@@ -107,22 +111,22 @@ Part readPart(const std::string& dir) {
     throw std::invalid_argument(csv_path + ": " + std::to_string(p.csv_rows.size()) +
                                 " rows, but map.json has " + std::to_string(j["points"].size()) +
                                 " points");
-  return p;
 }
 
 }  // namespace
 
 MergedMap mergeMapParts(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw std::invalid_argument("merge: no part folders given");
-  std::vector<Part> parts;
-  parts.reserve(dirs.size());
-  for (const std::string& d : dirs) parts.push_back(readPart(d));
+  std::vector<Part> parts(dirs.size());
+  std::vector<json> docs(
+      dirs.size());  // the parts' map.json, where Part::doc points (never resized)
+  for (size_t i = 0; i < dirs.size(); ++i) readPart(dirs[i], parts[i], docs[i]);
 
   // Every part of one map: the first part's settings.
   const Part& ref = parts.front();
-  const json& r = ref.j;
+  const json& r = ref.j();
   for (const Part& p : parts) {
-    const json& j = p.j;
+    const json& j = p.j();
     const std::string& f = p.json_path;
     auto differs = [&](const char* key) {
       return j.contains(key) != r.contains(key) || (j.contains(key) && j[key] != r[key]);
@@ -159,9 +163,9 @@ MergedMap mergeMapParts(const std::vector<std::string>& dirs) {
   std::map<int, const Part*> by_index;
   for (Part& p : parts) {
     const std::string& f = p.json_path;
-    if (p.j["shard"]["grid_points"] != grid)
+    if (p.j()["shard"]["grid_points"] != grid)
       throw std::invalid_argument(f + ": $.shard.grid_points is " +
-                                  p.j["shard"]["grid_points"].dump() + ", but its axes have " +
+                                  p.j()["shard"]["grid_points"].dump() + ", but its axes have " +
                                   std::to_string(grid) + " points");
     std::pair<int, int> range;
     try {
@@ -177,13 +181,13 @@ MergedMap mergeMapParts(const std::vector<std::string>& dirs) {
                                   it->second->json_path + " is that shard too)");
     std::vector<int> expected;
     for (int k = p.first; k < p.end; ++k) expected.push_back(k);
-    const json& held = p.j["shard"]["points"];
+    const json& held = p.j()["shard"]["points"];
     if (held != json(expected))
       throw std::invalid_argument(f + ": shard " + shardName(p.shard) + " should hold points " +
                                   std::to_string(p.first) + " to " + std::to_string(p.end - 1) +
                                   " of the " + std::to_string(grid) +
                                   " (the slicing rule), but $.shard.points is " + held.dump());
-    const json& pts = p.j["points"];
+    const json& pts = p.j()["points"];
     if (pts.size() != expected.size())
       throw std::invalid_argument(f + ": $.points has " + std::to_string(pts.size()) +
                                   " points, but $.shard.points names " +
@@ -213,7 +217,7 @@ MergedMap mergeMapParts(const std::vector<std::string>& dirs) {
   MergedMap out;
   out.shards = N;
   out.points = grid;
-  json m = by_index.at(0)->j;
+  json m = by_index.at(0)->j();
   m.erase("shard");
   json points = json::array();
   json part_list = json::array();
@@ -224,7 +228,7 @@ MergedMap mergeMapParts(const std::vector<std::string>& dirs) {
   bool cancelled = false;
   std::vector<int> shard_of(static_cast<size_t>(grid));
   for (const auto& [index, p] : by_index) {
-    const json& j = p->j;
+    const json& j = p->j();
     for (int k = p->first; k < p->end; ++k) shard_of[static_cast<size_t>(k)] = index;
     for (size_t i = 0; i < j["points"].size(); ++i) {
       const json& pt = j["points"][i];
