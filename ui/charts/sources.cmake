@@ -6,4 +6,8 @@ target_sources(gaitstudio_ui PRIVATE
   charts/sweep_chart.cpp
   charts/chart_export.cpp
   charts/time_chart_view.cpp
+  charts/map_chart.cpp
 )
+# The map chart reads map.json documents (its header names nlohmann::json).
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(gaitstudio_ui PUBLIC nlohmann_json::nlohmann_json)
