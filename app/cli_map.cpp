@@ -1,16 +1,19 @@
 // gaitstudio-cli map: a design study, the base study with one or two settings varied over a
 // grid (issue #16), on N threads.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
 #include "run/design_map.hpp"
 #include "run/sweep.hpp"
@@ -26,7 +29,8 @@ struct MapOptions {
   std::string out;  // empty: results/STUDY-NAME-map
   std::string max_speed_grid = "0.05:0.6:0.05";
   MapSettings settings;
-  bool quiet = false, list_keys = false, point_results = false;
+  bool quiet = false, list_keys = false, point_results = false, plots = false;
+  std::vector<std::string> metrics;  // --metric; empty: J, and with --max-speed the speed
   MapOptions() {
     settings.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
@@ -66,6 +70,20 @@ int map(const MapOptions& o) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw std::invalid_argument("--out " + dir + ": not a folder");
   checkOutputFolder(dir);
+  std::optional<PlotSession> plot_session;  // before the solves, like sweep
+  std::vector<std::string> metrics;
+  if (o.plots) {
+    plot_session.emplace();
+    std::vector<std::string> asked = o.metrics;
+    if (asked.empty()) asked = {"cost_J_N2ms"};
+    if (o.metrics.empty() && settings.max_speed) asked.push_back("largest_feasible_speed_mps");
+    for (const std::string& m : asked) {
+      if (std::find(metrics.begin(), metrics.end(), m) == metrics.end()) metrics.push_back(m);
+    }
+    std::vector<std::string> joints;
+    for (const ChainJoint& cj : prepared->chain().joints()) joints.push_back(cj.name);
+    plot_session->checkMapMetrics(metrics, joints, settings.max_speed);
+  }
 
   installInterruptHandler();
   size_t points = 1;
@@ -109,6 +127,14 @@ int map(const MapOptions& o) {
   std::vector<std::pair<std::string, std::string>> files;
   for (auto& [name, text] : mapFiles(*prepared, m, o.study, settings.jobs, o.point_results))
     files.push_back({(fs::path(dir) / name).string(), std::move(text)});
+  if (plot_session) {  // drawn from map.json, as from the file later; written with it
+    const std::string map_json = (fs::path(dir) / "map.json").string();
+    const auto doc = std::find_if(files.begin(), files.end(),
+                                  [&](const auto& f) { return f.first == map_json; });
+    if (doc == files.end()) throw std::logic_error("map: no map.json to draw the plots from");
+    auto plots = plot_session->mapPlots(doc->second, metrics, dir);
+    for (auto& plot : plots) files.push_back(std::move(plot));
+  }
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw std::runtime_error(dir + ": cannot create the output folder");
@@ -143,8 +169,11 @@ Command addMap(CLI::App& cli) {
       "not depend on --jobs. KEY is a study field by its key (contact.sole_length_m,\n"
       "timing.step_duration_s, speed.imposed_mps, joints.r_knee.effort_Nm, or every joint's\n"
       "joints.*.velocity_radps; --list-keys names them all). Writes map.csv and map.json\n"
-      "(docs/design-studies.md). Exit 0: at least one point feasible; 1: none (or cancelled);\n"
-      "2: bad input.\n");
+      "(docs/design-studies.md); with --plots also map-METRIC.png and .svg: a line chart for\n"
+      "one setting, a heat map for two. --metric takes cost_J_N2ms, largest_feasible_speed_mps\n"
+      "(with --max-speed), max_torque_fraction[:JOINT], max_rate_fraction[:JOINT],\n"
+      "half_step_length_m, min_cop_margin_m. Exit 0: at least one point feasible; 1: none (or\n"
+      "cancelled); 2: bad input.\n");
   c->add_option("--vary", o->vary, "A setting and its grid; give it once or twice")
       ->type_name("KEY=FROM:TO:STEP")
       ->expected(1)
@@ -168,6 +197,16 @@ Command addMap(CLI::App& cli) {
   c->add_option("--out", o->out, "The output folder (default: results/STUDY-NAME-map)")
       ->type_name("DIR");
   c->add_flag("--results", o->point_results, "Also write each point's result file");
+  CLI::Option* plots = c->add_flag(
+      "--plots", o->plots,
+      "Also write the map's charts as PNG and SVG (default: J; with --max-speed also the "
+      "largest feasible speed); drawn offscreen");
+  c->add_option("--metric", o->metrics,
+                "The charts' metrics, instead of the default (repeat it or give a comma list)")
+      ->type_name("NAME")
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->needs(plots);
   c->add_flag("--list-keys", o->list_keys, "Print the keys --vary takes for the study, and exit");
   c->add_flag("--quiet", o->quiet, "No progress lines");
   refuseEmpty(*c);

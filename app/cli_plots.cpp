@@ -2,9 +2,14 @@
 
 #include <QApplication>
 
-#include <cstdio>
+#include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <stdexcept>
+
+#include "cli.hpp"
 #include "ui/charts/chart_export.hpp"
+#include "ui/charts/map_chart.hpp"
 #include "ui/core/gait_view_data.hpp"
 
 namespace gs::cli {
@@ -45,6 +50,24 @@ std::vector<std::pair<std::string, std::string>> PlotSession::resultPlots(
 std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(
     const SweepResult& sweep, const std::string& dir) const {
   return ui::renderSweepPlots(sweep, dir);
+}
+
+void PlotSession::checkMapMetrics(const std::vector<std::string>& metrics,
+                                  const std::vector<std::string>& joints, bool max_speed) const {
+  for (const std::string& m : metrics) {
+    try {
+      ui::checkMapMetric(m, joints, max_speed);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--metric: ") + e.what());
+    }
+  }
+}
+
+std::vector<std::pair<std::string, std::string>> PlotSession::mapPlots(
+    const std::string& map_json, const std::vector<std::string>& metrics,
+    const std::string& dir) const {
+  const nlohmann::json map = nlohmann::json::parse(map_json);
+  return ui::renderMapPlots(map, metrics, dir);
 }
 
 }  // namespace gs::cli

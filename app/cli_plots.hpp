@@ -1,5 +1,5 @@
 #pragma once
-// --plots: the charts of ui/charts/ rendered headless for optimize and sweep. Built only with
+// --plots: the charts of ui/charts/ rendered headless for optimize, sweep and map. Built only with
 // the Qt layer (GAITSTUDIO_BUILD_APP); without it, --plots is refused as a usage error.
 
 #include <memory>
@@ -32,6 +32,15 @@ class PlotSession {
   /// sweep's J-against-speed chart (ui::renderSweepPlots); writes nothing.
   std::vector<std::pair<std::string, std::string>> sweepPlots(const SweepResult& sweep,
                                                               const std::string& dir) const;
+  /// map's --metric names checked for a map of the chain's `joints` (with or without
+  /// --max-speed): throws UsageError naming the bad one and the valid ones.
+  void checkMapMetrics(const std::vector<std::string>& metrics,
+                       const std::vector<std::string>& joints, bool max_speed) const;
+  /// map's charts of `metrics` from its map.json text (ui::renderMapPlots): map-<metric>.png
+  /// and .svg in `dir`; writes nothing.
+  std::vector<std::pair<std::string, std::string>> mapPlots(const std::string& map_json,
+                                                            const std::vector<std::string>& metrics,
+                                                            const std::string& dir) const;
 
  private:
   struct Qt;

@@ -21,4 +21,11 @@ std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(const S
   return {};
 }
 
+void PlotSession::checkMapMetrics(const std::vector<std::string>&, const std::vector<std::string>&,
+                                  bool) const {}
+std::vector<std::pair<std::string, std::string>> PlotSession::mapPlots(
+    const std::string&, const std::vector<std::string>&, const std::string&) const {
+  return {};
+}
+
 }  // namespace gs::cli

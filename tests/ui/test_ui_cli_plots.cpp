@@ -1,7 +1,7 @@
 // gaitstudio-cli … --plots, run as a user would, without a display (QT_QPA_PLATFORM and
-// DISPLAY removed from its environment): the plot files appear next to the results and
-// decode; bad input exits 2 writing nothing; a plot that cannot be written takes the result
-// files down with it (one all-or-nothing group).
+// DISPLAY removed from its environment): the plot files of optimize, sweep and map appear
+// next to the results and decode; bad input (a bad --metric too) exits 2 writing nothing; a
+// plot that cannot be written takes the result files down with it (one all-or-nothing group).
 
 #include <QtTest>
 
@@ -139,6 +139,82 @@ class TestCliPlots : public QObject {
              qPrintable(r.out));
     for (const std::string& n : written)
       QVERIFY2(r.out.contains(QString::fromStdString(" " + n)), n.c_str());
+  }
+
+  void mapWritesItsPlots() {
+    json j = paperStudy();
+    j["timing"]["samples"] = 30;  // a coarser grid keeps the test short
+    const QString study = writeStudy("coarse-map.json", j);
+    // 2-D, two metrics given as a comma list: heat maps.
+    Run r =
+        cli({"map", "--vary", "contact.sole_length_m=0.16:0.18:0.02", "--vary",
+             "joints.*.velocity_radps=4:5:1", "--jobs", "2", "--plots", "--metric",
+             "cost_J_N2ms,max_torque_fraction:r_knee", "--quiet", "--out", "mp", "--study", study});
+    QVERIFY2(r.status == 0, qPrintable(r.err + r.out));
+    QCOMPARE(r.err, QString());
+    const std::vector<std::string> expected = {"map-cost_J_N2ms.png",
+                                               "map-cost_J_N2ms.svg",
+                                               "map-max_torque_fraction-r_knee.png",
+                                               "map-max_torque_fraction-r_knee.svg",
+                                               "map.csv",
+                                               "map.json"};
+    QCOMPARE(namesIn(dir() / "mp"), expected);
+    QVERIFY2(r.out.contains(QStringLiteral("wrote 6 files to mp:")), qPrintable(r.out));
+    for (const std::string& n : expected) {
+      QVERIFY2(r.out.contains(QString::fromStdString(" " + n)), n.c_str());
+      if (n.ends_with(".png")) {
+        const QImage image = QImage::fromData(QByteArray::fromStdString(slurp(dir() / "mp" / n)));
+        QCOMPARE(image.size(), QSize(1920, 1200));
+      } else if (n.ends_with(".svg")) {
+        QVERIFY2(wellFormedSvg(slurp(dir() / "mp" / n)), n.c_str());
+      }
+    }
+    QVERIFY(slurp(dir() / "mp" / "map-max_torque_fraction-r_knee.svg").find("r_knee") !=
+            std::string::npos);
+    // 1-D, the default metric: a line chart of J.
+    r = cli({"map", "--vary", "contact.sole_length_m=0.16:0.18:0.02", "--jobs", "2", "--plots",
+             "--quiet", "--out", "line", "--study", study});
+    QVERIFY2(r.status == 0, qPrintable(r.err + r.out));
+    QCOMPARE(namesIn(dir() / "line"),
+             (std::vector<std::string>{"map-cost_J_N2ms.png", "map-cost_J_N2ms.svg", "map.csv",
+                                       "map.json"}));
+  }
+
+  void aBadMetricExitsTwoAndWritesNothing() {
+    struct Bad {
+      QStringList args;
+      QString expect;
+    };
+    const QList<Bad> runs = {
+        {{"--plots", "--metric", "energy"}, "--metric: metric 'energy' is not one of"},
+        {{"--plots", "--metric", "cost_J_N2ms,max_torque_fraction:r_kne"}, "no joint 'r_kne'"},
+        {{"--plots", "--metric", "largest_feasible_speed_mps"}, "without --max-speed"},
+        {{"--metric", "cost_J_N2ms"}, "--plots"},
+    };
+    for (const Bad& b : runs) {
+      const QStringList args =
+          QStringList{"map", "--vary", "contact.sole_length_m=0.16:0.18:0.02", "--out", "badmap"} +
+          b.args;
+      const Run r = cli(args);
+      QVERIFY2(r.status == 2, qPrintable(args.join(' ') + ": " + r.err));
+      QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+      QVERIFY2(r.err.contains(b.expect), qPrintable(r.err));
+      QVERIFY(!fs::exists(dir() / "badmap"));
+    }
+  }
+
+  void aMapPlotThatCannotBeWrittenTakesTheMapWithIt() {
+    json j = paperStudy();
+    j["timing"]["samples"] = 30;
+    fs::create_directories(dir() / "mblocked" / "map-cost_J_N2ms.svg");
+    std::ofstream(dir() / "mblocked" / "map.csv") << "earlier map";
+    const Run r = cli({"map", "--vary", "contact.sole_length_m=0.18", "--plots", "--quiet", "--out",
+                       "mblocked", "--study", writeStudy("coarse-one.json", j)});
+    QCOMPARE(r.status, 2);
+    QVERIFY2(r.err.contains(QStringLiteral("map-cost_J_N2ms.svg")), qPrintable(r.err));
+    QCOMPARE(namesIn(dir() / "mblocked"),
+             (std::vector<std::string>{"map-cost_J_N2ms.svg", "map.csv"}));
+    QCOMPARE(slurp(dir() / "mblocked" / "map.csv"), std::string("earlier map"));
   }
 
   void badInputExitsTwoAndWritesNothing() {
