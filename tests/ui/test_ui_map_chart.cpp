@@ -135,6 +135,7 @@ class TestMapChart : public QObject {
     for (std::size_t k = 0; k < 6; ++k) {
       if (k == 4) continue;  // not posed: no sweep
       m["points"][k]["largest_feasible_speed_mps"] = speeds[k];
+      m["points"][k]["smallest_infeasible_speed_mps"] = k == 2 ? json() : json(0.6);
       m["points"][k]["speed_sweep_solves"] = 5;
     }
     m["points"][3]["feasible"] = false;  // infeasible at its own speed, feasible at others
@@ -145,6 +146,13 @@ class TestMapChart : public QObject {
     QVERIFY(!d.points[1].feasible);
     QCOMPARE(d.points[1].state, MapPointState::Solved);  // swept, none found: infeasible
     QCOMPARE(d.points[4].state, MapPointState::NotPosed);
+    // Feasible at the top of the speed grid: the value is a lower bound.
+    QVERIFY(d.points[2].lower_bound);
+    QVERIFY(!d.points[0].lower_bound && !d.points[1].lower_bound);
+    const QByteArray svg = renderMapChart(d, ExportFormat::Svg);
+    QVERIFY(svg.contains("≥ 0.4500"));
+    QVERIFY(svg.contains("may be higher"));
+    QVERIFY(svg.contains("no feasible speed found"));
   }
 
   void aBadMetricOrFileIsRefusedInWords() {
@@ -240,6 +248,18 @@ class TestMapChart : public QObject {
     w.setPoint(4, {6.1, true, MapPointState::Solved, QStringLiteral("converged")});
     QVERIFY(w.data().drawnFeasible(4));
     QVERIFY_THROWS_EXCEPTION(std::out_of_range, w.setPoint(6, {}));
+
+    // A small widget: the layout fits inside it, and the mapping holds.
+    w.resize(480, 300);
+    const MapChartGeometry small = mapChartGeometry(w.data(), QRectF(0, 0, 480, 300));
+    QVERIFY(QRectF(0, 0, 480, 300).contains(small.plot_px));
+    QVERIFY(QRectF(0, 0, 480, 300).contains(small.colour_bar_px));
+    QVERIFY(small.plot_px.width() > 150 && small.plot_px.height() > 100);
+    for (int k = 0; k < 6; ++k)
+      QCOMPARE(w.pointAt(small.cellRect(k % 2, k / 2).center().toPoint()), std::optional<int>(k));
+    QDir().mkpath(GAITSTUDIO_TEST_OUTPUT_DIR);
+    QVERIFY(w.grab().save(
+        QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath(QStringLiteral("map-chart-widget-480x300.png"))));
   }
 
   void thePictureShowsColoursAndHatching() {
@@ -285,6 +305,41 @@ class TestMapChart : public QObject {
     QVERIFY(svg.contains("sole length (m)"));
     QVERIFY(svg.contains("J (N² m s)"));
     QVERIFY(svg.contains("infeasible"));
+  }
+
+  void aLargeGridThinsItsLabels() {
+    // 40 x 25 cells: too narrow for every label and for the values inside the cells.
+    std::vector<double> x, y;
+    for (int i = 0; i < 40; ++i) x.push_back(1000 + i);
+    for (int j = 0; j < 25; ++j) y.push_back(0.5 + 0.02 * j);
+    MapChartData d = pendingMapChartData(
+        {{"timing.samples", {}, x}, {"contact.sole_length_m", {}, y}}, "cost_J_N2ms");
+    for (int j = 0; j < 25; ++j) {
+      for (int i = 0; i < 40; ++i) {
+        const bool feasible = i + j < 40;
+        d.points[static_cast<std::size_t>(d.pointIndex(i, j))] = {
+            5.0 + 0.1 * i + 0.2 * j,
+            feasible,
+            (i * j) % 17 == 3 ? MapPointState::NotPosed : MapPointState::Solved,
+            {}};
+      }
+    }
+    d.points[10].state = MapPointState::Pending;
+    const QByteArray svg = renderMapChart(d, ExportFormat::Svg);
+    int x_labels = 0, y_labels = 0;
+    for (double v : x) x_labels += svg.contains(">" + QByteArray::number(v) + "<") ? 1 : 0;
+    for (double v : y) y_labels += svg.contains(">" + QByteArray::number(v, 'f', 2) + "<") ? 1 : 0;
+    QVERIFY2(x_labels >= 5 && x_labels < 40, qPrintable(QString::number(x_labels)));
+    QVERIFY2(y_labels >= 5 && y_labels < 25, qPrintable(QString::number(y_labels)));
+    QVERIFY(svg.contains(">1000<"));  // the first is always labelled
+    QVERIFY(svg.contains(">0.50<"));  // with the decimals of the whole grid
+    QVERIFY(svg.contains("not solved yet"));
+    QVERIFY(!svg.contains(">5.000<"));  // no values in cells this small
+    const QByteArray bytes = renderMapChart(d, ExportFormat::Png);
+    QDir().mkpath(GAITSTUDIO_TEST_OUTPUT_DIR);
+    QFile out(QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath(QStringLiteral("map-chart-40x25.png")));
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write(bytes);
   }
 
   void aOneDimensionalMapIsALineChart() {

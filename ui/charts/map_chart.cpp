@@ -104,9 +104,10 @@ QString metricLabel(const Metric& m) {
   if (m.base == "cost_J_N2ms") return QStringLiteral("J (N² m s)");
   if (m.base == "largest_feasible_speed_mps") return QStringLiteral("largest feasible speed (m/s)");
   if (m.base == "max_torque_fraction")
-    return QStringLiteral("max |Γ| / effort limit, %1 (–)").arg(joint);
+    return QStringLiteral("peak |Γ| / effort limit, %1 (–)").arg(joint);
   if (m.base == "max_rate_fraction")
-    return QStringLiteral("max |q̇| / velocity limit, %1 (–)").arg(joint);
+    // Not "q̇": a combining dot is drawn astray in rotated text.
+    return QStringLiteral("peak |dq/dt| / velocity limit, %1 (–)").arg(joint);
   if (m.base == "half_step_length_m") return QStringLiteral("half-step length d (m)");
   return QStringLiteral("min CoP margin (m)");
 }
@@ -230,18 +231,34 @@ int labelStride(int n, double spacing_px, double label_px) {
   return std::max(1, static_cast<int>(std::ceil((label_px + 10.0) / spacing_px)));
 }
 
+/// An upward triangle centred on `at` (a lower bound: "may be higher").
+void drawTriangle(QPainter& p, const QPointF& at, double r) {
+  const QPointF pts[3] = {at + QPointF(0, -r), at + QPointF(r * 0.95, r * 0.7),
+                          at + QPointF(-r * 0.95, r * 0.7)};
+  p.drawPolygon(pts, 3);
+}
+
 struct LegendEntry {
-  enum Kind { Swatch, Line, DashedLine, FilledDot, HollowDot, Cross } kind;
+  enum Kind { Swatch, Line, DashedLine, FilledDot, HollowDot, Cross, Triangle } kind;
   Look look = Look::Colour;
   QString text;
 };
 
+/// The legend's entries in one row centred in `band`; a row wider than the band (a small
+/// widget) is drawn in a smaller font, down to 8 pixels.
 void paintLegend(QPainter& p, const QRectF& band, const std::vector<LegendEntry>& entries) {
-  const QFontMetricsF fm(p.font());
   const double sw = 22, gap = 6, between = 22;
-  double total = 0;
-  for (const LegendEntry& e : entries) total += sw + gap + fm.horizontalAdvance(e.text) + between;
-  total -= between;
+  auto width = [&](const QFontMetricsF& fm) {
+    double total = -between;
+    for (const LegendEntry& e : entries) total += sw + gap + fm.horizontalAdvance(e.text) + between;
+    return total;
+  };
+  QFont font = p.font();
+  while (font.pixelSize() > 8 && width(QFontMetricsF(font)) > band.width() - 16)
+    font.setPixelSize(font.pixelSize() - 1);
+  p.setFont(font);
+  const QFontMetricsF fm(font);
+  const double total = width(fm);
   double x = band.center().x() - total / 2;
   const double cy = band.center().y();
   for (const LegendEntry& e : entries) {
@@ -273,6 +290,11 @@ void paintLegend(QPainter& p, const QRectF& band, const std::vector<LegendEntry>
         p.setBrush(Qt::white);
         p.drawEllipse(QPointF(mark.center().x(), cy), 4.5, 4.5);
         break;
+      case LegendEntry::Triangle:
+        p.setPen(QPen(kAxis, 1.0));
+        p.setBrush(e.look == Look::Colour ? kLine : kAxis);
+        drawTriangle(p, QPointF(mark.center().x(), cy), 6.0);
+        break;
       case LegendEntry::Cross:
         p.setPen(QPen(QColor("#777777"), 1.8));
         p.drawLine(QPointF(mark.center().x() - 4.5, cy - 4.5),
@@ -292,13 +314,22 @@ void paintLegend(QPainter& p, const QRectF& band, const std::vector<LegendEntry>
 
 struct Present {
   bool colour = false, infeasible = false, no_value = false, pending = false;
+  bool infeasible_without_value = false;  // 1-D: drawn at the bottom
+  bool lower_bound = false;
 };
 Present present(const MapChartData& d) {
   Present s;
   for (int k = 0; k < static_cast<int>(d.points.size()); ++k) {
     switch (lookOf(d, k)) {
-      case Look::Colour: s.colour = true; break;
-      case Look::Infeasible: s.infeasible = true; break;
+      case Look::Colour:
+        s.colour = true;
+        if (d.points[static_cast<std::size_t>(k)].lower_bound) s.lower_bound = true;
+        break;
+      case Look::Infeasible:
+        s.infeasible = true;
+        if (!std::isfinite(d.points[static_cast<std::size_t>(k)].value))
+          s.infeasible_without_value = true;
+        break;
       case Look::NoValue: s.no_value = true; break;
       case Look::Blank: s.pending = true; break;
     }
@@ -343,9 +374,14 @@ Bands bands(const QRectF& target, double left, double right, double bottom) {
   return b;
 }
 
-std::vector<std::pair<double, QString>> colourBarTicks(double lo, double hi) {
+/// About one tick per 45 pixels of `length_px`, from 2 to 6 (NaN: 6).
+int tickCount(double length_px) {
+  return std::isfinite(length_px) ? std::clamp(static_cast<int>(length_px / 45.0), 2, 6) : 6;
+}
+
+std::vector<std::pair<double, QString>> colourBarTicks(double lo, double hi, int count = 6) {
   double step = 1;
-  std::vector<double> t = niceTicks(lo, hi, 6, &step);
+  std::vector<double> t = niceTicks(lo, hi, count, &step);
   std::vector<std::pair<double, QString>> out;
   for (double v : t) out.emplace_back(v, tickText(v, step));
   return out;
@@ -574,6 +610,8 @@ void fillPoints(MapChartData& d, const Metric& m, const json& points) {
       if (c.state == MapPointState::Solved && p.contains("largest_feasible_speed_mps")) {
         c.value = number(p["largest_feasible_speed_mps"]);
         c.feasible = std::isfinite(c.value);
+        c.lower_bound =
+            c.feasible && !std::isfinite(number(p.value("smallest_infeasible_speed_mps", json())));
       } else {
         c.state = c.state == MapPointState::Solved ? MapPointState::NotPosed : c.state;
         c.feasible = false;
@@ -721,10 +759,21 @@ void paint2D(QPainter& p, const MapChartData& d, const MapChartGeometry& g,
       const double v = d.points[static_cast<std::size_t>(k)].value;
       const QColor c = look == Look::Colour ? colourOf(v) : QColor();
       paintCell(p, r, look, c);
+      const double luma = 0.299 * c.redF() + 0.587 * c.greenF() + 0.114 * c.blueF();
+      const QColor ink = luma < 0.5 ? QColor(Qt::white) : QColor(Qt::black);
       if (look == Look::Colour && values_fit) {
-        const double luma = 0.299 * c.redF() + 0.587 * c.greenF() + 0.114 * c.blueF();
-        p.setPen(luma < 0.5 ? Qt::white : Qt::black);
-        p.drawText(r, Qt::AlignCenter, cellText(v));
+        p.setPen(ink);
+        p.drawText(
+            r, Qt::AlignCenter,
+            (d.points[static_cast<std::size_t>(k)].lower_bound ? QStringLiteral("≥ ") : QString()) +
+                cellText(v));
+      }
+      if (look == Look::Colour && d.points[static_cast<std::size_t>(k)].lower_bound) {
+        const double rt = std::clamp(std::min(r.width(), r.height()) * 0.12, 2.5, 6.0);
+        p.setPen(Qt::NoPen);
+        p.setBrush(ink);
+        drawTriangle(p, QPointF(r.right() - rt - 3, r.top() + rt + 3), rt);
+        p.setBrush(Qt::NoBrush);
       }
     }
   }
@@ -807,7 +856,7 @@ void paint2D(QPainter& p, const MapChartData& d, const MapChartGeometry& g,
   p.drawRect(bar);
   double bar_label_w = 0;
   if (s.colour) {
-    for (const auto& [v, text] : colourBarTicks(g.value_lo, g.value_hi)) {
+    for (const auto& [v, text] : colourBarTicks(g.value_lo, g.value_hi, tickCount(bar.height()))) {
       const double y = bar.bottom() - (v - g.value_lo) / span * bar.height();
       p.drawLine(QPointF(bar.right(), y), QPointF(bar.right() + kTickLength, y));
       const double w = fm.horizontalAdvance(text);
@@ -819,7 +868,7 @@ void paint2D(QPainter& p, const MapChartData& d, const MapChartGeometry& g,
     drawText(p, bar.center(), QStringLiteral("no feasible point"), true);
   }
   double max_label_w = 0;
-  for (const auto& [v, text] : colourBarTicks(g.value_lo, g.value_hi))
+  for (const auto& [v, text] : colourBarTicks(g.value_lo, g.value_hi, tickCount(bar.height())))
     max_label_w = std::max(max_label_w, fm.horizontalAdvance(text));
   drawText(
       p,
@@ -833,7 +882,7 @@ void paint1D(QPainter& p, const MapChartData& d, const MapChartGeometry& g,
   const QRectF& r = g.plot_px;
   // Grid lines and value ticks.
   double step = 1;
-  const std::vector<double> vt = niceTicks(g.value_lo, g.value_hi, 6, &step);
+  const std::vector<double> vt = niceTicks(g.value_lo, g.value_hi, tickCount(r.height()), &step);
   double yw = 0;
   for (double v : vt) {
     const double y = g.pointPosition(g.setting_lo, v).y();
@@ -891,7 +940,11 @@ void paint1D(QPainter& p, const MapChartData& d, const MapChartGeometry& g,
     const bool has_value = std::isfinite(pt.value) && pt.state == MapPointState::Solved;
     const QPointF at = has_value ? g.pointPosition(xv[static_cast<std::size_t>(i)], pt.value)
                                  : QPointF(x, r.bottom() - 8);
-    if (look == Look::Colour) {
+    if (look == Look::Colour && pt.lower_bound) {
+      p.setPen(QPen(kLine, 1.0));
+      p.setBrush(kLine);
+      drawTriangle(p, at, 7.0);
+    } else if (look == Look::Colour) {
       p.setPen(QPen(kLine, 1.0));
       p.setBrush(kLine);
       p.drawEllipse(at, 5.0, 5.0);
@@ -941,9 +994,15 @@ void paintMapChart(QPainter& p, const QRectF& target, const MapChartData& d,
   const Present s = present(d);
   std::vector<LegendEntry> legend;
   const bool any_boundary = !feasibilityBoundary(d).empty();
+  // The largest feasible speed's "infeasible": its speed sweep found no feasible speed.
+  const QString infeasible_text = d.metric == "largest_feasible_speed_mps"
+                                      ? QStringLiteral("no feasible speed found")
+                                      : QStringLiteral("infeasible");
+  const QString lower_bound_text =
+      QStringLiteral("feasible at the top of the speed grid (may be higher)");
   if (g.two_d) {
-    if (s.infeasible)
-      legend.push_back({LegendEntry::Swatch, Look::Infeasible, QStringLiteral("infeasible")});
+    if (s.lower_bound) legend.push_back({LegendEntry::Triangle, Look::Blank, lower_bound_text});
+    if (s.infeasible) legend.push_back({LegendEntry::Swatch, Look::Infeasible, infeasible_text});
     if (s.no_value)
       legend.push_back({LegendEntry::Swatch, Look::NoValue,
                         QStringLiteral("no value (not posed or not solved)")});
@@ -954,9 +1013,12 @@ void paintMapChart(QPainter& p, const QRectF& target, const MapChartData& d,
   } else {
     if (s.colour)
       legend.push_back({LegendEntry::FilledDot, Look::Colour, QStringLiteral("feasible")});
+    if (s.lower_bound) legend.push_back({LegendEntry::Triangle, Look::Colour, lower_bound_text});
     if (s.infeasible)
       legend.push_back({LegendEntry::HollowDot, Look::Infeasible,
-                        QStringLiteral("infeasible (at the bottom: no value)")});
+                        infeasible_text + (s.infeasible_without_value
+                                               ? QStringLiteral(" (at the bottom: no value)")
+                                               : QString())});
     if (s.no_value)
       legend.push_back({LegendEntry::Cross, Look::NoValue,
                         QStringLiteral("no value (not posed or not solved)")});

@@ -48,6 +48,9 @@ struct MapChartPoint {
   bool feasible = false;
   MapPointState state = MapPointState::Pending;
   QString status;  ///< the solve's status ("converged", "not posed", …), for a tooltip
+  /// The value is a lower bound: the largest feasible speed at the top of the speed grid
+  /// (no infeasible speed above it was found). Drawn with an upward triangle.
+  bool lower_bound = false;
 };
 
 struct MapChartData {
@@ -88,7 +91,8 @@ void checkMapMetric(const std::string& metric, const std::vector<std::string>& j
                     bool has_max_speed);
 /// The chart of `metric` for a map.json document (format gaitstudio.map, version 1). Throws
 /// std::invalid_argument for a bad metric (checkMapMetric) or a document that is not a map.
-/// The largest feasible speed's points are feasible when the speed sweep found one.
+/// The largest feasible speed's points are feasible when the speed sweep found one, and a
+/// lower bound when the sweep found no infeasible speed above it.
 MapChartData mapChartData(const nlohmann::json& map, const std::string& metric);
 
 /// One segment of the feasibility boundary, on the lattice of cell corners: cell (i, j) spans
