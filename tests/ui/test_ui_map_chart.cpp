@@ -7,6 +7,7 @@
 
 #include <QDir>
 #include <QSignalSpy>
+#include <QSvgRenderer>
 
 #include <nlohmann/json.hpp>
 
@@ -236,6 +237,8 @@ class TestMapChart : public QObject {
     MapChart w;
     w.resize(960, 600);
     w.setData(d);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
     QCOMPARE(w.pointAt(g.cellRect(1, 2).center().toPoint()), std::optional<int>(5));
     QCOMPARE(w.pointAt(QPoint(3, 3)), std::nullopt);
     QSignalSpy clicked(&w, &MapChart::pointClicked);
@@ -244,6 +247,17 @@ class TestMapChart : public QObject {
     QCOMPARE(clicked.front().front().toInt(), 2);
     QTest::mouseClick(&w, Qt::LeftButton, {}, QPoint(3, 3));
     QCOMPARE(clicked.count(), 1);
+    // Hovering: the point's figures in the tooltip.
+    QSignalSpy hovered(&w, &MapChart::pointHovered);
+    QTest::mouseMove(&w, g.cellRect(1, 0).center().toPoint());
+    QCOMPARE(hovered.count(), 1);
+    QCOMPARE(hovered.back().front().toInt(), 1);
+    QCOMPARE(w.toolTip(), QStringLiteral("sole length (m): 0.18\n"
+                                         "velocity limit, all joints (rad/s): 3\n"
+                                         "J (N² m s): 9\n"
+                                         "evaluation limit, infeasible"));
+    QCOMPARE(describeMapPoint(d, 4).split(QLatin1Char('\n')).mid(2),
+             (QStringList{QStringLiteral("J (N² m s): none"), QStringLiteral("not posed")}));
     // Filled live: a point set later is drawn with it.
     w.setPoint(4, {6.1, true, MapPointState::Solved, QStringLiteral("converged")});
     QVERIFY(w.data().drawnFeasible(4));
@@ -299,9 +313,21 @@ class TestMapChart : public QObject {
     QVERIFY2(on_edge.red() > 180 && on_edge.green() < 80 && on_edge.blue() < 100,
              qPrintable(on_edge.name()));
 
-    // The SVG: well formed, the labels as text.
+    // The SVG: well formed, the labels as text, and drawn back it shows the same cells
+    // (the hatching is lines, not a pattern brush an SVG cannot hold).
     const QByteArray svg = renderMapChart(d, ExportFormat::Svg);
     QVERIFY(svg.startsWith("<?xml"));
+    QSvgRenderer drawn(svg);
+    QVERIFY(drawn.isValid());
+    QImage back(1920, 1200, QImage::Format_ARGB32);
+    back.fill(Qt::white);
+    {
+      QPainter painter(&back);
+      drawn.render(&painter, QRectF(0, 0, 1920, 1200));
+    }
+    QCOMPARE(QColor(back.pixel(sampleAt(0, 0))).name(), viridis(1.0).name());
+    QVERIFY(coloursAround(back, sampleAt(1, 0), 12).size() >= 2);
+    QVERIFY(coloursAround(back, sampleAt(0, 2), 12).size() >= 2);
     QVERIFY(svg.contains("sole length (m)"));
     QVERIFY(svg.contains("J (N² m s)"));
     QVERIFY(svg.contains("infeasible"));

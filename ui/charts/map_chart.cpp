@@ -444,6 +444,32 @@ void MapChartData::check() const {
   }
 }
 
+QString describeMapPoint(const MapChartData& d, int index) {
+  const MapChartPoint& p = d.points.at(static_cast<std::size_t>(index));
+  QStringList lines;
+  int rest = index;
+  for (const MapChartAxis& a : d.axes) {
+    const auto n = static_cast<int>(a.values.size());
+    lines << QStringLiteral("%1: %2").arg(
+        a.title,
+        gridText(a.values.at(static_cast<std::size_t>(rest % n)), commonDecimals(a.values)));
+    rest /= n;
+  }
+  const bool has_value = std::isfinite(p.value) && p.state == MapPointState::Solved;
+  lines << QStringLiteral("%1: %2%3")
+               .arg(d.metric_label, p.lower_bound ? QStringLiteral("≥ ") : QString(),
+                    has_value ? QString::number(p.value, 'g', 6) : QStringLiteral("none"));
+  if (p.state == MapPointState::Pending)
+    lines << QStringLiteral("not solved yet");
+  else if (p.state == MapPointState::NotPosed)
+    lines << (p.status.isEmpty() ? QStringLiteral("no value") : p.status);
+  else
+    lines << QStringLiteral("%1, %2").arg(
+        p.status.isEmpty() ? QStringLiteral("solved") : p.status,
+        d.drawnFeasible(index) ? QStringLiteral("feasible") : QStringLiteral("infeasible"));
+  return lines.join(QLatin1Char('\n'));
+}
+
 MapChartData pendingMapChartData(std::vector<MapChartAxis> axes, const std::string& metric) {
   MapChartData d;
   d.axes = std::move(axes);
@@ -698,6 +724,8 @@ MapChartGeometry mapChartGeometry(const MapChartData& d, const QRectF& target) {
   const Margins m = margins(d, g.two_d, g.value_lo, g.value_hi);
   const Bands b = bands(target, m.left, m.right, m.bottom);
   g.plot_px = b.plot;
+  g.title_px = b.title;
+  g.legend_px = b.legend;
   if (g.two_d) {
     g.colour_bar_px = QRectF(g.plot_px.right() + kColourBarGap, g.plot_px.top(), kColourBarWidth,
                              g.plot_px.height());
@@ -982,9 +1010,7 @@ void paintMapChart(QPainter& p, const QRectF& target, const MapChartData& d,
   p.fillRect(target, Qt::white);
   p.setFont(titleFont());
   p.setPen(Qt::black);
-  const QFontMetricsF tf(p.font());
-  p.drawText(QRectF(target.left(), target.top() + kMargin * 0.6, target.width(), tf.height() + 6),
-             Qt::AlignCenter, d.title);
+  p.drawText(g.title_px, Qt::AlignCenter, d.title);
   p.setFont(baseFont());
   if (g.two_d)
     paint2D(p, d, g, highlight);
@@ -1026,11 +1052,7 @@ void paintMapChart(QPainter& p, const QRectF& target, const MapChartData& d,
       legend.push_back(
           {LegendEntry::DashedLine, Look::Colour, QStringLiteral("feasibility boundary")});
   }
-  const QFontMetricsF bf(p.font());
-  paintLegend(p,
-              QRectF(target.left(), target.bottom() - kMargin * 0.6 - bf.height() - 8,
-                     target.width(), bf.height() + 8),
-              legend);
+  paintLegend(p, g.legend_px, legend);
   p.restore();
 }
 
@@ -1126,6 +1148,7 @@ void MapChart::mouseMoveEvent(QMouseEvent* e) {
   const std::optional<int> at = pointAt(e->position().toPoint());
   if (at != hovered_) {
     hovered_ = at;
+    setToolTip(at ? describeMapPoint(data_, *at) : QString());
     update();
     Q_EMIT pointHovered(at ? *at : -1);
   }
@@ -1135,6 +1158,7 @@ void MapChart::mouseMoveEvent(QMouseEvent* e) {
 void MapChart::leaveEvent(QEvent* e) {
   if (hovered_) {
     hovered_.reset();
+    setToolTip(QString());
     update();
     Q_EMIT pointHovered(-1);
   }

@@ -72,6 +72,11 @@ struct MapChartData {
   void check() const;
 };
 
+/// A point's figures in words, one per line, for a tooltip: each setting with its value, the
+/// metric with its value ("none" without one), and its status and feasibility ("not solved
+/// yet" for a pending point). Throws std::out_of_range for a bad index.
+QString describeMapPoint(const MapChartData& data, int index);
+
 /// An empty chart for the axes (every point Pending), to fill as points finish.
 MapChartData pendingMapChartData(std::vector<MapChartAxis> axes, const std::string& metric);
 
@@ -109,9 +114,10 @@ std::vector<MapEdge> feasibilityBoundary(const MapChartData& data);
 
 /// Where paintMapChart puts things in `target` (the painter's coordinates).
 struct MapChartGeometry {
-  QRectF plot_px;                             ///< the cells (2-D) or the plot area (1-D)
-  QRectF colour_bar_px;                       ///< 2-D only
-  double value_lo = 0.0, value_hi = 1.0;      ///< the colour bar's (2-D) or value axis's range
+  QRectF title_px, legend_px;             ///< the bands of the title (top) and the legend (bottom)
+  QRectF plot_px;                         ///< the cells (2-D) or the plot area (1-D)
+  QRectF colour_bar_px;                   ///< 2-D only
+  double value_lo = 0.0, value_hi = 1.0;  ///< the colour bar's (2-D) or value axis's range
   double setting_lo = 0.0, setting_hi = 1.0;  ///< 1-D: the setting axis's drawn range
   int columns = 0, rows = 0;
   bool two_d = false;
@@ -165,7 +171,8 @@ class MapChart : public QWidget {
  Q_SIGNALS:
   /// A point was clicked (pressed and released on the same point).
   void pointClicked(int index);
-  /// The mouse moved onto another point (−1: off every point).
+  /// The mouse moved onto another point (−1: off every point); the widget's tooltip is then
+  /// that point's describeMapPoint.
   void pointHovered(int index);
 
  protected:
