@@ -180,6 +180,15 @@ class TestCliPlots : public QObject {
                                        "map.json"}));
   }
 
+  void mapHelpNamesPlotsAndTheMetrics() {
+    const Run r = cli({"map", "--help"});
+    QCOMPARE(r.status, 0);
+    for (const char* word :
+         {"--plots", "--metric NAME", "map-METRIC.png", "cost_J_N2ms", "largest_feasible_speed_mps",
+          "max_torque_fraction[:JOINT]", "min_cop_margin_m"})
+      QVERIFY2(r.out.contains(QLatin1String(word)), word);
+  }
+
   void aBadMetricExitsTwoAndWritesNothing() {
     struct Bad {
       QStringList args;

@@ -492,7 +492,7 @@ QString mapAxisTitle(const std::string& key) {
   };
   static const Known known[] = {
       {"timing.step_duration_s", "step duration T_s (s)"},
-      {"timing.samples", "samples per half step (count)"},
+      {"timing.samples", "samples per step (count)"},
       {"timing.segments", "spline segments n (count)"},
       {"speed.imposed_mps", "imposed speed v (m/s)"},
       {"contact.friction_coefficient", "friction coefficient μ (–)"},
