@@ -373,7 +373,8 @@ class TestMapChart : public QObject {
     m["axes"].erase(1);
     m["points"] = {point(0, 0, true, 7.0, 0.5), point(1, 0, false, 9.0, 0.9),
                    point(2, 0, true, 6.0, 0.5), point(3, 0, false, NAN, 0)};
-    for (json& p : m["points"]) p["index"] = {p["index"][0]};
+    // json::array: a braced single json is a copy under clang, an array under GCC.
+    for (json& p : m["points"]) p["index"] = json::array({p["index"][0]});
     m["axes"][0]["values"] = {0.16, 0.18, 0.20, 0.22};
     const MapChartData d = mapChartData(m, "cost_J_N2ms");
     QCOMPARE(d.rows(), 1);
