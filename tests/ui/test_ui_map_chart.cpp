@@ -390,7 +390,12 @@ class TestMapChart : public QObject {
     QCOMPARE(g.pointAt(QPointF(1, 1), d), std::nullopt);
     // J = 7 and 9 are inside the value axis.
     QVERIFY(g.value_lo < 6.0 && g.value_hi > 9.0);
-    const QImage image = png(renderMapChart(d, ExportFormat::Png));
+    const QByteArray bytes = renderMapChart(d, ExportFormat::Png);
+    QDir().mkpath(GAITSTUDIO_TEST_OUTPUT_DIR);
+    QFile out(QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath(QStringLiteral("map-chart-1d.png")));
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write(bytes);
+    const QImage image = png(bytes);
     QCOMPARE(image.size(), QSize(1920, 1200));
     // The feasible point's marker is filled in the line's colour, the infeasible one hollow.
     const QPoint filled = (g.pointPosition(0.16, 7.0) * 2).toPoint(),
