@@ -11,7 +11,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
 #include "cli.hpp"
+#include "cli_plots.hpp"
 #include "io/atomic_file.hpp"
 #include "run/map_shard.hpp"
 
@@ -24,6 +29,8 @@ struct MergeOptions {
   std::vector<std::string> dirs;
   std::string out;  // empty: results/STUDY-NAME-map
   bool quiet = false;
+  bool plots = false;
+  std::vector<std::string> metrics;  // empty: J, and the largest speed with max_speed
 };
 
 int merge(const MergeOptions& o) {
@@ -41,9 +48,27 @@ int merge(const MergeOptions& o) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw std::invalid_argument("--out " + dir + ": not a folder");
   checkOutputFolder(dir);
+  if (!o.metrics.empty() && !o.plots) throw UsageError("--metric needs --plots");
   std::vector<std::pair<std::string, std::string>> files;
   for (auto& [name, text] : m.files)
     files.push_back({(fs::path(dir) / name).string(), std::move(text)});
+  if (o.plots) {  // the merged map's charts, as map --plots draws a single run's
+    const std::string map_json = (fs::path(dir) / "map.json").string();
+    const auto doc = std::find_if(files.begin(), files.end(),
+                                  [&](const auto& f) { return f.first == map_json; });
+    if (doc == files.end()) throw std::logic_error("merge: no map.json to draw the plots from");
+    const nlohmann::json j = nlohmann::json::parse(doc->second);
+    const bool max_speed = j.contains("max_speed");
+    std::vector<std::string> metrics = o.metrics;
+    if (metrics.empty()) {
+      metrics = {"cost_J_N2ms"};
+      if (max_speed) metrics.push_back("largest_feasible_speed_mps");
+    }
+    const PlotSession session;
+    session.checkMapMetrics(metrics, j.at("joints").get<std::vector<std::string>>(), max_speed);
+    auto plots = session.mapPlots(doc->second, metrics, dir);
+    for (auto& plot : plots) files.push_back(std::move(plot));
+  }
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw std::runtime_error(dir + ": cannot create the output folder");
@@ -139,6 +164,12 @@ Command addMerge(CLI::App& cli) {
   c->add_option("--out", o->out, "The output folder (default: results/STUDY-NAME-map)")
       ->type_name("DIR");
   c->add_flag("--quiet", o->quiet, "Not the list of points that may differ");
+  c->add_flag("--plots", o->plots,
+              "Also the merged map's charts, map-METRIC.png and .svg (as map --plots)");
+  c->add_option("--metric", o->metrics, "With --plots: what to draw (map --help names them)")
+      ->type_name("NAME")
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   refuseEmpty(*c);
   return {c, [o] { return merge(*o); }};
 }

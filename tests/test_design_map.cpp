@@ -237,6 +237,34 @@ TEST(DesignMap, APointWithAnotherParameterCountStartsFromItsDefaultStart) {
   EXPECT_EQ(m.points[1].solve.warm_from, -1) << "a start of another size was used";
 }
 
+// The progress names each reported point's own study (the app's live cells read their limits
+// from it), also for a shard, whose points are a slice of the grid; a point the study refuses
+// is reported too, with no study.
+TEST(DesignMap, TheProgressNamesEachPointsOwnStudyAlsoInAShard) {
+  const auto p = paper();
+  MapSettings ms;
+  ms.axes = {parseMapAxis("contact.friction_coefficient=9:11:0.5")};  // 10.5 and 11 refused
+  ms.max_rounds = 1;
+  ms.shard = MapShard{1, 2};  // points 2, 3, 4 of 0 … 4
+  std::vector<std::pair<double, double>> seen;  // (the point's value, its study's value)
+  int not_posed = 0;
+  const MapResult m = runDesignMap(*p, ms, [&](const MapPoint& pt, bool, const char* phase,
+                                               const PreparedStudy* study) {
+    if (std::string(phase) == "not posed") {
+      EXPECT_EQ(study, nullptr);
+      ++not_posed;
+      return;
+    }
+    ASSERT_NE(study, nullptr);
+    seen.emplace_back(pt.values[0], study->study().problem.contact.friction_coefficient);
+  });
+  ASSERT_EQ(m.points.size(), 3u);
+  EXPECT_EQ(not_posed, 2);
+  ASSERT_FALSE(seen.empty());
+  for (const auto& [value, studied] : seen) EXPECT_EQ(value, studied);
+  EXPECT_EQ(seen.front().first, 10.0);
+}
+
 TEST(DesignMap, BadSettingsAreRefusedBeforeAnySolve) {
   const auto p = paper();
   auto refused = [&](MapSettings s) { return refusal([&] { (void)runDesignMap(*p, s); }); };

@@ -309,7 +309,8 @@ MapResult runDesignMap(const PreparedStudy& base, const MapSettings& s, const Ma
   std::mutex progress_mutex;
   auto report = [&](const MapPoint& p, bool kept, const char* phase) {
     if (!progress) return;
-    const size_t k = static_cast<size_t>(p.index[0] + (A == 2 ? p.index[1] * n0 : 0));
+    // The point's index in the slice (its grid index less the slice's first).
+    const size_t k = static_cast<size_t>(p.index[0] + (A == 2 ? p.index[1] * n0 : 0) - B);
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress(p, kept, phase, out.prepared[k].get());
   };
