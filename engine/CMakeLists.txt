@@ -32,7 +32,7 @@ set(GAITSTUDIO_io_SOURCES io/study.cpp io/atomic_file.cpp io/text_file.cpp)
 set(GAITSTUDIO_run_SOURCES
   run/prepared_study.cpp run/study_defaults.cpp run/model_summary.cpp run/sweep.cpp run/worker_pool.cpp
   run/result.cpp run/sweep_file.cpp run/trajectory_export.cpp run/design_map.cpp run/energy.cpp
-  run/map_shard.cpp)
+  run/map_shard.cpp run/map_file.cpp)
 set(GAITSTUDIO_model_DEPS gaitstudio_core PRIVATE tinyxml2::tinyxml2 PkgConfig::URDFDOM)
 set(GAITSTUDIO_dynamics_DEPS gaitstudio_model)
 set(GAITSTUDIO_gait_DEPS gaitstudio_dynamics)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 
 #include "cli_support.hpp"
 #include "run/design_map.hpp"
+#include "run/map_file.hpp"
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"
 #include "test_support.hpp"
@@ -204,6 +206,48 @@ TEST(DesignMap, ATwoDimensionalMapIsTheSameOnOneOrTwoThreadsAndItsFilesHoldEvery
   EXPECT_GT(p3["joints"]["r_knee"]["max_rate_fraction"].get<double>(), 0.9);
   EXPECT_LE(p3["joints"]["r_knee"]["max_rate_fraction"].get<double>(), 1.0 + 1e-6);
 
+  // The map read back (as the app opens it): every point's gait re-evaluated for its own
+  // study from its parameters is the gait that was solved.
+  const auto dir = std::filesystem::temp_directory_path() / "gaitstudio-map-reopen";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "map.json").string();
+  { std::ofstream(path) << by_name["map.json"]; }
+  const OpenedMap back = openMapFile(path);
+  ASSERT_EQ(back.result.points.size(), 4u);
+  EXPECT_EQ(back.result.axes[1].key, "joints.*.velocity_radps");
+  EXPECT_EQ(back.study_path,
+            std::filesystem::absolute(paperStudyPath()).lexically_normal().string());
+  for (size_t k = 0; k < 4; ++k) {
+    SCOPED_TRACE(k);
+    const MapPoint& q = back.result.points[k];
+    EXPECT_EQ(q.values, a.points[k].values);
+    EXPECT_EQ(q.solve.feasible, a.points[k].solve.feasible);
+    EXPECT_EQ(q.solve.result.status, a.points[k].solve.result.status);
+    EXPECT_EQ(q.solve.result.P, a.points[k].solve.result.P);
+    // Re-evaluated plainly where the solver's last evaluation had gradients and a warm start
+    // for the double support: the same gait to rounding.
+    const double J = a.points[k].solve.result.evaluation.cost_J;
+    EXPECT_NEAR(q.solve.result.evaluation.cost_J, J, 1e-9 * J);
+    ASSERT_TRUE(back.result.prepared[k]);
+    EXPECT_EQ(back.result.prepared[k]->limits().velocity_radps[3],
+              a.prepared[k]->limits().velocity_radps[3]);
+  }
+  // Refused in words: not a map, a shard's part, a point outside the grid.
+  auto reopened = [&](const json& doc) {
+    { std::ofstream(path) << doc.dump(); }
+    return refusal([&] { openMapFile(path); });
+  };
+  EXPECT_NE(
+      reopened(json{{"format", "gaitstudio.sweep"}}).find("$.format: expected \"gaitstudio.map\""),
+      std::string::npos);
+  json part = j;
+  part["shard"] = {{"index", 0}, {"count", 2}};
+  EXPECT_NE(reopened(part).find("one part of a map (a shard)"), std::string::npos);
+  json outside = j;
+  outside["points"][2]["index"] = {5, 0};
+  EXPECT_NE(reopened(outside).find("$.points[2].index: outside the grid"), std::string::npos);
+  std::filesystem::remove_all(dir);
+
   // A value the study refuses at one point: that point is not posed, the rest are solved.
   MapSettings bad;
   bad.axes = {{"contact.friction_coefficient", {0.7, 1e9}}};
@@ -245,19 +289,19 @@ TEST(DesignMap, TheProgressNamesEachPointsOwnStudyAlsoInAShard) {
   MapSettings ms;
   ms.axes = {parseMapAxis("contact.friction_coefficient=9:11:0.5")};  // 10.5 and 11 refused
   ms.max_rounds = 1;
-  ms.shard = MapShard{1, 2};  // points 2, 3, 4 of 0 … 4
+  ms.shard = MapShard{1, 2};                    // points 2, 3, 4 of 0 … 4
   std::vector<std::pair<double, double>> seen;  // (the point's value, its study's value)
   int not_posed = 0;
-  const MapResult m = runDesignMap(*p, ms, [&](const MapPoint& pt, bool, const char* phase,
-                                               const PreparedStudy* study) {
-    if (std::string(phase) == "not posed") {
-      EXPECT_EQ(study, nullptr);
-      ++not_posed;
-      return;
-    }
-    ASSERT_NE(study, nullptr);
-    seen.emplace_back(pt.values[0], study->study().problem.contact.friction_coefficient);
-  });
+  const MapResult m = runDesignMap(
+      *p, ms, [&](const MapPoint& pt, bool, const char* phase, const PreparedStudy* study) {
+        if (std::string(phase) == "not posed") {
+          EXPECT_EQ(study, nullptr);
+          ++not_posed;
+          return;
+        }
+        ASSERT_NE(study, nullptr);
+        seen.emplace_back(pt.values[0], study->study().problem.contact.friction_coefficient);
+      });
   ASSERT_EQ(m.points.size(), 3u);
   EXPECT_EQ(not_posed, 2);
   ASSERT_FALSE(seen.empty());

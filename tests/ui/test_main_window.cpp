@@ -41,9 +41,11 @@
 #include "run/study_defaults.hpp"
 #include "run/sweep_file.hpp"
 
+#include "run/map_file.hpp"
 #include "ui/charts/cop_view.hpp"
 #include "ui/charts/ground_charts.hpp"
 #include "ui/charts/joint_chart.hpp"
+#include "ui/charts/map_chart.hpp"
 #include "ui/charts/sweep_chart.hpp"
 #include "ui/charts/time_chart_view.hpp"
 #include "ui/widgets/design_study_dialog.hpp"
@@ -945,13 +947,45 @@ class TestMainWindow : public QObject {
              qPrintable(w.lastOutcome()->source));
     QCOMPARE(w.lastOutcome()->view.cost_J, map.points[1].solve.result.evaluation.cost_J);
     QVERIFY(!w.resultIsStale());
-    // Export: map.csv and map.json, as the CLI writes them.
+    // The chart shows the same points and values; a click on it opens a point too.
+    QCOMPARE(dlg->chart()->data().points.size(), std::size_t{6});
+    for (int k = 0; k < 6; ++k) {
+      QCOMPARE(dlg->chart()->data().points[static_cast<std::size_t>(k)].value, dlg->valueOf(k));
+      QCOMPARE(dlg->chart()->data().points[static_cast<std::size_t>(k)].feasible,
+               map.points[static_cast<std::size_t>(k)].solve.feasible);
+    }
+    QCOMPARE(dlg->chart()->data().metric, std::string("positive_work_per_m_J_per_m"));
+    Q_EMIT dlg->chart()->pointClicked(4);
+    QVERIFY(
+        w.lastOutcome()->source.contains("map point contact.sole_length_m=0.16, "
+                                         "timing.step_duration_s=0.6"));
+    // Export: map.csv and map.json, as the CLI writes them, and the shown metric's chart.
     const QStringList files = dlg->exportTo(tmp_.filePath("map-export"));
-    QCOMPARE(files.size(), 2);
+    QCOMPARE(files.size(), 4);
+    QVERIFY(QFileInfo::exists(tmp_.filePath("map-export/map-positive_work_per_m_J_per_m.png")));
+    QVERIFY(QFileInfo::exists(tmp_.filePath("map-export/map-positive_work_per_m_J_per_m.svg")));
     std::ifstream in(tmp_.filePath("map-export/map.json").toStdString());
     const json j = json::parse(in);
     QCOMPARE(j["points"].size(), std::size_t{6});
     QCOMPARE(j["study"].get<std::string>(), QFileInfo(study).absoluteFilePath().toStdString());
+    // File ▸ Open of a map.json (the CLI's, or this export): shown in the dialog as run here,
+    // its points open with their gaits.
+    const std::vector<double> costs = [&] {
+      std::vector<double> c;
+      for (const MapPoint& p : map.points) c.push_back(p.solve.result.evaluation.cost_J);
+      return c;
+    }();
+    QVERIFY(w.openStudy(tmp_.filePath("map-export/map.json")));
+    QVERIFY2(dlg->statusLabel()->text().startsWith("From "),
+             qPrintable(dlg->statusLabel()->text()));
+    dlg->setMetric(DesignStudyDialog::Metric::Cost);
+    // (Re-evaluated from the parameters: the solver's gait to rounding.)
+    for (int k = 0; k < 6; ++k)
+      QVERIFY(std::abs(dlg->valueOf(k) - costs[static_cast<std::size_t>(k)]) <=
+              1e-9 * costs[static_cast<std::size_t>(k)]);
+    QVERIFY(dlg->openPoint(3));
+    QVERIFY(w.lastOutcome()->source.contains("of the map file"));
+    QVERIFY(std::abs(w.lastOutcome()->view.cost_J - costs[3]) <= 1e-9 * costs[3]);
 
     // A value the study refuses: that point is crossed out, with the reason.
     dlg->setAxes("contact.friction_coefficient=9.5:10.5:0.5");

@@ -17,6 +17,7 @@
 #include <QSettings>
 #include <QSignalBlocker>
 #include <QSpinBox>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QThread>
 #include <QVBoxLayout>
@@ -29,6 +30,8 @@
 
 #include "io/atomic_file.hpp"
 #include "io/study.hpp"
+#include "run/map_file.hpp"
+#include "ui/charts/map_chart.hpp"
 #include "ui/widgets/study_document.hpp"
 
 namespace gs::ui {
@@ -39,36 +42,18 @@ using Metric = DesignStudyDialog::Metric;
 struct MetricInfo {
   Metric metric;
   const char* label;  ///< with its unit
+  const char* chart;  ///< the chart's (and --metric's) name
 };
 const std::array<MetricInfo, 7> kMetrics = {{
-    {Metric::Cost, "J_Γ (N² m s)"},
-    {Metric::LargestSpeed, "largest feasible speed (m/s)"},
-    {Metric::WorkPerMetre, "joint work per metre (J/m)"},
-    {Metric::ElectricalPerMetre, "electrical energy per metre (J/m)"},
-    {Metric::CostOfTransport, "cost of transport (electrical)"},
-    {Metric::PeakTorqueFraction, "peak torque / effort limit, worst joint"},
-    {Metric::HalfStep, "half-step length d (m)"},
+    {Metric::Cost, "J_Γ (N² m s)", "cost_J_N2ms"},
+    {Metric::LargestSpeed, "largest feasible speed (m/s)", "largest_feasible_speed_mps"},
+    {Metric::WorkPerMetre, "joint work per metre (J/m)", "positive_work_per_m_J_per_m"},
+    {Metric::ElectricalPerMetre, "electrical energy per metre (J/m)",
+     "electrical_energy_per_m_J_per_m"},
+    {Metric::CostOfTransport, "cost of transport (electrical)", "cost_of_transport"},
+    {Metric::PeakTorqueFraction, "peak torque / effort limit, worst joint", "max_torque_fraction"},
+    {Metric::HalfStep, "half-step length d (m)", "half_step_length_m"},
 }};
-
-/// Viridis at nine stops (matplotlib's table, sampled): perceptually uniform, readable in grey.
-QColor viridis(double t) {
-  static const std::array<std::array<int, 3>, 9> stops = {{{68, 1, 84},
-                                                           {71, 44, 122},
-                                                           {59, 81, 139},
-                                                           {44, 113, 142},
-                                                           {33, 144, 141},
-                                                           {39, 173, 129},
-                                                           {92, 200, 99},
-                                                           {170, 220, 50},
-                                                           {253, 231, 37}}};
-  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (stops.size() - 1);
-  const size_t i = std::min(stops.size() - 2, static_cast<size_t>(t));
-  const double f = t - static_cast<double>(i);
-  auto mix = [&](int c) {
-    return static_cast<int>(std::lround((1 - f) * stops[i][c] + f * stops[i + 1][c]));
-  };
-  return {mix(0), mix(1), mix(2)};
-}
 
 QString number(double v) {
   return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("—");
@@ -167,7 +152,9 @@ DesignStudyDialog::DesignStudyDialog(StudyDocument* doc, EngineRunner* runner, Q
   cancel_->setObjectName("cancelMap");
   export_ = new QPushButton(tr("Export…"), this);
   export_->setObjectName("exportMap");
-  export_->setToolTip(tr("Write map.csv and map.json as gaitstudio-cli map does"));
+  export_->setToolTip(
+      tr("Write map.csv and map.json as gaitstudio-cli map does, and the "
+         "shown chart as PNG and SVG (map-METRIC.png, .svg)"));
   auto* close = new QPushButton(tr("Close"), this);
   close->setToolTip(tr("Hide the dialog (a map in progress goes on)"));
   buttons->addWidget(run_);
@@ -184,10 +171,13 @@ DesignStudyDialog::DesignStudyDialog(StudyDocument* doc, EngineRunner* runner, Q
   layout->addWidget(status_);
   legend_ = new QLabel(this);
   legend_->setObjectName("mapLegend");
-  layout->addWidget(legend_);
   axes_label_ = new QLabel(this);
   axes_label_->setObjectName("mapAxes");
-  layout->addWidget(axes_label_);
+  views_ = new QTabWidget(this);
+  views_->setObjectName("mapViews");
+  chart_ = new MapChart(this);
+  chart_->setObjectName("mapChart");
+  views_->addTab(chart_, tr("Map"));
   grid_ = new QTableWidget(0, 0, this);
   grid_->setObjectName("mapGrid");
   grid_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -195,7 +185,16 @@ DesignStudyDialog::DesignStudyDialog(StudyDocument* doc, EngineRunner* runner, Q
   grid_->setMouseTracking(true);
   grid_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   grid_->verticalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-  layout->addWidget(grid_, 1);
+  // The numbers: the grid with its own colour key and axis names (the chart has both).
+  auto* numbers = new QWidget(this);
+  auto* numbers_layout = new QVBoxLayout(numbers);
+  numbers_layout->setContentsMargins(0, 4, 0, 0);
+  numbers_layout->addWidget(legend_);
+  numbers_layout->addWidget(axes_label_);
+  numbers_layout->addWidget(grid_, 1);
+  views_->addTab(numbers, tr("Numbers"));
+  layout->addWidget(views_, 1);
+  connect(chart_, &MapChart::pointClicked, this, [this](int index) { openPoint(index); });
 
   connect(close, &QPushButton::clicked, this, &QDialog::close);
   connect(run_, &QPushButton::clicked, this, [this] { start(); });
@@ -357,6 +356,13 @@ void DesignStudyDialog::cancel() {
     runner_->cancel();
     status_->setText(tr("Cancelling…"));
   }
+}
+
+std::string DesignStudyDialog::metricName() const {
+  const auto m = static_cast<Metric>(metric_->currentData().toInt());
+  for (const MetricInfo& i : kMetrics)
+    if (i.metric == m) return i.chart;
+  return "cost_J_N2ms";
 }
 
 std::pair<int, int> DesignStudyDialog::cellOf(int index) const {
@@ -521,6 +527,23 @@ void DesignStudyDialog::repaintGrid() {
                          "points (beyond it: the end colours). "
                          "Hatched: infeasible (its value shown with ✗); crossed: not posed.")
                           .arg(metric));
+  // The chart: the same points, states and values.
+  std::vector<MapChartAxis> chart_axes;
+  for (const MapAxis& a : axes_) chart_axes.push_back({a.key, mapAxisTitle(a.key), a.values});
+  MapChartData chart = pendingMapChartData(std::move(chart_axes), metricName());
+  const bool speed = static_cast<Metric>(metric_->currentData().toInt()) == Metric::LargestSpeed;
+  for (size_t k = 0; k < points_.size() && k < chart.points.size(); ++k) {
+    const PointState& p = points_[k];
+    MapChartPoint& c = chart.points[k];
+    c.value = metricOf(p);
+    c.status = p.status;
+    if (!p.reported) continue;
+    c.state = !p.error.isEmpty() || (speed && !std::isfinite(c.value)) ? MapPointState::NotPosed
+                                                                       : MapPointState::Solved;
+    // The largest speed's point is "feasible" when its speed sweep found one (as the CLI's).
+    c.feasible = speed ? std::isfinite(c.value) : p.feasible;
+  }
+  chart_->setData(std::move(chart));
   grid_->setToolTip(tr("%1 across, %2 up; colour: %3")
                         .arg(QString::fromStdString(axes_[0].key),
                              axes_.size() > 1 ? QString::fromStdString(axes_[1].key) : tr("—"),
@@ -557,13 +580,59 @@ void DesignStudyDialog::onTick(const MapTick& t) {
 void DesignStudyDialog::onFinished(const MapOutcome& o) {
   if (!mine_) return;
   mine_ = false;
-  outcome_ = o;
   if (!o.result) {
+    outcome_ = o;
     status_->setText(tr("The map could not run: %1").arg(o.error));
     updateButtons();
     Q_EMIT mapFinished();
     return;
   }
+  showMap(o, {});
+  Q_EMIT mapFinished();
+}
+
+bool DesignStudyDialog::openFile(const QString& path) {
+  if (mine_ && runner_->isRunning()) return false;
+  MapOutcome o;
+  try {
+    OpenedMap opened = openMapFile(path.toStdString());
+    o.prepared = opened.prepared;
+    o.basis_json = studyToJson(opened.prepared->study());
+    o.study_path = QString::fromStdString(opened.study_path);
+    o.source =
+        tr("%1map file %2")
+            .arg(opened.merged_shards > 0 ? tr("merged (%1 shards) ").arg(opened.merged_shards)
+                                          : QString(),
+                 QDir::toNativeSeparators(QFileInfo(path).absoluteFilePath()));
+    o.result = std::make_shared<MapResult>(std::move(opened.result));
+  } catch (const std::exception& e) {
+    status_->setText(tr("Cannot open %1: %2").arg(path, QString::fromStdString(e.what())));
+    throw;
+  }
+  // The settings as the map had them (a grid of even steps reads back as FROM:TO:STEP).
+  auto rangeOf = [](const MapAxis& a) {
+    const std::vector<double>& v = a.values;
+    const QString key = QString::fromStdString(a.key);
+    if (v.size() == 1) return QStringLiteral("%1=%2").arg(key).arg(v[0], 0, 'g', 12);
+    return QStringLiteral("%1=%2:%3:%4")
+        .arg(key)
+        .arg(v.front(), 0, 'g', 12)
+        .arg(v.back(), 0, 'g', 12)
+        .arg(v[1] - v[0], 0, 'g', 12);
+  };
+  const MapResult& r = *o.result;
+  setAxes(rangeOf(r.axes[0]), r.axes.size() > 1 ? rangeOf(r.axes[1]) : QString());
+  max_speed_->setChecked(r.speed_sweep.has_value());
+  clearResults();
+  axes_ = r.axes;
+  buildGrid();
+  bar_->setRange(0, static_cast<int>(points_.size()));
+  showMap(o, tr("From %1. ").arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
+void DesignStudyDialog::showMap(const MapOutcome& o, const QString& prefix) {
+  outcome_ = o;
   // The final figures, from the result itself (the live ones were the reported solves').
   const MapResult& r = *o.result;
   int feasible = 0;
@@ -585,7 +654,7 @@ void DesignStudyDialog::onFinished(const MapOutcome& o) {
   repaintGrid();
   status_->setText(tr("%1%2 of %3 points feasible; %4 solves (%5 warm-start round%6), %7 s. "
                       "Hover a cell for its figures; click it to open its gait.")
-                       .arg(r.cancelled ? tr("Cancelled. ") : QString())
+                       .arg(prefix + (r.cancelled ? tr("Cancelled. ") : QString()))
                        .arg(feasible)
                        .arg(r.points.size())
                        .arg(r.solves)
@@ -593,7 +662,6 @@ void DesignStudyDialog::onFinished(const MapOutcome& o) {
                        .arg(r.rounds == 1 ? "" : "s")
                        .arg(r.wall_time_s, 0, 'f', 1));
   updateButtons();
-  Q_EMIT mapFinished();
 }
 
 bool DesignStudyDialog::openPoint(int index) {
@@ -638,10 +706,20 @@ QStringList DesignStudyDialog::exportTo(const QString& dir) {
   }
   try {
     std::vector<std::pair<std::string, std::string>> files;
+    std::string map_json;
     for (auto& [name, text] : mapFiles(*outcome_.prepared, *outcome_.result,
-                                       outcome_.study_path.toStdString(), jobs_->value(), false))
+                                       outcome_.study_path.toStdString(), jobs_->value(), false)) {
+      if (name == "map.json") map_json = text;
       files.push_back(
           {QDir(dir).filePath(QString::fromStdString(name)).toStdString(), std::move(text)});
+    }
+    // The shown metric's chart, as `map --plots --metric` draws it from the same map.json (J
+    // for a map without the largest speeds, which has no chart of them).
+    std::string metric = metricName();
+    if (metric == "largest_feasible_speed_mps" && !outcome_.result->speed_sweep)
+      metric = "cost_J_N2ms";
+    for (auto& f : renderMapPlots(nlohmann::json::parse(map_json), {metric}, dir.toStdString()))
+      files.push_back(std::move(f));
     QDir().mkpath(dir);
     writeFilesAtomically(files);
     QStringList written;

@@ -1,11 +1,13 @@
 #pragma once
 // Run ▸ Design study… (issue #16, part 5): one or two of the study's settings over a grid
-// (run/design_map.hpp), solved in the background with live fill and cancel. The map is a grid
-// of cells, one per point, coloured by the chosen metric (J, largest feasible speed, energy
-// per metre, cost of transport, peak torque fraction, …) with a colour bar; infeasible cells
-// are hatched and points that could not be posed crossed out; hovering a cell shows its
-// figures, clicking it opens its gait in the main window (labelled as that map point). Export
-// writes map.csv and map.json as `gaitstudio-cli map` does.
+// (run/design_map.hpp), solved in the background with live fill and cancel. The map is drawn
+// by MapChart (ui/charts/map_chart.hpp): a heat map for two settings, a line chart for one,
+// coloured by the chosen metric (J, largest feasible speed, energy per metre, cost of
+// transport, peak torque fraction, …) with a colour bar; infeasible cells hatched, points that
+// could not be posed cross-hatched, the feasibility boundary drawn. A second tab shows the
+// same points as a grid of numbers. Hovering a cell shows its figures, clicking it opens its
+// gait in the main window (labelled as that map point). Export writes map.csv and map.json as
+// `gaitstudio-cli map` does, and the chart as PNG and SVG.
 
 #include <QDialog>
 
@@ -23,9 +25,11 @@ class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QTableWidget;
+class QTabWidget;
 
 namespace gs::ui {
 
+class MapChart;
 class StudyDocument;
 
 class DesignStudyDialog : public QDialog {
@@ -53,6 +57,11 @@ class DesignStudyDialog : public QDialog {
   void cancel();
   /// Forgets the map (another study was opened). Only while no map of this dialog runs.
   void clearResults();
+  /// Shows a map written by `gaitstudio-cli map` or `merge` (map.json) as if it had run here:
+  /// its settings, the chart and grid, points to open (run/map_file.hpp). Throws
+  /// std::invalid_argument naming the file and what is wrong (the dialog keeps what it
+  /// showed); false while a map of this dialog runs.
+  bool openFile(const QString& path);
   /// Writes map.csv and map.json into `dir`, all or nothing; the files written.
   QStringList exportTo(const QString& dir);
   /// Opens point `index`'s gait in the main window (pointOpened); false while the map runs or
@@ -61,6 +70,10 @@ class DesignStudyDialog : public QDialog {
 
   const MapOutcome* outcome() const { return outcome_.result ? &outcome_ : nullptr; }
   QTableWidget* grid() const { return grid_; }
+  /// The heat map (a line chart for one setting): the same points and metric as the grid.
+  MapChart* chart() const { return chart_; }
+  /// The chart's metric name (ui/charts/map_chart.hpp) of the shown metric.
+  std::string metricName() const;
   QLabel* statusLabel() const { return status_; }
   QLabel* legendLabel() const { return legend_; }
   /// The grid cell (row, column) of point `index`.
@@ -84,6 +97,8 @@ class DesignStudyDialog : public QDialog {
   };
   void onTick(const MapTick& tick);
   void onFinished(const MapOutcome& outcome);
+  /// Shows a finished map (run here or read from a file): every point's final figures.
+  void showMap(const MapOutcome& outcome, const QString& prefix);
   void buildGrid();
   void repaintGrid();
   void updateButtons();
@@ -111,6 +126,8 @@ class DesignStudyDialog : public QDialog {
   QLabel* legend_ = nullptr;
   QLabel* axes_label_ = nullptr;
   QTableWidget* grid_ = nullptr;
+  MapChart* chart_ = nullptr;
+  QTabWidget* views_ = nullptr;
   std::vector<MapAxis> axes_;  ///< of the map shown
   std::vector<PointState> points_;
   MapOutcome outcome_;

@@ -99,7 +99,8 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   QString show_after;
   if (!options.study_path.isEmpty()) {
     const QString format = jsonFormat(options.study_path);
-    if (format == QLatin1String("gaitstudio.result") || format == QLatin1String("gaitstudio.sweep"))
+    if (format == QLatin1String("gaitstudio.result") ||
+        format == QLatin1String("gaitstudio.sweep") || format == QLatin1String("gaitstudio.map"))
       show_after = options.study_path;
   }
   const QString study_path = show_after.isEmpty() ? options.study_path : QString();
@@ -529,6 +530,22 @@ bool MainWindow::openSweep(const QString& path) {
   return true;
 }
 
+bool MainWindow::openMap(const QString& path) {
+  if (!stopRunBeforeOpening(QFileInfo(path).fileName(),
+                            tr("The run's best point so far is dropped; the map file is shown "
+                               "in the design study dialog."))) {
+    return false;
+  }
+  DesignStudyDialog* dlg = designStudyDialog();
+  if (!attempt(tr("Cannot open the map"), [&] { dlg->openFile(path); })) return false;
+  dlg->show();
+  dlg->raise();
+  statusBar()->showMessage(
+      tr("Opened the map %1 in the design study dialog; click a point to see its gait")
+          .arg(QDir::toNativeSeparators(path)));
+  return true;
+}
+
 DesignStudyDialog* MainWindow::designStudyDialog() {
   if (!design_) {
     design_ = new DesignStudyDialog(doc_, runner_, this);
@@ -665,6 +682,7 @@ bool MainWindow::openStudy(const QString& path) {
   const QString format = jsonFormat(path);
   if (format == QLatin1String("gaitstudio.result")) return openResult(path);
   if (format == QLatin1String("gaitstudio.sweep")) return openSweep(path);
+  if (format == QLatin1String("gaitstudio.map")) return openMap(path);
   // Never swap the document under a running worker: the run is stopped first, or the open
   // does not happen. (The worker holds its own copy of the study, but its outcome would land
   // on the new study's views.)

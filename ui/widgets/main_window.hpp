@@ -55,6 +55,8 @@ class MainWindow : public QMainWindow {
   /// Shows a sweep file (`gaitstudio-cli sweep`'s sweep.json and its result files) in the
   /// sweep dialog, whose points open as for a sweep run here.
   bool openSweep(const QString& path);
+  /// A map.json of `gaitstudio-cli map` or `merge`, shown in the design study dialog.
+  bool openMap(const QString& path);
   /// The velocity sweep dialog (made on first use).
   SweepDialog* sweepDialog();
   /// Run ▸ Design study… (made on first use).
