@@ -101,6 +101,10 @@ int map(const MapOptions& o) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw std::invalid_argument("--out " + dir + ": not a folder");
   checkOutputFolder(dir);
+  if (o.plots && settings.shard && settings.shard->count > 1)
+    throw UsageError(
+        "--plots with --shard: a part holds only its slice of the grid; draw the merged map "
+        "with 'gaitstudio-cli merge --plots'");
   if (o.emit_slurm > 0) {
     if (o.plots)
       throw UsageError(

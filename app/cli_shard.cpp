@@ -59,7 +59,9 @@ int merge(const MergeOptions& o) {
     if (doc == files.end()) throw std::logic_error("merge: no map.json to draw the plots from");
     const nlohmann::json j = nlohmann::json::parse(doc->second);
     const bool max_speed = j.contains("max_speed");
-    std::vector<std::string> metrics = o.metrics;
+    std::vector<std::string> metrics;  // in the order given, each once (as map's)
+    for (const std::string& m : o.metrics)
+      if (std::find(metrics.begin(), metrics.end(), m) == metrics.end()) metrics.push_back(m);
     if (metrics.empty()) {
       metrics = {"cost_J_N2ms"};
       if (max_speed) metrics.push_back("largest_feasible_speed_mps");

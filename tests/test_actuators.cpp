@@ -86,6 +86,17 @@ TEST_F(Actuators, TheStudyReadsThemAndRefusesHalfAModel) {
   EXPECT_NE(refused({{"torque_constant_NmpA", 0.01}, {"winding_resistance_ohm", -2}})
                 .find("winding_resistance_ohm: -2 is out of range"),
             std::string::npos);
+  // One leg's servo alone: the half step mirrors the legs, so it is refused naming both.
+  {
+    json j = json::parse(studyToJson(s));
+    j["joints"]["l_knee"]["stall_torque_Nm"] = 2.5;
+    const Study lopsided = parseStudy(j.dump(), "one knee stronger");
+    const std::string why = refusal([&] { (void)lopsided.limits(chain_); });
+    EXPECT_NE(why.find("stall_torque_Nm: "), std::string::npos) << why;
+    EXPECT_NE(why.find("its mirror"), std::string::npos) << why;
+    EXPECT_NE(why.find("r_knee"), std::string::npos) << why;
+    EXPECT_NE(why.find("l_knee"), std::string::npos) << why;
+  }
 }
 
 TEST_F(Actuators, TheEnvelopeRowsAreTheDiamondsFacesWithExactGradients) {

@@ -250,6 +250,35 @@ JointLimitSet Study::limits(const StanceChain& chain) const {
                                   std::to_string(l.upper_rad[i]));
     }
   }
+  // The half step mirrors one step onto the next: chain joint i is the stance leg's in one
+  // half step and the other leg's (chain joint 11 − i, its mirror) in the next, so an
+  // actuator on one side only would bound or cost the wrong joint half of the time.
+  for (int i = 0; i < kChainJoints / 2; ++i) {
+    const int m = kChainJoints - 1 - i;
+    struct Field {
+      const char* name;
+      const Vector12d& v;
+    };
+    for (const Field& f :
+         {Field{"stall_torque_Nm", l.stall_torque_Nm},
+          Field{"no_load_speed_radps", l.no_load_speed_radps}, Field{"gear_ratio", l.gear_ratio},
+          Field{"torque_constant_NmpA", l.torque_constant_NmpA},
+          Field{"winding_resistance_ohm", l.winding_resistance_ohm}}) {
+      if (f.v[i] == f.v[m]) continue;
+      const std::string& a = chain.joints()[static_cast<size_t>(i)].name;
+      const std::string& b = chain.joints()[static_cast<size_t>(m)].name;
+      auto shown = [](double x) {
+        std::ostringstream s;
+        s << x;
+        return x > 0 ? s.str() : std::string("none");
+      };
+      throw std::invalid_argument(
+          "$.joints." + a + "." + f.name + ": " + shown(f.v[i]) + ", and its mirror '" + b +
+          "' has " + shown(f.v[m]) +
+          ": the half-step gait mirrors one step onto the next, so both legs need the same "
+          "actuators (set both joints, or joints.* in a map)");
+    }
+  }
   return l;
 }
 

@@ -226,10 +226,11 @@ std::vector<std::string> mapKeys(const PreparedStudy& prepared) {
     for (int i = 0; i < kChainJoints; ++i) all = all && has(i, f);
     if (all) keys.push_back(std::string("joints.*.") + f);
   }
+  // One joint's limits; not one joint's actuator (both legs need the same: Study::limits).
   const auto& joints = prepared.chain().joints();
   for (int i = 0; i < kChainJoints; ++i)
-    for (const char* f : kJointFields)
-      if (has(i, f)) keys.push_back("joints." + joints[static_cast<size_t>(i)].name + "." + f);
+    for (const char* f : {"lower_rad", "upper_rad", "velocity_radps", "effort_Nm"})
+      keys.push_back("joints." + joints[static_cast<size_t>(i)].name + "." + f);
   return keys;
 }
 
@@ -497,7 +498,9 @@ std::vector<std::pair<std::string, std::string>> mapFiles(const PreparedStudy& b
     const GaitEvaluation& ev = p.solve.result.evaluation;
     if (!prep || ev.step.t_s.empty()) return;
     Figures& f = fig[static_cast<size_t>(k)];
-    MapPointFigures pf = *mapPointFigures(*prep, p);
+    std::optional<MapPointFigures> figures = mapPointFigures(*prep, p);
+    if (!figures) return;  // a point with an error has no figures (a map read back)
+    MapPointFigures& pf = *figures;
     f.summary = pf.summary;
     f.torque_fraction = std::move(pf.torque_fraction);
     f.rate_fraction = std::move(pf.rate_fraction);

@@ -1,5 +1,6 @@
 #include "run/map_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -167,6 +168,7 @@ OpenedMap readMap(const std::string& path) {
       fail(key + ".solution.parameters", std::string("cannot be evaluated: ") + e.what());
     }
   }
+  out.jobs = std::max(1, j.value("jobs", 1));
   r.rounds = j.value("rounds", 0);
   r.solves = j.value("solves", 0);
   r.evaluations = j.value("evaluations", 0L);

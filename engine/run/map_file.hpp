@@ -16,6 +16,7 @@ struct OpenedMap {
   MapResult result;        ///< every point, in grid order; prepared[k] where it has a gait
   std::string study_path;  ///< $.study: the base study's file when the map was run
   int merged_shards = 0;   ///< a merged map's shard count ($.merge.shards); 0 for one run
+  int jobs = 1;            ///< $.jobs: the threads it ran on
 };
 
 /// Reads map.json at `path` (format gaitstudio.map, version 1, at most 512 MiB). The base

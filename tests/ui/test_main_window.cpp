@@ -896,14 +896,16 @@ class TestMainWindow : public QObject {
 
     dlg->setAxes("contact.sole_length_m=0.14:0.18:0.02", "timing.step_duration_s=0.5:0.6:0.1");
     dlg->setJobs(2);
-    std::vector<int> filled;  // cells showing a value, at each tick
-    connect(w.runner(), &EngineRunner::mapProgress, dlg, [&] {
+    std::vector<int> filled;  // points reported, at each tick
+    connect(w.runner(), &EngineRunner::mapProgress, dlg,
+            [&] { filled.push_back(dlg->reportedPoints()); });
+    auto cellsShowing = [&] {  // cells showing a value
       int n = 0;
       for (int r = 0; r < dlg->grid()->rowCount(); ++r)
         for (int c = 0; c < dlg->grid()->columnCount(); ++c)
           n += dlg->grid()->item(r, c)->text() != QStringLiteral("…") ? 1 : 0;
-      filled.push_back(n);
-    });
+      return n;
+    };
     QSignalSpy finished(dlg, &DesignStudyDialog::mapFinished);
     QVERIFY(dlg->start());
     QCOMPARE(dlg->grid()->columnCount(), 3);
@@ -1002,6 +1004,9 @@ class TestMainWindow : public QObject {
     dlg->setAxes("contact.sole_length_m=0.12:0.24:0.01", "timing.step_duration_s=0.4:0.7:0.05");
     QVERIFY(dlg->start());
     QVERIFY(QTest::qWaitFor([&] { return filled.size() > 20; }, 60000));
+    // Live: the cells follow the reports within a tenth of a second, while the map runs.
+    QVERIFY(QTest::qWaitFor([&] { return cellsShowing() > 0; }, 2000));
+    QVERIFY(w.runner()->isRunning());
     dlg->cancel();
     QVERIFY(finished.wait(60000));
     QVERIFY(dlg->outcome()->result->cancelled);

@@ -184,6 +184,11 @@ class TestMapChart : public QObject {
     QCOMPARE(mapAxisTitle("timing.step_duration_s"), QStringLiteral("step duration T_s (s)"));
     QCOMPARE(mapAxisTitle("joints.r_knee.effort_Nm"), QStringLiteral("effort limit, r_knee (N m)"));
     QCOMPARE(mapAxisTitle("joints.*.lower_rad"), QStringLiteral("lower limit, all joints (rad)"));
+    QCOMPARE(mapAxisTitle("joints.*.stall_torque_Nm"),
+             QStringLiteral("stall torque, all joints (N m)"));
+    QCOMPARE(mapAxisTitle("joints.r_knee.gear_ratio"), QStringLiteral("gear ratio, r_knee (–)"));
+    QCOMPARE(mapAxisTitle("model.payloads.backpack.mass_kg"),
+             QStringLiteral("payload 'backpack' (kg)"));
     QCOMPARE(mapAxisTitle("model.feet.r_sole.length_m"),
              QStringLiteral("model.feet.r_sole.length (m)"));
     QCOMPARE(mapAxisTitle("solver.max_evaluations"), QStringLiteral("solver.max_evaluations"));

@@ -526,9 +526,9 @@ QString mapAxisTitle(const std::string& key) {
     const char* unit;
   };
   // Longest first: "_radps" before "_rad" and "_s", "_mps" before "_s".
-  static const Unit units[] = {{"_radps", "rad/s"}, {"_mps", "m/s"}, {"_rad", "rad"},
-                               {"_Nm", "N m"},      {"_kg", "kg"},   {"_m", "m"},
-                               {"_N", "N"},         {"_s", "s"}};
+  static const Unit units[] = {
+      {"_radps", "rad/s"}, {"_mps", "m/s"}, {"_rad", "rad"}, {"_NmpA", "N m/A"}, {"_ohm", "Ω"},
+      {"_Nm", "N m"},      {"_kg", "kg"},   {"_m", "m"},     {"_N", "N"},        {"_s", "s"}};
   std::string name = key, unit;
   for (const Unit& u : units) {
     const std::string suffix = u.suffix;
@@ -544,18 +544,29 @@ QString mapAxisTitle(const std::string& key) {
     const auto dot = rest.rfind('.');
     if (dot != std::string::npos) {
       const std::string joint = rest.substr(0, dot), field = rest.substr(dot + 1);
-      const char* what = field == "lower_rad"        ? "lower limit"
-                         : field == "upper_rad"      ? "upper limit"
-                         : field == "velocity_radps" ? "velocity limit"
-                         : field == "effort_Nm"      ? "effort limit"
-                                                     : nullptr;
+      const char* what = field == "lower_rad"                ? "lower limit"
+                         : field == "upper_rad"              ? "upper limit"
+                         : field == "velocity_radps"         ? "velocity limit"
+                         : field == "effort_Nm"              ? "effort limit"
+                         : field == "stall_torque_Nm"        ? "stall torque"
+                         : field == "no_load_speed_radps"    ? "no-load speed"
+                         : field == "torque_constant_NmpA"   ? "motor torque constant"
+                         : field == "winding_resistance_ohm" ? "winding resistance"
+                         : field == "gear_ratio"             ? "gear ratio"
+                                                             : nullptr;
       if (what != nullptr) {
+        if (unit.empty()) unit = "–";
         return QStringLiteral("%1, %2 (%3)")
             .arg(QString::fromUtf8(what),
                  joint == "*" ? QStringLiteral("all joints") : QString::fromStdString(joint),
                  QString::fromStdString(unit));
       }
     }
+  }
+  // A payload's mass: model.payloads.<name>.mass_kg.
+  if (key.rfind("model.payloads.", 0) == 0 && key.ends_with(".mass_kg")) {
+    const std::string payload = key.substr(15, key.size() - 15 - 8);
+    return QStringLiteral("payload '%1' (kg)").arg(QString::fromStdString(payload));
   }
   if (unit.empty()) return QString::fromStdString(key);
   return QStringLiteral("%1 (%2)").arg(QString::fromStdString(name), QString::fromStdString(unit));

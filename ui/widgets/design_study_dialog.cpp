@@ -20,6 +20,7 @@
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QThread>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -195,6 +196,10 @@ DesignStudyDialog::DesignStudyDialog(StudyDocument* doc, EngineRunner* runner, Q
   views_->addTab(numbers, tr("Numbers"));
   layout->addWidget(views_, 1);
   connect(chart_, &MapChart::pointClicked, this, [this](int index) { openPoint(index); });
+  repaint_ = new QTimer(this);
+  repaint_->setSingleShot(true);
+  repaint_->setInterval(100);
+  connect(repaint_, &QTimer::timeout, this, [this] { repaintGrid(); });
 
   connect(close, &QPushButton::clicked, this, &QDialog::close);
   connect(run_, &QPushButton::clicked, this, [this] { start(); });
@@ -416,6 +421,19 @@ double DesignStudyDialog::metricOf(const PointState& p) const {
   }
 }
 
+int DesignStudyDialog::reportedPoints() const {
+  return static_cast<int>(std::count_if(points_.begin(), points_.end(),
+                                        [](const PointState& p) { return p.reported; }));
+}
+
+bool DesignStudyDialog::feasibleFor(const PointState& p) const {
+  // The largest speed's point is "feasible" when its speed sweep found one (as the chart's
+  // and the CLI's plots), the other metrics' when the point's own solve is.
+  if (static_cast<Metric>(metric_->currentData().toInt()) == Metric::LargestSpeed)
+    return std::isfinite(p.largest_speed_mps);
+  return p.feasible;
+}
+
 double DesignStudyDialog::valueOf(int index) const {
   if (index < 0 || index >= static_cast<int>(points_.size())) return std::nan("");
   return metricOf(points_[static_cast<size_t>(index)]);
@@ -458,11 +476,11 @@ void DesignStudyDialog::repaintGrid() {
   // of every point while none is feasible.
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   const bool any_feasible = std::any_of(points_.begin(), points_.end(), [&](const PointState& p) {
-    return p.reported && p.feasible && std::isfinite(metricOf(p));
+    return p.reported && feasibleFor(p) && std::isfinite(metricOf(p));
   });
   for (const PointState& p : points_) {
     const double v = metricOf(p);
-    if (!std::isfinite(v) || (any_feasible && !p.feasible)) continue;
+    if (!std::isfinite(v) || (any_feasible && !feasibleFor(p))) continue;
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
@@ -482,12 +500,13 @@ void DesignStudyDialog::repaintGrid() {
       item->setBackground(QBrush(QColor(150, 150, 150), Qt::DiagCrossPattern));
       item->setForeground(QColor(60, 60, 60));
     } else {
+      const bool feasible = feasibleFor(p);
       const QColor colour = std::isfinite(v) ? viridis(t) : QColor(170, 170, 170);
-      item->setText(number(v) + (p.feasible ? QString() : tr(" ✗")));
+      item->setText(number(v) + (feasible ? QString() : tr(" ✗")));
       // Infeasible: hatched in the value's colour, so the value still reads.
-      item->setBackground(p.feasible ? QBrush(colour) : QBrush(colour, Qt::BDiagPattern));
-      item->setForeground(p.feasible && colour.lightness() < 140 ? QColor(Qt::white)
-                                                                 : QColor(Qt::black));
+      item->setBackground(feasible ? QBrush(colour) : QBrush(colour, Qt::BDiagPattern));
+      item->setForeground(feasible && colour.lightness() < 140 ? QColor(Qt::white)
+                                                               : QColor(Qt::black));
     }
     item->setToolTip(tooltipOf(k));
   }
@@ -540,8 +559,7 @@ void DesignStudyDialog::repaintGrid() {
     if (!p.reported) continue;
     c.state = !p.error.isEmpty() || (speed && !std::isfinite(c.value)) ? MapPointState::NotPosed
                                                                        : MapPointState::Solved;
-    // The largest speed's point is "feasible" when its speed sweep found one (as the CLI's).
-    c.feasible = speed ? std::isfinite(c.value) : p.feasible;
+    c.feasible = feasibleFor(p);
   }
   chart_->setData(std::move(chart));
   grid_->setToolTip(tr("%1 across, %2 up; colour: %3")
@@ -574,7 +592,9 @@ void DesignStudyDialog::onTick(const MapTick& t) {
                        .arg(t.solves_done)
                        .arg(t.point)
                        .arg(t.phase, t.feasible ? tr("feasible") : tr("infeasible")));
-  repaintGrid();
+  // One repaint for the ticks of a tenth of a second (each repaints every cell: a map of
+  // thousands of points would otherwise spend its time here).
+  if (!repaint_->isActive()) repaint_->start();
 }
 
 void DesignStudyDialog::onFinished(const MapOutcome& o) {
@@ -599,6 +619,7 @@ bool DesignStudyDialog::openFile(const QString& path) {
     o.prepared = opened.prepared;
     o.basis_json = studyToJson(opened.prepared->study());
     o.study_path = QString::fromStdString(opened.study_path);
+    o.jobs = opened.jobs;
     o.source =
         tr("%1map file %2")
             .arg(opened.merged_shards > 0 ? tr("merged (%1 shards) ").arg(opened.merged_shards)
@@ -708,7 +729,7 @@ QStringList DesignStudyDialog::exportTo(const QString& dir) {
     std::vector<std::pair<std::string, std::string>> files;
     std::string map_json;
     for (auto& [name, text] : mapFiles(*outcome_.prepared, *outcome_.result,
-                                       outcome_.study_path.toStdString(), jobs_->value(), false)) {
+                                       outcome_.study_path.toStdString(), outcome_.jobs, false)) {
       if (name == "map.json") map_json = text;
       files.push_back(
           {QDir(dir).filePath(QString::fromStdString(name)).toStdString(), std::move(text)});

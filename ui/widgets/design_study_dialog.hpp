@@ -26,6 +26,7 @@ class QPushButton;
 class QSpinBox;
 class QTableWidget;
 class QTabWidget;
+class QTimer;
 
 namespace gs::ui {
 
@@ -78,6 +79,9 @@ class DesignStudyDialog : public QDialog {
   QLabel* legendLabel() const { return legend_; }
   /// The grid cell (row, column) of point `index`.
   std::pair<int, int> cellOf(int index) const;
+  /// Points reported so far (solved or refused) in the map shown; the cells follow within a
+  /// tenth of a second (repaints are coalesced).
+  int reportedPoints() const;
   /// The shown value of point `index` for the current metric (NaN when it has none).
   double valueOf(int index) const;
 
@@ -105,6 +109,7 @@ class DesignStudyDialog : public QDialog {
   void suggestRange(QComboBox* key, QLineEdit* range);
   void refreshKeys();
   double metricOf(const PointState& p) const;
+  bool feasibleFor(const PointState& p) const;
   QString tooltipOf(int index) const;
 
   StudyDocument* doc_;
@@ -128,6 +133,7 @@ class DesignStudyDialog : public QDialog {
   QTableWidget* grid_ = nullptr;
   MapChart* chart_ = nullptr;
   QTabWidget* views_ = nullptr;
+  QTimer* repaint_ = nullptr;  ///< coalesces the live ticks' repaints
   std::vector<MapAxis> axes_;  ///< of the map shown
   std::vector<PointState> points_;
   MapOutcome outcome_;

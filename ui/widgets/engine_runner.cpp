@@ -158,6 +158,7 @@ bool EngineRunner::startMap(const Study& study, const QString& study_dir,
     out.basis_json = studyToJson(study);
     out.source = source;
     out.study_path = study_path;
+    out.jobs = settings.jobs;
     std::shared_ptr<const PreparedStudy> prepared = PreparedStudy::prepare(study, dir);
     out.prepared = prepared;
     const int n0 = static_cast<int>(settings.axes.at(0).values.size());

@@ -85,6 +85,7 @@ struct MapOutcome {
   std::string basis_json;  ///< the base study (SolveOutcome)
   QString source;          ///< "design study of paper.json at 17:05:40"
   QString study_path;      ///< the base study's file, recorded in an exported map.json
+  int jobs = 1;            ///< the threads it ran on (recorded in an exported map.json)
 };
 
 class EngineRunner : public QObject {
