@@ -199,6 +199,9 @@ class TestCliPlots : public QObject {
         {{"--plots", "--metric", "cost_J_N2ms,max_torque_fraction:r_kne"}, "no joint 'r_kne'"},
         {{"--plots", "--metric", "largest_feasible_speed_mps"}, "without --max-speed"},
         {{"--metric", "cost_J_N2ms"}, "--plots"},
+        // A shard's part holds its slice only: its plots are the merged map's.
+        {{"--plots", "--shard", "0/2"}, "--plots with --shard"},
+        {{"--plots", "--emit-slurm", "2"}, "--plots with --emit-slurm"},
     };
     for (const Bad& b : runs) {
       const QStringList args =
