@@ -103,7 +103,7 @@ OpenedMap readMap(const std::string& path) {
     const int i0 = jp["index"][0].get<int>(),
               i1 = r.axes.size() > 1 ? jp["index"][1].get<int>() : 0;
     if (i0 < 0 || i0 >= n0 || i1 < 0 || i1 >= n1) fail(key + ".index", "outside the grid");
-    const size_t k = static_cast<size_t>(i0 + i1 * n0);
+    const size_t k = static_cast<size_t>(i0) + static_cast<size_t>(i1) * static_cast<size_t>(n0);
     if (seen[k]) fail(key + ".index", "a grid point given twice");
     seen[k] = 1;
     MapPoint& p = r.points[k];
