@@ -25,15 +25,6 @@ namespace {
 using json = nlohmann::json;
 using Actuators = GaitTestFixture;
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
 /// The paper study with every chain joint given `fields` (joints.<joint>.<field> = value).
 Study paperWith(const std::map<std::string, double>& fields) {
   const auto base = PreparedStudy::loadFile(paperStudyPath());

@@ -27,15 +27,6 @@ std::unique_ptr<PreparedStudy> paper() {
   return PreparedStudy::loadFile(paperStudyPath());
 }
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
 TEST(DesignMap, AxesAreParsedAndBadOnesRefusedInWords) {
   const MapAxis a = parseMapAxis("contact.sole_length_m=0.14:0.2:0.02");
   EXPECT_EQ(a.key, "contact.sole_length_m");

@@ -29,15 +29,6 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
 /// Every "wall_time_s" in the tree set to 0: the one figure that differs between two runs of
 /// the same solves.
 json withoutWallTimes(json j) {

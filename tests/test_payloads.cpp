@@ -26,15 +26,6 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
 BipedSettings withPayloads(std::map<std::string, Payload> payloads) {
   BipedSettings s;
   s.payloads = std::move(payloads);

@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "core/types.hpp"
@@ -23,6 +25,17 @@ inline std::string paperStudyPath() {
   return std::string(GAITSTUDIO_RESOURCES_DIR) + "/studies/spejbl-paper.json";
 }
 #endif
+
+/// What `f` throws as std::invalid_argument (the words a user reads), "(accepted)" if it
+/// throws nothing.
+inline std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
 
 /// A file's bytes, whole ("" if it cannot be read).
 inline std::string slurp(const std::filesystem::path& p) {
