@@ -140,22 +140,8 @@ TEST_F(Actuators, TheEnvelopeRowsAreTheDiamondsFacesWithExactGradients) {
   EXPECT_EQ(rows, 4 * 11 * N);
 
   // The gradient rows against central differences.
-  const Vector12d warm = ev.step.q0;
-  double worst = 0;
-  const double h = 1e-6;
-  for (int j = 0; j < P.size(); ++j) {
-    Eigen::VectorXd Pp = P, Pm = P;
-    Pp[j] += h;
-    Pm[j] -= h;
-    const GaitEvaluation ep = problem.evaluate(Pp, d_, &warm), em = problem.evaluate(Pm, d_, &warm);
-    for (size_t r = 0; r < layout.size(); ++r) {
-      if (layout[r].family != "actuator_envelope") continue;
-      const auto R = static_cast<Eigen::Index>(r);
-      const double fd = (ep.constraint_values[R] - em.constraint_values[R]) / (2 * h);
-      worst = std::max(worst, std::abs(g.dconstraints_dP(R, j) - fd) / std::max(1.0, std::abs(fd)));
-    }
-  }
-  EXPECT_LT(worst, 1e-6) << "worst relative difference of an envelope gradient entry";
+  EXPECT_LT(worstFamilyGradientError(problem, P, g, ev.step.q0, "actuator_envelope"), 1e-6)
+      << "worst relative difference of an envelope gradient entry";
 }
 
 TEST_F(Actuators, TheSolverHoldsTheEnvelopeAndItCostsJ) {

@@ -226,24 +226,7 @@ TEST_F(ConstraintFamilies, AnAddedFamilyReachesTheLayoutTheGradientsTheSolverAnd
   GaitEvaluation ev;
   GaitGradients g;
   problem.evaluate(P, d_, EvaluationOptions{}, ev, &g);
-  const Vector12d warm = ev.step.q0;
-  double worst = 0;
-  const double h = 1e-6;
-  for (int j = 0; j < P.size(); ++j) {
-    Eigen::VectorXd Pp = P, Pm = P;
-    Pp[j] += h;
-    Pm[j] -= h;
-    const GaitEvaluation ep = problem.evaluate(Pp, d_, &warm), em = problem.evaluate(Pm, d_, &warm);
-    for (size_t r = 0; r < layout.size(); ++r) {
-      if (layout[r].family != "derated_torque") continue;
-      const double fd = (ep.constraint_values[static_cast<Eigen::Index>(r)] -
-                         em.constraint_values[static_cast<Eigen::Index>(r)]) /
-                        (2 * h);
-      worst = std::max(worst, std::abs(g.dconstraints_dP(static_cast<Eigen::Index>(r), j) - fd) /
-                                  std::max(1.0, std::abs(fd)));
-    }
-  }
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worstFamilyGradientError(problem, P, g, ev.step.q0, "derated_torque"), 1e-6);
 
   // The solver holds it: the paper optimum's largest torque is 83 % of its limit; with the
   // family none exceeds 75 %, one is at it, and the gait costs more.
