@@ -1,6 +1,6 @@
 # cmake -DENGINE=<engine dir> -P scripts/check-layers.cmake
 # The engine's layering, checked on its includes: a file in layer L may include engine headers
-# of L and of the layers below it only (core < model < dynamics < gait < optim < io < run), and
+# of L and of the layers below it only (core < model < dynamics < gait < optim < io < run < sim), and
 # no Qt header. Lists every offending include with its file and line, and fails if there is one.
 # (engine/CMakeLists.txt builds one library per layer, linked against the layers below, so a
 # call into a higher layer also fails to link.)
@@ -8,7 +8,7 @@ if(NOT DEFINED ENGINE)
   message(FATAL_ERROR "check-layers: -DENGINE=<the engine folder> is required")
 endif()
 get_filename_component(ENGINE "${ENGINE}" ABSOLUTE)
-set(layers core model dynamics gait optim io run)
+set(layers core model dynamics gait optim io run sim)
 file(GLOB_RECURSE files RELATIVE "${ENGINE}" "${ENGINE}/*.hpp" "${ENGINE}/*.cpp")
 set(problems "")
 set(checked 0)
