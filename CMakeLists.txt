@@ -15,6 +15,7 @@ option(GAITSTUDIO_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GAITSTUDIO_BENCH_NATIVE "Also build the benchmarks against a -march=native engine" ON)
 option(GAITSTUDIO_SANITIZE "Build everything with ASan and UBSan" OFF)
 option(GAITSTUDIO_TSAN "Build everything with ThreadSanitizer" OFF)
+option(GAITSTUDIO_WITH_MUJOCO "Build engine/sim (MuJoCo 2.2, Debian libmujoco-dev): simulate, export-mjcf" ON)
 option(GAITSTUDIO_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; engine with ASan+UBSan)" OFF)
 
 # Our own targets are warning-free with -Werror; dependencies' headers are SYSTEM.

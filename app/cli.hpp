@@ -70,6 +70,9 @@ Command addSweep(CLI::App& cli);
 Command addMap(CLI::App& cli);
 Command addExport(CLI::App& cli);
 Command addMerge(CLI::App& cli);
+/// simulate and export-mjcf (app/cli_simulate.cpp; refused in a build without MuJoCo).
+Command addSimulate(CLI::App& cli);
+Command addExportMjcf(CLI::App& cli);
 
 /// map --emit-slurm (app/cli_shard.cpp): writes the Slurm job scripts for `shards` shards of
 /// the map `map_args` describes (its options, paths absolute) to `dir` and says how to submit

@@ -140,7 +140,8 @@ int main(int argc, char** argv) {
   cli.get_formatter()->column_width(28);
   const std::vector<Command> commands = {addInit(cli),  addInspect(cli), addOptimize(cli),
                                          addSweep(cli), addMap(cli),     addMerge(cli),
-                                         addExport(cli)};
+                                         addExport(cli), addSimulate(cli),
+                                         addExportMjcf(cli)};
   // After the subcommands: they would inherit it.
   cli.footer(
       "Run 'gaitstudio-cli COMMAND --help' for a command's options.\n"

@@ -95,3 +95,19 @@ endfunction()
 if(GAITSTUDIO_BUILD_BENCH AND GAITSTUDIO_BENCH_NATIVE)
   gaitstudio_add_native_engine(gaitstudio_engine_native)  # for bench/ only
 endif()
+
+# engine/sim: the gait walked in MuJoCo (docs/simulation.md), its own library above run, used
+# by the CLI and the app, never by the optimiser. Debian's mujocoConfig.cmake names an include
+# folder that the package does not ship (/usr/include/libqhull_r/), which CMake refuses at
+# generate time; so the header and the library are found directly.
+if(GAITSTUDIO_WITH_MUJOCO)
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+  find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+  add_library(gaitstudio_mujoco INTERFACE)
+  target_include_directories(gaitstudio_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(gaitstudio_mujoco INTERFACE ${MUJOCO_LIBRARY})
+  add_library(gaitstudio_sim STATIC sim/mjcf.cpp sim/simulation.cpp sim/sim_files.cpp)
+  target_link_libraries(gaitstudio_sim PUBLIC gaitstudio_run PRIVATE gaitstudio_mujoco nlohmann_json::nlohmann_json)
+  target_compile_definitions(gaitstudio_sim PUBLIC GAITSTUDIO_HAS_MUJOCO=1)
+  gaitstudio_warnings(gaitstudio_sim)
+endif()

@@ -27,14 +27,21 @@ namespace gs {
 struct MjcfOptions {
   enum class Root { FreeTrunk, StanceSole };
   Root root = Root::FreeTrunk;
-  std::string stance_sole;     ///< StanceSole root: "r_sole" or "l_sole"; empty: the study's
-  double timestep_s = 5e-4;    ///< (0, 1 ms]
+  std::string stance_sole;      ///< StanceSole root: "r_sole" or "l_sole"; empty: the study's
+  double timestep_s = 5e-4;     ///< (0, 1 ms]
   double friction_scale = 1.0;  ///< μ in the model = scale · the study's μ (robustness runs)
   /// Mass, first moment and inertia of the trunk body (the trunk link with every link locked
   /// onto it) multiplied by this (robustness runs: 1.1 = 10 % more torso mass).
   double trunk_mass_scale = 1.0;
-  bool visual_meshes = false;   ///< a visual geom per loaded mesh (meshes/<name>.stl)
+  bool visual_meshes = false;      ///< a visual geom per loaded mesh (meshes/<name>.stl)
   double sole_thickness_m = 0.01;  ///< the sole box's height above the sole plane
+  /// Passive damping of each leg hinge (N m s/rad, chain order; empty: none). MuJoCo's Euler
+  /// integrator treats joint damping implicitly: the simulation's Kd goes here (and Kd q̇ back
+  /// into the command), so that the rate feedback is stable at any gain.
+  std::vector<double> joint_damping_Nms_per_rad;
+  /// The motors' ctrlrange is ± the effort limit (export-mjcf). The simulation clamps the
+  /// law's torque itself and turns this off.
+  bool actuator_ctrlrange = true;
 };
 
 /// One mesh the MJCF refers to: its file name under meshes/ and the binary STL bytes
@@ -45,15 +52,15 @@ struct MjcfMesh {
 };
 
 struct MjcfRobot {
-  std::string xml;                      ///< the MJCF text
-  std::vector<MjcfMesh> meshes;         ///< visual_meshes only
+  std::string xml;                         ///< the MJCF text
+  std::vector<MjcfMesh> meshes;            ///< visual_meshes only
   std::vector<std::string> mesh_warnings;  ///< meshes that could not be read (left out)
   /// The 12 leg joints (hinge and actuator names = URDF joint names) in chain order of the
   /// study's stance chain.
   std::vector<std::string> leg_joints;
-  std::string trunk_body;               ///< the MJCF body of the trunk link
-  std::string sole_geoms[2];            ///< the sole boxes: [0] r_sole's, [1] l_sole's
-  std::string sole_sites[2];            ///< sites at S of each sole (z up, x forward)
+  std::string trunk_body;     ///< the MJCF body of the trunk link
+  std::string sole_geoms[2];  ///< the sole boxes: [0] r_sole's, [1] l_sole's
+  std::string sole_sites[2];  ///< sites at S of each sole (z up, x forward)
   /// Every MJCF body (named by the URDF link its frame is), and the URDF links merged in it.
   std::vector<std::pair<std::string, std::vector<std::string>>> bodies;
 };

@@ -19,13 +19,13 @@
 namespace gs {
 
 struct SimulationOptions {
-  int steps = 4;               ///< half steps (footfalls) to walk, 1 … 1000
-  double timestep_s = 5e-4;    ///< MuJoCo's step, (0, 1 ms]
+  int steps = 4;             ///< half steps (footfalls) to walk, 1 … 1000
+  double timestep_s = 5e-4;  ///< MuJoCo's step, (0, 1 ms]
   /// Per leg joint gains in chain order; empty: the defaults (defaultSimulationGains).
   std::vector<double> kp_Nm_per_rad, kd_Nms_per_rad;
-  double friction_scale = 1.0;     ///< μ in the simulation = this · the study's μ
-  double trunk_mass_scale = 1.0;   ///< the trunk body's mass and inertia times this
-  double actuator_delay_s = 0.0;   ///< the torque applied at t is the one computed at t − delay
+  double friction_scale = 1.0;    ///< μ in the simulation = this · the study's μ
+  double trunk_mass_scale = 1.0;  ///< the trunk body's mass and inertia times this
+  double actuator_delay_s = 0.0;  ///< the torque applied at t is the one computed at t − delay
   /// A fall: the trunk below this fraction of its planned height, or tilted (its z axis
   /// from the plan's) by more than fall_tilt_rad.
   double fall_height_fraction = 0.6;
@@ -41,7 +41,7 @@ struct SimulationOptions {
 ///            alone), capped by the step's stability, Kd_i ≤ M_ii / Δt.
 struct SimulationGains {
   std::vector<double> kp_Nm_per_rad, kd_Nms_per_rad;  ///< chain order
-  std::string how;  ///< one line: how they were chosen
+  std::string how;                                    ///< one line: how they were chosen
 };
 
 /// What was measured for one leg joint.
@@ -56,17 +56,17 @@ struct JointTracking {
 };
 
 struct SimulationReport {
-  bool completed = false;       ///< ran to the end (not cancelled)
-  bool walked_all = false;      ///< all N half steps without a fall
+  bool completed = false;   ///< ran to the end (not cancelled)
+  bool walked_all = false;  ///< all N half steps without a fall
   int steps_requested = 0;
-  int steps_walked = 0;         ///< half steps finished before a fall
+  int steps_walked = 0;  ///< half steps finished before a fall
   double simulated_time_s = 0.0;
   std::optional<double> fall_time_s;
-  std::string fall_reason;      ///< "trunk height 0.12 m < 60 % of the planned 0.25 m", …
-  std::string verdict;          ///< one line
-  double planned_distance_m = 0.0, reached_distance_m = 0.0;  ///< trunk, along the plan's x
+  std::string fall_reason;  ///< "trunk height 0.12 m < 60 % of the planned 0.25 m", …
+  std::string verdict;      ///< one line
+  double planned_distance_m = 0.0, reached_distance_m = 0.0;    ///< trunk, along the plan's x
   double planned_heading_rad = 0.0, reached_heading_rad = 0.0;  ///< trunk yaw at the end
-  double lateral_deviation_m = 0.0;  ///< trunk y at the end, reached − planned
+  double lateral_deviation_m = 0.0;   ///< trunk y at the end, reached − planned
   std::vector<JointTracking> joints;  ///< chain order
   /// Stance foot slip: how far the stance sole's origin moved on the ground (x-y) during a
   /// half step, from its position at the half step's start, the largest over half steps.
@@ -78,7 +78,7 @@ struct SimulationReport {
   double force_rms_difference_N = 0.0, force_peak_difference_N = 0.0;
   /// Share of the samples where the planned stance foot carried no load in MuJoCo.
   double stance_unloaded_fraction = 0.0;
-  double clipped_fraction = 0.0;   ///< of all joint-steps
+  double clipped_fraction = 0.0;  ///< of all joint-steps
   double wall_time_s = 0.0;
 };
 
@@ -87,8 +87,8 @@ struct SimulationReport {
 struct SimulationTrace {
   std::vector<std::string> joints;  ///< 12 leg joints, chain order
   std::vector<double> t_s;
-  std::vector<int> step;          ///< half step m, 0-based
-  std::vector<int> stance;        ///< 0: the study's stance sole (even m), 1: the other
+  std::vector<int> step;    ///< half step m, 0-based
+  std::vector<int> stance;  ///< 0: the study's stance sole (even m), 1: the other
   std::vector<Vector12d> q_ref_rad, q_rad, qd_ref_radps, qd_radps;
   std::vector<Vector12d> torque_planned_Nm, torque_applied_Nm;
   std::vector<Pose> X_W_trunk, X_W_trunk_planned;

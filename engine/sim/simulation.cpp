@@ -1,0 +1,528 @@
+#include "sim/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <memory>
+#include <stdexcept>
+
+#include <mujoco/mujoco.h>
+#include <Eigen/Geometry>
+
+#include "dynamics/dynamics.hpp"
+#include "gait/walk.hpp"
+#include "sim/mjcf.hpp"
+#include "sim/mujoco_model.hpp"
+
+namespace gs {
+namespace {
+
+constexpr double kG_mps2 = 9.81;
+constexpr double kDefaultKpPerWeightMoment = 8.0;  // Kp = 8 m g h
+constexpr double kDefaultDampingRatio = 1.0;
+constexpr double kProgressEvery_s = 0.01;
+
+std::string fmt(const char* format, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, x);
+  return b;
+}
+
+void checkOptions(const SimulationOptions& o) {
+  if (o.steps < 1 || o.steps > 1000) {
+    throw std::invalid_argument("a simulation walks 1 to 1000 half steps; --steps is " +
+                                std::to_string(o.steps));
+  }
+  if (!std::isfinite(o.timestep_s) || !(o.timestep_s > 0.0) || o.timestep_s > 1e-3 + 1e-15) {
+    throw std::invalid_argument(
+        "the simulation's timestep must be above 0 and at most 1 ms; it is " +
+        fmt("%g", o.timestep_s) + " s");
+  }
+  for (const auto* gains : {&o.kp_Nm_per_rad, &o.kd_Nms_per_rad}) {
+    const char* what = gains == &o.kp_Nm_per_rad ? "Kp" : "Kd";
+    if (!gains->empty() && gains->size() != static_cast<std::size_t>(kChainJoints)) {
+      throw std::invalid_argument(std::string("the simulation needs one ") + what +
+                                  " per leg joint (12) or none (the defaults); " +
+                                  std::to_string(gains->size()) + " were given");
+    }
+    for (std::size_t i = 0; i < gains->size(); ++i) {
+      if (!std::isfinite((*gains)[i]) || (*gains)[i] < 0.0) {
+        throw std::invalid_argument(std::string(what) + " of leg joint " + std::to_string(i) +
+                                    " must be a number ≥ 0; it is " + fmt("%g", (*gains)[i]));
+      }
+    }
+  }
+  if (!std::isfinite(o.actuator_delay_s) || o.actuator_delay_s < 0.0 || o.actuator_delay_s > 1.0) {
+    throw std::invalid_argument("the actuator delay must be 0 to 1 s; it is " +
+                                fmt("%g", o.actuator_delay_s) + " s");
+  }
+  if (!std::isfinite(o.fall_height_fraction) || !(o.fall_height_fraction > 0.0) ||
+      o.fall_height_fraction >= 1.0) {
+    throw std::invalid_argument("the fall height fraction must be between 0 and 1; it is " +
+                                fmt("%g", o.fall_height_fraction));
+  }
+  if (!std::isfinite(o.fall_tilt_rad) || !(o.fall_tilt_rad > 0.0) || o.fall_tilt_rad > 3.1416) {
+    throw std::invalid_argument("the fall tilt must be between 0 and π rad; it is " +
+                                fmt("%g", o.fall_tilt_rad));
+  }
+  if (!std::isfinite(o.record_rate_Hz) || o.record_rate_Hz < 0.0) {
+    throw std::invalid_argument("the trace's record rate must be ≥ 0 Hz (0: every step); it is " +
+                                fmt("%g", o.record_rate_Hz));
+  }
+}
+
+double yawOf(const Eigen::Matrix3d& R) {
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+// The plan at time t of the walk: joints (chain A order, URDF values), rates, the planned
+// torques, the planned ground wrench in the stance sole frame, the trunk's pose in W.
+struct PlanSample {
+  int step = 0;
+  bool first = true;
+  Vector12d q, qd, torque;
+  GroundWrench ground;
+  Pose X_W_trunk;
+};
+
+class Plan {
+ public:
+  Plan(const PreparedStudy& p, const SolveResult& r, int steps)
+      : p_(p),
+        h_(r.evaluation.step),
+        param_(p.problem().parametrization()),
+        walk_(p.model(), p.chain().stanceSole()),
+        steps_(steps) {
+    T_ = param_.timing().step_duration_s;
+    if (h_.t_s.empty() || h_.spline_data.rows() != param_.spline().dataSize()) {
+      throw std::invalid_argument("the solve has no gait to simulate (it ended " +
+                                  std::string(toString(r.status)) +
+                                  " before its first evaluation)");
+    }
+    walk_.setLanding(param_.legExchange().E(), h_.qT);
+  }
+  double halfStep_s() const { return T_; }
+  const WalkFrames& walk() const { return walk_; }
+
+  PlanSample at(double t) {
+    PlanSample s;
+    s.step = std::clamp(static_cast<int>(std::floor(t / T_ + 1e-9)), 0, steps_ - 1);
+    const double t_in = std::clamp(t - s.step * T_, 0.0, T_);
+    const JointState js = param_.stateAt(h_, t_in);
+    s.first = s.step % 2 == 0;
+    const Matrix12d& E = param_.legExchange().E();
+    inverseDynamics(p_.chain(), data_, js.q_rad, js.qd_radps, js.qdd_radps2);
+    s.q = s.first ? js.q_rad : Vector12d(E * js.q_rad);
+    s.qd = s.first ? js.qd_radps : Vector12d(E * js.qd_radps);
+    // Torque maps like the joint coordinate it is conjugate to: E Γ on the mirrored half step.
+    s.torque = s.first ? data_.torque_Nm : Vector12d(E * data_.torque_Nm);
+    s.ground = data_.ground;
+    if (!s.first) {  // the mirror about S's x-z plane: F_y, M_x, M_z change sign
+      s.ground.force_S_N.y() *= -1.0;
+      s.ground.moment_S_Nm.x() *= -1.0;
+      s.ground.moment_S_Nm.z() *= -1.0;
+    }
+    const StanceChain& chain = walk_.chain(s.first);
+    forwardKinematics(chain, kin_, s.first ? s.q : walk_.chainBFromA(s.q));
+    s.X_W_trunk = walk_.X_W_stanceSole(s.step) * framePose_S(chain, kin_, p_.model().rootLink());
+    return s;
+  }
+
+ private:
+  const PreparedStudy& p_;
+  const HalfStep& h_;
+  const GaitParametrization& param_;
+  WalkFrames walk_;
+  int steps_;
+  double T_ = 0.0;
+  ChainData data_, kin_;
+};
+
+// The twist of the planned trunk at t = 0⁺ by a one-sided second-order difference of its pose.
+void trunkVelocity(Plan& plan, const Pose& X0, Eigen::Vector3d& v_W, Eigen::Vector3d& w_W) {
+  const double e = 1e-5;
+  const Pose X1 = plan.at(e).X_W_trunk, X2 = plan.at(2 * e).X_W_trunk;
+  v_W = (-3.0 * X0.p_AB + 4.0 * X1.p_AB - X2.p_AB) / (2.0 * e);
+  const Eigen::AngleAxisd a1(X1.R_AB * X0.R_AB.transpose()), a2(X2.R_AB * X0.R_AB.transpose());
+  w_W = (4.0 * a1.angle() * a1.axis() - a2.angle() * a2.axis()) / (2.0 * e);
+}
+
+struct Indices {
+  std::array<int, kChainJoints> qpos{}, dof{}, actuator{};
+  int trunk_body = -1;
+  std::array<int, 2> sole_geom{-1, -1}, sole_site{-1, -1};
+};
+
+Indices indicesOf(const mjModel* m, const MjcfRobot& robot) {
+  Indices ix;
+  for (int i = 0; i < kChainJoints; ++i) {
+    const char* name = robot.leg_joints[static_cast<std::size_t>(i)].c_str();
+    const int j = mj_name2id(m, mjOBJ_JOINT, name);
+    const int a = mj_name2id(m, mjOBJ_ACTUATOR, name);
+    if (j < 0 || a < 0) throw std::runtime_error(std::string("MuJoCo's model lacks joint ") + name);
+    ix.qpos[static_cast<std::size_t>(i)] = m->jnt_qposadr[j];
+    ix.dof[static_cast<std::size_t>(i)] = m->jnt_dofadr[j];
+    ix.actuator[static_cast<std::size_t>(i)] = a;
+  }
+  ix.trunk_body = mj_name2id(m, mjOBJ_BODY, robot.trunk_body.c_str());
+  for (int s = 0; s < 2; ++s) {
+    ix.sole_geom[static_cast<std::size_t>(s)] =
+        mj_name2id(m, mjOBJ_GEOM, robot.sole_geoms[s].c_str());
+    ix.sole_site[static_cast<std::size_t>(s)] =
+        mj_name2id(m, mjOBJ_SITE, robot.sole_sites[s].c_str());
+  }
+  if (ix.trunk_body < 0 || ix.sole_geom[0] < 0 || ix.sole_geom[1] < 0 || ix.sole_site[0] < 0 ||
+      ix.sole_site[1] < 0) {
+    throw std::runtime_error("MuJoCo's model lacks the trunk or a sole");
+  }
+  return ix;
+}
+
+// The contact wrench of the ground on sole `s` about its site, in the site's axes.
+GroundWrench soleWrench(const mjModel* m, const mjData* d, const Indices& ix, int s) {
+  const int geom = ix.sole_geom[static_cast<std::size_t>(s)];
+  const int site = ix.sole_site[static_cast<std::size_t>(s)];
+  const Eigen::Map<const Eigen::Vector3d> p_W_S(d->site_xpos + 3 * site);
+  const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R_W_S(d->site_xmat +
+                                                                             9 * site);
+  Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    if (con.geom1 != geom && con.geom2 != geom) continue;
+    mjtNum f[6];
+    mj_contactForce(m, d, c, f);
+    // f is in the contact frame (rows of con.frame: normal, then the tangents), the force of
+    // geom1 on geom2 along the normal from geom1 to geom2.
+    const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> frame(con.frame);
+    Eigen::Vector3d f_W = frame.transpose() * Eigen::Vector3d(f[0], f[1], f[2]);
+    if (con.geom1 == geom) f_W = -f_W;
+    const Eigen::Map<const Eigen::Vector3d> p(con.pos);
+    F += f_W;
+    M += (p - p_W_S).cross(f_W);
+  }
+  GroundWrench w;
+  w.force_S_N = R_W_S.transpose() * F;
+  w.moment_S_Nm = R_W_S.transpose() * M;
+  return w;
+}
+
+Eigen::Vector2d copOf(const GroundWrench& w, double min_fz) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(w.force_S_N.z() > min_fz)) return {nan, nan};
+  return {-w.moment_S_Nm.y() / w.force_S_N.z(), w.moment_S_Nm.x() / w.force_S_N.z()};
+}
+
+struct Accumulator {
+  double sum_sq = 0.0, peak = 0.0;
+  long n = 0;
+  void add(double x) {
+    sum_sq += x * x;
+    peak = std::max(peak, std::abs(x));
+    ++n;
+  }
+  double rms() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
+};
+
+}  // namespace
+
+SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const SolveResult& result,
+                                       double timestep_s) {
+  SimulationOptions o;
+  o.timestep_s = timestep_s;
+  checkOptions(o);
+  Plan plan(prepared, result, 1);
+  const PlanSample s0 = plan.at(0.0);
+  MjcfOptions mo;
+  mo.timestep_s = timestep_s;
+  const MjcfRobot robot = buildMjcf(prepared, mo);
+  MujocoModel mj(robot.xml);
+  const Indices ix = indicesOf(mj.model(), robot);
+  mjData* d = mj.data();
+  for (int i = 0; i < kChainJoints; ++i) d->qpos[ix.qpos[static_cast<std::size_t>(i)]] = s0.q[i];
+  mj_forward(mj.model(), d);
+  const int nv = mj.model()->nv;
+  const double mass = prepared.chain().totalMass_kg();
+  const double h = s0.X_W_trunk.p_AB.z();
+  const double kp = kDefaultKpPerWeightMoment * mass * kG_mps2 * h;
+  SimulationGains g;
+  for (int i = 0; i < kChainJoints; ++i) {
+    // The joint's effective inertia 1 / (M⁻¹)_ii: what it accelerates alone when the rest of
+    // the free-floating robot gives way (the least it sees; more with a foot on the ground).
+    const int dof = ix.dof[static_cast<std::size_t>(i)];
+    std::vector<mjtNum> e(static_cast<std::size_t>(nv), 0.0);
+    e[static_cast<std::size_t>(dof)] = 1.0;
+    mj_solveM(mj.model(), d, e.data(), e.data(), 1);
+    const double m_eff = 1.0 / e[static_cast<std::size_t>(dof)];
+    const double kd = 2.0 * kDefaultDampingRatio * std::sqrt(kp * m_eff);
+    g.kp_Nm_per_rad.push_back(kp);
+    g.kd_Nms_per_rad.push_back(kd);
+  }
+  g.how = "defaults: Kp = 8 m g h = " + fmt("%.4g", kp) + " N m/rad (m = " + fmt("%.4g", mass) +
+          " kg, trunk height h = " + fmt("%.4g", h) +
+          " m); Kd = 2 sqrt(Kp m_i), m_i = 1 / (M^-1)_ii the joint's effective inertia in "
+          "MuJoCo at the start";
+  return g;
+}
+
+SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& result,
+                              const SimulationOptions& options,
+                              const SimulationProgress& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  checkOptions(options);
+  SimulationResult out;
+  out.options = options;
+  Plan plan(prepared, result, options.steps);
+  const double T = plan.halfStep_s();
+  const double dt = options.timestep_s;
+  const long total_steps = std::lround(options.steps * T / dt);
+
+  out.gains = defaultSimulationGains(prepared, result, dt);
+  if (!options.kp_Nm_per_rad.empty()) {
+    out.gains.kp_Nm_per_rad = options.kp_Nm_per_rad;
+    out.gains.how = "Kp given; " + out.gains.how;
+  }
+  if (!options.kd_Nms_per_rad.empty()) {
+    out.gains.kd_Nms_per_rad = options.kd_Nms_per_rad;
+    out.gains.how = "Kd given; " + out.gains.how;
+  }
+  const std::vector<double>& kp = out.gains.kp_Nm_per_rad;
+  const std::vector<double>& kd = out.gains.kd_Nms_per_rad;
+
+  MjcfOptions mo;
+  mo.timestep_s = dt;
+  mo.friction_scale = options.friction_scale;
+  mo.trunk_mass_scale = options.trunk_mass_scale;
+  mo.joint_damping_Nms_per_rad = kd;  // the −Kd q̇ part, implicit (MjcfOptions)
+  mo.actuator_ctrlrange = false;
+  const MjcfRobot robot = buildMjcf(prepared, mo);
+  MujocoModel mj(robot.xml);
+  const mjModel* m = mj.model();
+  mjData* d = mj.data();
+  const Indices ix = indicesOf(m, robot);
+  const JointLimitSet& limits = prepared.limits();
+
+  // The state at t = 0⁺: the plan's joints, rates and trunk pose and twist.
+  const PlanSample s0 = plan.at(0.0);
+  Eigen::Vector3d v0_W, w0_W;
+  trunkVelocity(plan, s0.X_W_trunk, v0_W, w0_W);
+  const int free_q = m->jnt_qposadr[0], free_v = m->jnt_dofadr[0];
+  for (int k = 0; k < 3; ++k) d->qpos[free_q + k] = s0.X_W_trunk.p_AB[k];
+  const Eigen::Quaterniond q0(s0.X_W_trunk.R_AB);
+  d->qpos[free_q + 3] = q0.w();
+  d->qpos[free_q + 4] = q0.x();
+  d->qpos[free_q + 5] = q0.y();
+  d->qpos[free_q + 6] = q0.z();
+  const Eigen::Vector3d w0_local = s0.X_W_trunk.R_AB.transpose() * w0_W;  // free joint: local ω
+  for (int k = 0; k < 3; ++k) {
+    d->qvel[free_v + k] = v0_W[k];
+    d->qvel[free_v + 3 + k] = w0_local[k];
+  }
+  for (int i = 0; i < kChainJoints; ++i) {
+    d->qpos[ix.qpos[static_cast<std::size_t>(i)]] = s0.q[i];
+    d->qvel[ix.dof[static_cast<std::size_t>(i)]] = s0.qd[i];
+  }
+
+  SimulationTrace& tr = out.trace;
+  tr.joints = robot.leg_joints;
+  SimulationReport& rep = out.report;
+  rep.steps_requested = options.steps;
+  const double weight_N = prepared.chain().totalMass_kg() * kG_mps2;
+  const double min_fz = 0.01 * weight_N;
+  const long record_every = options.record_rate_Hz > 0.0
+                                ? std::max(1L, std::lround(1.0 / (options.record_rate_Hz * dt)))
+                                : 1L;
+  const long delay_steps = std::lround(options.actuator_delay_s / dt);
+  std::deque<Vector12d> pending;  // commands not yet applied (the delay line)
+
+  std::array<Accumulator, kChainJoints> err, dtorque;
+  std::array<double, kChainJoints> peak_applied{}, peak_planned{};
+  std::array<long, kChainJoints> clipped{};
+  Accumulator cop_diff, force_diff;
+  long unloaded = 0, planned_loaded = 0;
+  std::vector<double> slip(static_cast<std::size_t>(options.steps), 0.0);
+  Eigen::Vector2d slip_origin = Eigen::Vector2d::Zero();
+  int slip_step = -1;
+  double next_progress = 0.0;
+  const double t_end = total_steps * dt;
+  long n = 0, executed = 0;
+  bool fell = false, cancelled = false;
+  const PlanSample* last_plan = nullptr;
+  PlanSample plan_t;
+  for (; n <= total_steps; ++n) {
+    const double t = n * dt;
+    mj_step1(m, d);
+    plan_t = plan.at(t);
+    last_plan = &plan_t;
+    Vector12d q, qd, command;
+    for (int i = 0; i < kChainJoints; ++i) {
+      q[i] = d->qpos[ix.qpos[static_cast<std::size_t>(i)]];
+      qd[i] = d->qvel[ix.dof[static_cast<std::size_t>(i)]];
+      const auto u = static_cast<std::size_t>(i);
+      command[i] = plan_t.torque[i] + kp[u] * (plan_t.q[i] - q[i]) + kd[u] * (plan_t.qd[i] - qd[i]);
+    }
+    // The delay line: the command applied now is the one computed delay_steps ago (the first
+    // one until then).
+    pending.push_back(command);
+    if (static_cast<long>(pending.size()) > delay_steps + 1) pending.pop_front();
+    const Vector12d delayed = pending.front();
+    ++executed;
+    Vector12d applied;
+    for (int i = 0; i < kChainJoints; ++i) {
+      const double e = limits.effort_Nm[i];
+      applied[i] = e > 0.0 ? std::clamp(delayed[i], -e, e) : delayed[i];
+      if (applied[i] != delayed[i]) ++clipped[static_cast<std::size_t>(i)];
+      // The hinge's damping adds −Kd q̇ (implicitly, at the end of the step): add it back, so
+      // that the net torque is the law's.
+      d->ctrl[ix.actuator[static_cast<std::size_t>(i)]] =
+          applied[i] + kd[static_cast<std::size_t>(i)] * qd[i];
+    }
+    mj_step2(m, d);  // constraint forces at t with this control, then the state at t + dt
+
+    // What happened at t.
+    const int stance = plan_t.first ? (prepared.chain().stanceSole() == "r_sole" ? 0 : 1)
+                                    : (prepared.chain().stanceSole() == "r_sole" ? 1 : 0);
+    const GroundWrench w = soleWrench(m, d, ix, stance);
+    const GroundWrench w_swing = soleWrench(m, d, ix, 1 - stance);
+    const Eigen::Vector2d cop = copOf(w, min_fz), cop_plan = copOf(plan_t.ground, 0.0);
+    const Eigen::Map<const Eigen::Vector3d> p_trunk(d->xpos + 3 * ix.trunk_body);
+    const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R_trunk(d->xmat +
+                                                                                 9 * ix.trunk_body);
+    // xpos/xmat are from mj_step1 at t (mj_step2 does not recompute the kinematics).
+    Pose X_W_trunk{R_trunk, p_trunk};
+    for (int i = 0; i < kChainJoints; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      err[u].add(q[i] - plan_t.q[i]);
+      dtorque[u].add(applied[i] - plan_t.torque[i]);
+      peak_applied[u] = std::max(peak_applied[u], std::abs(applied[i]));
+      peak_planned[u] = std::max(peak_planned[u], std::abs(plan_t.torque[i]));
+    }
+    if (plan_t.ground.force_S_N.z() > 0.0) {
+      ++planned_loaded;
+      if (std::isnan(cop.x())) {
+        ++unloaded;
+      } else {
+        cop_diff.add((cop - cop_plan).norm());
+      }
+      force_diff.add((w.force_S_N - plan_t.ground.force_S_N).norm());
+    }
+    const Eigen::Map<const Eigen::Vector3d> p_sole(
+        d->site_xpos + 3 * ix.sole_site[static_cast<std::size_t>(stance)]);
+    if (plan_t.step != slip_step) {
+      slip_step = plan_t.step;
+      slip_origin = p_sole.head<2>();
+    }
+    slip[static_cast<std::size_t>(slip_step)] = std::max(slip[static_cast<std::size_t>(slip_step)],
+                                                         (p_sole.head<2>() - slip_origin).norm());
+    if (n % record_every == 0 || n == total_steps) {
+      tr.t_s.push_back(t);
+      tr.step.push_back(plan_t.step);
+      tr.stance.push_back(plan_t.first ? 0 : 1);
+      tr.q_ref_rad.push_back(plan_t.q);
+      tr.q_rad.push_back(q);
+      tr.qd_ref_radps.push_back(plan_t.qd);
+      tr.qd_radps.push_back(qd);
+      tr.torque_planned_Nm.push_back(plan_t.torque);
+      tr.torque_applied_Nm.push_back(applied);
+      tr.X_W_trunk.push_back(X_W_trunk);
+      tr.X_W_trunk_planned.push_back(plan_t.X_W_trunk);
+      tr.force_sole_N.push_back(w.force_S_N);
+      tr.force_planned_N.push_back(plan_t.ground.force_S_N);
+      tr.cop_sole_m.push_back(cop);
+      tr.cop_planned_m.push_back(cop_plan);
+      tr.swing_contact_force_N.push_back(w_swing.force_S_N.z());
+    }
+    // A fall: the trunk too low or tilted from the plan's.
+    const double z_plan = plan_t.X_W_trunk.p_AB.z();
+    const double tilt =
+        std::acos(std::clamp(X_W_trunk.R_AB.col(2).dot(plan_t.X_W_trunk.R_AB.col(2)), -1.0, 1.0));
+    if (X_W_trunk.p_AB.z() < options.fall_height_fraction * z_plan) {
+      fell = true;
+      rep.fall_reason = "the trunk is at " + fmt("%.3g", X_W_trunk.p_AB.z()) + " m, below " +
+                        fmt("%.0f", 100 * options.fall_height_fraction) + " % of the planned " +
+                        fmt("%.3g", z_plan) + " m";
+    } else if (tilt > options.fall_tilt_rad) {
+      fell = true;
+      rep.fall_reason = "the trunk is tilted " + fmt("%.0f", tilt * 180 / M_PI) +
+                        "° from the plan's (the limit is " +
+                        fmt("%.0f", options.fall_tilt_rad * 180 / M_PI) + "°)";
+    } else if (d->warning[mjWARN_BADQACC].number > 0) {
+      fell = true;
+      rep.fall_reason =
+          "MuJoCo's accelerations became invalid (the simulation is unstable: "
+          "lower the timestep or the gains)";
+    }
+    if (fell) {
+      rep.fall_time_s = t;
+      break;
+    }
+    if (progress && t >= next_progress) {
+      next_progress = t + kProgressEvery_s;
+      if (!progress(t, t_end)) {
+        cancelled = true;
+        break;
+      }
+    }
+  }
+  const long simulated = std::min(n, total_steps);
+  rep.simulated_time_s = simulated * dt;
+  rep.completed = !cancelled;
+  rep.walked_all = !fell && !cancelled;
+  rep.steps_walked =
+      fell ? static_cast<int>(std::floor(*rep.fall_time_s / T + 1e-9))
+           : (cancelled ? static_cast<int>(std::floor(rep.simulated_time_s / T + 1e-9))
+                        : options.steps);
+  const long samples = std::max(1L, executed);
+  for (int i = 0; i < kChainJoints; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    JointTracking j;
+    j.joint = robot.leg_joints[u];
+    j.kp_Nm_per_rad = kp[u];
+    j.kd_Nms_per_rad = kd[u];
+    j.rms_error_rad = err[u].rms();
+    j.peak_error_rad = err[u].peak;
+    j.rms_torque_difference_Nm = dtorque[u].rms();
+    j.peak_applied_torque_Nm = peak_applied[u];
+    j.peak_planned_torque_Nm = peak_planned[u];
+    j.effort_limit_Nm = limits.effort_Nm[i];
+    j.clipped_fraction = static_cast<double>(clipped[u]) / static_cast<double>(samples);
+    rep.clipped_fraction += j.clipped_fraction / kChainJoints;
+    rep.joints.push_back(j);
+  }
+  const int walked_steps = std::min(options.steps, rep.steps_walked + (fell || cancelled ? 1 : 0));
+  rep.slip_per_step_m.assign(slip.begin(), slip.begin() + std::max(0, walked_steps));
+  for (double s : rep.slip_per_step_m) rep.max_slip_m = std::max(rep.max_slip_m, s);
+  rep.cop_rms_difference_m = cop_diff.rms();
+  rep.cop_peak_difference_m = cop_diff.peak;
+  rep.force_rms_difference_N = force_diff.rms();
+  rep.force_peak_difference_N = force_diff.peak;
+  rep.stance_unloaded_fraction =
+      planned_loaded ? static_cast<double>(unloaded) / static_cast<double>(planned_loaded) : 0.0;
+  if (last_plan && !tr.X_W_trunk.empty()) {
+    const Pose& start = tr.X_W_trunk_planned.front();
+    const Pose& plan_end = tr.X_W_trunk_planned.back();
+    const Pose& end = tr.X_W_trunk.back();
+    rep.planned_distance_m = plan_end.p_AB.x() - start.p_AB.x();
+    rep.reached_distance_m = end.p_AB.x() - start.p_AB.x();
+    rep.planned_heading_rad = yawOf(plan_end.R_AB);
+    rep.reached_heading_rad = yawOf(end.R_AB);
+    rep.lateral_deviation_m = end.p_AB.y() - plan_end.p_AB.y();
+  }
+  if (cancelled) {
+    rep.verdict = "cancelled at t = " + fmt("%.3f", rep.simulated_time_s) + " s";
+  } else if (fell) {
+    rep.verdict = "fell at t = " + fmt("%.3f", *rep.fall_time_s) + " s, in half step " +
+                  std::to_string(rep.steps_walked + 1) + " of " + std::to_string(options.steps) +
+                  ": " + rep.fall_reason;
+  } else {
+    rep.verdict = "walked all " + std::to_string(options.steps) +
+                  " half steps: " + fmt("%.3f", rep.reached_distance_m) + " m of the planned " +
+                  fmt("%.3f", rep.planned_distance_m) + " m";
+  }
+  rep.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+}  // namespace gs
