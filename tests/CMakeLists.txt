@@ -56,6 +56,13 @@ gaitstudio_test(test_payloads test_payloads.cpp)
 gaitstudio_test(test_actuators test_actuators.cpp)
 target_link_libraries(test_actuators PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(test_payloads PRIVATE gaitstudio_kdl_oracle nlohmann_json::nlohmann_json)
+# The gait checked in MuJoCo (issue #17): the MJCF against the engine (a third dynamics path),
+# standing, the paper gait, the CLI's simulate and export-mjcf.
+if(TARGET gaitstudio_sim)
+  gaitstudio_test(test_simulation test_simulation.cpp)
+  target_link_libraries(test_simulation PRIVATE gaitstudio_sim gaitstudio_mujoco nlohmann_json::nlohmann_json)
+  add_dependencies(test_simulation gaitstudio-cli)
+endif()
 gaitstudio_test(test_model_loading test_model_loading.cpp)
 gaitstudio_test(test_model_hostile test_model_hostile.cpp)
 gaitstudio_test(test_mesh_formats test_mesh_formats.cpp)

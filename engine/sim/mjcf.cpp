@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "io/atomic_file.hpp"
@@ -301,10 +302,15 @@ class Writer {
       mp.I_com_B_kgm2 *= o_.trunk_mass_scale;
     }
     if (mp.mass_kg > 0.0) {
-      const Eigen::Matrix3d& I = mp.I_com_B_kgm2;
-      out << pad << "  <inertial pos=\"" << vec(mp.p_B_com_m) << "\" mass=\"" << num(mp.mass_kg)
-          << "\" fullinertia=\"" << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2))
-          << " " << num(I(0, 1)) << " " << num(I(0, 2)) << " " << num(I(1, 2)) << "\"/>\n";
+      // The principal moments and axes, as MuJoCo stores them: given here from Eigen's
+      // symmetric eigen-solver (accurate to rounding), not left to MuJoCo's own iteration over
+      // a fullinertia, which stops at ~1e-8 relative for nearly equal moments (CAD inertias).
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.I_com_B_kgm2);
+      Eigen::Matrix3d axes = eig.eigenvectors();
+      if (axes.determinant() < 0.0) axes.col(2) *= -1.0;
+      out << pad << "  <inertial pos=\"" << vec(mp.p_B_com_m) << "\" quat=\"" << quat(axes)
+          << "\" mass=\"" << num(mp.mass_kg) << "\" diaginertia=\"" << vec(eig.eigenvalues())
+          << "\"/>\n";
     }
     // Sole boxes and sites: S at the toe middle, −L_p ≤ x ≤ 0, |y| ≤ l_p/2, the box above z = 0.
     const ContactSettings& contact = p_.study().problem.contact;

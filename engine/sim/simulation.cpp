@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 
 #include <mujoco/mujoco.h>
@@ -227,24 +228,22 @@ struct Accumulator {
 
 }  // namespace
 
-SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const SolveResult& result,
-                                       double timestep_s) {
-  SimulationOptions o;
-  o.timestep_s = timestep_s;
-  checkOptions(o);
-  Plan plan(prepared, result, 1);
-  const PlanSample s0 = plan.at(0.0);
+namespace {
+
+// The default gains (SimulationGains) at joint positions q (chain order) and trunk pose X_W_trunk.
+SimulationGains gainsAt(const PreparedStudy& prepared, const Vector12d& q, const Pose& X_W_trunk,
+                        double timestep_s) {
   MjcfOptions mo;
   mo.timestep_s = timestep_s;
   const MjcfRobot robot = buildMjcf(prepared, mo);
   MujocoModel mj(robot.xml);
   const Indices ix = indicesOf(mj.model(), robot);
   mjData* d = mj.data();
-  for (int i = 0; i < kChainJoints; ++i) d->qpos[ix.qpos[static_cast<std::size_t>(i)]] = s0.q[i];
+  for (int i = 0; i < kChainJoints; ++i) d->qpos[ix.qpos[static_cast<std::size_t>(i)]] = q[i];
   mj_forward(mj.model(), d);
   const int nv = mj.model()->nv;
   const double mass = prepared.chain().totalMass_kg();
-  const double h = s0.X_W_trunk.p_AB.z();
+  const double h = X_W_trunk.p_AB.z();
   const double kp = kDefaultKpPerWeightMoment * mass * kG_mps2 * h;
   SimulationGains g;
   for (int i = 0; i < kChainJoints; ++i) {
@@ -255,15 +254,121 @@ SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const Solv
     e[static_cast<std::size_t>(dof)] = 1.0;
     mj_solveM(mj.model(), d, e.data(), e.data(), 1);
     const double m_eff = 1.0 / e[static_cast<std::size_t>(dof)];
-    const double kd = 2.0 * kDefaultDampingRatio * std::sqrt(kp * m_eff);
     g.kp_Nm_per_rad.push_back(kp);
-    g.kd_Nms_per_rad.push_back(kd);
+    g.kd_Nms_per_rad.push_back(2.0 * kDefaultDampingRatio * std::sqrt(kp * m_eff));
   }
   g.how = "defaults: Kp = 8 m g h = " + fmt("%.4g", kp) + " N m/rad (m = " + fmt("%.4g", mass) +
           " kg, trunk height h = " + fmt("%.4g", h) +
           " m); Kd = 2 sqrt(Kp m_i), m_i = 1 / (M^-1)_ii the joint's effective inertia in "
           "MuJoCo at the start";
   return g;
+}
+
+void applyGivenGains(const SimulationOptions& options, SimulationGains& gains) {
+  if (!options.kp_Nm_per_rad.empty()) {
+    gains.kp_Nm_per_rad = options.kp_Nm_per_rad;
+    gains.how = "Kp given; " + gains.how;
+  }
+  if (!options.kd_Nms_per_rad.empty()) {
+    gains.kd_Nms_per_rad = options.kd_Nms_per_rad;
+    gains.how = "Kd given; " + gains.how;
+  }
+}
+
+void setFreeJoint(const mjModel* m, mjData* d, const Pose& X_W_trunk, const Eigen::Vector3d& v_W,
+                  const Eigen::Vector3d& w_W) {
+  const int free_q = m->jnt_qposadr[0], free_v = m->jnt_dofadr[0];
+  for (int k = 0; k < 3; ++k) d->qpos[free_q + k] = X_W_trunk.p_AB[k];
+  const Eigen::Quaterniond q0(X_W_trunk.R_AB);
+  d->qpos[free_q + 3] = q0.w();
+  d->qpos[free_q + 4] = q0.x();
+  d->qpos[free_q + 5] = q0.y();
+  d->qpos[free_q + 6] = q0.z();
+  const Eigen::Vector3d w_local = X_W_trunk.R_AB.transpose() * w_W;  // free joint: local ω
+  for (int k = 0; k < 3; ++k) {
+    d->qvel[free_v + k] = v_W[k];
+    d->qvel[free_v + 3 + k] = w_local[k];
+  }
+}
+
+}  // namespace
+
+SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const SolveResult& result,
+                                       double timestep_s) {
+  SimulationOptions o;
+  o.timestep_s = timestep_s;
+  checkOptions(o);
+  Plan plan(prepared, result, 1);
+  const PlanSample s0 = plan.at(0.0);
+  return gainsAt(prepared, s0.q, s0.X_W_trunk, timestep_s);
+}
+
+StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s,
+                                const SimulationOptions& options) {
+  checkOptions(options);
+  if (!std::isfinite(duration_s) || !(duration_s > 0.0) || duration_s > 600.0) {
+    throw std::invalid_argument("the standing check lasts 0 to 600 s; it is " +
+                                fmt("%g", duration_s) + " s");
+  }
+  const double dt = options.timestep_s;
+  // The zero posture with the study's stance sole at W's origin: both soles flat on z = 0.
+  ChainData kin;
+  forwardKinematics(prepared.chain(), kin, Vector12d::Zero());
+  const Pose X_W_trunk = framePose_S(prepared.chain(), kin, prepared.model().rootLink());
+  StandingReport rep;
+  rep.duration_s = duration_s;
+  rep.gains = gainsAt(prepared, Vector12d::Zero(), X_W_trunk, dt);
+  applyGivenGains(options, rep.gains);
+  const std::vector<double>& kp = rep.gains.kp_Nm_per_rad;
+  const std::vector<double>& kd = rep.gains.kd_Nms_per_rad;
+  MjcfOptions mo;
+  mo.timestep_s = dt;
+  mo.friction_scale = options.friction_scale;
+  mo.trunk_mass_scale = options.trunk_mass_scale;
+  mo.joint_damping_Nms_per_rad = kd;
+  mo.actuator_ctrlrange = false;
+  const MjcfRobot robot = buildMjcf(prepared, mo);
+  MujocoModel mj(robot.xml);
+  const mjModel* m = mj.model();
+  mjData* d = mj.data();
+  const Indices ix = indicesOf(m, robot);
+  setFreeJoint(m, d, X_W_trunk, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const JointLimitSet& limits = prepared.limits();
+  const long steps = std::lround(duration_s / dt);
+  rep.min_sole_force_z_N[0] = rep.min_sole_force_z_N[1] = std::numeric_limits<double>::infinity();
+  for (long n = 0; n <= steps; ++n) {
+    mj_step1(m, d);
+    Vector12d q;
+    for (int i = 0; i < kChainJoints; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      q[i] = d->qpos[ix.qpos[u]];
+      const double qd = d->qvel[ix.dof[u]];
+      const double e = limits.effort_Nm[i];
+      double tau = -kp[u] * q[i] - kd[u] * qd;
+      if (e > 0.0) tau = std::clamp(tau, -e, e);
+      d->ctrl[ix.actuator[u]] = tau + kd[u] * qd;  // the hinge's implicit damping takes Kd q̇
+    }
+    mj_step2(m, d);
+    const Eigen::Map<const Eigen::Vector3d> p(d->xpos + 3 * ix.trunk_body);
+    const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->xmat +
+                                                                           9 * ix.trunk_body);
+    rep.max_joint_error_rad = std::max(rep.max_joint_error_rad, q.cwiseAbs().maxCoeff());
+    rep.final_joint_error_rad = q.cwiseAbs().maxCoeff();
+    rep.trunk_drift_m = std::max(rep.trunk_drift_m, (p - X_W_trunk.p_AB).norm());
+    rep.trunk_tilt_rad =
+        std::max(rep.trunk_tilt_rad,
+                 Eigen::AngleAxisd(Eigen::Matrix3d(R) * X_W_trunk.R_AB.transpose()).angle());
+    if ((n + 1) * dt > duration_s - 1.0) {
+      for (int s = 0; s < 2; ++s) {
+        rep.min_sole_force_z_N[s] =
+            std::min(rep.min_sole_force_z_N[s], soleWrench(m, d, ix, s).force_S_N.z());
+      }
+    }
+  }
+  const int free_v = m->jnt_dofadr[0];
+  rep.final_trunk_speed_mps =
+      Eigen::Vector3d(d->qvel[free_v], d->qvel[free_v + 1], d->qvel[free_v + 2]).norm();
+  return rep;
 }
 
 SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& result,
@@ -279,14 +384,7 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
   const long total_steps = std::lround(options.steps * T / dt);
 
   out.gains = defaultSimulationGains(prepared, result, dt);
-  if (!options.kp_Nm_per_rad.empty()) {
-    out.gains.kp_Nm_per_rad = options.kp_Nm_per_rad;
-    out.gains.how = "Kp given; " + out.gains.how;
-  }
-  if (!options.kd_Nms_per_rad.empty()) {
-    out.gains.kd_Nms_per_rad = options.kd_Nms_per_rad;
-    out.gains.how = "Kd given; " + out.gains.how;
-  }
+  applyGivenGains(options, out.gains);
   const std::vector<double>& kp = out.gains.kp_Nm_per_rad;
   const std::vector<double>& kd = out.gains.kd_Nms_per_rad;
 
@@ -307,18 +405,7 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
   const PlanSample s0 = plan.at(0.0);
   Eigen::Vector3d v0_W, w0_W;
   trunkVelocity(plan, s0.X_W_trunk, v0_W, w0_W);
-  const int free_q = m->jnt_qposadr[0], free_v = m->jnt_dofadr[0];
-  for (int k = 0; k < 3; ++k) d->qpos[free_q + k] = s0.X_W_trunk.p_AB[k];
-  const Eigen::Quaterniond q0(s0.X_W_trunk.R_AB);
-  d->qpos[free_q + 3] = q0.w();
-  d->qpos[free_q + 4] = q0.x();
-  d->qpos[free_q + 5] = q0.y();
-  d->qpos[free_q + 6] = q0.z();
-  const Eigen::Vector3d w0_local = s0.X_W_trunk.R_AB.transpose() * w0_W;  // free joint: local ω
-  for (int k = 0; k < 3; ++k) {
-    d->qvel[free_v + k] = v0_W[k];
-    d->qvel[free_v + 3 + k] = w0_local[k];
-  }
+  setFreeJoint(m, d, s0.X_W_trunk, v0_W, w0_W);
   for (int i = 0; i < kChainJoints; ++i) {
     d->qpos[ix.qpos[static_cast<std::size_t>(i)]] = s0.q[i];
     d->qvel[ix.dof[static_cast<std::size_t>(i)]] = s0.qd[i];
@@ -444,9 +531,9 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
                         fmt("%.3g", z_plan) + " m";
     } else if (tilt > options.fall_tilt_rad) {
       fell = true;
-      rep.fall_reason = "the trunk is tilted " + fmt("%.0f", tilt * 180 / M_PI) +
+      rep.fall_reason = "the trunk is tilted " + fmt("%.0f", tilt * 180 / std::numbers::pi) +
                         "° from the plan's (the limit is " +
-                        fmt("%.0f", options.fall_tilt_rad * 180 / M_PI) + "°)";
+                        fmt("%.0f", options.fall_tilt_rad * 180 / std::numbers::pi) + "°)";
     } else if (d->warning[mjWARN_BADQACC].number > 0) {
       fell = true;
       rep.fall_reason =

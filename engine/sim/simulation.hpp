@@ -120,6 +120,23 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
 SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const SolveResult& result,
                                        double timestep_s);
 
+/// The standing check (docs/simulation.md): the robot at the zero posture, both soles flat on
+/// the floor, under PD alone (τ = −Kp q − Kd q̇, no feed-forward; the default gains at that
+/// posture unless `options` gives some), for `duration_s`.
+struct StandingReport {
+  double duration_s = 0.0;
+  double max_joint_error_rad = 0.0;    ///< largest |q| over the joints and the run
+  double final_joint_error_rad = 0.0;  ///< largest |q| at the end
+  double trunk_drift_m = 0.0;          ///< the trunk's largest distance from where it started
+  double trunk_tilt_rad = 0.0;         ///< its largest tilt from its start attitude
+  double final_trunk_speed_mps = 0.0;
+  double min_sole_force_z_N[2] = {0.0, 0.0};  ///< the least normal force of r_sole, l_sole
+                                              ///< over the last second
+  SimulationGains gains;
+};
+StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s,
+                                const SimulationOptions& options = {});
+
 /// sim.json's text ("gaitstudio.simulation" version 1: options, gains, report).
 std::string simulationJson(const PreparedStudy& prepared, const SimulationResult& sim);
 /// sim.csv's text: one row per trace sample, every column named with its unit.
