@@ -27,7 +27,7 @@ struct SimulateOptions {
   int steps = 4;
   double timestep_ms = 0.5;
   std::vector<double> kp, kd;
-  double friction_scale = 1.0, trunk_mass_scale = 1.0, delay_ms = 0.0;
+  double friction_scale = 1.0, trunk_mass_scale = 1.0, delay_ms = 0.0, armature = 0.0;
 };
 
 struct ExportMjcfOptions {
@@ -81,6 +81,7 @@ int simulate(const SimulateOptions& o) {
   so.friction_scale = o.friction_scale;
   so.trunk_mass_scale = o.trunk_mass_scale;
   so.actuator_delay_s = o.delay_ms * 1e-3;
+  so.armature_kgm2 = o.armature;
   SimulationResult sim;
   try {
     sim =
@@ -180,6 +181,10 @@ Command addSimulate(CLI::App& cli) {
       ->capture_default_str();
   c->add_option("--delay-ms", o->delay_ms, "Actuator delay: the torque applied lags by this (ms)")
       ->type_name("MS")
+      ->capture_default_str();
+  c->add_option("--armature", o->armature,
+                "Rotor inertia at each leg joint, kg m^2 (rotor inertia x gear ratio^2)")
+      ->type_name("KGM2")
       ->capture_default_str();
   c->add_option("--out", o->out, "Write sim.json and sim.csv to this folder")->type_name("DIR");
   refuseEmpty(*c);

@@ -227,6 +227,12 @@ TEST(Mjcf, BadOptionsAreRefusedByName) {
   o.friction_scale = -1.0;
   EXPECT_NE(refusal([&] { (void)buildMjcf(*p, o); }).find("friction scale"), std::string::npos);
   o = {};
+  o.armature_kgm2 = -1.0;
+  EXPECT_NE(refusal([&] { (void)buildMjcf(*p, o); }).find("armature"), std::string::npos);
+  o = {};
+  o.armature_kgm2 = 2e-3;
+  EXPECT_NE(buildMjcf(*p, o).xml.find("armature=\"0.002\""), std::string::npos);
+  o = {};
   o.trunk_mass_scale = std::nan("");
   EXPECT_NE(refusal([&] { (void)buildMjcf(*p, o); }).find("trunk mass scale"), std::string::npos);
 }

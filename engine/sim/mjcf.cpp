@@ -132,6 +132,10 @@ void checkOptions(const MjcfOptions& o) {
       throw std::invalid_argument("a joint damping must be a number >= 0; it is " + num(d));
     }
   }
+  if (!std::isfinite(o.armature_kgm2) || o.armature_kgm2 < 0.0 || o.armature_kgm2 > 1e3) {
+    throw std::invalid_argument("the armature must be a number of kg m² from 0 to 1000; it is " +
+                                num(o.armature_kgm2));
+  }
   const std::pair<const char*, double> scales[] = {{"friction scale", o.friction_scale},
                                                    {"trunk mass scale", o.trunk_mass_scale},
                                                    {"sole thickness", o.sole_thickness_m}};
@@ -381,6 +385,9 @@ class Writer {
     if (it != chain_index_.end() && !o_.joint_damping_Nms_per_rad.empty()) {
       out << " damping=\""
           << num(o_.joint_damping_Nms_per_rad.at(static_cast<std::size_t>(it->second))) << "\"";
+    }
+    if (it != chain_index_.end() && o_.armature_kgm2 > 0.0) {
+      out << " armature=\"" << num(o_.armature_kgm2) << "\"";
     }
     if (it != chain_index_.end()) {
       const JointLimitSet& l = p_.limits();

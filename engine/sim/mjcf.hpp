@@ -39,6 +39,9 @@ struct MjcfOptions {
   /// integrator treats joint damping implicitly: the simulation's Kd goes here (and Kd q̇ back
   /// into the command), so that the rate feedback is stable at any gain.
   std::vector<double> joint_damping_Nms_per_rad;
+  /// Rotor inertia reflected at each leg hinge (kg m², MuJoCo's joint armature; 0: none, as
+  /// a URDF gives none). A geared servo's is its rotor's times the gear ratio squared.
+  double armature_kgm2 = 0.0;
   /// The motors' ctrlrange is ± the effort limit (export-mjcf). The simulation clamps the
   /// law's torque itself and turns this off.
   bool actuator_ctrlrange = true;

@@ -46,6 +46,7 @@ std::string simulationJson(const PreparedStudy& prepared, const SimulationResult
                    o.friction_scale * prepared.study().problem.contact.friction_coefficient},
                   {"trunk_mass_scale", o.trunk_mass_scale},
                   {"actuator_delay_s", o.actuator_delay_s},
+                  {"armature_kgm2", o.armature_kgm2},
                   {"fall_height_fraction", o.fall_height_fraction},
                   {"fall_tilt_rad", o.fall_tilt_rad}};
   j["gains"] = {{"kp_Nm_per_rad", sim.gains.kp_Nm_per_rad},
@@ -143,6 +144,7 @@ std::string simulationSummary(const SimulationResult& sim) {
     << " s; timestep " << fmt("%g", o.timestep_s * 1e3) << " ms";
   if (o.friction_scale != 1.0) s << ", friction x" << fmt("%g", o.friction_scale);
   if (o.trunk_mass_scale != 1.0) s << ", trunk mass x" << fmt("%g", o.trunk_mass_scale);
+  if (o.armature_kgm2 > 0.0) s << ", armature " << fmt("%g", o.armature_kgm2) << " kg m^2";
   if (o.actuator_delay_s > 0.0)
     s << ", actuator delay " << fmt("%g", o.actuator_delay_s * 1e3) << " ms";
   s << "\n  gains: " << sim.gains.how << "\n";

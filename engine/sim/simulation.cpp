@@ -232,9 +232,10 @@ namespace {
 
 // The default gains (SimulationGains) at joint positions q (chain order) and trunk pose X_W_trunk.
 SimulationGains gainsAt(const PreparedStudy& prepared, const Vector12d& q, const Pose& X_W_trunk,
-                        double timestep_s) {
+                        double timestep_s, double armature_kgm2) {
   MjcfOptions mo;
   mo.timestep_s = timestep_s;
+  mo.armature_kgm2 = armature_kgm2;
   const MjcfRobot robot = buildMjcf(prepared, mo);
   MujocoModel mj(robot.xml);
   const Indices ix = indicesOf(mj.model(), robot);
@@ -294,13 +295,13 @@ void setFreeJoint(const mjModel* m, mjData* d, const Pose& X_W_trunk, const Eige
 }  // namespace
 
 SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const SolveResult& result,
-                                       double timestep_s) {
+                                       double timestep_s, double armature_kgm2) {
   SimulationOptions o;
   o.timestep_s = timestep_s;
   checkOptions(o);
   Plan plan(prepared, result, 1);
   const PlanSample s0 = plan.at(0.0);
-  return gainsAt(prepared, s0.q, s0.X_W_trunk, timestep_s);
+  return gainsAt(prepared, s0.q, s0.X_W_trunk, timestep_s, armature_kgm2);
 }
 
 StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s,
@@ -317,7 +318,7 @@ StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s
   const Pose X_W_trunk = framePose_S(prepared.chain(), kin, prepared.model().rootLink());
   StandingReport rep;
   rep.duration_s = duration_s;
-  rep.gains = gainsAt(prepared, Vector12d::Zero(), X_W_trunk, dt);
+  rep.gains = gainsAt(prepared, Vector12d::Zero(), X_W_trunk, dt, options.armature_kgm2);
   applyGivenGains(options, rep.gains);
   const std::vector<double>& kp = rep.gains.kp_Nm_per_rad;
   const std::vector<double>& kd = rep.gains.kd_Nms_per_rad;
@@ -325,6 +326,7 @@ StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s
   mo.timestep_s = dt;
   mo.friction_scale = options.friction_scale;
   mo.trunk_mass_scale = options.trunk_mass_scale;
+  mo.armature_kgm2 = options.armature_kgm2;
   mo.joint_damping_Nms_per_rad = kd;
   mo.actuator_ctrlrange = false;
   const MjcfRobot robot = buildMjcf(prepared, mo);
@@ -383,7 +385,7 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
   const double dt = options.timestep_s;
   const long total_steps = std::lround(options.steps * T / dt);
 
-  out.gains = defaultSimulationGains(prepared, result, dt);
+  out.gains = defaultSimulationGains(prepared, result, dt, options.armature_kgm2);
   applyGivenGains(options, out.gains);
   const std::vector<double>& kp = out.gains.kp_Nm_per_rad;
   const std::vector<double>& kd = out.gains.kd_Nms_per_rad;
@@ -392,6 +394,7 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
   mo.timestep_s = dt;
   mo.friction_scale = options.friction_scale;
   mo.trunk_mass_scale = options.trunk_mass_scale;
+  mo.armature_kgm2 = options.armature_kgm2;
   mo.joint_damping_Nms_per_rad = kd;  // the −Kd q̇ part, implicit (MjcfOptions)
   mo.actuator_ctrlrange = false;
   const MjcfRobot robot = buildMjcf(prepared, mo);

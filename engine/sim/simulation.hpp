@@ -26,6 +26,7 @@ struct SimulationOptions {
   double friction_scale = 1.0;    ///< μ in the simulation = this · the study's μ
   double trunk_mass_scale = 1.0;  ///< the trunk body's mass and inertia times this
   double actuator_delay_s = 0.0;  ///< the torque applied at t is the one computed at t − delay
+  double armature_kgm2 = 0.0;     ///< rotor inertia at each leg hinge (MjcfOptions)
   /// A fall: the trunk below this fraction of its planned height, or tilted (its z axis
   /// from the plan's) by more than fall_tilt_rad.
   double fall_height_fraction = 0.6;
@@ -118,7 +119,7 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
 
 /// The default gains for `prepared`'s robot at the plan's start (see SimulationGains).
 SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const SolveResult& result,
-                                       double timestep_s);
+                                       double timestep_s, double armature_kgm2 = 0.0);
 
 /// The standing check (docs/simulation.md): the robot at the zero posture, both soles flat on
 /// the floor, under PD alone (τ = −Kp q − Kd q̇, no feed-forward; the default gains at that
