@@ -176,7 +176,7 @@ elseif(GAITSTUDIO_CLANG_FORMAT AND GAITSTUDIO_CLANG_TIDY AND GAITSTUDIO_RUN_CLAN
   add_test(NAME style.clang_tidy_engine
            COMMAND ${GAITSTUDIO_RUN_CLANG_TIDY} -p ${PROJECT_BINARY_DIR} -quiet
                    -clang-tidy-binary ${GAITSTUDIO_CLANG_TIDY} -extra-arg=-Wno-unknown-warning-option
-                   -j 2 "/engine/(model|dynamics|gait|optim|io|run)/[a-z_]+\\.cpp$")
+                   -j 2 "/engine/(model|dynamics|gait|optim|io|run|sim)/[a-z_]+\\.cpp$")
   set_tests_properties(style.clang_format style.clang_tidy_engine PROPERTIES LABELS style)
   set_tests_properties(style.clang_tidy_engine PROPERTIES PROCESSORS 2 TIMEOUT 2400)
 else()
