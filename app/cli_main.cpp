@@ -138,10 +138,9 @@ int main(int argc, char** argv) {
   // earlier one). The subcommands inherit this.
   cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cli.get_formatter()->column_width(28);
-  const std::vector<Command> commands = {addInit(cli),  addInspect(cli), addOptimize(cli),
-                                         addSweep(cli), addMap(cli),     addMerge(cli),
-                                         addExport(cli), addSimulate(cli),
-                                         addExportMjcf(cli)};
+  const std::vector<Command> commands = {addInit(cli),   addInspect(cli),  addOptimize(cli),
+                                         addSweep(cli),  addMap(cli),      addMerge(cli),
+                                         addExport(cli), addSimulate(cli), addExportMjcf(cli)};
   // After the subcommands: they would inherit it.
   cli.footer(
       "Run 'gaitstudio-cli COMMAND --help' for a command's options.\n"
