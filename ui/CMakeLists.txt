@@ -15,4 +15,12 @@ target_include_directories(gaitstudio_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gaitstudio_ui PUBLIC gaitstudio_engine Qt6::Core Qt6::Gui Qt6::Widgets Qt6::Charts
                       Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Svg)
 target_compile_definitions(gaitstudio_ui PUBLIC QT_NO_KEYWORDS)
+# The MuJoCo simulation (engine/sim/, option GAITSTUDIO_WITH_MUJOCO): Run ▸ Simulate in
+# MuJoCo… With it off, the menu entry is disabled and says why.
+if(TARGET gaitstudio_sim)
+  target_link_libraries(gaitstudio_ui PUBLIC gaitstudio_sim)
+  target_compile_definitions(gaitstudio_ui PUBLIC GAITSTUDIO_HAS_MUJOCO=1)
+else()
+  target_compile_definitions(gaitstudio_ui PUBLIC GAITSTUDIO_HAS_MUJOCO=0)
+endif()
 gaitstudio_warnings(gaitstudio_ui)

@@ -19,3 +19,6 @@ endforeach()
 gaitstudio_qt_test(test_app_hostile SOURCES test_app_hostile.cpp widget_support.hpp THREADED TIMEOUT 900)
 # The study editor's joint table as a spreadsheet (units, multi-cell edits, mirror, paste).
 gaitstudio_qt_test(test_study_editor SOURCES test_study_editor.cpp widget_support.hpp)
+# Run ▸ Simulate in MuJoCo…: a short simulation of the solved paper gait, cancel, export, and
+# a simulation marked as the previous result's (the simulation tests skip without MuJoCo).
+gaitstudio_qt_test(test_simulation_dialog SOURCES test_simulation_dialog.cpp widget_support.hpp THREADED TIMEOUT 300)

@@ -7,6 +7,7 @@ target_sources(gaitstudio_ui PRIVATE
   charts/chart_export.cpp
   charts/time_chart_view.cpp
   charts/map_chart.cpp
+  charts/sim_charts.cpp
 )
 # The map chart reads map.json documents (its header names nlohmann::json).
 find_package(nlohmann_json 3 REQUIRED)

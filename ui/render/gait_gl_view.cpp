@@ -64,6 +64,9 @@ void GaitGlView::setScene(RobotScene scene) {
   }
   scene_ = std::move(scene);
   trail_half_steps_ = -1;
+  recorded_trail_.clear();
+  recorded_footprints_.clear();
+  recorded_trail_built_ = false;
   setReferenceGait(reference_);  // the ghost is of this robot, or none
   meshes_dirty_ = true;
   extent_half_steps_ = -1;
@@ -86,6 +89,64 @@ bool GaitGlView::setReferenceGait(const GaitViewData& reference) {
   }
   update();
   return ghost_scene_.has_value();
+}
+
+void GaitGlView::setRecordedWalk(RecordedWalk walk) {
+  walk.check();
+  recorded_ = std::move(walk);
+  recorded_trail_.clear();
+  recorded_footprints_.clear();
+  recorded_trail_built_ = false;
+  update();
+}
+
+void GaitGlView::recordedFrame(FrameState& f) const {
+  const RecordedWalk& r = recorded_;
+  const double t = playback_.time_s();
+  const std::size_t k = r.sampleAt(t);
+  auto poseOf = [&](std::size_t i, bool ghost) {
+    return scene_->poseFromTrunk(ghost ? r.X_W_trunk_ghost[i] : r.X_W_trunk[i],
+                                 ghost ? r.q_ghost_rad[i] : r.q_rad[i], r.stance[i] == 0,
+                                 r.half_step[i], t - r.half_step[i] * scene_->stepDuration_s());
+  };
+  f.pose = poseOf(k, false);
+  if (r.hasGhost()) f.ghost = poseOf(k, true);
+  if (show_forces_ && k < r.cop_stance_m.size() && std::isfinite(r.cop_stance_m[k].x()) &&
+      gait_.weight_N > 0) {
+    const Pose& X_W_S = f.pose.X_W_stance_sole;
+    f.p_W_cop_m = X_W_S * Eigen::Vector3d(r.cop_stance_m[k].x(), r.cop_stance_m[k].y(), 0.0);
+    f.F_W_N = X_W_S.R_AB * r.force_stance_N[k];
+    f.arrow_m_per_N = 0.5 * std::max(0.05, extent_W_m_.sizes().z()) / gait_.weight_N;
+  }
+  if (!show_trail_) return;
+  if (!recorded_trail_built_) {
+    recorded_trail_built_ = true;
+    const double dt = scene_->stepDuration_s() > 0 ? scene_->stepDuration_s() / 24.0 : 0.02;
+    double next_t = -1.0;
+    int last_step = -1;
+    for (std::size_t i = 0; i < r.t_s.size(); ++i) {
+      const bool new_step = r.half_step[i] != last_step;
+      if (r.t_s[i] < next_t && !new_step) continue;
+      const RobotPose p = poseOf(i, false);
+      if (r.t_s[i] >= next_t) {
+        recorded_trail_.emplace_back(r.t_s[i], p.p_W_com_m);
+        next_t = r.t_s[i] + dt;
+      }
+      if (new_step) recorded_footprints_.emplace_back(r.half_step[i], p.X_W_stance_sole);
+      last_step = r.half_step[i];
+    }
+  }
+  // The soles the robot stood on in the half steps before this one, where they were at each
+  // half step's start.
+  for (const auto& [m, X] : recorded_footprints_) {
+    if (m >= r.half_step[k]) break;
+    f.footprints_W.push_back(X);
+  }
+  for (const auto& [t0, p] : recorded_trail_) {
+    if (t0 > t) break;
+    f.com_trail_W_m.push_back(p);
+  }
+  f.com_trail_W_m.push_back(f.pose.p_W_com_m);
 }
 
 void GaitGlView::setGait(const GaitViewData& gait) {
@@ -131,7 +192,10 @@ FrameState GaitGlView::frameState() const {
     }
     f.ground_extent_W_m = extent_W_m_;
   }
-  if (scene_ && scene_->hasGait() && !gait_.empty()) {
+  if (scene_ && !recorded_.empty()) {
+    f.ghost.reset();  // a recorded walk's ghost is its own (the plan), not a reference run
+    recordedFrame(f);
+  } else if (scene_ && scene_->hasGait() && !gait_.empty()) {
     const RobotPose& pose = f.pose;
     // The ground wrench of this instant: the half step's sample, mirrored on odd steps (the
     // mirror image's wrench in the other sole's frame: y components negated).
@@ -341,9 +405,17 @@ void GaitGlView::drawLegend() {
   // What the lines are, in the corner, as a simulator's viewer says it.
   QStringList lines;
   if (show_support_) lines << tr("green: stance sole (support polygon)");
-  if (show_forces_) lines << tr("orange arrow: ground force at the CoP (m g = half the height)");
+  if (show_forces_)
+    lines << (recorded_.empty()
+                  ? tr("orange arrow: ground force at the CoP (m g = half the height)")
+                  : tr("orange arrow: MuJoCo's contact force at its CoP (m g = half the height)"));
   if (show_trail_) lines << tr("black: CoM path and its ground shadow; grey: past footprints");
-  if (ghost_scene_) lines << tr("translucent blue: the reference run");
+  if (!recorded_.empty()) {
+    lines << tr("solid: the simulated walk (MuJoCo)");
+    if (recorded_.hasGhost()) lines << tr("translucent blue: the planned gait");
+  } else if (ghost_scene_) {
+    lines << tr("translucent blue: the reference run");
+  }
   lines << tr("Space play/pause · ←/→ one sample · Home/End · drag: orbit, right-drag: pan");
   QPainter p(this);
   QFont font = p.font();

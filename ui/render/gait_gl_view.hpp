@@ -47,7 +47,15 @@ class GaitGlView : public QOpenGLWidget {
   /// is a gait of this scene's robot (same joints); false, and no ghost, otherwise. Empty
   /// view data clears it.
   bool setReferenceGait(const GaitViewData& reference);
-  bool hasGhost() const { return ghost_scene_.has_value(); }
+  bool hasGhost() const { return ghost_scene_.has_value() || recorded_.hasGhost(); }
+  /// A recorded walk (a simulation) played instead of the gait: the robot posed from its
+  /// samples at the playback time (the last sample at or before it; after a fall, as it lay
+  /// when the recording ended), its ghost (the plan) in place of a reference run's, the
+  /// force arrow from its contact force at its CoP. The gait (setGait) still gives T_s, the
+  /// sole size and the camera's framing and following. Empty: back to the gait's motion.
+  /// Throws std::invalid_argument (RecordedWalk::check) before anything changed.
+  void setRecordedWalk(RecordedWalk walk);
+  const RecordedWalk& recordedWalk() const { return recorded_; }
 
   GaitPlayback* playback() { return &playback_; }
   double time_s() const { return playback_.time_s(); }
@@ -133,6 +141,13 @@ class GaitGlView : public QOpenGLWidget {
 
   std::optional<RobotScene> scene_;
   std::optional<RobotScene> ghost_scene_;  ///< scene_'s robot playing the reference gait
+  RecordedWalk recorded_;
+  /// Of recorded_: the CoM every ~T_s / 24 (t, p_W_com_m) and each half step's first stance
+  /// sole (m, X_W_S), built on the first frame that needs them.
+  mutable std::vector<std::pair<double, Eigen::Vector3d>> recorded_trail_;
+  mutable std::vector<std::pair<int, Pose>> recorded_footprints_;
+  mutable bool recorded_trail_built_ = false;
+  void recordedFrame(FrameState& f) const;
   GaitViewData reference_;
   GaitViewData gait_;
   GaitPlayback playback_;

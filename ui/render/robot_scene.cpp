@@ -6,6 +6,30 @@
 
 namespace gs::ui {
 
+std::size_t RecordedWalk::sampleAt(double t) const {
+  if (t_s.empty()) return 0;
+  const auto it = std::upper_bound(t_s.begin(), t_s.end(), t);
+  return it == t_s.begin() ? 0 : static_cast<std::size_t>(it - t_s.begin()) - 1;
+}
+
+void RecordedWalk::check() const {
+  const std::size_t n = t_s.size();
+  auto same = [n](std::size_t size, const char* what, bool optional = false) {
+    if (size == n || (optional && size == 0)) return;
+    throw std::invalid_argument(std::string("RecordedWalk: ") + what + " has " +
+                                std::to_string(size) + " samples, t_s has " + std::to_string(n));
+  };
+  same(half_step.size(), "half_step");
+  same(stance.size(), "stance");
+  same(X_W_trunk.size(), "X_W_trunk");
+  same(q_rad.size(), "q_rad");
+  same(X_W_trunk_ghost.size(), "X_W_trunk_ghost", true);
+  same(q_ghost_rad.size(), hasGhost() ? "q_ghost_rad" : "q_ghost_rad (without X_W_trunk_ghost)",
+       !hasGhost());
+  same(cop_stance_m.size(), "cop_stance_m", true);
+  same(force_stance_N.size(), "force_stance_N", cop_stance_m.empty());
+}
+
 RobotScene::RobotScene(const Model& model, std::vector<LinkVisual> visuals)
     : model_(model), visuals_(std::move(visuals)) {
   for (const LinkVisual& v : visuals_) {
@@ -106,6 +130,40 @@ RobotPose RobotScene::poseInStep(int half_step, double t_in_step_s) const {
   const Eigen::Vector3d p_W_trunk_com =
       X_W_S * data.X_S_body[root.body] * chain.bodies()[root.body].p_B_com_m;
   p.p_W_trunk_m = {X_W_root.p_AB, X_W_root.p_AB + 2.0 * (p_W_trunk_com - X_W_root.p_AB)};
+  p.p_W_com_m = X_W_S * centerOfMass_S(chain, data);
+  return p;
+}
+
+RobotPose RobotScene::poseFromTrunk(const Pose& X_W_trunk, const Vector12d& q_chainA_rad,
+                                    bool stance_on_first_sole, int half_step,
+                                    double t_in_step_s) const {
+  RobotPose p;
+  p.half_step = std::max(0, half_step);
+  p.t_in_step_s = t_in_step_s;
+  p.stance_is_first_sole = stance_on_first_sole;
+  p.q_rad = stance_on_first_sole ? q_chainA_rad : walk_.chainBFromA(q_chainA_rad);
+  // Chain A's kinematics from its sole S, then the whole figure moved so that the root link
+  // lands on X_W_trunk: X_W_S = X_W_trunk · X_S_root⁻¹.
+  const StanceChain& chain = walk_.chain(true);
+  ChainData data;
+  forwardKinematics(chain, data, q_chainA_rad);
+  const ChainFrame& root = chain.frames()[root_frame_];
+  const Pose X_S_root = data.X_S_body[root.body] * root.X_body_link;
+  const Pose X_W_S = X_W_trunk * X_S_root.inverse();
+  const Pose X_W_other = X_W_S * data.X_S_body[kChainBodies];
+  p.X_W_stance_sole = stance_on_first_sole ? X_W_S : X_W_other;
+  p.X_W_swing_sole = stance_on_first_sole ? X_W_other : X_W_S;
+
+  p.X_W_visual.reserve(visuals_.size());
+  for (const LinkVisual& v : visuals_)
+    p.X_W_visual.push_back(X_W_S * framePose_S(chain, data, v.link) * v.X_L_visual);
+  p.p_W_chain_m.reserve(kChainBodies + 1);
+  for (int k = 0; k <= kChainBodies; ++k) p.p_W_chain_m.push_back(X_W_S * data.X_S_body[k].p_AB);
+  if (!stance_on_first_sole) std::reverse(p.p_W_chain_m.begin(), p.p_W_chain_m.end());
+  const Eigen::Vector3d p_W_trunk_com =
+      X_W_S * data.X_S_body[root.body] * chain.bodies()[root.body].p_B_com_m;
+  const Eigen::Vector3d p_W_root = X_W_trunk.p_AB;
+  p.p_W_trunk_m = {p_W_root, p_W_root + 2.0 * (p_W_trunk_com - p_W_root)};
   p.p_W_com_m = X_W_S * centerOfMass_S(chain, data);
   return p;
 }

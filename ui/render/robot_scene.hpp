@@ -42,6 +42,29 @@ struct RobotPose {
   Pose X_W_swing_sole;
 };
 
+/// A walk recorded sample by sample (a simulation), which the 3D view can play instead of the
+/// gait's own motion (GaitGlView::setRecordedWalk): per sample its time, half step and stance
+/// sole, the trunk's pose and the joints in chain A order (RobotScene::poseFromTrunk); and
+/// optionally a second motion drawn as the ghost (the plan) and the stance foot's contact
+/// force at its CoP, both in the stance sole's own frame.
+struct RecordedWalk {
+  std::vector<double> t_s;            ///< increasing, from 0 (s)
+  std::vector<int> half_step;         ///< m, 0-based
+  std::vector<int> stance;            ///< 0: the study's stance sole (chain A's), 1: the other
+  std::vector<Pose> X_W_trunk;        ///< the root link in W
+  std::vector<Vector12d> q_rad;       ///< chain A order
+  std::vector<Pose> X_W_trunk_ghost;  ///< empty: no ghost
+  std::vector<Vector12d> q_ghost_rad;
+  std::vector<Eigen::Vector2d> cop_stance_m;    ///< empty, or per sample (NaN: no load)
+  std::vector<Eigen::Vector3d> force_stance_N;  ///< with cop_stance_m
+  bool empty() const { return t_s.empty(); }
+  bool hasGhost() const { return !X_W_trunk_ghost.empty(); }
+  /// The last sample at or before t (the first before it, the last after the end).
+  std::size_t sampleAt(double t_s_query) const;
+  /// Throws std::invalid_argument naming the first array whose length is not t_s's.
+  void check() const;
+};
+
 class RobotScene {
  public:
   /// Builds both stance chains (stance on "r_sole" and on "l_sole") of `model` and keeps the
@@ -67,6 +90,15 @@ class RobotScene {
   RobotPose poseAt(double t_s, int half_steps = 1) const;
   /// The pose of half step m at time t_in_step (s, clamped into [0, T_s]).
   RobotPose poseInStep(int half_step, double t_in_step_s) const;
+
+  /// The robot posed by its trunk instead of its stance sole: the root link (the trunk the
+  /// legs hang from) at X_W_trunk and the joints at q (chain A order: the study's stance
+  /// chain, whatever foot stands), as a simulator reports it. `stance_on_first_sole` says
+  /// which sole is the stance one (X_W_stance_sole, the stick figure's start and q_rad's
+  /// order follow it); half_step and t_in_step_s are copied into the pose. Needs no gait.
+  RobotPose poseFromTrunk(const Pose& X_W_trunk, const Vector12d& q_chainA_rad,
+                          bool stance_on_first_sole = true, int half_step = 0,
+                          double t_in_step_s = 0.0) const;
 
   /// Where half step m's stance sole lies in W.
   Pose X_W_stanceSole(int half_step) const;

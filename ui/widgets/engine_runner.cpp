@@ -4,6 +4,7 @@
 #include <QEvent>
 #include <QTime>
 
+#include <cmath>
 #include <exception>
 
 #include "io/study.hpp"
@@ -18,6 +19,8 @@ EngineRunner::EngineRunner(QObject* parent) : QObject(parent) {
     qRegisterMetaType<gs::ui::SweepOutcome>();
     qRegisterMetaType<gs::ui::MapTick>();
     qRegisterMetaType<gs::ui::MapOutcome>();
+    qRegisterMetaType<gs::ui::SimTick>();
+    qRegisterMetaType<gs::ui::SimOutcome>();
     return true;
   }();
   (void)registered;
@@ -186,6 +189,58 @@ bool EngineRunner::startMap(const Study& study, const QString& study_dir,
         },
         cancel.get()));
   });
+  return true;
+}
+
+bool simulationAvailable() {
+#if GAITSTUDIO_HAS_MUJOCO
+  return true;
+#else
+  return false;
+#endif
+}
+
+bool EngineRunner::startSimulate(std::shared_ptr<const PreparedStudy> prepared,
+                                 std::shared_ptr<const SolveResult> result,
+                                 const SimulationOptions& options, double gain_scale,
+                                 const QString& source) {
+  if (thread_ || !prepared || !result || !simulationAvailable()) return false;
+  cancel_ = std::make_shared<std::atomic<bool>>(false);
+  auto cancel = cancel_;
+  startJob<SimOutcome>(
+      [this, prepared, result, options, gain_scale, cancel, source](SimOutcome& out) {
+        out.prepared = prepared;
+        out.result = result;
+        out.source = source;
+#if GAITSTUDIO_HAS_MUJOCO
+        SimulationOptions o = options;
+        if (o.kp_Nm_per_rad.empty() && o.kd_Nms_per_rad.empty() && gain_scale != 1.0) {
+          if (!(gain_scale > 0) || !std::isfinite(gain_scale))
+            throw std::invalid_argument("the gain scale must be a positive number");
+          const SimulationGains g = defaultSimulationGains(*prepared, *result, o.timestep_s);
+          for (double kp : g.kp_Nm_per_rad) o.kp_Nm_per_rad.push_back(gain_scale * kp);
+          for (double kd : g.kd_Nms_per_rad) o.kd_Nms_per_rad.push_back(std::sqrt(gain_scale) * kd);
+        }
+        // About every 10 ms of simulated time; the GUI is told at most every 20 ms of it.
+        double last_posted = -1.0;
+        out.sim = std::make_shared<SimulationResult>(simulateGait(
+            *prepared, *result, o, [this, cancel, &last_posted](double t, double t_end) {
+              if (t - last_posted >= 0.02 || t >= t_end) {
+                last_posted = t;
+                const SimTick tick{t, t_end};
+                post([this, tick] { Q_EMIT simProgress(tick); });
+              }
+              return !cancel->load();
+            }));
+#else
+        (void)this;
+        (void)options;
+        (void)gain_scale;
+        (void)cancel;
+        throw std::runtime_error(
+            "this build of GaitStudio has no MuJoCo (GAITSTUDIO_WITH_MUJOCO=OFF)");
+#endif
+      });
   return true;
 }
 

@@ -23,6 +23,7 @@
 #include "run/design_map.hpp"
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"
+#include "sim/simulation.hpp"
 #include "ui/core/gait_view_data.hpp"
 
 namespace gs::ui {
@@ -88,6 +89,24 @@ struct MapOutcome {
   int jobs = 1;            ///< the threads it ran on (recorded in an exported map.json)
 };
 
+/// How far a simulation has come (SimulationProgress).
+struct SimTick {
+  double t_s = 0.0;      ///< simulated time reached
+  double t_end_s = 0.0;  ///< its end (N T_s)
+};
+
+/// The end of a simulation of a shown result in MuJoCo (sim/simulation.hpp).
+struct SimOutcome {
+  std::shared_ptr<const PreparedStudy> prepared;  ///< the result's study (the subject's)
+  std::shared_ptr<const SolveResult> result;      ///< the simulated result (the subject's)
+  std::shared_ptr<const SimulationResult> sim;    ///< null if it could not run
+  QString error;                                  ///< set when sim is null
+  QString source;  ///< the simulated result's source (SolveOutcome::source)
+};
+
+/// Whether this build can simulate (it was built with MuJoCo, GAITSTUDIO_WITH_MUJOCO).
+bool simulationAvailable();
+
 class EngineRunner : public QObject {
   Q_OBJECT
  public:
@@ -106,6 +125,13 @@ class EngineRunner : public QObject {
   /// Starts a design map of `study` over `settings` (run/design_map.hpp).
   bool startMap(const Study& study, const QString& study_dir, const MapSettings& settings,
                 const QString& label = {}, const QString& study_path = {});
+  /// Starts simulating `result` (a solve of `prepared`) in MuJoCo with `options`; `source`
+  /// names the result (SimOutcome::source). False if a run is in flight or the build has no
+  /// MuJoCo (simulationAvailable()). Empty gains in `options`: the defaults times
+  /// `gain_scale` (Kp × s, Kd × √s: the same damping ratio).
+  bool startSimulate(std::shared_ptr<const PreparedStudy> prepared,
+                     std::shared_ptr<const SolveResult> result, const SimulationOptions& options,
+                     double gain_scale = 1.0, const QString& source = {});
   /// Asks the run in flight to stop at its next evaluation (idempotent).
   void cancel();
   /// Blocks until the worker thread has ended (after cancel(), within one evaluation), then
@@ -122,6 +148,8 @@ class EngineRunner : public QObject {
   void sweepFinished(const gs::ui::SweepOutcome& outcome);
   void mapProgress(const gs::ui::MapTick& tick);
   void mapFinished(const gs::ui::MapOutcome& outcome);
+  void simProgress(const gs::ui::SimTick& tick);
+  void simFinished(const gs::ui::SimOutcome& outcome);
   /// After either finished signal, once the thread is joined.
   void idle();
 
@@ -139,6 +167,7 @@ class EngineRunner : public QObject {
   void emitOutcome(const SolveOutcome& o) { Q_EMIT solveFinished(o); }
   void emitOutcome(const SweepOutcome& o) { Q_EMIT sweepFinished(o); }
   void emitOutcome(const MapOutcome& o) { Q_EMIT mapFinished(o); }
+  void emitOutcome(const SimOutcome& o) { Q_EMIT simFinished(o); }
 
   QThread* thread_ = nullptr;
   unsigned job_ = 0;  ///< the current job's number (stale finish events carry older ones)
@@ -154,3 +183,5 @@ Q_DECLARE_METATYPE(gs::ui::SweepTick)
 Q_DECLARE_METATYPE(gs::ui::SweepOutcome)
 Q_DECLARE_METATYPE(gs::ui::MapTick)
 Q_DECLARE_METATYPE(gs::ui::MapOutcome)
+Q_DECLARE_METATYPE(gs::ui::SimTick)
+Q_DECLARE_METATYPE(gs::ui::SimOutcome)

@@ -46,6 +46,7 @@
 #include "ui/widgets/progress_panel.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/run_history.hpp"
+#include "ui/widgets/simulation_dialog.hpp"
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
@@ -333,6 +334,11 @@ void MainWindow::buildActions() {
     dlg->show();
     dlg->raise();
   });
+  connect(make("actionSimulate", tr("Simulate in &MuJoCo…")), &QAction::triggered, this, [this] {
+    SimulationDialog* dlg = simulationDialog();
+    dlg->show();
+    dlg->raise();
+  });
   connect(make("actionExportCsv", tr("Trajectories as &CSV…")), &QAction::triggered, this, [this] {
     const QString p = QFileDialog::getSaveFileName(this, tr("Export samples"),
                                                    dialogFolder("exportFolder") + "/samples.csv",
@@ -409,6 +415,9 @@ void MainWindow::buildMenus() {
   run->addSeparator();
   run->addAction(action("actionSweep"));
   run->addAction(action("actionDesignStudy"));
+  run->addSeparator();
+  run->addAction(action("actionSimulate"));
+  run->setToolTipsVisible(true);  // why Simulate is off
   QMenu* view = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   rebuildRecentMenu();
@@ -432,6 +441,15 @@ void MainWindow::updateActions() {
                         "actionExportCharts_pdf", "actionExportReport"}) {
     action(n)->setEnabled(have);
   }
+  // Simulate: the shown result's gait, in a build with MuJoCo.
+  QAction* simulate = action("actionSimulate");
+  const bool gait = have && !last_.view.empty();
+  simulate->setEnabled(simulationAvailable() && gait);
+  simulate->setToolTip(
+      !simulationAvailable() ? tr("This build of GaitStudio has no MuJoCo (configured with "
+                                  "GAITSTUDIO_WITH_MUJOCO=OFF)")
+      : !gait ? tr("Optimise the study or open a result first: there is no gait to simulate")
+              : tr("Walk the shown result in MuJoCo, an independent contact simulator"));
   run_label_->setText(running ? tr("running…") : QString());
   run_off_->setEnabled(!valid && !running);
   if (valid) {
@@ -546,6 +564,14 @@ bool MainWindow::openMap(const QString& path) {
   return true;
 }
 
+SimulationDialog* MainWindow::simulationDialog() {
+  if (!sim_) {
+    sim_ = new SimulationDialog(runner_, this);
+    sim_->setSubject(last_, resultIsStale());
+  }
+  return sim_;
+}
+
 DesignStudyDialog* MainWindow::designStudyDialog() {
   if (!design_) {
     design_ = new DesignStudyDialog(doc_, runner_, this);
@@ -625,6 +651,7 @@ void MainWindow::clearResult() {
   progress_->clear();
   if (sweep_) sweep_->clearResults();
   if (design_) design_->clearResults();
+  if (sim_) sim_->clearResults();  // another study: its simulation is not of this one
   updateActions();
   updateResultBanner();
 }
@@ -637,6 +664,9 @@ bool MainWindow::resultIsStale() const {
 }
 
 void MainWindow::updateResultBanner() {
+  // The simulation dialog simulates the shown result, and says when its simulation is of
+  // another (or of a result gone stale).
+  if (sim_) sim_->setSubject(last_, resultIsStale());
   if (!last_.result) {
     result_banner_->hide();
     views_->setStaleNote({});

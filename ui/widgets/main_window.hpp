@@ -29,6 +29,7 @@ class ResultViews;
 class RunHistory;
 class SweepDialog;
 class DesignStudyDialog;
+class SimulationDialog;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -61,6 +62,8 @@ class MainWindow : public QMainWindow {
   SweepDialog* sweepDialog();
   /// Run ▸ Design study… (made on first use).
   DesignStudyDialog* designStudyDialog();
+  /// Run ▸ Simulate in MuJoCo… (made on first use): simulates the shown result.
+  SimulationDialog* simulationDialog();
   /// Points the current study at another URDF (an undoable edit; File ▸ Open URDF…).
   bool openUrdf(const QString& path);
   /// A new study for a robot (File ▸ New Study from URDF…, or a URDF dropped on the window):
@@ -162,6 +165,7 @@ class MainWindow : public QMainWindow {
   EngineRunner* runner_ = nullptr;
   QPointer<SweepDialog> sweep_;
   QPointer<DesignStudyDialog> design_;
+  QPointer<SimulationDialog> sim_;
   QMenu* recent_menu_ = nullptr;
   QLabel* run_label_ = nullptr;
   QLabel* run_blocked_ = nullptr;

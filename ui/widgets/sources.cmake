@@ -6,6 +6,7 @@ target_sources(gaitstudio_ui PRIVATE
   widgets/result_views.cpp
   widgets/sweep_dialog.cpp
   widgets/design_study_dialog.cpp
+  widgets/simulation_dialog.cpp
   widgets/trajectory_export_dialog.cpp
   widgets/run_history.cpp
   widgets/main_window.cpp
