@@ -20,13 +20,17 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 
+#include <limits>
+
 #include "run/prepared_study.hpp"
 #include "ui/charts/joint_chart.hpp"
+#include "ui/charts/sim_charts.hpp"
 #include "ui/render/gait_gl_view.hpp"
 #include "ui/render/gait_renderer.hpp"
 #include "ui/widgets/main_window.hpp"
 #include "ui/widgets/result_views.hpp"
 #include "ui/widgets/run_history.hpp"
+#include "ui/widgets/simulation_dialog.hpp"
 #include "ui/widgets/study_document.hpp"
 #include "ui/widgets/study_editor.hpp"
 #include "ui/widgets/sweep_dialog.hpp"
@@ -299,6 +303,100 @@ class TestAppGl : public QObject {
     QVERIFY(distinctColours(exporting) > 5);
     QVERIFY(exporting.save(QDir(out).filePath("trajectory-export-dialog.png")));
     export_dialog.close();
+  }
+
+  // Run ▸ Simulate in MuJoCo…: the dialog's 3D view plays the simulated walk with the plan as
+  // its ghost. The ghost is the trace's planned trunk and joints; posed from the trunk, it
+  // must stand where the app's own multi-step playback of the plan stands (WalkFrames: two
+  // independent paths to the same world frame). Writes simulate-dialog.png.
+  void simulatesAndPlaysTheWalkWithThePlanAsGhost() {
+    if (!simulationAvailable()) QSKIP("this build has no MuJoCo (GAITSTUDIO_WITH_MUJOCO=OFF)");
+    MainWindow::Options o;
+    o.restore_settings = false;
+    MainWindow w(o);
+    w.resize(1500, 950);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy solved(&w, &MainWindow::runFinished);
+    QVERIFY(w.startOptimise());
+    QVERIFY(solved.wait(120000));
+    QVERIFY(QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 10000));
+    QVERIFY(w.action("actionSimulate")->isEnabled());
+    w.action("actionSimulate")->trigger();
+    auto* dlg = w.findChild<SimulationDialog*>();
+    QVERIFY(dlg);
+    QVERIFY(QTest::qWaitForWindowExposed(dlg));
+    GaitGlView* gl = dlg->glView();
+    QVERIFY(gl);
+    dlg->setSteps(4);
+    QSignalSpy done(dlg, &SimulationDialog::simulationFinished);
+    QVERIFY(dlg->start());
+    QVERIFY(done.wait(120000));
+    QVERIFY(QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 10000));
+    const SimOutcome* sim = dlg->outcome();
+    QVERIFY2(sim, qPrintable(dlg->statusLabel()->text()));
+    const SimulationTrace& tr = sim->sim->trace;
+    QVERIFY(gl->recordedWalk().t_s.size() == tr.t_s.size());
+    QVERIFY(gl->hasGhost());
+
+    // At a sample's time: the robot is the trace's, the ghost is the plan the app plays. At
+    // t = 0 both read the solve's first sample: the same to rounding. Later, the app's
+    // playback interpolates the solve's samples linearly, the trace evaluates the splines:
+    // they differ by the interpolation error, well under a millimetre.
+    RobotScene plan = *gl->scene();
+    plan.setGait(w.lastOutcome()->view);
+    auto ghostError = [&](std::size_t k) {
+      gl->setTime(tr.t_s[k]);
+      const FrameState f = gl->frameState();
+      if (!f.ghost) return std::numeric_limits<double>::infinity();
+      if ((f.pose.p_W_trunk_m[0] - tr.X_W_trunk[k].p_AB).norm() > 1e-12 ||
+          f.pose.stance_is_first_sole != (tr.stance[k] == 0))
+        return std::numeric_limits<double>::infinity();
+      const RobotPose p = plan.poseAt(tr.t_s[k], 4);
+      if (p.half_step != tr.step[k]) return 0.0;  // a footfall's sample: either half step
+      double e = (f.ghost->X_W_stance_sole.p_AB - p.X_W_stance_sole.p_AB).norm();
+      e = std::max(e, (f.ghost->p_W_com_m - p.p_W_com_m).norm());
+      for (std::size_t i = 0; i < p.X_W_visual.size(); ++i)  // link by link
+        e = std::max(e, (f.ghost->X_W_visual[i].p_AB - p.X_W_visual[i].p_AB).norm());
+      return e;
+    };
+    const double at_start = ghostError(0);
+    QVERIFY2(at_start < 1e-9, qPrintable(QStringLiteral("ghost %1 m off at t = 0").arg(at_start)));
+    double worst_m = 0.0;
+    for (std::size_t k = 0; k < tr.t_s.size(); k += tr.t_s.size() / 25)
+      worst_m = std::max(worst_m, ghostError(k));
+    QVERIFY2(worst_m < 1e-3, qPrintable(QStringLiteral("ghost %1 m off the plan").arg(worst_m)));
+    // The time cursor is shared: the view's time is the plots'.
+    gl->setTime(0.7);
+    QCOMPARE(dlg->trackingChart()->cursorTime_s(), 0.7);
+    QCOMPARE(dlg->time_s(), 0.7);
+
+    // The screenshot of docs/simulation.md, mid-walk.
+    gl->setTime(std::min(1.0, 0.5 * tr.t_s.back()));
+    QTest::qWait(100);
+    QCoreApplication::processEvents();
+    QImage shot = dlg->grab().toImage();
+    {
+      QPainter p(&shot);  // the GL view's own (multisampled) framebuffer, as the screen shows it
+      p.drawImage(QRect(gl->mapTo(dlg, QPoint(0, 0)), gl->size()), gl->grabFramebuffer());
+    }
+    QVERIFY(gl->renderError().isEmpty());
+    QVERIFY(distinctColours(shot) > 20);
+    const QString file = QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath("simulate-dialog.png");
+    QVERIFY2(shot.save(file), qPrintable(file));
+    // The contact tab: the CoP and the normal force against the plan.
+    auto* tabs = dlg->findChild<QTabWidget*>("simTabs");
+    QVERIFY(tabs);
+    tabs->setCurrentIndex(1);
+    QTest::qWait(100);
+    QImage contact = dlg->grab().toImage();
+    {
+      QPainter p(&contact);
+      p.drawImage(QRect(gl->mapTo(dlg, QPoint(0, 0)), gl->size()), gl->grabFramebuffer());
+    }
+    const QString contact_file =
+        QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath("simulate-dialog-contact.png");
+    QVERIFY2(contact.save(contact_file), qPrintable(contact_file));
   }
 
   // The window as it first opens fits the screen it opens on (CTest runs this at 1280x1024,

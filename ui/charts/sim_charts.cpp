@@ -43,8 +43,9 @@ std::vector<QLineSeries*> addRuns(
 SimTimeChart::SimTimeChart(const QString& title, const QString& value_title, double duration_s,
                            QGraphicsItem* parent)
     : TimeChart(title, value_title, duration_s, parent) {
-  // About ten labelled ticks over the run, on 0.1, 0.2, 0.25, 0.5 or 1 s.
-  const double raw = std::max(duration_s, 0.1) / 10.0;
+  // About five labelled ticks over the run (a narrow plot keeps its labels), on 0.1, 0.2,
+  // 0.25, 0.5, 1 s, ….
+  const double raw = std::max(duration_s, 0.1) / 5.0;
   double step = 10.0;
   for (double s : {0.05, 0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0}) {
     if (s >= raw) {
@@ -53,7 +54,10 @@ SimTimeChart::SimTimeChart(const QString& title, const QString& value_title, dou
     }
   }
   timeAxis()->setTickInterval(step);
-  timeAxis()->setLabelFormat(step < 0.1 ? QStringLiteral("%.2f") : QStringLiteral("%.1f"));
+  const bool hundredths = std::abs(step * 10 - std::round(step * 10)) > 1e-9;
+  timeAxis()->setLabelFormat(hundredths ? QStringLiteral("%.2f")
+                             : step < 1 ? QStringLiteral("%.1f")
+                                        : QStringLiteral("%.0f"));
 }
 
 void SimTimeChart::markFall(const SimulationReport& report) {
@@ -140,10 +144,8 @@ SimForceChart::SimForceChart(const SimulationResult& sim, double duration_s, dou
   const std::size_t n =
       std::min({tr.t_s.size(), tr.force_sole_N.size(), tr.force_planned_N.size()});
   const std::vector<std::size_t> ks = drawnSamples(n);
-  addLevel(QStringLiteral("weight m g = %1 N").arg(weight_N, 0, 'f', 2), weight_N,
-           chart_style::dashed(QColor("#999999"), 1.2));
-  swing_ =
-      addLine(QStringLiteral("swing sole (MuJoCo)"), chart_style::solid(QColor("#ff7f0e"), 1.1));
+  addLevel(QStringLiteral("m g"), weight_N, chart_style::dashed(QColor("#999999"), 1.2));
+  swing_ = addLine(QStringLiteral("swing sole"), chart_style::solid(QColor("#ff7f0e"), 1.1));
   planned_ = addLine(QStringLiteral("plan"), chart_style::dashed(QColor("#555555"), 1.8));
   simulated_ = addLine(QStringLiteral("MuJoCo"), chart_style::solid(QColor("#1f77b4"), 1.6));
   QList<QPointF> s, p, w;

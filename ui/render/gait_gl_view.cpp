@@ -487,6 +487,7 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setRange(0, 1000);
   slider_->setToolTip(tr("Playback time"));
+  slider_->setMinimumWidth(60);  // a narrow bar squeezes the toggles, not the slider
   time_label_ = new QLabel(this);
   time_label_->setMinimumWidth(
       time_label_->fontMetrics().horizontalAdvance(QStringLiteral("00.000 s / 00.000 s")));

@@ -11,6 +11,7 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QSettings>
 #include <QSpinBox>
 #include <QSplitter>
@@ -128,7 +129,14 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
     : QDialog(parent), runner_(runner) {
   setObjectName("SimulationDialog");
   setWindowTitle(tr("Simulate in MuJoCo"));
-  resize(1320, 880);
+  // 1320x880, or less on a smaller screen (a 1366x768 laptop keeps the buttons on it).
+  QSize size(1320, 880);
+  if (const QScreen* screen = QGuiApplication::primaryScreen();
+      screen && QGuiApplication::platformName() != QLatin1String("offscreen")) {
+    const QRect avail = screen->availableGeometry();
+    size = size.boundedTo(QSize(avail.width() - 16, avail.height() - 40));
+  }
+  resize(size);
   auto* layout = new QVBoxLayout(this);
   subject_label_ = new QLabel(this);
   subject_label_->setObjectName("simSubject");
@@ -261,10 +269,13 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   table_->verticalHeader()->hide();
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
+  table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
   tracking_view_ = makeView(tracking, "simTrackingView");
   tracking->addWidget(table_);
   tracking->addWidget(tracking_view_);
   tracking->setStretchFactor(1, 1);
+  // All twelve rows, the chart below them.
+  tracking->setSizes({12 * (table_->fontMetrics().height() + 6) + 40, 420});
   tabs_->addTab(tracking, tr("Tracking"));
   auto* contact = new QSplitter(Qt::Vertical, tabs_);
   cop_view_[0] = makeView(contact, "simCopXView");
@@ -281,6 +292,8 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   split->addWidget(tabs_);
   split->setStretchFactor(0, 5);
   split->setStretchFactor(1, 6);
+  tabs_->setMinimumWidth(480);
+  split->setSizes({620, 700});
   layout->addWidget(split, 1);
   for (TimeChartView* v : {tracking_view_, cop_view_[0], cop_view_[1], force_view_})
     connect(v, &TimeChartView::timeClicked, this, [this](double t) { setTime(t); });
