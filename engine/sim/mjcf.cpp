@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "io/atomic_file.hpp"
@@ -130,6 +131,10 @@ void checkOptions(const MjcfOptions& o) {
     if (!std::isfinite(d) || d < 0.0) {
       throw std::invalid_argument("a joint damping must be a number >= 0; it is " + num(d));
     }
+  }
+  if (!std::isfinite(o.armature_kgm2) || o.armature_kgm2 < 0.0 || o.armature_kgm2 > 1e3) {
+    throw std::invalid_argument("the armature must be a number of kg m² from 0 to 1000; it is " +
+                                num(o.armature_kgm2));
   }
   const std::pair<const char*, double> scales[] = {{"friction scale", o.friction_scale},
                                                    {"trunk mass scale", o.trunk_mass_scale},
@@ -301,10 +306,15 @@ class Writer {
       mp.I_com_B_kgm2 *= o_.trunk_mass_scale;
     }
     if (mp.mass_kg > 0.0) {
-      const Eigen::Matrix3d& I = mp.I_com_B_kgm2;
-      out << pad << "  <inertial pos=\"" << vec(mp.p_B_com_m) << "\" mass=\"" << num(mp.mass_kg)
-          << "\" fullinertia=\"" << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2))
-          << " " << num(I(0, 1)) << " " << num(I(0, 2)) << " " << num(I(1, 2)) << "\"/>\n";
+      // The principal moments and axes, as MuJoCo stores them: given here from Eigen's
+      // symmetric eigen-solver (accurate to rounding), not left to MuJoCo's own iteration over
+      // a fullinertia, which stops at ~1e-8 relative for nearly equal moments (CAD inertias).
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.I_com_B_kgm2);
+      Eigen::Matrix3d axes = eig.eigenvectors();
+      if (axes.determinant() < 0.0) axes.col(2) *= -1.0;
+      out << pad << "  <inertial pos=\"" << vec(mp.p_B_com_m) << "\" quat=\"" << quat(axes)
+          << "\" mass=\"" << num(mp.mass_kg) << "\" diaginertia=\"" << vec(eig.eigenvalues())
+          << "\"/>\n";
     }
     // Sole boxes and sites: S at the toe middle, −L_p ≤ x ≤ 0, |y| ≤ l_p/2, the box above z = 0.
     const ContactSettings& contact = p_.study().problem.contact;
@@ -375,6 +385,9 @@ class Writer {
     if (it != chain_index_.end() && !o_.joint_damping_Nms_per_rad.empty()) {
       out << " damping=\""
           << num(o_.joint_damping_Nms_per_rad.at(static_cast<std::size_t>(it->second))) << "\"";
+    }
+    if (it != chain_index_.end() && o_.armature_kgm2 > 0.0) {
+      out << " armature=\"" << num(o_.armature_kgm2) << "\"";
     }
     if (it != chain_index_.end()) {
       const JointLimitSet& l = p_.limits();
