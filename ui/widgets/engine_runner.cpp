@@ -217,7 +217,8 @@ bool EngineRunner::startSimulate(std::shared_ptr<const PreparedStudy> prepared,
         if (o.kp_Nm_per_rad.empty() && o.kd_Nms_per_rad.empty() && gain_scale != 1.0) {
           if (!(gain_scale > 0) || !std::isfinite(gain_scale))
             throw std::invalid_argument("the gain scale must be a positive number");
-          const SimulationGains g = defaultSimulationGains(*prepared, *result, o.timestep_s);
+          const SimulationGains g =
+              defaultSimulationGains(*prepared, *result, o.timestep_s, o.armature_kgm2);
           for (double kp : g.kp_Nm_per_rad) o.kp_Nm_per_rad.push_back(gain_scale * kp);
           for (double kd : g.kd_Nms_per_rad) o.kd_Nms_per_rad.push_back(std::sqrt(gain_scale) * kd);
         }

@@ -179,6 +179,16 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   delay_->setSuffix(tr(" ms"));
   delay_->setToolTip(tr("The torque applied at t is the one computed at t − delay"));
   addOption(tr("Actuator &delay"), delay_);
+  armature_ = new QDoubleSpinBox(this);
+  armature_->setObjectName("simArmature");
+  armature_->setRange(0.0, 1.0);
+  armature_->setDecimals(6);
+  armature_->setSingleStep(1e-5);
+  armature_->setSuffix(tr(" kg m²"));
+  armature_->setToolTip(
+      tr("Rotor inertia at each leg hinge (a geared servo's reflected inertia); "
+         "0: none, as the plan assumes"));
+  addOption(tr("&Armature"), armature_);
   gains_ = scaleBox(this, "simGains", 0.01, 100.0,
                     tr("The default PD gains (docs/simulation.md, \"Gains\": Kp = 8 m g h, Kd "
                        "critically damped per joint) scaled: Kp × s, Kd × √s (the same damping "
@@ -331,6 +341,9 @@ void SimulationDialog::setTrunkMassScale(double s) {
 void SimulationDialog::setActuatorDelay_ms(double ms) {
   delay_->setValue(ms);
 }
+void SimulationDialog::setArmature_kgm2(double a) {
+  armature_->setValue(a);
+}
 void SimulationDialog::setGainScale(double s) {
   gains_->setValue(s);
 }
@@ -341,6 +354,7 @@ SimulationOptions SimulationDialog::options() const {
   o.friction_scale = friction_->value();
   o.trunk_mass_scale = trunk_mass_->value();
   o.actuator_delay_s = delay_->value() / 1000.0;
+  o.armature_kgm2 = armature_->value();
   return o;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // Run ▸ Simulate in MuJoCo… (issue #17, part 3): the result the main window shows, walked in
 // MuJoCo (sim/simulation.hpp) on the worker thread with progress and cancel. The options (half
-// steps, friction and trunk mass scales, actuator delay, a scale on the default gains); then
-// the verdict (walked N of N, or fell at t because …) and the figures, a table of per-joint
+// steps, friction and trunk mass scales, actuator delay, armature, a scale on the default
+// gains); then the verdict (walked N of N, or fell at t because …) and the figures, a table of per-joint
 // tracking, and plots over the run's time: the tracking error per joint, the stance foot's
 // CoP in its sole (x, y) and the normal force, MuJoCo's against the plan's. The simulated walk
 // plays in the dialog's 3D view with the plan as a translucent ghost; the charts' time cursor
@@ -53,6 +53,7 @@ class SimulationDialog : public QDialog {
   void setFrictionScale(double scale);
   void setTrunkMassScale(double scale);
   void setActuatorDelay_ms(double ms);
+  void setArmature_kgm2(double armature);
   void setGainScale(double scale);
   /// The options as the fields give them (gains empty: the defaults, scaled in the worker).
   SimulationOptions options() const;
@@ -121,6 +122,7 @@ class SimulationDialog : public QDialog {
   QDoubleSpinBox* friction_ = nullptr;
   QDoubleSpinBox* trunk_mass_ = nullptr;
   QDoubleSpinBox* delay_ = nullptr;
+  QDoubleSpinBox* armature_ = nullptr;
   QDoubleSpinBox* gains_ = nullptr;
   QPushButton* run_ = nullptr;
   QPushButton* cancel_ = nullptr;
