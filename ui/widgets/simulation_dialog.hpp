@@ -2,12 +2,12 @@
 // Run ▸ Simulate in MuJoCo… (issue #17, part 3): the result the main window shows, walked in
 // MuJoCo (sim/simulation.hpp) on the worker thread with progress and cancel. The options (half
 // steps, friction and trunk mass scales, actuator delay, armature, a scale on the default
-// gains); then the verdict (walked N of N, or fell at t because …) and the figures, a table of per-joint
-// tracking, and plots over the run's time: the tracking error per joint, the stance foot's
-// CoP in its sole (x, y) and the normal force, MuJoCo's against the plan's. The simulated walk
-// plays in the dialog's 3D view with the plan as a translucent ghost; the charts' time cursor
-// is the playback's (a click in a chart moves both). Export writes sim.json and sim.csv as
-// `gaitstudio-cli simulate` does, and the plots as PNG and SVG.
+// gains); then the verdict (walked N of N, or fell at t because …) and the figures, a table
+// of per-joint tracking, and plots over the run's time: the tracking error per joint, the
+// stance foot's CoP in its sole (x, y) and the normal force, MuJoCo's against the plan's. The
+// simulated walk plays in the dialog's 3D view with the plan as a translucent ghost; the
+// charts' time cursor is the playback's (a click in a chart moves both). Export writes
+// sim.json and sim.csv as `gaitstudio-cli simulate` does, and the plots as PNG and SVG.
 //
 // A simulation belongs to one result: when the main window shows another, the dialog says the
 // simulation shown is of the previous result (Run simulates the shown one); when another study
