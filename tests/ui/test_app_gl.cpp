@@ -397,6 +397,35 @@ class TestAppGl : public QObject {
     const QString contact_file =
         QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath("simulate-dialog-contact.png");
     QVERIFY2(contact.save(contact_file), qPrintable(contact_file));
+
+    // What a real robot adds: a 5 ms actuator delay (whether the gait survives it is the
+    // engine's finding, not this test's; the dialog shows either). Past the recording's end
+    // the plan walks on as the app plays it.
+    tabs->setCurrentIndex(0);
+    dlg->setActuatorDelay_ms(5.0);
+    QVERIFY(dlg->start());
+    QVERIFY(done.wait(120000));
+    QVERIFY(QTest::qWaitFor([&] { return !w.runner()->isRunning(); }, 10000));
+    const SimulationReport& delayed = dlg->outcome()->sim->report;
+    QCOMPARE(dlg->verdictLabel()->text().startsWith("Fell at"), !delayed.walked_all);
+    if (!delayed.walked_all) {
+      const double after =
+          0.5 * (dlg->outcome()->sim->trace.t_s.back() + 4 * plan.stepDuration_s());
+      gl->setTime(after);
+      const FrameState f = gl->frameState();
+      QVERIFY(f.ghost.has_value());
+      QVERIFY((f.ghost->p_W_com_m - plan.poseAt(after, 4).p_W_com_m).norm() < 1e-12);
+      gl->setTime(delayed.fall_time_s.value_or(0.0));
+    }
+    QTest::qWait(100);
+    QImage delay_shot = dlg->grab().toImage();
+    {
+      QPainter p(&delay_shot);
+      p.drawImage(QRect(gl->mapTo(dlg, QPoint(0, 0)), gl->size()), gl->grabFramebuffer());
+    }
+    const QString delay_file =
+        QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath("simulate-dialog-delay-5ms.png");
+    QVERIFY2(delay_shot.save(delay_file), qPrintable(delay_file));
   }
 
   // The window as it first opens fits the screen it opens on (CTest runs this at 1280x1024,

@@ -20,6 +20,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <limits>
+
 #include "ui/charts/sim_charts.hpp"
 #include "ui/widgets/engine_runner.hpp"
 #include "ui/widgets/main_window.hpp"
@@ -79,6 +82,46 @@ class TestSimulationDialog : public QObject {
     QCOMPARE(a->isEnabled(), simulationAvailable());
     if (!simulationAvailable())
       QVERIFY2(a->toolTip().contains("GAITSTUDIO_WITH_MUJOCO=OFF"), qPrintable(a->toolTip()));
+  }
+
+  // The charts from a made-up trace (no MuJoCo needed): the CoP split where the foot carries
+  // no load, the plan unbroken, the fall marked at its time, every line in the run's time.
+  void theChartsSplitUnloadedSpansAndMarkTheFall() {
+    SimulationResult sim;
+    SimulationTrace& tr = sim.trace;
+    const int n = 101;
+    for (int k = 0; k < n; ++k) {
+      const double t = 0.004 * k;  // 0 … 0.4 s
+      tr.t_s.push_back(t);
+      tr.q_ref_rad.push_back(Vector12d::Constant(0.1));
+      tr.q_rad.push_back(Vector12d::Constant(0.1 + 0.01 * t));
+      const bool loaded = k < 30 || k > 40;  // unloaded for 0.12 … 0.16 s
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      tr.cop_sole_m.emplace_back(loaded ? -0.05 : nan, loaded ? 0.01 : nan);
+      tr.cop_planned_m.emplace_back(-0.06, 0.0);
+      tr.force_sole_N.emplace_back(0.0, 0.0, loaded ? 20.0 : 0.0);
+      tr.force_planned_N.emplace_back(0.0, 0.0, 20.7);
+      tr.swing_contact_force_N.push_back(0.0);
+    }
+    for (int i = 0; i < 12; ++i) tr.joints.push_back(QStringLiteral("j%1").arg(i).toStdString());
+    sim.report.fall_time_s = 0.4;
+    const double duration = 4 * 0.58;
+    SimTrackingChart tracking(sim, duration);
+    QCOMPARE(points(tracking.errorSeries(11)), n);
+    QVERIFY(std::abs(tracking.errorSeries(3)->points().back().y() - 0.004 * 180 / M_PI) < 1e-9);
+    QCOMPARE(tracking.timeAxis()->max(), duration);  // the whole run, not one half step
+    QVERIFY(tracking.fallSeries());
+    QCOMPARE(tracking.fallSeries()->points().front().x(), 0.4);
+    SimCopChart cop(sim, 0, duration, 0.18, 0.11);
+    QCOMPARE(static_cast<int>(cop.simulatedSeries().size()), 2);  // before and after the gap
+    QCOMPARE(points(cop.simulatedSeries()[0]) + points(cop.simulatedSeries()[1]), n - 11);
+    QCOMPARE(points(cop.plannedSeries()), n);
+    QCOMPARE(cop.simulatedSeries()[0]->points().front().y(), -50.0);  // mm
+    QVERIFY(cop.valueAxis()->min() <= -180.0);                        // the heel edge in view
+    SimForceChart force(sim, duration, 20.7);
+    QCOMPARE(points(force.simulatedSeries()), n);
+    QCOMPARE(points(force.plannedSeries()), n);
+    QVERIFY(force.fallSeries());
   }
 
   void aShortSimulationShowsItsVerdictPlotsAndExports() {

@@ -110,7 +110,13 @@ void GaitGlView::recordedFrame(FrameState& f) const {
                                  r.half_step[i], t - r.half_step[i] * scene_->stepDuration_s());
   };
   f.pose = poseOf(k, false);
-  if (r.hasGhost()) f.ghost = poseOf(k, true);
+  // Past the recording's end (a fall ends it early) the robot lies as it ended, and the plan
+  // walks on: the app's own playback of the gait, which the ghost follows to the sampling's
+  // interpolation error while the recording lasts.
+  if (r.hasGhost() && (t <= r.t_s.back() || !scene_->hasGait()))
+    f.ghost = poseOf(k, true);
+  else if (r.hasGhost())
+    f.ghost = scene_->poseAt(t, playback_.halfSteps());
   if (show_forces_ && k < r.cop_stance_m.size() && std::isfinite(r.cop_stance_m[k].x()) &&
       gait_.weight_N > 0) {
     const Pose& X_W_S = f.pose.X_W_stance_sole;

@@ -50,7 +50,8 @@ class GaitGlView : public QOpenGLWidget {
   bool hasGhost() const { return ghost_scene_.has_value() || recorded_.hasGhost(); }
   /// A recorded walk (a simulation) played instead of the gait: the robot posed from its
   /// samples at the playback time (the last sample at or before it; after a fall, as it lay
-  /// when the recording ended), its ghost (the plan) in place of a reference run's, the
+  /// when the recording ended), its ghost (the plan; past the recording's end, the gait's own
+  /// playback) in place of a reference run's, the
   /// force arrow from its contact force at its CoP. The gait (setGait) still gives T_s, the
   /// sole size and the camera's framing and following. Empty: back to the gait's motion.
   /// Throws std::invalid_argument (RecordedWalk::check) before anything changed.
