@@ -328,6 +328,9 @@ class TestAppGl : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(dlg));
     GaitGlView* gl = dlg->glView();
     QVERIFY(gl);
+    QTest::qWait(50);
+    QVERIFY(
+        dlg->grab().save(QDir(GAITSTUDIO_TEST_OUTPUT_DIR).filePath("simulate-dialog-empty.png")));
     dlg->setSteps(4);
     QSignalSpy done(dlg, &SimulationDialog::simulationFinished);
     QVERIFY(dlg->start());

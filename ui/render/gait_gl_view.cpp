@@ -22,6 +22,7 @@
 #include <QStyle>
 #include <QToolButton>
 #include <QToolTip>
+#include <QVBoxLayout>
 #include <QWheelEvent>
 
 #include "io/atomic_file.hpp"
@@ -476,9 +477,21 @@ void GaitGlView::wheelEvent(QWheelEvent* e) {
 
 // ---------------------------------------------------------------------------------------------
 
-GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(parent), view_(view) {
-  auto* row = new QHBoxLayout(this);
-  row->setContentsMargins(4, 2, 4, 2);
+GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent, bool two_rows)
+    : QWidget(parent), view_(view) {
+  auto* rows = new QVBoxLayout(this);
+  rows->setContentsMargins(4, 2, 4, 2);
+  rows->setSpacing(2);
+  auto* row = new QHBoxLayout;
+  row->setContentsMargins(0, 0, 0, 0);
+  rows->addLayout(row);
+  // Two rows (a narrow view): the clock on the first, the display toggles on the second.
+  QHBoxLayout* toggles = row;
+  if (two_rows) {
+    toggles = new QHBoxLayout;
+    toggles->setContentsMargins(0, 0, 0, 0);
+    rows->addLayout(toggles);
+  }
   play_ = new QToolButton(this);
   play_->setToolTip(tr("Play / pause"));
   play_->setAutoRaise(true);
@@ -509,9 +522,10 @@ GaitPlaybackBar::GaitPlaybackBar(GaitGlView* view, QWidget* parent) : QWidget(pa
   for (QWidget* w : std::initializer_list<QWidget*>{play_, speed_, loop_, steps_})
     row->addWidget(w);
   row->addWidget(slider_, 1);
-  for (QWidget* w :
-       std::initializer_list<QWidget*>{time_label_, meshes_, stick_, forces_, trail_, frames_})
-    row->addWidget(w);
+  row->addWidget(time_label_);
+  for (QWidget* w : std::initializer_list<QWidget*>{meshes_, stick_, forces_, trail_, frames_})
+    toggles->addWidget(w);
+  if (two_rows) toggles->addStretch(1);
 
   GaitPlayback* pb = view_->playback();
   connect(play_, &QToolButton::clicked, pb, &GaitPlayback::togglePlaying);

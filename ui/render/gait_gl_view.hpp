@@ -173,7 +173,8 @@ class GaitGlView : public QOpenGLWidget {
 class GaitPlaybackBar : public QWidget {
   Q_OBJECT
  public:
-  explicit GaitPlaybackBar(GaitGlView* view, QWidget* parent = nullptr);
+  /// `two_rows`: the display toggles on a second row, for a narrow view.
+  explicit GaitPlaybackBar(GaitGlView* view, QWidget* parent = nullptr, bool two_rows = false);
 
   QToolButton* playButton() const { return play_; }
   QSlider* timeSlider() const { return slider_; }

@@ -248,11 +248,16 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   auto* tl = new QVBoxLayout(three);
   tl->setContentsMargins(0, 0, 0, 0);
   if (ResultViews::openGlAvailable()) {
-    gl_ = new GaitGlView(three);
+    // The view and its playback bar, hidden until there is a simulation to play.
+    gl_box_ = new QWidget(three);
+    auto* gl_layout = new QVBoxLayout(gl_box_);
+    gl_layout->setContentsMargins(0, 0, 0, 0);
+    gl_ = new GaitGlView(gl_box_);
     gl_->setObjectName("simGlView");
     gl_->setMinimumSize(320, 240);
-    tl->addWidget(gl_, 1);
-    tl->addWidget(new GaitPlaybackBar(gl_, three));
+    gl_layout->addWidget(gl_, 1);
+    gl_layout->addWidget(new GaitPlaybackBar(gl_, gl_box_, true));
+    tl->addWidget(gl_box_, 1);
     connect(gl_, &GaitGlView::timeChanged, this, [this](double t) { setTime(t); });
   }
   gl_message_ = new QLabel(three);
@@ -271,10 +276,10 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   auto* tracking = new QSplitter(Qt::Vertical, tabs_);
   table_ = new QTableWidget(0, 8, tracking);
   table_->setObjectName("simJoints");
-  table_->setHorizontalHeaderLabels({tr("joint"), tr("Kp (N m/rad)"), tr("Kd (N m s/rad)"),
-                                     tr("RMS error (deg)"), tr("peak error (deg)"),
-                                     tr("RMS τ − τ_plan (N m)"), tr("peak τ / limit (N m)"),
-                                     tr("clipped (%)")});
+  table_->setHorizontalHeaderLabels({tr("joint"), tr("Kp\n(N m/rad)"), tr("Kd\n(N m s/rad)"),
+                                     tr("RMS error\n(deg)"), tr("peak error\n(deg)"),
+                                     tr("RMS τ − τ_plan\n(N m)"), tr("peak τ / limit\n(N m)"),
+                                     tr("clipped\n(%)")});
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
@@ -285,7 +290,8 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   tracking->addWidget(tracking_view_);
   tracking->setStretchFactor(1, 1);
   // All twelve rows, the chart below them.
-  tracking->setSizes({12 * (table_->fontMetrics().height() + 6) + 40, 420});
+  tracking->setSizes(
+      {12 * (table_->fontMetrics().height() + 6) + 2 * table_->fontMetrics().height() + 30, 420});
   tabs_->addTab(tracking, tr("Tracking"));
   auto* contact = new QSplitter(Qt::Vertical, tabs_);
   cop_view_[0] = makeView(contact, "simCopXView");
@@ -303,7 +309,7 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   split->setStretchFactor(0, 5);
   split->setStretchFactor(1, 6);
   tabs_->setMinimumWidth(480);
-  split->setSizes({620, 700});
+  split->setSizes({600, 720});
   layout->addWidget(split, 1);
   for (TimeChartView* v : {tracking_view_, cop_view_[0], cop_view_[1], force_view_})
     connect(v, &TimeChartView::timeClicked, this, [this](double t) { setTime(t); });
@@ -493,7 +499,14 @@ void SimulationDialog::clearShown() {
   figures_->clear();
   bar_->setValue(0);
   bar_->setFormat(QString());
-  if (gl_) gl_->setRecordedWalk(RecordedWalk{});
+  if (gl_) {
+    gl_->setRecordedWalk(RecordedWalk{});
+    gl_box_->hide();
+    gl_message_->setText(
+        tr("The simulated walk plays here, with the plan as a translucent "
+           "ghost, once a simulation has run."));
+    gl_message_->show();
+  }
   previous_->hide();
 }
 
@@ -527,7 +540,7 @@ void SimulationDialog::showSimulation(const SimOutcome& o) {
     cell(6, QStringLiteral("%1 / %2")
                 .arg(j.peak_applied_torque_Nm, 0, 'f', 3)
                 .arg(j.effort_limit_Nm, 0, 'f', 3));
-    cell(7, QString::number(100 * j.clipped_fraction, 'f', 1));
+    cell(7, QString::number(100 * j.clipped_fraction, 'f', 2));
     table_->item(i, 0)->setForeground(chart_style::jointColour(i));
   }
 #if GAITSTUDIO_HAS_MUJOCO
@@ -559,6 +572,7 @@ void SimulationDialog::showSimulation(const SimOutcome& o) {
       gl_->setHalfSteps(r.steps_requested);
       gl_->setRecordedWalk(recordedWalkOf(sim.trace));
       gl_message_->hide();
+      gl_box_->show();
     } catch (const std::exception& e) {
       scene_key_.clear();
       gl_message_->setText(

@@ -141,6 +141,7 @@ class SimulationDialog : public QDialog {
   SimForceChart* force_ = nullptr;
   QPlainTextEdit* summary_ = nullptr;
   GaitGlView* gl_ = nullptr;
+  QWidget* gl_box_ = nullptr;  ///< gl_ and its playback bar
   QLabel* gl_message_ = nullptr;
 };
 
