@@ -243,6 +243,23 @@ class TestSimulationDialog : public QObject {
     QVERIFY(dlg->outcome() && dlg->outcome()->sim->report.completed);
   }
 
+  // Closing the window mid-simulation cancels it and joins the worker first.
+  void closingDuringASimulationJoinsTheWorker() {
+    if (!simulationAvailable()) QSKIP("this build has no MuJoCo (GAITSTUDIO_WITH_MUJOCO=OFF)");
+    auto* w = new MainWindow(fresh());
+    QVERIFY(solve(*w));
+    SimulationDialog* dlg = openDialog(*w);
+    QVERIFY(dlg);
+    dlg->setSteps(1000);
+    QSignalSpy ticks(w->runner(), &EngineRunner::simProgress);
+    QVERIFY(dlg->start());
+    QVERIFY(ticks.wait(60000));
+    QVERIFY(w->runner()->isRunning());
+    QVERIFY(w->close());
+    QVERIFY(!w->runner()->isRunning());
+    delete w;  // no thread left behind (the runner would abort on a running QThread)
+  }
+
   void aSimulationBelongsToItsResult() {
     if (!simulationAvailable()) QSKIP("this build has no MuJoCo (GAITSTUDIO_WITH_MUJOCO=OFF)");
     MainWindow w(fresh());
