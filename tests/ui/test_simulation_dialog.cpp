@@ -217,7 +217,7 @@ class TestSimulationDialog : public QObject {
     QVERIFY(solve(w));
     SimulationDialog* dlg = openDialog(w);
     QVERIFY(dlg);
-    dlg->setSteps(200);  // far longer than the test waits
+    dlg->setSteps(100);  // far longer than the test waits
     QSignalSpy ticks(w.runner(), &EngineRunner::simProgress);
     QSignalSpy done(dlg, &SimulationDialog::simulationFinished);
     QVERIFY(dlg->start());
@@ -228,7 +228,7 @@ class TestSimulationDialog : public QObject {
     const SimOutcome* o = dlg->outcome();
     QVERIFY(o);
     QVERIFY(!o->sim->report.completed);
-    QVERIFY(o->sim->report.simulated_time_s < 200 * w.lastOutcome()->view.step_duration_s);
+    QVERIFY(o->sim->report.simulated_time_s < 100 * w.lastOutcome()->view.step_duration_s);
     QVERIFY2(dlg->verdictLabel()->text().startsWith("Cancelled at t = "),
              qPrintable(dlg->verdictLabel()->text()));
     QVERIFY(!dlg->isRunning());
@@ -250,7 +250,7 @@ class TestSimulationDialog : public QObject {
     QVERIFY(solve(*w));
     SimulationDialog* dlg = openDialog(*w);
     QVERIFY(dlg);
-    dlg->setSteps(1000);
+    dlg->setSteps(100);
     QSignalSpy ticks(w->runner(), &EngineRunner::simProgress);
     QVERIFY(dlg->start());
     QVERIFY(ticks.wait(60000));

@@ -161,9 +161,13 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   };
   steps_ = new QSpinBox(this);
   steps_->setObjectName("simSteps");
-  steps_->setRange(1, 1000);
+  // The trace keeps every MuJoCo step (sim.csv's rate): 100 half steps are a minute of
+  // walking and some 150 MB; longer runs are for gaitstudio-cli simulate.
+  steps_->setRange(1, 100);
   steps_->setValue(4);
-  steps_->setToolTip(tr("Half steps (footfalls) to walk, each the mirror of the last"));
+  steps_->setToolTip(
+      tr("Half steps (footfalls) to walk, each the mirror of the last (up to "
+         "100 here; gaitstudio-cli simulate --steps walks up to 1000)"));
   addOption(tr("&Half steps"), steps_);
   friction_ = scaleBox(this, "simFriction", 0.05, 10.0,
                        tr("The friction coefficient μ in MuJoCo: this times the study's"));
