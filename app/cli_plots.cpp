@@ -1,4 +1,5 @@
 #include "cli_plots.hpp"
+#include "ui/charts/sim_charts.hpp"
 
 #include <QApplication>
 
@@ -50,6 +51,11 @@ std::vector<std::pair<std::string, std::string>> PlotSession::resultPlots(
 std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(
     const SweepResult& sweep, const std::string& dir) const {
   return ui::renderSweepPlots(sweep, dir);
+}
+
+std::vector<std::pair<std::string, std::string>> PlotSession::simulationPlots(
+    const PreparedStudy& prepared, const SimulationResult& sim, const std::string& dir) const {
+  return ui::renderSimulationPlots(prepared, sim, dir);
 }
 
 void PlotSession::checkMapMetrics(const std::vector<std::string>& metrics,

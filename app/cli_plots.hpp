@@ -11,6 +11,10 @@
 #include "run/prepared_study.hpp"
 #include "run/sweep.hpp"
 
+namespace gs {
+struct SimulationResult;
+}
+
 namespace gs::cli {
 
 /// Qt for the lifetime of one command: a QApplication (Qt Charts draws through
@@ -32,6 +36,11 @@ class PlotSession {
   /// sweep's J-against-speed chart (ui::renderSweepPlots); writes nothing.
   std::vector<std::pair<std::string, std::string>> sweepPlots(const SweepResult& sweep,
                                                               const std::string& dir) const;
+  /// simulate's charts (ui::renderSimulationPlots): sim-tracking-error, sim-cop-x, sim-cop-y,
+  /// sim-normal-force, .png and .svg, in `dir`; writes nothing.
+  std::vector<std::pair<std::string, std::string>> simulationPlots(const PreparedStudy& prepared,
+                                                                   const SimulationResult& sim,
+                                                                   const std::string& dir) const;
   /// map's --metric names checked for a map of the chain's `joints` (with or without
   /// --max-speed): throws UsageError naming the bad one and the valid ones.
   void checkMapMetrics(const std::vector<std::string>& metrics,

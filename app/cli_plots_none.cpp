@@ -21,6 +21,11 @@ std::vector<std::pair<std::string, std::string>> PlotSession::sweepPlots(const S
   return {};
 }
 
+std::vector<std::pair<std::string, std::string>> PlotSession::simulationPlots(
+    const PreparedStudy&, const SimulationResult&, const std::string&) const {
+  return {};
+}
+
 void PlotSession::checkMapMetrics(const std::vector<std::string>&, const std::vector<std::string>&,
                                   bool) const {}
 std::vector<std::pair<std::string, std::string>> PlotSession::mapPlots(

@@ -4,12 +4,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "cli_plots.hpp"
+#include "io/atomic_file.hpp"
 #include "run/result.hpp"
 #if GAITSTUDIO_HAS_MUJOCO
 #include "sim/mjcf.hpp"
@@ -28,6 +31,7 @@ struct SimulateOptions {
   double timestep_ms = 0.5;
   std::vector<double> kp, kd;
   double friction_scale = 1.0, trunk_mass_scale = 1.0, delay_ms = 0.0, armature = 0.0;
+  bool plots = false;
 };
 
 struct ExportMjcfOptions {
@@ -49,7 +53,10 @@ int simulate(const SimulateOptions& o) {
   if (o.result.empty() == o.study.empty()) {
     throw UsageError("simulate needs exactly one of --result R.json and --study S.json");
   }
+  if (o.plots && o.out.empty()) throw UsageError("--plots needs --out DIR");
   if (!o.out.empty()) checkOutputFolder(o.out);
+  std::optional<PlotSession> plot_session;  // after the command line was accepted
+  if (o.plots) plot_session.emplace();
   std::shared_ptr<const PreparedStudy> prepared;
   SolveResult solved;
   std::string source;
@@ -91,9 +98,23 @@ int simulate(const SimulateOptions& o) {
   }
   std::fputs(simulationSummary(sim).c_str(), stdout);
   if (!o.out.empty()) {
-    writeSimulationFiles(*prepared, sim, o.out);
-    printWritten(o.out,
-                 {(fs::path(o.out) / "sim.json").string(), (fs::path(o.out) / "sim.csv").string()});
+    // Every text and picture in memory first, then one group write.
+    std::vector<std::pair<std::string, std::string>> files = {
+        {(fs::path(o.out) / "sim.json").string(), simulationJson(*prepared, sim)},
+        {(fs::path(o.out) / "sim.csv").string(), simulationCsv(sim)}};
+    if (plot_session) {
+      for (auto& f : plot_session->simulationPlots(*prepared, sim, o.out))
+        files.push_back(std::move(f));
+    }
+    std::error_code ec;
+    fs::create_directories(o.out, ec);
+    if (ec || !fs::is_directory(o.out, ec)) {
+      throw std::runtime_error(o.out + ": cannot create the output folder");
+    }
+    writeFilesAtomically(files);
+    std::vector<std::string> written;
+    for (const auto& f : files) written.push_back(f.first);
+    printWritten(o.out, written);
   }
   std::fflush(stdout);
   if (std::ferror(stdout)) throw std::runtime_error("cannot write to standard output");
@@ -187,6 +208,8 @@ Command addSimulate(CLI::App& cli) {
       ->type_name("KGM2")
       ->capture_default_str();
   c->add_option("--out", o->out, "Write sim.json and sim.csv to this folder")->type_name("DIR");
+  c->add_flag("--plots", o->plots,
+              "Also write the charts (tracking error, CoP x and y, normal force) as PNG and SVG");
   refuseEmpty(*c);
   return {c, [o] { return simulate(*o); }};
 }

@@ -428,12 +428,19 @@ INSTANTIATE_TEST_SUITE_P(GeneratedHumanoids, SimulateHumanoid,
 class CliSimulate : public CliTest {};
 
 TEST_F(CliSimulate, FromAStudyItSolvesFirstAndWritesTheFiles) {
-  const CliRun r = run("simulate --study " + quoted(paperStudyPath()) + " --steps 2 --out sim");
+  const CliRun r =
+      run("simulate --study " + quoted(paperStudyPath()) + " --steps 2 --out sim --plots");
   EXPECT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("solving"), std::string::npos);
   EXPECT_NE(r.out.find("MuJoCo: walked all 2 half steps"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir_ / "sim" / "sim.json"));
   EXPECT_TRUE(fs::exists(dir_ / "sim" / "sim.csv"));
+  for (const char* chart : {"sim-tracking-error", "sim-cop-x", "sim-cop-y", "sim-normal-force"}) {
+    for (const char* suffix : {".png", ".svg"}) {
+      EXPECT_GT(fs::file_size(dir_ / "sim" / (std::string(chart) + suffix)), 1000u) << chart;
+    }
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "sim"), fs::directory_iterator{}), 10);
 }
 
 TEST_F(CliSimulate, BadOptionsExitTwoAndWriteNothing) {
@@ -441,7 +448,9 @@ TEST_F(CliSimulate, BadOptionsExitTwoAndWriteNothing) {
        {std::string("simulate --study ") + quoted(paperStudyPath()) + " --kp 1,2 --out sim",
         std::string("simulate --study ") + quoted(paperStudyPath()) + " --timestep-ms 5 --out sim",
         std::string("simulate --study ") + quoted(paperStudyPath()) + " --result x.json --out sim",
-        std::string("simulate --out sim"), std::string("simulate --result missing.json --out sim"),
+        std::string("simulate --out sim"),
+        std::string("simulate --study ") + quoted(paperStudyPath()) + " --plots",
+        std::string("simulate --result missing.json --out sim"),
         std::string("simulate --study ") + quoted(paperStudyPath()) +
             " --friction-scale -1 --out sim"}) {
     const CliRun r = run(args);

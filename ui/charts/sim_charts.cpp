@@ -1,7 +1,10 @@
 #include "ui/charts/sim_charts.hpp"
 
+#include "ui/charts/chart_export.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 
 namespace gs::ui {
@@ -165,6 +168,33 @@ SimForceChart::SimForceChart(const SimulationResult& sim, double duration_s, dou
   swing_->replace(w);
   setValueRange(lo, hi);
   markFall(sim.report);
+}
+
+std::vector<std::pair<std::string, std::string>> renderSimulationPlots(
+    const PreparedStudy& prepared, const SimulationResult& sim, const std::string& dir) {
+  const double duration =
+      sim.report.steps_requested * prepared.study().problem.timing.step_duration_s;
+  const ContactSettings& contact = prepared.study().problem.contact;
+  SimTrackingChart tracking(sim, duration);
+  SimCopChart cop_x(sim, 0, duration, contact.sole_length_m, contact.sole_width_m);
+  SimCopChart cop_y(sim, 1, duration, contact.sole_length_m, contact.sole_width_m);
+  SimForceChart force(sim, duration, prepared.chain().totalMass_kg() * 9.81);
+  const std::pair<const char*, QChart*> charts[] = {{"sim-tracking-error", &tracking},
+                                                    {"sim-cop-x", &cop_x},
+                                                    {"sim-cop-y", &cop_y},
+                                                    {"sim-normal-force", &force}};
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& [name, chart] : charts) {
+    for (ExportFormat f : {ExportFormat::Png, ExportFormat::Svg}) {
+      ExportOptions o;
+      o.title = QString::fromUtf8(name);
+      const QByteArray bytes = renderChart(*chart, f, o);
+      files.emplace_back(
+          (std::filesystem::path(dir) / (std::string(name) + fileSuffix(f))).string(),
+          bytes.toStdString());
+    }
+  }
+  return files;
 }
 
 }  // namespace gs::ui

@@ -5,8 +5,11 @@
 // (TimeChart) and, after a fall, a dashed line at its time. Long traces are thinned to about
 // 4,000 points a line for drawing (the files keep every sample).
 
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "run/prepared_study.hpp"
 #include "sim/simulation.hpp"
 #include "ui/charts/time_chart.hpp"
 
@@ -72,5 +75,12 @@ class SimForceChart : public SimTimeChart {
  private:
   QLineSeries *simulated_ = nullptr, *planned_ = nullptr, *swing_ = nullptr;
 };
+
+/// The four charts above for `sim`, a simulation of `prepared`'s gait, rendered as
+/// sim-tracking-error, sim-cop-x, sim-cop-y and sim-normal-force, .png and .svg each, as
+/// (path in `dir`, bytes): what `simulate --plots` writes (and the dialog's export names).
+/// Writes nothing; needs a QApplication.
+std::vector<std::pair<std::string, std::string>> renderSimulationPlots(
+    const PreparedStudy& prepared, const SimulationResult& sim, const std::string& dir);
 
 }  // namespace gs::ui
