@@ -28,10 +28,11 @@ struct SimulateOptions {
   std::string result, study, out;
   std::vector<std::string> package_paths;
   int steps = 4;
-  double timestep_ms = 0.5;
+  double timestep_ms = 0.0;  // chosen for the gains
   std::vector<double> kp, kd;
   double friction_scale = 1.0, trunk_mass_scale = 1.0, delay_ms = 0.0, armature = 0.0;
   bool plots = false;
+  double rate_Hz = 0.0;
 };
 
 struct ExportMjcfOptions {
@@ -54,6 +55,17 @@ int simulate(const SimulateOptions& o) {
     throw UsageError("simulate needs exactly one of --result R.json and --study S.json");
   }
   if (o.plots && o.out.empty()) throw UsageError("--plots needs --out DIR");
+  SimulationOptions so;
+  so.steps = o.steps;
+  so.timestep_s = o.timestep_ms * 1e-3;
+  so.kp_Nm_per_rad = gains(o.kp, "--kp");
+  so.kd_Nms_per_rad = gains(o.kd, "--kd");
+  so.friction_scale = o.friction_scale;
+  so.trunk_mass_scale = o.trunk_mass_scale;
+  so.actuator_delay_s = o.delay_ms * 1e-3;
+  so.armature_kgm2 = o.armature;
+  so.record_rate_Hz = o.rate_Hz;
+  checkSimulationOptions(so);  // before anything is read or solved
   if (!o.out.empty()) checkOutputFolder(o.out);
   std::optional<PlotSession> plot_session;  // after the command line was accepted
   if (o.plots) plot_session.emplace();
@@ -80,20 +92,17 @@ int simulate(const SimulateOptions& o) {
     }
     source = o.study;
   }
-  SimulationOptions so;
-  so.steps = o.steps;
-  so.timestep_s = o.timestep_ms * 1e-3;
-  so.kp_Nm_per_rad = gains(o.kp, "--kp");
-  so.kd_Nms_per_rad = gains(o.kd, "--kd");
-  so.friction_scale = o.friction_scale;
-  so.trunk_mass_scale = o.trunk_mass_scale;
-  so.actuator_delay_s = o.delay_ms * 1e-3;
-  so.armature_kgm2 = o.armature;
+  if (solved.status != SolveStatus::Converged) {
+    std::fprintf(stderr,
+                 "warning: %s: the solve did not converge (%s): the gait simulated may violate "
+                 "the study's constraints\n",
+                 source.c_str(), toString(solved.status));
+  }
   SimulationResult sim;
   try {
     sim =
         simulateGait(*prepared, solved, so, [](double, double) { return !interruptFlag().load(); });
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) {  // the gains against this robot, or no gait
     throw std::invalid_argument(source + ": " + e.what());
   }
   std::fputs(simulationSummary(sim).c_str(), stdout);
@@ -184,7 +193,9 @@ Command addSimulate(CLI::App& cli) {
       ->transform(decimalInteger())
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  c->add_option("--timestep-ms", o->timestep_ms, "MuJoCo's timestep (ms, at most 1)")
+  c->add_option("--timestep-ms", o->timestep_ms,
+                "MuJoCo's timestep (ms, at most 1); 0: the largest of 0.5, 0.25, 0.1, ... that "
+                "keeps the joint loops stable")
       ->type_name("MS")
       ->capture_default_str();
   c->add_option("--kp", o->kp, "Position gain, N m/rad: one for every joint or 12 (chain order)")
@@ -208,6 +219,8 @@ Command addSimulate(CLI::App& cli) {
       ->type_name("KGM2")
       ->capture_default_str();
   c->add_option("--out", o->out, "Write sim.json and sim.csv to this folder")->type_name("DIR");
+  c->add_option("--rate", o->rate_Hz, "Rows of sim.csv per second (default: every MuJoCo step)")
+      ->type_name("HZ");
   c->add_flag("--plots", o->plots,
               "Also write the charts (tracking error, CoP x and y, normal force) as PNG and SVG");
   refuseEmpty(*c);

@@ -20,6 +20,7 @@
 
 #include "cli_support.hpp"
 #include "dynamics/dynamics.hpp"
+#include "gait/double_support.hpp"
 #include "optim/solver.hpp"
 #include "run/prepared_study.hpp"
 #include "run/result.hpp"
@@ -260,6 +261,46 @@ TEST(Simulation, TheZeroPostureUnderPdStandsStillForFiveSeconds) {
   EXPECT_GT(r.min_sole_force_z_N[1], 0.25 * weight);
 }
 
+// At the zero posture SPEJBL's knees rest on their range stop (0 … 2.09 rad), so the stop,
+// not the PD, holds them. Crouched 3 cm, every joint is off its stops and the PD alone holds
+// the robot up against gravity.
+TEST(Simulation, ACrouchUnderPdAloneStandsStillForFiveSeconds) {
+  const auto p = prepare("spejbl-paper");
+  const StanceChain& chain = p->chain();
+  ChainData d;
+  forwardKinematics(chain, d, Vector12d::Zero());
+  const Pose X_S_swing = d.X_S_body[kChainBodies];  // the swing sole (index 13)
+  const Pose X_S_pelvis = pelvisPose_S(chain, d);
+  DoubleSupportPose pose;
+  pose.swing_sole_x_m = X_S_swing.p_AB.x();
+  pose.swing_sole_y_m = X_S_swing.p_AB.y();
+  pose.pelvis_x_m = X_S_pelvis.p_AB.x();
+  pose.pelvis_y_m = X_S_pelvis.p_AB.y();
+  pose.pelvis_z_m = X_S_pelvis.p_AB.z() - 0.03;
+  const Vector12d crouch = solveDoubleSupport(chain, d, pose).q;
+  for (int i = 0; i < kChainJoints; ++i) {
+    const JointLimits& l = chain.joints()[static_cast<std::size_t>(i)].limits;
+    ASSERT_GT(std::min(crouch[i] - l.lower_rad, l.upper_rad - crouch[i]), 0.05)
+        << chain.joints()[static_cast<std::size_t>(i)].name << " is near a stop";
+  }
+  const StandingReport r = simulateStanding(*p, 5.0, {}, crouch);
+  std::printf(
+      "[          ] crouch 5 s: largest joint error %.3f deg (at the end %.3f), trunk drift %.2f "
+      "mm, tilt %.3f deg, final speed %.2e m/s, least sole forces %.2f / %.2f N\n",
+      r.max_joint_error_rad * 180 / M_PI, r.final_joint_error_rad * 180 / M_PI,
+      r.trunk_drift_m * 1e3, r.trunk_tilt_rad * 180 / M_PI, r.final_trunk_speed_mps,
+      r.min_sole_force_z_N[0], r.min_sole_force_z_N[1]);
+  // The PD sags by the gravity torque over Kp (a knee's ~0.3 N m over 43 N m/rad: ~0.4°).
+  EXPECT_GT(r.max_joint_error_rad, 1e-5) << "the PD carries load";
+  EXPECT_LT(r.max_joint_error_rad, 2.0 * M_PI / 180);
+  EXPECT_LT(r.trunk_drift_m, 5e-3);
+  EXPECT_LT(r.trunk_tilt_rad, 1.0 * M_PI / 180);
+  EXPECT_LT(r.final_trunk_speed_mps, 1e-4);
+  const double weight = p->model().totalMass_kg() * 9.81;
+  EXPECT_GT(r.min_sole_force_z_N[0], 0.25 * weight);
+  EXPECT_GT(r.min_sole_force_z_N[1], 0.25 * weight);
+}
+
 // --- The paper gait --------------------------------------------------------------------------
 
 TEST(Simulation, ThePaperGaitOverFourHalfSteps) {
@@ -272,13 +313,15 @@ TEST(Simulation, ThePaperGaitOverFourHalfSteps) {
   std::fputs(simulationSummary(sim).c_str(), stdout);
   ASSERT_TRUE(r.completed);
   const double T = g.prepared->study().problem.timing.step_duration_s;
-  ASSERT_EQ(sim.trace.t_s.size(), static_cast<std::size_t>(std::lround(4 * T / o.timestep_s)) + 1);
+  const double dt = sim.options.timestep_s;  // chosen for the gains: 0.5 ms for SPEJBL
+  EXPECT_DOUBLE_EQ(dt, 5e-4);
+  ASSERT_EQ(sim.trace.t_s.size(), static_cast<std::size_t>(std::lround(4 * T / dt)) + 1);
   // The start is the plan's state.
   EXPECT_LT((sim.trace.q_rad[0] - sim.trace.q_ref_rad[0]).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((sim.trace.X_W_trunk[0].p_AB - sim.trace.X_W_trunk_planned[0].p_AB).norm(), 1e-12);
   // The reference is the trajectory export's walk (its own code path from the same splines).
   TrajectoryExportOptions e;
-  e.rate_Hz = 1.0 / o.timestep_s;
+  e.rate_Hz = 1.0 / dt;
   e.steps = 4;
   const ExportedTrajectory x = exportTrajectory(*g.prepared, g.result, e);
   ASSERT_EQ(x.t_s.size(), sim.trace.t_s.size());
@@ -310,8 +353,19 @@ TEST(Simulation, ThePaperGaitOverFourHalfSteps) {
     EXPECT_TRUE(std::isfinite(j.rms_error_rad)) << j.joint;
     EXPECT_LT(j.rms_error_rad, 5.0 * M_PI / 180) << j.joint;
   }
-  EXPECT_TRUE(std::isfinite(r.cop_rms_difference_m));
-  EXPECT_GE(r.clipped_fraction, 0.0);
+  EXPECT_LT(r.cop_rms_difference_m, 0.05);
+  // The mirrored half steps push sideways the other way: the mean lateral ground force on the
+  // stance sole has the plan's sign in every half step (the odd ones' wrench is mirrored).
+  for (int m = 0; m < 4; ++m) {
+    double planned = 0.0, measured = 0.0;
+    for (std::size_t k = 0; k < sim.trace.t_s.size(); ++k) {
+      if (sim.trace.step[k] != m) continue;
+      planned += sim.trace.force_planned_N[k].y();
+      measured += sim.trace.force_sole_N[k].y();
+    }
+    EXPECT_GT(planned * measured, 0.0) << "half step " << m;
+    EXPECT_EQ(planned > 0.0, m % 2 == 0) << "half step " << m << ": the plan's F_y alternates";
+  }
   // Deterministic: the same run gives the same trace.
   const SimulationResult again = simulateGait(*g.prepared, g.result, o);
   EXPECT_EQ(again.trace.q_rad.back(), sim.trace.q_rad.back());
@@ -346,7 +400,26 @@ TEST(Simulation, ARobustnessRunChangesTheSimulatedRobotOnly) {
   // The plan is the same; the delay holds the first command for 5 ms.
   EXPECT_EQ(sim.trace.torque_planned_Nm[0],
             simulateGait(*g.prepared, g.result, {}).trace.torque_planned_Nm[0]);
-  EXPECT_EQ(sim.trace.torque_applied_Nm[5], sim.trace.torque_applied_Nm[0]);
+  ASSERT_DOUBLE_EQ(sim.options.timestep_s, 5e-4);  // the delay is 10 steps
+  EXPECT_EQ(sim.trace.torque_applied_Nm[10], sim.trace.torque_applied_Nm[0]);
+  EXPECT_NE(sim.trace.torque_applied_Nm[11], sim.trace.torque_applied_Nm[0]);
+  // The simulated robot: μ halved on the soles and the floor, the trunk 10 % heavier.
+  MjcfOptions mo;
+  mo.friction_scale = 0.5;
+  mo.trunk_mass_scale = 1.1;
+  const MjcfRobot robot = buildMjcf(*g.prepared, mo);
+  const MjcfRobot plain = buildMjcf(*g.prepared);
+  MujocoModel changed(robot.xml), nominal(plain.xml);
+  const double mu = g.prepared->study().problem.contact.friction_coefficient;
+  for (const char* geom : {"floor", "sole_r_sole", "sole_l_sole"}) {
+    const int id = mj_name2id(changed.model(), mjOBJ_GEOM, geom);
+    ASSERT_GE(id, 0) << geom;
+    EXPECT_DOUBLE_EQ(changed.model()->geom_friction[3 * id], 0.5 * mu) << geom;
+  }
+  const int trunk = mj_name2id(changed.model(), mjOBJ_BODY, robot.trunk_body.c_str());
+  EXPECT_NEAR(changed.model()->body_mass[trunk], 1.1 * nominal.model()->body_mass[trunk], 1e-12);
+  EXPECT_NEAR(mj_getTotalmass(changed.model()) - mj_getTotalmass(nominal.model()),
+              0.1 * nominal.model()->body_mass[trunk], 1e-12);
   const nlohmann::json j = nlohmann::json::parse(simulationJson(*g.prepared, sim));
   EXPECT_DOUBLE_EQ(j["options"]["friction_coefficient"].get<double>(),
                    0.5 * g.prepared->study().problem.contact.friction_coefficient);
@@ -362,14 +435,24 @@ TEST(Simulation, BadOptionsAreRefusedByName) {
   o.steps = 0;
   EXPECT_NE(refused(o).find("1 to 1000 half steps"), std::string::npos);
   o = {};
-  o.timestep_s = 0.0;
-  EXPECT_NE(refused(o).find("timestep"), std::string::npos);
+  o.timestep_s = 2e-3;
+  EXPECT_NE(refused(o).find("at most 1 ms"), std::string::npos);
+  EXPECT_NE(refused(o).find("it is 2 ms"), std::string::npos);
+  o = {};
+  o.timestep_s = 5e-4;
+  o.actuator_delay_s = 2e-4;
+  EXPECT_NE(refused(o).find("whole number of timesteps"), std::string::npos);
+  o = {};
+  o.kp_Nm_per_rad.assign(12, 1e6);  // far beyond what a 0.5 ms step holds on a foot
+  o.timestep_s = 5e-4;
+  EXPECT_NE(refused(o).find("too high for a 0.5 ms step"), std::string::npos);
   o = {};
   o.kp_Nm_per_rad = {1.0, 2.0};
   EXPECT_NE(refused(o).find("one Kp per leg joint"), std::string::npos);
   o = {};
   o.kd_Nms_per_rad.assign(12, -1.0);
-  EXPECT_NE(refused(o).find("Kd of leg joint 0"), std::string::npos);
+  EXPECT_NE(refused(o).find("Kd of joint " + g.prepared->chain().joints()[0].name),
+            std::string::npos);
   o = {};
   o.actuator_delay_s = -1e-3;
   EXPECT_NE(refused(o).find("actuator delay"), std::string::npos);
@@ -379,6 +462,44 @@ TEST(Simulation, BadOptionsAreRefusedByName) {
   SolveResult empty;
   EXPECT_NE(refusal([&] { (void)simulateGait(*g.prepared, empty, {}); }).find("no gait"),
             std::string::npos);
+}
+
+TEST(Simulation, AGivenKpGetsItsOwnCriticalDamping) {
+  const Solved& g = paperGait();
+  SimulationOptions o;
+  o.steps = 1;
+  o.kp_Nm_per_rad.assign(12, 10.0);
+  const SimulationResult sim = simulateGait(*g.prepared, g.result, o);
+  for (int i = 0; i < kChainJoints; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    EXPECT_NEAR(sim.gains.kd_Nms_per_rad[u],
+                2.0 * std::sqrt(10.0 * sim.gains.effective_inertia_kgm2[u]), 1e-12);
+  }
+  EXPECT_EQ(sim.gains.how.rfind("Kp given; Kd = 2 sqrt(Kp m_i)", 0), 0u) << sim.gains.how;
+}
+
+TEST(Simulation, WithoutFeedbackTheGaitFallsAndTheReportSaysWhenAndWhere) {
+  const Solved& g = paperGait();
+  SimulationOptions o;
+  o.steps = 4;
+  o.kp_Nm_per_rad.assign(12, 0.0);
+  o.kd_Nms_per_rad.assign(12, 0.0);
+  const SimulationResult sim = simulateGait(*g.prepared, g.result, o);
+  const SimulationReport& r = sim.report;
+  ASSERT_TRUE(r.completed);
+  ASSERT_FALSE(r.walked_all) << "feed-forward alone does not walk: " << r.verdict;
+  ASSERT_TRUE(r.fall_time_s.has_value());
+  const double T = g.prepared->study().problem.timing.step_duration_s;
+  EXPECT_EQ(r.steps_walked, static_cast<int>(std::floor(*r.fall_time_s / T)));
+  EXPECT_LT(r.steps_walked, 4);
+  EXPECT_DOUBLE_EQ(sim.trace.t_s.back(), *r.fall_time_s);
+  EXPECT_EQ(r.slip_per_step_m.size(), static_cast<std::size_t>(r.steps_walked + 1));
+  EXPECT_NE(r.verdict.find("fell at t = "), std::string::npos);
+  EXPECT_NE(r.verdict.find("in half step " + std::to_string(r.steps_walked + 1) + " of 4"),
+            std::string::npos)
+      << r.verdict;
+  EXPECT_FALSE(r.fall_reason.empty());
+  std::printf("[          ] without feedback: %s\n", r.verdict.c_str());
 }
 
 TEST(Simulation, TheFilesHoldTheReportAndOneRowPerSample) {
@@ -441,6 +562,19 @@ TEST_F(CliSimulate, FromAStudyItSolvesFirstAndWritesTheFiles) {
     }
   }
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "sim"), fs::directory_iterator{}), 10);
+}
+
+TEST_F(CliSimulate, FromAResultFileItNamesWhatItSimulated) {
+  ASSERT_EQ(run("optimize --quiet --out paper").status, 0);
+  const CliRun r = run("simulate --result paper/result.json --steps 1 --rate 100 --out sim");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("MuJoCo: walked all 1 half steps"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "sim" / "sim.json"));
+  EXPECT_EQ(j["solve"]["status"], "converged");
+  EXPECT_GT(j["solve"]["cost_J"].get<double>(), 0.0);
+  const std::string csv = slurp(dir_ / "sim" / "sim.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 59);  // 0.58 s at 100 Hz, and the end
+  EXPECT_NE(csv.find(",r_sole,"), std::string::npos);
 }
 
 TEST_F(CliSimulate, BadOptionsExitTwoAndWriteNothing) {

@@ -429,15 +429,18 @@ MjcfRobot writeMjcf(const PreparedStudy& prepared, const std::string& dir,
   MjcfRobot robot = buildMjcf(prepared, o);
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::create_directories(fs::path(dir) / "meshes", ec);
+  fs::create_directories(robot.meshes.empty() ? fs::path(dir) : fs::path(dir) / "meshes", ec);
   if (ec) {
     throw std::invalid_argument("cannot create the folder '" + (fs::path(dir) / "meshes").string() +
                                 "': " + ec.message());
   }
+  // One group: every mesh and the model, or nothing.
+  std::vector<std::pair<std::string, std::string>> files;
   for (const MjcfMesh& m : robot.meshes) {
-    writeFileAtomically((fs::path(dir) / "meshes" / m.file_name).string(), m.stl_bytes);
+    files.emplace_back((fs::path(dir) / "meshes" / m.file_name).string(), m.stl_bytes);
   }
-  writeFileAtomically((fs::path(dir) / "robot.xml").string(), robot.xml);
+  files.emplace_back((fs::path(dir) / "robot.xml").string(), robot.xml);
+  writeFilesAtomically(files);
   return robot;
 }
 

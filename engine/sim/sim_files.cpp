@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include <mujoco/mujoco.h>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
@@ -35,7 +36,8 @@ std::string simulationJson(const PreparedStudy& prepared, const SimulationResult
   nlohmann::json j;
   j["format"] = "gaitstudio.simulation";
   j["version"] = 1;
-  j["simulator"] = std::string("MuJoCo ") + "2.2";
+  j["simulator"] = "MuJoCo " + fmt("%.3g", mj_version() / 100.0);
+  j["solve"] = {{"status", sim.solve_status}, {"cost_J", sim.cost_J}};
   j["model"] = {{"urdf", prepared.urdfPath()},
                 {"stance_sole", prepared.chain().stanceSole()},
                 {"mass_kg", prepared.chain().totalMass_kg()}};
@@ -63,6 +65,8 @@ std::string simulationJson(const PreparedStudy& prepared, const SimulationResult
       {"fall_reason", r.fall_reason},
       {"planned_distance_m", r.planned_distance_m},
       {"reached_distance_m", r.reached_distance_m},
+      {"planned_direction_rad", r.planned_direction_rad},
+      {"reached_direction_rad", r.reached_direction_rad},
       {"planned_heading_rad", r.planned_heading_rad},
       {"reached_heading_rad", r.reached_heading_rad},
       {"lateral_deviation_m", r.lateral_deviation_m},
@@ -74,6 +78,7 @@ std::string simulationJson(const PreparedStudy& prepared, const SimulationResult
       {"force_peak_difference_N", r.force_peak_difference_N},
       {"stance_unloaded_fraction", r.stance_unloaded_fraction},
       {"clipped_fraction", r.clipped_fraction},
+      {"any_joint_clipped_fraction", r.any_joint_clipped_fraction},
       {"wall_time_s", r.wall_time_s}};
   nlohmann::json joints = nlohmann::json::array();
   for (const JointTracking& t : r.joints) {
@@ -107,7 +112,8 @@ std::string simulationCsv(const SimulationResult& sim) {
     << ",planned_force_x_N,planned_force_y_N,planned_force_z_N"
     << ",cop_x_m,cop_y_m,planned_cop_x_m,planned_cop_y_m,swing_force_z_N\n";
   for (std::size_t k = 0; k < tr.t_s.size(); ++k) {
-    s << csvNumber(tr.t_s[k], 9) << ',' << tr.step[k] << ',' << (tr.stance[k] ? "second" : "first");
+    s << csvNumber(tr.t_s[k], 9) << ',' << tr.step[k] << ','
+      << (tr.stance[k] ? sim.second_stance_sole : sim.first_stance_sole);
     for (int i = 0; i < kChainJoints; ++i) {
       s << ',' << csvNumber(tr.q_ref_rad[k][i], 9) << ',' << csvNumber(tr.q_rad[k][i], 9);
     }
@@ -150,7 +156,9 @@ std::string simulationSummary(const SimulationResult& sim) {
   s << "\n  gains: " << sim.gains.how << "\n";
   s << "  trunk: " << fmt("%.3f", r.reached_distance_m) << " m forward of the planned "
     << fmt("%.3f", r.planned_distance_m) << " m, " << fmt("%+.3f", r.lateral_deviation_m)
-    << " m sideways; heading " << fmt("%+.1f", r.reached_heading_rad * kRadToDeg) << "° (planned "
+    << " m sideways; direction of travel " << fmt("%+.1f", r.reached_direction_rad * kRadToDeg)
+    << "° (planned " << fmt("%+.1f", r.planned_direction_rad * kRadToDeg) << "°), yaw at the end "
+    << fmt("%+.1f", r.reached_heading_rad * kRadToDeg) << "° (planned "
     << fmt("%+.1f", r.planned_heading_rad * kRadToDeg) << "°)\n";
   s << "  stance foot slip: at most " << fmt("%.1f", r.max_slip_m * 1e3) << " mm in a half step\n";
   s << "  stance CoP vs plan: RMS " << fmt("%.1f", r.cop_rms_difference_m * 1e3) << " mm, peak "

@@ -21,6 +21,7 @@ namespace gs {
 namespace {
 
 constexpr double kG_mps2 = 9.81;
+constexpr double kMjcfTimestep_s = 5e-4;           // the model the default gains are read from
 constexpr double kDefaultKpPerWeightMoment = 8.0;  // Kp = 8 m g h
 constexpr double kDefaultDampingRatio = 1.0;
 constexpr double kProgressEvery_s = 0.01;
@@ -31,15 +32,18 @@ std::string fmt(const char* format, double x) {
   return b;
 }
 
-void checkOptions(const SimulationOptions& o) {
+}  // namespace
+
+void checkSimulationOptions(const SimulationOptions& o, const std::vector<std::string>& joints) {
   if (o.steps < 1 || o.steps > 1000) {
-    throw std::invalid_argument("a simulation walks 1 to 1000 half steps; --steps is " +
+    throw std::invalid_argument("a simulation walks 1 to 1000 half steps; it was asked for " +
                                 std::to_string(o.steps));
   }
-  if (!std::isfinite(o.timestep_s) || !(o.timestep_s > 0.0) || o.timestep_s > 1e-3 + 1e-15) {
+  if (!std::isfinite(o.timestep_s) || o.timestep_s < 0.0 || o.timestep_s > 1e-3 + 1e-15) {
     throw std::invalid_argument(
-        "the simulation's timestep must be above 0 and at most 1 ms; it is " +
-        fmt("%g", o.timestep_s) + " s");
+        "the simulation's timestep must be above 0 and at most 1 ms (0: chosen for the gains); "
+        "it is " +
+        fmt("%g", o.timestep_s * 1e3) + " ms");
   }
   for (const auto* gains : {&o.kp_Nm_per_rad, &o.kd_Nms_per_rad}) {
     const char* what = gains == &o.kp_Nm_per_rad ? "Kp" : "Kd";
@@ -50,14 +54,35 @@ void checkOptions(const SimulationOptions& o) {
     }
     for (std::size_t i = 0; i < gains->size(); ++i) {
       if (!std::isfinite((*gains)[i]) || (*gains)[i] < 0.0) {
-        throw std::invalid_argument(std::string(what) + " of leg joint " + std::to_string(i) +
+        const std::string joint =
+            i < joints.size() ? "joint " + joints[i] : "leg joint " + std::to_string(i);
+        throw std::invalid_argument(std::string(what) + " of " + joint +
                                     " must be a number ≥ 0; it is " + fmt("%g", (*gains)[i]));
       }
     }
   }
   if (!std::isfinite(o.actuator_delay_s) || o.actuator_delay_s < 0.0 || o.actuator_delay_s > 1.0) {
-    throw std::invalid_argument("the actuator delay must be 0 to 1 s; it is " +
-                                fmt("%g", o.actuator_delay_s) + " s");
+    throw std::invalid_argument("the actuator delay must be 0 to 1000 ms; it is " +
+                                fmt("%g", o.actuator_delay_s * 1e3) + " ms");
+  }
+  const double delay_steps = o.timestep_s > 0.0 ? o.actuator_delay_s / o.timestep_s : 0.0;
+  if (std::abs(delay_steps - std::round(delay_steps)) > 1e-6) {
+    throw std::invalid_argument("the actuator delay (" + fmt("%g", o.actuator_delay_s * 1e3) +
+                                " ms) must be a whole number of timesteps (" +
+                                fmt("%g", o.timestep_s * 1e3) + " ms)");
+  }
+  const std::pair<const char*, double> scales[] = {{"friction scale", o.friction_scale},
+                                                   {"trunk mass scale", o.trunk_mass_scale}};
+  for (const auto& [what, value] : scales) {
+    if (!std::isfinite(value) || !(value > 0.0) || value > 1e3) {
+      throw std::invalid_argument(std::string("the ") + what +
+                                  " must be a positive number (at most 1000); it is " +
+                                  fmt("%g", value));
+    }
+  }
+  if (!std::isfinite(o.armature_kgm2) || o.armature_kgm2 < 0.0 || o.armature_kgm2 > 1e3) {
+    throw std::invalid_argument("the armature must be a number of kg m² from 0 to 1000; it is " +
+                                fmt("%g", o.armature_kgm2));
   }
   if (!std::isfinite(o.fall_height_fraction) || !(o.fall_height_fraction > 0.0) ||
       o.fall_height_fraction >= 1.0) {
@@ -70,8 +95,20 @@ void checkOptions(const SimulationOptions& o) {
   }
   if (!std::isfinite(o.record_rate_Hz) || o.record_rate_Hz < 0.0) {
     throw std::invalid_argument("the trace's record rate must be ≥ 0 Hz (0: every step); it is " +
-                                fmt("%g", o.record_rate_Hz));
+                                fmt("%g", o.record_rate_Hz) + " Hz");
   }
+}
+
+namespace {
+
+std::vector<std::string> chainJointNames(const PreparedStudy& p) {
+  std::vector<std::string> names;
+  for (const ChainJoint& j : p.chain().joints()) names.push_back(j.name);
+  return names;
+}
+
+void checkOptions(const SimulationOptions& o) {
+  checkSimulationOptions(o, {});
 }
 
 double yawOf(const Eigen::Matrix3d& R) {
@@ -257,6 +294,7 @@ SimulationGains gainsAt(const PreparedStudy& prepared, const Vector12d& q, const
     const double m_eff = 1.0 / e[static_cast<std::size_t>(dof)];
     g.kp_Nm_per_rad.push_back(kp);
     g.kd_Nms_per_rad.push_back(2.0 * kDefaultDampingRatio * std::sqrt(kp * m_eff));
+    g.effective_inertia_kgm2.push_back(m_eff);
   }
   g.how = "defaults: Kp = 8 m g h = " + fmt("%.4g", kp) + " N m/rad (m = " + fmt("%.4g", mass) +
           " kg, trunk height h = " + fmt("%.4g", h) +
@@ -266,14 +304,79 @@ SimulationGains gainsAt(const PreparedStudy& prepared, const Vector12d& q, const
 }
 
 void applyGivenGains(const SimulationOptions& options, SimulationGains& gains) {
-  if (!options.kp_Nm_per_rad.empty()) {
-    gains.kp_Nm_per_rad = options.kp_Nm_per_rad;
-    gains.how = "Kp given; " + gains.how;
-  }
-  if (!options.kd_Nms_per_rad.empty()) {
+  const bool kp_given = !options.kp_Nm_per_rad.empty(), kd_given = !options.kd_Nms_per_rad.empty();
+  if (kp_given) gains.kp_Nm_per_rad = options.kp_Nm_per_rad;
+  if (kd_given) {
     gains.kd_Nms_per_rad = options.kd_Nms_per_rad;
-    gains.how = "Kd given; " + gains.how;
+  } else if (kp_given) {  // critical damping for the given Kp, as the defaults are for theirs
+    for (std::size_t i = 0; i < gains.kd_Nms_per_rad.size(); ++i) {
+      gains.kd_Nms_per_rad[i] = 2.0 * kDefaultDampingRatio *
+                                std::sqrt(gains.kp_Nm_per_rad[i] * gains.effective_inertia_kgm2[i]);
+    }
   }
+  if (kp_given && kd_given) {
+    gains.how = "Kp and Kd given";
+  } else if (kp_given) {
+    gains.how =
+        "Kp given; Kd = 2 sqrt(Kp m_i), m_i = 1 / (M^-1)_ii the joint's effective "
+        "inertia in MuJoCo at the start";
+  } else if (kd_given) {
+    gains.how = "Kd given; " + gains.how.substr(0, gains.how.find("; Kd ="));
+  }
+}
+
+// The timestep the gains need when the options leave it to us (0): the largest of 0.5, 0.25,
+// 0.1, 0.05, 0.025 and 0.01 ms that keeps every joint loop within checkStability's bound and
+// divides the actuator delay.
+double chooseTimestep(const SimulationGains& g, const SimulationOptions& o);
+
+// The explicit joint loop must be stable at the step: for a joint alone (its effective
+// inertia m_i, the least it sees), semi-implicit Euler on m a = −Kp x − Kd v is stable for
+// 2 Kd dt / m + Kp dt² / m < 4; a quarter of that is asked for (at 1 ms, SPEJBL's defaults
+// give 1.55 and the nominal gait falls in half step 2; at 0.5 ms, 0.75 and it walks).
+void checkStability(const SimulationGains& g, double dt, const std::vector<std::string>& joints) {
+  for (std::size_t i = 0; i < g.kp_Nm_per_rad.size(); ++i) {
+    const double m = g.effective_inertia_kgm2[i];
+    const double margin = 2.0 * g.kd_Nms_per_rad[i] * dt / m + g.kp_Nm_per_rad[i] * dt * dt / m;
+    if (margin > 1.0) {
+      throw std::invalid_argument(
+          "the gains of " + joints[i] + " (Kp " + fmt("%.4g", g.kp_Nm_per_rad[i]) +
+          " N m/rad, Kd " + fmt("%.4g", g.kd_Nms_per_rad[i]) + " N m s/rad) are too high for a " +
+          fmt("%g", dt * 1e3) + " ms step on its effective inertia of " + fmt("%.3g", m) +
+          " kg m^2 (2 Kd dt/m + Kp dt^2/m = " + fmt("%.2f", margin) +
+          ", at most 1): lower the gains or the timestep");
+    }
+  }
+}
+
+double stabilityMargin(const SimulationGains& g, std::size_t i, double dt) {
+  const double m = g.effective_inertia_kgm2[i];
+  return 2.0 * g.kd_Nms_per_rad[i] * dt / m + g.kp_Nm_per_rad[i] * dt * dt / m;
+}
+
+double chooseTimestep(const SimulationGains& g, const SimulationOptions& o) {
+  if (o.timestep_s > 0.0) return o.timestep_s;
+  for (double dt : {5e-4, 2.5e-4, 1e-4, 5e-5, 2.5e-5, 1e-5}) {
+    const double delay_steps = o.actuator_delay_s / dt;
+    if (std::abs(delay_steps - std::round(delay_steps)) > 1e-6) continue;
+    bool stable = true;
+    for (std::size_t i = 0; i < g.kp_Nm_per_rad.size(); ++i)
+      stable = stable && stabilityMargin(g, i, dt) <= 1.0;
+    if (stable) return dt;
+  }
+  return 1e-5;  // checkStability then says why it is not enough
+}
+
+// The simulated robot: the study's, changed as the options say, with no ctrlrange (the law's
+// torque is clamped here, where the clipping is counted).
+MjcfOptions simulatedRobotOptions(const SimulationOptions& options) {
+  MjcfOptions mo;
+  mo.timestep_s = options.timestep_s;
+  mo.friction_scale = options.friction_scale;
+  mo.trunk_mass_scale = options.trunk_mass_scale;
+  mo.armature_kgm2 = options.armature_kgm2;
+  mo.actuator_ctrlrange = false;
+  return mo;
 }
 
 void setFreeJoint(const mjModel* m, mjData* d, const Pose& X_W_trunk, const Eigen::Vector3d& v_W,
@@ -301,40 +404,42 @@ SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const Solv
   checkOptions(o);
   Plan plan(prepared, result, 1);
   const PlanSample s0 = plan.at(0.0);
-  return gainsAt(prepared, s0.q, s0.X_W_trunk, timestep_s, armature_kgm2);
+  return gainsAt(prepared, s0.q, s0.X_W_trunk, timestep_s > 0.0 ? timestep_s : kMjcfTimestep_s,
+                 armature_kgm2);
 }
 
 StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s,
-                                const SimulationOptions& options) {
-  checkOptions(options);
+                                const SimulationOptions& options,
+                                const std::optional<Vector12d>& posture_rad) {
+  checkSimulationOptions(options, chainJointNames(prepared));
   if (!std::isfinite(duration_s) || !(duration_s > 0.0) || duration_s > 600.0) {
     throw std::invalid_argument("the standing check lasts 0 to 600 s; it is " +
                                 fmt("%g", duration_s) + " s");
   }
-  const double dt = options.timestep_s;
-  // The zero posture with the study's stance sole at W's origin: both soles flat on z = 0.
+  // The posture with the study's stance sole at W's origin.
+  const Vector12d q_hold = posture_rad.value_or(Vector12d::Zero());
+  if (!q_hold.allFinite()) throw std::invalid_argument("the standing posture is not finite");
   ChainData kin;
-  forwardKinematics(prepared.chain(), kin, Vector12d::Zero());
+  forwardKinematics(prepared.chain(), kin, q_hold);
   const Pose X_W_trunk = framePose_S(prepared.chain(), kin, prepared.model().rootLink());
   StandingReport rep;
   rep.duration_s = duration_s;
-  rep.gains = gainsAt(prepared, Vector12d::Zero(), X_W_trunk, dt, options.armature_kgm2);
+  rep.gains = gainsAt(prepared, q_hold, X_W_trunk, kMjcfTimestep_s, options.armature_kgm2);
   applyGivenGains(options, rep.gains);
+  const double dt = chooseTimestep(rep.gains, options);
+  checkStability(rep.gains, dt, chainJointNames(prepared));
+  SimulationOptions used = options;
+  used.timestep_s = dt;
+  rep.timestep_s = dt;
   const std::vector<double>& kp = rep.gains.kp_Nm_per_rad;
   const std::vector<double>& kd = rep.gains.kd_Nms_per_rad;
-  MjcfOptions mo;
-  mo.timestep_s = dt;
-  mo.friction_scale = options.friction_scale;
-  mo.trunk_mass_scale = options.trunk_mass_scale;
-  mo.armature_kgm2 = options.armature_kgm2;
-  mo.joint_damping_Nms_per_rad = kd;
-  mo.actuator_ctrlrange = false;
-  const MjcfRobot robot = buildMjcf(prepared, mo);
+  const MjcfRobot robot = buildMjcf(prepared, simulatedRobotOptions(used));
   MujocoModel mj(robot.xml);
   const mjModel* m = mj.model();
   mjData* d = mj.data();
   const Indices ix = indicesOf(m, robot);
   setFreeJoint(m, d, X_W_trunk, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  for (int i = 0; i < kChainJoints; ++i) d->qpos[ix.qpos[static_cast<std::size_t>(i)]] = q_hold[i];
   const JointLimitSet& limits = prepared.limits();
   const long steps = std::lround(duration_s / dt);
   rep.min_sole_force_z_N[0] = rep.min_sole_force_z_N[1] = std::numeric_limits<double>::infinity();
@@ -346,16 +451,17 @@ StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s
       q[i] = d->qpos[ix.qpos[u]];
       const double qd = d->qvel[ix.dof[u]];
       const double e = limits.effort_Nm[i];
-      double tau = -kp[u] * q[i] - kd[u] * qd;
+      double tau = kp[u] * (q_hold[i] - q[i]) - kd[u] * qd;
       if (e > 0.0) tau = std::clamp(tau, -e, e);
-      d->ctrl[ix.actuator[u]] = tau + kd[u] * qd;  // the hinge's implicit damping takes Kd q̇
+      d->ctrl[ix.actuator[u]] = tau;
     }
     mj_step2(m, d);
     const Eigen::Map<const Eigen::Vector3d> p(d->xpos + 3 * ix.trunk_body);
     const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->xmat +
                                                                            9 * ix.trunk_body);
-    rep.max_joint_error_rad = std::max(rep.max_joint_error_rad, q.cwiseAbs().maxCoeff());
-    rep.final_joint_error_rad = q.cwiseAbs().maxCoeff();
+    const double error = (q - q_hold).cwiseAbs().maxCoeff();
+    rep.max_joint_error_rad = std::max(rep.max_joint_error_rad, error);
+    rep.final_joint_error_rad = error;
     rep.trunk_drift_m = std::max(rep.trunk_drift_m, (p - X_W_trunk.p_AB).norm());
     rep.trunk_tilt_rad =
         std::max(rep.trunk_tilt_rad,
@@ -377,27 +483,26 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
                               const SimulationOptions& options,
                               const SimulationProgress& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
-  checkOptions(options);
+  checkSimulationOptions(options, chainJointNames(prepared));
   SimulationResult out;
   out.options = options;
   Plan plan(prepared, result, options.steps);
   const double T = plan.halfStep_s();
-  const double dt = options.timestep_s;
-  const long total_steps = std::lround(options.steps * T / dt);
-
-  out.gains = defaultSimulationGains(prepared, result, dt, options.armature_kgm2);
+  out.gains = defaultSimulationGains(prepared, result, kMjcfTimestep_s, options.armature_kgm2);
   applyGivenGains(options, out.gains);
+  const double dt = chooseTimestep(out.gains, options);
+  checkStability(out.gains, dt, chainJointNames(prepared));
+  out.options.timestep_s = dt;
+  const SimulationOptions& used = out.options;
+  const long total_steps = std::lround(options.steps * T / dt);
+  out.solve_status = toString(result.status);
+  out.first_stance_sole = prepared.chain().stanceSole();
+  out.second_stance_sole = otherSole(out.first_stance_sole);
+  out.cost_J = result.evaluation.cost_J;
   const std::vector<double>& kp = out.gains.kp_Nm_per_rad;
   const std::vector<double>& kd = out.gains.kd_Nms_per_rad;
 
-  MjcfOptions mo;
-  mo.timestep_s = dt;
-  mo.friction_scale = options.friction_scale;
-  mo.trunk_mass_scale = options.trunk_mass_scale;
-  mo.armature_kgm2 = options.armature_kgm2;
-  mo.joint_damping_Nms_per_rad = kd;  // the −Kd q̇ part, implicit (MjcfOptions)
-  mo.actuator_ctrlrange = false;
-  const MjcfRobot robot = buildMjcf(prepared, mo);
+  const MjcfRobot robot = buildMjcf(prepared, simulatedRobotOptions(used));
   MujocoModel mj(robot.xml);
   const mjModel* m = mj.model();
   mjData* d = mj.data();
@@ -434,6 +539,9 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
   std::vector<double> slip(static_cast<std::size_t>(options.steps), 0.0);
   Eigen::Vector2d slip_origin = Eigen::Vector2d::Zero();
   int slip_step = -1;
+  bool slip_loaded = false;
+  const double sole_length_m = prepared.study().problem.contact.sole_length_m;
+  long any_clipped = 0;
   double next_progress = 0.0;
   const double t_end = total_steps * dt;
   long n = 0, executed = 0;
@@ -459,15 +567,17 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
     const Vector12d delayed = pending.front();
     ++executed;
     Vector12d applied;
+    bool clipped_now = false;
     for (int i = 0; i < kChainJoints; ++i) {
       const double e = limits.effort_Nm[i];
       applied[i] = e > 0.0 ? std::clamp(delayed[i], -e, e) : delayed[i];
-      if (applied[i] != delayed[i]) ++clipped[static_cast<std::size_t>(i)];
-      // The hinge's damping adds −Kd q̇ (implicitly, at the end of the step): add it back, so
-      // that the net torque is the law's.
-      d->ctrl[ix.actuator[static_cast<std::size_t>(i)]] =
-          applied[i] + kd[static_cast<std::size_t>(i)] * qd[i];
+      if (applied[i] != delayed[i]) {
+        ++clipped[static_cast<std::size_t>(i)];
+        clipped_now = true;
+      }
+      d->ctrl[ix.actuator[static_cast<std::size_t>(i)]] = applied[i];
     }
+    if (clipped_now) ++any_clipped;
     mj_step2(m, d);  // constraint forces at t with this control, then the state at t + dt
 
     // What happened at t.
@@ -497,14 +607,25 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
       }
       force_diff.add((w.force_S_N - plan_t.ground.force_S_N).norm());
     }
-    const Eigen::Map<const Eigen::Vector3d> p_sole(
-        d->site_xpos + 3 * ix.sole_site[static_cast<std::size_t>(stance)]);
+    // Slip of the sole's centre, from where it first carried load in this half step.
+    const int site = ix.sole_site[static_cast<std::size_t>(stance)];
+    const Eigen::Map<const Eigen::Vector3d> p_S(d->site_xpos + 3 * site);
+    const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R_S(d->site_xmat +
+                                                                             9 * site);
+    const Eigen::Vector2d p_centre =
+        (p_S + R_S * Eigen::Vector3d(-sole_length_m / 2, 0.0, 0.0)).head<2>();
     if (plan_t.step != slip_step) {
       slip_step = plan_t.step;
-      slip_origin = p_sole.head<2>();
+      slip_loaded = false;
     }
-    slip[static_cast<std::size_t>(slip_step)] = std::max(slip[static_cast<std::size_t>(slip_step)],
-                                                         (p_sole.head<2>() - slip_origin).norm());
+    if (!slip_loaded && w.force_S_N.z() > min_fz) {
+      slip_loaded = true;
+      slip_origin = p_centre;
+    }
+    if (slip_loaded) {
+      double& s_step = slip[static_cast<std::size_t>(slip_step)];
+      s_step = std::max(s_step, (p_centre - slip_origin).norm());
+    }
     if (n % record_every == 0 || n == total_steps) {
       tr.t_s.push_back(t);
       tr.step.push_back(plan_t.step);
@@ -534,9 +655,9 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
                         fmt("%.3g", z_plan) + " m";
     } else if (tilt > options.fall_tilt_rad) {
       fell = true;
-      rep.fall_reason = "the trunk is tilted " + fmt("%.0f", tilt * 180 / std::numbers::pi) +
+      rep.fall_reason = "the trunk is tilted " + fmt("%.1f", tilt * 180 / std::numbers::pi) +
                         "° from the plan's (the limit is " +
-                        fmt("%.0f", options.fall_tilt_rad * 180 / std::numbers::pi) + "°)";
+                        fmt("%.1f", options.fall_tilt_rad * 180 / std::numbers::pi) + "°)";
     } else if (d->warning[mjWARN_BADQACC].number > 0) {
       fell = true;
       rep.fall_reason =
@@ -559,9 +680,12 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
   rep.simulated_time_s = simulated * dt;
   rep.completed = !cancelled;
   rep.walked_all = !fell && !cancelled;
+  // Half steps finished before the fall (or the cancel); a fall at the very end, t = N T_s,
+  // is in the last one.
   rep.steps_walked =
-      fell ? static_cast<int>(std::floor(*rep.fall_time_s / T + 1e-9))
-           : (cancelled ? static_cast<int>(std::floor(rep.simulated_time_s / T + 1e-9))
+      fell ? std::min(options.steps - 1, static_cast<int>(std::floor(*rep.fall_time_s / T + 1e-9)))
+           : (cancelled ? std::min(options.steps - 1,
+                                   static_cast<int>(std::floor(rep.simulated_time_s / T + 1e-9)))
                         : options.steps);
   const long samples = std::max(1L, executed);
   for (int i = 0; i < kChainJoints; ++i) {
@@ -578,6 +702,8 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
     j.effort_limit_Nm = limits.effort_Nm[i];
     j.clipped_fraction = static_cast<double>(clipped[u]) / static_cast<double>(samples);
     rep.clipped_fraction += j.clipped_fraction / kChainJoints;
+    rep.any_joint_clipped_fraction =
+        static_cast<double>(any_clipped) / static_cast<double>(samples);
     rep.joints.push_back(j);
   }
   const int walked_steps = std::min(options.steps, rep.steps_walked + (fell || cancelled ? 1 : 0));
@@ -593,11 +719,22 @@ SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& 
     const Pose& start = tr.X_W_trunk_planned.front();
     const Pose& plan_end = tr.X_W_trunk_planned.back();
     const Pose& end = tr.X_W_trunk.back();
-    rep.planned_distance_m = plan_end.p_AB.x() - start.p_AB.x();
-    rep.reached_distance_m = end.p_AB.x() - start.p_AB.x();
+    // Along the plan's direction of travel (the first stance sole's x is off it by the feet's
+    // yaw), and across it (positive: to the left).
+    const Eigen::Vector2d planned = (plan_end.p_AB - start.p_AB).head<2>();
+    const Eigen::Vector2d reached = (end.p_AB - start.p_AB).head<2>();
+    const Eigen::Vector2d along =
+        planned.norm() > 0.0 ? Eigen::Vector2d(planned.normalized()) : Eigen::Vector2d::UnitX();
+    rep.planned_distance_m = planned.norm();
+    rep.reached_distance_m = reached.dot(along);
+    rep.lateral_deviation_m =
+        along.x() * (reached - planned).y() - along.y() * (reached - planned).x();
     rep.planned_heading_rad = yawOf(plan_end.R_AB);
+    rep.planned_direction_rad =
+        std::atan2(plan_end.p_AB.y() - start.p_AB.y(), plan_end.p_AB.x() - start.p_AB.x());
+    rep.reached_direction_rad =
+        std::atan2(end.p_AB.y() - start.p_AB.y(), end.p_AB.x() - start.p_AB.x());
     rep.reached_heading_rad = yawOf(end.R_AB);
-    rep.lateral_deviation_m = end.p_AB.y() - plan_end.p_AB.y();
   }
   if (cancelled) {
     rep.verdict = "cancelled at t = " + fmt("%.3f", rep.simulated_time_s) + " s";

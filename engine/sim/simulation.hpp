@@ -19,8 +19,11 @@
 namespace gs {
 
 struct SimulationOptions {
-  int steps = 4;             ///< half steps (footfalls) to walk, 1 … 1000
-  double timestep_s = 5e-4;  ///< MuJoCo's step, (0, 1 ms]
+  int steps = 4;  ///< half steps (footfalls) to walk, 1 … 1000
+      /// MuJoCo's step, (0, 1 ms]; 0: chosen for the gains, the largest of 0.5, 0.25, 0.1, 0.05,
+  /// 0.025, 0.01 ms that keeps every joint loop stable (SimulationGains) and divides the
+  /// actuator delay. SimulationResult::options holds the one used.
+  double timestep_s = 0.0;
   /// Per leg joint gains in chain order; empty: the defaults (defaultSimulationGains).
   std::vector<double> kp_Nm_per_rad, kd_Nms_per_rad;
   double friction_scale = 1.0;    ///< μ in the simulation = this · the study's μ
@@ -42,7 +45,10 @@ struct SimulationOptions {
 ///            alone), capped by the step's stability, Kd_i ≤ M_ii / Δt.
 struct SimulationGains {
   std::vector<double> kp_Nm_per_rad, kd_Nms_per_rad;  ///< chain order
-  std::string how;                                    ///< one line: how they were chosen
+  /// m_i = 1 / (M⁻¹)_ii of each joint at the start (kg m²): what the defaults and the
+  /// stability check (the explicit loop, 2 Kd dt / m_i + Kp dt² / m_i ≤ 1) use.
+  std::vector<double> effective_inertia_kgm2;
+  std::string how;  ///< one line: how they were chosen
 };
 
 /// What was measured for one leg joint.
@@ -65,12 +71,20 @@ struct SimulationReport {
   std::optional<double> fall_time_s;
   std::string fall_reason;  ///< "trunk height 0.12 m < 60 % of the planned 0.25 m", …
   std::string verdict;      ///< one line
-  double planned_distance_m = 0.0, reached_distance_m = 0.0;    ///< trunk, along the plan's x
-  double planned_heading_rad = 0.0, reached_heading_rad = 0.0;  ///< trunk yaw at the end
-  double lateral_deviation_m = 0.0;   ///< trunk y at the end, reached − planned
+      /// The trunk's travel from the start: the plan's length, and how far it got along the plan's
+  /// direction of travel.
+  double planned_distance_m = 0.0, reached_distance_m = 0.0;
+  /// The trunk's yaw at the end (it swings within a half step, so read it with the direction).
+  double planned_heading_rad = 0.0, reached_heading_rad = 0.0;
+  /// The direction of travel: atan2(Δy, Δx) of the trunk from the start to the end.
+  double planned_direction_rad = 0.0, reached_direction_rad = 0.0;
+  /// Where the trunk ended across the plan's direction of travel, from the plan's end
+  /// (positive: to the left).
+  double lateral_deviation_m = 0.0;
   std::vector<JointTracking> joints;  ///< chain order
-  /// Stance foot slip: how far the stance sole's origin moved on the ground (x-y) during a
-  /// half step, from its position at the half step's start, the largest over half steps.
+  /// Stance foot slip: how far the stance sole's centre moved on the ground (x-y) during a
+  /// half step, from where it was when it first carried load (1 % of the weight) in that half
+  /// step; the largest over the half steps.
   double max_slip_m = 0.0;
   std::vector<double> slip_per_step_m;
   /// The stance sole's contact force and CoP (in the sole's own frame, from MuJoCo's contact
@@ -79,7 +93,8 @@ struct SimulationReport {
   double force_rms_difference_N = 0.0, force_peak_difference_N = 0.0;
   /// Share of the samples where the planned stance foot carried no load in MuJoCo.
   double stance_unloaded_fraction = 0.0;
-  double clipped_fraction = 0.0;  ///< of all joint-steps
+  double clipped_fraction = 0.0;  ///< of all joint-steps (the mean of the joints' fractions)
+  double any_joint_clipped_fraction = 0.0;  ///< of the steps where at least one joint clipped
   double wall_time_s = 0.0;
 };
 
@@ -102,6 +117,9 @@ struct SimulationTrace {
 
 struct SimulationResult {
   SimulationOptions options;
+  std::string solve_status;  ///< of the solve simulated ("converged", "infeasible", …)
+  std::string first_stance_sole, second_stance_sole;  ///< of even and of odd half steps
+  double cost_J = 0.0;                                ///< its J
   SimulationGains gains;
   SimulationReport report;
   SimulationTrace trace;
@@ -111,7 +129,14 @@ struct SimulationResult {
 /// false to cancel (the result then has report.completed = false and the trace so far).
 using SimulationProgress = std::function<bool(double t_s, double t_end_s)>;
 
-/// Throws std::invalid_argument for bad options (naming the option) or a result without a gait,
+/// Throws std::invalid_argument, naming the option and its value (times in ms), for options out
+/// of range, a gain that is negative or not finite (naming the joint of `joints`, chain order),
+/// or an actuator delay that is not a whole number of timesteps.
+void checkSimulationOptions(const SimulationOptions& options,
+                            const std::vector<std::string>& joints = {});
+
+/// Throws std::invalid_argument for bad options (checkSimulationOptions), gains too high for the
+/// timestep (the explicit joint loop's stability, SimulationGains) or a result without a gait,
 /// std::runtime_error when MuJoCo refuses the model (its message).
 SimulationResult simulateGait(const PreparedStudy& prepared, const SolveResult& result,
                               const SimulationOptions& options,
@@ -126,6 +151,7 @@ SimulationGains defaultSimulationGains(const PreparedStudy& prepared, const Solv
 /// posture unless `options` gives some), for `duration_s`.
 struct StandingReport {
   double duration_s = 0.0;
+  double timestep_s = 0.0;             ///< the step used
   double max_joint_error_rad = 0.0;    ///< largest |q| over the joints and the run
   double final_joint_error_rad = 0.0;  ///< largest |q| at the end
   double trunk_drift_m = 0.0;          ///< the trunk's largest distance from where it started
@@ -135,8 +161,11 @@ struct StandingReport {
                                               ///< over the last second
   SimulationGains gains;
 };
+/// `posture_rad` (chain order; default the zero posture) must put both soles flat on the
+/// floor with the study's stance sole at the origin (a double-support posture).
 StandingReport simulateStanding(const PreparedStudy& prepared, double duration_s,
-                                const SimulationOptions& options = {});
+                                const SimulationOptions& options = {},
+                                const std::optional<Vector12d>& posture_rad = std::nullopt);
 
 /// sim.json's text ("gaitstudio.simulation" version 1: options, gains, report).
 std::string simulationJson(const PreparedStudy& prepared, const SimulationResult& sim);
