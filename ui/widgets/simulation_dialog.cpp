@@ -104,9 +104,9 @@ QString figuresOf(const SimulationReport& r) {
   f << QObject::tr("distance %1 m of %2 m planned")
            .arg(r.reached_distance_m, 0, 'f', 3)
            .arg(r.planned_distance_m, 0, 'f', 3);
-  f << QObject::tr("heading %1° (plan %2°)")
-           .arg(r.reached_heading_rad * kRadToDeg, 0, 'f', 1)
-           .arg(r.planned_heading_rad * kRadToDeg, 0, 'f', 1);
+  f << QObject::tr("direction of travel %1° (plan %2°)")
+           .arg(r.reached_direction_rad * kRadToDeg, 0, 'f', 1)
+           .arg(r.planned_direction_rad * kRadToDeg, 0, 'f', 1);
   f << QObject::tr("lateral %1 mm").arg(1000 * r.lateral_deviation_m, 0, 'f', 1);
   f << QObject::tr("max slip %1 mm").arg(1000 * r.max_slip_m, 0, 'f', 1);
   f << QObject::tr("CoP vs plan: RMS %1 mm, peak %2 mm")
@@ -313,7 +313,7 @@ SimulationDialog::SimulationDialog(EngineRunner* runner, QWidget* parent)
   split->setStretchFactor(0, 5);
   split->setStretchFactor(1, 6);
   tabs_->setMinimumWidth(480);
-  split->setSizes({600, 720});
+  split->setSizes({520, 800});  // the joint table whole, the 3D view beside it
   layout->addWidget(split, 1);
   for (TimeChartView* v : {tracking_view_, cop_view_[0], cop_view_[1], force_view_})
     connect(v, &TimeChartView::timeClicked, this, [this](double t) { setTime(t); });
