@@ -12,6 +12,8 @@
 namespace gs::ui {
 
 EngineRunner::EngineRunner(QObject* parent) : QObject(parent) {
+  connect(this, &EngineRunner::mailboxFilled, this, &EngineRunner::drainMailbox,
+          Qt::QueuedConnection);
   static const bool registered = [] {
     qRegisterMetaType<gs::IterationReport>();
     qRegisterMetaType<gs::ui::SolveOutcome>();

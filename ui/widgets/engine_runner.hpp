@@ -15,8 +15,10 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include "io/study.hpp"
 #include "optim/solver.hpp"
@@ -152,6 +154,10 @@ class EngineRunner : public QObject {
   void simFinished(const gs::ui::SimOutcome& outcome);
   /// After either finished signal, once the thread is joined.
   void idle();
+  /// post's wake-up, from a worker thread; connected queued to drainMailbox. A signal with no
+  /// arguments: Qt's queued event holds nothing of ours, and no functor of ours is destroyed
+  /// on the worker.
+  void mailboxFilled();
 
  private:
   /// Runs `body(outcome)` on a new worker thread; what it throws becomes outcome.error.
@@ -160,10 +166,28 @@ class EngineRunner : public QObject {
   /// Joins the job's thread and emits its outcome; a no-op for a job already finished.
   void finish(unsigned job);
   /// Runs `f` on the runner's thread from any thread (a queued call; dropped with the runner).
+  /// `f` and what it holds go through a mailbox under a mutex: the queued call itself holds
+  /// nothing, so Qt's slot object, whose reference count ThreadSanitizer cannot see (Qt is not
+  /// instrumented), never destroys a payload on the worker after the GUI thread read it.
   template <class F>
   void post(F f) {
-    QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection);
+    {
+      std::lock_guard<std::mutex> lock(mailbox_mutex_);
+      mailbox_.emplace_back(std::move(f));
+    }
+    Q_EMIT mailboxFilled();  // queued to drainMailbox (the constructor connects it)
   }
+  /// Runs every posted call, in order (GUI thread).
+  void drainMailbox() {
+    std::vector<std::function<void()>> calls;
+    {
+      std::lock_guard<std::mutex> lock(mailbox_mutex_);
+      calls.swap(mailbox_);
+    }
+    for (std::function<void()>& call : calls) call();
+  }
+  std::mutex mailbox_mutex_;
+  std::vector<std::function<void()>> mailbox_;
   void emitOutcome(const SolveOutcome& o) { Q_EMIT solveFinished(o); }
   void emitOutcome(const SweepOutcome& o) { Q_EMIT sweepFinished(o); }
   void emitOutcome(const MapOutcome& o) { Q_EMIT mapFinished(o); }
